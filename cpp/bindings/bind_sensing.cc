@@ -1,0 +1,5 @@
+#include "bindings.h"
+
+namespace dexplore::bindings {
+void BindSensing(py::module_& /*m*/) {}
+}  // namespace dexplore::bindings

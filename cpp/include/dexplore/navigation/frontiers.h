@@ -1,0 +1,28 @@
+#pragma once
+/// @file frontiers.h
+/// Frontier detection and clustering on a belief map.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "dexplore/map/occupancy_grid.h"
+
+namespace dexplore {
+
+/// A connected component (8-connected) of frontier cells.
+struct FrontierCluster {
+  std::vector<int> cells;     ///< linear indices
+  Eigen::Vector2d centroid;   ///< mean of the cell centres, metres (may lie off the frontier)
+  int nearest_cell_to_centroid = -1;  ///< the member cell closest to the centroid
+};
+
+/// Frontier cells: known-free cells with at least one unknown 8-neighbour.
+/// Returned in increasing index order (deterministic).
+std::vector<int> FindFrontierCells(const OccupancyGrid& belief);
+
+/// Clusters frontier cells into 8-connected components, ordered by their
+/// smallest cell index; clusters smaller than `min_size` cells are dropped.
+std::vector<FrontierCluster> ClusterFrontiers(const OccupancyGrid& belief, const std::vector<int>& frontier_cells,
+                                              int min_size = 1);
+
+}  // namespace dexplore

@@ -1,0 +1,33 @@
+#pragma once
+/// @file frontier_planner.h
+/// Greedy nearest-frontier exploration (explore_lite-style sanity baseline).
+
+#include <vector>
+
+#include "dexplore/navigation/path_planner.h"
+#include "dexplore/planners/planner.h"
+
+namespace dexplore {
+
+struct FrontierParams {
+  int min_cluster_cells = 2;   ///< ignore frontier clusters smaller than this
+  double replan_period_s = 2.0;///< re-choose the goal this often (s) even if not reached
+};
+
+/// Drives to the nearest frontier cell reachable through known-free space
+/// (path length on the inflated belief map); no coordination beyond the maps
+/// the world merges between robots in radio range.
+class FrontierPlanner final : public Planner {
+ public:
+  FrontierPlanner(const FrontierParams& params, const RobotParams& robot);
+  std::string name() const override { return "frontier"; }
+  Decision Decide(const PlannerContext& ctx) override;
+  double replan_period_s() const override { return params_.replan_period_s; }
+
+ private:
+  FrontierParams params_;
+  PathPlanner paths_;
+  std::vector<float> dist_;
+};
+
+}  // namespace dexplore

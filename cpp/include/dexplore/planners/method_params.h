@@ -1,0 +1,14 @@
+#pragma once
+/// @file method_params.h
+/// Every method's parameters in one value, so a config can address them as
+/// "<group>.<field>" (e.g. "mcts.gamma"). Each group is declared with its method.
+
+#include "dexplore/planners/frontier_planner.h"
+
+namespace dexplore {
+
+struct MethodParams {
+  FrontierParams frontier;
+};
+
+}  // namespace dexplore

@@ -1,0 +1,84 @@
+#pragma once
+/// @file planner.h
+/// The interface every exploration method implements, and what it sees.
+
+#include <Eigen/Core>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dexplore/common/rng.h"
+#include "dexplore/map/occupancy_grid.h"
+#include "dexplore/sensing/lidar.h"
+
+namespace dexplore {
+
+/// A peer's plan as a receiving robot holds it (decoded from a plan_t).
+struct PeerPlan {
+  int source_id = -1;               ///< robot that generated the plan
+  int sender_id = -1;               ///< robot that transmitted this copy
+  int hop_count = 0;                ///< relays so far (0 = direct from the source)
+  int64_t sequence = 0;             ///< source's plan counter
+  double generation_time_s = 0.0;   ///< source's sim time at generation, seconds
+  double received_time_s = 0.0;     ///< receiver's sim time at reception, seconds
+  std::vector<Eigen::Vector2d> waypoints;  ///< metres, map frame; [0] = source position
+};
+
+/// Physical parameters of a robot, shared by every method.
+struct RobotParams {
+  double speed_mps = 1.0;          ///< cruise speed, m/s
+  double diameter_m = 1.0;         ///< robot diameter, metres
+  double inflation_factor = 0.75;  ///< obstacle inflation radius = factor x diameter
+  LidarParams lidar;               ///< onboard lidar
+  double inflation_radius_m() const { return inflation_factor * diameter_m; }
+};
+
+/// Everything a planner may read when it thinks or decides. Pointers are
+/// non-owning and valid for the duration of the call.
+struct PlannerContext {
+  int robot_id = 0;
+  int num_robots = 1;
+  double time_s = 0.0;                          ///< sim time, seconds
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< metres, map frame
+  double heading_rad = 0.0;                     ///< direction of last motion, rad
+  const OccupancyGrid* belief = nullptr;        ///< the robot's belief map
+  const std::vector<uint8_t>* inflated = nullptr;  ///< InflateObstacles(belief, inflation radius)
+  const RobotParams* robot = nullptr;
+  /// Positions of teammates this robot can talk to right now (radio range).
+  const std::vector<Eigen::Vector2d>* neighbor_positions = nullptr;
+  /// Peer plans this robot holds (already filtered by the method's storage
+  /// rule: e.g. DMCE's last 10 per peer, or the freshest per source).
+  const std::vector<PeerPlan>* peer_plans = nullptr;
+  Rng* rng = nullptr;                           ///< the robot's own seeded stream
+};
+
+/// A decision: where to drive next and what the robot intends overall.
+struct Decision {
+  bool has_goal = false;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  ///< next waypoint, metres
+  /// The intended trajectory to share with peers, [0] = current position,
+  /// then the goal and any later waypoints. Empty for methods that share none.
+  std::vector<Eigen::Vector2d> plan;
+};
+
+/// An exploration method for one robot. The world calls Think() every step
+/// with the step's iteration budget, and Decide() when the robot needs a goal
+/// (none yet, goal reached, goal unreachable, or replan_period_s() elapsed).
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string name() const = 0;
+  /// Anytime work between decisions (e.g. MCTS iterations). Default: none.
+  virtual void Think(const PlannerContext& /*ctx*/, int /*iterations*/) {}
+  virtual Decision Decide(const PlannerContext& ctx) = 0;
+  /// The plan to publish now (may change between decisions). Default: none.
+  virtual std::vector<Eigen::Vector2d> CurrentPlan() const { return {}; }
+  /// > 0: also decide again after this many seconds even if the goal is not
+  /// reached (e.g. potential fields at 1 Hz). 0: only when needed.
+  virtual double replan_period_s() const { return 0.0; }
+  /// Method-specific diagnostics accumulated so far (name -> value).
+  virtual std::map<std::string, double> Diagnostics() const { return {}; }
+};
+
+}  // namespace dexplore

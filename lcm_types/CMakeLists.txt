@@ -1,0 +1,43 @@
+# LCM message types: one struct per file, generated for C++ (header-only,
+# needs only lcm-coretypes) and Python (package dexplore.msgs) at build time.
+set(DEXPLORE_LCM_PACKAGE dexplore_msgs)
+set(DEXPLORE_LCM_TYPES
+  plan_t
+  pose_t
+)
+
+set(_cpp_out "${CMAKE_CURRENT_BINARY_DIR}/cpp")
+set(_py_out "${CMAKE_CURRENT_BINARY_DIR}/python")
+set(_lcm_files "")
+set(_cpp_headers "")
+set(_py_files "${_py_out}/dexplore/msgs/${DEXPLORE_LCM_PACKAGE}/__init__.py")
+foreach(type IN LISTS DEXPLORE_LCM_TYPES)
+  list(APPEND _lcm_files "${CMAKE_CURRENT_SOURCE_DIR}/${type}.lcm")
+  list(APPEND _cpp_headers "${_cpp_out}/${DEXPLORE_LCM_PACKAGE}/${type}.hpp")
+  list(APPEND _py_files "${_py_out}/dexplore/msgs/${DEXPLORE_LCM_PACKAGE}/${type}.py")
+endforeach()
+
+add_custom_command(
+  OUTPUT ${_cpp_headers}
+  COMMAND lcm-gen --cpp --cpp-std=c++11 --cpp-hpath "${_cpp_out}" ${_lcm_files}
+  DEPENDS ${_lcm_files}
+  COMMENT "lcm-gen: C++ message types")
+add_custom_command(
+  OUTPUT ${_py_files}
+  COMMAND lcm-gen --python --ppath "${_py_out}" --package-prefix dexplore.msgs ${_lcm_files}
+  DEPENDS ${_lcm_files}
+  COMMENT "lcm-gen: Python message types")
+add_custom_target(dexplore_msgs_generate ALL DEPENDS ${_cpp_headers} ${_py_files})
+
+add_library(dexplore_msgs INTERFACE)
+add_library(dexplore::msgs ALIAS dexplore_msgs)
+add_dependencies(dexplore_msgs dexplore_msgs_generate)
+target_include_directories(dexplore_msgs INTERFACE $<BUILD_INTERFACE:${_cpp_out}>)
+target_link_libraries(dexplore_msgs INTERFACE lcm-coretypes)
+
+set(DEXPLORE_LCM_FILES ${_lcm_files} PARENT_SCOPE)
+set(DEXPLORE_LCM_PY_DIR "${_py_out}/dexplore/msgs/${DEXPLORE_LCM_PACKAGE}" PARENT_SCOPE)
+if(SKBUILD)
+  install(DIRECTORY "${_py_out}/dexplore/msgs/${DEXPLORE_LCM_PACKAGE}"
+          DESTINATION dexplore/msgs)
+endif()
