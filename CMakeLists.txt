@@ -9,7 +9,6 @@ project(dexplore VERSION ${DEXPLORE_VERSION} LANGUAGES CXX)
 option(DEXPLORE_BUILD_PYTHON "Build the pybind11 extension dexplore._core" OFF)
 option(DEXPLORE_BUILD_TESTS "Build the GoogleTest unit tests" OFF)
 option(DEXPLORE_BUILD_DAEMON "Build the onboard daemon dexplored (links liblcm)" OFF)
-option(DEXPLORE_BUILD_BENCH "Build the C++ benchmark executables" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

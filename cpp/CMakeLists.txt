@@ -19,6 +19,7 @@ set(_areas_and_deps
   "metrics|dexplore::map"
   "planners|dexplore::sensing;dexplore::navigation;dexplore::intent;dexplore::gossip"
   "world|dexplore::planners;dexplore::metrics;dexplore::gossip"
+  "bench|dexplore::world"
 )
 foreach(entry IN LISTS _areas_and_deps)
   string(REPLACE "|" ";" parts "${entry}")
@@ -31,14 +32,11 @@ endforeach()
 # Everything, for tools and tests.
 add_library(dexplore_all INTERFACE)
 add_library(dexplore::all ALIAS dexplore_all)
-target_link_libraries(dexplore_all INTERFACE dexplore::world)
+target_link_libraries(dexplore_all INTERFACE dexplore::world dexplore::bench)
 
 if(DEXPLORE_BUILD_PYTHON)
   add_subdirectory(bindings)
 endif()
 if(DEXPLORE_BUILD_DAEMON)
   add_subdirectory(daemon)
-endif()
-if(DEXPLORE_BUILD_BENCH)
-  add_subdirectory(bench)
 endif()

@@ -10,4 +10,7 @@ void BindWorld(py::module_& m);
 void BindPlanners(py::module_& m);
 void BindGossip(py::module_& m);
 void BindIntent(py::module_& m);
+void BindBench(py::module_& m);
+void BindWorlds(py::module_& m);
+void BindBaselines(py::module_& m);
 }  // namespace dexplore::bindings

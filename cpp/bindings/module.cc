@@ -13,4 +13,7 @@ PYBIND11_MODULE(_core, m) {
   dexplore::bindings::BindPlanners(m);
   dexplore::bindings::BindGossip(m);
   dexplore::bindings::BindIntent(m);
+  dexplore::bindings::BindBench(m);
+  dexplore::bindings::BindWorlds(m);
+  dexplore::bindings::BindBaselines(m);
 }

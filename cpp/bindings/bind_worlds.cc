@@ -1,0 +1,5 @@
+#include "bindings.h"
+
+namespace dexplore::bindings {
+void BindWorlds(py::module_& /*m*/) {}
+}  // namespace dexplore::bindings

@@ -1,0 +1,39 @@
+#include "dexplore/planners/planner_factory.h"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <stdexcept>
+
+namespace dexplore {
+
+namespace {
+using Maker = std::function<std::unique_ptr<Planner>(const MethodParams&, const RobotParams&, int)>;
+
+const std::map<std::string, Maker>& Registry() {
+  static const std::map<std::string, Maker> registry = {
+      {"frontier",
+       [](const MethodParams& p, const RobotParams& r, int) { return std::make_unique<FrontierPlanner>(p.frontier, r); }},
+  };
+  return registry;
+}
+}  // namespace
+
+std::vector<std::string> MethodNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, _] : Registry()) names.push_back(name);
+  return names;
+}
+
+std::unique_ptr<Planner> MakePlanner(const std::string& method, const MethodParams& params, const RobotParams& robot,
+                                     int robot_id) {
+  const auto it = Registry().find(method);
+  if (it == Registry().end()) {
+    std::string known;
+    for (const auto& name : MethodNames()) known += (known.empty() ? "" : ", ") + name;
+    throw std::invalid_argument("unknown method '" + method + "'; choose one of: " + known);
+  }
+  return it->second(params, robot, robot_id);
+}
+
+}  // namespace dexplore
