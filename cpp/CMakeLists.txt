@@ -15,14 +15,15 @@ set(_areas_and_deps
   "sensing|dexplore::map"
   "navigation|dexplore::map"
   "intent|dexplore::map"
-  "gossip|dexplore::map;dexplore::msgs"
+  "gossip|dexplore::map,dexplore::msgs"
   "metrics|dexplore::map"
-  "planners|dexplore::sensing;dexplore::navigation;dexplore::intent;dexplore::gossip"
-  "world|dexplore::planners;dexplore::metrics;dexplore::gossip"
+  "planners|dexplore::sensing,dexplore::navigation,dexplore::intent,dexplore::gossip"
+  "world|dexplore::planners,dexplore::metrics,dexplore::gossip"
   "bench|dexplore::world"
 )
 foreach(entry IN LISTS _areas_and_deps)
-  string(REPLACE "|" ";" parts "${entry}")
+  string(REPLACE "|" ";" parts "${entry}")  # deps are comma-separated inside one list entry
+  string(REPLACE "," ";" parts "${parts}")
   list(GET parts 0 area)
   list(REMOVE_AT parts 0)
   dexplore_add_library(${area} DEPS ${parts})
