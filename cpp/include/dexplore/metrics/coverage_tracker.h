@@ -35,9 +35,9 @@ class CoverageTracker {
   int64_t explorable_count() const { return explorable_count_; }
   int64_t covered_count() const { return covered_; }
   /// Fraction of the explorable set observed by >= 1 robot.
-  double coverage() const { return explorable_count_ ? double(covered_) / explorable_count_ : 0.0; }
+  double coverage() const { return explorable_count_ ? double(covered_) / double(explorable_count_) : 0.0; }
   /// Of the covered cells, the fraction observed by >= 2 different robots.
-  double overlap() const { return covered_ ? double(overlapped_) / covered_ : 0.0; }
+  double overlap() const { return covered_ ? double(overlapped_) / double(covered_) : 0.0; }
   const std::vector<uint8_t>& explorable() const { return explorable_; }
   const std::vector<uint64_t>& masks() const { return masks_; }
 

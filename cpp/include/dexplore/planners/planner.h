@@ -43,7 +43,9 @@ struct PlannerContext {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< metres, map frame
   double heading_rad = 0.0;                     ///< direction of last motion, rad
   const OccupancyGrid* belief = nullptr;        ///< the robot's belief map
-  const std::vector<uint8_t>* inflated = nullptr;  ///< InflateObstacles(belief, inflation radius)
+  /// InflateObstacles(belief, inflation radius). Valid in Decide(); may be
+  /// null in Think() (recomputing it every step would dominate run time).
+  const std::vector<uint8_t>* inflated = nullptr;
   const RobotParams* robot = nullptr;
   /// Positions of teammates this robot can talk to right now (radio range).
   const std::vector<Eigen::Vector2d>* neighbor_positions = nullptr;
@@ -74,6 +76,9 @@ class Planner {
   virtual Decision Decide(const PlannerContext& ctx) = 0;
   /// The plan to publish now (may change between decisions). Default: none.
   virtual std::vector<Eigen::Vector2d> CurrentPlan() const { return {}; }
+  /// The world found no path to the goal of the last decision; Decide() will
+  /// be called again on a later step. Default: nothing.
+  virtual void OnGoalUnreachable(const Eigen::Vector2d& /*goal*/) {}
   /// > 0: also decide again after this many seconds even if the goal is not
   /// reached (e.g. potential fields at 1 Hz). 0: only when needed.
   virtual double replan_period_s() const { return 0.0; }

@@ -25,13 +25,14 @@ namespace dexplore {
 struct EpisodeParams {
   double dt_s = 0.1;                 ///< fixed time step, seconds
   double duration_s = 450.0;         ///< time limit, seconds
-  double stop_coverage = 1.0;        ///< also stop once coverage >= this (1 = only when complete)
+  double stop_coverage = 0.99;       ///< coverage saturation: stop once coverage >= this (1 = only when complete)
   double sample_period_s = 1.0;      ///< time-series sampling period, seconds
   double map_share_period_s = 1.0;   ///< robots in radio range merge maps this often, seconds
   double start_area_m = 5.0;         ///< side of the square start area, metres
-  int iterations_per_s = 200;        ///< planner budget: iterations per simulated second per robot
+  int iterations_per_s = 100;        ///< planner budget: iterations per simulated second per robot
   double stuck_timeout_s = 10.0;     ///< no progress for this long: ask for a new decision
   double trajectory_period_s = 0.5;  ///< trajectory recording period, seconds
+  double idle_retry_s = 1.0;         ///< a robot whose planner gave no goal asks again after this, seconds
   RadioParams radio;
   RobotParams robot;
   /// @throws std::invalid_argument naming the first out-of-range field.
@@ -49,6 +50,7 @@ struct RobotState {
   std::vector<Eigen::Vector2d> path;   ///< remaining cell centres to the goal
   size_t path_next = 0;                ///< index of the next path point
   double last_decision_s = -1e9;
+  double next_decision_allowed_s = 0.0;  ///< idle robots retry only from then
   double last_progress_s = 0.0;
   double distance_m = 0.0;             ///< travelled so far
   std::vector<Eigen::Vector2d> trajectory;  ///< sampled every trajectory_period_s

@@ -1,0 +1,39 @@
+#include "dexplore/planners/frontier_planner.h"
+
+#include <stdexcept>
+
+#include "dexplore/navigation/frontiers.h"
+
+namespace dexplore {
+
+FrontierPlanner::FrontierPlanner(const FrontierParams& params, const RobotParams& /*robot*/) : params_(params) {
+  if (params.min_cluster_cells < 1) throw std::invalid_argument("frontier.min_cluster_cells must be >= 1");
+  if (params.replan_period_s < 0) throw std::invalid_argument("frontier.replan_period_s must be >= 0");
+}
+
+Decision FrontierPlanner::Decide(const PlannerContext& ctx) {
+  const OccupancyGrid& belief = *ctx.belief;
+  const std::vector<int> cells = FindFrontierCells(belief);
+  const std::vector<FrontierCluster> clusters = ClusterFrontiers(belief, cells, params_.min_cluster_cells);
+  Decision decision;
+  if (clusters.empty()) return decision;
+  PathOptions options;
+  options.unknown_passable = false;
+  paths_.DistanceField(belief, *ctx.inflated, ctx.position, options, &dist_);
+  int best = -1;
+  float best_dist = PathPlanner::kUnreachable;
+  for (const FrontierCluster& cluster : clusters) {
+    for (int c : cluster.cells) {
+      if (dist_[c] < best_dist) {  // strict: ties keep the smallest index, deterministic
+        best_dist = dist_[c];
+        best = c;
+      }
+    }
+  }
+  if (best < 0) return decision;
+  decision.has_goal = true;
+  decision.goal = belief.geometry().CellCenter(best);
+  return decision;
+}
+
+}  // namespace dexplore
