@@ -22,6 +22,10 @@ std::vector<int> FindFrontierCells(const OccupancyGrid& belief);
 
 /// Clusters frontier cells into 8-connected components, ordered by their
 /// smallest cell index; clusters smaller than `min_size` cells are dropped.
+/// Each cluster lists its cells in increasing index order; duplicate input
+/// indices are ignored and the input order does not matter. Ties for
+/// nearest_cell_to_centroid go to the smallest index.
+/// @throws std::invalid_argument if a frontier cell index is outside the grid.
 std::vector<FrontierCluster> ClusterFrontiers(const OccupancyGrid& belief, const std::vector<int>& frontier_cells,
                                               int min_size = 1);
 

@@ -24,6 +24,17 @@ struct PathOptions {
 /// Reusable search state for one grid geometry (no allocation per query after
 /// the first). Steps: 8-connected, no corner cutting past an occupied cell;
 /// occupied cells are never entered; the start cell is always allowed.
+///
+/// Details: a step costs its length (resolution or sqrt(2) x resolution,
+/// metres), times (1 + inflation_penalty) if it enters an inflated cell. A
+/// diagonal step needs both orthogonal neighbours enterable (not occupied, and
+/// not unknown when unknown_passable is false). The start cell may be
+/// occupied, unknown or inflated: the search always leaves it. Ties are broken
+/// by cell index, so results are deterministic. An empty `inflated` vector
+/// means no inflation band.
+/// Both methods throw std::invalid_argument if `start` lies outside the grid,
+/// `inflated` is neither empty nor one entry per cell, or inflation_penalty is
+/// negative or not finite.
 class PathPlanner {
  public:
   /// A* from start to goal (metres). On success fills `path` with cell centres
@@ -41,11 +52,25 @@ class PathPlanner {
   static constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
  private:
-  std::vector<float> g_;
-  std::vector<int32_t> parent_;
-  std::vector<uint32_t> stamp_;
+  struct HeapEntry {
+    double key;     ///< f = g + h (A*) or g (Dijkstra), metres
+    double g;       ///< cost when pushed, metres; stale if it no longer equals g_
+    int32_t index;  ///< cell
+  };
+  /// Validates the inputs, resizes the buffers for the grid and starts a new
+  /// epoch; returns the start cell index.
+  int32_t Begin(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, const Eigen::Vector2d& start,
+                const PathOptions& options);
+  /// Best-first search from the start cell; stops when `goal` (>= 0) is
+  /// popped. Uses the octile heuristic towards `goal`, or none if goal < 0.
+  bool Search(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start, int32_t goal,
+              const PathOptions& options);
+
+  std::vector<double> g_;        ///< best cost found, metres; valid iff stamp_ == epoch_
+  std::vector<int32_t> parent_;  ///< predecessor cell; valid iff stamp_ == epoch_
+  std::vector<uint32_t> stamp_;  ///< epoch in which g_/parent_ were written
   uint32_t epoch_ = 0;
-  std::vector<std::pair<float, int32_t>> heap_;
+  std::vector<HeapEntry> heap_;  ///< binary min-heap (std::push_heap/pop_heap)
 };
 
 }  // namespace dexplore

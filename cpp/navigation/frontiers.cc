@@ -1,0 +1,101 @@
+#include "dexplore/navigation/frontiers.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace dexplore {
+
+namespace {
+constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+}  // namespace
+
+std::vector<int> FindFrontierCells(const OccupancyGrid& belief) {
+  std::vector<int> out;
+  const int w = belief.width();
+  const int h = belief.height();
+  const uint8_t* cells = belief.cells().data();
+  constexpr uint8_t kFreeValue = static_cast<uint8_t>(Cell::kFree);
+  constexpr uint8_t kUnknownValue = static_cast<uint8_t>(Cell::kUnknown);
+  for (int iy = 0; iy < h; ++iy) {
+    for (int ix = 0; ix < w; ++ix) {
+      const int i = iy * w + ix;
+      if (cells[i] != kFreeValue) continue;
+      for (int k = 0; k < 8; ++k) {
+        const int nx = ix + kDx[k];
+        const int ny = iy + kDy[k];
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        if (cells[ny * w + nx] == kUnknownValue) {
+          out.push_back(i);
+          break;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<FrontierCluster> ClusterFrontiers(const OccupancyGrid& belief, const std::vector<int>& frontier_cells,
+                                              int min_size) {
+  const GridGeometry& geo = belief.geometry();
+  const int n = belief.size();
+  const int w = geo.width;
+  const int h = geo.height;
+  // 0 = not a frontier cell, 1 = unvisited member, 2 = already clustered.
+  std::vector<uint8_t> state(static_cast<size_t>(n), 0);
+  std::vector<int> seeds;
+  seeds.reserve(frontier_cells.size());
+  for (int c : frontier_cells) {
+    if (c < 0 || c >= n)
+      throw std::invalid_argument("ClusterFrontiers: frontier cell index " + std::to_string(c) +
+                                  " is outside the grid (0.." + std::to_string(n - 1) + ")");
+    if (state[c] == 0) {
+      state[c] = 1;
+      seeds.push_back(c);
+    }
+  }
+  std::sort(seeds.begin(), seeds.end());
+
+  std::vector<FrontierCluster> clusters;
+  std::vector<int> stack;
+  for (int seed : seeds) {
+    if (state[seed] != 1) continue;
+    FrontierCluster cluster;
+    state[seed] = 2;
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      cluster.cells.push_back(u);
+      const int ix = u % w;
+      const int iy = u / w;
+      for (int k = 0; k < 8; ++k) {
+        const int nx = ix + kDx[k];
+        const int ny = iy + kDy[k];
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const int v = ny * w + nx;
+        if (state[v] != 1) continue;
+        state[v] = 2;
+        stack.push_back(v);
+      }
+    }
+    if (static_cast<int>(cluster.cells.size()) < min_size) continue;
+    std::sort(cluster.cells.begin(), cluster.cells.end());
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int c : cluster.cells) sum += geo.CellCenter(c);
+    cluster.centroid = sum / static_cast<double>(cluster.cells.size());
+    double best = 0.0;
+    for (int c : cluster.cells) {  // ascending, so ties keep the smallest index
+      const double d = (geo.CellCenter(c) - cluster.centroid).squaredNorm();
+      if (cluster.nearest_cell_to_centroid < 0 || d < best) {
+        best = d;
+        cluster.nearest_cell_to_centroid = c;
+      }
+    }
+    clusters.push_back(std::move(cluster));
+  }
+  return clusters;
+}
+
+}  // namespace dexplore

@@ -1,0 +1,165 @@
+#include "dexplore/navigation/path_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace dexplore {
+
+namespace {
+
+constexpr uint8_t kFreeValue = static_cast<uint8_t>(Cell::kFree);
+constexpr uint8_t kUnknownValue = static_cast<uint8_t>(Cell::kUnknown);
+constexpr double kSqrt2 = 1.41421356237309504880;
+
+// Cell index of a point, or -1 if outside. Compares in floating point before
+// casting, so NaN and huge coordinates are rejected instead of overflowing.
+int32_t CellIndexOf(const GridGeometry& g, const Eigen::Vector2d& p) {
+  const double fx = std::floor((p.x() - g.origin.x()) / g.resolution);
+  const double fy = std::floor((p.y() - g.origin.y()) / g.resolution);
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height)) return -1;
+  return g.Index(static_cast<int>(fx), static_cast<int>(fy));
+}
+
+// Min-heap order on (key, larger g first, index): preferring larger g among
+// equal f expands towards the goal first; the index makes ties deterministic.
+struct HeapAfter {
+  template <typename E>
+  bool operator()(const E& a, const E& b) const {
+    if (a.key != b.key) return a.key > b.key;
+    if (a.g != b.g) return a.g < b.g;
+    return a.index > b.index;
+  }
+};
+
+}  // namespace
+
+int32_t PathPlanner::Begin(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
+                           const Eigen::Vector2d& start, const PathOptions& options) {
+  const int n = belief.size();
+  if (n <= 0) throw std::invalid_argument("PathPlanner: the belief map is empty; construct it with a geometry");
+  if (!inflated.empty() && inflated.size() != static_cast<size_t>(n))
+    throw std::invalid_argument("PathPlanner: inflated has " + std::to_string(inflated.size()) +
+                                " entries, expected one per cell (" + std::to_string(n) + ") or none");
+  if (!(options.inflation_penalty >= 0.0) || !std::isfinite(options.inflation_penalty))
+    throw std::invalid_argument("PathPlanner: inflation_penalty must be a finite number >= 0");
+  const int32_t s = CellIndexOf(belief.geometry(), start);
+  if (s < 0)
+    throw std::invalid_argument("PathPlanner: start (" + std::to_string(start.x()) + ", " +
+                                std::to_string(start.y()) + ") m lies outside the grid");
+  if (g_.size() != static_cast<size_t>(n)) {
+    g_.assign(static_cast<size_t>(n), 0.0);
+    parent_.assign(static_cast<size_t>(n), -1);
+    stamp_.assign(static_cast<size_t>(n), 0);
+    epoch_ = 0;
+  }
+  if (++epoch_ == 0) {  // wrapped: old stamps could alias the new epoch
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    epoch_ = 1;
+  }
+  return s;
+}
+
+bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
+                         int32_t goal, const PathOptions& options) {
+  const GridGeometry& geo = belief.geometry();
+  const int w = geo.width;
+  const int h = geo.height;
+  const double res = geo.resolution;
+  const double step_len[8] = {res, res, res, res, kSqrt2 * res, kSqrt2 * res, kSqrt2 * res, kSqrt2 * res};
+  // Orthogonal first (E, W, N, S), then diagonals (NE, NW, SE, SW).
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+  const double inflated_factor = 1.0 + options.inflation_penalty;
+  const uint8_t* cells = belief.cells().data();
+  const uint8_t* infl = inflated.empty() ? nullptr : inflated.data();
+  const bool unknown_ok = options.unknown_passable;
+  auto enterable = [&](int i) {
+    const uint8_t c = cells[i];
+    return c == kFreeValue || (unknown_ok && c == kUnknownValue);
+  };
+  const int gx = goal >= 0 ? goal % w : 0;
+  const int gy = goal >= 0 ? goal / w : 0;
+  auto heuristic = [&](int ix, int iy) {
+    if (goal < 0) return 0.0;
+    const int dx = std::abs(ix - gx);
+    const int dy = std::abs(iy - gy);
+    return res * (std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy));
+  };
+
+  heap_.clear();
+  g_[start] = 0.0;
+  parent_[start] = -1;
+  stamp_[start] = epoch_;
+  heap_.push_back({heuristic(start % w, start / w), 0.0, start});
+  const HeapAfter after;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), after);
+    const HeapEntry e = heap_.back();
+    heap_.pop_back();
+    const int32_t u = e.index;
+    if (e.g != g_[u]) continue;  // stale duplicate
+    if (u == goal) return true;
+    const int ix = u % w;
+    const int iy = u / w;
+    bool open_axis[4];  // E, W, N, S enterable, for the corner rule
+    for (int k = 0; k < 8; ++k) {
+      const int nx = ix + kDx[k];
+      const int ny = iy + kDy[k];
+      const bool in = nx >= 0 && ny >= 0 && nx < w && ny < h;
+      const int32_t v = ny * w + nx;
+      const bool ok = in && enterable(v);
+      if (k < 4) {
+        open_axis[k] = ok;
+      } else {
+        const bool x_side = kDx[k] > 0 ? open_axis[0] : open_axis[1];
+        const bool y_side = kDy[k] > 0 ? open_axis[2] : open_axis[3];
+        if (!(x_side && y_side)) continue;
+      }
+      if (!ok) continue;
+      const double cost = (infl != nullptr && infl[v] != 0) ? step_len[k] * inflated_factor : step_len[k];
+      const double ng = e.g + cost;
+      if (stamp_[v] == epoch_ && ng >= g_[v]) continue;
+      stamp_[v] = epoch_;
+      g_[v] = ng;
+      parent_[v] = u;
+      heap_.push_back({ng + heuristic(nx, ny), ng, v});
+      std::push_heap(heap_.begin(), heap_.end(), after);
+    }
+  }
+  return false;
+}
+
+bool PathPlanner::Plan(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
+                       const Eigen::Vector2d& start, const Eigen::Vector2d& goal, const PathOptions& options,
+                       std::vector<Eigen::Vector2d>* path) {
+  if (path == nullptr) throw std::invalid_argument("PathPlanner::Plan: path must not be null");
+  path->clear();
+  const int32_t s = Begin(belief, inflated, start, options);
+  const int32_t t = CellIndexOf(belief.geometry(), goal);
+  if (t < 0) return false;
+  if (t == s) return true;
+  const uint8_t c = belief.cells()[t];
+  if (c != kFreeValue && !(options.unknown_passable && c == kUnknownValue)) return false;
+  if (!Search(belief, inflated, s, t, options)) return false;
+  for (int32_t v = t; v != s; v = parent_[v]) path->push_back(belief.geometry().CellCenter(v));
+  std::reverse(path->begin(), path->end());
+  return true;
+}
+
+void PathPlanner::DistanceField(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
+                                const Eigen::Vector2d& start, const PathOptions& options,
+                                std::vector<float>* dist) {
+  if (dist == nullptr) throw std::invalid_argument("PathPlanner::DistanceField: dist must not be null");
+  const int32_t s = Begin(belief, inflated, start, options);
+  Search(belief, inflated, s, -1, options);
+  const int n = belief.size();
+  dist->assign(static_cast<size_t>(n), kUnreachable);
+  float* out = dist->data();
+  for (int i = 0; i < n; ++i)
+    if (stamp_[i] == epoch_) out[i] = static_cast<float>(g_[i]);
+}
+
+}  // namespace dexplore

@@ -1,0 +1,335 @@
+#include "dexplore/navigation/path_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <vector>
+
+#include "dexplore/common/rng.h"
+#include "dexplore/map/occupancy_grid.h"
+
+namespace dexplore {
+namespace {
+
+constexpr double kSqrt2 = 1.41421356237309504880;
+
+GridGeometry Geometry(int width, int height, double resolution, Eigen::Vector2d origin = {-3.0, 2.0}) {
+  GridGeometry g;
+  g.width = width;
+  g.height = height;
+  g.resolution = resolution;
+  g.origin = origin;
+  return g;
+}
+
+// Random ternary map: p_occ occupied, p_unknown unknown, the rest free.
+OccupancyGrid RandomGrid(Rng& rng, int width, int height, double p_occ, double p_unknown) {
+  OccupancyGrid grid(Geometry(width, height, 0.5));
+  for (int i = 0; i < grid.size(); ++i) {
+    const double u = rng.Uniform();
+    grid.Set(i, u < p_occ ? Cell::kOccupied : (u < p_occ + p_unknown ? Cell::kUnknown : Cell::kFree));
+  }
+  return grid;
+}
+
+int RandomCellOfState(Rng& rng, const OccupancyGrid& grid, Cell state) {
+  for (;;) {
+    const int i = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(grid.size())));
+    if (grid.at(i) == state) return i;
+  }
+}
+
+int CellOf(const OccupancyGrid& grid, const Eigen::Vector2d& p) {
+  const Eigen::Vector2i c = grid.geometry().WorldToCell(p);
+  return grid.geometry().Index(c.x(), c.y());
+}
+
+struct PathCheck {
+  bool valid = true;
+  double cost = 0.0;  // penalised length, metres
+  std::string why;
+};
+
+// Walks the path from the start cell and checks every contract of Plan:
+// 8-neighbour steps, exact cell centres, never occupied, no corner cutting,
+// unknown avoided when not passable; also returns the penalised cost.
+PathCheck CheckPath(const OccupancyGrid& grid, const std::vector<uint8_t>& inflated, int start, int goal,
+                    const std::vector<Eigen::Vector2d>& path, const PathOptions& options) {
+  PathCheck out;
+  const GridGeometry& g = grid.geometry();
+  auto fail = [&](const std::string& why) {
+    out.valid = false;
+    out.why = why;
+    return out;
+  };
+  int prev = start;
+  for (const Eigen::Vector2d& p : path) {
+    const int c = CellOf(grid, p);
+    if ((g.CellCenter(c) - p).norm() > 1e-12) return fail("not a cell centre");
+    const int px = prev % g.width, py = prev / g.width, cx = c % g.width, cy = c / g.width;
+    const int dx = cx - px, dy = cy - py;
+    if (std::abs(dx) > 1 || std::abs(dy) > 1 || (dx == 0 && dy == 0)) return fail("not an 8-neighbour step");
+    if (grid.IsOccupied(c)) return fail("entered an occupied cell");
+    if (!options.unknown_passable && grid.at(c) == Cell::kUnknown) return fail("entered an unknown cell");
+    if (dx != 0 && dy != 0 && (grid.IsOccupied(g.Index(px + dx, py)) || grid.IsOccupied(g.Index(px, py + dy))))
+      return fail("cut a corner past an occupied cell");
+    const double len = (dx != 0 && dy != 0) ? kSqrt2 * g.resolution : g.resolution;
+    out.cost += len * ((!inflated.empty() && inflated[c]) ? 1.0 + options.inflation_penalty : 1.0);
+    prev = c;
+  }
+  if (prev != goal) return fail("does not end at the goal cell");
+  return out;
+}
+
+TEST(PathPlannerTest, AStarMatchesDijkstraAndPathsAreValidOnRandomGrids) {
+  PathPlanner astar;
+  PathPlanner dijkstra;
+  std::vector<Eigen::Vector2d> path;
+  std::vector<float> dist;
+  int found = 0, not_found = 0;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    Rng rng(seed);
+    const OccupancyGrid grid = RandomGrid(rng, 37 + static_cast<int>(seed), 29, 0.28, 0.12);
+    const std::vector<uint8_t> inflated = InflateObstacles(grid, 0.5);
+    for (bool unknown_passable : {true, false}) {
+      for (double penalty : {0.0, 4.0}) {
+        PathOptions options;
+        options.unknown_passable = unknown_passable;
+        options.inflation_penalty = penalty;
+        const int s = RandomCellOfState(rng, grid, Cell::kFree);
+        const Eigen::Vector2d start = grid.geometry().CellCenter(s);
+        dijkstra.DistanceField(grid, inflated, start, options, &dist);
+        ASSERT_EQ(dist.size(), static_cast<size_t>(grid.size()));
+        EXPECT_EQ(dist[s], 0.0f);
+        for (int q = 0; q < 25; ++q) {
+          const int t = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(grid.size())));
+          // A random point inside the goal cell, not just its centre.
+          const Eigen::Vector2d goal =
+              grid.geometry().CellCenter(t) +
+              Eigen::Vector2d(rng.Uniform(-0.24, 0.24), rng.Uniform(-0.24, 0.24)) * grid.resolution();
+          const bool ok = astar.Plan(grid, inflated, start, goal, options, &path);
+          if (t == s) {
+            EXPECT_TRUE(ok);
+            EXPECT_TRUE(path.empty());
+            continue;
+          }
+          ASSERT_EQ(ok, std::isfinite(dist[t])) << "seed " << seed << " goal " << t;
+          if (!ok) {
+            EXPECT_TRUE(path.empty());
+            ++not_found;
+            continue;
+          }
+          ++found;
+          const PathCheck check = CheckPath(grid, inflated, s, t, path, options);
+          ASSERT_TRUE(check.valid) << check.why << " (seed " << seed << ")";
+          EXPECT_NEAR(check.cost, dist[t], 1e-4 * (1.0 + dist[t])) << "seed " << seed;
+        }
+      }
+    }
+  }
+  // The property is only meaningful if both outcomes were exercised.
+  EXPECT_GT(found, 200);
+  EXPECT_GT(not_found, 20);
+}
+
+TEST(PathPlannerTest, DistanceFieldIsSymmetricWithoutInflation) {
+  PathPlanner planner;
+  std::vector<float> from_a, from_b;
+  int finite_pairs = 0;
+  for (uint64_t seed = 100; seed < 106; ++seed) {
+    Rng rng(seed);
+    const OccupancyGrid grid = RandomGrid(rng, 31, 23, 0.3, 0.15);
+    for (bool unknown_passable : {true, false}) {
+      PathOptions options;
+      options.unknown_passable = unknown_passable;
+      for (int q = 0; q < 10; ++q) {
+        const int a = RandomCellOfState(rng, grid, Cell::kFree);
+        const int b = RandomCellOfState(rng, grid, Cell::kFree);
+        planner.DistanceField(grid, {}, grid.geometry().CellCenter(a), options, &from_a);
+        planner.DistanceField(grid, {}, grid.geometry().CellCenter(b), options, &from_b);
+        if (std::isinf(from_a[b])) {
+          EXPECT_TRUE(std::isinf(from_b[a]));
+        } else {
+          ++finite_pairs;
+          EXPECT_NEAR(from_a[b], from_b[a], 1e-4);
+        }
+      }
+    }
+  }
+  EXPECT_GT(finite_pairs, 30);
+}
+
+TEST(PathPlannerTest, DistanceFieldExactValuesAndUnreachable) {
+  OccupancyGrid grid(Geometry(5, 5, 1.0, {0.0, 0.0}), Cell::kFree);
+  grid.Set(grid.geometry().Index(2, 2), Cell::kOccupied);
+  PathPlanner planner;
+  std::vector<float> dist;
+  planner.DistanceField(grid, {}, {0.5, 0.5}, PathOptions{}, &dist);
+  EXPECT_FLOAT_EQ(dist[grid.geometry().Index(4, 0)], 4.0f);
+  EXPECT_FLOAT_EQ(dist[grid.geometry().Index(1, 1)], static_cast<float>(kSqrt2));
+  // Octile distance is achievable below the obstacle: (0,0) (1,0) (2,0) (3,1) (4,2).
+  EXPECT_FLOAT_EQ(dist[grid.geometry().Index(4, 2)], static_cast<float>(2.0 * kSqrt2 + 2.0));
+  EXPECT_EQ(dist[grid.geometry().Index(2, 2)], PathPlanner::kUnreachable);
+}
+
+TEST(PathPlannerTest, NoCornerCuttingPastAnOccupiedCell) {
+  OccupancyGrid grid(Geometry(3, 3, 1.0, {0.0, 0.0}), Cell::kFree);
+  grid.Set(grid.geometry().Index(1, 0), Cell::kOccupied);
+  PathPlanner planner;
+  std::vector<Eigen::Vector2d> path;
+  ASSERT_TRUE(planner.Plan(grid, {}, {0.5, 0.5}, {1.5, 1.5}, PathOptions{}, &path));
+  ASSERT_EQ(path.size(), 2u);
+  EXPECT_EQ(path[0], Eigen::Vector2d(0.5, 1.5));
+  EXPECT_EQ(path[1], Eigen::Vector2d(1.5, 1.5));
+  // Without the obstacle the single diagonal step is taken.
+  grid.Set(grid.geometry().Index(1, 0), Cell::kFree);
+  ASSERT_TRUE(planner.Plan(grid, {}, {0.5, 0.5}, {1.5, 1.5}, PathOptions{}, &path));
+  ASSERT_EQ(path.size(), 1u);
+  EXPECT_EQ(path[0], Eigen::Vector2d(1.5, 1.5));
+}
+
+TEST(PathPlannerTest, StartCellIsAlwaysAllowed) {
+  OccupancyGrid grid(Geometry(6, 3, 0.5, {0.0, 0.0}), Cell::kFree);
+  const int start = grid.geometry().Index(0, 1);
+  grid.Set(start, Cell::kOccupied);
+  std::vector<uint8_t> inflated(static_cast<size_t>(grid.size()), 0);
+  inflated[start] = 1;
+  PathPlanner planner;
+  std::vector<Eigen::Vector2d> path;
+  ASSERT_TRUE(planner.Plan(grid, inflated, grid.geometry().CellCenter(start), {2.75, 0.75}, PathOptions{}, &path));
+  EXPECT_EQ(path.size(), 5u);
+  // Also from an unknown start when unknown is not passable.
+  grid.Set(start, Cell::kUnknown);
+  PathOptions known_only;
+  known_only.unknown_passable = false;
+  EXPECT_TRUE(planner.Plan(grid, inflated, grid.geometry().CellCenter(start), {2.75, 0.75}, known_only, &path));
+}
+
+TEST(PathPlannerTest, StartCellEqualsGoalCellGivesEmptyPath) {
+  OccupancyGrid grid(Geometry(4, 4, 0.5, {0.0, 0.0}), Cell::kFree);
+  PathPlanner planner;
+  std::vector<Eigen::Vector2d> path = {{9.0, 9.0}};
+  EXPECT_TRUE(planner.Plan(grid, {}, {0.6, 0.6}, {0.9, 0.9}, PathOptions{}, &path));
+  EXPECT_TRUE(path.empty());
+}
+
+TEST(PathPlannerTest, GoalOutOfBoundsOccupiedOrUnreachableFails) {
+  OccupancyGrid grid(Geometry(9, 9, 1.0, {0.0, 0.0}), Cell::kFree);
+  // A closed ring of walls around cell (6, 6).
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx)
+      if (dx != 0 || dy != 0) grid.Set(grid.geometry().Index(6 + dx, 6 + dy), Cell::kOccupied);
+  PathPlanner planner;
+  std::vector<Eigen::Vector2d> path = {{9.0, 9.0}};
+  const Eigen::Vector2d start(0.5, 0.5);
+  EXPECT_FALSE(planner.Plan(grid, {}, start, {-0.1, 3.0}, PathOptions{}, &path));
+  EXPECT_TRUE(path.empty());
+  EXPECT_FALSE(planner.Plan(grid, {}, start, {9.0, 3.0}, PathOptions{}, &path));
+  EXPECT_FALSE(planner.Plan(grid, {}, start, {std::nan(""), 3.0}, PathOptions{}, &path));
+  EXPECT_FALSE(planner.Plan(grid, {}, start, {5.5, 6.5}, PathOptions{}, &path));  // occupied
+  EXPECT_FALSE(planner.Plan(grid, {}, start, {6.5, 6.5}, PathOptions{}, &path));  // enclosed
+  EXPECT_TRUE(path.empty());
+  EXPECT_TRUE(planner.Plan(grid, {}, start, {8.5, 8.5}, PathOptions{}, &path));
+  EXPECT_FALSE(path.empty());
+}
+
+TEST(PathPlannerTest, UnknownPassableControlsUnknownCells) {
+  // A free band on rows 0 and 6, unknown between them, except the goal row.
+  OccupancyGrid grid(Geometry(12, 7, 0.5, {0.0, 0.0}), Cell::kUnknown);
+  for (int ix = 0; ix < 12; ++ix) {
+    grid.Set(grid.geometry().Index(ix, 0), Cell::kFree);
+    grid.Set(grid.geometry().Index(ix, 6), Cell::kFree);
+  }
+  for (int iy = 0; iy < 7; ++iy) grid.Set(grid.geometry().Index(11, iy), Cell::kFree);
+  grid.Set(grid.geometry().Index(0, 3), Cell::kFree);
+  const Eigen::Vector2d start = grid.geometry().CellCenter(0, 3);
+  const Eigen::Vector2d goal = grid.geometry().CellCenter(11, 3);
+  PathPlanner planner;
+  std::vector<Eigen::Vector2d> path;
+  PathOptions optimistic;
+  ASSERT_TRUE(planner.Plan(grid, {}, start, goal, optimistic, &path));
+  EXPECT_EQ(path.size(), 11u);  // straight through the unknown
+  PathOptions known_only;
+  known_only.unknown_passable = false;
+  // Start (0, 3) is walled by unknown above and below: no known route.
+  EXPECT_FALSE(planner.Plan(grid, {}, start, goal, known_only, &path));
+  for (int iy = 1; iy < 6; ++iy) grid.Set(grid.geometry().Index(0, iy), Cell::kFree);
+  ASSERT_TRUE(planner.Plan(grid, {}, start, goal, known_only, &path));
+  for (const Eigen::Vector2d& p : path) EXPECT_NE(grid.at(CellOf(grid, p)), Cell::kUnknown);
+  EXPECT_GT(path.size(), 11u);
+  // An unknown goal is unreachable through known space only.
+  EXPECT_FALSE(planner.Plan(grid, {}, start, grid.geometry().CellCenter(5, 3), known_only, &path));
+}
+
+TEST(PathPlannerTest, InflationPenaltyMakesPathsDetourWhenAFreeDetourExists) {
+  OccupancyGrid grid(Geometry(20, 11, 0.5, {0.0, 0.0}), Cell::kFree);
+  std::vector<uint8_t> inflated(static_cast<size_t>(grid.size()), 0);
+  for (int iy = 3; iy <= 7; ++iy)
+    for (int ix = 5; ix <= 14; ++ix) inflated[grid.geometry().Index(ix, iy)] = 1;
+  const Eigen::Vector2d start = grid.geometry().CellCenter(0, 5);
+  const Eigen::Vector2d goal = grid.geometry().CellCenter(19, 5);
+  const int s = grid.geometry().Index(0, 5), t = grid.geometry().Index(19, 5);
+  PathPlanner planner;
+  std::vector<Eigen::Vector2d> path;
+  PathOptions no_penalty;
+  no_penalty.inflation_penalty = 0.0;
+  ASSERT_TRUE(planner.Plan(grid, inflated, start, goal, no_penalty, &path));
+  EXPECT_NEAR(CheckPath(grid, inflated, s, t, path, no_penalty).cost, 19 * 0.5, 1e-9);
+  PathOptions penalty;
+  penalty.inflation_penalty = 4.0;
+  ASSERT_TRUE(planner.Plan(grid, inflated, start, goal, penalty, &path));
+  for (const Eigen::Vector2d& p : path) EXPECT_EQ(inflated[CellOf(grid, p)], 0);
+  // When the band spans the whole map there is no free detour: go through it.
+  for (int iy = 0; iy < 11; ++iy) inflated[grid.geometry().Index(10, iy)] = 1;
+  for (int iy = 0; iy < 11; ++iy) grid.Set(grid.geometry().Index(9, iy), iy == 5 ? Cell::kFree : Cell::kOccupied);
+  ASSERT_TRUE(planner.Plan(grid, inflated, start, goal, penalty, &path));
+  const PathCheck check = CheckPath(grid, inflated, s, t, path, penalty);
+  EXPECT_TRUE(check.valid) << check.why;
+}
+
+TEST(PathPlannerTest, DeterministicAndBuffersReusedAcrossGeometries) {
+  Rng rng(7);
+  const OccupancyGrid big = RandomGrid(rng, 60, 45, 0.2, 0.1);
+  const OccupancyGrid small = RandomGrid(rng, 10, 8, 0.2, 0.1);
+  const std::vector<uint8_t> inflated = InflateObstacles(big, 0.5);
+  const Eigen::Vector2d start = big.geometry().CellCenter(RandomCellOfState(rng, big, Cell::kFree));
+  const Eigen::Vector2d goal = big.geometry().CellCenter(RandomCellOfState(rng, big, Cell::kFree));
+  PathPlanner fresh;
+  std::vector<Eigen::Vector2d> first, again, reused;
+  const bool ok = fresh.Plan(big, inflated, start, goal, PathOptions{}, &first);
+  ASSERT_TRUE(ok);
+  ASSERT_FALSE(first.empty());
+  EXPECT_TRUE(fresh.Plan(big, inflated, start, goal, PathOptions{}, &again));
+  EXPECT_EQ(first, again);
+
+  PathPlanner busy;
+  std::vector<float> dist;
+  std::vector<Eigen::Vector2d> scratch;
+  busy.DistanceField(small, {}, small.geometry().CellCenter(0), PathOptions{}, &dist);
+  for (int i = 0; i < 50; ++i)
+    busy.Plan(big, inflated, big.geometry().CellCenter(RandomCellOfState(rng, big, Cell::kFree)), goal,
+              PathOptions{}, &scratch);
+  busy.DistanceField(small, {}, small.geometry().CellCenter(3), PathOptions{}, &dist);
+  EXPECT_TRUE(busy.Plan(big, inflated, start, goal, PathOptions{}, &reused));
+  EXPECT_EQ(first, reused);
+}
+
+TEST(PathPlannerTest, InvalidInputThrows) {
+  OccupancyGrid grid(Geometry(4, 4, 0.5, {0.0, 0.0}), Cell::kFree);
+  PathPlanner planner;
+  std::vector<Eigen::Vector2d> path;
+  std::vector<float> dist;
+  EXPECT_THROW(planner.Plan(grid, {}, {-1.0, 0.5}, {0.5, 0.5}, PathOptions{}, &path), std::invalid_argument);
+  EXPECT_THROW(planner.DistanceField(grid, {}, {5.0, 0.5}, PathOptions{}, &dist), std::invalid_argument);
+  EXPECT_THROW(planner.Plan(grid, std::vector<uint8_t>(3, 0), {0.2, 0.2}, {1.5, 1.5}, PathOptions{}, &path),
+               std::invalid_argument);
+  PathOptions bad;
+  bad.inflation_penalty = -1.0;
+  EXPECT_THROW(planner.Plan(grid, {}, {0.2, 0.2}, {1.5, 1.5}, bad, &path), std::invalid_argument);
+  EXPECT_THROW(planner.Plan(grid, {}, {0.2, 0.2}, {1.5, 1.5}, PathOptions{}, nullptr), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dexplore
