@@ -59,6 +59,7 @@ void BindWorld(py::module_& m) {
       .def_property_readonly("done", &Episode::done, "time limit or coverage saturation reached")
       .def_property_readonly("time_s", &Episode::time_s, "sim time, seconds")
       .def_property_readonly("num_robots", &Episode::num_robots, "team size")
+      .def_property_readonly("params", &Episode::params, "the episode's parameters (copy)")
       .def_property_readonly("truth", &Episode::truth, py::return_value_policy::reference_internal,
                              "ground-truth grid")
       .def("belief", &Episode::belief, py::arg("robot"), py::return_value_policy::reference_internal,

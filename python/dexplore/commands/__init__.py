@@ -1,0 +1,1 @@
+"""Subcommands of the dexplore CLI, one module each."""

@@ -1,0 +1,27 @@
+"""dexplore bench: measured throughputs as one JSON object (numbers, never asserted in tests)."""
+from __future__ import annotations
+
+import argparse
+import json
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "bench",
+        help="print measured throughputs as JSON",
+        description="Measure throughputs on this machine and print one JSON object: scan_per_s (360 beams, "
+                    "8 m, 0.1 m grid), octomap_scan_per_s (OctoMap insertPointCloud of the same scans), and "
+                    "whatever else the built core measures.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--seconds", type=float, default=2.0, help="wall time per measurement, seconds")
+    p.add_argument("--only", default=None, help="comma-separated subset: scan, mcts, episode")
+    p.set_defaults(func=main)
+
+
+def main(args) -> int:
+    from ..bench import run_benchmarks
+
+    only = set(args.only.split(",")) if args.only else None
+    print(json.dumps(run_benchmarks(seconds=args.seconds, only=only), indent=2, sort_keys=True))
+    return 0

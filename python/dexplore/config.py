@@ -1,0 +1,325 @@
+"""Typed episode configuration: load from TOML/YAML, dump, override, validate.
+
+A config has top-level fields (``env``, ``robots``, ``method``, ``seed``,
+``duration_s``, ``start``, ``resolution_m``) and parameter groups that map one
+to one onto the C++ parameter structs::
+
+    [episode]   EpisodeParams (dt_s, stop_coverage, iterations_per_s, ...)
+    [robot]     RobotParams   (speed_mps, diameter_m, inflation_factor)
+    [lidar]     LidarParams   (beams, range_m)
+    [radio]     RadioParams   (range_m)
+    [<method group>]          MethodParams.<group>, e.g. [frontier], [mcts], [ppi]
+
+Every key is checked against the C++ struct, so a typo fails before anything
+runs, naming the key and the known ones.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+from typing import Any, Dict, Optional, Tuple
+
+from . import _core
+from .errors import DexploreError
+
+try:  # Python >= 3.11
+    import tomllib
+except ModuleNotFoundError:  # pragma: no cover
+    import tomli as tomllib  # type: ignore[no-redef]
+
+#: Fields at the top level of a config file.
+TOP_LEVEL = ("env", "robots", "method", "seed", "duration_s", "start", "resolution_m", "relay_policy")
+
+#: Parameter groups not belonging to a method.
+EPISODE_GROUPS = ("episode", "robot", "lidar", "radio")
+
+#: Defaults that suit a generated world kind (DESIGN.md: 2 m/s in open worlds;
+#: a 0.5 m robot and 3 m displacement actions in urban worlds). User values win.
+WORLD_DEFAULTS: Dict[str, Dict[str, Dict[str, Any]]] = {
+    "open": {"robot": {"speed_mps": 2.0}},
+    "urban": {"robot": {"diameter_m": 0.5}, "mcts": {"action_length_m": 3.0}},
+}
+
+
+def default_method() -> str:
+    """The default method of ``dexplore run``: ``dmce+ppi+mh`` once built, else ``frontier``."""
+    names = _core.method_names()
+    return "dmce+ppi+mh" if "dmce+ppi+mh" in names else "frontier"
+
+
+def _fields(obj: Any) -> Dict[str, Any]:
+    """Public readable attributes of a bound C++ params struct."""
+    out = {}
+    for name in dir(obj):
+        if name.startswith("_"):
+            continue
+        value = getattr(obj, name)
+        if callable(value):
+            continue
+        out[name] = value
+    return out
+
+
+def method_groups() -> Tuple[str, ...]:
+    """Parameter groups of MethodParams (e.g. ``frontier``, ``mcts``)."""
+    return tuple(sorted(_fields(_core.MethodParams())))
+
+
+def known_groups() -> Tuple[str, ...]:
+    return EPISODE_GROUPS + method_groups()
+
+
+@dataclasses.dataclass
+class EpisodeConfig:
+    """Everything that defines an episode. Same config and seed, same episode."""
+
+    env: str = "forest"
+    """A generated world kind (open, forest, urban, tunnel) or a map file path (.yaml, .png, .pgm, .bt, .ot)."""
+    robots: int = 5
+    method: str = dataclasses.field(default_factory=default_method)
+    seed: int = 1
+    duration_s: float = 450.0
+    start: Optional[Tuple[float, float]] = None
+    """Centre of the start area, metres in the map frame; None: the world's default."""
+    resolution_m: Optional[float] = None
+    """Grid resolution, metres: generated worlds (None: 0.5 m, urban 0.25 m) and bare PNG maps (required)."""
+    relay_policy: Any = None
+    """Multi-hop relay policy: a name or a Python object (see dexplore.relay); None: the method's own."""
+    params: Dict[str, Dict[str, Any]] = dataclasses.field(default_factory=dict)
+    """Parameter overrides by group, e.g. {"mcts": {"gamma": 0.8}, "robot": {"speed_mps": 1.0}}."""
+
+    # -- construction -------------------------------------------------------
+    @classmethod
+    def from_dict(cls, data: Dict[str, Any], source: str = "config") -> "EpisodeConfig":
+        if not isinstance(data, dict):
+            raise DexploreError(f"{source}: expected a table of settings at the top level")
+        cfg = cls()
+        groups = known_groups()
+        for key, value in data.items():
+            if key in TOP_LEVEL:
+                setattr(cfg, key, value)
+            elif key in groups:
+                if not isinstance(value, dict):
+                    raise DexploreError(f"{source}: [{key}] must be a table of parameters")
+                cfg.params.setdefault(key, {}).update(value)
+            else:
+                raise DexploreError(
+                    f"{source}: unknown key '{key}'; top-level keys are {', '.join(TOP_LEVEL)} "
+                    f"and parameter groups are {', '.join(groups)}"
+                )
+        if cfg.start is not None:
+            cfg.start = parse_start(cfg.start)
+        cfg.validate()
+        return cfg
+
+    @classmethod
+    def load(cls, path: "str | Path") -> "EpisodeConfig":
+        return cls.from_dict(load_table(path), source=str(path))
+
+    def to_dict(self) -> Dict[str, Any]:
+        out: Dict[str, Any] = {
+            "env": self.env,
+            "robots": self.robots,
+            "method": self.method,
+            "seed": self.seed,
+            "duration_s": self.duration_s,
+        }
+        if self.start is not None:
+            out["start"] = list(self.start)
+        if self.resolution_m is not None:
+            out["resolution_m"] = self.resolution_m
+        if isinstance(self.relay_policy, str):
+            out["relay_policy"] = self.relay_policy
+        elif self.relay_policy is not None:
+            out["relay_policy"] = f"<python:{type(self.relay_policy).__name__}>"
+        for group, values in sorted(self.params.items()):
+            out[group] = dict(values)
+        return out
+
+    def dumps_toml(self) -> str:
+        """The config as TOML text (loadable with EpisodeConfig.load)."""
+        lines = []
+        tables = []
+        for key, value in self.to_dict().items():
+            if isinstance(value, dict):
+                tables.append((key, value))
+            else:
+                lines.append(f"{key} = {_toml_value(value)}")
+        for name, table in tables:
+            lines.append(f"\n[{name}]")
+            lines.extend(f"{k} = {_toml_value(v)}" for k, v in table.items())
+        return "\n".join(lines) + "\n"
+
+    def set(self, dotted: str, value: Any) -> None:
+        """Override one parameter, ``group.field`` (e.g. ``mcts.gamma``)."""
+        if "." not in dotted:
+            if dotted in TOP_LEVEL:
+                setattr(self, dotted, value)
+                return
+            raise DexploreError(f"--set {dotted}: use group.field=value, e.g. robot.speed_mps=1.5")
+        group, name = dotted.split(".", 1)
+        if group not in known_groups():
+            raise DexploreError(f"--set {dotted}: unknown group '{group}'; known: {', '.join(known_groups())}")
+        self.params.setdefault(group, {})[name] = value
+
+    # -- validation and lowering to C++ -------------------------------------
+    def validate(self) -> None:
+        """Raise DexploreError naming the first problem."""
+        if isinstance(self.robots, bool) or not isinstance(self.robots, int) or self.robots < 1:
+            raise DexploreError(f"robots must be a positive integer, got {self.robots!r}")
+        if self.robots > 64:
+            raise DexploreError(f"robots must be at most 64, got {self.robots}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise DexploreError(f"seed must be a non-negative integer, got {self.seed!r}")
+        if not _is_number(self.duration_s) or not self.duration_s > 0 or not math.isfinite(self.duration_s):
+            raise DexploreError(f"duration must be a positive number of seconds, got {self.duration_s!r}")
+        if self.method not in _core.method_names():
+            raise DexploreError(
+                f"unknown method '{self.method}'; choose one of: {', '.join(_core.method_names())}"
+            )
+        if not isinstance(self.env, str) or not self.env:
+            raise DexploreError("env must be a world kind or a map file path")
+        if self.resolution_m is not None and (not _is_number(self.resolution_m) or not self.resolution_m > 0):
+            raise DexploreError(f"resolution_m must be a positive number of metres, got {self.resolution_m!r}")
+        self.lower(world_kind=None)  # checks every override against the C++ structs
+
+    def lower(self, world_kind: Optional[str]):
+        """The C++ (EpisodeParams, MethodParams) for this config and world kind."""
+        episode = _core.EpisodeParams()
+        episode.duration_s = float(self.duration_s)
+        method = _core.MethodParams()
+        targets = {
+            "episode": (episode, None),
+            "robot": (episode, "robot"),
+            "lidar": (episode, "robot.lidar"),
+            "radio": (episode, "radio"),
+        }
+        for group in method_groups():
+            targets[group] = (method, group)
+        merged: Dict[str, Dict[str, Any]] = {}
+        for group, values in WORLD_DEFAULTS.get(world_kind or "", {}).items():
+            if group in targets:
+                merged.setdefault(group, {}).update(
+                    {k: v for k, v in values.items() if _has_field(targets[group], k)}
+                )
+        for group, values in self.params.items():
+            merged.setdefault(group, {}).update(values)
+        for group, values in merged.items():
+            if group not in targets:
+                raise DexploreError(f"unknown parameter group '{group}'; known: {', '.join(targets)}")
+            root, path = targets[group]
+            for name, value in values.items():
+                _assign(root, path, group, name, value)
+        try:
+            episode.validate()
+        except ValueError as err:
+            raise DexploreError(str(err)) from None
+        return episode, method
+
+
+def _has_field(target, name: str) -> bool:
+    root, path = target
+    obj = _resolve(root, path)
+    return name in _fields(obj)
+
+
+def _resolve(root, path: Optional[str]):
+    obj = root
+    for part in (path.split(".") if path else []):
+        obj = getattr(obj, part)
+    return obj
+
+
+def _assign(root, path: Optional[str], group: str, name: str, value: Any) -> None:
+    """Set root.<path>.<name> = value, writing nested structs back (pybind returns copies)."""
+    parts = path.split(".") if path else []
+    chain = [root]
+    for part in parts:
+        chain.append(getattr(chain[-1], part))
+    leaf = chain[-1]
+    known = {k: v for k, v in _fields(leaf).items() if isinstance(v, (bool, int, float, str))}
+    if name not in known:
+        raise DexploreError(f"unknown parameter '{group}.{name}'; known in [{group}]: {', '.join(sorted(known))}")
+    current = known[name]
+    if isinstance(current, bool):
+        if not isinstance(value, bool):
+            raise DexploreError(f"{group}.{name} must be true or false, got {value!r}")
+    elif isinstance(current, int):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise DexploreError(f"{group}.{name} must be an integer, got {value!r}")
+    elif isinstance(current, float):
+        if not _is_number(value) or not math.isfinite(float(value)):
+            raise DexploreError(f"{group}.{name} must be a finite number, got {value!r}")
+        value = float(value)
+    elif isinstance(current, str):
+        if not isinstance(value, str):
+            raise DexploreError(f"{group}.{name} must be a string, got {value!r}")
+    try:
+        setattr(leaf, name, value)
+    except (TypeError, ValueError) as err:
+        raise DexploreError(f"{group}.{name}: {err}") from None
+    for i in range(len(parts) - 1, -1, -1):  # write modified copies back up the chain
+        setattr(chain[i], parts[i], chain[i + 1])
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def parse_start(value: Any) -> Tuple[float, float]:
+    """'X,Y' or [X, Y] (metres) -> (x, y)."""
+    try:
+        if isinstance(value, str):
+            parts = [float(p) for p in value.split(",")]
+        else:
+            parts = [float(p) for p in value]
+        if len(parts) != 2 or not all(math.isfinite(p) for p in parts):
+            raise ValueError
+    except (TypeError, ValueError):
+        raise DexploreError(f"start must be X,Y in metres (e.g. --start 10,12.5), got {value!r}") from None
+    return parts[0], parts[1]
+
+
+def parse_value(text: str) -> Any:
+    """A --set value: JSON-ish literal (number, true/false, string)."""
+    lowered = text.strip().lower()
+    if lowered in ("true", "false"):
+        return lowered == "true"
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        return text
+
+
+def load_table(path: "str | Path") -> Dict[str, Any]:
+    """Read a TOML (.toml) or YAML (.yaml/.yml) file into a dict, with one-line errors."""
+    p = Path(path)
+    if not p.is_file():
+        raise DexploreError(f"config file not found: {p}")
+    text = p.read_text(encoding="utf-8")
+    if p.suffix.lower() == ".toml":
+        try:
+            return tomllib.loads(text)
+        except tomllib.TOMLDecodeError as err:
+            raise DexploreError(f"{p}: invalid TOML: {err}") from None
+    if p.suffix.lower() in (".yaml", ".yml"):
+        import yaml
+
+        try:
+            data = yaml.safe_load(text)
+        except yaml.YAMLError as err:
+            raise DexploreError(f"{p}: invalid YAML: {str(err).splitlines()[0]}") from None
+        return data if data is not None else {}
+    raise DexploreError(f"{p}: unknown config format; use .toml, .yaml or .yml")
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    return json.dumps(str(v))

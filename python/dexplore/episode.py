@@ -1,0 +1,209 @@
+"""Run one exploration episode from a config, and keep what it produced."""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Optional
+
+import numpy as np
+
+from . import _core
+from .config import EpisodeConfig
+from .errors import DexploreError
+from .worlds import World, make_world
+
+#: Keys every metrics.json has (see DESIGN.md section 4 for the definitions).
+METRIC_KEYS = (
+    "method", "env", "robots", "seed", "duration_s", "t90_s", "t95_s", "coverage_final", "overlap",
+    "knowledge_mean", "knowledge_worst", "knowledge_gap", "payload_kBps", "relay_fraction", "wall_s", "sim_s",
+)
+
+#: Start positions are drawn from this stream of the seed, the same for every
+#: method, so runs are seed-matched (same world, same starts).
+_START_STREAM = 0x5747
+
+
+@dataclasses.dataclass
+class EpisodeResult:
+    """What an episode produced: metrics, time series and the final state."""
+
+    config: EpisodeConfig
+    world: World
+    metrics: Dict[str, Any]
+    times: np.ndarray
+    """Sample times, seconds."""
+    coverage: np.ndarray
+    """Team coverage at each sample, fraction of the explorable set."""
+    knowledge: np.ndarray
+    """(samples, robots): each robot's known fraction of the explorable set."""
+    trajectories: List[np.ndarray]
+    """Per robot, sampled positions (n, 2), metres."""
+    starts: np.ndarray
+    """(robots, 2) start positions, metres."""
+    plans: List[np.ndarray]
+    """Per robot, its last shared plan (n, 2), metres (empty if the method shares none)."""
+    team_map: np.ndarray
+    """(height, width) union of all beliefs at the end (0 unknown, 1 free, 2 occupied)."""
+    explorable: np.ndarray
+    """(height, width) explorable set (1 = explorable)."""
+    snapshots: Dict[str, Any] = dataclasses.field(default_factory=dict)
+
+    def save(self, out_dir: "str | Path", picture: bool = True) -> Path:
+        """Write metrics.json, timeseries.csv and (optionally) episode.png into out_dir."""
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        write_atomic(out / "metrics.json", json.dumps(self.metrics, indent=2, sort_keys=True) + "\n")
+        rows = ["time_s,coverage," + ",".join(f"knowledge_r{i}" for i in range(self.knowledge.shape[1]))]
+        for t, c, k in zip(self.times, self.coverage, self.knowledge):
+            rows.append(f"{t:.3f},{c:.6f}," + ",".join(f"{v:.6f}" for v in k))
+        write_atomic(out / "timeseries.csv", "\n".join(rows) + "\n")
+        if picture:
+            from .plots import plot_episode
+
+            plot_episode(self, out / "episode.png")
+        return out
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write a file so that readers see the old or the new content, never a torn one."""
+    fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def build_episode(config: EpisodeConfig, world: Optional[World] = None):
+    """The C++ Episode for a config (and its World). Validates everything first."""
+    config.validate()
+    if world is None:
+        world = make_world(config.env, seed=config.seed, resolution_m=config.resolution_m)
+    episode_params, method_params = config.lower(world.kind)
+    centre = config.start if config.start is not None else world.default_start
+    if not world.truth.geometry.contains(np.asarray(centre, dtype=float)):
+        raise DexploreError(f"start {centre[0]:g},{centre[1]:g} lies outside the map; pick a point inside it")
+    try:
+        starts = _core.sample_starts(world.truth, np.asarray(centre, dtype=float), episode_params.start_area_m,
+                                     config.robots, episode_params.robot.diameter_m,
+                                     (config.seed * 1_000_003 + _START_STREAM) & 0xFFFFFFFFFFFFFFFF)
+        episode = _core.make_episode(world.truth, starts, episode_params, config.method, method_params,
+                                     config.seed)
+    except ValueError as err:
+        raise DexploreError(str(err)) from None
+    if config.relay_policy is not None:
+        from .relay import install_relay_policy
+
+        install_relay_policy(episode, config.relay_policy)
+    return episode, world
+
+
+def run_episode(config: EpisodeConfig, world: Optional[World] = None,
+                progress: Optional[Callable[[float, float], None]] = None,
+                snapshot_at: Optional[Dict[str, Callable[[Any], Any]]] = None,
+                chunk_s: float = 10.0) -> EpisodeResult:
+    """Run an episode to its end and return its result.
+
+    ``progress(sim_time_s, coverage)`` is called every ``chunk_s`` simulated
+    seconds. ``snapshot_at`` maps "time_s" strings to callables taking the live
+    C++ episode, called once sim time reaches that time; their return values
+    land in ``result.snapshots``.
+    """
+    wall0 = time.perf_counter()
+    episode, world = build_episode(config, world)
+    pending = sorted((float(t), key, fn) for key, fn in (snapshot_at or {}).items() for t in [key])
+    snapshots: Dict[str, Any] = {}
+    core_s = 0.0
+    while not episode.done:
+        target = episode.time_s + chunk_s
+        if pending and pending[0][0] < target:
+            target = max(pending[0][0], episode.time_s + episode.params.dt_s)
+        t0 = time.perf_counter()
+        episode.run_until(target)
+        core_s += time.perf_counter() - t0
+        while pending and episode.time_s + 1e-9 >= pending[0][0]:
+            _, key, fn = pending.pop(0)
+            snapshots[key] = fn(episode)
+        if progress is not None:
+            progress(episode.time_s, episode.coverage_series[-1])
+    result = collect(config, world, episode, time.perf_counter() - wall0, core_s)
+    result.snapshots = snapshots
+    return result
+
+
+def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s: float) -> EpisodeResult:
+    raw = episode.metrics()
+    n = episode.num_robots
+    metrics: Dict[str, Any] = {
+        "method": config.method,
+        "env": config.env,
+        "robots": config.robots,
+        "seed": config.seed,
+        "duration_s": float(config.duration_s),
+        "t90_s": raw["t90_s"] if raw["t90_s"] >= 0 else None,
+        "t95_s": raw["t95_s"] if raw["t95_s"] >= 0 else None,
+        "coverage_final": raw["coverage_final"],
+        "overlap": raw["overlap"],
+        "knowledge_mean": raw["knowledge_mean"],
+        "knowledge_worst": raw["knowledge_worst"],
+        "knowledge_gap": raw["knowledge_gap"],
+        "payload_kBps": raw["payload_kBps"],
+        "relay_fraction": raw["relay_fraction"],
+        "sim_s": raw["sim_s"],
+        "wall_s": wall_s,
+        "python_share": max(0.0, 1.0 - core_s / wall_s) if wall_s > 0 else 0.0,
+        "explorable_cells": int(raw["explorable_cells"]),
+        "distance_mean_m": raw["distance_mean_m"],
+        "decisions": int(raw["decisions"]),
+        "plan_messages": int(raw["plan_messages"]),
+        "plan_bytes": int(raw["plan_bytes"]),
+        "plans_accepted": int(raw["plans_accepted"]),
+        "plans_relayed": int(raw["plans_relayed"]),
+        "plans_rejected": int(raw["plans_rejected"]),
+    }
+    metrics.update(planner_diagnostics(raw))
+    metrics["world_source"] = world.source
+    metrics["config"] = config.to_dict()
+    metrics["version"] = _core.__version__
+    times = np.asarray(episode.sample_times, dtype=float)
+    knowledge = np.asarray(episode.knowledge_series, dtype=float).T.reshape(len(times), n)
+    return EpisodeResult(
+        config=config,
+        world=world,
+        metrics=metrics,
+        times=times,
+        coverage=np.asarray(episode.coverage_series, dtype=float),
+        knowledge=knowledge,
+        trajectories=[np.vstack([episode.trajectory(i), episode.position(i)[None, :]]) for i in range(n)],
+        starts=np.asarray([episode.start(i) for i in range(n)], dtype=float),
+        plans=[episode.current_plan(i) if len(episode.current_plan(i)) else episode.last_plan(i) for i in range(n)],
+        team_map=episode.team_map().cells(),
+        explorable=episode.explorable(),
+    )
+
+
+def planner_diagnostics(raw: Dict[str, float]) -> Dict[str, Any]:
+    """DESIGN.md section 4 diagnostics from the planners' summed counters."""
+    def ratio(num: str, den: str) -> float:
+        d = raw.get("diag_" + den, 0.0)
+        return raw.get("diag_" + num, 0.0) / d if d > 0 else 0.0
+
+    iterations = raw.get("diag_iterations", 0.0)
+    decisions = raw.get("decisions", 0.0)
+    return {
+        "mcts_iterations": int(iterations),
+        "mcts_iterations_per_decision": iterations / decisions if decisions > 0 and iterations > 0 else 0.0,
+        "fresh_peer_plans_mean": ratio("fresh_peer_plans_sum", "iterations"),
+        "ppi_exposure_mean": ratio("ppi_exposure_sum", "ppi_rollouts"),
+        "ppi_nonzero_fraction": ratio("ppi_nonzero_rollouts", "ppi_rollouts"),
+    }

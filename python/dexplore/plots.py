@@ -1,0 +1,77 @@
+"""Pictures of episodes (matplotlib, Agg: works headless)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Optional
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .episode import EpisodeResult
+
+#: unknown, free, occupied
+MAP_COLORS = ListedColormap(["#b9b9b9", "#ffffff", "#2b2b2b"])
+
+
+def robot_colors(n: int):
+    cmap = plt.get_cmap("tab10" if n <= 10 else "tab20")
+    return [cmap(i % cmap.N) for i in range(n)]
+
+
+def show_grid(ax, cells: np.ndarray, resolution: float, origin, title: Optional[str] = None) -> None:
+    """Draw a (height, width) 0/1/2 grid in metres, row 0 at the bottom."""
+    h, w = cells.shape
+    extent = (origin[0], origin[0] + w * resolution, origin[1], origin[1] + h * resolution)
+    ax.imshow(cells, origin="lower", cmap=MAP_COLORS, vmin=0, vmax=2, extent=extent, interpolation="nearest")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    if title:
+        ax.set_title(title, fontsize=10)
+
+
+def plot_episode(result: "EpisodeResult", path: "str | Path") -> Path:
+    """Ground truth, the team's map with trajectories, starts and last plans, and coverage over time."""
+    truth = result.world.truth
+    res, origin = truth.resolution, np.asarray(truth.geometry.origin)
+    m = result.metrics
+    colors = robot_colors(len(result.trajectories))
+    fig = plt.figure(figsize=(15, 5.2))
+    grid = fig.add_gridspec(1, 3, width_ratios=[1, 1, 0.9])
+    ax_truth, ax_team, ax_cov = fig.add_subplot(grid[0]), fig.add_subplot(grid[1]), fig.add_subplot(grid[2])
+    show_grid(ax_truth, truth.cells(), res, origin, f"ground truth ({result.world.source})")
+    show_grid(ax_team, result.team_map, res, origin, "team map, trajectories and last plans")
+    for i, (traj, color) in enumerate(zip(result.trajectories, colors)):
+        for ax in (ax_truth, ax_team):
+            ax.plot(traj[:, 0], traj[:, 1], "-", color=color, lw=1.0, alpha=0.9)
+            ax.plot(result.starts[i, 0], result.starts[i, 1], "o", color=color, ms=5, mec="black", mew=0.5)
+            ax.plot(traj[-1, 0], traj[-1, 1], "^", color=color, ms=6, mec="black", mew=0.5)
+        plan = result.plans[i]
+        if len(plan) > 1:
+            ax_team.plot(plan[:, 0], plan[:, 1], "--", color=color, lw=1.6)
+            ax_team.plot(plan[1:, 0], plan[1:, 1], "x", color=color, ms=5)
+    ax_cov.plot(result.times, result.coverage, color="black", lw=2, label="team coverage")
+    for i, color in enumerate(colors):
+        ax_cov.plot(result.times, result.knowledge[:, i], color=color, lw=0.8, alpha=0.8,
+                    label="robot knowledge" if i == 0 else None)
+    for key, style in (("t90_s", ":"), ("t95_s", "--")):
+        if m.get(key) is not None:
+            ax_cov.axvline(m[key], color="grey", ls=style, lw=1, label=f"{key[:3].upper()} = {m[key]:.1f} s")
+    ax_cov.set_xlabel("time [s]")
+    ax_cov.set_ylabel("fraction of explorable area")
+    ax_cov.set_ylim(0, 1.02)
+    ax_cov.grid(alpha=0.3)
+    ax_cov.legend(loc="lower right", fontsize=8)
+    ax_cov.set_title(
+        f"{m['method']}, {m['robots']} robots, seed {m['seed']}: coverage {m['coverage_final']:.3f}, "
+        f"overlap {m['overlap']:.2f}", fontsize=10)
+    fig.tight_layout()
+    out = Path(path)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
