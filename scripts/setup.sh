@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs what dexplore needs on a fresh Debian (bookworm) machine, then builds
+# and installs the package into ./.venv. Idempotent; safe to re-run.
+#   Debian: compilers, CMake, Eigen, OctoMap, GoogleTest, GLib (liblcm needs it).
+#   PyPI (into .venv): the package and its deps (lcm, numpy, matplotlib, ...);
+#   pass extras as arguments, e.g. `scripts/setup.sh test`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+sudo_cmd=""
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
+packages="build-essential cmake pkg-config libeigen3-dev liboctomap-dev libgtest-dev libglib2.0-0 iproute2 util-linux"
+python3 -m venv --help >/dev/null 2>&1 || packages="$packages python3-venv python3-dev"
+missing=""
+for p in $packages; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
+if [ -n "$missing" ]; then
+  echo "setup: installing Debian packages:$missing"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends $missing
+fi
+
+if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
+extras=""
+if [ $# -gt 0 ]; then extras="[$(IFS=,; echo "$*")]"; fi
+export CMAKE_BUILD_PARALLEL_LEVEL="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
+.venv/bin/python -m pip install -q --upgrade pip
+.venv/bin/python -m pip install -q ".${extras}"
+echo "setup: dexplore $(.venv/bin/dexplore --version) installed in .venv"

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Every test: set everything up, build the C++ core with its GoogleTest suites
+# (plain CMake, no Python) and run ctest, then run pytest on the installed package.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh test
+site=$(.venv/bin/python -c 'import site; print(site.getsitepackages()[0])')
+jobs="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
+cmake -S . -B build/cpp -DCMAKE_BUILD_TYPE=Release -DDEXPLORE_BUILD_TESTS=ON -DCMAKE_PREFIX_PATH="$site" >/dev/null
+cmake --build build/cpp -j "$jobs"
+ctest --test-dir build/cpp --output-on-failure -j "$jobs"
+# pytest runs against the installed package, from a neutral directory.
+.venv/bin/python -m pytest -c "$PWD/pyproject.toml" --rootdir "$PWD" "$PWD/tests/python" "$@"
