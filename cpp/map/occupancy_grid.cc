@@ -16,8 +16,9 @@ Eigen::Vector2d GridGeometry::CellCenter(int ix, int iy) const {
 }
 
 bool GridGeometry::Contains(const Eigen::Vector2d& p) const {
-  const Eigen::Vector2i c = WorldToCell(p);
-  return InBounds(c.x(), c.y());
+  // In doubles: casting a far-away (or NaN) coordinate to int is undefined.
+  const double fx = (p.x() - origin.x()) / resolution, fy = (p.y() - origin.y()) / resolution;
+  return fx >= 0.0 && fy >= 0.0 && fx < width && fy < height;
 }
 
 OccupancyGrid::OccupancyGrid(const GridGeometry& geometry, Cell fill) : geometry_(geometry) {

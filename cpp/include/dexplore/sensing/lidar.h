@@ -22,7 +22,8 @@ struct LidarParams {
 /// occupied; nothing beyond it is observed.
 class Lidar {
  public:
-  /// @throws std::invalid_argument if beams < 1 or range_m <= 0.
+  /// @throws std::invalid_argument if beams < 1, range_m <= 0, or the range
+  /// spans more than 30000 cells.
   Lidar(const LidarParams& params, const GridGeometry& geometry);
 
   const LidarParams& params() const { return params_; }
@@ -32,19 +33,34 @@ class Lidar {
   /// cell the scan observed is appended (cells seen by several beams may
   /// repeat). Returns the number of cells newly known in `belief`.
   /// A sensor outside the grid observes nothing.
+  /// @throws std::invalid_argument if belief is null or truth/belief do not
+  /// have the lidar's geometry.
   int64_t Scan(const OccupancyGrid& truth, const Eigen::Vector2d& position, OccupancyGrid* belief,
                std::vector<int32_t>* observed = nullptr) const;
 
+  /// Per-beam range, metres from the sensor's cell centre, to where beam i
+  /// enters its first occupied cell of `truth`, or range_m if it hits nothing
+  /// inside the grid (0 for a sensor in an occupied cell). `ranges` is resized
+  /// to beams. A sensor outside the grid gets range_m for every beam.
+  void Ranges(const OccupancyGrid& truth, const Eigen::Vector2d& position, std::vector<double>* ranges) const;
+
+  /// Largest |dx| or |dy|, in cells, of any ray cell from the sensor cell.
+  int reach_cells() const { return reach_cells_; }
+
  private:
-  // ... implementation-defined ray tables ...
+  template <bool kChecked, bool kRecord>
+  int64_t Cast(const OccupancyGrid& truth, int cx, int cy, OccupancyGrid* belief,
+               std::vector<int32_t>* observed) const;
+
   LidarParams params_;
   GridGeometry geometry_;
-  struct RayCell {
-    int32_t offset;  // linear index offset from the sensor cell
-    int16_t dx, dy;  // cell offset, for bounds checks near the border
-  };
-  std::vector<RayCell> ray_cells_;      // all rays, concatenated
-  std::vector<int32_t> ray_begin_;      // beams + 1 entries into ray_cells_
+  // Rays exclude the sensor cell (observed once per scan). Cells of one ray
+  // are in traversal order; at an exact corner both side cells precede the
+  // diagonal one.
+  std::vector<int32_t> ray_offset_;     // linear index offset from the sensor cell
+  std::vector<int16_t> ray_dx_, ray_dy_;  // cell offsets, for bounds checks near the border
+  std::vector<float> ray_enter_m_;      // distance at which the ray enters the cell, metres
+  std::vector<int32_t> ray_begin_;      // beams + 1 entries into the ray arrays
   int reach_cells_ = 0;                 // max |dx|, |dy| over all rays
 };
 
