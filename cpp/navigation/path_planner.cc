@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -23,16 +24,51 @@ int32_t CellIndexOf(const GridGeometry& g, const Eigen::Vector2d& p) {
   return g.Index(static_cast<int>(fx), static_cast<int>(fy));
 }
 
-// Min-heap order on (key, larger g first, index): preferring larger g among
-// equal f expands towards the goal first; the index makes ties deterministic.
-struct HeapAfter {
-  template <typename E>
-  bool operator()(const E& a, const E& b) const {
-    if (a.key != b.key) return a.key > b.key;
-    if (a.g != b.g) return a.g < b.g;
-    return a.index > b.index;
+using Packed = unsigned __int128;
+
+// Orders by (key, h, index) with one integer compare; key and h are >= 0, so
+// their IEEE bit patterns order like their values.
+Packed Pack(double key, float h, int32_t index) {
+  uint64_t key_bits;
+  uint32_t h_bits;
+  std::memcpy(&key_bits, &key, sizeof key_bits);
+  std::memcpy(&h_bits, &h, sizeof h_bits);
+  return (static_cast<Packed>(key_bits) << 64) | (static_cast<Packed>(h_bits) << 32) | static_cast<uint32_t>(index);
+}
+
+int32_t IndexOf(Packed e) { return static_cast<int32_t>(static_cast<uint32_t>(e)); }
+
+void HeapPush(std::vector<Packed>& heap, Packed x) {
+  size_t i = heap.size();
+  heap.push_back(x);
+  while (i > 0) {
+    const size_t parent = (i - 1) / 2;
+    if (heap[parent] <= x) break;
+    heap[i] = heap[parent];
+    i = parent;
   }
-};
+  heap[i] = x;
+}
+
+Packed HeapPop(std::vector<Packed>& heap) {
+  const Packed top = heap[0];
+  const Packed x = heap.back();
+  heap.pop_back();
+  const size_t n = heap.size();
+  if (n > 0) {
+    size_t i = 0;
+    for (;;) {
+      size_t child = 2 * i + 1;
+      if (child >= n) break;
+      if (child + 1 < n && heap[child + 1] < heap[child]) ++child;
+      if (x <= heap[child]) break;
+      heap[i] = heap[child];
+      i = child;
+    }
+    heap[i] = x;
+  }
+  return top;
+}
 
 }  // namespace
 
@@ -93,17 +129,18 @@ bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>
   g_[start] = 0.0;
   parent_[start] = -1;
   stamp_[start] = epoch_;
-  heap_.push_back({heuristic(start % w, start / w), 0.0, start});
-  const HeapAfter after;
+  const double h0 = heuristic(start % w, start / w);
+  heap_.push_back(Pack(h0, static_cast<float>(h0), start));
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), after);
-    const HeapEntry e = heap_.back();
-    heap_.pop_back();
-    const int32_t u = e.index;
-    if (e.g != g_[u]) continue;  // stale duplicate
-    if (u == goal) return true;
+    const Packed e = HeapPop(heap_);
+    const int32_t u = IndexOf(e);
     const int ix = u % w;
     const int iy = u / w;
+    const double gu = g_[u];
+    const double hu = heuristic(ix, iy);
+    // Stale duplicate: the entry is rebuilt with the same operations as at push time.
+    if (e != Pack(gu + hu, static_cast<float>(hu), u)) continue;
+    if (u == goal) return true;
     bool open_axis[4];  // E, W, N, S enterable, for the corner rule
     for (int k = 0; k < 8; ++k) {
       const int nx = ix + kDx[k];
@@ -120,13 +157,13 @@ bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>
       }
       if (!ok) continue;
       const double cost = (infl != nullptr && infl[v] != 0) ? step_len[k] * inflated_factor : step_len[k];
-      const double ng = e.g + cost;
+      const double ng = gu + cost;
       if (stamp_[v] == epoch_ && ng >= g_[v]) continue;
       stamp_[v] = epoch_;
       g_[v] = ng;
       parent_[v] = u;
-      heap_.push_back({ng + heuristic(nx, ny), ng, v});
-      std::push_heap(heap_.begin(), heap_.end(), after);
+      const double hv = heuristic(nx, ny);
+      HeapPush(heap_, Pack(ng + hv, static_cast<float>(hv), v));
     }
   }
   return false;

@@ -52,11 +52,6 @@ class PathPlanner {
   static constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
  private:
-  struct HeapEntry {
-    double key;     ///< f = g + h (A*) or g (Dijkstra), metres
-    double g;       ///< cost when pushed, metres; stale if it no longer equals g_
-    int32_t index;  ///< cell
-  };
   /// Validates the inputs, resizes the buffers for the grid and starts a new
   /// epoch; returns the start cell index.
   int32_t Begin(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, const Eigen::Vector2d& start,
@@ -70,7 +65,10 @@ class PathPlanner {
   std::vector<int32_t> parent_;  ///< predecessor cell; valid iff stamp_ == epoch_
   std::vector<uint32_t> stamp_;  ///< epoch in which g_/parent_ were written
   uint32_t epoch_ = 0;
-  std::vector<HeapEntry> heap_;  ///< binary min-heap (std::push_heap/pop_heap)
+  /// Binary min-heap of packed entries: bits of the key f = g + h (metres,
+  /// >= 0, so its bit pattern orders like the value), then of h (tie-break:
+  /// nearer the goal first), then the cell index (deterministic ties).
+  std::vector<unsigned __int128> heap_;
 };
 
 }  // namespace dexplore
