@@ -30,7 +30,7 @@ struct PathOptions {
 /// diagonal step needs both orthogonal neighbours enterable (not occupied, and
 /// not unknown when unknown_passable is false). The start cell may be
 /// occupied, unknown or inflated: the search always leaves it. Ties are broken
-/// by cell index, so results are deterministic. An empty `inflated` vector
+/// by heuristic, then cell index, so results are deterministic. An empty `inflated` vector
 /// means no inflation band.
 /// Both methods throw std::invalid_argument if `start` lies outside the grid,
 /// `inflated` is neither empty nor one entry per cell, or inflation_penalty is
