@@ -38,7 +38,7 @@ Lidar::Lidar(const LidarParams& params, const GridGeometry& geometry) : params_(
     ray_offset_.push_back(dy * geometry.width + dx);
     ray_dx_.push_back(static_cast<int16_t>(dx));
     ray_dy_.push_back(static_cast<int16_t>(dy));
-    ray_enter_m_.push_back(static_cast<float>(t * geometry.resolution));
+    ray_enter_m_.push_back(t * geometry.resolution);
     reach_cells_ = std::max(reach_cells_, std::max(std::abs(dx), std::abs(dy)));
   };
   for (int i = 0; i < params.beams; ++i) {

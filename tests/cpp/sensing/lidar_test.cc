@@ -179,7 +179,7 @@ TEST(LidarTest, StopsAtFirstOccupiedCell) {
   std::vector<double> ranges;
   Lidar({4, 8.0}, g).Ranges(truth, {2.05, 1.05}, &ranges);
   ASSERT_EQ(ranges.size(), 4u);
-  EXPECT_NEAR(ranges[0], 0.95, 1e-6);  // enters cell 30 at x = 3.0 m
+  EXPECT_NEAR(ranges[0], 0.95, 1e-9);  // enters cell 30 at x = 3.0 m
   EXPECT_NEAR(ranges[1], 8.0, 1e-12);  // leaves the grid at the top: no hit
 }
 
@@ -288,7 +288,7 @@ TEST(LidarTest, RangesMatchReferenceFirstHit) {
     for (int b = 0; b < 90; ++b) {
       const RefBeam beam = ReferenceBeam(truth, c.x(), c.y(), 2.0 * M_PI * b / 90, 30.0);
       const double expected = beam.t_occ <= 30.0 ? beam.t_occ * g.resolution : 3.0;
-      EXPECT_NEAR(ranges[b], expected, 1e-5) << "beam " << b;
+      EXPECT_NEAR(ranges[b], expected, 1e-9) << "beam " << b;
     }
   }
 }

@@ -59,7 +59,7 @@ class Lidar {
   // diagonal one.
   std::vector<int32_t> ray_offset_;     // linear index offset from the sensor cell
   std::vector<int16_t> ray_dx_, ray_dy_;  // cell offsets, for bounds checks near the border
-  std::vector<float> ray_enter_m_;      // distance at which the ray enters the cell, metres
+  std::vector<double> ray_enter_m_;     // distance at which the ray enters the cell, metres
   std::vector<int32_t> ray_begin_;      // beams + 1 entries into the ray arrays
   int reach_cells_ = 0;                 // max |dx|, |dy| over all rays
 };
