@@ -13,6 +13,10 @@ FrontierPlanner::FrontierPlanner(const FrontierParams& params, const RobotParams
 
 Decision FrontierPlanner::Decide(const PlannerContext& ctx) {
   const OccupancyGrid& belief = *ctx.belief;
+  const GridGeometry& g = belief.geometry();
+  if (exhausted_.size() != static_cast<size_t>(g.size())) exhausted_.assign(static_cast<size_t>(g.size()), 0);
+  const Eigen::Vector2i here = g.WorldToCell(ctx.position);
+  if (g.InBounds(here.x(), here.y())) exhausted_[g.Index(here.x(), here.y())] = 1;
   const std::vector<int> cells = FindFrontierCells(belief);
   const std::vector<FrontierCluster> clusters = ClusterFrontiers(belief, cells, params_.min_cluster_cells);
   Decision decision;
@@ -24,7 +28,7 @@ Decision FrontierPlanner::Decide(const PlannerContext& ctx) {
   float best_dist = PathPlanner::kUnreachable;
   for (const FrontierCluster& cluster : clusters) {
     for (int c : cluster.cells) {
-      if (dist_[c] < best_dist) {  // strict: ties keep the smallest index, deterministic
+      if (!exhausted_[c] && dist_[c] < best_dist) {  // strict: ties keep the smallest index, deterministic
         best_dist = dist_[c];
         best = c;
       }

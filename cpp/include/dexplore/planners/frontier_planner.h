@@ -16,7 +16,10 @@ struct FrontierParams {
 
 /// Drives to the nearest frontier cell reachable through known-free space
 /// (path length on the inflated belief map); no coordination beyond the maps
-/// the world merges between robots in radio range.
+/// the world merges between robots in radio range. A frontier cell the robot
+/// has stood on is never chosen again: its unknown neighbour cannot be seen
+/// from there (e.g. a cell hidden diagonally behind two obstacles), and
+/// choosing it again would stall the robot in place.
 class FrontierPlanner final : public Planner {
  public:
   FrontierPlanner(const FrontierParams& params, const RobotParams& robot);
@@ -28,6 +31,7 @@ class FrontierPlanner final : public Planner {
   FrontierParams params_;
   PathPlanner paths_;
   std::vector<float> dist_;
+  std::vector<uint8_t> exhausted_;  // per cell: the robot decided while standing there
 };
 
 }  // namespace dexplore
