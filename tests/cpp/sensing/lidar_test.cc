@@ -316,5 +316,26 @@ TEST(LidarTest, ReturnsOnlyNewlyKnownCells) {
     }
 }
 
+TEST(LidarTest, InPlaceScanIsOptimisticPrediction) {
+  Rng rng(13);
+  const GridGeometry g = Geometry(90, 70, 0.1);
+  const Lidar lidar({90, 3.0}, g);
+  for (int trial = 0; trial < 10; ++trial) {
+    OccupancyGrid predicted(g);
+    for (int i = 0; i < g.size(); ++i) {
+      const double u = rng.Uniform();
+      predicted.Set(i, u < 0.08 ? Cell::kOccupied : (u < 0.5 ? Cell::kFree : Cell::kUnknown));
+    }
+    OccupancyGrid optimistic = predicted;  // unknown read as free
+    for (int i = 0; i < g.size(); ++i)
+      if (!optimistic.IsKnown(i)) optimistic.Set(i, Cell::kFree);
+    OccupancyGrid expected = predicted;
+    const Eigen::Vector2d p(rng.Uniform(0.0, 9.0), rng.Uniform(0.0, 7.0));
+    const int64_t want = lidar.Scan(optimistic, p, &expected);
+    EXPECT_EQ(lidar.Scan(predicted, p, &predicted), want);
+    EXPECT_EQ(predicted.cells(), expected.cells());
+  }
+}
+
 }  // namespace
 }  // namespace dexplore

@@ -8,9 +8,11 @@
 
 namespace dexplore {
 
-/// Writes `grid` as a binary OctoMap (.bt) at the grid's resolution: one
-/// voxel layer at z in [z_min, z_max] (metres) per known cell, occupied or
-/// free; unknown cells are left out. @throws std::runtime_error on I/O failure.
+/// Writes `grid` as a binary OctoMap (.bt) at the grid's resolution: above
+/// every known cell, the voxels whose centres lie in [z_min, z_max] (metres;
+/// at least one layer), occupied or free; unknown cells are left out.
+/// @throws std::invalid_argument unless z_min < z_max;
+/// std::runtime_error on I/O failure or a map beyond OctoMap's extent.
 void ExportOctomap(const OccupancyGrid& grid, const std::string& path, double z_min = 0.0, double z_max = 0.5);
 
 struct OctomapSlice {
@@ -20,8 +22,10 @@ struct OctomapSlice {
 };
 
 /// Reads a .bt or .ot OctoMap and slices the height band into a 2-D grid over
-/// the map's x-y bounding box: a cell is occupied if any occupied voxel in the
-/// band falls in it, else free if any free voxel does, else unknown.
+/// the map's x-y bounding box (origin on the octree's voxel grid): a cell is
+/// occupied if any occupied voxel overlapping the band overlaps it, else free
+/// if any free voxel does, else unknown. Pruned (larger) leaves cover every
+/// cell they overlap. @throws std::invalid_argument unless z_min < z_max.
 /// @throws std::runtime_error naming the file if it is missing, corrupt, not
 /// an OcTree, or empty in the band.
 OccupancyGrid ImportOctomap(const std::string& path, const OctomapSlice& slice = {});

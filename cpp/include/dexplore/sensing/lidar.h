@@ -32,7 +32,9 @@ class Lidar {
   /// geometry; Observe() semantics). If `observed` is given, the index of every
   /// cell the scan observed is appended (cells seen by several beams may
   /// repeat). Returns the number of cells newly known in `belief`.
-  /// A sensor outside the grid observes nothing.
+  /// A sensor outside the grid observes nothing. `truth` and `belief` may be
+  /// the same grid: unknown cells then pass beams and become free (the
+  /// optimistic prediction of simulated sensing).
   /// @throws std::invalid_argument if belief is null or truth/belief do not
   /// have the lidar's geometry.
   int64_t Scan(const OccupancyGrid& truth, const Eigen::Vector2d& position, OccupancyGrid* belief,
