@@ -89,6 +89,20 @@ TEST_F(OctomapIoTest, RoundTripWithUnalignedOriginAndSparseKnowledge) {
   ExpectSameCells(grid, back);
 }
 
+TEST_F(OctomapIoTest, PrunedLeavesCoverEveryCell) {
+  GridGeometry g;
+  g.width = g.height = 16;
+  g.resolution = 0.1;
+  OccupancyGrid grid(g, Cell::kFree);  // uniform: the octree prunes to a few big leaves
+  grid.Set(g.Index(5, 9), Cell::kOccupied);
+  const std::string path = Path("pruned.bt");
+  ExportOctomap(grid, path, 0.0, 1.6);
+  const OccupancyGrid back = ImportOctomap(path);
+  ASSERT_EQ(back.width(), 16);
+  ASSERT_EQ(back.height(), 16);
+  ExpectSameCells(grid, back);
+}
+
 TEST_F(OctomapIoTest, CoarserSliceIsOccupiedIfAnyVoxelIs) {
   Rng rng(2);
   const OccupancyGrid grid = RandomGrid(20, 20, 0.1, {0.0, 0.0}, rng);
