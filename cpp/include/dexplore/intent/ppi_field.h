@@ -1,0 +1,96 @@
+#pragma once
+/// @file ppi_field.h
+/// Probabilistic Peer Intent (DESIGN.md section 2): peers' communicated
+/// trajectories as a continuous spatial field P(x) in [0, 1], used to penalise
+/// candidate trajectories that run through where peers intend to go.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "dexplore/map/occupancy_grid.h"
+#include "dexplore/planners/planner.h"
+
+namespace dexplore {
+
+/// Parameters of the PPI field and penalty (defaults of DESIGN.md section 2).
+struct PpiParams {
+  bool enabled = false;         ///< apply R = IG - lambda_ppi * C in MCTS rollouts
+  double lambda_ppi = 1.0;      ///< weight of the exposure penalty (known-fraction units per unit exposure)
+  double sigma_m = 1.0;         ///< Gaussian width sigma, metres
+  double lambda_s = 0.02;       ///< future-step decay: weight exp(-lambda_s * k) for segment k (1/segment)
+  double spacing_m = 0.10;      ///< interpolation spacing dp along each plan, metres
+  double fresh_s = 5.0;         ///< plans older than this (T_c) are ignored, seconds
+  double truncate_sigmas = 3.5; ///< rasterisation cut-off radius, in sigmas (error <= exp(-t^2/2))
+  /// @throws std::invalid_argument naming the first out-of-range field.
+  void Validate() const;
+};
+
+/// One interpolated point of a plan: position and the index k of the segment
+/// (waypoints k, k+1) it lies on.
+struct PpiSupportPoint {
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();  ///< metres
+  int segment = 0;                               ///< k >= 0
+};
+
+/// Support points of one trajectory: each segment k (waypoints k -> k+1) is
+/// sampled at arc lengths 0, dp, 2 dp, ... below its length; the final
+/// waypoint closes the last segment. A single waypoint gives one point, k = 0.
+/// Appends to `out`.
+void PlanSupportPoints(const std::vector<Eigen::Vector2d>& waypoints, double spacing_m,
+                       std::vector<PpiSupportPoint>* out);
+
+/// The plans the field uses: for every source other than `self_id`, its most
+/// recent plan (by generation time, then sequence) if that plan's age at
+/// `now_s` is at most `fresh_s`. Returned sorted by source id.
+std::vector<const PeerPlan*> FreshestPeerPlans(const std::vector<PeerPlan>& plans, int self_id, double now_s,
+                                               double fresh_s);
+
+/// Direct evaluation of P(x) = max over fresh peer plans and their support
+/// points q of exp(-lambda_s k) exp(-|x - q|^2 / (2 sigma^2)); 0 without plans.
+/// Reference implementation (O(points)); PpiField is the fast one.
+double EvaluatePpi(const std::vector<PeerPlan>& plans, int self_id, double now_s, const PpiParams& params,
+                   const Eigen::Vector2d& x);
+
+/// P rasterised at the cell centres of a grid, for O(1) lookups in rollouts.
+/// The Gaussian is truncated at truncate_sigmas * sigma, so a raster value is
+/// never above the exact one and at most exp(-truncate_sigmas^2 / 2) below.
+class PpiField {
+ public:
+  /// @throws std::invalid_argument if params are invalid.
+  explicit PpiField(const PpiParams& params = {});
+
+  /// Recomputes the field over `geometry` from the fresh peer plans (see
+  /// FreshestPeerPlans). Returns the number of plans used.
+  int Build(const GridGeometry& geometry, const std::vector<PeerPlan>& plans, int self_id, double now_s);
+
+  /// P at the cell containing `p` (metres); 0 outside the grid or if empty.
+  float At(const Eigen::Vector2d& p) const {
+    if (plans_used_ == 0) return 0.0f;
+    const double fx = (p.x() - geometry_.origin.x()) / geometry_.resolution;
+    const double fy = (p.y() - geometry_.origin.y()) / geometry_.resolution;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return 0.0f;
+    return values_[static_cast<size_t>(static_cast<int>(fy) * geometry_.width + static_cast<int>(fx))];
+  }
+  /// P at a cell index of the geometry (0 if empty).
+  float AtIndex(int index) const { return plans_used_ ? values_[static_cast<size_t>(index)] : 0.0f; }
+
+  const PpiParams& params() const { return params_; }
+  const GridGeometry& geometry() const { return geometry_; }
+  /// One value per cell (row-major from the lower-left cell), empty before Build.
+  const std::vector<float>& values() const { return values_; }
+  int plans_used() const { return plans_used_; }
+
+ private:
+  PpiParams params_;
+  GridGeometry geometry_;
+  std::vector<float> values_;
+  std::vector<PpiSupportPoint> points_;
+  std::vector<float> gx_, gy_;
+  int plans_used_ = 0;
+};
+
+/// Exposure C = sum of P over trajectory positions (metres).
+double Exposure(const PpiField& field, const std::vector<Eigen::Vector2d>& positions);
+
+}  // namespace dexplore
