@@ -1,0 +1,68 @@
+"""The dexplore CLI: every command's smoke test and one-line errors without tracebacks."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def run_cli(*args, timeout=600):
+    return subprocess.run([sys.executable, "-m", "dexplore.cli", *args], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def test_run_writes_outputs(tmp_path):
+    out = tmp_path / "r"
+    p = run_cli("run", "--env", "open", "--robots", "2", "--method", "frontier", "--seed", "3", "--duration", "30",
+                "--out", str(out), "--quiet")
+    assert p.returncode == 0, p.stderr
+    summary = json.loads(p.stdout)
+    assert summary["robots"] == 2
+    assert set(p.name for p in out.iterdir()) >= {"metrics.json", "timeseries.csv", "episode.png"}
+
+
+def test_run_with_config_and_overrides(tmp_path):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('env = "forest"\nrobots = 2\nmethod = "frontier"\nduration_s = 15\n[robot]\nspeed_mps = 0.5\n')
+    p = run_cli("run", "--config", str(cfg), "--set", "radio.range_m=10", "--out", str(tmp_path / "o"), "--quiet",
+                "--no-picture")
+    assert p.returncode == 0, p.stderr
+    metrics = json.loads((tmp_path / "o" / "metrics.json").read_text())
+    assert metrics["config"]["robot"]["speed_mps"] == 0.5
+    assert metrics["config"]["radio"]["range_m"] == 10
+    assert metrics["sim_s"] == pytest.approx(15.0)
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--method", "teleport"], "unknown method 'teleport'"),
+        (["--env", "mars"], "unknown world 'mars'"),
+        (["--env", "/no/such/map.yaml"], "map file not found"),
+        (["--duration", "0"], "duration"),
+        (["--robots", "70"], "robots"),
+        (["--robots", "40", "--set", "episode.start_area_m=2"], "holds only"),
+        (["--set", "mcts"], "expected GROUP.KEY=VALUE"),
+        (["--set", "robot.wheels=3"], "unknown parameter 'robot.wheels'"),
+        (["--start", "1;2"], "start must be X,Y"),
+        (["--config", "/no/such.toml"], "config file not found"),
+    ],
+)
+def test_bad_input_is_one_line_error(tmp_path, args, needle):
+    p = run_cli("run", "--out", str(tmp_path / "x"), "--duration", "5", *args)
+    assert p.returncode == 2, p.stderr
+    assert "Traceback" not in p.stderr
+    lines = [line for line in p.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and needle in lines[0], p.stderr
+
+
+def test_bench_prints_scan_figures():
+    p = run_cli("bench", "--only", "scan", "--seconds", "0.2")
+    assert p.returncode == 0, p.stderr
+    figures = json.loads(p.stdout)
+    assert figures["scan_per_s"] > 0 and figures["octomap_scan_per_s"] > 0
+
+
+def test_help_lists_commands():
+    p = run_cli("--help")
+    assert p.returncode == 0 and "run" in p.stdout and "bench" in p.stdout

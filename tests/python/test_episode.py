@@ -1,0 +1,84 @@
+"""The Python episode API: results, determinism, seed matching, metric invariants."""
+import json
+
+import numpy as np
+import pytest
+
+import dexplore
+from dexplore.episode import METRIC_KEYS
+from dexplore.errors import DexploreError
+
+
+def small(method="frontier", **kw):
+    base = dict(env="forest", robots=3, method=method, seed=2, duration_s=60.0)
+    base.update(kw)
+    return dexplore.EpisodeConfig(**base)
+
+
+def strip_wall(metrics):
+    return {k: v for k, v in metrics.items() if k not in ("wall_s", "python_share")}
+
+
+def test_result_has_every_metric_and_series():
+    r = dexplore.run_episode(small())
+    for key in METRIC_KEYS:
+        assert key in r.metrics, key
+    for key in ("coverage_final", "overlap", "knowledge_mean", "knowledge_worst", "knowledge_gap",
+                "relay_fraction"):
+        assert 0.0 <= r.metrics[key] <= 1.0, key
+    assert r.knowledge.shape == (len(r.times), 3)
+    assert np.all(np.diff(r.coverage) >= 0), "coverage must be monotone"
+    assert r.coverage[-1] == pytest.approx(r.metrics["coverage_final"])
+    assert r.metrics["t90_s"] is None or r.metrics["t90_s"] <= r.metrics["sim_s"]
+    assert r.metrics["payload_kBps"] == 0.0  # frontier exchanges no plans
+
+
+def test_same_seed_same_episode():
+    a = dexplore.run_episode(small())
+    b = dexplore.run_episode(small())
+    assert strip_wall(a.metrics) == strip_wall(b.metrics)
+    assert np.array_equal(a.coverage, b.coverage)
+    for ta, tb in zip(a.trajectories, b.trajectories):
+        assert np.array_equal(ta, tb)
+
+
+def test_seed_matching_same_world_and_starts_for_every_method():
+    results = [dexplore.build_episode(small(method=m))[0] for m in dexplore.method_names()]
+    starts = [np.array([e.start(i) for i in range(e.num_robots)]) for e in results]
+    truths = [e.truth.cells() for e in results]
+    for s, t in zip(starts[1:], truths[1:]):
+        assert np.array_equal(s, starts[0])
+        assert np.array_equal(t, truths[0])
+    other = dexplore.build_episode(small(seed=3))[0]
+    assert not np.array_equal(np.array([other.start(i) for i in range(3)]), starts[0])
+
+
+def test_robots_stay_on_free_cells():
+    episode, world = dexplore.build_episode(small(env="urban", robots=4, duration_s=40.0))
+    truth = world.truth.cells()
+    g = world.truth.geometry
+    while not episode.done:
+        episode.run_until(episode.time_s + 1.0)
+        for i in range(episode.num_robots):
+            ix, iy = g.world_to_cell(episode.position(i))
+            assert truth[iy, ix] == 1
+
+
+def test_too_many_robots_is_a_clear_error():
+    with pytest.raises(DexploreError, match="holds only"):
+        dexplore.run_episode(small(robots=60, duration_s=1.0))
+
+
+def test_start_outside_map_is_a_clear_error():
+    with pytest.raises(DexploreError, match="outside the map"):
+        dexplore.run_episode(small(start=(-500.0, 3.0)))
+
+
+def test_save_writes_three_files(tmp_path):
+    r = dexplore.run_episode(small(duration_s=20.0))
+    r.save(tmp_path)
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["robots"] == 3
+    header = (tmp_path / "timeseries.csv").read_text().splitlines()[0]
+    assert header == "time_s,coverage,knowledge_r0,knowledge_r1,knowledge_r2"
+    assert (tmp_path / "episode.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
