@@ -14,6 +14,8 @@ const std::map<std::string, Maker>& Registry() {
   static const std::map<std::string, Maker> registry = {
       {"frontier",
        [](const MethodParams& p, const RobotParams& r, int) { return std::make_unique<FrontierPlanner>(p.frontier, r); }},
+      {"rrt", [](const MethodParams& p, const RobotParams& r, int) { return std::make_unique<RrtPlanner>(p.rrt, r); }},
+      {"mmpf", [](const MethodParams& p, const RobotParams& r, int) { return std::make_unique<MmpfPlanner>(p.mmpf, r); }},
   };
   return registry;
 }
