@@ -5,13 +5,36 @@
 #include <memory>
 #include <string>
 
+#include "dexplore/gossip/relay_policy.h"
+#include "dexplore/map/occupancy_grid.h"
 #include "dexplore/planners/method_params.h"
 #include "dexplore/world/comms.h"
 
 namespace dexplore {
 
-/// The comms layer for `method`, or null for methods that exchange no plans.
+/// The comms layer for `method`, or null for methods that exchange no plans
+/// (mcts and the baselines). DMCE family (a PlanGossip):
+/// - dmce: one-hop, last gossip.buffer_per_peer plans per peer, no expiry;
+/// - dmce-global: as dmce, but every publish reaches every robot;
+/// - dmce+ppi: one-hop, freshest plan per source, older than gossip.fresh_s dropped;
+/// - dmce+mh, dmce+ppi+mh: as dmce+ppi, relay policy flood-latest.
+/// gossip.relay_policy, when non-empty, replaces the method's default policy.
+/// `seed` is unused: the exchange is deterministic. @throws std::invalid_argument
+/// on invalid gossip parameters.
 std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const MethodParams& params, int num_robots,
                                       uint64_t seed);
+
+/// Extras for MakeComms.
+struct CommsOptions {
+  /// The world's extent: received waypoints outside it are rejected (null: only absurd coordinates are).
+  const GridGeometry* map = nullptr;
+  /// Replaces the relay policy (e.g. a Python dexplore.relay policy); null: from params.
+  std::shared_ptr<RelayPolicy> relay;
+};
+std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const MethodParams& params, int num_robots,
+                                      uint64_t seed, const CommsOptions& options);
+
+/// True iff `method` exchanges plans (MakeComms returns a layer).
+bool MethodSharesPlans(const std::string& method);
 
 }  // namespace dexplore

@@ -1,0 +1,115 @@
+#include "dexplore/gossip/plan_codec.h"
+
+#include <cmath>
+#include <dexplore_msgs/plan_t.hpp>
+#include <stdexcept>
+
+namespace dexplore {
+
+const char* PlanRejectName(PlanReject reason) {
+  switch (reason) {
+    case PlanReject::kNone: return "none";
+    case PlanReject::kMalformed: return "malformed";
+    case PlanReject::kBadCount: return "bad_count";
+    case PlanReject::kNonFinite: return "non_finite";
+    case PlanReject::kOutOfMap: return "out_of_map";
+    case PlanReject::kBadHopCount: return "bad_hop_count";
+    case PlanReject::kBadId: return "bad_id";
+    case PlanReject::kFromFuture: return "from_future";
+    case PlanReject::kStale: return "stale";
+  }
+  return "unknown";
+}
+
+int64_t RejectCounts::total() const {
+  int64_t sum = 0;
+  for (size_t i = 1; i < by_reason.size(); ++i) sum += by_reason[i];
+  return sum;
+}
+
+void EncodePlan(const PeerPlan& plan, std::vector<uint8_t>* out) {
+  const size_t n = plan.waypoints.size();
+  if (n == 0 || n > (size_t{1} << 20))
+    throw std::invalid_argument("EncodePlan: a plan needs 1 to 2^20 waypoints, got " + std::to_string(n));
+  dexplore_msgs::plan_t msg;
+  msg.utime = static_cast<int64_t>(std::llround(plan.generation_time_s * 1e6));
+  msg.source_id = plan.source_id;
+  msg.sender_id = plan.sender_id;
+  msg.hop_count = plan.hop_count;
+  msg.sequence = plan.sequence;
+  msg.num_waypoints = static_cast<int32_t>(n);
+  msg.x.resize(n);
+  msg.y.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    msg.x[i] = static_cast<float>(plan.waypoints[i].x());
+    msg.y[i] = static_cast<float>(plan.waypoints[i].y());
+  }
+  const int size = msg.getEncodedSize();
+  out->resize(static_cast<size_t>(size));
+  if (msg.encode(out->data(), 0, size) != size) throw std::runtime_error("EncodePlan: lcm encode failed");
+}
+
+std::vector<uint8_t> EncodePlan(const PeerPlan& plan) {
+  std::vector<uint8_t> out;
+  EncodePlan(plan, &out);
+  return out;
+}
+
+PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits, double now_s, PeerPlan* out,
+                      int transmitter) noexcept {
+  constexpr size_t kHeader = static_cast<size_t>(EncodedPlanSize(0));
+  if (data == nullptr || size < kHeader || size > (size_t{1} << 24)) return PlanReject::kMalformed;
+  // lcm-gen resizes the arrays to num_waypoints before it checks the length:
+  // read the count (big-endian int32 after hash, utime, 3 ids, sequence) first.
+  const uint8_t* c = data + kHeader - 4;
+  const int32_t n = static_cast<int32_t>((uint32_t{c[0]} << 24) | (uint32_t{c[1]} << 16) | (uint32_t{c[2]} << 8) |
+                                         uint32_t{c[3]});
+  if (n <= 0 || n > limits.max_waypoints) return PlanReject::kBadCount;
+  if (size != kHeader + 8 * static_cast<size_t>(n)) return PlanReject::kMalformed;
+  dexplore_msgs::plan_t msg;
+  try {
+    if (msg.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size)) return PlanReject::kMalformed;
+  } catch (...) {
+    return PlanReject::kMalformed;
+  }
+  if (msg.source_id < 0 || msg.source_id >= limits.num_robots || msg.sender_id < 0 ||
+      msg.sender_id >= limits.num_robots || (transmitter >= 0 && msg.sender_id != transmitter))
+    return PlanReject::kBadId;
+  if (msg.hop_count < 0 || msg.hop_count > limits.max_hop_count) return PlanReject::kBadHopCount;
+  if (msg.hop_count == 0 && msg.sender_id != msg.source_id) return PlanReject::kBadHopCount;
+  for (int32_t i = 0; i < n; ++i)
+    if (!std::isfinite(msg.x[static_cast<size_t>(i)]) || !std::isfinite(msg.y[static_cast<size_t>(i)]))
+      return PlanReject::kNonFinite;
+  for (int32_t i = 0; i < n; ++i) {
+    const double x = msg.x[static_cast<size_t>(i)], y = msg.y[static_cast<size_t>(i)];
+    const bool inside = limits.check_map
+                            ? limits.map.Contains({x, y})
+                            : std::abs(x) <= limits.max_abs_coordinate_m && std::abs(y) <= limits.max_abs_coordinate_m;
+    if (!inside) return PlanReject::kOutOfMap;
+  }
+  const double generation_s = static_cast<double>(msg.utime) * 1e-6;
+  if (!(generation_s <= now_s + limits.future_tolerance_s)) return PlanReject::kFromFuture;
+  try {
+    out->source_id = msg.source_id;
+    out->sender_id = msg.sender_id;
+    out->hop_count = msg.hop_count;
+    out->sequence = msg.sequence;
+    out->generation_time_s = generation_s;
+    out->received_time_s = now_s;
+    out->waypoints.resize(static_cast<size_t>(n));
+    for (int32_t i = 0; i < n; ++i)
+      out->waypoints[static_cast<size_t>(i)] = {msg.x[static_cast<size_t>(i)], msg.y[static_cast<size_t>(i)]};
+  } catch (...) {
+    return PlanReject::kMalformed;
+  }
+  return PlanReject::kNone;
+}
+
+PeerPlan RelayCopy(const PeerPlan& plan, int relayer) {
+  PeerPlan copy = plan;
+  copy.sender_id = relayer;
+  copy.hop_count = plan.hop_count + 1;
+  return copy;
+}
+
+}  // namespace dexplore

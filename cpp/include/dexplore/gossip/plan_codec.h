@@ -1,0 +1,75 @@
+#pragma once
+/// @file plan_codec.h
+/// Plans on the wire: the lcm-gen type dexplore_msgs::plan_t (real LCM
+/// encoding, fingerprint included), with a validating decoder that never
+/// throws on hostile input.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dexplore/map/occupancy_grid.h"
+#include "dexplore/planners/planner.h"
+
+namespace dexplore {
+
+/// Why a received plan message was dropped (kNone = accepted by the decoder).
+enum class PlanReject : uint8_t {
+  kNone = 0,
+  kMalformed,    ///< truncated, trailing bytes, or wrong type fingerprint
+  kBadCount,     ///< num_waypoints <= 0 or above the limit
+  kNonFinite,    ///< a NaN or infinite waypoint coordinate
+  kOutOfMap,     ///< a waypoint outside the map
+  kBadHopCount,  ///< negative or absurd hop count
+  kBadId,        ///< source or sender id outside the team, or sender not the transmitter
+  kFromFuture,   ///< generation time later than the receiver's clock
+  kStale,        ///< older than the store's freshness limit (PPI/MH stores)
+};
+constexpr int kNumPlanRejects = 9;
+
+/// Short name of a reason, e.g. "malformed", "from_future".
+const char* PlanRejectName(PlanReject reason);
+
+/// Counts of rejected messages per reason.
+struct RejectCounts {
+  std::array<int64_t, kNumPlanRejects> by_reason{};  ///< index = PlanReject value (kNone unused)
+  void Add(PlanReject reason) { ++by_reason[static_cast<size_t>(reason)]; }
+  int64_t total() const;
+};
+
+/// What the decoder checks a message against.
+struct PlanLimits {
+  int num_robots = 1;          ///< valid ids are [0, num_robots)
+  int max_waypoints = 64;      ///< num_waypoints must be in [1, max_waypoints]
+  int max_hop_count = 64;      ///< hop_count must be in [0, max_hop_count]
+  double future_tolerance_s = 1e-3;  ///< reject generation times above now + this, seconds
+  bool check_map = false;      ///< also reject waypoints outside `map`
+  GridGeometry map;            ///< the map extent, if check_map
+  double max_abs_coordinate_m = 1e6;  ///< without a map: reject |x| or |y| above this, metres
+};
+
+/// Encoded size of a plan with n waypoints, bytes (fingerprint included): 40 + 8 n.
+constexpr int EncodedPlanSize(int num_waypoints) { return 8 + 8 + 4 + 4 + 4 + 8 + 4 + 8 * num_waypoints; }
+
+/// Encodes `plan` (generation_time_s -> utime in microseconds, coordinates as
+/// float metres) into `out` (resized). @throws std::invalid_argument if the
+/// plan has no waypoints or more than 2^20.
+void EncodePlan(const PeerPlan& plan, std::vector<uint8_t>* out);
+std::vector<uint8_t> EncodePlan(const PeerPlan& plan);
+
+/// Decodes and validates one message received at `now_s` (seconds, the
+/// receiver's clock). The header is checked before lcm decodes the arrays,
+/// so hostile counts never allocate. On success fills `out` (received_time_s
+/// = now_s) and returns kNone; otherwise returns the reason and leaves `out`
+/// in an unspecified state. `transmitter` >= 0 additionally requires
+/// sender_id == transmitter. Never throws.
+PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits, double now_s, PeerPlan* out,
+                      int transmitter = -1) noexcept;
+
+/// The copy a robot relays: same source, sequence, generation time and
+/// waypoints; sender = `relayer`, hop_count + 1.
+PeerPlan RelayCopy(const PeerPlan& plan, int relayer);
+
+}  // namespace dexplore

@@ -1,0 +1,100 @@
+#pragma once
+/// @file relay_policy.h
+/// Which plans a robot forwards to its radio neighbours at each publish.
+/// Pluggable: C++ built-ins below, or a Python subclass (dexplore.relay).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dexplore/planners/planner.h"
+
+namespace dexplore {
+
+/// What a policy sees when robot `robot_id` publishes.
+struct RelayContext {
+  int robot_id = 0;
+  double time_s = 0.0;            ///< sim time, seconds
+  double publish_period_s = 0.5;  ///< time since the previous publish, seconds
+  bool has_own_plan = false;      ///< false before the robot's first decision
+  PeerPlan own_plan;              ///< this publish's own plan (hop_count 0), if has_own_plan
+  /// The newest plan of every other source the robot holds (fresh ones only
+  /// for PPI/MH stores), in source order, as stored (not yet relayed: a
+  /// forwarded copy gets hop_count + 1 and sender = robot_id).
+  std::vector<PeerPlan> stored;
+  std::vector<int> neighbors;     ///< robots that will receive this publish (non-empty)
+};
+
+/// A policy's answer: whether to send the own plan, and which stored plans
+/// (indices into RelayContext::stored) to forward, in sending order.
+struct RelayChoice {
+  bool send_own = true;
+  std::vector<int> relay;
+};
+
+/// Decides what one robot broadcasts at each publish. Called once per publish
+/// for every robot that has at least one neighbour, robots in id order, so a
+/// stateful policy is deterministic. One policy object serves the whole team.
+class RelayPolicy {
+ public:
+  virtual ~RelayPolicy() = default;
+  virtual std::string name() const = 0;
+  virtual RelayChoice Select(const RelayContext& ctx) = 0;
+};
+
+/// One-hop: the own plan only (DMCE, DMCE+PPI).
+class OneHopRelay final : public RelayPolicy {
+ public:
+  std::string name() const override { return "one-hop"; }
+  RelayChoice Select(const RelayContext& ctx) override;
+};
+
+/// Flood-latest (the paper's MH): the own plan and every stored plan.
+class FloodLatestRelay final : public RelayPolicy {
+ public:
+  std::string name() const override { return "flood-latest"; }
+  RelayChoice Select(const RelayContext& ctx) override;
+};
+
+/// Hop-limited(k): the own plan and the stored plans with hop_count < k, so
+/// a plan makes at most k relays (k = 0 is one-hop).
+class HopLimitedRelay final : public RelayPolicy {
+ public:
+  /// @throws std::invalid_argument if hop_limit < 0.
+  explicit HopLimitedRelay(int hop_limit);
+  std::string name() const override { return "hop-limited"; }
+  RelayChoice Select(const RelayContext& ctx) override;
+  int hop_limit() const { return hop_limit_; }
+
+ private:
+  int hop_limit_;
+};
+
+/// Byte budget: each robot may broadcast `bytes_per_s` on average (a token
+/// bucket refilled at that rate, holding at most two publishes' worth). The
+/// own plan goes first, then stored plans, newest generation time first (ties:
+/// fewer hops, then lower source id), while they fit. Sizes are LCM-encoded
+/// bytes of one broadcast (not multiplied by the number of neighbours).
+class ByteBudgetRelay final : public RelayPolicy {
+ public:
+  /// @throws std::invalid_argument if bytes_per_s is negative or not finite.
+  explicit ByteBudgetRelay(double bytes_per_s);
+  std::string name() const override { return "byte-budget"; }
+  RelayChoice Select(const RelayContext& ctx) override;
+  double bytes_per_s() const { return bytes_per_s_; }
+
+ private:
+  double bytes_per_s_;
+  std::vector<double> tokens_;  // per robot, bytes
+};
+
+/// A built-in by name: "one-hop", "flood-latest", "hop-limited" (hop_limit),
+/// "byte-budget" (bytes_per_s). @throws std::invalid_argument for an unknown
+/// name (the message lists the known ones).
+std::unique_ptr<RelayPolicy> MakeRelayPolicy(const std::string& name, int hop_limit = 2,
+                                             double bytes_per_s = 2000.0);
+
+/// Names accepted by MakeRelayPolicy.
+std::vector<std::string> RelayPolicyNames();
+
+}  // namespace dexplore

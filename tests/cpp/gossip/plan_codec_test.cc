@@ -1,0 +1,252 @@
+#include "dexplore/gossip/plan_codec.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <dexplore_msgs/plan_t.hpp>
+#include <limits>
+
+#include "dexplore/common/rng.h"
+#include "dexplore/gossip/plan_gossip.h"
+
+namespace dexplore {
+namespace {
+
+PeerPlan Sample(int source = 2, int sender = 2, int hops = 0, double t = 12.3) {
+  PeerPlan p;
+  p.source_id = source;
+  p.sender_id = sender;
+  p.hop_count = hops;
+  p.sequence = 41;
+  p.generation_time_s = t;
+  p.waypoints = {{1.5, 2.25}, {7.5, 2.25}, {7.5, 8.0}};
+  return p;
+}
+
+PlanLimits Limits(int robots = 5) {
+  PlanLimits l;
+  l.num_robots = robots;
+  l.check_map = true;
+  l.map.width = 100;
+  l.map.height = 100;
+  l.map.resolution = 0.5;  // [0, 50) m square
+  return l;
+}
+
+// Re-encodes a real plan_t with one field changed (bypassing EncodePlan's checks).
+std::vector<uint8_t> Raw(const dexplore_msgs::plan_t& msg) {
+  std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
+  msg.encode(out.data(), 0, static_cast<int>(out.size()));
+  return out;
+}
+dexplore_msgs::plan_t Msg() {
+  dexplore_msgs::plan_t m;
+  m.utime = 12300000;
+  m.source_id = 2;
+  m.sender_id = 2;
+  m.hop_count = 0;
+  m.sequence = 41;
+  m.num_waypoints = 2;
+  m.x = {1.0f, 2.0f};
+  m.y = {3.0f, 4.0f};
+  return m;
+}
+
+PlanReject Decode(const std::vector<uint8_t>& b, double now = 20.0, int transmitter = -1) {
+  PeerPlan out;
+  return DecodePlan(b.data(), b.size(), Limits(), now, &out, transmitter);
+}
+
+TEST(PlanCodec, RoundTripIsRealLcm) {
+  const PeerPlan p = Sample();
+  const std::vector<uint8_t> bytes = EncodePlan(p);
+  EXPECT_EQ(bytes.size(), static_cast<size_t>(EncodedPlanSize(3)));
+  EXPECT_EQ(EncodedPlanSize(3), 64);
+  dexplore_msgs::plan_t msg;  // the generated type reads our bytes
+  ASSERT_EQ(msg.decode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  EXPECT_EQ(msg.utime, 12300000);
+  EXPECT_EQ(msg.num_waypoints, 3);
+  EXPECT_FLOAT_EQ(msg.y[2], 8.0f);
+
+  PeerPlan out;
+  ASSERT_EQ(DecodePlan(bytes.data(), bytes.size(), Limits(), 13.0, &out), PlanReject::kNone);
+  EXPECT_EQ(out.source_id, 2);
+  EXPECT_EQ(out.sender_id, 2);
+  EXPECT_EQ(out.hop_count, 0);
+  EXPECT_EQ(out.sequence, 41);
+  EXPECT_NEAR(out.generation_time_s, 12.3, 1e-9);
+  EXPECT_EQ(out.received_time_s, 13.0);
+  ASSERT_EQ(out.waypoints.size(), 3u);
+  EXPECT_EQ(out.waypoints[1], Eigen::Vector2d(7.5, 2.25));
+  EXPECT_THROW(EncodePlan(PeerPlan{}), std::invalid_argument);
+}
+
+TEST(PlanCodec, RelayCopyKeepsSourceAndTime) {
+  const PeerPlan p = Sample(3, 1, 1, 4.5);
+  const PeerPlan r = RelayCopy(p, 4);
+  EXPECT_EQ(r.source_id, 3);
+  EXPECT_EQ(r.sender_id, 4);
+  EXPECT_EQ(r.hop_count, 2);
+  EXPECT_EQ(r.sequence, p.sequence);
+  EXPECT_EQ(r.generation_time_s, 4.5);
+  EXPECT_EQ(r.waypoints, p.waypoints);
+}
+
+TEST(PlanCodec, RejectsEachKindOfBadMessage) {
+  auto m = Msg();
+  EXPECT_EQ(Decode(Raw(m)), PlanReject::kNone);
+
+  auto bytes = Raw(m);
+  bytes[0] ^= 0x40;  // fingerprint
+  EXPECT_EQ(Decode(bytes), PlanReject::kMalformed);
+  bytes = Raw(m);
+  bytes.pop_back();
+  EXPECT_EQ(Decode(bytes), PlanReject::kMalformed);
+  bytes = Raw(m);
+  bytes.push_back(0);
+  EXPECT_EQ(Decode(bytes), PlanReject::kMalformed);
+  EXPECT_EQ(Decode({}), PlanReject::kMalformed);
+
+  for (int32_t n : {0, -1, -2147483647 - 1, 65, 2147483647}) {
+    bytes = Raw(m);
+    const uint32_t u = static_cast<uint32_t>(n);  // patch num_waypoints (big-endian at byte 36)
+    bytes[36] = uint8_t(u >> 24), bytes[37] = uint8_t(u >> 16), bytes[38] = uint8_t(u >> 8), bytes[39] = uint8_t(u);
+    EXPECT_EQ(Decode(bytes), PlanReject::kBadCount) << n;
+  }
+  auto big = m;  // a consistent message with too many waypoints
+  big.num_waypoints = 65;
+  big.x.assign(65, 1.0f);
+  big.y.assign(65, 1.0f);
+  EXPECT_EQ(Decode(Raw(big)), PlanReject::kBadCount);
+
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                    -std::numeric_limits<float>::infinity()}) {
+    auto n = m;
+    n.y[1] = bad;
+    EXPECT_EQ(Decode(Raw(n)), PlanReject::kNonFinite);
+  }
+  for (float out : {-0.01f, 50.0f, 1e30f}) {
+    auto o = m;
+    o.x[0] = out;
+    EXPECT_EQ(Decode(Raw(o)), PlanReject::kOutOfMap) << out;
+  }
+  auto h = m;
+  h.hop_count = -1;
+  EXPECT_EQ(Decode(Raw(h)), PlanReject::kBadHopCount);
+  h.hop_count = 65;
+  h.sender_id = 3;
+  EXPECT_EQ(Decode(Raw(h)), PlanReject::kBadHopCount);
+  h.hop_count = 0;  // a first-hop copy must come from its source
+  EXPECT_EQ(Decode(Raw(h)), PlanReject::kBadHopCount);
+  h.hop_count = 1;
+  EXPECT_EQ(Decode(Raw(h)), PlanReject::kNone);
+  EXPECT_EQ(Decode(Raw(h), 20.0, 3), PlanReject::kNone);
+  EXPECT_EQ(Decode(Raw(h), 20.0, 4), PlanReject::kBadId);  // sender is not the transmitter
+
+  for (int id : {-1, 5, 1000}) {
+    auto s = m;
+    s.source_id = s.sender_id = id;
+    EXPECT_EQ(Decode(Raw(s)), PlanReject::kBadId) << id;
+  }
+  auto f = m;
+  f.utime = 20500000;  // 0.5 s after the receiver's clock
+  EXPECT_EQ(Decode(Raw(f)), PlanReject::kFromFuture);
+  f.utime = 20000000;
+  EXPECT_EQ(Decode(Raw(f)), PlanReject::kNone);
+  f.utime = std::numeric_limits<int64_t>::max();
+  EXPECT_EQ(Decode(Raw(f)), PlanReject::kFromFuture);
+}
+
+TEST(PlanCodec, WithoutMapOnlyAbsurdCoordinatesAreOutOfMap) {
+  PlanLimits l = Limits();
+  l.check_map = false;
+  auto m = Msg();
+  m.x[0] = -500.0f;
+  PeerPlan out;
+  auto b = Raw(m);
+  EXPECT_EQ(DecodePlan(b.data(), b.size(), l, 20.0, &out), PlanReject::kNone);
+  m.x[0] = 3e7f;
+  b = Raw(m);
+  EXPECT_EQ(DecodePlan(b.data(), b.size(), l, 20.0, &out), PlanReject::kOutOfMap);
+}
+
+// Property: whatever the bytes, decoding never crashes or throws, every
+// accepted plan satisfies the invariants, and every rejection is counted.
+TEST(PlanCodecFuzz, RandomAndMutatedMessagesAreRejectedAndCounted) {
+  Rng rng(2024);
+  GossipParams params;
+  PlanGossip gossip(params, StoreMode::kLatestPerSource, false, 5, nullptr);
+  const PlanLimits limits = Limits();
+  gossip.SetMapGeometry(limits.map);
+  int64_t rejected = 0, accepted = 0;
+  std::vector<uint8_t> bytes;
+  for (int i = 0; i < 30000; ++i) {
+    const double now = 20.0 + 0.01 * i;
+    const int kind = static_cast<int>(rng.UniformInt(4));
+    if (kind == 0) {  // pure noise, sometimes with the right fingerprint
+      bytes.resize(rng.UniformInt(200));
+      for (auto& b : bytes) b = static_cast<uint8_t>(rng.UniformInt(256));
+      if (bytes.size() >= 8 && rng.Uniform() < 0.5) {
+        const auto good = Raw(Msg());
+        std::memcpy(bytes.data(), good.data(), 8);
+      }
+    } else {  // a valid message, then mutated
+      dexplore_msgs::plan_t m;
+      m.utime = static_cast<int64_t>((now - rng.Uniform(-1.0, 10.0)) * 1e6);
+      m.source_id = static_cast<int32_t>(rng.UniformInt(7)) - 1;
+      m.sender_id = rng.Uniform() < 0.7 ? m.source_id : static_cast<int32_t>(rng.UniformInt(7)) - 1;
+      m.hop_count = static_cast<int32_t>(rng.UniformInt(5)) - 1;
+      m.sequence = static_cast<int64_t>(rng.NextU64());
+      m.num_waypoints = static_cast<int32_t>(rng.Uniform() < 0.05 ? 65 + rng.UniformInt(10) : rng.UniformInt(12));
+      for (int k = 0; k < m.num_waypoints; ++k) {
+        const double r = rng.Uniform();
+        m.x.push_back(r < 0.005 ? std::nanf("") : static_cast<float>(rng.Uniform(0.0, 50.0)));
+        m.y.push_back(r > 0.995 ? INFINITY : static_cast<float>(rng.Uniform(r < 0.01 ? 50.0 : 0.0, 50.0 + r)));
+      }
+      bytes = Raw(m);
+      if (kind == 2) {  // bit flips
+        for (int f = 0; f < 1 + static_cast<int>(rng.UniformInt(4)); ++f)
+          bytes[rng.UniformInt(bytes.size())] ^= static_cast<uint8_t>(1u << rng.UniformInt(8));
+      } else if (kind == 3) {  // truncation or extension
+        if (rng.Uniform() < 0.5) bytes.resize(rng.UniformInt(bytes.size()));
+        else bytes.resize(bytes.size() + 1 + rng.UniformInt(16), 0xAB);
+      }
+    }
+    PeerPlan out;
+    const PlanReject verdict = DecodePlan(bytes.data(), bytes.size(), limits, now, &out);
+    if (verdict == PlanReject::kNone) {
+      ++accepted;
+      EXPECT_GE(out.source_id, 0);
+      EXPECT_LT(out.source_id, 5);
+      EXPECT_GE(out.sender_id, 0);
+      EXPECT_LT(out.sender_id, 5);
+      EXPECT_GE(out.hop_count, 0);
+      EXPECT_LE(out.generation_time_s, now + limits.future_tolerance_s);
+      ASSERT_GE(out.waypoints.size(), 1u);
+      EXPECT_LE(out.waypoints.size(), 64u);
+      for (const auto& w : out.waypoints) EXPECT_TRUE(limits.map.Contains(w));
+    } else {
+      ++rejected;
+    }
+    const int receiver = static_cast<int>(rng.UniformInt(5));
+    const PlanReject g = gossip.Receive(receiver, -1, bytes.data(), bytes.size(), now);
+    if (verdict != PlanReject::kNone) {
+      EXPECT_EQ(g, verdict);
+    }
+  }
+  EXPECT_GT(accepted, 1000);
+  EXPECT_GT(rejected, 10000);
+  // The layer counted every rejection (decoder verdicts plus stale plans) by reason.
+  EXPECT_EQ(gossip.reject_counts().total(), gossip.stats().rejected);
+  EXPECT_GE(gossip.stats().rejected, rejected);
+  for (int r = 1; r < kNumPlanRejects; ++r)
+    EXPECT_GT(gossip.reject_counts().by_reason[static_cast<size_t>(r)], 0) << PlanRejectName(PlanReject(r));
+  // Nothing invalid got into any store.
+  for (int r = 0; r < 5; ++r)
+    for (const PeerPlan& p : gossip.PlansFor(r, 20.0 + 0.01 * 30000))
+      for (const auto& w : p.waypoints) EXPECT_TRUE(limits.map.Contains(w));
+}
+
+}  // namespace
+}  // namespace dexplore

@@ -1,0 +1,219 @@
+#include "dexplore/gossip/plan_gossip.h"
+
+#include <gtest/gtest.h>
+
+#include "dexplore/gossip/comms_factory.h"
+
+namespace dexplore {
+namespace {
+
+using Neighbors = std::vector<std::vector<int>>;
+using Plans = std::vector<std::vector<Eigen::Vector2d>>;
+
+// A line 0 - 1 - 2 - ... - (n-1): each robot hears only its direct neighbours.
+Neighbors Line(int n) {
+  Neighbors nb(static_cast<size_t>(n));
+  for (int i = 0; i + 1 < n; ++i) {
+    nb[static_cast<size_t>(i)].push_back(i + 1);
+    nb[static_cast<size_t>(i) + 1].push_back(i);
+  }
+  for (auto& l : nb) std::sort(l.begin(), l.end());
+  return nb;
+}
+Plans SomePlans(int n, int waypoints = 6) {
+  Plans p(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < waypoints; ++k) p[static_cast<size_t>(i)].push_back({1.0 + i, 1.0 + k});
+  return p;
+}
+std::unique_ptr<PlanGossip> Make(StoreMode mode, std::shared_ptr<RelayPolicy> relay, int n, bool global = false) {
+  return std::make_unique<PlanGossip>(GossipParams{}, mode, global, n, std::move(relay));
+}
+// Steps the layer at 10 Hz for `seconds` from `t0` and returns the end time.
+double Steps(PlanGossip& g, const Neighbors& nb, const Plans& plans, double seconds, double t0 = 0.0) {
+  int steps = static_cast<int>(std::lround(seconds / 0.1));
+  double t = t0;
+  for (int s = 0; s < steps; ++s) {
+    t = t0 + 0.1 * s;
+    g.Exchange(t, nb, plans);
+  }
+  return t;
+}
+const PeerPlan* From(PlanGossip& g, int robot, int source, double t) {
+  const PeerPlan* best = nullptr;
+  for (const PeerPlan& p : g.PlansFor(robot, t))
+    if (p.source_id == source && (!best || p.generation_time_s > best->generation_time_s)) best = &p;
+  return best;
+}
+
+TEST(PlanGossip, PublishesAtTheConfiguredRateAndCountsRealBytes) {
+  auto g = Make(StoreMode::kBufferPerSource, nullptr, 3);
+  const double end = Steps(*g, Line(3), SomePlans(3), 3.0);  // t = 0.0 .. 2.9: publishes at 0, 0.5, ..., 2.5
+  EXPECT_EQ(g->publishes(), 6);
+  // Per publish, 4 directed links (0-1, 1-0, 1-2, 2-1), one own plan each.
+  EXPECT_EQ(g->stats().messages_sent, 6 * 4);
+  EXPECT_EQ(g->stats().bytes_sent, 6 * 4 * EncodedPlanSize(6));
+  EXPECT_EQ(g->stats().accepted_new, 6 * 4);
+  EXPECT_EQ(g->stats().accepted_relayed, 0);
+  EXPECT_EQ(g->stats().rejected, 0);
+  EXPECT_EQ(g->PlansFor(1, end).size(), 12u);  // 6 plans from each of 2 peers
+  EXPECT_EQ(From(*g, 0, 2, end), nullptr);     // one hop only
+}
+
+TEST(PlanGossip, EmptyPlansAreNotSent) {
+  auto g = Make(StoreMode::kBufferPerSource, nullptr, 2);
+  Plans plans(2);
+  Steps(*g, Line(2), plans, 2.0);
+  EXPECT_EQ(g->stats().messages_sent, 0);
+}
+
+TEST(PlanGossip, DmceBufferHoldsTheLastTenPlansPerPeer) {
+  auto g = Make(StoreMode::kBufferPerSource, nullptr, 2);
+  const double end = Steps(*g, Line(2), SomePlans(2), 10.0);  // 20 publishes
+  const auto& held = g->PlansFor(0, end);
+  ASSERT_EQ(held.size(), 10u);
+  EXPECT_EQ(held.front().sequence, 11);
+  EXPECT_EQ(held.back().sequence, 20);
+  // No expiry: once out of range the buffer is still there 100 s later.
+  Neighbors apart(2);
+  Steps(*g, apart, SomePlans(2), 1.0, end + 0.1);
+  EXPECT_EQ(g->PlansFor(0, end + 100.0).size(), 10u);
+}
+
+TEST(PlanGossip, FloodRelaysKeepSourceAndTimeAndCountHops) {
+  auto g = Make(StoreMode::kLatestPerSource, std::make_shared<FloodLatestRelay>(), 4);
+  const Neighbors line = Line(4);
+  const Plans plans = SomePlans(4);
+  // Publishes at t = 0, 0.5, 1.0, 1.5: robot 0's plan of t = 0 reaches robot 3 at t = 1.0.
+  Steps(*g, line, plans, 1.1);
+  const PeerPlan* p = From(*g, 3, 0, 1.0);
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->source_id, 0);
+  EXPECT_EQ(p->sender_id, 2);
+  EXPECT_EQ(p->hop_count, 2);
+  EXPECT_NEAR(p->generation_time_s, 0.0, 1e-9);
+  EXPECT_EQ(p->sequence, 1);
+  EXPECT_EQ(p->waypoints, plans[0]);
+  EXPECT_GT(g->stats().accepted_relayed, 0);
+  EXPECT_LT(g->stats().accepted_relayed, g->stats().accepted_new);
+  // Later publishes replace it by newer generations, still two hops old.
+  Steps(*g, line, plans, 2.0, 1.1);
+  p = From(*g, 3, 0, 3.0);
+  ASSERT_NE(p, nullptr);
+  EXPECT_NEAR(p->generation_time_s, 2.0, 1e-9);
+  EXPECT_EQ(p->hop_count, 2);
+}
+
+TEST(PlanGossip, OneHopNeverRelaysAndMhPaysMoreBytes) {
+  auto one = Make(StoreMode::kLatestPerSource, nullptr, 5);
+  auto mh = Make(StoreMode::kLatestPerSource, std::make_shared<FloodLatestRelay>(), 5);
+  Steps(*one, Line(5), SomePlans(5), 5.0);
+  Steps(*mh, Line(5), SomePlans(5), 5.0);
+  EXPECT_EQ(one->stats().accepted_relayed, 0);
+  EXPECT_EQ(From(*one, 4, 0, 4.9), nullptr);
+  EXPECT_NE(From(*mh, 4, 0, 4.9), nullptr);
+  EXPECT_GT(mh->stats().bytes_sent, one->stats().bytes_sent);
+  EXPECT_EQ(one->relay_policy().name(), "one-hop");
+}
+
+TEST(PlanGossip, HopLimitedStopsAfterKRelays) {
+  auto g = Make(StoreMode::kLatestPerSource, std::make_shared<HopLimitedRelay>(1), 4);
+  Steps(*g, Line(4), SomePlans(4), 5.0);
+  EXPECT_NE(From(*g, 2, 0, 4.9), nullptr);  // one relay
+  EXPECT_EQ(From(*g, 3, 0, 4.9), nullptr);  // would need two
+}
+
+TEST(PlanGossip, ByteBudgetCapsWhatEachRobotBroadcasts) {
+  const double budget = 300.0;  // bytes/s: 150 per publish, two 6-waypoint plans (88 B) do not fit
+  auto g = Make(StoreMode::kLatestPerSource, std::make_shared<ByteBudgetRelay>(budget), 5);
+  Steps(*g, Line(5), SomePlans(5), 20.0);
+  // Each robot broadcasts at most 150 B per publish (40 publishes), each
+  // broadcast reaching its neighbours: 8 directed links on a 5-line.
+  EXPECT_LE(g->stats().bytes_sent, static_cast<int64_t>(budget * 0.5 * 40 * 8));
+  EXPECT_GT(g->stats().accepted_relayed, 0);
+  auto flood = Make(StoreMode::kLatestPerSource, std::make_shared<FloodLatestRelay>(), 5);
+  Steps(*flood, Line(5), SomePlans(5), 20.0);
+  EXPECT_LT(g->stats().bytes_sent, flood->stats().bytes_sent);
+}
+
+TEST(PlanGossip, GlobalDeliveryIgnoresRange) {
+  auto g = Make(StoreMode::kBufferPerSource, nullptr, 4, /*global=*/true);
+  const double end = Steps(*g, Neighbors(4), SomePlans(4), 1.0);
+  for (int r = 0; r < 4; ++r)
+    for (int s = 0; s < 4; ++s)
+      if (s != r) {
+        EXPECT_NE(From(*g, r, s, end), nullptr);
+      }
+  EXPECT_EQ(g->stats().accepted_relayed, 0);
+}
+
+TEST(PlanGossip, PolicyIndexErrorsAreLoud) {
+  struct Bad : RelayPolicy {
+    std::string name() const override { return "bad"; }
+    RelayChoice Select(const RelayContext&) override { return {true, {7}}; }
+  };
+  auto g = Make(StoreMode::kLatestPerSource, std::make_shared<Bad>(), 2);
+  EXPECT_THROW(g->Exchange(0.0, Line(2), SomePlans(2)), std::runtime_error);
+  EXPECT_THROW(g->Exchange(0.0, Line(3), SomePlans(2)), std::invalid_argument);
+}
+
+TEST(PlanGossip, SpoofedAndOutOfMapCopiesAreRejected) {
+  auto g = Make(StoreMode::kLatestPerSource, nullptr, 3);
+  GridGeometry map;
+  map.width = map.height = 10;
+  map.resolution = 1.0;
+  g->SetMapGeometry(map);
+  PeerPlan p;
+  p.source_id = p.sender_id = 1;
+  p.sequence = 1;
+  p.generation_time_s = 1.0;
+  p.waypoints = {{2, 2}};
+  auto bytes = EncodePlan(p);
+  EXPECT_EQ(g->Receive(0, 2, bytes.data(), bytes.size(), 1.0), PlanReject::kBadId);  // transmitter 2 claims to be 1
+  EXPECT_EQ(g->Receive(0, 1, bytes.data(), bytes.size(), 1.0), PlanReject::kNone);
+  p.waypoints = {{2, 20}};
+  p.sequence = 2;
+  bytes = EncodePlan(p);
+  EXPECT_EQ(g->Receive(0, 1, bytes.data(), bytes.size(), 1.0), PlanReject::kOutOfMap);
+  EXPECT_EQ(g->stats().rejected, 2);
+  EXPECT_EQ(g->reject_counts().by_reason[static_cast<size_t>(PlanReject::kOutOfMap)], 1);
+}
+
+TEST(CommsFactory, MethodsAndTheirRules) {
+  MethodParams params;
+  EXPECT_EQ(MakeComms("mcts", params, 3, 1), nullptr);
+  EXPECT_EQ(MakeComms("frontier", params, 3, 1), nullptr);
+  struct Want {
+    const char* method;
+    StoreMode mode;
+    bool global;
+    const char* relay;
+  };
+  for (const Want& w : {Want{"dmce", StoreMode::kBufferPerSource, false, "one-hop"},
+                        Want{"dmce-global", StoreMode::kBufferPerSource, true, "one-hop"},
+                        Want{"dmce+ppi", StoreMode::kLatestPerSource, false, "one-hop"},
+                        Want{"dmce+mh", StoreMode::kLatestPerSource, false, "flood-latest"},
+                        Want{"dmce+ppi+mh", StoreMode::kLatestPerSource, false, "flood-latest"}}) {
+    auto comms = MakeComms(w.method, params, 3, 1);
+    auto* g = dynamic_cast<PlanGossip*>(comms.get());
+    ASSERT_NE(g, nullptr) << w.method;
+    EXPECT_EQ(g->store(0).mode(), w.mode) << w.method;
+    EXPECT_EQ(g->global_delivery(), w.global) << w.method;
+    EXPECT_EQ(g->relay_policy().name(), w.relay) << w.method;
+  }
+  params.gossip.relay_policy = "hop-limited";
+  auto comms = MakeComms("dmce+mh", params, 3, 1);
+  EXPECT_EQ(dynamic_cast<PlanGossip&>(*comms).relay_policy().name(), "hop-limited");
+  CommsOptions options;
+  options.relay = std::make_shared<ByteBudgetRelay>(100.0);
+  comms = MakeComms("dmce+mh", params, 3, 1, options);
+  EXPECT_EQ(dynamic_cast<PlanGossip&>(*comms).relay_policy().name(), "byte-budget");
+  params.gossip.relay_policy = "gossip-everything";
+  EXPECT_THROW(MakeComms("dmce+mh", params, 3, 1), std::invalid_argument);
+  params.gossip.relay_policy = "";
+  params.gossip.publish_period_s = 0.0;
+  EXPECT_THROW(MakeComms("dmce", params, 3, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dexplore
