@@ -25,4 +25,5 @@ if [ $# -gt 0 ]; then extras="[$(IFS=,; echo "$*")]"; fi
 export CMAKE_BUILD_PARALLEL_LEVEL="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q ".${extras}"
-echo "setup: dexplore $(.venv/bin/dexplore --version) installed in .venv"
+version=$(.venv/bin/dexplore --version)
+echo "setup: dexplore ${version} installed in .venv"

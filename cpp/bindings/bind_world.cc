@@ -21,9 +21,7 @@ py::array_t<double> PointsArray(const std::vector<Eigen::Vector2d>& points) {
 }  // namespace
 
 void BindWorld(py::module_& m) {
-  py::class_<RadioParams>(m, "RadioParams", "line-of-sight radio")
-      .def(py::init<>())
-      .def_readwrite("range_m", &RadioParams::range_m, "maximum link distance, metres");
+  // RadioParams and LidarParams are bound with their areas (bind_sensing.cc).
   py::class_<RobotParams>(m, "RobotParams", "physical robot parameters shared by every method")
       .def(py::init<>())
       .def_readwrite("speed_mps", &RobotParams::speed_mps, "cruise speed, m/s")
