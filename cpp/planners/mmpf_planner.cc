@@ -213,7 +213,10 @@ Decision MmpfPlanner::Decide(const PlannerContext& ctx) {
   last_position_ = ctx.position;
   last_goal_cell_ = -1;
 
-  std::vector<int> frontier = FindFrontierCells(belief);
+  std::vector<int> frontier = OpenFrontierCells(belief, FindFrontierCells(belief));
+  // A frontier cell the robot stands on that its own scan did not resolve
+  // never will be.
+  if (std::binary_search(frontier.begin(), frontier.end(), robot_cell)) given_up_[static_cast<size_t>(robot_cell)] = 1;
   frontier.erase(std::remove_if(frontier.begin(), frontier.end(),
                                 [&](int c) { return given_up_[static_cast<size_t>(c)] != 0; }),
                  frontier.end());

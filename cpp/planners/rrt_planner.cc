@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "dexplore/navigation/frontiers.h"
+#include "dexplore/planners/mmpf_wavefront.h"
 
 namespace dexplore {
 
@@ -288,7 +289,7 @@ Decision RrtPlanner::Decide(const PlannerContext& ctx) {
     // robot exploring while the trees catch up.
     int nearest = -1;
     float nearest_d = PathPlanner::kUnreachable;
-    for (const int cell : FindFrontierCells(belief)) {
+    for (const int cell : OpenFrontierCells(belief, FindFrontierCells(belief))) {
       const float d = dist_[static_cast<size_t>(cell)];
       if (d < nearest_d && !given_up_[static_cast<size_t>(cell)]) {
         nearest_d = d;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -120,6 +121,26 @@ TEST(WaveFront, DistancesOnASmallMaze) {
   EXPECT_EQ(at(3, 1), 4);
   EXPECT_EQ(at(4, 1), 3);
   EXPECT_THROW(wave.Compute(maze, {-1}, false, &steps), std::invalid_argument);
+}
+
+TEST(OpenFrontierCells, DropsCellsThatTouchUnknownOnlyThroughACorner) {
+  // The inside of a thicket stays unknown: the free cells diagonal to it are
+  // frontier cells that no visit resolves. The open unknown on the right is kept.
+  const OccupancyGrid grid = FromAscii({"#########",
+                                        "#.......?",
+                                        "#..##...?",
+                                        "#.#?#...?",
+                                        "#..##...?",
+                                        "#########"},
+                                       1.0);
+  const GridGeometry& g = grid.geometry();
+  const std::vector<int> frontier = FindFrontierCells(grid);
+  ASSERT_TRUE(std::binary_search(frontier.begin(), frontier.end(), g.Index(2, 3))) << "diagonal to the inside";
+  const std::vector<int> open = OpenFrontierCells(grid, frontier);
+  EXPECT_FALSE(std::binary_search(open.begin(), open.end(), g.Index(2, 3)));
+  EXPECT_FALSE(std::binary_search(open.begin(), open.end(), g.Index(2, 1)));
+  for (int y = 1; y <= 4; ++y) EXPECT_TRUE(std::binary_search(open.begin(), open.end(), g.Index(7, y))) << y;
+  EXPECT_EQ(open.size(), 4u);
 }
 
 TEST(ClusterFrontierTargets, RadiusInMetresAndGainInMetresOfFrontier) {
