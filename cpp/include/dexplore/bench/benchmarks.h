@@ -13,4 +13,12 @@ namespace dexplore {
 /// scan_speedup: their ratio. Runs roughly `seconds` of wall time.
 std::map<std::string, double> BenchScan(double seconds = 2.0);
 
+/// mcts_iter_per_s: MCTS iterations per second of one DMCE planner (0.5 m
+/// forest belief, 90 rollout beams, rollout depth 5, 4 peers with buffers of
+/// ten 6-waypoint plans sampled every iteration, PPI on), thinking in 10-
+/// iteration steps and deciding every 700 iterations; also mcts_iterations,
+/// mcts_fresh_peer_plans_mean, mcts_ppi_nonzero_fraction. Runs roughly
+/// `seconds` of wall time.
+std::map<std::string, double> BenchMcts(double seconds = 2.0);
+
 }  // namespace dexplore

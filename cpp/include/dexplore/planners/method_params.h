@@ -3,7 +3,10 @@
 /// Every method's parameters in one value, so a config can address them as
 /// "<group>.<field>" (e.g. "mcts.gamma"). Each group is declared with its method.
 
+#include "dexplore/gossip/gossip_params.h"
+#include "dexplore/intent/ppi_field.h"
 #include "dexplore/planners/frontier_planner.h"
+#include "dexplore/planners/mcts_planner.h"
 #include "dexplore/planners/mmpf_planner.h"
 #include "dexplore/planners/rrt_planner.h"
 
@@ -13,6 +16,9 @@ struct MethodParams {
   FrontierParams frontier;
   RrtParams rrt;
   MmpfParams mmpf;
+  MctsParams mcts;      ///< MCTS / DMCE planner (every DMCE method)
+  PpiParams ppi;        ///< PPI penalty (enabled by the +ppi methods; ppi.enabled is set by the method)
+  GossipParams gossip;  ///< plan exchange of the DMCE methods
 };
 
 }  // namespace dexplore

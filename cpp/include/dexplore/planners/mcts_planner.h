@@ -1,0 +1,154 @@
+#pragma once
+/// @file mcts_planner.h
+/// The MCTS / DMCE exploration planner (DESIGN.md section 2 and Appendix A),
+/// with DMCE peer-plan replay and the PPI exposure penalty.
+
+#include <Eigen/Core>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dexplore/intent/ppi_field.h"
+#include "dexplore/navigation/path_planner.h"
+#include "dexplore/planners/mcts_tree.h"
+#include "dexplore/planners/planner.h"
+#include "dexplore/planners/predicted_map.h"
+
+namespace dexplore {
+
+/// Parameters of the MCTS/DMCE planner (defaults of DESIGN.md Appendix A).
+struct MctsParams {
+  double gamma = 0.8;               ///< discount of the UCT statistics per visit
+  double exploration_c = 0.2;       ///< UCB exploration constant c
+  int actions_per_node = 6;         ///< displacement actions sampled per node
+  /// Displacement length, metres; 0 = 12 belief cells (6 m at 0.5 m, 3 m at
+  /// the 0.25 m urban resolution).
+  double action_length_m = 0.0;
+  double sibling_min_sep_deg = 15.0;  ///< siblings at least this far apart, degrees
+  double max_turn_deg = 90.0;       ///< below the root: within +-this of the node's heading, degrees
+  int frontier_actions = 3;         ///< root actions to the centroids of the nearest frontier clusters
+  int rollout_depth = 5;            ///< random displacements after the expanded node
+  int rollout_beams = 90;           ///< beams of the simulated (optimistic) sensor
+  double rollout_range_m = 0.0;     ///< simulated sensor range, metres; 0 = the robot's lidar range
+  double gain_discount = 0.9;       ///< information gain discounted by this^t (t = seconds from now)
+  double action_overhead_s = 1.0;   ///< action duration = this + distance / speed, seconds
+  int min_root_visits = 48;         ///< Decide() tops up iterations until the root has this many visits
+  double min_gain = 0.001;          ///< best plan gain (known fraction) below this: nearest-frontier fallback
+  int max_plan_waypoints = 12;      ///< longest plan shared with peers (start included)
+  double reuse_tolerance_m = 1.0;   ///< the tree is reused if the robot is this close to its root, metres
+  double peer_fresh_s = 5.0;        ///< a peer plan this young (seconds) counts as fresh (freshest-plan replay, diagnostics)
+  int sample_attempts = 12;         ///< tries per random rollout displacement
+  double fallback_min_distance_m = 1.0;  ///< the fallback frontier is at least this far (path length), metres
+  /// @throws std::invalid_argument naming the first out-of-range field.
+  void Validate() const;
+};
+
+/// How a planner uses the peer plans of PlannerContext::peer_plans.
+enum class PeerPlanUse {
+  kNone,          ///< mcts: ignore them
+  kSampleBuffer,  ///< dmce: each iteration, one plan per peer uniformly from its buffer
+  kFreshest,      ///< PPI/MH variants: each iteration, the freshest plan per source if fresh
+};
+
+/// Anytime MCTS over displacement actions. Each iteration: clear the
+/// predicted map, replay one plan per peer into it (simulated sensing at
+/// every waypoint), descend the tree by discounted UCT, expand one untried
+/// action, roll out `rollout_depth` random feasible displacements with
+/// optimistic sensing at each action end, and back up R = IG - lambda_PPI C
+/// (IG: discounted known-fraction gain; C: PPI exposure at the action ends;
+/// -1 if the iteration found no feasible action). The budget is counted in
+/// iterations only, so given the same contexts and Rng stream the planner is
+/// deterministic.
+///
+/// Diagnostics() keys (sums, so the episode can add them over robots):
+/// "iterations", "fresh_peer_plans_sum" (fresh peer plans available, summed
+/// over iterations), "ppi_rollouts", "ppi_exposure_sum", "ppi_nonzero_rollouts",
+/// "failed_iterations", "decisions", "fallbacks".
+class MctsPlanner final : public Planner {
+ public:
+  /// @throws std::invalid_argument on invalid parameters.
+  MctsPlanner(const MctsParams& params, const PpiParams& ppi, PeerPlanUse peers, const RobotParams& robot,
+              int robot_id, std::string name = "mcts");
+
+  std::string name() const override { return name_; }
+  void Think(const PlannerContext& ctx, int iterations) override;
+  Decision Decide(const PlannerContext& ctx) override;
+  std::vector<Eigen::Vector2d> CurrentPlan() const override { return current_plan_; }
+  void OnGoalUnreachable(const Eigen::Vector2d& goal) override;
+  std::map<std::string, double> Diagnostics() const override;
+
+  const MctsParams& params() const { return params_; }
+  const PpiParams& ppi_params() const { return ppi_params_; }
+  PeerPlanUse peer_plan_use() const { return peers_; }
+  /// The tree (null before the first Think/Decide or after a reset).
+  const MctsNode* root() const { return root_.get(); }
+  /// The PPI field of the last Think/Decide (empty unless PPI is enabled).
+  const PpiField& ppi_field() const { return ppi_; }
+  int64_t iterations() const { return iterations_; }
+  /// Displacement length in use, metres (after the 0 = auto rule).
+  double action_length_m() const { return action_length_; }
+
+ private:
+  void Sync(const PlannerContext& ctx);
+  void NewRoot(const Eigen::Vector2d& position, double heading);
+  void AddFrontierActions(MctsNode* root);
+  void EnsureCandidates(MctsNode* node);
+  bool Feasible(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
+  bool SampleDisplacement(const Eigen::Vector2d& from, double heading, bool unrestricted, Eigen::Vector2d* to,
+                          double* angle);
+  double Duration(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
+  bool Blacklisted(const Eigen::Vector2d& p) const;
+  void Iterate();
+  void Accumulate(const Eigen::Vector2d& position, double duration_s);
+  void UpdateCurrentPlan(const Eigen::Vector2d& position);
+  Decision Fallback(const PlannerContext& ctx);
+
+  MctsParams params_;
+  PpiParams ppi_params_;
+  PeerPlanUse peers_;
+  RobotParams robot_;
+  int robot_id_;
+  std::string name_;
+  double action_length_ = 6.0;
+
+  // valid during one Think/Decide call
+  const OccupancyGrid* belief_ = nullptr;
+  Rng* rng_ = nullptr;
+  /// A peer plan's replay as the list of cells it makes known (exact while no
+  /// cell within its scans' reach turns occupied; see PredictedMap::Reach).
+  struct Replay {
+    int source = -1;
+    int64_t sequence = 0;
+    double generation_time_s = 0.0;
+    std::vector<Eigen::Vector2d> waypoints;
+    Eigen::Vector2d lo, hi;  // bounding box of the scans, metres
+    bool valid = false;
+    std::vector<int32_t> cells;
+  };
+  int ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous);
+  std::vector<Replay> replays_;
+  std::vector<std::vector<int>> peer_groups_;  // per source: indices into replays_ to sample from
+  int fresh_peers_ = 0;
+
+  std::unique_ptr<PredictedMap> predicted_;
+  PpiField ppi_;
+  std::vector<std::pair<int, int64_t>> ppi_signature_;
+  bool ppi_built_ = false;
+  std::unique_ptr<MctsNode> root_;
+  std::vector<Eigen::Vector2d> current_plan_;
+  std::vector<Eigen::Vector2d> blacklist_;
+  PathPlanner paths_;
+  std::vector<float> dist_;
+
+  // per-iteration accumulators
+  double t_s_ = 0.0, ig_ = 0.0, exposure_ = 0.0;
+  double inv_cells_ = 0.0;
+
+  int64_t iterations_ = 0, failed_ = 0, decisions_ = 0, fallbacks_ = 0;
+  double fresh_sum_ = 0.0, exposure_sum_ = 0.0;
+  int64_t ppi_rollouts_ = 0, ppi_nonzero_ = 0;
+};
+
+}  // namespace dexplore

@@ -1,0 +1,108 @@
+#pragma once
+/// @file predicted_map.h
+/// The predicted belief map of MCTS rollouts: the robot's belief plus what
+/// optimistic simulated scans would add. It is an overlay on a per-cell stamp
+/// array, never a copy: starting a new rollout clears the overlay in O(1).
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "dexplore/map/occupancy_grid.h"
+
+namespace dexplore {
+
+/// Optimistic simulated lidar on a predicted map. A beam passes free and
+/// unknown cells (unknown is assumed free), stops at the first cell known
+/// occupied in the belief, and marks every cell it reaches as known in the
+/// prediction. The beams of a scan share their common prefixes (a ray trie
+/// walked as one flat array), so a cell near the sensor is tested once.
+class PredictedMap {
+ public:
+  /// Rays for `beams` beams (beam 0 along +x) of `range_m` metres on the
+  /// given geometry. @throws std::invalid_argument if beams < 1, range_m <= 0
+  /// or the geometry is empty.
+  PredictedMap(const GridGeometry& geometry, int beams, double range_m);
+
+  /// Takes a new belief (same geometry) as the base and clears the overlay. O(cells).
+  /// @throws std::invalid_argument if the geometry differs.
+  void Reset(const OccupancyGrid& belief);
+
+  /// Clears the overlay (the prediction equals the base again). O(1).
+  void BeginRollout() {
+    if (++epoch_ >= kFree) RestartEpochs();
+  }
+
+  /// Optimistic scan from `position` (metres) into the overlay. Returns the
+  /// number of cells that became known in the prediction. A sensor outside
+  /// the grid or on a cell known occupied observes nothing.
+  int Sense(const Eigen::Vector2d& position);
+
+  /// Starts a new Reach() collection (cells are reported once per collection).
+  void BeginReach() {
+    if (++reach_epoch_ == 0) {
+      std::fill(reach_stamp_.begin(), reach_stamp_.end(), 0u);
+      reach_epoch_ = 1;
+    }
+  }
+  /// Appends to `cells` every cell an optimistic scan from `position` would
+  /// reach that is unknown in the base, not yet reported since BeginReach().
+  /// MarkKnown() of the collected cells then equals Sense() at each position
+  /// (marks never block beams), so a replayed plan can be cached as a list.
+  void Reach(const Eigen::Vector2d& position, std::vector<int32_t>* cells);
+  /// Marks cells known in the overlay (cells known in the base are left alone).
+  void MarkKnown(const std::vector<int32_t>& cells) {
+    Stamp* s = state_.data();
+    const Stamp epoch = epoch_;
+    for (const int32_t c : cells) s[c] = s[c] < epoch ? epoch : s[c];
+  }
+  /// Cells that became occupied in the last Reset() (a cached Reach() list
+  /// stays exact unless one of them lies within its scans' range).
+  const std::vector<int32_t>& newly_occupied() const { return newly_occupied_; }
+
+  /// True iff cell `index` is known in the prediction (base or overlay).
+  bool IsKnown(int index) const {
+    const Stamp v = state_[static_cast<size_t>(index)];
+    return v >= kFree || v == epoch_;
+  }
+  /// True iff cell `index` is occupied in the base belief.
+  bool IsOccupied(int index) const { return state_[static_cast<size_t>(index)] == kOccupied; }
+
+  const GridGeometry& geometry() const { return geometry_; }
+  int beams() const { return beams_; }
+  double range_m() const { return range_m_; }
+  /// Cells in the ray trie (distinct cells one scan can visit).
+  int trie_size() const { return static_cast<int>(nodes_.size()); }
+  /// Cells the rays of beam-by-beam marching would visit (for comparison).
+  int ray_cells() const { return ray_cells_; }
+
+ private:
+  // 16-bit stamps keep the state of a 200 x 200 map in L2 (epochs restart every 65533 rollouts).
+  using Stamp = uint16_t;
+  static constexpr Stamp kOccupied = 0xFFFF;
+  static constexpr Stamp kFree = 0xFFFE;
+  struct TrieNode {
+    int32_t offset;  // linear index offset from the sensor cell
+    int32_t skip;    // index of the first node after this node's subtree
+  };
+  struct CellDelta {
+    int16_t dx, dy;  // cell offset of a trie node, for bounds checks near the border
+  };
+  void RestartEpochs();
+
+  GridGeometry geometry_;
+  int beams_;
+  double range_m_;
+  int reach_ = 0;
+  int ray_cells_ = 0;
+  std::vector<TrieNode> nodes_;
+  std::vector<CellDelta> deltas_;
+  std::vector<Stamp> state_;  // kOccupied / kFree from the base, else the epoch it was last seen in
+  Stamp epoch_ = 1;
+  std::vector<uint32_t> reach_stamp_;
+  uint32_t reach_epoch_ = 0;
+  std::vector<int32_t> newly_occupied_;
+};
+
+}  // namespace dexplore

@@ -1,0 +1,390 @@
+#include "dexplore/planners/mcts_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "dexplore/navigation/frontiers.h"
+#include "dexplore/world/radio.h"
+
+namespace dexplore {
+
+namespace {
+void Require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+bool Finite(double v) { return std::isfinite(v); }
+constexpr double kDeg = M_PI / 180.0;
+double AngleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)); }
+const std::vector<uint8_t> kNoInflation;
+}  // namespace
+
+void MctsParams::Validate() const {
+  Require(Finite(gamma) && gamma > 0.0 && gamma <= 1.0, "mcts.gamma must be in (0, 1]");
+  Require(Finite(exploration_c) && exploration_c >= 0.0, "mcts.exploration_c must be >= 0");
+  Require(actions_per_node >= 1 && actions_per_node <= 64, "mcts.actions_per_node must be in [1, 64]");
+  Require(Finite(action_length_m) && action_length_m >= 0.0, "mcts.action_length_m must be >= 0 metres (0 = auto)");
+  Require(Finite(sibling_min_sep_deg) && sibling_min_sep_deg >= 0.0 && sibling_min_sep_deg < 180.0,
+          "mcts.sibling_min_sep_deg must be in [0, 180) degrees");
+  Require(Finite(max_turn_deg) && max_turn_deg > 0.0 && max_turn_deg <= 180.0, "mcts.max_turn_deg must be in (0, 180]");
+  Require(frontier_actions >= 0 && frontier_actions <= 64, "mcts.frontier_actions must be in [0, 64]");
+  Require(rollout_depth >= 0 && rollout_depth <= 100, "mcts.rollout_depth must be in [0, 100]");
+  Require(rollout_beams >= 1 && rollout_beams <= 100000, "mcts.rollout_beams must be in [1, 100000]");
+  Require(Finite(rollout_range_m) && rollout_range_m >= 0.0, "mcts.rollout_range_m must be >= 0 metres (0 = lidar range)");
+  Require(Finite(gain_discount) && gain_discount > 0.0 && gain_discount <= 1.0, "mcts.gain_discount must be in (0, 1]");
+  Require(Finite(action_overhead_s) && action_overhead_s >= 0.0, "mcts.action_overhead_s must be >= 0 seconds");
+  Require(min_root_visits >= 1 && min_root_visits <= 1000000, "mcts.min_root_visits must be in [1, 1e6]");
+  Require(Finite(min_gain), "mcts.min_gain must be finite");
+  Require(max_plan_waypoints >= 2 && max_plan_waypoints <= 64, "mcts.max_plan_waypoints must be in [2, 64]");
+  Require(Finite(reuse_tolerance_m) && reuse_tolerance_m >= 0.0, "mcts.reuse_tolerance_m must be >= 0 metres");
+  Require(Finite(peer_fresh_s) && peer_fresh_s >= 0.0, "mcts.peer_fresh_s must be >= 0 seconds");
+  Require(sample_attempts >= 1 && sample_attempts <= 1000, "mcts.sample_attempts must be in [1, 1000]");
+  Require(Finite(fallback_min_distance_m) && fallback_min_distance_m >= 0.0,
+          "mcts.fallback_min_distance_m must be >= 0 metres");
+}
+
+MctsPlanner::MctsPlanner(const MctsParams& params, const PpiParams& ppi, PeerPlanUse peers, const RobotParams& robot,
+                         int robot_id, std::string name)
+    : params_(params), ppi_params_(ppi), peers_(peers), robot_(robot), robot_id_(robot_id), name_(std::move(name)),
+      ppi_(ppi) {
+  params_.Validate();
+  Require(robot.speed_mps > 0.0 && Finite(robot.speed_mps), "robot speed_mps must be positive (m/s)");
+  Require(robot_id >= 0, "robot id must be >= 0");
+}
+
+void MctsPlanner::Sync(const PlannerContext& ctx) {
+  Require(ctx.belief != nullptr && ctx.rng != nullptr, "MctsPlanner: the context needs a belief map and an Rng");
+  belief_ = ctx.belief;
+  rng_ = ctx.rng;
+  const GridGeometry& g = belief_->geometry();
+  if (!predicted_ || !(predicted_->geometry() == g)) {
+    const double lidar_range = ctx.robot != nullptr ? ctx.robot->lidar.range_m : robot_.lidar.range_m;
+    const double range = params_.rollout_range_m > 0.0 ? params_.rollout_range_m : lidar_range;
+    predicted_ = std::make_unique<PredictedMap>(g, params_.rollout_beams, range);
+    action_length_ = params_.action_length_m > 0.0 ? params_.action_length_m : 12.0 * g.resolution;
+    root_.reset();
+    replays_.clear();
+    ppi_built_ = false;
+  }
+  predicted_->Reset(*belief_);
+  inv_cells_ = 1.0 / static_cast<double>(g.size());
+
+  for (auto& group : peer_groups_) group.clear();
+  fresh_peers_ = 0;
+  const std::vector<PeerPlan> none;
+  const std::vector<PeerPlan>& plans = ctx.peer_plans != nullptr ? *ctx.peer_plans : none;
+  std::vector<Replay> previous;
+  previous.swap(replays_);
+  const auto group_of = [&](int source) -> std::vector<int>& {
+    if (peer_groups_.size() <= static_cast<size_t>(source)) peer_groups_.resize(static_cast<size_t>(source) + 1);
+    return peer_groups_[static_cast<size_t>(source)];
+  };
+  for (const PeerPlan* p : FreshestPeerPlans(plans, robot_id_, ctx.time_s, params_.peer_fresh_s)) {
+    ++fresh_peers_;
+    if (peers_ == PeerPlanUse::kFreshest) group_of(p->source_id).push_back(ReplayFor(*p, &previous));
+  }
+  if (peers_ == PeerPlanUse::kSampleBuffer) {
+    for (const PeerPlan& p : plans) {
+      if (p.source_id < 0 || p.source_id == robot_id_ || p.waypoints.empty()) continue;
+      group_of(p.source_id).push_back(ReplayFor(p, &previous));
+    }
+  }
+  // Invalidate cached replays that a newly seen obstacle could shadow.
+  const std::vector<int32_t>& occupied = predicted_->newly_occupied();
+  if (!occupied.empty()) {
+    for (Replay& r : replays_) {
+      if (!r.valid) continue;
+      for (const int32_t c : occupied) {
+        const Eigen::Vector2d q = g.CellCenter(c);
+        if (q.x() >= r.lo.x() && q.y() >= r.lo.y() && q.x() <= r.hi.x() && q.y() <= r.hi.y()) {
+          r.valid = false;
+          break;
+        }
+      }
+    }
+  }
+
+  if (ppi_params_.enabled) {
+    const auto fresh = FreshestPeerPlans(plans, robot_id_, ctx.time_s, ppi_params_.fresh_s);
+    std::vector<std::pair<int, int64_t>> signature;
+    signature.reserve(fresh.size());
+    for (const PeerPlan* p : fresh) signature.emplace_back(p->source_id, p->sequence);
+    if (!ppi_built_ || signature != ppi_signature_) {
+      ppi_.Build(g, plans, robot_id_, ctx.time_s);
+      ppi_signature_ = std::move(signature);
+      ppi_built_ = true;
+    }
+  }
+}
+
+int MctsPlanner::ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous) {
+  const auto same = [&](const Replay& r) {
+    return r.source == plan.source_id && r.sequence == plan.sequence && r.generation_time_s == plan.generation_time_s &&
+           r.waypoints == plan.waypoints;
+  };
+  for (size_t i = 0; i < replays_.size(); ++i)
+    if (same(replays_[i])) return static_cast<int>(i);
+  for (Replay& r : *previous) {
+    if (r.source >= 0 && same(r)) {
+      replays_.push_back(std::move(r));
+      r.source = -1;
+      return static_cast<int>(replays_.size()) - 1;
+    }
+  }
+  Replay r;
+  r.source = plan.source_id;
+  r.sequence = plan.sequence;
+  r.generation_time_s = plan.generation_time_s;
+  r.waypoints = plan.waypoints;
+  const double reach = predicted_->range_m() + 2.0 * predicted_->geometry().resolution;
+  r.lo = r.hi = plan.waypoints.front();
+  for (const Eigen::Vector2d& w : plan.waypoints) {
+    r.lo = r.lo.cwiseMin(w);
+    r.hi = r.hi.cwiseMax(w);
+  }
+  r.lo -= Eigen::Vector2d::Constant(reach);
+  r.hi += Eigen::Vector2d::Constant(reach);
+  replays_.push_back(std::move(r));
+  return static_cast<int>(replays_.size()) - 1;
+}
+
+double MctsPlanner::Duration(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
+  return params_.action_overhead_s + (to - from).norm() / robot_.speed_mps;
+}
+
+bool MctsPlanner::Feasible(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
+  const GridGeometry& g = belief_->geometry();
+  if (!g.Contains(to)) return false;
+  const OccupancyGrid& b = *belief_;
+  return SegmentClear(g, from, to, [&b](int index) { return b.IsOccupied(index); });
+}
+
+bool MctsPlanner::Blacklisted(const Eigen::Vector2d& p) const {
+  for (const Eigen::Vector2d& q : blacklist_)
+    if ((p - q).squaredNorm() < 1.0) return true;
+  return false;
+}
+
+bool MctsPlanner::SampleDisplacement(const Eigen::Vector2d& from, double heading, bool unrestricted,
+                                     Eigen::Vector2d* to, double* angle) {
+  const double turn = params_.max_turn_deg * kDeg;
+  for (int attempt = 0; attempt < params_.sample_attempts; ++attempt) {
+    const double a = unrestricted ? rng_->Uniform(-M_PI, M_PI) : heading + rng_->Uniform(-turn, turn);
+    const Eigen::Vector2d end = from + action_length_ * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if (Feasible(from, end)) {
+      *to = end;
+      *angle = a;
+      return true;
+    }
+  }
+  return false;
+}
+
+void MctsPlanner::EnsureCandidates(MctsNode* node) {
+  if (node->candidates_ready) return;
+  node->candidates_ready = true;
+  const bool unrestricted = node->parent == nullptr;
+  const double turn = params_.max_turn_deg * kDeg, sep = params_.sibling_min_sep_deg * kDeg;
+  double angles[64];
+  int accepted = 0;
+  const int attempts = params_.actions_per_node * params_.sample_attempts;
+  for (int i = 0; i < attempts && accepted < params_.actions_per_node; ++i) {
+    const double a = unrestricted ? rng_->Uniform(-M_PI, M_PI) : node->heading_rad + rng_->Uniform(-turn, turn);
+    bool apart = true;
+    for (int j = 0; j < accepted && apart; ++j) apart = AngleDiff(a, angles[j]) >= sep;
+    if (!apart) continue;
+    const Eigen::Vector2d end = node->position + action_length_ * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if (!Feasible(node->position, end)) continue;
+    angles[accepted++] = a;
+    node->untried.push_back({end, false});
+  }
+}
+
+void MctsPlanner::AddFrontierActions(MctsNode* root) {
+  root->frontier_ready = true;
+  if (params_.frontier_actions <= 0) return;
+  EnsureCandidates(root);  // frontier actions go last, so they are expanded first
+  const GridGeometry& g = belief_->geometry();
+  const std::vector<FrontierCluster> clusters = ClusterFrontiers(*belief_, FindFrontierCells(*belief_));
+  std::vector<std::pair<double, Eigen::Vector2d>> targets;
+  for (const FrontierCluster& c : clusters) {
+    // The centroid, unless it is blocked or far off its cluster (a ring of
+    // frontier around the robot has its centroid at the robot): then the
+    // member cell nearest to it.
+    Eigen::Vector2d target = c.centroid;
+    const Eigen::Vector2d member = g.CellCenter(c.nearest_cell_to_centroid);
+    const Eigen::Vector2i cell = g.WorldToCell(target);
+    if (!g.InBounds(cell.x(), cell.y()) || belief_->IsOccupied(g.Index(cell.x(), cell.y())) ||
+        (target - member).norm() > 1.5)
+      target = member;
+    const double d = (target - root->position).norm();
+    if (d < 0.5 * g.resolution + 1e-9 || Blacklisted(target)) continue;
+    targets.emplace_back(d, target);
+  }
+  std::stable_sort(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  const size_t count = std::min(targets.size(), static_cast<size_t>(params_.frontier_actions));
+  for (size_t i = count; i-- > 0;) root->untried.push_back({targets[i].second, true});
+}
+
+void MctsPlanner::NewRoot(const Eigen::Vector2d& position, double heading) {
+  root_ = std::make_unique<MctsNode>();
+  root_->position = position;
+  root_->heading_rad = heading;
+  AddFrontierActions(root_.get());
+}
+
+void MctsPlanner::Accumulate(const Eigen::Vector2d& position, double duration_s) {
+  t_s_ += duration_s;
+  const int gained = predicted_->Sense(position);
+  if (gained > 0) ig_ += std::pow(params_.gain_discount, t_s_) * gained * inv_cells_;
+  if (ppi_params_.enabled) exposure_ += ppi_.At(position);
+}
+
+void MctsPlanner::Iterate() {
+  ++iterations_;
+  predicted_->BeginRollout();
+  for (const auto& group : peer_groups_) {
+    if (group.empty()) continue;
+    const int pick = group.size() > 1 && peers_ == PeerPlanUse::kSampleBuffer
+                         ? group[static_cast<size_t>(rng_->UniformInt(group.size()))]
+                         : group.back();
+    Replay& replay = replays_[static_cast<size_t>(pick)];
+    if (!replay.valid) {
+      replay.cells.clear();
+      predicted_->BeginReach();
+      for (const Eigen::Vector2d& w : replay.waypoints) predicted_->Reach(w, &replay.cells);
+      replay.valid = true;
+    }
+    predicted_->MarkKnown(replay.cells);
+  }
+  fresh_sum_ += fresh_peers_;
+
+  t_s_ = ig_ = exposure_ = 0.0;
+  MctsNode* node = root_.get();
+  bool failed = false;
+  while (true) {
+    EnsureCandidates(node);
+    if (!node->untried.empty()) {
+      const MctsAction action = node->untried.back();
+      node->untried.pop_back();
+      const Eigen::Vector2d d = action.end - node->position;
+      node = node->AddChild(action, std::atan2(d.y(), d.x()), Duration(node->position, action.end));
+      Accumulate(node->position, node->duration_s);
+      break;
+    }
+    if (node->children.empty()) {
+      failed = true;
+      break;
+    }
+    node = SelectUcb(*node, params_.exploration_c);
+    Accumulate(node->position, node->duration_s);
+  }
+  if (failed) {
+    ++failed_;
+    Backup(node, -1.0, 0.0, params_.gamma);
+    return;
+  }
+  Eigen::Vector2d position = node->position, end;
+  double heading = node->heading_rad, angle = 0.0;
+  for (int step = 0; step < params_.rollout_depth; ++step) {
+    if (!SampleDisplacement(position, heading, false, &end, &angle)) break;
+    Accumulate(end, Duration(position, end));
+    position = end;
+    heading = angle;
+  }
+  double value = ig_;
+  if (ppi_params_.enabled) {
+    value -= ppi_params_.lambda_ppi * exposure_;
+    ++ppi_rollouts_;
+    exposure_sum_ += exposure_;
+    if (exposure_ > 0.0) ++ppi_nonzero_;
+  }
+  Backup(node, value, ig_, params_.gamma);
+}
+
+void MctsPlanner::UpdateCurrentPlan(const Eigen::Vector2d& position) {
+  current_plan_.clear();
+  if (!root_) return;
+  current_plan_.push_back(position);
+  if ((root_->position - position).norm() > 0.05) current_plan_.push_back(root_->position);
+  const int room = params_.max_plan_waypoints - static_cast<int>(current_plan_.size());
+  for (const MctsNode* n : GreedyBranch(*root_, room)) current_plan_.push_back(n->position);
+}
+
+void MctsPlanner::Think(const PlannerContext& ctx, int iterations) {
+  if (iterations <= 0) return;
+  Sync(ctx);
+  if (!root_) NewRoot(ctx.position, ctx.heading_rad);
+  for (int i = 0; i < iterations; ++i) Iterate();
+  UpdateCurrentPlan(ctx.position);
+}
+
+Decision MctsPlanner::Decide(const PlannerContext& ctx) {
+  Sync(ctx);
+  ++decisions_;
+  if (root_ && (root_->position - ctx.position).norm() > params_.reuse_tolerance_m) root_.reset();
+  if (!root_) NewRoot(ctx.position, ctx.heading_rad);
+  if (!root_->frontier_ready) AddFrontierActions(root_.get());
+  while (root_->visits < params_.min_root_visits) Iterate();
+
+  const std::vector<const MctsNode*> branch = GreedyBranch(*root_, params_.max_plan_waypoints - 1);
+  if (branch.empty() || branch.front()->MeanGain() < params_.min_gain) return Fallback(ctx);
+  Decision d;
+  d.has_goal = true;
+  d.goal = branch.front()->position;
+  d.plan.push_back(ctx.position);
+  for (const MctsNode* n : branch) d.plan.push_back(n->position);
+  current_plan_ = d.plan;
+  root_ = Reroot(std::move(root_), branch.front());
+  return d;
+}
+
+Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
+  ++fallbacks_;
+  root_.reset();
+  current_plan_.clear();
+  Decision d;
+  const std::vector<int> frontier = FindFrontierCells(*belief_);
+  if (frontier.empty()) return d;
+  const std::vector<uint8_t>& inflated = ctx.inflated != nullptr ? *ctx.inflated : kNoInflation;
+  paths_.DistanceField(*belief_, inflated, ctx.position, PathOptions{}, &dist_);
+  const GridGeometry& g = belief_->geometry();
+  int best = -1, nearest = -1;
+  for (int c : frontier) {
+    const float dist = dist_[static_cast<size_t>(c)];
+    if (!std::isfinite(dist) || Blacklisted(g.CellCenter(c))) continue;
+    if (nearest < 0 || dist < dist_[static_cast<size_t>(nearest)]) nearest = c;
+    if (dist >= params_.fallback_min_distance_m && (best < 0 || dist < dist_[static_cast<size_t>(best)])) best = c;
+  }
+  if (best < 0) best = nearest;
+  if (best < 0) return d;
+  d.has_goal = true;
+  d.goal = g.CellCenter(best);
+  d.plan = {ctx.position, d.goal};
+  current_plan_ = d.plan;
+  const Eigen::Vector2d dir = d.goal - ctx.position;
+  NewRoot(d.goal, dir.squaredNorm() > 0.0 ? std::atan2(dir.y(), dir.x()) : ctx.heading_rad);
+  return d;
+}
+
+void MctsPlanner::OnGoalUnreachable(const Eigen::Vector2d& goal) {
+  blacklist_.push_back(goal);
+  if (blacklist_.size() > 32) blacklist_.erase(blacklist_.begin());
+  root_.reset();
+}
+
+std::map<std::string, double> MctsPlanner::Diagnostics() const {
+  return {
+      {"iterations", static_cast<double>(iterations_)},
+      {"fresh_peer_plans_sum", fresh_sum_},
+      {"ppi_rollouts", static_cast<double>(ppi_rollouts_)},
+      {"ppi_exposure_sum", exposure_sum_},
+      {"ppi_nonzero_rollouts", static_cast<double>(ppi_nonzero_)},
+      {"failed_iterations", static_cast<double>(failed_)},
+      {"decisions", static_cast<double>(decisions_)},
+      {"fallbacks", static_cast<double>(fallbacks_)},
+  };
+}
+
+}  // namespace dexplore

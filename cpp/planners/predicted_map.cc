@@ -1,0 +1,197 @@
+#include "dexplore/planners/predicted_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace dexplore {
+
+namespace {
+// Cells a ray from the centre of cell (0, 0) crosses within `reach` cell
+// lengths (Amanatides-Woo), the start cell first.
+std::vector<std::pair<int, int>> RayCells(double angle, double reach) {
+  std::vector<std::pair<int, int>> cells{{0, 0}};
+  const double dx = std::cos(angle), dy = std::sin(angle);
+  const int sx = dx > 1e-12 ? 1 : (dx < -1e-12 ? -1 : 0), sy = dy > 1e-12 ? 1 : (dy < -1e-12 ? -1 : 0);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double tdx = sx != 0 ? 1.0 / std::abs(dx) : inf, tdy = sy != 0 ? 1.0 / std::abs(dy) : inf;
+  double tx = sx != 0 ? 0.5 * tdx : inf, ty = sy != 0 ? 0.5 * tdy : inf;
+  int x = 0, y = 0;
+  while (true) {
+    const double t = std::min(tx, ty);
+    if (t > reach) break;
+    if (tx < ty) {
+      x += sx;
+      tx += tdx;
+    } else {
+      y += sy;
+      ty += tdy;
+    }
+    cells.emplace_back(x, y);
+  }
+  return cells;
+}
+}  // namespace
+
+PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range_m)
+    : geometry_(geometry), beams_(beams), range_m_(range_m) {
+  if (beams < 1) throw std::invalid_argument("PredictedMap: rollout beams must be >= 1");
+  if (!(range_m > 0.0) || !std::isfinite(range_m)) throw std::invalid_argument("PredictedMap: range must be positive (metres)");
+  if (geometry.width <= 0 || geometry.height <= 0 || !(geometry.resolution > 0.0))
+    throw std::invalid_argument("PredictedMap: empty grid geometry");
+  const double reach = range_m / geometry.resolution;
+  if (reach > 30000.0) throw std::invalid_argument("PredictedMap: range too large for the resolution");
+
+  struct Tmp {
+    int dx, dy;
+    std::vector<int> children;
+  };
+  std::vector<Tmp> tmp{{0, 0, {}}};
+  for (int b = 0; b < beams; ++b) {
+    const auto cells = RayCells(2.0 * M_PI * b / beams, reach);
+    ray_cells_ += static_cast<int>(cells.size());
+    int cur = 0;
+    for (size_t i = 1; i < cells.size(); ++i) {
+      int next = -1;
+      for (int c : tmp[static_cast<size_t>(cur)].children)
+        if (tmp[static_cast<size_t>(c)].dx == cells[i].first && tmp[static_cast<size_t>(c)].dy == cells[i].second) next = c;
+      if (next < 0) {
+        next = static_cast<int>(tmp.size());
+        tmp.push_back({cells[i].first, cells[i].second, {}});
+        tmp[static_cast<size_t>(cur)].children.push_back(next);
+      }
+      cur = next;
+    }
+  }
+  // Pre-order flattening; `skip` jumps over a subtree (a blocked beam prefix).
+  nodes_.reserve(tmp.size());
+  std::vector<int> todo{0};
+  std::vector<size_t> flat_of(tmp.size());
+  while (!todo.empty()) {
+    const int t = todo.back();
+    todo.pop_back();
+    flat_of[static_cast<size_t>(t)] = nodes_.size();
+    const Tmp& n = tmp[static_cast<size_t>(t)];
+    nodes_.push_back({0, 0});
+    deltas_.push_back({static_cast<int16_t>(n.dx), static_cast<int16_t>(n.dy)});
+    reach_ = std::max({reach_, std::abs(n.dx), std::abs(n.dy)});
+    for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) todo.push_back(*it);
+  }
+  // Subtree sizes bottom-up: in pre-order a node's subtree is contiguous.
+  std::vector<int> subtree(tmp.size(), 1);
+  for (size_t t = tmp.size(); t-- > 0;)
+    for (int c : tmp[t].children) subtree[t] += subtree[static_cast<size_t>(c)];
+  for (size_t t = 0; t < tmp.size(); ++t) {
+    const size_t f = flat_of[t];
+    nodes_[f].skip = static_cast<int32_t>(f + static_cast<size_t>(subtree[t]));
+    nodes_[f].offset = deltas_[f].dy * geometry_.width + deltas_[f].dx;
+  }
+  state_.assign(static_cast<size_t>(geometry_.size()), 0u);
+  reach_stamp_.assign(static_cast<size_t>(geometry_.size()), 0u);
+}
+
+void PredictedMap::Reset(const OccupancyGrid& belief) {
+  if (!(belief.geometry() == geometry_)) throw std::invalid_argument("PredictedMap::Reset: belief geometry differs");
+  const std::vector<uint8_t>& cells = belief.cells();
+  const size_t n = cells.size();
+  Stamp* s = state_.data();
+  newly_occupied_.clear();
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t c = cells[i];
+    const Stamp v = c == 0 ? Stamp{0} : (c == 1 ? kFree : kOccupied);
+    if (v == kOccupied && s[i] != kOccupied) newly_occupied_.push_back(static_cast<int32_t>(i));
+    s[i] = v;
+  }
+  epoch_ = 1;
+}
+
+void PredictedMap::RestartEpochs() {
+  for (Stamp& v : state_)
+    if (v < kFree) v = 0;
+  epoch_ = 1;
+}
+
+int PredictedMap::Sense(const Eigen::Vector2d& position) {
+  const double fx = (position.x() - geometry_.origin.x()) / geometry_.resolution;
+  const double fy = (position.y() - geometry_.origin.y()) / geometry_.resolution;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return 0;
+  const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
+  Stamp* const base = state_.data() + (static_cast<ptrdiff_t>(cy) * geometry_.width + cx);
+  const Stamp epoch = epoch_;
+  const CellDelta* const deltas = deltas_.data();
+  const TrieNode* const nodes = nodes_.data();
+  const int32_t count = static_cast<int32_t>(nodes_.size());
+  int gained = 0;
+  if (cx >= reach_ && cy >= reach_ && cx + reach_ < geometry_.width && cy + reach_ < geometry_.height) {
+    for (int32_t i = 0; i < count;) {
+      const TrieNode& node = nodes[i];
+      Stamp& v = base[node.offset];
+      if (v == kOccupied) {
+        i = node.skip;
+        continue;
+      }
+      gained += v < epoch;
+      v = v < epoch ? epoch : v;
+      ++i;
+    }
+  } else {
+    const int w = geometry_.width, h = geometry_.height;
+    for (int32_t i = 0; i < count;) {
+      const TrieNode& node = nodes[i];
+      const int x = cx + deltas[i].dx, y = cy + deltas[i].dy;
+      if (x < 0 || y < 0 || x >= w || y >= h) {
+        i = node.skip;
+        continue;
+      }
+      Stamp& v = base[node.offset];
+      if (v == kOccupied) {
+        i = node.skip;
+        continue;
+      }
+      gained += v < epoch;
+      v = v < epoch ? epoch : v;
+      ++i;
+    }
+  }
+  return gained;
+}
+
+}  // namespace dexplore
+
+namespace dexplore {
+
+void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* cells) {
+  const double fx = (position.x() - geometry_.origin.x()) / geometry_.resolution;
+  const double fy = (position.y() - geometry_.origin.y()) / geometry_.resolution;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return;
+  const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
+  const int32_t center = cy * geometry_.width + cx;
+  const int w = geometry_.width, h = geometry_.height;
+  const bool interior = cx >= reach_ && cy >= reach_ && cx + reach_ < w && cy + reach_ < h;
+  const int32_t count = static_cast<int32_t>(nodes_.size());
+  for (int32_t i = 0; i < count;) {
+    const TrieNode& node = nodes_[static_cast<size_t>(i)];
+    if (!interior) {
+      const int x = cx + deltas_[static_cast<size_t>(i)].dx, y = cy + deltas_[static_cast<size_t>(i)].dy;
+      if (x < 0 || y < 0 || x >= w || y >= h) {
+        i = node.skip;
+        continue;
+      }
+    }
+    const int32_t c = center + node.offset;
+    const Stamp v = state_[static_cast<size_t>(c)];
+    if (v == kOccupied) {
+      i = node.skip;
+      continue;
+    }
+    if (v < kFree && reach_stamp_[static_cast<size_t>(c)] != reach_epoch_) {
+      reach_stamp_[static_cast<size_t>(c)] = reach_epoch_;
+      cells->push_back(c);
+    }
+    ++i;
+  }
+}
+
+}  // namespace dexplore

@@ -1,0 +1,300 @@
+#include "dexplore/planners/mcts_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dexplore/planners/planner_factory.h"
+#include "dexplore/sensing/lidar.h"
+#include "dexplore/world/radio.h"
+
+namespace dexplore {
+namespace {
+
+// A 50 x 50 m world at 0.5 m: border walls and (optionally) a few blocks.
+OccupancyGrid Truth(bool blocks = true) {
+  GridGeometry g;
+  g.width = g.height = 100;
+  g.resolution = 0.5;
+  OccupancyGrid t(g, Cell::kFree);
+  for (int i = 0; i < 100; ++i) {
+    t.Set(g.Index(i, 0), Cell::kOccupied);
+    t.Set(g.Index(i, 99), Cell::kOccupied);
+    t.Set(g.Index(0, i), Cell::kOccupied);
+    t.Set(g.Index(99, i), Cell::kOccupied);
+  }
+  if (!blocks) return t;
+  for (int y = 30; y < 40; ++y)
+    for (int x = 60; x < 64; ++x) t.Set(g.Index(x, y), Cell::kOccupied);
+  for (int y = 62; y < 66; ++y)
+    for (int x = 20; x < 45; ++x) t.Set(g.Index(x, y), Cell::kOccupied);
+  return t;
+}
+
+struct Fixture {
+  OccupancyGrid truth;
+  OccupancyGrid belief{truth.geometry()};
+  std::vector<uint8_t> inflated;
+  RobotParams robot;
+  std::vector<Eigen::Vector2d> no_neighbors;
+  std::vector<PeerPlan> plans;
+  Rng rng{42};
+  Eigen::Vector2d position{25.25, 25.25};  // a cell centre, as in episodes
+  double time_s = 10.0;
+
+  explicit Fixture(bool blocks = true) : truth(Truth(blocks)) { Sense(position); }
+  void Sense(const Eigen::Vector2d& p) {
+    Lidar(robot.lidar, truth.geometry()).Scan(truth, p, &belief);
+    inflated = InflateObstacles(belief, robot.inflation_radius_m());
+  }
+  PlannerContext Context() {
+    PlannerContext ctx;
+    ctx.robot_id = 0;
+    ctx.num_robots = 5;
+    ctx.time_s = time_s;
+    ctx.position = position;
+    ctx.belief = &belief;
+    ctx.inflated = &inflated;
+    ctx.robot = &robot;
+    ctx.neighbor_positions = &no_neighbors;
+    ctx.peer_plans = &plans;
+    ctx.rng = &rng;
+    return ctx;
+  }
+};
+
+PeerPlan Plan(int source, double t, std::vector<Eigen::Vector2d> w, int64_t seq = 1) {
+  PeerPlan p;
+  p.source_id = p.sender_id = source;
+  p.sequence = seq;
+  p.generation_time_s = t;
+  p.waypoints = std::move(w);
+  return p;
+}
+
+MctsParams Params() { return MctsParams{}; }
+
+// Runs `decisions` think/decide cycles, moving the robot to each goal.
+std::vector<Decision> Drive(MctsPlanner& planner, Fixture& f, int decisions) {
+  std::vector<Decision> out;
+  for (int d = 0; d < decisions; ++d) {
+    for (int s = 0; s < 30; ++s) {
+      planner.Think(f.Context(), 10);
+      f.time_s += 0.1;
+    }
+    out.push_back(planner.Decide(f.Context()));
+    if (out.back().has_goal) {
+      f.position = out.back().goal;
+      f.Sense(f.position);
+    }
+  }
+  return out;
+}
+
+TEST(MctsPlanner, SameSeedSameDecisions) {
+  Fixture f1, f2;
+  f1.plans = f2.plans = {Plan(1, 9.0, {{30, 30}, {36, 30}, {36, 36}}), Plan(1, 9.5, {{30, 31}, {36, 31}}, 2),
+                         Plan(2, 9.8, {{10, 10}, {10, 16}})};
+  PpiParams ppi;
+  ppi.enabled = true;
+  MctsPlanner a(Params(), ppi, PeerPlanUse::kSampleBuffer, f1.robot, 0, "dmce");
+  MctsPlanner b(Params(), ppi, PeerPlanUse::kSampleBuffer, f2.robot, 0, "dmce");
+  const auto da = Drive(a, f1, 6), db = Drive(b, f2, 6);
+  ASSERT_EQ(da.size(), db.size());
+  for (size_t i = 0; i < da.size(); ++i) {
+    EXPECT_EQ(da[i].has_goal, db[i].has_goal);
+    EXPECT_EQ(da[i].goal, db[i].goal);
+    EXPECT_EQ(da[i].plan, db[i].plan);
+  }
+  EXPECT_EQ(a.Diagnostics(), b.Diagnostics());
+  EXPECT_EQ(a.CurrentPlan(), b.CurrentPlan());
+  // A different stream explores differently.
+  Fixture f3;
+  f3.rng = Rng(43);
+  f3.plans = f1.plans;
+  MctsPlanner c(Params(), ppi, PeerPlanUse::kSampleBuffer, f3.robot, 0, "dmce");
+  Drive(c, f3, 1);
+  Fixture f4;
+  f4.plans = f1.plans;
+  MctsPlanner d(Params(), ppi, PeerPlanUse::kSampleBuffer, f4.robot, 0, "dmce");
+  Drive(d, f4, 1);
+  EXPECT_NE(c.Diagnostics().at("ppi_exposure_sum"), d.Diagnostics().at("ppi_exposure_sum"));
+}
+
+TEST(MctsPlanner, DecideTopsUpToTheMinimumRootVisitsAndReusesTheSubtree) {
+  Fixture f;
+  MctsPlanner p(Params(), PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
+  const Decision d = p.Decide(f.Context());  // no Think before: all 48 visits come from Decide
+  ASSERT_TRUE(d.has_goal);
+  EXPECT_EQ(p.Diagnostics().at("iterations"), 48.0);
+  // Re-rooted at the goal, with the chosen child's statistics and subtree.
+  ASSERT_NE(p.root(), nullptr);
+  EXPECT_EQ(p.root()->position, d.goal);
+  EXPECT_EQ(p.root()->parent, nullptr);
+  const int64_t kept = p.root()->visits;
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(SubtreeSize(*p.root()), 1);
+  EXPECT_EQ(d.plan.front(), f.position);
+  EXPECT_EQ(d.plan[1], d.goal);
+  EXPECT_EQ(p.CurrentPlan(), d.plan);
+  // At the goal, the next decision reuses the tree: only the missing visits are added.
+  f.position = d.goal;
+  p.Decide(f.Context());
+  EXPECT_EQ(p.Diagnostics().at("iterations"), 48.0 + static_cast<double>(std::max<int64_t>(0, 48 - kept)));
+  // Far from the root the tree is rebuilt: a full 48 again.
+  const double before = p.Diagnostics().at("iterations");
+  f.position = {10.0, 40.0};
+  f.Sense(f.position);
+  p.Decide(f.Context());
+  EXPECT_EQ(p.Diagnostics().at("iterations"), before + 48.0);
+  EXPECT_EQ(p.Diagnostics().at("decisions"), 3.0);
+}
+
+TEST(MctsPlanner, ActionsRespectLengthSpreadTurnsAndObstacles) {
+  Fixture f;
+  MctsPlanner p(Params(), PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
+  p.Think(f.Context(), 600);
+  ASSERT_NE(p.root(), nullptr);
+  EXPECT_DOUBLE_EQ(p.action_length_m(), 6.0);  // auto: 12 cells of 0.5 m
+  const GridGeometry& g = f.belief.geometry();
+  int checked = 0, frontier = 0;
+  std::vector<const MctsNode*> stack{p.root()};
+  while (!stack.empty()) {
+    const MctsNode* n = stack.back();
+    stack.pop_back();
+    std::vector<double> sibling_angles;
+    for (const auto& c : n->children) {
+      stack.push_back(c.get());
+      if (c->frontier) {
+        ++frontier;
+        EXPECT_EQ(n, p.root());
+        continue;
+      }
+      ++checked;
+      const Eigen::Vector2d d = c->position - n->position;
+      EXPECT_NEAR(d.norm(), 6.0, 1e-9);
+      EXPECT_TRUE(g.Contains(c->position));
+      EXPECT_TRUE(SegmentClear(g, n->position, c->position, [&](int i) { return f.belief.IsOccupied(i); }));
+      EXPECT_NEAR(c->duration_s, 1.0 + 6.0 / f.robot.speed_mps, 1e-9);
+      const double a = std::atan2(d.y(), d.x());
+      for (double s : sibling_angles) EXPECT_GE(std::abs(std::remainder(a - s, 2 * M_PI)), 15.0 * M_PI / 180 - 1e-9);
+      sibling_angles.push_back(a);
+      if (n->parent != nullptr) {
+        EXPECT_LE(std::abs(std::remainder(a - n->heading_rad, 2 * M_PI)), M_PI / 2 + 1e-9);
+      }
+    }
+    EXPECT_LE(static_cast<int>(sibling_angles.size()), 6);
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GE(frontier, 1);
+  EXPECT_LE(frontier, 3);
+}
+
+TEST(MctsPlanner, PeerReplayAndPpiSteerAwayFromPeers) {
+  // The robot sits at the centre of an empty, unknown world; a peer plans to sweep the east.
+  std::vector<Eigen::Vector2d> east;
+  for (double y = 5; y <= 45; y += 5) east.push_back({y < 25 ? 32.0 : 38.0, y});
+  east.push_back({44, 45});
+  struct Variant {
+    PeerPlanUse use;
+    bool ppi;
+  };
+  std::vector<int> west;
+  for (const Variant& v : {Variant{PeerPlanUse::kNone, false}, Variant{PeerPlanUse::kFreshest, false},
+                           Variant{PeerPlanUse::kSampleBuffer, false}, Variant{PeerPlanUse::kNone, true}}) {
+    west.push_back(0);
+    for (uint64_t seed = 1; seed <= 10; ++seed) {
+      Fixture f(/*blocks=*/false);
+      f.rng = Rng(seed);
+      f.plans = {Plan(3, 9.5, east)};
+      PpiParams ppi;
+      ppi.enabled = v.ppi;
+      MctsPlanner p(Params(), ppi, v.use, f.robot, 0);
+      p.Think(f.Context(), 400);
+      const Decision d = p.Decide(f.Context());
+      ASSERT_TRUE(d.has_goal);
+      west.back() += d.goal.x() < f.position.x() - 1.0;
+      const auto diag = p.Diagnostics();
+      if (v.ppi) {
+        EXPECT_GT(diag.at("ppi_exposure_sum"), 0.0);
+        EXPECT_GT(diag.at("ppi_nonzero_rollouts"), 0.0);
+        EXPECT_EQ(diag.at("ppi_rollouts") + diag.at("failed_iterations"), diag.at("iterations"));
+      } else {
+        EXPECT_EQ(diag.at("ppi_rollouts"), 0.0);
+      }
+      EXPECT_EQ(diag.at("fresh_peer_plans_sum"), diag.at("iterations"));
+    }
+  }
+  EXPECT_LE(west[0], 7) << "without peer plans the choice is not biased west";
+  EXPECT_GE(west[1], 9) << "freshest-plan replay";
+  EXPECT_GE(west[2], 9) << "buffer-sampling replay";
+  EXPECT_GE(west[3], 9) << "PPI penalty alone";
+}
+
+TEST(MctsPlanner, StalePeerPlansAreNotFreshAndOwnPlansIgnored) {
+  Fixture f;
+  f.plans = {Plan(1, 1.0, {{30, 30}}), Plan(0, 10.0, {{30, 30}}), Plan(2, 9.0, {{5, 5}})};
+  MctsPlanner p(Params(), PpiParams{}, PeerPlanUse::kFreshest, f.robot, 0, "dmce+mh");
+  p.Think(f.Context(), 10);
+  EXPECT_EQ(p.Diagnostics().at("fresh_peer_plans_sum"), 10.0);  // only robot 2's plan is a fresh peer plan
+}
+
+TEST(MctsPlanner, FallsBackToTheNearestFrontierWithoutGain) {
+  Fixture f;
+  // Everything known except an unknown pocket in the far corner, behind walls MCTS cannot see past.
+  for (int i = 0; i < f.belief.size(); ++i) f.belief.Set(i, f.truth.at(i));
+  const GridGeometry& g = f.belief.geometry();
+  for (int y = 90; y < 98; ++y)
+    for (int x = 90; x < 98; ++x) f.belief.Set(g.Index(x, y), Cell::kUnknown);
+  f.inflated = InflateObstacles(f.belief, f.robot.inflation_radius_m());
+  MctsParams params = Params();
+  params.frontier_actions = 0;  // only displacements, which gain nothing near the start
+  MctsPlanner p(params, PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
+  const Decision d = p.Decide(f.Context());
+  ASSERT_TRUE(d.has_goal);
+  EXPECT_EQ(p.Diagnostics().at("fallbacks"), 1.0);
+  const Eigen::Vector2i c = g.WorldToCell(d.goal);
+  EXPECT_GE(c.x(), 89);
+  EXPECT_GE(c.y(), 89);
+  EXPECT_EQ(d.plan.size(), 2u);
+  // Nothing left to explore at all: no goal.
+  for (int i = 0; i < f.belief.size(); ++i) f.belief.Set(i, f.truth.at(i));
+  EXPECT_FALSE(p.Decide(f.Context()).has_goal);
+}
+
+TEST(MctsPlanner, BoxedInIterationsFailAndBackUpMinusOne) {
+  Fixture f;
+  const GridGeometry& g = f.belief.geometry();
+  const Eigen::Vector2i c = g.WorldToCell(f.position);
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx)
+      if (std::max(std::abs(dx), std::abs(dy)) == 2) f.belief.Set(g.Index(c.x() + dx, c.y() + dy), Cell::kOccupied);
+  MctsParams params = Params();
+  params.frontier_actions = 0;
+  MctsPlanner p(params, PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
+  p.Think(f.Context(), 20);
+  EXPECT_EQ(p.Diagnostics().at("failed_iterations"), 20.0);
+  EXPECT_LT(p.root()->Mean(), -0.99);
+}
+
+TEST(MctsPlanner, FactoryBuildsTheDmceFamily) {
+  MethodParams params;
+  RobotParams robot;
+  for (const char* m : {"mcts", "dmce", "dmce-global", "dmce+ppi", "dmce+mh", "dmce+ppi+mh"}) {
+    auto planner = MakePlanner(m, params, robot, 1);
+    auto* mcts = dynamic_cast<MctsPlanner*>(planner.get());
+    ASSERT_NE(mcts, nullptr) << m;
+    EXPECT_EQ(planner->name(), m);
+    const std::string name = m;
+    EXPECT_EQ(mcts->ppi_params().enabled, name.find("ppi") != std::string::npos) << m;
+    const PeerPlanUse want = name == "mcts" ? PeerPlanUse::kNone
+                             : (name == "dmce" || name == "dmce-global") ? PeerPlanUse::kSampleBuffer
+                                                                         : PeerPlanUse::kFreshest;
+    EXPECT_EQ(mcts->peer_plan_use(), want) << m;
+  }
+  params.mcts.gamma = 1.5;
+  EXPECT_THROW(MakePlanner("dmce", params, robot, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dexplore

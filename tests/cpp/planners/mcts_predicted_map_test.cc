@@ -1,0 +1,141 @@
+#include "dexplore/planners/predicted_map.h"
+
+#include <gtest/gtest.h>
+
+#include "dexplore/common/rng.h"
+
+namespace dexplore {
+namespace {
+
+GridGeometry Geometry(int w = 80, int h = 60, double res = 0.5) {
+  GridGeometry g;
+  g.width = w;
+  g.height = h;
+  g.resolution = res;
+  g.origin = {-3.0, 2.0};
+  return g;
+}
+
+std::vector<int> KnownCells(const PredictedMap& m) {
+  std::vector<int> out;
+  for (int i = 0; i < m.geometry().size(); ++i)
+    if (m.IsKnown(i)) out.push_back(i);
+  return out;
+}
+
+TEST(PredictedMap, OptimisticScanReachesUnknownWithinRange) {
+  const GridGeometry g = Geometry();
+  OccupancyGrid belief(g);
+  PredictedMap map(g, 90, 8.0);
+  map.Reset(belief);
+  map.BeginRollout();
+  const Eigen::Vector2d p = g.CellCenter(40, 30);
+  const int gained = map.Sense(p);
+  EXPECT_EQ(gained, static_cast<int>(KnownCells(map).size()));
+  EXPECT_LT(map.trie_size(), map.ray_cells());  // shared prefixes
+  for (int i = 0; i < g.size(); ++i) {
+    const double d = (g.CellCenter(i) - p).norm();
+    if (map.IsKnown(i)) {
+      EXPECT_LE(d, 8.0 + g.resolution) << i;
+    }
+    if (d <= 3.0) {
+      EXPECT_TRUE(map.IsKnown(i)) << i;  // beams 4 deg apart leave no gap this close
+    }
+  }
+  EXPECT_GT(gained, 500);
+  EXPECT_EQ(map.Sense(p), 0);  // already predicted in this rollout
+  map.BeginRollout();          // the overlay is gone
+  EXPECT_EQ(map.Sense(p), gained);
+}
+
+TEST(PredictedMap, BeamsStopAtKnownOccupiedCellsAndBaseIsKept) {
+  const GridGeometry g = Geometry();
+  OccupancyGrid belief(g);
+  for (int y = 0; y < g.height; ++y) belief.Set(g.Index(46, y), Cell::kOccupied);  // a wall 3 m east
+  for (int x = 30; x < 40; ++x) belief.Set(g.Index(x, 30), Cell::kFree);
+  PredictedMap map(g, 90, 8.0);
+  map.Reset(belief);
+  map.BeginRollout();
+  const int gained = map.Sense(g.CellCenter(40, 30));
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 47; x < g.width; ++x) EXPECT_FALSE(map.IsKnown(g.Index(x, y))) << x << "," << y;
+    EXPECT_TRUE(map.IsOccupied(g.Index(46, y)));
+  }
+  // Cells known in the base are not counted as gain.
+  EXPECT_EQ(gained + 10 + g.height, static_cast<int>(KnownCells(map).size()));
+  // A sensor on an occupied cell, or off the map, sees nothing.
+  EXPECT_EQ(map.Sense(g.CellCenter(46, 10)), 0);
+  EXPECT_EQ(map.Sense({-100.0, 0.0}), 0);
+}
+
+TEST(PredictedMap, NearTheBorderNothingLeaksOut) {
+  const GridGeometry g = Geometry(30, 20);
+  OccupancyGrid belief(g);
+  PredictedMap map(g, 90, 8.0);
+  map.Reset(belief);
+  map.BeginRollout();
+  const int corner = map.Sense(g.CellCenter(0, 0));
+  EXPECT_GT(corner, 50);
+  EXPECT_EQ(corner, static_cast<int>(KnownCells(map).size()));
+  map.BeginRollout();
+  EXPECT_GT(map.Sense(g.CellCenter(15, 10)), corner);
+}
+
+// Property: the cached form of a replay (Reach lists, then MarkKnown) leaves
+// exactly the prediction that Sense at the same positions leaves.
+TEST(PredictedMap, ReachListsEqualSensing) {
+  const GridGeometry g = Geometry();
+  Rng rng(9);
+  for (int trial = 0; trial < 20; ++trial) {
+    OccupancyGrid belief(g);
+    for (int i = 0; i < g.size(); ++i) {
+      const double u = rng.Uniform();
+      if (u < 0.08) belief.Set(i, Cell::kOccupied);
+      else if (u < 0.4) belief.Set(i, Cell::kFree);
+    }
+    PredictedMap map(g, 90, 8.0);
+    map.Reset(belief);
+    std::vector<Eigen::Vector2d> positions;
+    for (int k = 0; k < 6; ++k) positions.push_back({rng.Uniform(-4.0, 40.0), rng.Uniform(1.0, 33.0)});
+    map.BeginRollout();
+    int sensed = 0;
+    for (const auto& p : positions) sensed += map.Sense(p);
+    const std::vector<int> by_sense = KnownCells(map);
+    map.BeginRollout();
+    map.BeginReach();
+    std::vector<int32_t> cells;
+    for (const auto& p : positions) map.Reach(p, &cells);
+    EXPECT_EQ(static_cast<int>(cells.size()), sensed);
+    map.MarkKnown(cells);
+    EXPECT_EQ(KnownCells(map), by_sense);
+    // Own sensing after a replay only counts what the replay left unknown.
+    const int after = map.Sense(positions[0]);
+    EXPECT_EQ(after, 0);
+  }
+}
+
+TEST(PredictedMap, ResetReportsNewlyOccupiedCellsAndEpochsWrap) {
+  const GridGeometry g = Geometry(20, 20);
+  OccupancyGrid belief(g);
+  belief.Set(5, Cell::kOccupied);
+  PredictedMap map(g, 36, 3.0);
+  map.Reset(belief);
+  EXPECT_EQ(map.newly_occupied(), std::vector<int32_t>{5});
+  belief.Set(7, Cell::kFree);
+  map.Reset(belief);
+  EXPECT_TRUE(map.newly_occupied().empty());
+  belief.Set(7, Cell::kOccupied);
+  belief.Set(300, Cell::kOccupied);
+  map.Reset(belief);
+  EXPECT_EQ(map.newly_occupied(), (std::vector<int32_t>{7, 300}));
+
+  map.BeginRollout();
+  const int first = map.Sense(g.CellCenter(10, 10));
+  for (int i = 0; i < 70000; ++i) map.BeginRollout();  // past the 16-bit stamp range
+  EXPECT_EQ(map.Sense(g.CellCenter(10, 10)), first);
+  EXPECT_THROW(PredictedMap(g, 0, 3.0), std::invalid_argument);
+  EXPECT_THROW(map.Reset(OccupancyGrid(Geometry(21, 20))), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dexplore
