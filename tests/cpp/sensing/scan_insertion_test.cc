@@ -1,0 +1,150 @@
+#include "dexplore/sensing/scan_insertion.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "dexplore/common/rng.h"
+#include "dexplore/sensing/lidar.h"
+
+namespace dexplore {
+namespace {
+
+GridGeometry Geometry(int w, int h, double res) {
+  GridGeometry g;
+  g.width = w;
+  g.height = h;
+  g.resolution = res;
+  g.origin = Eigen::Vector2d(-3.0, 2.0);
+  return g;
+}
+
+OccupancyGrid RandomTruth(Rng& rng, double density) {
+  OccupancyGrid truth(Geometry(60, 50, 0.5), Cell::kFree);
+  for (int i = 0; i < truth.size(); ++i)
+    if (rng.Uniform() < density) truth.Set(i, Cell::kOccupied);
+  return truth;
+}
+
+TEST(ScanInsertion, SingleBeamFreesUpToTheHitAndMarksTheHitCell) {
+  OccupancyGrid belief(Geometry(20, 5, 1.0));
+  const float range = 4.5f;
+  RangeScan scan;
+  scan.origin = belief.geometry().CellCenter(2, 2);  // x = -0.5
+  scan.range_max = 8.0;
+  scan.ranges = &range;
+  scan.num_ranges = 1;
+  const ScanInsertStats stats = InsertScan(scan, &belief);
+  EXPECT_EQ(stats.beams_used, 1);
+  // Cells 2..6 along the row are crossed before 4.5 m; the end point lies in cell 7.
+  for (int ix = 2; ix <= 6; ++ix) EXPECT_EQ(belief.at(ix, 2), Cell::kFree) << ix;
+  EXPECT_EQ(belief.at(7, 2), Cell::kOccupied);
+  EXPECT_EQ(belief.at(8, 2), Cell::kUnknown);
+  EXPECT_EQ(belief.at(1, 2), Cell::kUnknown);
+  EXPECT_EQ(stats.newly_known, 6);
+}
+
+TEST(ScanInsertion, InvalidAndNoReturnReadings) {
+  OccupancyGrid belief(Geometry(30, 5, 1.0));
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float ranges[4] = {inf, nan, 0.05f, -1.0f};
+  RangeScan scan;
+  scan.origin = belief.geometry().CellCenter(2, 2);
+  scan.angle_increment = 0.0;  // every beam along +x
+  scan.range_min = 0.1;
+  scan.range_max = 6.0;
+  scan.ranges = ranges;
+  scan.num_ranges = 4;
+  const ScanInsertStats stats = InsertScan(scan, &belief);
+  EXPECT_EQ(stats.beams_used, 1);
+  EXPECT_EQ(stats.beams_skipped, 3);
+  for (int ix = 2; ix <= 8; ++ix) EXPECT_EQ(belief.at(ix, 2), Cell::kFree) << ix;  // up to 6 m from the centre
+  EXPECT_EQ(belief.at(9, 2), Cell::kUnknown);
+  EXPECT_EQ(belief.known_count(), 7);
+}
+
+TEST(ScanInsertion, SensorOutsideTheGridOrNonFiniteObservesNothing) {
+  OccupancyGrid belief(Geometry(10, 10, 1.0));
+  const float range = 3.0f;
+  RangeScan scan;
+  scan.origin = Eigen::Vector2d(-100.0, 0.0);
+  scan.ranges = &range;
+  scan.num_ranges = 1;
+  EXPECT_EQ(InsertScan(scan, &belief).beams_skipped, 1);
+  scan.origin = belief.geometry().CellCenter(5, 5);
+  scan.yaw = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(InsertScan(scan, &belief).beams_skipped, 1);
+  EXPECT_EQ(belief.known_count(), 0);
+  EXPECT_THROW(InsertScan(scan, nullptr), std::invalid_argument);
+  scan.ranges = nullptr;
+  EXPECT_THROW(InsertScan(scan, &belief), std::invalid_argument);
+}
+
+TEST(ScanInsertion, NeverContradictsTheTruthAndMatchesLidarScan) {
+  // Ranges from Lidar::Ranges (measured from the sensor cell's centre) inserted
+  // from that centre: every cell marked is marked truthfully, and almost every
+  // cell Lidar::Scan observes is observed with the same state.
+  Rng rng(42);
+  int64_t compared = 0, agreed = 0, extra = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const OccupancyGrid truth = RandomTruth(rng, trial % 3 == 0 ? 0.02 : 0.1);
+    const GridGeometry& g = truth.geometry();
+    int cell;
+    do cell = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(truth.size())));
+    while (truth.IsOccupied(cell));
+    const Eigen::Vector2d centre = g.CellCenter(cell);
+    const Lidar lidar(LidarParams{360, 8.0}, g);
+    std::vector<double> ranges;
+    lidar.Ranges(truth, centre, &ranges);
+    std::vector<float> rf(ranges.begin(), ranges.end());
+    RangeScan scan;
+    scan.origin = centre;
+    scan.angle_increment = 2.0 * M_PI / 360.0;
+    scan.range_max = 8.0;
+    scan.ranges = rf.data();
+    scan.num_ranges = rf.size();
+    OccupancyGrid inserted(g), reference(g);
+    std::vector<int32_t> changed;
+    const ScanInsertStats stats = InsertScan(scan, &inserted, &changed);
+    lidar.Scan(truth, centre, &reference);
+    EXPECT_EQ(stats.newly_known, inserted.known_count());
+    EXPECT_EQ(static_cast<int64_t>(changed.size()), stats.changed);
+    for (int i = 0; i < truth.size(); ++i) {
+      if (inserted.IsKnown(i)) {
+        ASSERT_EQ(inserted.at(i), truth.at(i)) << "trial " << trial << " cell " << i;
+        if (!reference.IsKnown(i)) ++extra;
+      }
+      if (reference.IsKnown(i)) {
+        ++compared;
+        agreed += inserted.at(i) == reference.at(i);
+      }
+    }
+  }
+  EXPECT_GT(compared, 10000);
+  EXPECT_GE(static_cast<double>(agreed), 0.999 * static_cast<double>(compared));
+  EXPECT_LE(static_cast<double>(extra), 0.001 * static_cast<double>(compared));
+}
+
+TEST(ScanInsertion, ObservationsAreConservative) {
+  OccupancyGrid belief(Geometry(20, 5, 1.0));
+  const float near = 2.2f, far = 8.0f;
+  RangeScan scan;
+  scan.origin = belief.geometry().CellCenter(2, 2);
+  scan.range_max = 10.0;
+  scan.num_ranges = 1;
+  scan.ranges = &near;
+  InsertScan(scan, &belief);
+  ASSERT_EQ(belief.at(4, 2), Cell::kOccupied);
+  scan.ranges = &far;  // a later beam through the same cell does not clear it
+  std::vector<int32_t> changed;
+  const ScanInsertStats stats = InsertScan(scan, &belief, &changed);
+  EXPECT_EQ(belief.at(4, 2), Cell::kOccupied);
+  EXPECT_EQ(belief.at(10, 2), Cell::kOccupied);
+  EXPECT_EQ(stats.changed, static_cast<int64_t>(changed.size()));
+  for (int32_t c : changed) EXPECT_NE(c, belief.geometry().Index(4, 2));
+}
+
+}  // namespace
+}  // namespace dexplore
