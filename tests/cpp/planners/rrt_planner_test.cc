@@ -82,6 +82,22 @@ TEST(CheckSegment, FreeBlockedUnknown) {
   EXPECT_EQ(CheckSegment(grid, {0.5, 0.5}, {-1.0, 0.5}), SegmentResult::kBlocked) << "leaving the map is blocked";
 }
 
+TEST(CheckSegment, NeverSlipsBetweenTwoOccupiedCorners) {
+  // The unknown cell (1, 1) touches the free cell (0, 0) only at a corner
+  // between two occupied cells, like the inside of a thicket.
+  const OccupancyGrid grid = FromAscii({"#?", ".#"}, 0.5);
+  for (const double tilt : {0.0, 0.01, -0.01, 0.1, -0.1}) {
+    const Eigen::Vector2d from(0.25, 0.25), to(0.75 + tilt, 0.75 - tilt);
+    EXPECT_EQ(CheckSegment(grid, from, to), SegmentResult::kBlocked) << tilt;
+  }
+  // Through a corner beside a free cell: the unknown is reached.
+  const OccupancyGrid open = FromAscii({".?", ".#"}, 0.5);
+  Eigen::Vector2d hit;
+  EXPECT_EQ(CheckSegment(open, {0.25, 0.25}, {0.75, 0.75}, &hit), SegmentResult::kBlocked) << "one side occupied";
+  EXPECT_EQ(CheckSegment(open, {0.25, 0.25}, {0.6, 0.9}, &hit), SegmentResult::kUnknown);
+  EXPECT_EQ(open.geometry().WorldToCell(hit), Eigen::Vector2i(1, 1));
+}
+
 TEST(RrtTree, NearestMatchesBruteForce) {
   GridGeometry g;
   g.width = g.height = 60;

@@ -20,9 +20,14 @@ enum class SegmentResult : uint8_t {
   kUnknown,  ///< an unknown cell before any occupied one
 };
 
-/// Walks the segment a -> b (metres) in steps of 0.2 x resolution, as the
-/// reference implementation does. On kUnknown, `first_unknown` (if given)
-/// receives the first sample point that lies in an unknown cell.
+/// Walks every cell the segment a -> b (metres) crosses, in order (exact
+/// traversal; a segment through a cell corner also crosses both side cells,
+/// so it never slips between two occupied cells). The reference
+/// implementation samples every 0.2 x resolution, which at 0.5 m cells can
+/// skip a corner into an obstacle's unobservable inside. The start cell is
+/// not checked; an end outside the grid is kBlocked. On kUnknown,
+/// `first_unknown` (if given) receives the point where the segment enters
+/// the first unknown cell (nudged just inside it).
 SegmentResult CheckSegment(const OccupancyGrid& belief, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                            Eigen::Vector2d* first_unknown = nullptr);
 
