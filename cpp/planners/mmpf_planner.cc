@@ -169,8 +169,8 @@ int MmpfField::Descend(int start, int max_steps, int* steps_taken) {
   return cell;
 }
 
-MmpfPlanner::MmpfPlanner(const MmpfParams& params, const RobotParams& robot)
-    : params_(params), robot_(robot), field_(params) {
+MmpfPlanner::MmpfPlanner(const MmpfParams& params, const RobotParams& /*robot*/)
+    : params_(params), field_(params) {
   params_.Validate();
 }
 

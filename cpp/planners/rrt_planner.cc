@@ -161,7 +161,7 @@ int ChooseByRevenue(const std::vector<RrtCandidate>& candidates, const RrtParams
   return best;
 }
 
-RrtPlanner::RrtPlanner(const RrtParams& params, const RobotParams& robot) : params_(params), robot_(robot) {
+RrtPlanner::RrtPlanner(const RrtParams& params, const RobotParams& /*robot*/) : params_(params) {
   params_.Validate();
 }
 

@@ -104,6 +104,7 @@ class MmpfField {
 /// The `mmpf` method for one robot.
 class MmpfPlanner final : public Planner {
  public:
+  /// `robot` is accepted for the factory signature; the world handles motion.
   /// @throws std::invalid_argument if params are invalid.
   MmpfPlanner(const MmpfParams& params, const RobotParams& robot);
   std::string name() const override { return "mmpf"; }
@@ -128,7 +129,6 @@ class MmpfPlanner final : public Planner {
   Decision Goal(const PlannerContext& ctx, const GridGeometry& g, int cell);
 
   MmpfParams params_;
-  RobotParams robot_;
   MmpfField field_;
   PathPlanner paths_;
   std::vector<float> dist_;

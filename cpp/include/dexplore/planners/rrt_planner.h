@@ -77,6 +77,7 @@ int ChooseByRevenue(const std::vector<RrtCandidate>& candidates, const RrtParams
 /// The `rrt` method for one robot.
 class RrtPlanner final : public Planner {
  public:
+  /// `robot` is accepted for the factory signature; the world handles motion.
   /// @throws std::invalid_argument if params are invalid.
   RrtPlanner(const RrtParams& params, const RobotParams& robot);
   std::string name() const override { return "rrt"; }
@@ -111,7 +112,6 @@ class RrtPlanner final : public Planner {
   double CostTo(const Eigen::Vector2d& p, const GridGeometry& g, int* cell) const;
 
   RrtParams params_;
-  RobotParams robot_;
   std::optional<RrtTree> local_, global_;  ///< built on first use, for the belief's geometry
   std::vector<Eigen::Vector2d> raw_, points_;
   std::vector<uint8_t> given_up_;        ///< cells whose points the robot reached without resolving them
