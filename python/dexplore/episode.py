@@ -172,6 +172,8 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         "plans_rejected": int(raw["plans_rejected"]),
     }
     metrics.update(planner_diagnostics(raw))
+    # Every planner counter, summed over robots (method-specific, e.g. rrt_*, mmpf_*).
+    metrics["planner_counters"] = {k[len("diag_"):]: v for k, v in sorted(raw.items()) if k.startswith("diag_")}
     metrics["world_source"] = world.source
     metrics["config"] = config.to_dict()
     metrics["version"] = _core.__version__
