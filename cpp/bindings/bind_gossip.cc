@@ -1,5 +1,219 @@
+// Plan gossip: the LCM plan codec, plan stores, relay policies (with a
+// trampoline so Python can implement RelayPolicy) and the PlanGossip layer.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+#include <pybind11/trampoline_self_life_support.h>
+
 #include "bindings.h"
+#include "dexplore/gossip/comms_factory.h"
+#include "dexplore/gossip/plan_codec.h"
+#include "dexplore/gossip/plan_gossip.h"
+#include "dexplore/gossip/relay_policy.h"
+#include "dexplore/world/episode.h"
 
 namespace dexplore::bindings {
-void BindGossip(py::module_& /*m*/) {}
+
+namespace {
+
+// Lets a Python subclass of RelayPolicy implement select(ctx) (and name()).
+// select may return a RelayChoice, or an iterable of indices into
+// ctx.stored (the own plan is then sent if there is one).
+class PyRelayPolicy : public RelayPolicy, public py::trampoline_self_life_support {
+ public:
+  std::string name() const override {
+    py::gil_scoped_acquire gil;
+    if (py::function f = py::get_override(static_cast<const RelayPolicy*>(this), "name")) return py::str(f());
+    return "python";
+  }
+  RelayChoice Select(const RelayContext& ctx) override {
+    py::gil_scoped_acquire gil;
+    py::function f = py::get_override(static_cast<const RelayPolicy*>(this), "select");
+    if (!f) throw std::runtime_error("relay policy: a RelayPolicy subclass must implement select(ctx)");
+    py::object result = f(py::cast(&ctx, py::return_value_policy::reference));
+    if (py::isinstance<RelayChoice>(result)) return result.cast<RelayChoice>();
+    if (result.is_none()) return {ctx.has_own_plan, {}};
+    return {ctx.has_own_plan, result.cast<std::vector<int>>()};
+  }
+};
+
+py::array_t<double> Points(const std::vector<Eigen::Vector2d>& points) {
+  py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
+  auto a = out.mutable_unchecked<2>();
+  for (size_t i = 0; i < points.size(); ++i) {
+    a(static_cast<py::ssize_t>(i), 0) = points[i].x();
+    a(static_cast<py::ssize_t>(i), 1) = points[i].y();
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector2d> FromPoints(py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+  if (a.ndim() != 2 || (a.shape(1) != 2 && a.shape(0) != 0))
+    throw std::invalid_argument("waypoints must be an (n, 2) array of metres");
+  std::vector<Eigen::Vector2d> out;
+  auto r = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(r(i, 0), r(i, 1));
+  return out;
+}
+
+PlanGossip& GossipOf(const Episode& episode) {
+  // The episode owns its comms layer; the binding needs it mutable to install a policy.
+  auto* gossip = dynamic_cast<PlanGossip*>(const_cast<CommsLayer*>(episode.comms()));
+  if (gossip == nullptr)
+    throw std::invalid_argument("this episode's method exchanges no plans (mcts or a baseline); "
+                                "relay policies need one of the dmce methods");
+  return *gossip;
+}
+
+py::dict StatsDict(const PlanGossip& g) {
+  const CommsStats s = g.stats();
+  py::dict d;
+  d["messages_sent"] = s.messages_sent;
+  d["bytes_sent"] = s.bytes_sent;
+  d["accepted_new"] = s.accepted_new;
+  d["accepted_relayed"] = s.accepted_relayed;
+  d["rejected"] = s.rejected;
+  d["publishes"] = g.publishes();
+  py::dict reasons;
+  for (int r = 1; r < kNumPlanRejects; ++r)
+    reasons[PlanRejectName(static_cast<PlanReject>(r))] = g.reject_counts().by_reason[static_cast<size_t>(r)];
+  d["rejected_by_reason"] = reasons;
+  d["relay_policy"] = g.relay_policy().name();
+  return d;
+}
+
+}  // namespace
+
+void BindGossip(py::module_& m) {
+  if (!py::hasattr(m, "PeerPlan")) {
+    py::class_<PeerPlan>(m, "PeerPlan", "a peer's plan as a receiver holds it (decoded from an LCM plan_t)")
+        .def(py::init<>())
+        .def_readwrite("source_id", &PeerPlan::source_id, "robot that generated the plan")
+        .def_readwrite("sender_id", &PeerPlan::sender_id, "robot that transmitted this copy")
+        .def_readwrite("hop_count", &PeerPlan::hop_count, "relays so far (0 = direct from the source)")
+        .def_readwrite("sequence", &PeerPlan::sequence, "source's plan counter")
+        .def_readwrite("generation_time_s", &PeerPlan::generation_time_s, "source's sim time at generation, seconds")
+        .def_readwrite("received_time_s", &PeerPlan::received_time_s, "receiver's sim time at reception, seconds")
+        .def_property(
+            "waypoints", [](const PeerPlan& p) { return Points(p.waypoints); },
+            [](PeerPlan& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) { p.waypoints = FromPoints(a); },
+            "(n, 2) array of waypoints, metres, map frame; row 0 = the source's position")
+        .def("__repr__", [](const PeerPlan& p) {
+          return "PeerPlan(source_id=" + std::to_string(p.source_id) + ", sender_id=" + std::to_string(p.sender_id) +
+                 ", hop_count=" + std::to_string(p.hop_count) + ", sequence=" + std::to_string(p.sequence) +
+                 ", generation_time_s=" + std::to_string(p.generation_time_s) +
+                 ", waypoints=" + std::to_string(p.waypoints.size()) + ")";
+        });
+  }
+
+  m.def("encoded_plan_size", &EncodedPlanSize, py::arg("num_waypoints"),
+        "LCM-encoded size of a plan_t with that many waypoints, bytes (40 + 8 n)");
+  m.def("encode_plan", [](const PeerPlan& plan) {
+          const std::vector<uint8_t> b = EncodePlan(plan);
+          return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+        }, py::arg("plan"), "LCM plan_t bytes of a plan (utime in microseconds, float metres)");
+  m.def("decode_plan", [](const py::bytes& data, int num_robots, double now_s, const GridGeometry* map,
+                          int max_waypoints, int max_hop_count, int transmitter) -> py::tuple {
+          const std::string s = data;
+          PlanLimits limits;
+          limits.num_robots = num_robots;
+          limits.max_waypoints = max_waypoints;
+          limits.max_hop_count = max_hop_count;
+          if (map != nullptr) {
+            limits.check_map = true;
+            limits.map = *map;
+          }
+          PeerPlan plan;
+          const PlanReject r = DecodePlan(reinterpret_cast<const uint8_t*>(s.data()), s.size(), limits, now_s, &plan,
+                                          transmitter);
+          if (r != PlanReject::kNone) return py::make_tuple(PlanRejectName(r), py::none());
+          return py::make_tuple("none", plan);
+        }, py::arg("data"), py::arg("num_robots"), py::arg("now_s"), py::arg("map") = nullptr,
+        py::arg("max_waypoints") = 64, py::arg("max_hop_count") = 64, py::arg("transmitter") = -1,
+        "validate and decode plan_t bytes received at now_s (s): (\"none\", PeerPlan) or (reason, None); never raises");
+  m.def("relay_copy", &RelayCopy, py::arg("plan"), py::arg("relayer"),
+        "the copy `relayer` forwards: same source, sequence and time; hop_count + 1");
+
+  py::class_<RelayContext>(m, "RelayContext", "what a relay policy sees when a robot publishes")
+      .def(py::init<>())
+      .def_readwrite("robot_id", &RelayContext::robot_id, "the publishing robot")
+      .def_readwrite("time_s", &RelayContext::time_s, "sim time, seconds")
+      .def_readwrite("publish_period_s", &RelayContext::publish_period_s, "time since the previous publish, seconds")
+      .def_readwrite("has_own_plan", &RelayContext::has_own_plan, "False before the robot's first decision")
+      .def_readwrite("own_plan", &RelayContext::own_plan, "this publish's own plan (hop_count 0)")
+      .def_readwrite("stored", &RelayContext::stored,
+                     "newest held plan per other source (list of PeerPlan, source order); indices for RelayChoice")
+      .def_readwrite("neighbors", &RelayContext::neighbors, "robots that will receive this publish");
+
+  py::class_<RelayChoice>(m, "RelayChoice", "send_own: send the own plan; relay: indices into RelayContext.stored")
+      .def(py::init([](bool send_own, std::vector<int> relay) { return RelayChoice{send_own, std::move(relay)}; }),
+           py::arg("send_own") = true, py::arg("relay") = std::vector<int>{})
+      .def_readwrite("send_own", &RelayChoice::send_own, "send the own plan")
+      .def_readwrite("relay", &RelayChoice::relay, "indices into RelayContext.stored to forward, in order");
+
+  py::class_<RelayPolicy, PyRelayPolicy, py::smart_holder>(
+      m, "RelayPolicy", "relay policy base class: subclass it and implement select(ctx) (and optionally name())")
+      .def(py::init<>())
+      .def("name", &RelayPolicy::name, "policy name")
+      .def("select", &RelayPolicy::Select, py::arg("ctx"),
+           "RelayChoice (or a list of indices into ctx.stored) for one robot's publish");
+  py::class_<OneHopRelay, RelayPolicy, py::smart_holder>(m, "OneHopRelay", "own plan only (dmce, dmce+ppi)")
+      .def(py::init<>());
+  py::class_<FloodLatestRelay, RelayPolicy, py::smart_holder>(m, "FloodLatestRelay",
+                                                              "own plan and every stored plan (the paper's MH)")
+      .def(py::init<>());
+  py::class_<HopLimitedRelay, RelayPolicy, py::smart_holder>(
+      m, "HopLimitedRelay", "own plan and stored plans with hop_count < hop_limit (at most hop_limit relays)")
+      .def(py::init<int>(), py::arg("hop_limit"))
+      .def_property_readonly("hop_limit", &HopLimitedRelay::hop_limit, "maximum relays of a plan, count");
+  py::class_<ByteBudgetRelay, RelayPolicy, py::smart_holder>(
+      m, "ByteBudgetRelay", "token bucket of bytes_per_s per robot: own plan first, then the freshest stored plans")
+      .def(py::init<double>(), py::arg("bytes_per_s"))
+      .def_property_readonly("bytes_per_s", &ByteBudgetRelay::bytes_per_s, "broadcast budget, bytes per second");
+  m.def("make_relay_policy", [](const std::string& name, int hop_limit, double bytes_per_s) {
+          return std::shared_ptr<RelayPolicy>(MakeRelayPolicy(name, hop_limit, bytes_per_s));
+        }, py::arg("name"), py::arg("hop_limit") = 2, py::arg("bytes_per_s") = 2000.0,
+        "a built-in relay policy by name (hop_limit: relays; bytes_per_s: bytes per second)");
+  m.def("relay_policy_names", &RelayPolicyNames, "names accepted by make_relay_policy");
+
+  py::enum_<StoreMode>(m, "StoreMode", "storage rule of received plans")
+      .value("BUFFER_PER_SOURCE", StoreMode::kBufferPerSource)
+      .value("LATEST_PER_SOURCE", StoreMode::kLatestPerSource);
+
+  py::class_<PlanGossip>(m, "PlanGossip", "in-process plan exchange of the DMCE family (real LCM bytes)")
+      .def(py::init([](const GossipParams& params, StoreMode store, bool global_delivery, int num_robots,
+                       std::shared_ptr<RelayPolicy> relay, const GridGeometry* map) {
+             auto g = std::make_unique<PlanGossip>(params, store, global_delivery, num_robots, std::move(relay));
+             if (map != nullptr) g->SetMapGeometry(*map);
+             return g;
+           }), py::arg("params"), py::arg("store"), py::arg("global_delivery"), py::arg("num_robots"),
+           py::arg("relay") = nullptr, py::arg("map") = nullptr,
+           "params: GossipParams; relay: a RelayPolicy (None: one-hop); map: reject waypoints outside it")
+      .def("exchange", &PlanGossip::Exchange, py::arg("time_s"), py::arg("neighbors"), py::arg("own_plans"),
+           "publish if a period has elapsed: neighbors[i] = robots i hears, own_plans[i] = list of (x, y) metres")
+      .def("plans_for", &PlanGossip::PlansFor, py::arg("robot"), py::arg("time_s"),
+           "the plans robot holds at time_s (s) under the store rule (list of PeerPlan)")
+      .def("receive", [](PlanGossip& g, int receiver, int transmitter, const py::bytes& data, double time_s) {
+             const std::string s = data;
+             return std::string(PlanRejectName(
+                 g.Receive(receiver, transmitter, reinterpret_cast<const uint8_t*>(s.data()), s.size(), time_s)));
+           }, py::arg("receiver"), py::arg("transmitter"), py::arg("data"), py::arg("time_s"),
+           "hand raw bytes to a robot as if transmitter sent them at time_s (s); returns the reject reason or \"none\"")
+      .def("set_relay_policy", &PlanGossip::SetRelayPolicy, py::arg("relay"), "replace the relay policy (None: one-hop)")
+      .def("set_map_geometry", &PlanGossip::SetMapGeometry, py::arg("map"), "reject received waypoints outside map")
+      .def("stats", &StatsDict, "totals: messages, bytes, accepted (new / relayed), rejected by reason")
+      .def_property_readonly("relay_policy_name", [](const PlanGossip& g) { return g.relay_policy().name(); },
+                             "name of the relay policy in use");
+
+  m.def("set_relay_policy", [](const Episode& episode, std::shared_ptr<RelayPolicy> relay) {
+          GossipOf(episode).SetRelayPolicy(std::move(relay));
+        }, py::arg("episode"), py::arg("relay"),
+        "install a relay policy (C++ built-in or Python RelayPolicy subclass) in a DMCE episode's comms layer");
+  m.def("comms_stats", [](const Episode& episode) -> py::object {
+          if (dynamic_cast<const PlanGossip*>(episode.comms()) == nullptr) return py::none();
+          return StatsDict(GossipOf(episode));
+        }, py::arg("episode"), "plan-exchange totals of an episode (None if its method shares no plans)");
+  m.def("method_shares_plans", &MethodSharesPlans, py::arg("method"), "True iff the method exchanges plans");
+}
+
 }  // namespace dexplore::bindings

@@ -18,5 +18,71 @@ void BindPlanners(py::module_& m) {
       .def_readwrite("frontier", &MethodParams::frontier, "frontier baseline");
 
   m.def("method_names", &MethodNames, "every method name accepted by make_episode");
+
+  // --- DMCE family: MctsParams, PpiParams, GossipParams (groups mcts, ppi, gossip) ---
+  py::class_<MctsParams>(m, "MctsParams", "MCTS / DMCE planner (DESIGN.md Appendix A)")
+      .def(py::init<>())
+      .def_readwrite("gamma", &MctsParams::gamma, "discount of the UCT statistics per visit, unitless (0, 1]")
+      .def_readwrite("exploration_c", &MctsParams::exploration_c, "UCB exploration constant c, unitless")
+      .def_readwrite("actions_per_node", &MctsParams::actions_per_node, "displacement actions sampled per node, count")
+      .def_readwrite("action_length_m", &MctsParams::action_length_m,
+                     "displacement length, metres; 0 = 12 belief cells (6 m at 0.5 m, 3 m at 0.25 m)")
+      .def_readwrite("sibling_min_sep_deg", &MctsParams::sibling_min_sep_deg,
+                     "minimum angle between sibling actions, degrees")
+      .def_readwrite("max_turn_deg", &MctsParams::max_turn_deg,
+                     "below the root, actions within +- this of the node's heading, degrees")
+      .def_readwrite("frontier_actions", &MctsParams::frontier_actions,
+                     "root actions to the nearest frontier-cluster centroids, count")
+      .def_readwrite("rollout_depth", &MctsParams::rollout_depth, "random displacements after the new node, count")
+      .def_readwrite("rollout_beams", &MctsParams::rollout_beams, "beams of the simulated rollout sensor, count")
+      .def_readwrite("rollout_range_m", &MctsParams::rollout_range_m,
+                     "simulated sensor range, metres; 0 = the robot's lidar range")
+      .def_readwrite("gain_discount", &MctsParams::gain_discount, "gain discounted by this^t (t in seconds), unitless")
+      .def_readwrite("action_overhead_s", &MctsParams::action_overhead_s,
+                     "action duration = this + distance / speed, seconds")
+      .def_readwrite("min_root_visits", &MctsParams::min_root_visits,
+                     "a decision tops up iterations to this many root visits, count")
+      .def_readwrite("min_gain", &MctsParams::min_gain,
+                     "best-plan gain (known fraction) below this falls back to the nearest frontier")
+      .def_readwrite("max_plan_waypoints", &MctsParams::max_plan_waypoints, "longest shared plan incl. start, count")
+      .def_readwrite("reuse_tolerance_m", &MctsParams::reuse_tolerance_m,
+                     "the tree is reused if the robot is this close to its root, metres")
+      .def_readwrite("peer_fresh_s", &MctsParams::peer_fresh_s,
+                     "peer plans this young count as fresh (freshest-plan replay, diagnostics), seconds")
+      .def_readwrite("sample_attempts", &MctsParams::sample_attempts, "tries per random displacement, count")
+      .def_readwrite("fallback_min_distance_m", &MctsParams::fallback_min_distance_m,
+                     "the fallback frontier is at least this far (path length), metres")
+      .def("validate", &MctsParams::Validate, "raises ValueError naming the first out-of-range field");
+  py::class_<PpiParams>(m, "PpiParams", "Probabilistic Peer Intent field and penalty (DESIGN.md section 2)")
+      .def(py::init<>())
+      .def_readwrite("enabled", &PpiParams::enabled, "apply the penalty (set by the +ppi methods), bool")
+      .def_readwrite("lambda_ppi", &PpiParams::lambda_ppi, "R = IG - lambda_ppi * C, known fraction per unit exposure")
+      .def_readwrite("sigma_m", &PpiParams::sigma_m, "Gaussian width sigma, metres")
+      .def_readwrite("lambda_s", &PpiParams::lambda_s, "future-step decay exp(-lambda_s k), per segment")
+      .def_readwrite("spacing_m", &PpiParams::spacing_m, "interpolation spacing dp along plans, metres")
+      .def_readwrite("fresh_s", &PpiParams::fresh_s, "plans older than this (T_c) are ignored, seconds")
+      .def_readwrite("truncate_sigmas", &PpiParams::truncate_sigmas, "rasterisation cut-off radius, sigmas")
+      .def("validate", &PpiParams::Validate, "raises ValueError naming the first out-of-range field");
+  py::class_<GossipParams>(m, "GossipParams", "plan exchange of the DMCE methods")
+      .def(py::init<>())
+      .def_readwrite("publish_period_s", &GossipParams::publish_period_s, "plan publish period, seconds")
+      .def_readwrite("buffer_per_peer", &GossipParams::buffer_per_peer, "dmce: plans kept per peer, count")
+      .def_readwrite("fresh_s", &GossipParams::fresh_s, "ppi/mh stores drop plans older than this (T_c), seconds")
+      .def_readwrite("relay_policy", &GossipParams::relay_policy,
+                     "\"\" (method default), one-hop, flood-latest, hop-limited or byte-budget")
+      .def_readwrite("hop_limit", &GossipParams::hop_limit, "hop-limited: at most this many relays, count")
+      .def_readwrite("bytes_per_s", &GossipParams::bytes_per_s, "byte-budget: broadcast budget per robot, bytes/s")
+      .def_readwrite("max_waypoints", &GossipParams::max_waypoints, "decoder rejects longer plans, count")
+      .def_readwrite("max_hop_count", &GossipParams::max_hop_count, "decoder rejects larger hop counts, count")
+      .def_readwrite("future_tolerance_s", &GossipParams::future_tolerance_s,
+                     "decoder rejects generation times beyond now + this, seconds")
+      .def("validate", &GossipParams::Validate, "raises ValueError naming the first out-of-range field");
+  auto method_params = py::reinterpret_borrow<py::class_<MethodParams>>(m.attr("MethodParams"));
+  if (!py::hasattr(method_params, "mcts"))
+    method_params.def_readwrite("mcts", &MethodParams::mcts, "MCTS / DMCE planner (MctsParams)");
+  if (!py::hasattr(method_params, "ppi"))
+    method_params.def_readwrite("ppi", &MethodParams::ppi, "PPI penalty (PpiParams; enabled by the method)");
+  if (!py::hasattr(method_params, "gossip"))
+    method_params.def_readwrite("gossip", &MethodParams::gossip, "plan exchange (GossipParams)");
 }
 }  // namespace dexplore::bindings

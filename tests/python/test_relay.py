@@ -1,0 +1,160 @@
+"""Relay policies: Python subclasses and functions drive the C++ plan gossip; built-ins by name."""
+import gc
+
+import numpy as np
+import pytest
+
+import dexplore
+from dexplore import _core, relay
+from dexplore.errors import DexploreError
+
+LINE = [[1], [0, 2], [1, 3], [2]]  # 0 - 1 - 2 - 3
+
+
+def plans(n=4, waypoints=3):
+    return [[(1.0 + i, 1.0 + k) for k in range(waypoints)] for i in range(n)]
+
+
+def gossip(policy, n=4):
+    return _core.PlanGossip(_core.GossipParams(), _core.StoreMode.LATEST_PER_SOURCE, False, n, policy)
+
+
+def run(g, seconds=3.0, neighbors=LINE, n=4):
+    for s in range(int(round(seconds / 0.1))):
+        g.exchange(0.1 * s, neighbors, plans(n))
+    return 0.1 * (int(round(seconds / 0.1)) - 1)
+
+
+def sources_held(g, robot, t):
+    return sorted({p.source_id for p in g.plans_for(robot, t)})
+
+
+class OnlyFromZero(relay.RelayPolicy):
+    """Relays robot 0's plans only, and records every context it saw."""
+
+    def __init__(self):
+        super().__init__()
+        self.calls = []
+
+    def name(self):
+        return "only-from-zero"
+
+    def select(self, ctx):
+        self.calls.append((ctx.robot_id, ctx.time_s, list(ctx.neighbors), [p.source_id for p in ctx.stored]))
+        return [i for i, p in enumerate(ctx.stored) if p.source_id == 0]
+
+
+def test_python_subclass_decides_what_is_relayed():
+    policy = OnlyFromZero()
+    g = gossip(policy)
+    end = run(g)
+    assert sources_held(g, 3, end) == [0, 2]  # 0 arrives through relays, 1 never does
+    held = {p.source_id: p for p in g.plans_for(3, end)}
+    assert held[0].hop_count == 2 and held[0].sender_id == 2
+    stats = g.stats()
+    assert stats["relay_policy"] == "only-from-zero" and g.relay_policy_name == "only-from-zero"
+    assert 0 < stats["accepted_relayed"] < stats["accepted_new"]
+    # Called once per publish (every 0.5 s) for each robot with neighbours, in robot order.
+    assert [c[0] for c in policy.calls[:4]] == [0, 1, 2, 3]
+    assert len(policy.calls) == 4 * stats["publishes"]
+    assert policy.calls[0][2] == [1]
+
+
+def test_function_policy_and_relay_choice():
+    def silent(ctx):
+        return relay.RelayChoice(send_own=False, relay=[])
+
+    g = gossip(relay.as_relay_policy(silent))
+    run(g)
+    assert g.stats()["messages_sent"] == 0
+    assert g.relay_policy_name == "silent"
+
+    g = gossip(relay.FunctionRelay(lambda ctx: None, name="own-only"))
+    end = run(g)
+    assert g.stats()["accepted_relayed"] == 0 and sources_held(g, 3, end) == [2]
+
+
+def test_policy_lifetime_is_held_by_the_comms_layer():
+    g = gossip(OnlyFromZero())  # no Python reference kept
+    gc.collect()
+    end = run(g)
+    assert sources_held(g, 3, end) == [0, 2]
+
+
+def test_policy_errors_surface():
+    class Broken(relay.RelayPolicy):
+        def select(self, ctx):
+            raise KeyError("boom")
+
+    with pytest.raises(KeyError, match="boom"):
+        run(gossip(Broken()))
+    with pytest.raises(RuntimeError, match="indices into ctx.stored"):
+        run(gossip(relay.FunctionRelay(lambda ctx: [99])))
+    with pytest.raises(RuntimeError, match="implement select"):
+        run(gossip(_Bare()))
+
+
+class _Bare(_core.RelayPolicy):
+    pass
+
+
+def test_builtins_by_name_and_their_behaviour():
+    assert isinstance(relay.as_relay_policy("one-hop"), relay.OneHopRelay)
+    assert relay.as_relay_policy("hop-limited:3").hop_limit == 3
+    assert relay.as_relay_policy("hop-limited", hop_limit=1).hop_limit == 1
+    assert relay.as_relay_policy("byte-budget:1500").bytes_per_s == 1500.0
+    assert relay.as_relay_policy("byte-budget").bytes_per_s == _core.GossipParams().bytes_per_s
+    for bad in ("gossip-all", "hop-limited:x", "one-hop:2", 42):
+        with pytest.raises(DexploreError):
+            relay.as_relay_policy(bad)
+    with pytest.raises(DexploreError):
+        relay.hop_limited(-1)
+
+    held = {}
+    for spec in ("one-hop", "hop-limited:1", "flood-latest"):
+        g = gossip(relay.as_relay_policy(spec))
+        end = run(g)
+        held[spec] = sources_held(g, 3, end)
+    assert held == {"one-hop": [2], "hop-limited:1": [1, 2], "flood-latest": [0, 1, 2]}
+
+    cheap, rich = gossip(relay.byte_budget(150.0)), gossip(relay.flood_latest())
+    run(cheap, 10.0), run(rich, 10.0)
+    assert cheap.stats()["bytes_sent"] < rich.stats()["bytes_sent"]
+
+
+def test_plan_bytes_are_real_lcm():
+    from dexplore.msgs.dexplore_msgs import plan_t
+
+    p = relay.PeerPlan()
+    p.source_id = p.sender_id = 2
+    p.sequence = 7
+    p.generation_time_s = 1.5
+    p.waypoints = np.array([[1.0, 2.0], [3.5, 4.0]])
+    data = _core.encode_plan(p)
+    assert len(data) == relay.encoded_plan_size(2) == 56
+    msg = plan_t.decode(data)
+    assert (msg.utime, msg.source_id, msg.num_waypoints, list(msg.x)) == (1500000, 2, 2, [1.0, 3.5])
+    reason, back = _core.decode_plan(data, num_robots=4, now_s=2.0)
+    assert reason == "none" and np.array_equal(back.waypoints, p.waypoints)
+    assert _core.decode_plan(data, num_robots=2, now_s=2.0) == ("bad_id", None)
+    assert _core.decode_plan(data, num_robots=4, now_s=1.0) == ("from_future", None)
+    assert _core.decode_plan(data[:-1], num_robots=4, now_s=2.0) == ("malformed", None)
+
+
+def test_installed_into_an_episode_through_the_config():
+    policy = OnlyFromZero()
+    cfg = dexplore.EpisodeConfig(env="forest", robots=3, method="dmce+mh", seed=1, duration_s=15.0,
+                                 relay_policy=policy)
+    result = dexplore.run_episode(cfg)
+    assert policy.calls, "the episode never asked the Python policy"
+    assert {c[0] for c in policy.calls} <= {0, 1, 2}
+    assert result.metrics["payload_kBps"] > 0
+    assert result.metrics["config"]["relay_policy"] == "<python:OnlyFromZero>"
+
+    episode, _ = dexplore.build_episode(dexplore.EpisodeConfig(env="forest", robots=3, method="dmce+mh",
+                                                               seed=1, duration_s=5.0, relay_policy="hop-limited:1"))
+    episode.run_until(2.0)
+    assert relay.comms_stats(episode)["relay_policy"] == "hop-limited"
+    with pytest.raises(DexploreError, match="exchanges no plans"):
+        dexplore.build_episode(dexplore.EpisodeConfig(env="forest", robots=3, method="mcts", seed=1,
+                                                      duration_s=5.0, relay_policy="flood-latest"))
