@@ -36,7 +36,8 @@ add_custom_target(dexplore_msgs_generate ALL DEPENDS ${_cpp_headers} ${_py_files
 add_library(dexplore_msgs INTERFACE)
 add_library(dexplore::msgs ALIAS dexplore_msgs)
 add_dependencies(dexplore_msgs dexplore_msgs_generate)
-target_include_directories(dexplore_msgs INTERFACE $<BUILD_INTERFACE:${_cpp_out}>)
+# SYSTEM: generated code (e.g. string sizes) is not held to -Wconversion.
+target_include_directories(dexplore_msgs SYSTEM INTERFACE $<BUILD_INTERFACE:${_cpp_out}>)
 target_link_libraries(dexplore_msgs INTERFACE lcm-coretypes)
 
 set(DEXPLORE_LCM_FILES ${_lcm_files} PARENT_SCOPE)

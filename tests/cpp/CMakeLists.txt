@@ -10,6 +10,9 @@ foreach(area IN LISTS _areas)
   if(NOT _tests)
     continue()
   endif()
+  if(area STREQUAL "daemon" AND NOT TARGET dexplore::daemon)  # needs -DDEXPLORE_BUILD_DAEMON=ON
+    continue()
+  endif()
   add_executable(dexplore_${area}_test ${_tests})
   # Link only the library under test (and what it needs), so one area's
   # tests build while another area is being changed.

@@ -1,0 +1,15 @@
+# The onboard daemon. dexplore::daemon is its transport-agnostic logic (no
+# liblcm: tests drive it through an in-memory bus); only the dexplored
+# executable links liblcm.
+dexplore_add_library(daemon
+  SOURCES channels.cc daemon_config.cc messages.cc robot_node.cc transport.cc
+  DEPS dexplore::planners dexplore::gossip dexplore::sensing dexplore::navigation dexplore::msgs)
+
+add_executable(dexplored dexplored_main.cc)
+target_link_libraries(dexplored PRIVATE dexplore::daemon lcm)
+dexplore_set_flags(dexplored)
+# Installed next to the Python package (dexplore/bin/dexplored); liblcm comes
+# from the lcm wheel in the same site-packages (site-packages/lib).
+set(DEXPLORE_DAEMON_INSTALL_DIR "dexplore/bin" CACHE STRING "install directory of dexplored")
+set_target_properties(dexplored PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib")
+install(TARGETS dexplored RUNTIME DESTINATION "${DEXPLORE_DAEMON_INSTALL_DIR}")

@@ -1,0 +1,172 @@
+// dexplored: one robot's exploration planner on LCM. See RobotNode for the
+// logic and channels.h for the channels; `dexplored --help` for usage.
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <lcm/lcm-cpp.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dexplore/daemon/daemon_config.h"
+#include "dexplore/daemon/robot_node.h"
+#include "dexplore/planners/planner_factory.h"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
+class LcmTransport final : public dexplore::Transport {
+ public:
+  explicit LcmTransport(lcm::LCM* lcm) : lcm_(lcm) {}
+  using Transport::Publish;
+  void Publish(const std::string& channel, const uint8_t* data, size_t size) override {
+    if (lcm_->publish(channel, data, static_cast<unsigned int>(size)) != 0)
+      std::cerr << "dexplored: publishing on " << channel << " failed" << std::endl;
+  }
+
+ private:
+  lcm::LCM* lcm_;
+};
+
+struct Handler {
+  dexplore::RobotNode* node;
+  void Handle(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    node->OnMessage(channel, static_cast<const uint8_t*>(rbuf->data), rbuf->data_size);
+  }
+};
+
+const char* kUsage = R"(usage: dexplored [--config FILE] [--set KEY=VALUE]... [options]
+
+One robot's exploration daemon: subscribes to its pose and scans (or a
+ready-made map) and to its peers' plans, map tiles and beacons on LCM; plans
+with the chosen method; publishes a navigation goal, its plan, map tiles, a
+beacon and a status heartbeat. Stops cleanly on SIGINT / SIGTERM.
+
+options:
+  --config FILE        key = value file ([group] headers allowed); flags override it
+  --set KEY=VALUE      set one key, e.g. --set mcts.min_root_visits=48 (repeatable)
+  --robot-id N         this robot's index in the team            (key robot_id)
+  --num-robots N       team size                                 (key num_robots)
+  --method NAME        exploration method, see --list-methods    (key method)
+  --lcm-url URL        LCM provider, e.g. udpm://239.255.76.67:7667?ttl=1 (key lcm_url)
+  --verbose            log decisions (twice: more)
+  --print-config       print the effective configuration and exit
+  --list-keys          print every configuration key and exit
+  --list-methods       print the method names and exit
+  -h, --help           this help
+
+Required: map.width, map.height (cells), map.resolution (m), map.origin_x/y (m):
+the team's shared map grid. Channels (prefix DX, robot i): DX<i>_POSE, DX<i>_SCAN
+in; DX<i>_GOAL, DX<i>_STATUS, DX<i>_TX_PLAN|MAP|BEACON out; peers' messages on
+DX<i>_RX<j>_PLAN|MAP|BEACON (radio = world) or DX<j>_TX_* (radio = direct).
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  dexplore::DaemonConfig config;
+  bool print_config = false;
+  std::vector<std::pair<std::string, std::string>> sets;
+  std::string config_file;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+        return argv[++i];
+      };
+      if (arg == "-h" || arg == "--help") {
+        std::cout << kUsage;
+        return 0;
+      } else if (arg == "--config") {
+        config_file = value();
+      } else if (arg == "--set") {
+        const std::string kv = value();
+        const size_t eq = kv.find('=');
+        if (eq == std::string::npos) throw std::invalid_argument("--set " + kv + ": expected KEY=VALUE");
+        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      } else if (arg == "--robot-id") {
+        sets.emplace_back("robot_id", value());
+      } else if (arg == "--num-robots") {
+        sets.emplace_back("num_robots", value());
+      } else if (arg == "--method") {
+        sets.emplace_back("method", value());
+      } else if (arg == "--lcm-url") {
+        sets.emplace_back("lcm_url", value());
+      } else if (arg == "--verbose" || arg == "-v") {
+        sets.emplace_back("verbose", "__inc__");
+      } else if (arg == "--print-config") {
+        print_config = true;
+      } else if (arg == "--list-keys") {
+        for (const auto& k : dexplore::DaemonConfig::Keys()) std::cout << k << "\n";
+        return 0;
+      } else if (arg == "--list-methods") {
+        for (const auto& m : dexplore::MethodNames()) std::cout << m << "\n";
+        return 0;
+      } else {
+        throw std::invalid_argument("unknown option '" + arg + "'; see dexplored --help");
+      }
+    }
+    if (!config_file.empty()) config.LoadFile(config_file);
+    for (const auto& [key, val] : sets) {
+      if (val == "__inc__") config.verbose += 1;
+      else config.Set(key, val);
+    }
+    config.Validate();
+  } catch (const std::exception& e) {
+    std::cerr << "dexplored: error: " << e.what() << std::endl;
+    return 2;
+  }
+  if (print_config) {
+    std::cout << config.Dump();
+    return 0;
+  }
+
+  lcm::LCM lcm(config.lcm_url);
+  if (!lcm.good()) {
+    std::cerr << "dexplored: error: cannot create LCM for url '" << config.lcm_url
+              << "'; for udpm:// the host needs a multicast route (e.g. ip route add 224.0.0.0/4 dev lo)"
+              << std::endl;
+    return 3;
+  }
+  LcmTransport transport(&lcm);
+  std::unique_ptr<dexplore::RobotNode> node;
+  try {
+    node = std::make_unique<dexplore::RobotNode>(config, &transport);
+  } catch (const std::exception& e) {
+    std::cerr << "dexplored: error: " << e.what() << std::endl;
+    return 2;
+  }
+  Handler handler{node.get()};
+  for (const std::string& pattern : node->Subscriptions()) {
+    lcm::Subscription* sub = lcm.subscribe(pattern, &Handler::Handle, &handler);
+    if (sub != nullptr) sub->setQueueCapacity(10000);
+  }
+
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  std::cerr << "dexplored: robot " << config.robot_id << " of " << config.num_robots << ", method " << config.method
+            << ", map " << config.map.width << "x" << config.map.height << " cells at " << config.map.resolution
+            << " m, lcm '" << config.lcm_url << "'" << std::endl;
+  int status = 0;
+  while (!g_stop) {
+    const int r = lcm.handleTimeout(100);
+    if (r < 0) {
+      if (g_stop) break;  // interrupted by the signal
+      std::cerr << "dexplored: error: LCM handle failed" << std::endl;
+      status = 1;
+      break;
+    }
+  }
+  node->Shutdown();
+  return status;
+}

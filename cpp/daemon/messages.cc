@@ -1,0 +1,231 @@
+#include "dexplore/daemon/messages.h"
+
+#include <cmath>
+#include <dexplore_msgs/map_patch_t.hpp>
+#include <dexplore_msgs/pose_t.hpp>
+#include <dexplore_msgs/scan_t.hpp>
+#include <dexplore_msgs/status_t.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace dexplore {
+
+static_assert(kNumRejects == dexplore_msgs::status_t::REJECT_COUNT, "Reject must mirror status_t REJECT_");
+static_assert(static_cast<int>(Reject::kBadGeometry) == dexplore_msgs::status_t::REJECT_BAD_GEOMETRY, "");
+static_assert(static_cast<int>(Reject::kStale) == dexplore_msgs::status_t::REJECT_STALE, "");
+static_assert(static_cast<int>(Reject::kOversized) == dexplore_msgs::status_t::REJECT_OVERSIZED, "");
+
+namespace {
+
+constexpr size_t kPoseSize = 8 + 8 + 4 + 3 * 8;
+constexpr size_t kScanHeader = 8 + 8 + 4 + 3 * 8 + 4 * 4 + 4;
+constexpr size_t kPatchHeader = 8 + 8 + 4 + 8 + 3 * 8 + 6 * 4 + 1 + 4;
+
+uint32_t ReadU32(const uint8_t* p) {
+  return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]};
+}
+
+template <typename Msg>
+bool FingerprintMatches(const uint8_t* data, size_t size) {
+  return FingerprintIs(data, size, Msg::getHash());
+}
+
+template <typename Msg>
+bool LcmDecode(const uint8_t* data, size_t size, Msg* msg) {
+  try {
+    return msg->decode(data, 0, static_cast<int>(size)) == static_cast<int>(size);
+  } catch (...) {
+    return false;
+  }
+}
+
+bool Finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+bool FingerprintIs(const uint8_t* data, size_t size, int64_t hash) noexcept {
+  if (data == nullptr || size < 8) return false;
+  const uint64_t h = static_cast<uint64_t>(hash);
+  for (int i = 0; i < 8; ++i)
+    if (data[i] != static_cast<uint8_t>(h >> (56 - 8 * i))) return false;
+  return true;
+}
+
+const char* RejectName(Reject reason) {
+  switch (reason) {
+    case Reject::kNone: return "none";
+    case Reject::kMalformed: return "malformed";
+    case Reject::kBadCount: return "bad_count";
+    case Reject::kNonFinite: return "non_finite";
+    case Reject::kOutOfMap: return "out_of_map";
+    case Reject::kBadHopCount: return "bad_hop_count";
+    case Reject::kBadId: return "bad_id";
+    case Reject::kFromFuture: return "from_future";
+    case Reject::kStale: return "stale";
+    case Reject::kOversized: return "oversized";
+    case Reject::kBadGeometry: return "bad_geometry";
+  }
+  return "unknown";
+}
+
+Reject FromPlanReject(PlanReject reason) {
+  switch (reason) {
+    case PlanReject::kNone: return Reject::kNone;
+    case PlanReject::kMalformed: return Reject::kMalformed;
+    case PlanReject::kBadCount: return Reject::kBadCount;
+    case PlanReject::kNonFinite: return Reject::kNonFinite;
+    case PlanReject::kOutOfMap: return Reject::kOutOfMap;
+    case PlanReject::kBadHopCount: return Reject::kBadHopCount;
+    case PlanReject::kBadId: return Reject::kBadId;
+    case PlanReject::kFromFuture: return Reject::kFromFuture;
+    case PlanReject::kStale: return Reject::kStale;
+  }
+  return Reject::kMalformed;
+}
+
+Reject DecodePose(const uint8_t* data, size_t size, const GridGeometry& map, PoseInput* out) noexcept {
+  if (data == nullptr || !FingerprintMatches<dexplore_msgs::pose_t>(data, size) || size != kPoseSize)
+    return Reject::kMalformed;
+  dexplore_msgs::pose_t msg;
+  if (!LcmDecode(data, size, &msg)) return Reject::kMalformed;
+  if (!Finite(msg.x) || !Finite(msg.y) || !Finite(msg.yaw)) return Reject::kNonFinite;
+  if (!map.Contains({msg.x, msg.y})) return Reject::kOutOfMap;
+  out->utime = msg.utime;
+  out->robot_id = msg.robot_id;
+  out->position = {msg.x, msg.y};
+  out->yaw = msg.yaw;
+  return Reject::kNone;
+}
+
+std::vector<uint8_t> EncodePose(int64_t utime, int robot_id, const Eigen::Vector2d& position, double yaw) {
+  dexplore_msgs::pose_t msg;
+  msg.utime = utime;
+  msg.robot_id = robot_id;
+  msg.x = position.x();
+  msg.y = position.y();
+  msg.yaw = yaw;
+  std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
+  msg.encode(out.data(), 0, static_cast<int>(out.size()));
+  return out;
+}
+
+Reject DecodeScan(const uint8_t* data, size_t size, const GridGeometry& map, int max_beams, ScanInput* out) noexcept {
+  if (data == nullptr || !FingerprintMatches<dexplore_msgs::scan_t>(data, size) || size < kScanHeader)
+    return Reject::kMalformed;
+  const int32_t n = static_cast<int32_t>(ReadU32(data + kScanHeader - 4));
+  if (n < 1 || n > max_beams) return Reject::kBadCount;
+  if (size != kScanHeader + 4 * static_cast<size_t>(n)) return Reject::kMalformed;
+  dexplore_msgs::scan_t msg;
+  if (!LcmDecode(data, size, &msg)) return Reject::kMalformed;
+  if (!Finite(msg.x) || !Finite(msg.y) || !Finite(msg.yaw) || !Finite(msg.angle_min) ||
+      !Finite(msg.angle_increment) || !Finite(msg.range_min) || !Finite(msg.range_max))
+    return Reject::kNonFinite;
+  if (!(msg.range_max > 0.0f) || msg.range_min < 0.0f || (n > 1 && msg.angle_increment == 0.0f))
+    return Reject::kBadCount;
+  if (!map.Contains({msg.x, msg.y})) return Reject::kOutOfMap;
+  try {
+    out->ranges = std::move(msg.ranges);
+  } catch (...) {
+    return Reject::kMalformed;
+  }
+  out->utime = msg.utime;
+  out->robot_id = msg.robot_id;
+  out->scan.origin = {msg.x, msg.y};
+  out->scan.yaw = msg.yaw;
+  out->scan.angle_min = msg.angle_min;
+  out->scan.angle_increment = msg.angle_increment;
+  out->scan.range_min = msg.range_min;
+  out->scan.range_max = msg.range_max;
+  out->scan.ranges = out->ranges.data();
+  out->scan.num_ranges = out->ranges.size();
+  return Reject::kNone;
+}
+
+Reject DecodePatch(const uint8_t* data, size_t size, const GridGeometry& map, int max_cells, PatchInput* out) noexcept {
+  if (data == nullptr || !FingerprintMatches<dexplore_msgs::map_patch_t>(data, size) || size < kPatchHeader)
+    return Reject::kMalformed;
+  const int32_t num_bytes = static_cast<int32_t>(ReadU32(data + kPatchHeader - 4));
+  if (num_bytes < 1 || num_bytes > (max_cells + 3) / 4) return Reject::kBadCount;
+  if (size != kPatchHeader + static_cast<size_t>(num_bytes)) return Reject::kMalformed;
+  dexplore_msgs::map_patch_t msg;
+  if (!LcmDecode(data, size, &msg)) return Reject::kMalformed;
+  if (!Finite(msg.resolution) || !Finite(msg.map_origin_x) || !Finite(msg.map_origin_y)) return Reject::kNonFinite;
+  if (msg.map_width != map.width || msg.map_height != map.height || std::abs(msg.resolution - map.resolution) > 1e-9 ||
+      std::abs(msg.map_origin_x - map.origin.x()) > 1e-6 || std::abs(msg.map_origin_y - map.origin.y()) > 1e-6)
+    return Reject::kBadGeometry;
+  if (msg.encoding != dexplore_msgs::map_patch_t::ENCODING_PACKED2) return Reject::kMalformed;
+  if (msg.width < 1 || msg.height < 1 || int64_t{msg.width} * msg.height > max_cells) return Reject::kBadCount;
+  if (msg.ix0 < 0 || msg.iy0 < 0 || int64_t{msg.ix0} + msg.width > map.width ||
+      int64_t{msg.iy0} + msg.height > map.height)
+    return Reject::kOutOfMap;
+  const int cells = msg.width * msg.height;
+  if (num_bytes != (cells + 3) / 4) return Reject::kBadCount;
+  try {
+    out->cells.resize(static_cast<size_t>(cells));
+  } catch (...) {
+    return Reject::kMalformed;
+  }
+  for (int i = 0; i < cells; ++i) {
+    const uint8_t v = static_cast<uint8_t>((msg.data[static_cast<size_t>(i / 4)] >> (2 * (i % 4))) & 3u);
+    if (v == 3) return Reject::kMalformed;
+    out->cells[static_cast<size_t>(i)] = v;
+  }
+  out->utime = msg.utime;
+  out->robot_id = msg.robot_id;
+  out->sequence = msg.sequence;
+  out->ix0 = msg.ix0;
+  out->iy0 = msg.iy0;
+  out->width = msg.width;
+  out->height = msg.height;
+  return Reject::kNone;
+}
+
+void EncodePatch(const OccupancyGrid& grid, int ix0, int iy0, int width, int height, int robot_id, int64_t sequence,
+                 int64_t utime, std::vector<uint8_t>* out) {
+  const GridGeometry& g = grid.geometry();
+  if (width < 1 || height < 1 || ix0 < 0 || iy0 < 0 || ix0 + width > g.width || iy0 + height > g.height)
+    throw std::invalid_argument("EncodePatch: the rectangle must lie inside the grid");
+  dexplore_msgs::map_patch_t msg;
+  msg.utime = utime;
+  msg.robot_id = robot_id;
+  msg.sequence = sequence;
+  msg.resolution = g.resolution;
+  msg.map_origin_x = g.origin.x();
+  msg.map_origin_y = g.origin.y();
+  msg.map_width = g.width;
+  msg.map_height = g.height;
+  msg.ix0 = ix0;
+  msg.iy0 = iy0;
+  msg.width = width;
+  msg.height = height;
+  msg.encoding = dexplore_msgs::map_patch_t::ENCODING_PACKED2;
+  const int cells = width * height;
+  msg.num_bytes = (cells + 3) / 4;
+  msg.data.assign(static_cast<size_t>(msg.num_bytes), 0);
+  int i = 0;
+  for (int y = iy0; y < iy0 + height; ++y)
+    for (int x = ix0; x < ix0 + width; ++x, ++i)
+      msg.data[static_cast<size_t>(i / 4)] |= static_cast<uint8_t>(static_cast<uint8_t>(grid.at(x, y)) << (2 * (i % 4)));
+  out->resize(static_cast<size_t>(msg.getEncodedSize()));
+  if (msg.encode(out->data(), 0, static_cast<int>(out->size())) != static_cast<int>(out->size()))
+    throw std::runtime_error("EncodePatch: lcm encode failed");
+}
+
+int64_t MergePatch(const PatchInput& patch, OccupancyGrid* grid, std::vector<int32_t>* changed) {
+  const GridGeometry& g = grid->geometry();
+  int64_t newly = 0;
+  size_t i = 0;
+  for (int y = patch.iy0; y < patch.iy0 + patch.height; ++y) {
+    for (int x = patch.ix0; x < patch.ix0 + patch.width; ++x, ++i) {
+      const uint8_t v = patch.cells[i];
+      if (v == 0) continue;
+      const int index = g.Index(x, y);
+      const Cell before = grid->at(index);
+      if (grid->Observe(index, static_cast<Cell>(v))) ++newly;
+      if (changed != nullptr && grid->at(index) != before) changed->push_back(index);
+    }
+  }
+  return newly;
+}
+
+}  // namespace dexplore

@@ -1,0 +1,84 @@
+#pragma once
+/// @file daemon_config.h
+/// Configuration of one robot's daemon (dexplored): identity, the shared map
+/// frame, the method and its parameters, the exchange periods, and transport.
+/// Loaded from a file of `key = value` lines (a TOML subset: `[group]`
+/// headers prefix the keys below them with "group."), then overridden by
+/// flags.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dexplore/map/occupancy_grid.h"
+#include "dexplore/planners/method_params.h"
+#include "dexplore/planners/planner.h"
+
+namespace dexplore {
+
+struct DaemonConfig {
+  // -- identity --------------------------------------------------------------
+  int robot_id = 0;             ///< this robot's index in the team, [0, num_robots)
+  int num_robots = 1;           ///< team size (valid peer ids are [0, num_robots))
+  std::string method = "frontier";  ///< exploration method (MethodNames())
+  uint64_t seed = 1;            ///< the planner's stream is Rng::Derive(seed, robot_id)
+
+  // -- the shared map frame (every robot of the team uses the same grid) ------
+  GridGeometry map;             ///< width/height (cells), resolution (m), origin (m); required
+
+  // -- the robot and its method ----------------------------------------------
+  RobotParams robot;
+  MethodParams method_params;
+
+  // -- decision loop (mirrors the in-process episode) --------------------------
+  /// Planner budget: Think() iterations per second of the daemon's clock
+  /// (sensor time), granted at every tick; counted in iterations, never in
+  /// wall time, so the planning budget is deterministic.
+  int iterations_per_s = 100;
+  double stuck_timeout_s = 10.0;  ///< no progress for this long: decide again, seconds
+  double idle_retry_s = 1.0;      ///< after no goal / an unreachable goal, ask again after this, seconds
+  double goal_tolerance_m = 0.25; ///< the goal counts as reached this close, metres
+
+  // -- exchange ----------------------------------------------------------------
+  double map_share_period_s = 1.0;  ///< changed map tiles are broadcast this often, seconds
+  double beacon_period_s = 0.5;     ///< own pose broadcast (peers learn who is in range), seconds
+  double neighbor_timeout_s = 2.0;  ///< a peer not heard for this long is out of range, seconds
+  int tile_cells = 32;              ///< map patches are tiles of tile_cells x tile_cells cells
+  int refresh_tiles = 2;            ///< known tiles re-sent per share besides the changed ones (loss repair)
+  double status_period_s = 0.0;     ///< status period, seconds; 0 = after every sensor tick
+  double goal_repeat_s = 1.0;       ///< the current goal is republished this often, seconds
+  int max_message_bytes = 65000;    ///< larger incoming messages are rejected unread, bytes
+  int max_path_points = 2000;       ///< longest path sent in goal_t
+
+  // -- transport -----------------------------------------------------------------
+  std::string lcm_url;              ///< LCM provider URL ("" = LCM's default / $LCM_DEFAULT_URL)
+  std::string channel_prefix = "DX";///< channels are <prefix><id>_<NAME>
+  /// "world": peers' messages arrive as <prefix><me>_RX<peer>_<KIND> (forwarded
+  /// by a radio simulator); "direct": the daemon listens to every peer's
+  /// <prefix><peer>_TX_<KIND> (real radios: every robot hears the multicast).
+  std::string radio = "world";
+  /// "scan": pose_t + scan_t inputs, the daemon maps; "map": pose_t + a
+  /// ready-made occupancy map as map_patch_t (e.g. a ROS /map), ticking on poses.
+  std::string input = "scan";
+  int verbose = 0;                  ///< 0: warnings (rate limited), 1: decisions, 2: every message
+
+  /// @throws std::invalid_argument naming the first invalid field and the fix.
+  void Validate() const;
+
+  /// Sets one key from its text value ("map.width", "mcts.gamma", "robot_id",
+  /// ...). @throws std::invalid_argument for an unknown key (the message lists
+  /// the groups) or an unparsable value.
+  void Set(const std::string& key, const std::string& value);
+
+  /// Applies a config file. @throws std::runtime_error if it cannot be read,
+  /// std::invalid_argument naming file:line for a bad line or key.
+  void LoadFile(const std::string& path);
+
+  /// Every key and its current value, as a loadable file.
+  std::string Dump() const;
+
+  /// Every settable key, sorted.
+  static std::vector<std::string> Keys();
+};
+
+}  // namespace dexplore

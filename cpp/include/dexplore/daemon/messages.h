@@ -1,0 +1,89 @@
+#pragma once
+/// @file messages.h
+/// Validating decoders of the daemon's inputs (pose_t, scan_t, map_patch_t),
+/// the map-patch encoder, and the reject reasons counted in status_t. The
+/// decoders read array counts before lcm-gen code allocates, and never throw.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "dexplore/gossip/plan_codec.h"
+#include "dexplore/map/occupancy_grid.h"
+#include "dexplore/sensing/scan_insertion.h"
+
+namespace dexplore {
+
+/// Why an input message was dropped; the values are status_t's REJECT_ indices.
+enum class Reject : int8_t {
+  kNone = -1,
+  kMalformed = 0,  ///< truncated, trailing bytes, wrong fingerprint
+  kBadCount,       ///< an array count out of its limits
+  kNonFinite,      ///< NaN / infinite value
+  kOutOfMap,       ///< position or cell outside the map
+  kBadHopCount,
+  kBadId,          ///< robot id outside the team / not the transmitter / not this robot
+  kFromFuture,     ///< time stamp later than the daemon's clock
+  kStale,          ///< too old (plans), or own sensor time going backwards
+  kOversized,      ///< above the daemon's message size limit
+  kBadGeometry,    ///< map patch of another grid
+};
+constexpr int kNumRejects = 10;
+
+/// Short name, e.g. "malformed", "bad_geometry".
+const char* RejectName(Reject reason);
+/// The daemon reason of a plan decoder verdict.
+Reject FromPlanReject(PlanReject reason);
+
+/// True iff `data` starts with the 8-byte LCM fingerprint `hash` (Msg::getHash()).
+bool FingerprintIs(const uint8_t* data, size_t size, int64_t hash) noexcept;
+
+/// A decoded pose_t.
+struct PoseInput {
+  int64_t utime = 0;
+  int robot_id = -1;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< metres, map frame
+  double yaw = 0.0;                                    ///< radians
+};
+/// Exact size and fingerprint, finite values, position inside `map`.
+Reject DecodePose(const uint8_t* data, size_t size, const GridGeometry& map, PoseInput* out) noexcept;
+/// Encodes a pose_t.
+std::vector<uint8_t> EncodePose(int64_t utime, int robot_id, const Eigen::Vector2d& position, double yaw);
+
+/// A decoded scan_t; `scan.ranges` points into `ranges`.
+struct ScanInput {
+  int64_t utime = 0;
+  int robot_id = -1;
+  RangeScan scan;
+  std::vector<float> ranges;
+};
+/// Size consistent with num_ranges in [1, max_beams], finite pose and
+/// angles, angle_increment != 0 unless one beam, range_max > 0, origin inside `map`.
+Reject DecodeScan(const uint8_t* data, size_t size, const GridGeometry& map, int max_beams, ScanInput* out) noexcept;
+
+/// A decoded map_patch_t: cells row by row, values 0/1/2.
+struct PatchInput {
+  int64_t utime = 0;
+  int robot_id = -1;
+  int64_t sequence = 0;
+  int ix0 = 0, iy0 = 0, width = 0, height = 0;
+  std::vector<uint8_t> cells;
+};
+/// Size consistent with num_bytes, the grid equal to `map` (resolution and
+/// origin within 1e-6 m), the rectangle inside it with at most max_cells
+/// cells, num_bytes = ceil(w h / 4), no cell value 3, known encoding.
+Reject DecodePatch(const uint8_t* data, size_t size, const GridGeometry& map, int max_cells, PatchInput* out) noexcept;
+
+/// Encodes the rectangle [ix0, ix0 + width) x [iy0, iy0 + height) of `grid`
+/// (2 bits per cell). @throws std::invalid_argument if it leaves the grid.
+void EncodePatch(const OccupancyGrid& grid, int ix0, int iy0, int width, int height, int robot_id, int64_t sequence,
+                 int64_t utime, std::vector<uint8_t>* out);
+
+/// Merges a decoded patch into `grid` (Observe(): unknown takes the patch's
+/// value, occupied overrides free). Appends changed cells to `changed` if
+/// given; returns the number of cells newly known.
+int64_t MergePatch(const PatchInput& patch, OccupancyGrid* grid, std::vector<int32_t>* changed = nullptr);
+
+}  // namespace dexplore

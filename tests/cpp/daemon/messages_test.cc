@@ -1,0 +1,233 @@
+#include "dexplore/daemon/messages.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <dexplore_msgs/map_patch_t.hpp>
+#include <dexplore_msgs/scan_t.hpp>
+#include <limits>
+
+#include "dexplore/common/rng.h"
+#include "dexplore/daemon/channels.h"
+
+namespace dexplore {
+namespace {
+
+GridGeometry Map() {
+  GridGeometry g;
+  g.width = 50;
+  g.height = 40;
+  g.resolution = 0.5;
+  g.origin = Eigen::Vector2d(-5.0, 1.0);
+  return g;
+}
+
+template <typename Msg>
+std::vector<uint8_t> Bytes(const Msg& msg) {
+  std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
+  msg.encode(out.data(), 0, static_cast<int>(out.size()));
+  return out;
+}
+
+dexplore_msgs::scan_t Scan(int n) {
+  dexplore_msgs::scan_t s;
+  s.utime = 5;
+  s.robot_id = 1;
+  s.x = 0.0;
+  s.y = 5.0;
+  s.yaw = 0.1;
+  s.angle_min = 0.0f;
+  s.angle_increment = 0.1f;
+  s.range_min = 0.0f;
+  s.range_max = 8.0f;
+  s.num_ranges = n;
+  s.ranges.assign(static_cast<size_t>(n), 2.0f);
+  return s;
+}
+
+TEST(Messages, PatchRoundTripKeepsEveryCell) {
+  Rng rng(7);
+  OccupancyGrid grid(Map());
+  for (int i = 0; i < grid.size(); ++i) grid.Set(i, static_cast<Cell>(rng.UniformInt(3)));
+  std::vector<uint8_t> bytes;
+  EncodePatch(grid, 3, 5, 17, 9, 2, 11, 1234, &bytes);
+  EXPECT_LT(bytes.size(), 200u);
+  PatchInput patch;
+  ASSERT_EQ(DecodePatch(bytes.data(), bytes.size(), Map(), 1024, &patch), Reject::kNone);
+  EXPECT_EQ(patch.robot_id, 2);
+  EXPECT_EQ(patch.sequence, 11);
+  EXPECT_EQ(patch.utime, 1234);
+  OccupancyGrid copy(Map());
+  const int64_t newly = MergePatch(patch, &copy);
+  int64_t known = 0;
+  for (int y = 0; y < grid.height(); ++y)
+    for (int x = 0; x < grid.width(); ++x) {
+      const bool inside = x >= 3 && x < 20 && y >= 5 && y < 14;
+      EXPECT_EQ(copy.at(x, y), inside ? grid.at(x, y) : Cell::kUnknown);
+      known += inside && grid.at(x, y) != Cell::kUnknown;
+    }
+  EXPECT_EQ(newly, known);
+  EXPECT_THROW(EncodePatch(grid, 40, 0, 20, 2, 0, 0, 0, &bytes), std::invalid_argument);
+}
+
+TEST(Messages, PatchMergeIsConservative) {
+  OccupancyGrid mine(Map()), theirs(Map());
+  mine.Set(0, Cell::kOccupied);
+  mine.Set(1, Cell::kFree);
+  theirs.Set(0, Cell::kFree);
+  theirs.Set(1, Cell::kOccupied);
+  theirs.Set(2, Cell::kFree);
+  std::vector<uint8_t> bytes;
+  EncodePatch(theirs, 0, 0, 4, 1, 1, 1, 0, &bytes);
+  PatchInput patch;
+  ASSERT_EQ(DecodePatch(bytes.data(), bytes.size(), Map(), 1024, &patch), Reject::kNone);
+  std::vector<int32_t> changed;
+  EXPECT_EQ(MergePatch(patch, &mine, &changed), 1);
+  EXPECT_EQ(mine.at(0), Cell::kOccupied);  // never cleared
+  EXPECT_EQ(mine.at(1), Cell::kOccupied);  // occupied overrides free
+  EXPECT_EQ(mine.at(2), Cell::kFree);
+  EXPECT_EQ(changed, (std::vector<int32_t>{1, 2}));
+}
+
+TEST(Messages, PatchRejectsHostileFields) {
+  OccupancyGrid grid(Map());
+  std::vector<uint8_t> good;
+  EncodePatch(grid, 0, 0, 8, 8, 0, 1, 0, &good);
+  dexplore_msgs::map_patch_t msg;
+  ASSERT_EQ(msg.decode(good.data(), 0, static_cast<int>(good.size())), static_cast<int>(good.size()));
+  PatchInput out;
+  const auto verdict = [&](const dexplore_msgs::map_patch_t& m) {
+    const std::vector<uint8_t> b = Bytes(m);
+    return DecodePatch(b.data(), b.size(), Map(), 1024, &out);
+  };
+  EXPECT_EQ(verdict(msg), Reject::kNone);
+  auto m = msg;
+  m.resolution = 0.25;
+  EXPECT_EQ(verdict(m), Reject::kBadGeometry);
+  m = msg;
+  m.map_origin_x = 0.0;
+  EXPECT_EQ(verdict(m), Reject::kBadGeometry);
+  m = msg;
+  m.map_width = 51;
+  EXPECT_EQ(verdict(m), Reject::kBadGeometry);
+  m = msg;
+  m.resolution = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(verdict(m), Reject::kNonFinite);
+  m = msg;
+  m.ix0 = 45;  // 45 + 8 > 50
+  EXPECT_EQ(verdict(m), Reject::kOutOfMap);
+  m = msg;
+  m.iy0 = -1;
+  EXPECT_EQ(verdict(m), Reject::kOutOfMap);
+  m = msg;
+  m.width = 9;  // 72 cells need 18 bytes, not 16
+  EXPECT_EQ(verdict(m), Reject::kBadCount);
+  m = msg;
+  m.data[3] = 0xFF;  // cell value 3
+  EXPECT_EQ(verdict(m), Reject::kMalformed);
+  m = msg;
+  m.encoding = 5;
+  EXPECT_EQ(verdict(m), Reject::kMalformed);
+  // Counts that would make lcm allocate are refused before decoding.
+  std::vector<uint8_t> huge = good;
+  const size_t count_at = 8 + 73 - 4;
+  huge[count_at] = 0x7F;
+  EXPECT_EQ(DecodePatch(huge.data(), huge.size(), Map(), 1024, &out), Reject::kBadCount);
+  huge[count_at] = 0xFF;  // negative
+  EXPECT_EQ(DecodePatch(huge.data(), huge.size(), Map(), 1024, &out), Reject::kBadCount);
+  // Truncated, trailing bytes, wrong fingerprint.
+  EXPECT_EQ(DecodePatch(good.data(), good.size() - 1, Map(), 1024, &out), Reject::kMalformed);
+  std::vector<uint8_t> longer = good;
+  longer.push_back(0);
+  EXPECT_EQ(DecodePatch(longer.data(), longer.size(), Map(), 1024, &out), Reject::kMalformed);
+  std::vector<uint8_t> wrong = good;
+  wrong[0] ^= 1;
+  EXPECT_EQ(DecodePatch(wrong.data(), wrong.size(), Map(), 1024, &out), Reject::kMalformed);
+  EXPECT_EQ(DecodePatch(nullptr, 0, Map(), 1024, &out), Reject::kMalformed);
+}
+
+TEST(Messages, PoseAndScanValidation) {
+  PoseInput pose;
+  std::vector<uint8_t> p = EncodePose(10, 1, {0.0, 5.0}, 0.5);
+  ASSERT_EQ(DecodePose(p.data(), p.size(), Map(), &pose), Reject::kNone);
+  EXPECT_EQ(pose.robot_id, 1);
+  EXPECT_DOUBLE_EQ(pose.yaw, 0.5);
+  p = EncodePose(10, 1, {100.0, 5.0}, 0.5);
+  EXPECT_EQ(DecodePose(p.data(), p.size(), Map(), &pose), Reject::kOutOfMap);
+  p = EncodePose(10, 1, {0.0, std::numeric_limits<double>::infinity()}, 0.5);
+  EXPECT_EQ(DecodePose(p.data(), p.size(), Map(), &pose), Reject::kNonFinite);
+  p = EncodePose(10, 1, {0.0, 5.0}, 0.5);
+  EXPECT_EQ(DecodePose(p.data(), p.size() - 1, Map(), &pose), Reject::kMalformed);
+
+  ScanInput scan;
+  std::vector<uint8_t> s = Bytes(Scan(90));
+  ASSERT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kNone);
+  EXPECT_EQ(scan.scan.num_ranges, 90u);
+  EXPECT_EQ(scan.scan.ranges, scan.ranges.data());
+  EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 50, &scan), Reject::kBadCount);
+  EXPECT_EQ(DecodeScan(p.data(), p.size(), Map(), 1000, &scan), Reject::kMalformed);  // a pose is not a scan
+  auto bad = Scan(4);
+  bad.angle_increment = std::numeric_limits<float>::quiet_NaN();
+  s = Bytes(bad);
+  EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kNonFinite);
+  bad = Scan(4);
+  bad.range_max = -1.0f;
+  s = Bytes(bad);
+  EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kBadCount);
+  bad = Scan(4);
+  bad.x = -50.0;
+  s = Bytes(bad);
+  EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kOutOfMap);
+  s = Bytes(Scan(4));
+  s[64 - 4] = 0x80;  // num_ranges negative: refused before lcm would resize
+  EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kBadCount);
+}
+
+TEST(Messages, RandomBytesNeverCrashTheDecoders) {
+  Rng rng(99);
+  PoseInput pose;
+  ScanInput scan;
+  PatchInput patch;
+  const std::vector<uint8_t> valid[3] = {EncodePose(1, 0, {0.0, 5.0}, 0.0), Bytes(Scan(10)), [] {
+                                           std::vector<uint8_t> b;
+                                           EncodePatch(OccupancyGrid(Map()), 0, 0, 8, 8, 0, 1, 0, &b);
+                                           return b;
+                                         }()};
+  int accepted = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<uint8_t> bytes = valid[trial % 3];
+    const int mode = static_cast<int>(rng.UniformInt(3));
+    if (mode == 0) bytes.resize(rng.UniformInt(bytes.size() + 1));      // truncation
+    else if (mode == 1) for (int k = 0; k < 4; ++k) bytes[rng.UniformInt(bytes.size())] = static_cast<uint8_t>(rng.NextU64());
+    else { bytes.resize(rng.UniformInt(300)); for (auto& b : bytes) b = static_cast<uint8_t>(rng.NextU64()); }
+    accepted += DecodePose(bytes.data(), bytes.size(), Map(), &pose) == Reject::kNone;
+    accepted += DecodeScan(bytes.data(), bytes.size(), Map(), 1000, &scan) == Reject::kNone;
+    accepted += DecodePatch(bytes.data(), bytes.size(), Map(), 1024, &patch) == Reject::kNone;
+  }
+  EXPECT_LT(accepted, 1500);  // flipped payload bytes may still be valid; random headers never are
+}
+
+TEST(Channels, NamesAndParsing) {
+  ChannelNames c;
+  EXPECT_EQ(c.Pose(3), "DX3_POSE");
+  EXPECT_EQ(c.Tx(3, RadioKind::kPlan), "DX3_TX_PLAN");
+  EXPECT_EQ(c.Rx(1, 12, RadioKind::kBeacon), "DX1_RX12_BEACON");
+  int r = -1, t = -1;
+  RadioKind k = RadioKind::kPlan;
+  EXPECT_TRUE(c.ParseRx("DX1_RX12_MAP", &r, &t, &k));
+  EXPECT_EQ(r, 1);
+  EXPECT_EQ(t, 12);
+  EXPECT_EQ(k, RadioKind::kMap);
+  EXPECT_TRUE(c.ParseTx("DX7_TX_BEACON", &t, &k));
+  EXPECT_EQ(t, 7);
+  EXPECT_EQ(k, RadioKind::kBeacon);
+  for (const char* bad : {"DX1_RX12_MAPS", "DX01_TX_PLAN", "DX1_RX99999999_PLAN", "DX_TX_PLAN", "DXa_TX_PLAN",
+                          "DY1_TX_PLAN", "DX1_TX_", "DX1_RX2PLAN", ""}) {
+    EXPECT_FALSE(c.ParseRx(bad, &r, &t, &k)) << bad;
+    EXPECT_FALSE(c.ParseTx(bad, &t, &k)) << bad;
+  }
+  EXPECT_LT(c.Rx(999, 999, RadioKind::kBeacon).size(), 64u);
+}
+
+}  // namespace
+}  // namespace dexplore

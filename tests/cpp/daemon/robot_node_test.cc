@@ -1,0 +1,427 @@
+#include "dexplore/daemon/robot_node.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <dexplore_msgs/goal_t.hpp>
+#include <dexplore_msgs/plan_t.hpp>
+#include <dexplore_msgs/scan_t.hpp>
+#include <dexplore_msgs/status_t.hpp>
+#include <limits>
+#include <map>
+
+#include "dexplore/common/rng.h"
+#include "dexplore/gossip/plan_codec.h"
+#include "dexplore/sensing/lidar.h"
+
+namespace dexplore {
+namespace {
+
+using dexplore_msgs::status_t;
+
+template <typename Msg>
+std::vector<uint8_t> Bytes(const Msg& msg) {
+  std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
+  msg.encode(out.data(), 0, static_cast<int>(out.size()));
+  return out;
+}
+
+template <typename Msg>
+Msg Decode(const std::vector<uint8_t>& b) {
+  Msg m;
+  EXPECT_EQ(m.decode(b.data(), 0, static_cast<int>(b.size())), static_cast<int>(b.size()));
+  return m;
+}
+
+// A 30 x 20 m room at 0.5 m with a few pillars.
+OccupancyGrid Room() {
+  GridGeometry g;
+  g.width = 60;
+  g.height = 40;
+  g.resolution = 0.5;
+  g.origin = Eigen::Vector2d(-2.0, -1.0);
+  OccupancyGrid truth(g, Cell::kFree);
+  for (int x = 0; x < g.width; ++x) {
+    truth.Set(g.Index(x, 0), Cell::kOccupied);
+    truth.Set(g.Index(x, g.height - 1), Cell::kOccupied);
+  }
+  for (int y = 0; y < g.height; ++y) {
+    truth.Set(g.Index(0, y), Cell::kOccupied);
+    truth.Set(g.Index(g.width - 1, y), Cell::kOccupied);
+  }
+  for (int p = 0; p < 6; ++p)
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dx = 0; dx < 2; ++dx) truth.Set(g.Index(10 + 8 * p + dx, 12 + 3 * (p % 3) + dy), Cell::kOccupied);
+  return truth;
+}
+
+// The radio simulator of dexplore swarm, in miniature: moves robots along the
+// paths of their goals, scans on the truth, forwards radio transmissions to
+// robots within range (distance only), optionally drops robots.
+class MiniWorld {
+ public:
+  MiniWorld(int n, const std::string& method, std::vector<Eigen::Vector2d> starts, double range_m = 100.0)
+      : truth_(Room()), lidar_(LidarParams{180, 8.0}, truth_.geometry()), range_m_(range_m) {
+    positions_ = std::move(starts);
+    paths_.assign(static_cast<size_t>(n), {});
+    alive_.assign(static_cast<size_t>(n), true);
+    for (int i = 0; i < n; ++i) {
+      DaemonConfig c;
+      c.robot_id = i;
+      c.num_robots = n;
+      c.method = method;
+      c.map = truth_.geometry();
+      c.robot.lidar = lidar_.params();
+      c.iterations_per_s = 100;
+      configs_.push_back(c);
+    }
+  }
+
+  DaemonConfig& config(int i) { return configs_[static_cast<size_t>(i)]; }
+
+  void Start() {
+    for (const DaemonConfig& c : configs_) {
+      nodes_.push_back(std::make_unique<RobotNode>(c, &bus_));
+      RobotNode* node = nodes_.back().get();
+      node->SetLogSink([this](const std::string& line) { log_.push_back(line); });
+      const int id = c.robot_id;
+      for (const std::string& s : node->Subscriptions())
+        bus_.Subscribe(s, [this, node, id](const std::string& ch, const uint8_t* d, size_t n) {
+          if (alive_[static_cast<size_t>(id)]) node->OnMessage(ch, d, n);
+        });
+    }
+    bus_.Subscribe("DX[0-9]+_TX_.*", [this](const std::string& ch, const uint8_t* d, size_t n) { Forward(ch, d, n); });
+    bus_.Subscribe("DX[0-9]+_GOAL", [this](const std::string& ch, const uint8_t* d, size_t n) {
+      const auto goal = Decode<dexplore_msgs::goal_t>(std::vector<uint8_t>(d, d + n));
+      auto& path = paths_[static_cast<size_t>(goal.robot_id)];
+      if (ch != names_.Goal(goal.robot_id)) return;
+      path.clear();
+      for (int k = 0; k < goal.num_path; ++k) path.emplace_back(goal.path_x[static_cast<size_t>(k)], goal.path_y[static_cast<size_t>(k)]);
+      ++goals_;
+    });
+    bus_.Subscribe("DX[0-9]+_STATUS", [this](const std::string&, const uint8_t* d, size_t n) {
+      const auto s = Decode<status_t>(std::vector<uint8_t>(d, d + n));
+      last_status_[s.robot_id] = s;
+    });
+  }
+
+  void Forward(const std::string& channel, const uint8_t* data, size_t size) {
+    int from = -1;
+    RadioKind kind;
+    if (!names_.ParseTx(channel, &from, &kind) || !alive_[static_cast<size_t>(from)]) return;
+    for (int j = 0; j < static_cast<int>(nodes_.size()); ++j) {
+      if (j == from || !alive_[static_cast<size_t>(j)] || !InRange(from, j)) continue;
+      bus_.Publish(names_.Rx(j, from, kind), data, size);
+    }
+  }
+
+  bool InRange(int a, int b) const {
+    return (positions_[static_cast<size_t>(a)] - positions_[static_cast<size_t>(b)]).norm() <= range_m_;
+  }
+
+  void Step() {
+    const int64_t utime = static_cast<int64_t>(std::llround(time_s_ * 1e6));
+    for (int i = 0; i < static_cast<int>(nodes_.size()); ++i) {
+      if (!alive_[static_cast<size_t>(i)]) continue;
+      const Eigen::Vector2d p = positions_[static_cast<size_t>(i)];
+      bus_.Publish(names_.Pose(i), EncodePose(utime, i, p, 0.0));
+      const GridGeometry& g = truth_.geometry();
+      const Eigen::Vector2i c = g.WorldToCell(p);
+      const Eigen::Vector2d centre = g.CellCenter(c.x(), c.y());
+      std::vector<double> ranges;
+      lidar_.Ranges(truth_, centre, &ranges);
+      dexplore_msgs::scan_t scan;
+      scan.utime = utime;
+      scan.robot_id = i;
+      scan.x = centre.x();
+      scan.y = centre.y();
+      scan.yaw = 0.0;
+      scan.angle_min = 0.0f;
+      scan.angle_increment = static_cast<float>(2.0 * M_PI / lidar_.params().beams);
+      scan.range_min = 0.0f;
+      scan.range_max = static_cast<float>(lidar_.params().range_m);
+      scan.num_ranges = static_cast<int32_t>(ranges.size());
+      scan.ranges.assign(ranges.begin(), ranges.end());
+      bus_.Publish(names_.Scan(i), Bytes(scan));
+    }
+    bus_.Deliver();
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      if (!alive_[i] || !move_) continue;
+      double budget = 1.0 * dt_;
+      auto& path = paths_[i];
+      while (budget > 1e-9 && !path.empty()) {
+        const Eigen::Vector2d d = path.front() - positions_[i];
+        const Eigen::Vector2i c = truth_.geometry().WorldToCell(path.front());
+        if (truth_.IsOccupied(truth_.geometry().Index(c.x(), c.y()))) break;
+        if (d.norm() <= budget) {
+          positions_[i] = path.front();
+          budget -= d.norm();
+          path.erase(path.begin());
+        } else {
+          positions_[i] += d * (budget / d.norm());
+          budget = 0;
+        }
+      }
+    }
+    time_s_ += dt_;
+  }
+
+  void Run(double seconds) {
+    const int steps = static_cast<int>(std::lround(seconds / dt_));
+    for (int k = 0; k < steps; ++k) Step();
+  }
+
+  OccupancyGrid truth_;
+  Lidar lidar_;
+  double range_m_;
+  double dt_ = 0.1, time_s_ = 0.0;
+  bool move_ = true;
+  MemoryBus bus_;
+  ChannelNames names_;
+  std::vector<DaemonConfig> configs_;
+  std::vector<std::unique_ptr<RobotNode>> nodes_;
+  std::vector<Eigen::Vector2d> positions_;
+  std::vector<std::vector<Eigen::Vector2d>> paths_;
+  std::vector<bool> alive_;
+  std::map<int, status_t> last_status_;
+  std::vector<std::string> log_;
+  int goals_ = 0;
+};
+
+TEST(RobotNode, OneRobotMapsDecidesAndDrives) {
+  MiniWorld world(1, "frontier", {{3.0, 3.0}});
+  world.Start();
+  world.Run(40.0);
+  const RobotNode& node = *world.nodes_[0];
+  EXPECT_EQ(node.counters().ticks, 400);
+  EXPECT_GT(node.counters().decisions, 3);
+  EXPECT_GT(world.goals_, 3);
+  EXPECT_GT((world.positions_[0] - Eigen::Vector2d(3.0, 3.0)).norm(), 3.0);
+  EXPECT_GT(node.belief().known_fraction(), 0.5);
+  // Every known cell is true (scan insertion from the truth's ranges).
+  for (int i = 0; i < node.belief().size(); ++i)
+    if (node.belief().IsKnown(i)) {
+      ASSERT_EQ(node.belief().at(i), world.truth_.at(i)) << i;
+    }
+  ASSERT_EQ(world.last_status_.count(0), 1u);
+  const status_t& s = world.last_status_[0];
+  EXPECT_EQ(s.state, status_t::STATE_EXPLORING);
+  EXPECT_EQ(s.ticks, 400);
+  EXPECT_EQ(s.method, "frontier");
+  EXPECT_EQ(s.utime, 39900000);
+  EXPECT_EQ(node.counters().rejected_total(), 0);
+  EXPECT_GT(node.counters().patches_sent, 0);
+}
+
+TEST(RobotNode, RelaysCarryPlansBeyondRadioRangeUnderMultiHop) {
+  for (const std::string method : {"dmce+ppi+mh", "dmce+ppi"}) {
+    // Three robots on a line, 9 m apart; radio 10 m: 0 - 1 - 2, but 0 and 2 never meet.
+    MiniWorld world(3, method, {{2.0, 8.0}, {11.0, 8.0}, {20.0, 8.0}}, 10.0);
+    world.move_ = false;
+    world.Start();
+    world.Run(12.0);
+    const PlanStore* store2 = world.nodes_[2]->store();
+    ASSERT_NE(store2, nullptr);
+    const PeerPlan* from0 = store2->NewestFrom(0);
+    const PeerPlan* from1 = store2->NewestFrom(1);
+    ASSERT_NE(from1, nullptr) << method;
+    EXPECT_EQ(from1->hop_count, 0);
+    if (method == "dmce+ppi+mh") {
+      ASSERT_NE(from0, nullptr);
+      EXPECT_EQ(from0->hop_count, 1);
+      EXPECT_EQ(from0->sender_id, 1);
+      EXPECT_EQ(from0->source_id, 0);
+      EXPECT_GT(world.nodes_[1]->counters().plans_relayed, 0);
+      EXPECT_GT(world.nodes_[2]->counters().plans_accepted_relayed, 0);
+      EXPECT_GE(world.last_status_[2].plan_hops[0], 1);
+    } else {
+      EXPECT_EQ(from0, nullptr);
+      EXPECT_EQ(world.nodes_[1]->counters().plans_relayed, 0);
+      EXPECT_EQ(world.last_status_[2].plan_hops[0], -1);
+    }
+    EXPECT_EQ(world.nodes_[0]->Neighbors(), std::vector<int>{1});
+    EXPECT_EQ(world.nodes_[1]->Neighbors(), (std::vector<int>{0, 2}));
+    // Map knowledge flows along the chain too (1 re-broadcasts what it merged).
+    EXPECT_GT(world.nodes_[2]->counters().cells_from_peers, 0);
+    for (const auto& node : world.nodes_) EXPECT_EQ(node->counters().rejected_total(), 0) << method;
+  }
+}
+
+TEST(RobotNode, PlansOfADeadRobotExpireAfterTc) {
+  MiniWorld world(2, "dmce+ppi+mh", {{3.0, 8.0}, {6.0, 8.0}});
+  world.Start();
+  world.Run(8.0);
+  ASSERT_NE(world.nodes_[0]->store()->NewestFrom(1), nullptr);
+  ASSERT_GE(world.last_status_[0].plan_age_s[1], 0.0f);
+  world.alive_[1] = false;  // robot 1's daemon dies
+  const double killed = world.time_s_;
+  const double tc = world.config(0).method_params.gossip.fresh_s;
+  world.Run(tc - 1.0);
+  EXPECT_GE(world.last_status_[0].plan_age_s[1], 0.0f);  // still fresh
+  world.Run(2.0);
+  EXPECT_EQ(world.last_status_[0].plan_age_s[1], -1.0f);
+  EXPECT_EQ(world.nodes_[0]->store()->NewestFrom(1), nullptr);
+  EXPECT_TRUE(world.nodes_[0]->Neighbors().empty());
+  // The survivor keeps deciding.
+  const int64_t before = world.nodes_[0]->counters().decisions;
+  world.Run(10.0);
+  EXPECT_GT(world.nodes_[0]->counters().decisions, before);
+  EXPECT_GT(world.time_s_, killed + tc);
+}
+
+TEST(RobotNode, HostileInputsAreRejectedCountedAndDoNotStopPlanning) {
+  MiniWorld world(2, "dmce+ppi+mh", {{3.0, 8.0}, {6.0, 8.0}});
+  world.Start();
+  world.Run(3.0);
+  RobotNode& node = *world.nodes_[0];
+  const NodeCounters before = node.counters();
+  ChannelNames ch;
+  const auto feed = [&](const std::string& channel, const std::vector<uint8_t>& b) {
+    node.OnMessage(channel, b.data(), b.size());
+  };
+  const double now = node.time_s();
+  PeerPlan plan;
+  plan.source_id = plan.sender_id = 1;
+  plan.generation_time_s = now;
+  plan.waypoints = {{6.0, 8.0}, {8.0, 8.0}};
+  const std::vector<uint8_t> good_plan = EncodePlan(plan);
+  std::vector<uint8_t> b = good_plan;
+  b.pop_back();
+  feed(ch.Rx(0, 1, RadioKind::kPlan), b);  // truncated
+  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePose(0, 1, {3.0, 8.0}, 0.0));  // wrong fingerprint
+  feed(ch.Rx(0, 1, RadioKind::kPlan), std::vector<uint8_t>(70000, 7));  // oversized
+  plan.waypoints[1].x() = std::numeric_limits<double>::quiet_NaN();
+  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePlan(plan));
+  plan.waypoints[1] = {500.0, 8.0};
+  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePlan(plan));
+  plan.waypoints[1] = {8.0, 8.0};
+  plan.generation_time_s = now + 60.0;
+  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePlan(plan));
+  feed(ch.Rx(0, 2, RadioKind::kPlan), good_plan);   // transmitter 2 is not in a team of 2
+  feed(ch.Rx(0, 1, RadioKind::kPlan).substr(0, 9) + "7_PLAN", good_plan);  // DX0_RX1_7...: not ours
+  feed(ch.Pose(0), EncodePose(0, 0, {3.0, 8.0}, 0.0));      // time going backwards
+  feed(ch.Pose(0), EncodePose(99000000, 1, {3.0, 8.0}, 0.0));  // someone else's pose
+  feed(ch.Scan(0), good_plan);
+  OccupancyGrid other(GridGeometry{10, 10, 0.5, Eigen::Vector2d::Zero()});
+  EncodePatch(other, 0, 0, 4, 4, 1, 1, 0, &b);
+  feed(ch.Rx(0, 1, RadioKind::kMap), b);  // another grid
+  EncodePatch(node.belief(), 0, 0, 4, 4, 0, 1, 0, &b);
+  feed(ch.Rx(0, 1, RadioKind::kMap), b);  // claims to be robot 0's, sent by 1
+  feed(ch.Rx(0, 1, RadioKind::kBeacon), EncodePose(0, 1, {std::numeric_limits<double>::infinity(), 0.0}, 0.0));
+  const NodeCounters& after = node.counters();
+  const auto delta = [&](Reject r) {
+    return after.rejects[static_cast<size_t>(r)] - before.rejects[static_cast<size_t>(r)];
+  };
+  EXPECT_EQ(delta(Reject::kMalformed), 3);   // truncated plan, pose as plan, plan as scan
+  EXPECT_EQ(delta(Reject::kOversized), 1);
+  EXPECT_EQ(delta(Reject::kNonFinite), 2);   // NaN waypoint, infinite beacon
+  EXPECT_EQ(delta(Reject::kOutOfMap), 1);
+  EXPECT_EQ(delta(Reject::kFromFuture), 1);
+  EXPECT_EQ(delta(Reject::kBadId), 3);       // transmitter 2, pose of robot 1, patch of robot 0 from 1
+  EXPECT_EQ(delta(Reject::kStale), 1);
+  EXPECT_EQ(delta(Reject::kBadGeometry), 1);
+  EXPECT_EQ(after.ignored - before.ignored, 1);
+  const size_t plan_input = static_cast<size_t>(Input::kPlan);
+  EXPECT_EQ(after.rejects_by_input[plan_input] - before.rejects_by_input[plan_input], 7);
+  // Still planning, and the status carries the counts.
+  const int64_t decisions = after.decisions;
+  world.Run(15.0);
+  EXPECT_GT(node.counters().decisions, decisions);
+  const status_t& s = world.last_status_[0];
+  EXPECT_EQ(s.num_rejects, status_t::REJECT_COUNT);
+  EXPECT_EQ(s.rejects[status_t::REJECT_OVERSIZED], 1);
+  EXPECT_EQ(s.rejects[status_t::REJECT_BAD_GEOMETRY], 1);
+  EXPECT_EQ(s.rejects_by_input[status_t::INPUT_PLAN], 7);
+}
+
+TEST(RobotNode, RandomFloodOnEveryChannelNeverCrashes) {
+  MiniWorld world(2, "dmce+ppi+mh", {{3.0, 8.0}, {6.0, 8.0}});
+  world.Start();
+  world.Run(2.0);
+  RobotNode& node = *world.nodes_[0];
+  Rng rng(5);
+  ChannelNames ch;
+  const std::vector<std::string> channels = {ch.Pose(0), ch.Scan(0), ch.Rx(0, 1, RadioKind::kPlan),
+                                             ch.Rx(0, 1, RadioKind::kMap), ch.Rx(0, 1, RadioKind::kBeacon)};
+  PeerPlan plan;
+  plan.source_id = plan.sender_id = 1;
+  plan.generation_time_s = node.time_s();
+  plan.waypoints = {{6.0, 8.0}, {8.0, 8.0}, {9.0, 9.0}};
+  std::vector<uint8_t> patch;
+  EncodePatch(node.belief(), 0, 0, 16, 16, 1, 1, 0, &patch);
+  const std::vector<uint8_t> seeds[3] = {EncodePlan(plan), patch, EncodePose(0, 1, {3.0, 8.0}, 0.0)};
+  for (int k = 0; k < 5000; ++k) {
+    std::vector<uint8_t> b = seeds[k % 3];
+    const int mode = static_cast<int>(rng.UniformInt(4));
+    if (mode == 0) b.resize(rng.UniformInt(b.size()));
+    else if (mode == 1) for (int j = 0; j < 3; ++j) b[rng.UniformInt(b.size())] ^= static_cast<uint8_t>(1 + rng.UniformInt(255));
+    else if (mode == 2) { b.resize(rng.UniformInt(200)); for (auto& x : b) x = static_cast<uint8_t>(rng.NextU64()); }
+    else b.resize(66000 + rng.UniformInt(1000));
+    const std::string& c = channels[rng.UniformInt(channels.size())];
+    node.OnMessage(c, b.data(), b.size());
+  }
+  EXPECT_GT(node.counters().rejected_total(), 3000);
+  const int64_t decisions = node.counters().decisions;
+  world.Run(10.0);
+  EXPECT_GT(node.counters().decisions, decisions);
+  EXPECT_LE(world.log_.size(), 200u);  // rejects are logged rate-limited
+}
+
+TEST(DaemonConfig, FileFlagsAndErrors) {
+  const std::string path = ::testing::TempDir() + "/dexplored_test.toml";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs("# a robot\nrobot_id = 2\nnum_robots = 3\nmethod = \"dmce+ppi\"  # comment\n[map]\nwidth = 40\n"
+               "height = 30\nresolution = 0.25\norigin_x = -1.5\n[mcts]\nmin_root_visits = 12\n[gossip]\n"
+               "relay_policy = 'hop-limited'\n",
+               f);
+    std::fclose(f);
+  }
+  DaemonConfig c;
+  c.LoadFile(path);
+  EXPECT_EQ(c.robot_id, 2);
+  EXPECT_EQ(c.method, "dmce+ppi");
+  EXPECT_EQ(c.map.width, 40);
+  EXPECT_DOUBLE_EQ(c.map.resolution, 0.25);
+  EXPECT_DOUBLE_EQ(c.map.origin.x(), -1.5);
+  EXPECT_EQ(c.method_params.mcts.min_root_visits, 12);
+  EXPECT_EQ(c.method_params.gossip.relay_policy, "hop-limited");
+  EXPECT_NO_THROW(c.Validate());
+  c.Set("robot_id", "3");
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  EXPECT_THROW(c.Set("mcts.nonsense", "1"), std::invalid_argument);
+  EXPECT_THROW(c.Set("robot_id", "two"), std::invalid_argument);
+  EXPECT_THROW(c.Set("map.resolution", "nan"), std::invalid_argument);
+  c.Set("robot_id", "0");
+  c.Set("method", "magic");
+  try {
+    c.Validate();
+    ADD_FAILURE() << "unknown method accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("dmce+ppi+mh"), std::string::npos) << "should list the methods";
+  }
+  // Dump() loads back to the same values.
+  c.Set("method", "frontier");
+  const std::string dumped = ::testing::TempDir() + "/dexplored_dump.toml";
+  {
+    std::FILE* f = std::fopen(dumped.c_str(), "w");
+    std::fputs(c.Dump().c_str(), f);
+    std::fclose(f);
+  }
+  DaemonConfig d;
+  d.LoadFile(dumped);
+  EXPECT_EQ(d.Dump(), c.Dump());
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs("robot_id = 1\nthis is not a setting\n", f);
+  std::fclose(f);
+  try {
+    d.LoadFile(path);
+    ADD_FAILURE() << "bad line accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(":2:"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(d.LoadFile("/nonexistent/dexplored.toml"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace dexplore
