@@ -372,7 +372,8 @@ def _timeseries(trials_dir: Optional[Path], tid: Any) -> Optional[Tuple[np.ndarr
 
 
 def _row_label(lay_keys: Sequence[str], key: Tuple) -> str:
-    parts = [str(key[0])] + [f"{k.split('.', 1)[-1]}={_label(k, v)}" for k, v in zip(lay_keys[1:], key[1:])]
+    parts = [str(key[0])] + [f"{k.split('.', 1)[-1]}={_label(k, v)}" for k, v in zip(lay_keys[1:], key[1:])
+                             if v is not None]
     return parts[0] + (f" ({', '.join(parts[1:])})" if len(parts) > 1 else "")
 
 
@@ -414,7 +415,7 @@ def _panels(n: int):
 
     cols = min(n, 4)
     rows = int(math.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False, layout="constrained")
     flat = list(axes.ravel())
     for ax in flat[n:]:
         ax.set_visible(False)
@@ -582,9 +583,10 @@ def sweep_sets(rows: Sequence[Dict[str, Any]]) -> List[Tuple[str, str, List[Dict
     out = []
     for name, srows in sets:
         for key in override_columns(srows):
-            values = _distinct(srows, key)
+            krows = [r for r in srows if r.get(key) is not None]  # rows without it are not in this sweep
+            values = _distinct(krows, key)
             if len(values) > 1 and all(_is_number(v) for v in values):
-                out.append((name, key, srows))
+                out.append((name, key, krows))
     return out
 
 
@@ -632,7 +634,7 @@ def figure_sweeps(rows, out: Path, formats) -> List[Path]:
         fixed = [f"{k}={_label(k, _distinct(srows, k)[0])}" for k in override_columns(srows)
                  if k != key and len(_distinct(srows, k)) == 1]
         fig.suptitle(f"Sweep of {key}" + (f" at {', '.join(fixed)}" if fixed else "")
-                     + " (mean ± std over seeds; threshold points only where reached in every run)", fontsize=10)
+                     + " (mean ± std over seeds; T90/T95 only where reached in every run)", fontsize=10)
         stem = f"sweep_{key}" if keys_seen.count(key) == 1 else f"sweep_{variant}_{key}"
         files += _save(fig, out, _safe(stem), formats)
     return files

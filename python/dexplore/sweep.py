@@ -818,6 +818,14 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
                 if m is not None:
                     done[t.id] = m
             skipped = list(done)
+            from . import __version__
+
+            stale = sorted({str(m.get("version")) for m in done.values()} - {__version__})
+            if stale and progress:
+                n = sum(1 for m in done.values() if m.get("version") != __version__)
+                print(f"note: {n} finished trials were produced by dexplore {', '.join(stale)} (this is "
+                      f"{__version__}); they are kept; delete their DIR/trials/<id> to redo them",
+                      file=stream, flush=True)
             pending = sorted((t for t in trials if t.id not in done), key=lambda t: -t.cost())
             n_workers = min(workers or default_workers(), max(1, len(pending)))
             bar = Progress(len(trials), len(skipped), stream=stream, enabled=progress)
