@@ -86,46 +86,67 @@ double EvaluatePpi(const std::vector<PeerPlan>& plans, int self_id, double now_s
 
 PpiField::PpiField(const PpiParams& params) : params_(params) { params_.Validate(); }
 
+namespace {
+// The support points of segment k sit at arc lengths s_j = j dp, j < count, with
+// the same weight, so the strongest of them at x is the one nearest to x's
+// projection onto the segment: one evaluation per cell and segment instead of
+// one per cell and support point, with the same result.
+struct Segment {
+  Eigen::Vector2d a, u;  // start and unit direction (u = 0 for a single point)
+  double dp;
+  int count;             // support points on it
+  double weight;         // exp(-lambda_s k)
+};
+}  // namespace
+
 int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& plans, int self_id, double now_s) {
   geometry_ = geometry;
   values_.assign(static_cast<size_t>(geometry.size()), 0.0f);
   const std::vector<const PeerPlan*> fresh = FreshestPeerPlans(plans, self_id, now_s, params_.fresh_s);
   plans_used_ = static_cast<int>(fresh.size());
   if (fresh.empty()) return 0;
-  points_.clear();
-  for (const PeerPlan* plan : fresh) PlanSupportPoints(plan->waypoints, params_.spacing_m, &points_);
+
+  const double dp = params_.spacing_m;
+  std::vector<Segment> segments;
+  for (const PeerPlan* plan : fresh) {
+    const auto& w = plan->waypoints;
+    const int n = static_cast<int>(w.size());
+    for (int k = 0; k + 1 < n; ++k) {
+      const Eigen::Vector2d d = w[static_cast<size_t>(k) + 1] - w[static_cast<size_t>(k)];
+      const double length = d.norm();
+      const int count = length > 0.0 ? static_cast<int>(std::ceil(length / dp - 1e-9)) : 1;
+      segments.push_back({w[static_cast<size_t>(k)], length > 0.0 ? Eigen::Vector2d(d / length) : Eigen::Vector2d::Zero(),
+                          dp, count, std::exp(-params_.lambda_s * k)});
+    }
+    // The final waypoint closes the last segment (a lone waypoint: segment 0).
+    segments.push_back({w.back(), Eigen::Vector2d::Zero(), dp, 1, std::exp(-params_.lambda_s * std::max(n - 2, 0))});
+  }
 
   const double res = geometry.resolution;
   const double radius = params_.truncate_sigmas * params_.sigma_m;
-  const double inv2s2 = 1.0 / (2.0 * params_.sigma_m * params_.sigma_m);
-  const int reach = static_cast<int>(std::ceil(radius / res)) + 1;
-  const size_t span = static_cast<size_t>(2 * reach + 1);
-  gx_.resize(span);
-  gy_.resize(span);
   const double r2 = radius * radius;
-  for (const PpiSupportPoint& s : points_) {
-    if (!std::isfinite(s.q.x()) || !std::isfinite(s.q.y())) continue;
-    const double fx = (s.q.x() - geometry.origin.x()) / res, fy = (s.q.y() - geometry.origin.y()) / res;
-    if (fx < -reach || fy < -reach || fx > geometry.width + reach || fy > geometry.height + reach) continue;
-    const int cx = static_cast<int>(std::floor(fx)), cy = static_cast<int>(std::floor(fy));
-    const double weight = std::exp(-params_.lambda_s * s.segment);
-    // Separable Gaussian: exp(-(dx^2 + dy^2) / 2s^2) = gx * gy; the weight goes into gy.
-    for (int j = 0; j < static_cast<int>(span); ++j) {
-      const double dx = (cx - reach + j + 0.5) * res + geometry.origin.x() - s.q.x();
-      const double dy = (cy - reach + j + 0.5) * res + geometry.origin.y() - s.q.y();
-      gx_[static_cast<size_t>(j)] = static_cast<float>(std::exp(-dx * dx * inv2s2));
-      gy_[static_cast<size_t>(j)] = static_cast<float>(weight * std::exp(-dy * dy * inv2s2));
-    }
-    const int y0 = std::max(cy - reach, 0), y1 = std::min(cy + reach, geometry.height - 1);
-    const int x0 = std::max(cx - reach, 0), x1 = std::min(cx + reach, geometry.width - 1);
+  const double inv2s2 = 1.0 / (2.0 * params_.sigma_m * params_.sigma_m);
+  for (const Segment& seg : segments) {
+    if (!std::isfinite(seg.a.x()) || !std::isfinite(seg.a.y())) continue;
+    const Eigen::Vector2d b = seg.a + seg.u * (seg.dp * (seg.count - 1));
+    const Eigen::Vector2d lo = seg.a.cwiseMin(b) - Eigen::Vector2d::Constant(radius);
+    const Eigen::Vector2d hi = seg.a.cwiseMax(b) + Eigen::Vector2d::Constant(radius);
+    const double fx0 = (lo.x() - geometry.origin.x()) / res, fx1 = (hi.x() - geometry.origin.x()) / res;
+    const double fy0 = (lo.y() - geometry.origin.y()) / res, fy1 = (hi.y() - geometry.origin.y()) / res;
+    if (fx1 < 0.0 || fy1 < 0.0 || fx0 >= geometry.width || fy0 >= geometry.height) continue;
+    const int x0 = std::max(0, static_cast<int>(std::floor(fx0))), x1 = std::min(geometry.width - 1, static_cast<int>(fx1));
+    const int y0 = std::max(0, static_cast<int>(std::floor(fy0))), y1 = std::min(geometry.height - 1, static_cast<int>(fy1));
     for (int y = y0; y <= y1; ++y) {
-      const double dy = (y + 0.5) * res + geometry.origin.y() - s.q.y();
-      const float gy = gy_[static_cast<size_t>(y - cy + reach)];
       float* row = values_.data() + static_cast<size_t>(y) * static_cast<size_t>(geometry.width);
+      const double py = geometry.origin.y() + (y + 0.5) * res - seg.a.y();
       for (int x = x0; x <= x1; ++x) {
-        const double dx = (x + 0.5) * res + geometry.origin.x() - s.q.x();
-        if (dx * dx + dy * dy > r2) continue;
-        const float v = gx_[static_cast<size_t>(x - cx + reach)] * gy;
+        const double px = geometry.origin.x() + (x + 0.5) * res - seg.a.x();
+        const double t = px * seg.u.x() + py * seg.u.y();
+        const double j = std::clamp(std::round(t / seg.dp), 0.0, static_cast<double>(seg.count - 1));
+        const double qx = px - seg.u.x() * j * seg.dp, qy = py - seg.u.y() * j * seg.dp;
+        const double d2 = qx * qx + qy * qy;
+        if (d2 > r2) continue;
+        const float v = static_cast<float>(seg.weight * std::exp(-d2 * inv2s2));
         if (v > row[x]) row[x] = v;
       }
     }

@@ -132,18 +132,26 @@ TEST(PpiField, RasterMatchesDirectEvaluation) {
     }
     plans.push_back(Plan(s, 1.0, w));
   }
+  plans.push_back(Plan(5, 1.0, {{10, 10}}));                    // a lone waypoint
+  plans.push_back(Plan(6, 1.0, {{20, 5}, {20, 5}, {24, 5.3}}));  // a zero-length segment
   PpiField field(params);
-  ASSERT_EQ(field.Build(g, plans, 0, 2.0), 4);
+  ASSERT_EQ(field.Build(g, plans, 0, 2.0), 6);
   const double cutoff = std::exp(-params.truncate_sigmas * params.truncate_sigmas / 2.0);
-  int nonzero = 0;
+  int nonzero = 0, exact_cells = 0;
   for (int i = 0; i < g.size(); ++i) {
     const double exact = EvaluatePpi(plans, 0, 2.0, params, g.CellCenter(i));
     const double raster = field.AtIndex(i);
     EXPECT_LE(raster, exact + 1e-6) << i;
     EXPECT_GE(raster, exact - cutoff - 1e-6) << i;
+    // Above the cut-off the strongest support point lies within the radius: exact up to float rounding.
+    if (exact > cutoff + 1e-6) {
+      EXPECT_NEAR(raster, exact, 1e-6) << i;
+      ++exact_cells;
+    }
     nonzero += raster > 0.0;
   }
   EXPECT_GT(nonzero, 100);
+  EXPECT_GT(exact_cells, 100);
   // Exposure = sum over positions.
   const std::vector<Eigen::Vector2d> traj = {g.CellCenter(100), g.CellCenter(2000), {-100, -100}};
   EXPECT_NEAR(Exposure(field, traj), field.AtIndex(100) + field.AtIndex(2000), 1e-6);

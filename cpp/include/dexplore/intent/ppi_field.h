@@ -85,8 +85,6 @@ class PpiField {
   PpiParams params_;
   GridGeometry geometry_;
   std::vector<float> values_;
-  std::vector<PpiSupportPoint> points_;
-  std::vector<float> gx_, gy_;
   int plans_used_ = 0;
 };
 
