@@ -4,9 +4,10 @@ Tables (Markdown and LaTeX): one row per method (and per value of every swept
 parameter), grouped by world (and team size), each cell ``mean ± std`` over the
 seeds (sample std; the mean alone for one run). A threshold time (T90/T95) is
 "--" unless it was reached in every run of the cell. In every group, the best
-value of a column is bold — lowest for times, overlap, payload and knowledge
-gap; highest for coverage and knowledge — compared as displayed; ties are all
-bold; a group of one row has no bold.
+value of a column is bold — lowest for times, overlap, payload (among the
+methods that send plans) and knowledge gap; highest for coverage and knowledge
+— compared as displayed; ties are all bold; no bold when fewer than two values
+or all are equal.
 
 Figures (PNG and PDF, matplotlib Agg), each only when its data exists:
 ``coverage_r<N>``: coverage over time per method, mean ± std band across seeds,
@@ -55,6 +56,8 @@ class Column:
     """"low", "high" or None (no bold)."""
     threshold: bool = False
     """A first-passage time: "--" unless reached in every run."""
+    nonzero: bool = False
+    """Best only among non-zero values (payload: methods that send no plans are not "best")."""
 
 
 COLUMNS: Dict[str, Tuple[Column, ...]] = {
@@ -65,7 +68,7 @@ COLUMNS: Dict[str, Tuple[Column, ...]] = {
         Column("overlap", "Overlap [%]", r"Overlap [\%]", scale=100.0, better="low"),
     ),
     "communication": (
-        Column("payload_kBps", "Payload [kB/s]", r"Payload [kB/s]", digits=2, better="low"),
+        Column("payload_kBps", "Payload [kB/s]", r"Payload [kB/s]", digits=2, better="low", nonzero=True),
         Column("relay_fraction", "Relayed [%]", r"Relayed [\%]", scale=100.0),
         Column("knowledge_mean", "Knowledge mean [%]", r"$K_\mathrm{mean}$ [\%]", scale=100.0, better="high"),
         Column("knowledge_worst", "Knowledge worst [%]", r"$K_\mathrm{worst}$ [\%]", scale=100.0, better="high"),
@@ -231,16 +234,17 @@ def summarize(values: Sequence[Any], column: Column) -> Cell:
     return Cell(float(arr.mean()), std, len(arr), column.digits)
 
 
-def mark_best(cells: List[Cell], better: Optional[str]) -> None:
+def mark_best(cells: List[Cell], better: Optional[str], nonzero: bool = False) -> None:
     """Bold the best displayed value(s) among cells (none when fewer than two values or all equal)."""
     if better is None:
         return
-    shown = [c.rounded() for c in cells if not c.missing]
+    candidates = [c for c in cells if not c.missing and not (nonzero and c.rounded() == 0)]
+    shown = [c.rounded() for c in candidates]
     if len(shown) < 2 or len(set(shown)) == 1:
         return
     best = min(shown) if better == "low" else max(shown)
-    for c in cells:
-        c.bold = (not c.missing) and c.rounded() == best
+    for c in candidates:
+        c.bold = c.rounded() == best
 
 
 @dataclasses.dataclass
@@ -262,6 +266,7 @@ class Table:
         if any(c.better for c in self.columns):
             rules.append("bold: best per column within each group "
                          + "(" + ", ".join(f"{c.title.split(' [')[0]} {'lowest' if c.better == 'low' else 'highest'}"
+                                           + (" non-zero" if c.nonzero else "")
                                            for c in self.columns if c.better) + ")")
         return f"{self.title}: mean ± std over {n} runs (seeds)" + ("; " + "; ".join(rules) if rules else "") + "."
 
@@ -313,7 +318,9 @@ def build_table(rows: Sequence[Dict[str, Any]], name: str, columns: Optional[Seq
                 title: Optional[str] = None) -> Optional[Table]:
     """A table over the rows; None when none of its columns has data."""
     columns = list(columns if columns is not None else COLUMNS[name])
-    columns = [c for c in columns if any(r.get(c.key) is not None for r in rows)]
+    # A threshold column stays when never reached (all "--"); other columns need a value somewhere.
+    columns = [c for c in columns if any(r.get(c.key) is not None for r in rows)
+               or (c.threshold and any(c.key in r for r in rows))]
     if not columns or not rows:
         return None
     lay = layout(rows)
@@ -332,7 +339,7 @@ def build_table(rows: Sequence[Dict[str, Any]], name: str, columns: Optional[Seq
             cells = [summarize([r.get(c.key) for r in runs], c) for c in columns]
             entries.append((rkey, cells))
         for ci, col in enumerate(columns):
-            mark_best([cells[ci] for _, cells in entries], col.better)
+            mark_best([cells[ci] for _, cells in entries], col.better, col.nonzero)
         group = []
         for i, (rkey, cells) in enumerate(entries):
             cond_labels = [_label(k, v) if i == 0 else "" for k, v in zip(lay.condition_keys, cond)

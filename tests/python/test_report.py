@@ -79,6 +79,20 @@ def test_no_bold_when_all_equal_and_lowest_payload(hand_made):
     assert all("**" not in c for cells in comm.values() for c in cells[1:2])  # relay fraction is never bold
 
 
+def test_zero_payload_is_not_best(hand_made):
+    rows = hand_made + [row("D", "forest", s, payload_kBps=0.0) for s in (1, 2, 3)]
+    comm = md_rows(report.build_table(rows, "communication"))
+    assert comm[("forest", "D")][0] == "0.00 ± 0.00"  # sends no plans: not the "best" payload
+    assert comm[("forest", "B")][0] == "**0.25 ± 0.00**"
+
+
+def test_never_reached_threshold_keeps_its_column():
+    rows = [row("A", "open", s, t90_s=None) for s in (1, 2)] + [row("B", "open", s, t90_s=None) for s in (1, 2)]
+    table = report.build_table(rows, "performance")
+    assert [c.key for c in table.columns][:2] == ["t90_s", "t95_s"]
+    assert all(cells[:2] == ["--", "--"] for cells in md_rows(table).values())
+
+
 def test_latex_table(hand_made):
     tex = report.build_table(hand_made, "performance").to_latex(label="tab:x")
     assert r"\begin{tabular}{llrrrr}" in tex and r"\label{tab:x}" in tex

@@ -1,7 +1,6 @@
 """dexplore report: Markdown/LaTeX tables and PNG/PDF figures from a sweep directory."""
 from __future__ import annotations
 
-import argparse
 import sys
 
 
@@ -15,7 +14,6 @@ def register(sub) -> None:
                     "(Markdown tables + figures), one LaTeX table per kind (<table>.tex, booktabs) and "
                     "figures/*.png|pdf. Cells are mean ± std over seeds; '--' marks a threshold (T90/T95) "
                     "not reached in every run; the best value per column and world is bold.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("dir", metavar="DIR", help="a sweep directory (dexplore sweep --out DIR)")
     p.add_argument("--out", metavar="OUT", help="output directory [DIR/report]")
@@ -23,7 +21,7 @@ def register(sub) -> None:
                                                     "[the sweep's [report] tables, else all]")
     p.add_argument("--figures", metavar="LIST", help=f"comma-separated subset of {','.join(FIGURES)} "
                                                      "[the sweep's [report] figures, else all]")
-    p.add_argument("--formats", default="png,pdf", metavar="LIST", help="figure formats (png, pdf, svg)")
+    p.add_argument("--formats", default="png,pdf", metavar="LIST", help="figure formats: png, pdf, svg [png,pdf]")
     p.set_defaults(func=main)
 
 

@@ -1,7 +1,6 @@
 """dexplore sweep: run a seed-matched grid of episodes, resumably, on local processes or a Dask cluster."""
 from __future__ import annotations
 
-import argparse
 import sys
 
 
@@ -14,7 +13,6 @@ def register(sub) -> None:
                     "DIR/trials/<id>/ (metrics.json, timeseries.csv); re-running the same command skips "
                     "finished trials, so an interrupted sweep resumes. DIR/results.csv gathers one row per "
                     "finished trial. Seeds are matched across methods (same world and starts).",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("config", metavar="CONFIG", help="sweep file (.toml, .yaml), e.g. configs/main.toml")
     p.add_argument("--out", metavar="DIR", help="sweep directory [runs/sweeps/<sweep name>]")
@@ -24,7 +22,7 @@ def register(sub) -> None:
                    help="run on a Dask distributed cluster, e.g. tcp://10.0.0.1:8786 (workers need dexplore "
                         "installed; results come back here, no shared filesystem needed)")
     p.add_argument("--connect-timeout", type=float, default=30.0, metavar="SECONDS",
-                   help="how long to wait for the Dask scheduler")
+                   help="how long to wait for the Dask scheduler, seconds [30]")
     p.add_argument("--dry-run", action="store_true", help="validate and list the trials (id, fields), run nothing")
     p.add_argument("--report", action="store_true", help="run `dexplore report DIR` when the sweep is done")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
