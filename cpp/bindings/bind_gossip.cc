@@ -56,9 +56,8 @@ std::vector<Eigen::Vector2d> FromPoints(py::array_t<double, py::array::c_style |
   return out;
 }
 
-PlanGossip& GossipOf(const Episode& episode) {
-  // The episode owns its comms layer; the binding needs it mutable to install a policy.
-  auto* gossip = dynamic_cast<PlanGossip*>(const_cast<CommsLayer*>(episode.comms()));
+PlanGossip& GossipOf(Episode& episode) {
+  auto* gossip = dynamic_cast<PlanGossip*>(episode.mutable_comms());
   if (gossip == nullptr)
     throw std::invalid_argument("this episode's method exchanges no plans (mcts or a baseline); "
                                 "relay policies need one of the dmce methods");
@@ -205,11 +204,11 @@ void BindGossip(py::module_& m) {
       .def_property_readonly("relay_policy_name", [](const PlanGossip& g) { return g.relay_policy().name(); },
                              "name of the relay policy in use");
 
-  m.def("set_relay_policy", [](const Episode& episode, std::shared_ptr<RelayPolicy> relay) {
+  m.def("set_relay_policy", [](Episode& episode, std::shared_ptr<RelayPolicy> relay) {
           GossipOf(episode).SetRelayPolicy(std::move(relay));
         }, py::arg("episode"), py::arg("relay"),
         "install a relay policy (C++ built-in or Python RelayPolicy subclass) in a DMCE episode's comms layer");
-  m.def("comms_stats", [](const Episode& episode) -> py::object {
+  m.def("comms_stats", [](Episode& episode) -> py::object {
           if (dynamic_cast<const PlanGossip*>(episode.comms()) == nullptr) return py::none();
           return StatsDict(GossipOf(episode));
         }, py::arg("episode"), "plan-exchange totals of an episode (None if its method shares no plans)");

@@ -90,6 +90,8 @@ void BindWorld(py::module_& m) {
              if (!r.has_goal) return py::none();
              return py::cast(r.goal);
            }, py::arg("robot"), "current goal (m) or None")
+      .def("peer_plans", &Episode::PeerPlans, py::arg("robot"),
+           "the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared")
       .def_property_readonly("sample_times", &Episode::sample_times, "time-series sample times, seconds")
       .def_property_readonly("coverage_series", &Episode::coverage_series, "coverage at each sample")
       .def_property_readonly("knowledge_series", &Episode::knowledge_series,

@@ -134,6 +134,11 @@ PlannerContext Episode::ContextFor(int id) {
   return ctx;
 }
 
+const std::vector<PeerPlan>& Episode::PeerPlans(int robot) {
+  if (robot < 0 || robot >= num_robots()) throw std::out_of_range("no robot " + std::to_string(robot));
+  return comms_ ? comms_->PlansFor(robot, time_s_) : kNoPlans;
+}
+
 void Episode::DecideIfNeeded(int id) {
   RobotState& r = robots_[id];
   Planner& planner = *planners_[id];

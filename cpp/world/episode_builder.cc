@@ -10,7 +10,9 @@ std::unique_ptr<Episode> MakeEpisode(OccupancyGrid truth, std::vector<Eigen::Vec
                                      const MethodParams& method_params, uint64_t seed) {
   MakePlanner(method, method_params, params.robot, 0);  // fail fast on unknown methods / bad parameters
   const int n = static_cast<int>(starts.size());
-  auto comms = MakeComms(method, method_params, n, seed);
+  CommsOptions options;
+  options.map = &truth.geometry();  // received waypoints outside the world are rejected
+  auto comms = MakeComms(method, method_params, n, seed, options);
   const RobotParams robot = params.robot;
   return std::make_unique<Episode>(
       std::move(truth), std::move(starts), params,

@@ -8,7 +8,7 @@ import os
 import tempfile
 import time
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -110,18 +110,19 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None):
 
 def run_episode(config: EpisodeConfig, world: Optional[World] = None,
                 progress: Optional[Callable[[float, float], None]] = None,
-                snapshot_at: Optional[Dict[str, Callable[[Any], Any]]] = None,
+                snapshot_at: Optional[Dict[str, Tuple[float, Callable[[Any], Any]]]] = None,
                 chunk_s: float = 10.0) -> EpisodeResult:
     """Run an episode to its end and return its result.
 
     ``progress(sim_time_s, coverage)`` is called every ``chunk_s`` simulated
-    seconds. ``snapshot_at`` maps "time_s" strings to callables taking the live
-    C++ episode, called once sim time reaches that time; their return values
-    land in ``result.snapshots``.
+    seconds. ``snapshot_at`` maps names to (time_s, callable): the callable gets
+    the live C++ episode once sim time reaches time_s (or at the end, if the
+    episode stops earlier); its return value lands in ``result.snapshots[name]``.
     """
     wall0 = time.perf_counter()
     episode, world = build_episode(config, world)
-    pending = sorted((float(t), key, fn) for key, fn in (snapshot_at or {}).items() for t in [key])
+    pending = sorted(((float(t), key, fn) for key, (t, fn) in (snapshot_at or {}).items()),
+                     key=lambda item: (item[0], item[1]))
     snapshots: Dict[str, Any] = {}
     core_s = 0.0
     while not episode.done:
@@ -136,6 +137,8 @@ def run_episode(config: EpisodeConfig, world: Optional[World] = None,
             snapshots[key] = fn(episode)
         if progress is not None:
             progress(episode.time_s, episode.coverage_series[-1])
+    for _, key, fn in pending:  # the episode stopped before these times
+        snapshots[key] = fn(episode)
     result = collect(config, world, episode, time.perf_counter() - wall0, core_s)
     result.snapshots = snapshots
     return result

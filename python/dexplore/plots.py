@@ -75,3 +75,37 @@ def plot_episode(result: "EpisodeResult", path: "str | Path") -> Path:
     fig.savefig(out, dpi=110)
     plt.close(fig)
     return out
+
+
+def plot_ppi_snapshot(result: "EpisodeResult", snap: dict, path: "str | Path") -> Path:
+    """The PPI field one robot planned with at one time, over its belief map, with its plan and the peer plans it holds."""
+    truth = result.world.truth
+    res, origin = truth.resolution, np.asarray(truth.geometry.origin)
+    h, w = snap["belief"].shape
+    extent = (origin[0], origin[0] + w * res, origin[1], origin[1] + h * res)
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
+    show_grid(ax, snap["belief"], res, origin)
+    field = np.ma.masked_less_equal(snap["field"], 1e-3)
+    im = ax.imshow(field, origin="lower", extent=extent, cmap="inferno_r", vmin=0.0, vmax=1.0, alpha=0.75,
+                   interpolation="nearest")
+    fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04, label="PPI field P(x)")
+    colors = robot_colors(len(result.trajectories))
+    for source, hops, age, plan in snap["peer_plans"]:
+        if len(plan):
+            ax.plot(plan[:, 0], plan[:, 1], "--", color=colors[source], lw=1.2,
+                    label=f"robot {source}: {hops} hop{'s' if hops != 1 else ''}, {age:g} s old")
+            ax.plot(plan[0, 0], plan[0, 1], "o", color=colors[source], ms=6, mec="black", mew=0.5)
+    me = snap["robot"]
+    if len(snap["plan"]) > 1:
+        ax.plot(snap["plan"][:, 0], snap["plan"][:, 1], "-", color=colors[me], lw=2.0, label=f"robot {me}'s plan")
+    ax.plot(snap["position"][0], snap["position"][1], "*", color=colors[me], ms=15, mec="black", mew=0.6)
+    if snap["peer_plans"] or len(snap["plan"]) > 1:
+        ax.legend(loc="upper right", fontsize=7)
+    m = result.metrics
+    ax.set_title(f"PPI seen by robot {snap['robot']} at t = {snap['time_s']:g} s ({m['method']}, seed {m['seed']})",
+                 fontsize=10)
+    fig.tight_layout()
+    out = Path(path)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out

@@ -66,3 +66,15 @@ def test_bench_prints_scan_figures():
 def test_help_lists_commands():
     p = run_cli("--help")
     assert p.returncode == 0 and "run" in p.stdout and "bench" in p.stdout
+
+
+def test_ppi_snapshot_picture(tmp_path):
+    p = run_cli("run", "--env", "forest", "--robots", "3", "--method", "dmce+ppi+mh", "--seed", "1", "--duration", "20",
+                "--ppi-snapshot", "10:1", "--out", str(tmp_path), "--quiet", "--no-picture")
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "ppi_t10_r1.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_ppi_snapshot_needs_a_ppi_method(tmp_path):
+    p = run_cli("run", "--method", "dmce", "--ppi-snapshot", "10", "--duration", "20", "--out", str(tmp_path))
+    assert p.returncode == 2 and "has no PPI field" in p.stderr and "Traceback" not in p.stderr

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import sys
 
@@ -32,6 +33,9 @@ def register(sub) -> None:
                    help="override a parameter, e.g. --set robot.speed_mps=1.5 --set mcts.gamma=0.8 (repeatable)")
     p.add_argument("--out", default="runs/latest", metavar="DIR", help="output directory")
     p.add_argument("--no-picture", action="store_true", help="skip episode.png")
+    p.add_argument("--ppi-snapshot", action="append", default=[], metavar="T[:ROBOT]",
+                   help="also save DIR/ppi_t<T>_r<ROBOT>.png: the PPI field robot ROBOT (default 0) planned with "
+                        "at sim time T seconds, over its belief map (repeatable; PPI methods only)")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.add_argument("--list-methods", action="store_true", help="print the method names and exit")
     p.set_defaults(func=main)
@@ -69,10 +73,21 @@ def main(args) -> int:
             print(f"\r  t = {t:6.1f} / {cfg.duration_s:g} s   coverage {coverage:6.3f}", end="", file=sys.stderr,
                   flush=True)
 
-    result = run_episode(cfg, progress=progress)
+    snapshots = {}
+    for spec in args.ppi_snapshot:
+        t_s, robot = parse_snapshot(spec, cfg)
+        snapshots[f"{t_s:g}:{robot}"] = (t_s, functools.partial(capture_ppi, robot=robot))
+    result = run_episode(cfg, progress=progress, snapshot_at=snapshots)
     if not args.quiet:
         print(file=sys.stderr)
     out = result.save(args.out, picture=not args.no_picture)
+    if result.snapshots:
+        from ..plots import plot_ppi_snapshot
+
+        for key, snap in result.snapshots.items():
+            path = out / f"ppi_t{snap['time_s']:g}_r{snap['robot']}.png"
+            plot_ppi_snapshot(result, snap, path)
+            print(f"wrote {path}", file=sys.stderr)
     summary = {k: result.metrics[k] for k in ("method", "env", "robots", "seed", "coverage_final", "t90_s",
                                               "t95_s", "overlap", "knowledge_mean", "payload_kBps",
                                               "relay_fraction", "sim_s", "wall_s")}
@@ -80,3 +95,36 @@ def main(args) -> int:
     print(f"wrote {out / 'metrics.json'}, {out / 'timeseries.csv'}"
           + ("" if args.no_picture else f", {out / 'episode.png'}"), file=sys.stderr)
     return 0
+
+
+def parse_snapshot(spec: str, cfg: EpisodeConfig):
+    """'T' or 'T:ROBOT' -> (seconds, robot index), checked against the config."""
+    head, _, tail = spec.partition(":")
+    try:
+        t_s = float(head)
+        robot = int(tail) if tail else 0
+    except ValueError:
+        raise DexploreError(f"--ppi-snapshot {spec}: expected T or T:ROBOT, e.g. 120 or 120:2") from None
+    if not 0 <= t_s <= cfg.duration_s:
+        raise DexploreError(f"--ppi-snapshot {spec}: time must be within [0, {cfg.duration_s:g}] s")
+    if not 0 <= robot < cfg.robots:
+        raise DexploreError(f"--ppi-snapshot {spec}: robot must be in [0, {cfg.robots - 1}]")
+    if "ppi" not in cfg.method:
+        raise DexploreError(f"--ppi-snapshot: method {cfg.method} has no PPI field; use dmce+ppi or dmce+ppi+mh")
+    return t_s, robot
+
+
+def capture_ppi(episode, robot: int) -> dict:
+    """What a PPI snapshot shows: the field, the robot's belief and plan, the peer plans it holds."""
+    from .. import _core
+
+    return {
+        "time_s": round(episode.time_s, 3),
+        "robot": robot,
+        "field": _core.ppi_field(episode, robot),
+        "belief": episode.belief(robot).cells(),
+        "position": episode.position(robot),
+        "plan": episode.current_plan(robot),
+        "peer_plans": [(p.source_id, p.hop_count, round(episode.time_s - p.generation_time_s, 2), p.waypoints)
+                       for p in episode.peer_plans(robot)],
+    }

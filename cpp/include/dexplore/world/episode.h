@@ -89,6 +89,10 @@ class Episode {
   const CoverageTracker& coverage() const { return coverage_; }
   const Planner& planner(int id) const { return *planners_.at(id); }
   const CommsLayer* comms() const { return comms_.get(); }
+  /// For installing a relay policy between steps; null if the method shares no plans.
+  CommsLayer* mutable_comms() { return comms_.get(); }
+  /// The peer plans robot `robot` holds now (empty if the method shares none).
+  const std::vector<PeerPlan>& PeerPlans(int robot);
 
   /// Sampled time series: times (s), coverage, and knowledge per robot.
   const std::vector<double>& sample_times() const { return sample_times_; }
