@@ -1,5 +1,6 @@
 // dexplored: one robot's exploration planner on LCM. See RobotNode for the
 // logic and channels.h for the channels; `dexplored --help` for usage.
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -158,7 +159,13 @@ int main(int argc, char** argv) {
             << ", map " << config.map.width << "x" << config.map.height << " cells at " << config.map.resolution
             << " m, lcm '" << config.lcm_url << "'" << std::endl;
   int status = 0;
+  node->Announce();
+  auto last_announce = std::chrono::steady_clock::now();
   while (!g_stop) {
+    if (!node->started() && std::chrono::steady_clock::now() - last_announce > std::chrono::milliseconds(500)) {
+      node->Announce();
+      last_announce = std::chrono::steady_clock::now();
+    }
     const int r = lcm.handleTimeout(100);
     if (r < 0) {
       if (g_stop) break;  // interrupted by the signal

@@ -18,7 +18,7 @@ static_assert(static_cast<int>(Reject::kOversized) == dexplore_msgs::status_t::R
 namespace {
 
 constexpr size_t kPoseSize = 8 + 8 + 4 + 3 * 8;
-constexpr size_t kScanHeader = 8 + 8 + 4 + 3 * 8 + 4 * 4 + 4;
+constexpr size_t kScanHeader = 8 + 8 + 4 + 5 * 8 + 2 * 4 + 4;
 constexpr size_t kPatchHeader = 8 + 8 + 4 + 8 + 3 * 8 + 6 * 4 + 1 + 4;
 
 uint32_t ReadU32(const uint8_t* p) {
@@ -120,7 +120,7 @@ Reject DecodeScan(const uint8_t* data, size_t size, const GridGeometry& map, int
   if (!Finite(msg.x) || !Finite(msg.y) || !Finite(msg.yaw) || !Finite(msg.angle_min) ||
       !Finite(msg.angle_increment) || !Finite(msg.range_min) || !Finite(msg.range_max))
     return Reject::kNonFinite;
-  if (!(msg.range_max > 0.0f) || msg.range_min < 0.0f || (n > 1 && msg.angle_increment == 0.0f))
+  if (!(msg.range_max > 0.0f) || msg.range_min < 0.0f || (n > 1 && msg.angle_increment == 0.0))
     return Reject::kBadCount;
   if (!map.Contains({msg.x, msg.y})) return Reject::kOutOfMap;
   try {

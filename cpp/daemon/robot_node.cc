@@ -322,7 +322,10 @@ void RobotNode::Tick(int64_t utime) {
     last_position_ = position_;
   }
   if (has_goal_) {
-    if ((position_ - goal_).norm() <= config_.goal_tolerance_m) {
+    // Reached: near the goal, or at the end of its path (the path ends at the
+    // centre of the goal's cell, which need not be the goal point).
+    const double tol = config_.goal_tolerance_m;
+    if ((position_ - goal_).norm() <= tol || path_.empty() || (position_ - path_.back()).norm() <= tol) {
       has_goal_ = false;  // reached: decide now
       path_.clear();
     } else {
@@ -374,9 +377,16 @@ void RobotNode::CheckPath() {
   }
   path_next_ = best;
   const GridGeometry& g = belief_.geometry();
+  const auto occupied = [&](int x, int y) { return g.InBounds(x, y) && belief_.IsOccupied(g.Index(x, y)); };
+  Eigen::Vector2i prev = g.WorldToCell(position_);
   for (size_t k = path_next_; k < n; ++k) {
     const Eigen::Vector2i c = g.WorldToCell(path_[k]);
-    if (!belief_.IsOccupied(g.Index(c.x(), c.y()))) continue;
+    const int dx = c.x() - prev.x(), dy = c.y() - prev.y();
+    // A step into a cell seen occupied, or a diagonal past one (no corner cutting).
+    const bool blocked = occupied(c.x(), c.y()) ||
+                         (dx != 0 && dy != 0 && (occupied(prev.x() + dx, prev.y()) || occupied(prev.x(), prev.y() + dy)));
+    prev = c;
+    if (!blocked) continue;
     // Seen occupied since planning: replan to the same goal once, else give it up.
     if (!PlanPath(goal_)) {
       planner_->OnGoalUnreachable(goal_);
@@ -430,11 +440,14 @@ void RobotNode::DecideIfNeeded() {
   }
   if (config_.verbose >= 1) {
     char line[160];
-    std::snprintf(line, sizeof line, "decision %lld: %s (%.2f, %.2f), %lld us", (long long)counters_.decisions,
-                  has_goal_ ? "goal" : "no goal", goal_.x(), goal_.y(), (long long)wall);
+    const Eigen::Vector2d shown = decision.has_goal ? decision.goal : goal_;
+    std::snprintf(line, sizeof line, "decision %lld at (%.2f, %.2f): %s (%.2f, %.2f), %lld us",
+                  (long long)counters_.decisions, position_.x(), position_.y(),
+                  has_goal_ ? "goal" : decision.has_goal ? "unreachable goal" : "no goal", shown.x(), shown.y(),
+                  (long long)wall);
     Log(line);
   }
-  if (has_goal_ || had_goal) PublishGoal(true);  // a new path, or active -> idle
+  if (has_goal_ || had_goal || goal_active_sent_) PublishGoal(true);  // a new path, or active -> idle
 }
 
 void RobotNode::PublishGoal(bool changed) {
@@ -461,6 +474,7 @@ void RobotNode::PublishGoal(bool changed) {
   } else {
     msg.num_path = 0;
   }
+  goal_active_sent_ = has_goal_;
   const std::vector<uint8_t> bytes = Encode(msg);
   transport_->Publish(channels_.Goal(config_.robot_id), bytes);
   ++counters_.goals_sent;
@@ -604,6 +618,8 @@ void RobotNode::PublishStatus(int8_t state) {
   if (store_) store_->DropStale(time_s_);
   transport_->Publish(channels_.Status(config_.robot_id), EncodeStatus(state));
 }
+
+void RobotNode::Announce() { PublishStatus(dexplore_msgs::status_t::STATE_WAITING); }
 
 void RobotNode::Shutdown() {
   has_goal_ = false;

@@ -8,6 +8,9 @@ namespace dexplore {
 
 namespace {
 constexpr double kCornerEps = 1e-9;  // |tx - ty| below this (cells) is an exact corner
+// A beam entering its hit cell this close to a corner (cells) may have entered
+// the neighbour instead (angle rounding in the sender): the hit cell is ambiguous.
+constexpr double kNearCorner = 1e-4;
 
 struct Marker {
   OccupancyGrid* belief;
@@ -33,15 +36,17 @@ void Beam(const GridGeometry& g, double fx, double fy, double c, double s, bool 
   double tx = sx > 0 ? (ix + 1 - fx) * tdx : (sx < 0 ? (fx - ix) * tdx : inf);
   double ty = sy > 0 ? (iy + 1 - fy) * tdy : (sy < 0 ? (fy - iy) * tdy : inf);
   double t_in = 0.0;
+  bool near_corner = false;  // entered the current cell close to a corner
   while (true) {
     const double t_out = std::min(tx, ty);
     const int index = g.Index(ix, iy);
     if (hit && (t_in >= stop - slack || t_out > stop + slack)) {
-      mark(index, Cell::kOccupied);
+      if (!(near_corner && t_in >= stop - slack)) mark(index, Cell::kOccupied);
       return;
     }
-    mark(index, Cell::kFree);
+    if (!near_corner) mark(index, Cell::kFree);
     if (!hit && t_out > stop) return;
+    near_corner = std::abs(tx - ty) < kNearCorner;
     if (std::abs(tx - ty) < kCornerEps) {
       if (hit && std::abs(t_out - stop) <= slack) return;  // ends on a corner: side unknown
       if (g.InBounds(ix + sx, iy)) mark(g.Index(ix + sx, iy), Cell::kFree);

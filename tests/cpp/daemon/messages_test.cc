@@ -36,8 +36,8 @@ dexplore_msgs::scan_t Scan(int n) {
   s.x = 0.0;
   s.y = 5.0;
   s.yaw = 0.1;
-  s.angle_min = 0.0f;
-  s.angle_increment = 0.1f;
+  s.angle_min = 0.0;
+  s.angle_increment = 0.1;
   s.range_min = 0.0f;
   s.range_max = 8.0f;
   s.num_ranges = n;
@@ -167,7 +167,7 @@ TEST(Messages, PoseAndScanValidation) {
   EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 50, &scan), Reject::kBadCount);
   EXPECT_EQ(DecodeScan(p.data(), p.size(), Map(), 1000, &scan), Reject::kMalformed);  // a pose is not a scan
   auto bad = Scan(4);
-  bad.angle_increment = std::numeric_limits<float>::quiet_NaN();
+  bad.angle_increment = std::numeric_limits<double>::quiet_NaN();
   s = Bytes(bad);
   EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kNonFinite);
   bad = Scan(4);
@@ -179,7 +179,7 @@ TEST(Messages, PoseAndScanValidation) {
   s = Bytes(bad);
   EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kOutOfMap);
   s = Bytes(Scan(4));
-  s[64 - 4] = 0x80;  // num_ranges negative: refused before lcm would resize
+  s[72 - 4] = 0x80;  // num_ranges negative: refused before lcm would resize
   EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kBadCount);
 }
 

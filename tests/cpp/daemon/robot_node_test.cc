@@ -136,8 +136,8 @@ class MiniWorld {
       scan.x = centre.x();
       scan.y = centre.y();
       scan.yaw = 0.0;
-      scan.angle_min = 0.0f;
-      scan.angle_increment = static_cast<float>(2.0 * M_PI / lidar_.params().beams);
+      scan.angle_min = 0.0;
+      scan.angle_increment = 2.0 * M_PI / lidar_.params().beams;
       scan.range_min = 0.0f;
       scan.range_max = static_cast<float>(lidar_.params().range_m);
       scan.num_ranges = static_cast<int32_t>(ranges.size());

@@ -83,12 +83,13 @@ TEST(ScanInsertion, SensorOutsideTheGridOrNonFiniteObservesNothing) {
 }
 
 TEST(ScanInsertion, NeverContradictsTheTruthAndMatchesLidarScan) {
+  // (also with float-rounded beam angles)
   // Ranges from Lidar::Ranges (measured from the sensor cell's centre) inserted
   // from that centre: every cell marked is marked truthfully, and almost every
   // cell Lidar::Scan observes is observed with the same state.
   Rng rng(42);
   int64_t compared = 0, agreed = 0, extra = 0;
-  for (int trial = 0; trial < 30; ++trial) {
+  for (int trial = 0; trial < 60; ++trial) {
     const OccupancyGrid truth = RandomTruth(rng, trial % 3 == 0 ? 0.02 : 0.1);
     const GridGeometry& g = truth.geometry();
     int cell;
@@ -101,7 +102,8 @@ TEST(ScanInsertion, NeverContradictsTheTruthAndMatchesLidarScan) {
     std::vector<float> rf(ranges.begin(), ranges.end());
     RangeScan scan;
     scan.origin = centre;
-    scan.angle_increment = 2.0 * M_PI / 360.0;
+    // Every other trial with the increment rounded to float, as a LaserScan carries it.
+    scan.angle_increment = trial % 2 ? static_cast<double>(static_cast<float>(2.0 * M_PI / 360.0)) : 2.0 * M_PI / 360.0;
     scan.range_max = 8.0;
     scan.ranges = rf.data();
     scan.num_ranges = rf.size();

@@ -72,6 +72,9 @@ class RobotNode {
   /// Handles one received message. Never throws on bad bytes: they are
   /// counted by reason and input, and logged (rate limited).
   void OnMessage(const std::string& channel, const uint8_t* data, size_t size);
+  /// Publishes a WAITING status: "subscribed and ready" (dexplored repeats it
+  /// until the first sensor tick, so a world or bridge knows the daemon is up).
+  void Announce();
   /// Publishes a STOP goal and a final STOPPED status.
   void Shutdown();
 

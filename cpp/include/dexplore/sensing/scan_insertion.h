@@ -40,7 +40,9 @@ struct ScanInsertStats {
 /// cells before its reading become free; a reading r < range_max marks the
 /// cell the beam hits occupied: the cell it enters at r (the Lidar::Ranges
 /// convention), else the cell containing the end point. A reading that ends
-/// exactly on a grid corner marks nothing occupied (the side is ambiguous).
+/// on or within 1e-4 cells of a grid corner marks nothing occupied, and a
+/// cell a beam enters that close to a corner is not marked (which side the
+/// beam passed is ambiguous under the sender's angle rounding).
 /// Readings >= range_max or +inf free the cells up to range_max. The walk
 /// stops where the beam leaves the grid; a sensor outside the grid observes
 /// nothing. If `changed` is given, the index of every changed cell is

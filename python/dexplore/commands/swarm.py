@@ -1,0 +1,119 @@
+"""dexplore swarm: N dexplored daemons and a world process on real LCM -> the
+files of ``dexplore run`` plus an LCM log of the run."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from ..errors import DexploreError
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "swarm",
+        help="run one episode as one dexplored process per robot on real LCM",
+        description="Start N dexplored daemons, an lcm-logger and a world process that simulates motion and "
+                    "lidar and acts as the radio (each robot transmits on DX<i>_TX_*; the world forwards a "
+                    "transmission to DX<j>_RX<i>_* only if robots i and j can talk). Writes DIR/metrics.json, "
+                    "DIR/timeseries.csv, DIR/episode.png (as dexplore run), DIR/swarm.lcmlog (replay with "
+                    "lcm-logplayer, summarise with dexplore log) and DIR/daemons/ (configs and logs). "
+                    "LCM multicast needs a route; --private-net runs everything in a private network namespace.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--config", metavar="FILE", help="TOML or YAML episode config; flags below override it")
+    p.add_argument("--env", help="world: open, forest, urban, tunnel, or a map file [forest]")
+    p.add_argument("--robots", type=int, help="team size: number of dexplored processes [5]")
+    p.add_argument("--method", help="exploration method, see `dexplore run --list-methods` [dmce+ppi+mh]")
+    p.add_argument("--seed", type=int, help="seed of the world, the starts, the planners and radio loss [1]")
+    p.add_argument("--duration", type=float, metavar="SECONDS", help="simulated time limit, seconds [450]")
+    p.add_argument("--start", metavar="X,Y", help="centre of the start area, metres in the map frame")
+    p.add_argument("--resolution", type=float, metavar="M", help="grid resolution, metres")
+    p.add_argument("--set", action="append", default=[], metavar="GROUP.KEY=VALUE",
+                   help="override a parameter, as for dexplore run (repeatable)")
+    p.add_argument("--out", default="runs/swarm", metavar="DIR", help="output directory")
+    p.add_argument("--loss", type=float, default=0.0, metavar="P",
+                   help="probability that the radio drops a copy of a transmission, [0, 1)")
+    p.add_argument("--delay", type=float, default=0.0, metavar="SECONDS", help="radio latency, sim seconds")
+    p.add_argument("--kill", action="append", default=[], metavar="ROBOT@SECONDS",
+                   help="fault injection: SIGKILL robot ROBOT's daemon at that sim time (repeatable)")
+    p.add_argument("--lcm-url", default=None, metavar="URL",
+                   help="LCM provider of the run [udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304]")
+    p.add_argument("--private-net", action="store_true",
+                   help="run inside a private network namespace (unshare -n) with a loopback multicast route")
+    p.add_argument("--pace", type=float, default=0.0, metavar="X",
+                   help="at most X sim seconds per wall second (1 = real time, e.g. for lcm-spy); 0 = unpaced")
+    p.add_argument("--no-log", action="store_true", help="do not record swarm.lcmlog")
+    p.add_argument("--daemon", metavar="PATH", help="dexplored binary [the installed one, or $DEXPLORED]")
+    p.add_argument("--daemon-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="extra dexplored setting for every robot, e.g. tile_cells=16 (repeatable)")
+    p.add_argument("--no-picture", action="store_true", help="skip episode.png")
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.add_argument("--verbose", action="store_true", help="daemons log their decisions")
+    p.set_defaults(func=main, _parser=p)
+
+
+def _rebuild_argv(args) -> list:
+    """The command line of these parsed args (to re-run them in a private namespace)."""
+    argv = ["swarm"]
+    for action in args._parser._actions:
+        if not action.option_strings or action.dest in ("help", "private_net"):
+            continue
+        value = getattr(args, action.dest, None)
+        flag = action.option_strings[-1]
+        if isinstance(action, argparse._StoreTrueAction):
+            if value:
+                argv.append(flag)
+        elif isinstance(action, argparse._AppendAction):
+            for item in value or []:
+                argv += [flag, str(item)]
+        elif value is not None and value != action.default:
+            argv += [flag, str(value)]
+    return argv
+
+
+def main(args) -> int:
+    from ..swarm import DEFAULT_LCM_URL, SwarmConfig, inside_private_net, parse_kill, run_in_private_net, run_swarm
+    from .run import config_from_args
+
+    if args.private_net and not inside_private_net():
+        proc = run_in_private_net([sys.executable, "-m", "dexplore.cli", *_rebuild_argv(args)])
+        return proc.returncode
+    cfg = SwarmConfig(
+        episode=config_from_args(args),
+        out_dir=Path(args.out),
+        lcm_url=args.lcm_url or DEFAULT_LCM_URL,
+        loss=args.loss,
+        delay_s=args.delay,
+        kills=[parse_kill(k) for k in args.kill],
+        log=not args.no_log,
+        pace=args.pace,
+        daemon=args.daemon,
+        daemon_sets=list(args.daemon_set),
+        picture=not args.no_picture,
+        verbose=1 if args.verbose else 0,
+    )
+    for item in cfg.daemon_sets:
+        if "=" not in item:
+            raise DexploreError(f"--daemon-set {item}: expected KEY=VALUE")
+
+    def progress(t: float, coverage: float) -> None:
+        if not args.quiet:
+            print(f"\r  t = {t:6.1f} / {cfg.episode.duration_s:g} s   coverage {coverage:6.3f}", end="",
+                  file=sys.stderr, flush=True)
+
+    result = run_swarm(cfg, progress=progress)
+    if not args.quiet:
+        print(file=sys.stderr)
+    m = result.metrics
+    summary = {k: m[k] for k in ("method", "env", "robots", "seed", "coverage_final", "t90_s", "t95_s", "overlap",
+                                 "knowledge_mean", "payload_kBps", "relay_fraction", "sim_s", "wall_s")}
+    summary["plans_relayed_out_of_range"] = m["swarm"]["plans_relayed_out_of_range"]
+    summary["max_hop_count"] = m["swarm"]["max_hop_count"]
+    print(json.dumps(summary))
+    out = Path(args.out)
+    print(f"wrote {out / 'metrics.json'}, {out / 'timeseries.csv'}"
+          + ("" if args.no_picture else f", {out / 'episode.png'}")
+          + (f", {result.log_path}" if result.log_path else ""), file=sys.stderr)
+    return 0
