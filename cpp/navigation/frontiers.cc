@@ -98,4 +98,24 @@ std::vector<FrontierCluster> ClusterFrontiers(const OccupancyGrid& belief, const
   return clusters;
 }
 
+std::vector<int> OpenFrontierCells(const OccupancyGrid& belief, const std::vector<int>& frontier_cells) {
+  const int w = belief.width(), h = belief.height();
+  const auto state = [&](int x, int y) {
+    return x < 0 || y < 0 || x >= w || y >= h ? Cell::kOccupied : belief.at(x, y);
+  };
+  std::vector<int> open;
+  open.reserve(frontier_cells.size());
+  for (const int c : frontier_cells) {
+    const int x = c % w, y = c / w;
+    bool reachable = state(x + 1, y) == Cell::kUnknown || state(x - 1, y) == Cell::kUnknown ||
+                     state(x, y + 1) == Cell::kUnknown || state(x, y - 1) == Cell::kUnknown;
+    for (int dy = -1; dy <= 1 && !reachable; dy += 2)
+      for (int dx = -1; dx <= 1 && !reachable; dx += 2)
+        reachable = state(x + dx, y + dy) == Cell::kUnknown &&
+                    !(state(x + dx, y) == Cell::kOccupied && state(x, y + dy) == Cell::kOccupied);
+    if (reachable) open.push_back(c);
+  }
+  return open;
+}
+
 }  // namespace dexplore

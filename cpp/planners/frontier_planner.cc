@@ -17,7 +17,7 @@ Decision FrontierPlanner::Decide(const PlannerContext& ctx) {
   if (exhausted_.size() != static_cast<size_t>(g.size())) exhausted_.assign(static_cast<size_t>(g.size()), 0);
   const Eigen::Vector2i here = g.WorldToCell(ctx.position);
   if (g.InBounds(here.x(), here.y())) exhausted_[g.Index(here.x(), here.y())] = 1;
-  const std::vector<int> cells = FindFrontierCells(belief);
+  const std::vector<int> cells = OpenFrontierCells(belief, FindFrontierCells(belief));
   const std::vector<FrontierCluster> clusters = ClusterFrontiers(belief, cells, params_.min_cluster_cells);
   Decision decision;
   if (clusters.empty()) return decision;

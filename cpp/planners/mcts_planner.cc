@@ -345,7 +345,16 @@ Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
   root_.reset();
   current_plan_.clear();
   Decision d;
-  const std::vector<int> frontier = FindFrontierCells(*belief_);
+  // Corner-only frontier cells (an obstacle's unobservable inside) and cells the
+  // robot already stood on can never be resolved by going there again.
+  const GridGeometry& geometry = belief_->geometry();
+  if (stood_on_.size() != static_cast<size_t>(geometry.size())) stood_on_.assign(static_cast<size_t>(geometry.size()), 0);
+  const Eigen::Vector2i here = geometry.WorldToCell(ctx.position);
+  if (geometry.InBounds(here.x(), here.y())) stood_on_[static_cast<size_t>(geometry.Index(here.x(), here.y()))] = 1;
+  std::vector<int> frontier = OpenFrontierCells(*belief_, FindFrontierCells(*belief_));
+  frontier.erase(std::remove_if(frontier.begin(), frontier.end(),
+                                [&](int c) { return stood_on_[static_cast<size_t>(c)] != 0; }),
+                 frontier.end());
   if (frontier.empty()) return d;
   const std::vector<uint8_t>& inflated = ctx.inflated != nullptr ? *ctx.inflated : kNoInflation;
   paths_.DistanceField(*belief_, inflated, ctx.position, PathOptions{}, &dist_);

@@ -29,4 +29,12 @@ std::vector<int> FindFrontierCells(const OccupancyGrid& belief);
 std::vector<FrontierCluster> ClusterFrontiers(const OccupancyGrid& belief, const std::vector<int>& frontier_cells,
                                               int min_size = 1);
 
+/// Keeps the frontier cells whose unknown space a sensor can reach: a cell
+/// with an unknown 4-neighbour, or an unknown diagonal neighbour whose two
+/// shared orthogonal neighbours are not both occupied. The dropped cells only
+/// touch unknown space through an obstacle's corner (e.g. the unobservable
+/// inside of a thicket): no visit resolves them, so a method that goes to
+/// frontier cells would circle the obstacle forever. Order is preserved.
+std::vector<int> OpenFrontierCells(const OccupancyGrid& belief, const std::vector<int>& frontier_cells);
+
 }  // namespace dexplore

@@ -139,6 +139,7 @@ class MctsPlanner final : public Planner {
   std::unique_ptr<MctsNode> root_;
   std::vector<Eigen::Vector2d> current_plan_;
   std::vector<Eigen::Vector2d> blacklist_;
+  std::vector<uint8_t> stood_on_;  // per cell: the robot fell back while standing there
   PathPlanner paths_;
   std::vector<float> dist_;
 

@@ -3,6 +3,7 @@
 /// Wave-front (unit-cost breadth-first) distance over known-free cells, the
 /// distance MMPF (Yu et al., ICRA 2021) weights its targets by.
 
+#include "dexplore/navigation/frontiers.h"
 #include <cstdint>
 #include <vector>
 
@@ -28,12 +29,6 @@ class WaveFront {
   std::vector<int32_t> queue_;
 };
 
-/// Keeps the frontier cells whose unknown space a sensor can reach: a cell
-/// with an unknown 4-neighbour, or an unknown diagonal neighbour whose two
-/// shared orthogonal neighbours are not both occupied. The dropped cells only
-/// touch unknown space through an obstacle's corner (e.g. the unobservable
-/// inside of a thicket): no visit resolves them, so a method that goes to
-/// frontier cells would circle the obstacle forever. Order is preserved.
-std::vector<int> OpenFrontierCells(const OccupancyGrid& belief, const std::vector<int>& frontier_cells);
+// OpenFrontierCells (dropping corner-only frontier cells) lives in dexplore/navigation/frontiers.h.
 
 }  // namespace dexplore
