@@ -78,3 +78,22 @@ def test_ppi_snapshot_picture(tmp_path):
 def test_ppi_snapshot_needs_a_ppi_method(tmp_path):
     p = run_cli("run", "--method", "dmce", "--ppi-snapshot", "10", "--duration", "20", "--out", str(tmp_path))
     assert p.returncode == 2 and "has no PPI field" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_corrupt_map_file_is_one_line_error(tmp_path):
+    bad = tmp_path / "broken.png"
+    bad.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(range(200)))
+    p = run_cli("run", "--env", str(bad), "--resolution", "0.1", "--duration", "5", "--out", str(tmp_path / "o"))
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert str(bad) in p.stderr or "broken.png" in p.stderr
+
+
+def test_octomap_export_round_trips_through_run(tmp_path):
+    p = run_cli("run", "--env", "open", "--robots", "1", "--method", "frontier", "--duration", "5", "--octomap",
+                "--no-picture", "--quiet", "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    # The exported team map loads back as a world (unknown -> occupied) whose free cells were seen.
+    import dexplore
+
+    world = dexplore.make_world(str(tmp_path / "team_map.bt"))
+    assert (world.truth.cells() == 1).sum() > 100

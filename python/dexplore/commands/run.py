@@ -36,6 +36,8 @@ def register(sub) -> None:
     p.add_argument("--ppi-snapshot", action="append", default=[], metavar="T[:ROBOT]",
                    help="also save DIR/ppi_t<T>_r<ROBOT>.png: the PPI field robot ROBOT (default 0) planned with "
                         "at sim time T seconds, over its belief map (repeatable; PPI methods only)")
+    p.add_argument("--octomap", action="store_true",
+                   help="also export the team's final map as DIR/team_map.bt (OctoMap, for octovis)")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.add_argument("--list-methods", action="store_true", help="print the method names and exit")
     p.set_defaults(func=main)
@@ -81,6 +83,13 @@ def main(args) -> int:
     if not args.quiet:
         print(file=sys.stderr)
     out = result.save(args.out, picture=not args.no_picture)
+    if args.octomap:
+        from .. import _core
+
+        truth = result.world.truth
+        team = _core.OccupancyGrid(result.team_map, truth.resolution, truth.geometry.origin)
+        _core.export_octomap(team, str(out / "team_map.bt"))
+        print(f"wrote {out / 'team_map.bt'}", file=sys.stderr)
     if result.snapshots:
         from ..plots import plot_ppi_snapshot
 
