@@ -54,6 +54,7 @@ const std::vector<Field>& Fields() {
       DX_FIELD("status_period_s", kDouble, status_period_s),
       DX_FIELD("goal_repeat_s", kDouble, goal_repeat_s),
       DX_FIELD("max_message_bytes", kInt, max_message_bytes),
+      DX_FIELD("max_clock_jump_s", kDouble, max_clock_jump_s),
       DX_FIELD("max_path_points", kInt, max_path_points),
       DX_FIELD("lcm_url", kString, lcm_url),
       DX_FIELD("channel_prefix", kString, channel_prefix),
@@ -314,6 +315,7 @@ void DaemonConfig::Validate() const {
   Require(status_period_s >= 0.0, "status_period_s must be >= 0 (seconds; 0 = every tick)");
   Require(Positive(goal_repeat_s), "goal_repeat_s must be positive (seconds)");
   Require(max_message_bytes >= 1024 && max_message_bytes <= (1 << 24), "max_message_bytes must be in [1024, 2^24]");
+  Require(Positive(max_clock_jump_s), "max_clock_jump_s must be positive (seconds)");
   Require(max_path_points >= 1 && max_path_points <= 8000, "max_path_points must be in [1, 8000] (8 bytes each)");
   Require(!channel_prefix.empty() && channel_prefix.size() <= 16 &&
               channel_prefix.find_first_of("0123456789_.*+?()[]{}|^$\\ ") == std::string::npos,

@@ -159,7 +159,7 @@ void RobotNode::HandlePose(const uint8_t* data, size_t size) {
   PoseInput pose;
   Reject r = DecodePose(data, size, config_.map, &pose);
   if (r == Reject::kNone && pose.robot_id != config_.robot_id) r = Reject::kBadId;
-  if (r == Reject::kNone && pose.utime < last_pose_utime_) r = Reject::kStale;
+  if (r == Reject::kNone) r = CheckOwnTime(pose.utime, last_pose_utime_, &pose_jump_);
   if (r != Reject::kNone) {
     Rejected(Input::kPose, r, channels_.Pose(config_.robot_id));
     return;
@@ -177,10 +177,33 @@ void RobotNode::HandlePose(const uint8_t* data, size_t size) {
   }
 }
 
+Reject RobotNode::CheckOwnTime(int64_t utime, int64_t last, JumpVotes* jump) {
+  if (utime < last) return Reject::kStale;
+  if (last == INT64_MIN || static_cast<double>(utime - last) * 1e-6 <= config_.max_clock_jump_s) {
+    jump->votes = 0;
+    return Reject::kNone;
+  }
+  const bool agrees = jump->votes > 0 && utime >= jump->utime &&
+                      static_cast<double>(utime - jump->utime) * 1e-6 <= config_.max_clock_jump_s;
+  jump->votes = agrees ? jump->votes + 1 : 1;
+  jump->utime = utime;
+  if (jump->votes < 3) return Reject::kFromFuture;
+  jump->votes = 0;
+  Log("sensor clock jumped by " + std::to_string(static_cast<double>(utime - last) * 1e-6) + " s; following it");
+  return Reject::kNone;
+}
+
 void RobotNode::HandleScan(const uint8_t* data, size_t size) {
   Reject r = DecodeScan(data, size, config_.map, kMaxBeams, &scan_);
   if (r == Reject::kNone && scan_.robot_id != config_.robot_id) r = Reject::kBadId;
-  if (r == Reject::kNone && scan_.utime < last_utime_) r = Reject::kStale;
+  if (r == Reject::kNone && counters_.ticks > 0 && scan_.utime == last_utime_) {
+    // A repeat of the last scan (a simulator re-sending a tick it saw no status for): acknowledge only.
+    ++counters_.duplicates;
+    PublishStatus(counters_.decisions > 0 ? dexplore_msgs::status_t::STATE_EXPLORING
+                                          : dexplore_msgs::status_t::STATE_WAITING);
+    return;
+  }
+  if (r == Reject::kNone) r = CheckOwnTime(scan_.utime, last_utime_, &scan_jump_);
   if (r != Reject::kNone) {
     Rejected(Input::kScan, r, channels_.Scan(config_.robot_id));
     return;

@@ -193,8 +193,12 @@ class SwarmResult:
         return self.episode.metrics
 
 
-def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None]] = None) -> SwarmResult:
-    """Run one swarm episode (see the module docstring) and write its files into cfg.out_dir."""
+def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None]] = None,
+              on_step: Optional[Callable[[RadioWorld], None]] = None) -> SwarmResult:
+    """Run one swarm episode (see the module docstring) and write its files into cfg.out_dir.
+
+    ``on_step(world)`` runs once per step after every daemon acknowledged the
+    step's sensor tick, before motion (e.g. to inject messages with world.lc)."""
     import lcm
 
     cfg.validate()
@@ -272,7 +276,14 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
             world.update_neighbors()
             world.deliver_due()
             world.publish_sensors()
-            if not world.wait_for(lambda: not world.pending_acks(), cfg.ack_timeout_s, poll):
+            # A scan lost on the way (UDP) would stall the clock: repeat it every second until acknowledged.
+            acked = False
+            deadline = time.monotonic() + cfg.ack_timeout_s
+            while not acked and time.monotonic() < deadline:
+                acked = world.wait_for(lambda: not world.pending_acks(), min(1.0, deadline - time.monotonic()), poll)
+                if not acked:
+                    world.publish_sensors(only=world.pending_acks())
+            if not acked:
                 for i in world.pending_acks():
                     print(f"dexplore swarm: daemon {i} did not acknowledge t = {world.time_s:.1f} s within "
                           f"{cfg.ack_timeout_s:g} s; stopping it", file=sys.stderr)
@@ -280,6 +291,8 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
                     world.robots[i].alive = False
             if not any(r.alive for r in world.robots):
                 raise DexploreError(f"every daemon died; see {out / 'daemons'}/robot*.log")
+            if on_step is not None:
+                on_step(world)
             world.advance()
             if cfg.pace > 0:
                 ahead = world.time_s / cfg.pace - (time.monotonic() - sim_wall0)
@@ -342,6 +355,7 @@ def _collect(cfg: SwarmConfig, world_info, world: RadioWorld, wall_s: float, log
         "radio": dataclasses.asdict(radio),
         "plans_relayed_out_of_range": radio.relayed_out_of_range,
         "max_hop_count": radio.max_hop_count,
+        "repeated_ticks": world.repeats,
         "plan_wall_us_mean": float(np.mean(walls)) if walls else None,
         "plan_wall_us_max": max((int(s.plan_wall_us_max) for s in statuses if s is not None), default=None),
         "rss_kb_max": max((int(s.rss_kb) for s in statuses if s is not None), default=None),

@@ -115,6 +115,7 @@ class RadioWorld:
         self._next_sample = 0.0
         self._next_trajectory = params.trajectory_period_s
         self.statuses_seen = 0
+        self.repeats = 0
         lc.subscribe(f"{prefix}[0-9]+_TX_.*", self._on_tx)
         lc.subscribe(f"{prefix}[0-9]+_GOAL", self._on_goal)
         lc.subscribe(f"{prefix}[0-9]+_STATUS", self._on_status)
@@ -156,12 +157,13 @@ class RadioWorld:
                     self.covered[new] = True
                     self.covered_count += len(new)
 
-    def publish_sensors(self) -> None:
-        """Pose and scan of every live robot at the current sim time."""
+    def publish_sensors(self, only: Optional[List[int]] = None) -> None:
+        """Pose and scan of every live robot (or of `only`, as a repeat) at the current sim time.
+        A repeat has the same time stamp: the daemon acknowledges it without a second tick."""
         utime = int(round(self.time_s * 1e6))
         beams = self.params.robot.lidar.beams
         for r in self.robots:
-            if not r.alive:
+            if not r.alive or (only is not None and r.id not in only):
                 continue
             pose = pose_t()
             pose.utime, pose.robot_id = utime, r.id
@@ -179,7 +181,10 @@ class RadioWorld:
             scan.num_ranges = len(ranges)
             scan.ranges = ranges.tolist()
             self.lc.publish(f"{self.prefix}{r.id}_SCAN", scan.encode())
-            r.scans_sent += 1
+            if only is None:
+                r.scans_sent += 1
+            else:
+                self.repeats += 1
 
     def pending_acks(self) -> List[int]:
         return [r.id for r in self.robots if r.alive and r.acked_ticks < r.scans_sent]

@@ -367,6 +367,33 @@ TEST(RobotNode, RandomFloodOnEveryChannelNeverCrashes) {
   EXPECT_LE(world.log_.size(), 200u);  // rejects are logged rate-limited
 }
 
+TEST(RobotNode, AForgedSensorTimeCannotStallTheClockButARealJumpIsFollowed) {
+  MiniWorld world(1, "frontier", {{3.0, 3.0}});
+  world.Start();
+  world.Run(2.0);
+  RobotNode& node = *world.nodes_[0];
+  ChannelNames ch;
+  const auto pose_at = [&](double t) {
+    const std::vector<uint8_t> b = EncodePose(static_cast<int64_t>(t * 1e6), 0, world.positions_[0], 0.0);
+    node.OnMessage(ch.Pose(0), b.data(), b.size());
+  };
+  pose_at(5000.0);  // forged: one pose 5000 s ahead
+  EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kFromFuture)], 1);
+  world.Run(2.0);  // the real clock goes on
+  EXPECT_NEAR(node.time_s(), 3.9, 1e-9);
+  EXPECT_EQ(node.counters().rejected_total(), 1);
+  // A real jump (e.g. the robot's clock was reset forward): three agreeing inputs.
+  pose_at(1000.0);
+  pose_at(1000.1);
+  EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kFromFuture)], 3);
+  pose_at(1000.2);
+  EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kFromFuture)], 3);
+  world.time_s_ = 1000.3;
+  world.Run(1.0);  // scans need their own three votes: two more rejects, then followed
+  EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kFromFuture)], 5);
+  EXPECT_NEAR(node.time_s(), 1001.2, 1e-6);
+}
+
 TEST(DaemonConfig, FileFlagsAndErrors) {
   const std::string path = ::testing::TempDir() + "/dexplored_test.toml";
   {

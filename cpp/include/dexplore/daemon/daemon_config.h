@@ -48,6 +48,10 @@ struct DaemonConfig {
   double status_period_s = 0.0;     ///< status period, seconds; 0 = after every sensor tick
   double goal_repeat_s = 1.0;       ///< the current goal is republished this often, seconds
   int max_message_bytes = 65000;    ///< larger incoming messages are rejected unread, bytes
+  /// An own pose/scan stamped more than this after the previous one is
+  /// rejected (from_future) unless three consecutive inputs agree on the new
+  /// time (a real clock jump): one forged time stamp cannot stall the daemon's clock, seconds.
+  double max_clock_jump_s = 5.0;
   int max_path_points = 2000;       ///< longest path sent in goal_t
 
   // -- transport -----------------------------------------------------------------

@@ -53,6 +53,7 @@ struct NodeCounters {
   int64_t goals_sent = 0;
   int64_t messages_received = 0;
   int64_t ignored = 0;  ///< messages on channels the node does not handle (e.g. its own echoes)
+  int64_t duplicates = 0;  ///< repeats of the last scan (same time stamp): acknowledged, not processed
   std::array<int64_t, kNumRejects> rejects{};
   std::array<int64_t, kNumInputs> rejects_by_input{};
   int64_t plan_wall_us_last = 0, plan_wall_us_max = 0, plan_wall_us_sum = 0;
@@ -109,6 +110,11 @@ class RobotNode {
   void HandleLocalMap(const uint8_t* data, size_t size);
   void HandleRadio(int transmitter, RadioKind kind, const uint8_t* data, size_t size);
   void Tick(int64_t utime);
+  struct JumpVotes {
+    int64_t utime = 0;  // candidate new clock after a jump
+    int votes = 0;
+  };
+  Reject CheckOwnTime(int64_t utime, int64_t last, JumpVotes* votes);
   void CheckPath();
   void DecideIfNeeded();
   bool PlanPath(const Eigen::Vector2d& goal);
@@ -148,6 +154,7 @@ class RobotNode {
   int64_t last_utime_ = INT64_MIN;
   int64_t last_pose_utime_ = INT64_MIN;
   bool have_pose_ = false;
+  JumpVotes pose_jump_, scan_jump_;
   Eigen::Vector2d position_ = Eigen::Vector2d::Zero();
   double heading_ = 0.0;
   Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();

@@ -1,0 +1,46 @@
+"""Hostile input against a live dexplored on real LCM: random, truncated,
+wrong-fingerprint, oversized and invalid messages on every subscribed channel."""
+import json
+import os
+import sys
+
+import pytest
+
+from dexplore.errors import DexploreError
+from dexplore.swarm import find_dexplored, private_net_unavailable, run_in_private_net
+from dexplore.swarm.fuzz import INPUTS
+
+pytestmark = pytest.mark.multicast
+
+
+def test_daemon_rejects_and_counts_every_hostile_message_and_keeps_planning(tmp_path):
+    why = private_net_unavailable()
+    if why is not None:
+        pytest.skip(f"no private network namespace for LCM multicast: {why}")
+    try:
+        find_dexplored()
+    except DexploreError as err:
+        if os.environ.get("DEXPLORE_REQUIRE_DAEMON") == "1":
+            raise
+        pytest.skip(f"dexplored is not built here: {err}")
+    proc = run_in_private_net([sys.executable, "-m", "dexplore.swarm.fuzz", str(tmp_path), "--duration", "40",
+                               "--per-step", "5"], capture_output=True, text=True, timeout=240)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    r = json.loads(proc.stdout.strip().splitlines()[-1])
+    # Many messages of every kind reached every subscribed input ...
+    assert r["sent_total"] > 1000
+    assert set(r["sent"]) == set(INPUTS)
+    kinds = {case.split("/")[1] for case in r["by_case"]}
+    assert {"random", "truncated", "wrong_fingerprint", "oversized", "future", "nan", "out_of_map"} <= kinds
+    # ... and every one was rejected and counted in the daemon's status, per input.
+    assert r["rejected_total"] == r["sent_total"]
+    assert r["rejected_by_input"] == r["sent"]
+    names = ["malformed", "bad_count", "non_finite", "out_of_map", "bad_hop_count", "bad_id", "from_future",
+             "stale", "oversized", "bad_geometry"]
+    counts = dict(zip(names, r["rejects"]))
+    assert all(counts[n] > 0 for n in names), counts
+    # The daemon stayed up, kept planning and stopped cleanly.
+    assert r["exit_codes"] == [0, 0]
+    assert r["state_final"] == 2
+    assert r["decisions_final"] > r["decisions_at_start"]
+    assert r["plans_accepted"] > 0

@@ -1,0 +1,248 @@
+"""dexplore swarm on real LCM: N dexplored processes and the world process in a
+private network namespace (unshare -n, loopback multicast route)."""
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from dexplore.episode import METRIC_KEYS
+from dexplore.errors import DexploreError
+from dexplore.swarm import find_dexplored, lcm_tool, private_net_unavailable, run_in_private_net
+
+pytestmark = pytest.mark.multicast
+
+
+def _daemon_or_skip():
+    try:
+        return find_dexplored()
+    except DexploreError as err:
+        if os.environ.get("DEXPLORE_REQUIRE_DAEMON") == "1":
+            raise
+        pytest.skip(f"dexplored is not built here: {err}")
+
+
+def _netns_or_skip():
+    why = private_net_unavailable()
+    if why is not None:
+        pytest.skip(f"no private network namespace for LCM multicast: {why}")
+
+
+def swarm(out, *args, timeout=240):
+    """Run `dexplore swarm` in a private network namespace; returns (process, metrics or None)."""
+    _netns_or_skip()
+    _daemon_or_skip()
+    proc = run_in_private_net([sys.executable, "-m", "dexplore.cli", "swarm", "--out", str(out), "--quiet", *args],
+                              capture_output=True, text=True, timeout=timeout)
+    metrics_path = out / "metrics.json"
+    metrics = json.loads(metrics_path.read_text()) if metrics_path.exists() else None
+    return proc, metrics
+
+
+def statuses(log_path):
+    """Every status_t in a log, as (robot, time s, message)."""
+    import lcm
+
+    from dexplore.msgs import status_t
+
+    out = []
+    log = lcm.EventLog(str(log_path), "r")
+    for event in log:
+        if event.channel.endswith("_STATUS"):
+            s = status_t.decode(event.data)
+            out.append((s.robot_id, s.utime * 1e-6, s))
+    log.close()
+    return out
+
+
+@pytest.fixture(scope="module")
+def main_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("swarm_main")
+    proc, metrics = swarm(out, "--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "120")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return out, proc, metrics
+
+
+def test_swarm_exits_0_and_writes_the_files_of_run(main_run):
+    out, proc, m = main_run
+    for key in METRIC_KEYS:
+        assert key in m, key
+    assert m["method"] == "dmce+ppi+mh" and m["robots"] == 3 and m["env"] == "forest"
+    assert m["sim_s"] == pytest.approx(120.0)
+    assert m["swarm"]["exit_codes"] == [0, 0, 0]
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    assert rows[0].startswith("time_s,coverage,knowledge_r0,knowledge_r1,knowledge_r2")
+    assert len(rows) > 100
+    assert (out / "episode.png").stat().st_size > 10000
+    assert (out / "swarm.lcmlog").stat().st_size > 100000
+    summary = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert summary["coverage_final"] == pytest.approx(m["coverage_final"])
+    # Every daemon ran the whole episode on the world's clock and stopped cleanly.
+    for robot in m["swarm"]["robots"]:
+        assert robot["ticks"] == 1200
+        assert robot["state"] == 2  # STATE_STOPPED
+        assert robot["decisions"] >= 3
+        assert sum(robot["rejects"]) == 0
+
+
+def test_team_coverage_grows(main_run):
+    out, _, m = main_run
+    data = np.genfromtxt(out / "timeseries.csv", delimiter=",", names=True)
+    coverage = data["coverage"]
+    assert np.all(np.diff(coverage) >= 0)
+    assert coverage[-1] >= coverage[0] + 0.3
+    assert m["coverage_final"] == pytest.approx(coverage[-1])
+    assert 0.0 < m["knowledge_mean"] <= 1.0
+
+
+def test_plans_arrive_through_relays_when_robots_are_out_of_range(main_run):
+    out, _, m = main_run
+    # The world saw relayed copies (hop >= 1) reach robots that could not talk to the source.
+    assert m["swarm"]["plans_relayed_out_of_range"] >= 1
+    assert m["swarm"]["max_hop_count"] >= 1
+    # ... and the daemons accepted plans that came through relays.
+    assert sum(r["plans_accepted_relayed"] for r in m["swarm"]["robots"]) >= 1
+    assert m["relay_fraction"] > 0.0
+    assert m["payload_kBps"] > 0.0
+
+
+def test_log_command_summarises_the_run(main_run, capsys):
+    from dexplore import cli
+
+    out, _, m = main_run
+    assert cli.main(["log", "--json", str(out / "swarm.lcmlog")]) == 0
+    s = json.loads(capsys.readouterr().out)
+    ch = s["channels"]
+    for i in range(3):
+        assert ch[f"DX{i}_SCAN"]["type"] == "scan_t" and ch[f"DX{i}_SCAN"]["messages"] >= 1190
+        assert ch[f"DX{i}_STATUS"]["type"] == "status_t"
+        assert ch[f"DX{i}_TX_PLAN"]["type"] == "plan_t"
+        assert ch[f"DX{i}_TX_MAP"]["type"] == "map_patch_t"
+        assert ch[f"DX{i}_GOAL"]["type"] == "goal_t"
+    # Plan copies in the log match what the radio delivered (lcm-logger, a separate process on
+    # a loaded machine, may miss a few datagrams; the daemons' counts show they missed none).
+    delivered = sum(c["messages"] for name, c in ch.items() if "_RX" in name and name.endswith("_PLAN"))
+    assert s["plan_copies_delivered"] == delivered
+    radio_delivered = m["swarm"]["radio"]["copies"]["PLAN"] - m["swarm"]["radio"]["dropped"]
+    assert delivered >= 0.9 * radio_delivered
+    assert sum(r["plans_received"] for r in m["swarm"]["robots"]) == radio_delivered
+    assert s["relayed_copies_delivered"] >= 1
+    assert any(int(h) >= 1 for h in s["rx_hop_counts"])
+    assert s["plans_published"] > 100
+    assert sorted(int(k) for k in s["last_status"]) == [0, 1, 2]
+    assert all(st["state"] == 2 for st in s["last_status"].values())
+    # Compact map patches: every tile message is well under 64 kB.
+    assert max(c["bytes"] / c["messages"] for name, c in ch.items() if name.endswith("_MAP")) < 2000
+
+
+def test_lcm_logplayer_replays_the_log(main_run, tmp_path):
+    out, _, _ = main_run
+    player = lcm_tool("lcm-logplayer")
+    script = textwrap.dedent(f"""
+        import subprocess, sys, time, lcm
+        url = "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=8388608"
+        lc = lcm.LCM(url)
+        count = [0]
+        lc.subscribe(".*", lambda ch, data: count.__setitem__(0, count[0] + 1))
+        p = subprocess.Popen([{str(player)!r}, "--speed=1", "-l", url, {str(out / "swarm.lcmlog")!r}],
+                             stdout=subprocess.DEVNULL)
+        while p.poll() is None:
+            lc.handle_timeout(50)
+        deadline = time.monotonic() + 1.0
+        while time.monotonic() < deadline:
+            lc.handle_timeout(50)
+        print(count[0], p.returncode)
+    """)
+    proc = run_in_private_net([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    received, player_code = map(int, proc.stdout.split()[-2:])
+    from dexplore.lcmlog import summarize
+
+    events = summarize(out / "swarm.lcmlog").events
+    assert player_code == 0
+    assert received >= 0.95 * events
+
+
+def test_killing_a_daemon_leaves_the_others_exploring_and_its_plans_expire(tmp_path):
+    kill_s, tc = 12.0, 5.0
+    proc, m = swarm(tmp_path, "--robots", "3", "--method", "dmce+ppi+mh", "--duration", "45",
+                    "--kill", f"2@{kill_s:g}")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert m["swarm"]["exit_codes"][:2] == [0, 0]
+    assert m["swarm"]["exit_codes"][2] == -9
+    st = statuses(tmp_path / "swarm.lcmlog")
+    survivors = [(r, t, s) for r, t, s in st if r in (0, 1)]
+    assert max(t for r, t, _ in st if r == 2) <= kill_s
+    # The survivors held plans from robot 2 at some point, never older than T_c ...
+    ages = [s.plan_age_s[2] for _, _, s in survivors if s.plan_age_s[2] >= 0]
+    assert ages and max(ages) <= tc + 0.11
+    held_after = [t for _, t, s in survivors if s.plan_age_s[2] >= 0 and t > kill_s]
+    assert held_after, "robot 2's last plans should still be held right after it died"
+    # ... and none after T_c past its death (relays keep the generation time).
+    assert all(s.plan_age_s[2] == -1 for _, t, s in survivors if t > kill_s + tc + 0.2)
+    # The others keep exploring.
+    for robot in (0, 1):
+        before = max(s.decisions for r, t, s in survivors if r == robot and t <= kill_s)
+        assert m["swarm"]["robots"][robot]["decisions"] > before
+        assert m["swarm"]["robots"][robot]["ticks"] == 450
+    data = np.genfromtxt(tmp_path / "timeseries.csv", delimiter=",", names=True)
+    at_kill = data["coverage"][np.searchsorted(data["time_s"], kill_s)]
+    assert data["coverage"][-1] > at_kill + 0.05
+
+
+def test_twenty_percent_message_loss_still_completes(tmp_path):
+    proc, m = swarm(tmp_path, "--robots", "3", "--method", "dmce+ppi+mh", "--duration", "60", "--loss", "0.2",
+                    "--no-log", "--no-picture")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    radio = m["swarm"]["radio"]
+    copies = sum(radio["copies"].values())
+    assert copies > 300
+    assert 0.15 < radio["dropped"] / copies < 0.25
+    assert m["sim_s"] == pytest.approx(60.0)
+    assert m["swarm"]["exit_codes"] == [0, 0, 0]
+    assert sum(r["plans_accepted"] for r in m["swarm"]["robots"]) > 0
+    assert m["coverage_final"] > 0.3
+    assert not (tmp_path / "swarm.lcmlog").exists()
+
+
+def test_swarm_rejects_bad_options_with_one_line_errors(tmp_path, capsys):
+    from dexplore import cli
+
+    assert cli.main(["swarm", "--out", str(tmp_path), "--loss", "1.5"]) == 2
+    assert "--loss must be in [0, 1)" in capsys.readouterr().err
+    assert cli.main(["swarm", "--out", str(tmp_path), "--kill", "two"]) == 2
+    assert "ROBOT@SECONDS" in capsys.readouterr().err
+    assert cli.main(["swarm", "--out", str(tmp_path), "--robots", "2", "--kill", "5@3"]) == 2
+    assert "robot must be in [0, 2)" in capsys.readouterr().err
+
+
+def test_daemon_settings_are_all_accepted_by_dexplored(tmp_path):
+    """The config the launcher writes for each robot loads in dexplored as is."""
+    from dexplore.config import EpisodeConfig
+    from dexplore.episode import build_episode
+    from dexplore.swarm.binaries import daemon_env
+    from dexplore.swarm.launcher import SwarmConfig, _format, daemon_settings
+
+    daemon = _daemon_or_skip()
+    env = daemon_env()
+    keys = subprocess.run([str(daemon), "--list-keys"], capture_output=True, text=True, env=env).stdout.split()
+    cfg = SwarmConfig(episode=EpisodeConfig(env="urban", robots=2, method="dmce+ppi+mh", duration_s=10,
+                                            params={"mcts": {"min_root_visits": 20}, "episode": {"dt_s": 0.2}}),
+                      out_dir=tmp_path)
+    episode, world = build_episode(cfg.episode)
+    _, method_params = cfg.episode.lower(world.kind)
+    s = daemon_settings(cfg, 1, world.truth, episode.params, method_params, keys)
+    assert s["mcts.min_root_visits"] == 20
+    assert s["robot.diameter_m"] == pytest.approx(0.5)  # the urban world default reaches the daemon
+    conf = tmp_path / "r1.toml"
+    conf.write_text("".join(f"{k} = {_format(v)}\n" for k, v in s.items()))
+    dumped = subprocess.run([str(daemon), "--config", str(conf), "--print-config"], capture_output=True,
+                            text=True, env=env)
+    assert dumped.returncode == 0, dumped.stderr
+    assert "robot_id = 1" in dumped.stdout and "mcts.min_root_visits = 20" in dumped.stdout
+    cfg.episode.params["mcts"]["no_such_key"] = 1
+    with pytest.raises(DexploreError):
+        cfg.episode.validate()
