@@ -6,8 +6,9 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh test
 site=$(.venv/bin/python -c 'import site; print(site.getsitepackages()[0])')
 jobs="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
-cmake -S . -B build/cpp -DCMAKE_BUILD_TYPE=Release -DDEXPLORE_BUILD_TESTS=ON -DCMAKE_PREFIX_PATH="$site" >/dev/null
+cmake -S . -B build/cpp -DCMAKE_BUILD_TYPE=Release -DDEXPLORE_BUILD_TESTS=ON -DDEXPLORE_BUILD_DAEMON=ON -DCMAKE_PREFIX_PATH="$site" >/dev/null
 cmake --build build/cpp -j "$jobs"
 ctest --test-dir build/cpp --output-on-failure -j "$jobs"
-# pytest runs against the installed package, from a neutral directory.
-.venv/bin/python -m pytest -c "$PWD/pyproject.toml" --rootdir "$PWD" "$PWD/tests/python" "$@"
+# pytest runs against the installed package, from a neutral directory. The installed
+# package ships dexplored: its swarm tests must run, not skip (they use unshare -n).
+DEXPLORE_REQUIRE_DAEMON=1 .venv/bin/python -m pytest -c "$PWD/pyproject.toml" --rootdir "$PWD" "$PWD/tests/python" "$@"
