@@ -143,6 +143,8 @@ def summarize(path: "str | Path") -> LogSummary:
                 }
     finally:
         log.close()
+    if out.events == 0 and p.stat().st_size > 0:
+        raise DexploreError(f"cannot read {p} as an LCM log: no events found (is it an lcm-logger file?)")
     out.duration_s = (last - first) / 1e6 if first is not None else 0.0
     out.tx_hop_counts = dict(sorted(tx_hops.items()))
     out.rx_hop_counts = dict(sorted(rx_hops.items()))
