@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <unistd.h>
@@ -599,6 +600,9 @@ std::vector<uint8_t> RobotNode::EncodeStatus(int8_t state) const {
   msg.ticks = counters_.ticks;
   msg.decisions = counters_.decisions;
   msg.iterations = counters_.iterations;
+  const std::map<std::string, double> diagnostics = planner_->Diagnostics();
+  const auto it = diagnostics.find("iterations");
+  msg.planner_iterations = it != diagnostics.end() ? static_cast<int64_t>(it->second) : -1;
   msg.plan_wall_us_last = counters_.plan_wall_us_last;
   msg.plan_wall_us_mean = counters_.decisions > 0 ? counters_.plan_wall_us_sum / counters_.decisions : 0;
   msg.plan_wall_us_max = counters_.plan_wall_us_max;

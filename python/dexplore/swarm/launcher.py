@@ -325,7 +325,8 @@ def _collect(cfg: SwarmConfig, world_info, world: RadioWorld, wall_s: float, log
     accepted = sum(int(s.plans_accepted) for s in statuses if s is not None)
     accepted_relayed = sum(int(s.plans_accepted_relayed) for s in statuses if s is not None)
     decisions = sum(int(s.decisions) for s in statuses if s is not None)
-    iterations = sum(int(s.iterations) for s in statuses if s is not None)
+    iterations = sum(int(s.planner_iterations if s.planner_iterations >= 0 else s.iterations)
+                     for s in statuses if s is not None)
     rejected = sum(int(sum(s.rejects)) for s in statuses if s is not None)
     radio = world.radio
     sim_s = world.time_s
@@ -383,7 +384,8 @@ def _status_summary(s) -> Optional[Dict[str, Any]]:
         return None
     return {
         "utime": int(s.utime), "state": int(s.state), "ticks": int(s.ticks), "decisions": int(s.decisions),
-        "iterations": int(s.iterations), "plan_wall_us_mean": int(s.plan_wall_us_mean),
+        "iterations": int(s.iterations), "planner_iterations": int(s.planner_iterations),
+        "plan_wall_us_mean": int(s.plan_wall_us_mean),
         "plan_wall_us_max": int(s.plan_wall_us_max), "rss_kb": int(s.rss_kb),
         "known_fraction": float(s.known_fraction), "plans_sent": int(s.plans_sent),
         "plans_relayed": int(s.plans_relayed), "plans_received": int(s.plans_received),
