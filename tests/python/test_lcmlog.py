@@ -1,5 +1,12 @@
-"""dexplore log on logs written offline with lcm.EventLog (no network)."""
+"""dexplore log on logs written offline with lcm.EventLog (no network), and the
+Java classes of the types for lcm-spy."""
 import json
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
 
 import lcm
 import pytest
@@ -88,3 +95,15 @@ def test_log_command_errors_are_one_line(tmp_path, capsys):
     bad.write_bytes(b"\x00" * 100)
     assert cli.main(["log", str(bad)]) == 2
     assert "cannot read" in capsys.readouterr().err
+
+
+def test_java_classes_of_the_types_build_into_a_jar_for_lcm_spy(tmp_path):
+    if shutil.which("javac") is None:
+        pytest.skip("no JDK (javac) here; the jar is built only when one is present")
+    script = Path(__file__).resolve().parents[2] / "scripts" / "lcm-java.sh"
+    env = {**os.environ, "PYTHON": sys.executable}
+    proc = subprocess.run([str(script), str(tmp_path)], capture_output=True, text=True, env=env, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    jar = Path(proc.stdout.strip().splitlines()[-1])
+    names = set(zipfile.ZipFile(jar).namelist())
+    assert {f"dexplore_msgs/{t}.class" for t in msgs.TYPE_NAMES} <= names
