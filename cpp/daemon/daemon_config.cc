@@ -43,6 +43,7 @@ const std::vector<Field>& Fields() {
       DX_FIELD("lidar.beams", kInt, robot.lidar.beams),
       DX_FIELD("lidar.range_m", kDouble, robot.lidar.range_m),
       DX_FIELD("iterations_per_s", kInt, iterations_per_s),
+      DX_FIELD("iterations_per_decision", kInt, iterations_per_decision),
       DX_FIELD("stuck_timeout_s", kDouble, stuck_timeout_s),
       DX_FIELD("idle_retry_s", kDouble, idle_retry_s),
       DX_FIELD("goal_tolerance_m", kDouble, goal_tolerance_m),
@@ -303,6 +304,7 @@ void DaemonConfig::Validate() const {
   Require(robot.lidar.beams >= 1 && robot.lidar.beams <= 100000, "lidar.beams must be in [1, 100000]");
   Require(Positive(robot.lidar.range_m), "lidar.range_m must be positive (metres)");
   Require(iterations_per_s >= 0, "iterations_per_s must be >= 0");
+  Require(iterations_per_decision >= 0, "iterations_per_decision must be >= 0");
   Require(Positive(stuck_timeout_s), "stuck_timeout_s must be positive (seconds)");
   Require(idle_retry_s >= 0.0, "idle_retry_s must be >= 0 (seconds)");
   Require(goal_tolerance_m >= 0.0, "goal_tolerance_m must be >= 0 (metres)");

@@ -443,6 +443,10 @@ void RobotNode::DecideIfNeeded() {
   PlannerContext ctx = Context();
   ctx.inflated = &inflated_;
   const auto t0 = std::chrono::steady_clock::now();
+  if (config_.iterations_per_decision > 0) {
+    planner_->Think(ctx, config_.iterations_per_decision);
+    counters_.iterations += config_.iterations_per_decision;
+  }
   const Decision decision = planner_->Decide(ctx);
   const int64_t wall = think_wall_us_ + WallMicros(t0, std::chrono::steady_clock::now());
   think_wall_us_ = 0;

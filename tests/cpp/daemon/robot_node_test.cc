@@ -213,6 +213,18 @@ TEST(RobotNode, OneRobotMapsDecidesAndDrives) {
   EXPECT_GT(node.counters().patches_sent, 0);
 }
 
+TEST(RobotNode, PlanningBudgetIsCountedInIterations) {
+  MiniWorld world(1, "dmce+ppi+mh", {{3.0, 3.0}});
+  world.config(0).iterations_per_s = 50;
+  world.config(0).iterations_per_decision = 30;
+  world.Start();
+  world.Run(10.0);
+  const NodeCounters& c = world.nodes_[0]->counters();
+  // 50 per second of sensor time over 99 tick intervals (0.1 s each), plus 30 per decision.
+  EXPECT_EQ(c.iterations, 50 * 99 / 10 + 30 * c.decisions);
+  EXPECT_GT(c.decisions, 0);
+}
+
 TEST(RobotNode, RelaysCarryPlansBeyondRadioRangeUnderMultiHop) {
   for (const std::string method : {"dmce+ppi+mh", "dmce+ppi"}) {
     // Three robots on a line, 9 m apart; radio 10 m: 0 - 1 - 2, but 0 and 2 never meet.

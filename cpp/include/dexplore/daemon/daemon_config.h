@@ -35,6 +35,9 @@ struct DaemonConfig {
   /// (sensor time), granted at every tick; counted in iterations, never in
   /// wall time, so the planning budget is deterministic.
   int iterations_per_s = 100;
+  /// Extra Think() iterations run right before every Decide() (0 = none): a
+  /// per-decision budget on top of the per-second one, also in iterations.
+  int iterations_per_decision = 0;
   double stuck_timeout_s = 10.0;  ///< no progress for this long: decide again, seconds
   double idle_retry_s = 1.0;      ///< after no goal / an unreachable goal, ask again after this, seconds
   double goal_tolerance_m = 0.25; ///< the goal counts as reached this close, metres
