@@ -1,0 +1,1606 @@
+"""
+dexplore C++ core (private; use the dexplore package)
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['ByteBudgetRelay', 'Cell', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PlanGossip', 'PpiField', 'PpiParams', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'method_names', 'method_shares_plans', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
+class Cell:
+    """
+    Ternary cell state; merge is max()
+    
+    Members:
+    
+      UNKNOWN
+    
+      FREE
+    
+      OCCUPIED
+    """
+    FREE: typing.ClassVar[Cell]
+    OCCUPIED: typing.ClassVar[Cell]
+    UNKNOWN: typing.ClassVar[Cell]
+    __members__: typing.ClassVar[dict[str, Cell]]
+    @typing.overload
+    def __eq__(self, other: Cell) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Cell) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class GridGeometry:
+    """
+    Grid size (cells), resolution (m) and lower-left origin (m)
+    """
+    def __init__(self) -> None:
+        ...
+    def cell_center(self, ix: typing.SupportsInt | typing.SupportsIndex, iy: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        centre of cell (ix, iy), metres
+        """
+    def contains(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> bool:
+        """
+        True iff point p (m) lies in the grid
+        """
+    def world_to_cell(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[2, 1]"]:
+        """
+        cell (ix, iy) containing point p (m)
+        """
+    @property
+    def height(self) -> int:
+        """
+        cells along y
+        """
+    @height.setter
+    def height(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        lower-left corner, metres
+        """
+    @origin.setter
+    def origin(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> None:
+        ...
+    @property
+    def resolution(self) -> float:
+        """
+        cell side, metres
+        """
+    @resolution.setter
+    def resolution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def width(self) -> int:
+        """
+        cells along x
+        """
+    @width.setter
+    def width(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class OccupancyGrid:
+    """
+    Dense ternary occupancy grid (0 unknown, 1 free, 2 occupied)
+    """
+    def __init__(self, cells: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], resolution: typing.SupportsFloat | typing.SupportsIndex, origin: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> None:
+        """
+        from a (height, width) uint8 array, row 0 = lowest y; resolution in m, origin in m
+        """
+    def cells(self) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        copy of the cells as a (height, width) uint8 array, row 0 = lowest y
+        """
+    def inflate(self, radius_m: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        cells within radius_m (m) of an occupied cell, as a (height, width) array
+        """
+    def merge_from(self, peer: OccupancyGrid) -> int:
+        """
+        merge a peer's map; returns cells newly known
+        """
+    @property
+    def geometry(self) -> GridGeometry:
+        """
+        grid geometry
+        """
+    @property
+    def height(self) -> int:
+        """
+        cells along y
+        """
+    @property
+    def known_count(self) -> int:
+        """
+        number of known cells
+        """
+    @property
+    def known_fraction(self) -> float:
+        """
+        known fraction of all cells
+        """
+    @property
+    def resolution(self) -> float:
+        """
+        cell side, metres
+        """
+    @property
+    def width(self) -> int:
+        """
+        cells along x
+        """
+class OctomapSlice:
+    """
+    height band (m) and output resolution (m; <= 0: the octree's)
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def resolution(self) -> float:
+        """
+        output cell size, metres
+        """
+    @resolution.setter
+    def resolution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def z_max(self) -> float:
+        """
+        upper edge of the band, metres
+        """
+    @z_max.setter
+    def z_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def z_min(self) -> float:
+        """
+        lower edge of the band, metres
+        """
+    @z_min.setter
+    def z_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class LidarParams:
+    """
+    Planar 360-degree lidar: beam count and range (m)
+    """
+    def __init__(self, beams: typing.SupportsInt | typing.SupportsIndex = 360, range_m: typing.SupportsFloat | typing.SupportsIndex = 8.0) -> None:
+        """
+        beams per revolution (beam 0 along +x) and maximum range, metres
+        """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def beams(self) -> int:
+        """
+        beams per revolution, evenly spaced, beam 0 along +x
+        """
+    @beams.setter
+    def beams(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_m(self) -> float:
+        """
+        maximum range, metres
+        """
+    @range_m.setter
+    def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class Lidar:
+    """
+    Lidar with precomputed rays for one grid geometry
+    """
+    def __init__(self, params: LidarParams, geometry: GridGeometry) -> None:
+        """
+        rays for this geometry; raises ValueError for beams < 1 or range_m <= 0
+        """
+    def ranges(self, truth: OccupancyGrid, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        per-beam distance (m) from the sensor cell centre to the first occupied cell, range_m if none
+        """
+    def scan(self, truth: OccupancyGrid, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], belief: OccupancyGrid) -> int:
+        """
+        cast a scan from position (m) on truth into belief (in place); returns cells newly known
+        """
+    def scan_observed(self, truth: OccupancyGrid, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], belief: OccupancyGrid) -> tuple[int, numpy.typing.NDArray[numpy.int32]]:
+        """
+        like scan (position in m); returns (cells newly known, int32 linear indices iy*width+ix of observed cells)
+        """
+    @property
+    def params(self) -> LidarParams:
+        """
+        the lidar's parameters
+        """
+class RadioParams:
+    """
+    Line-of-sight radio: maximum link distance (m)
+    """
+    def __init__(self, range_m: typing.SupportsFloat | typing.SupportsIndex = 15.0) -> None:
+        """
+        maximum link distance, metres
+        """
+    @property
+    def range_m(self) -> float:
+        """
+        maximum link distance, metres
+        """
+    @range_m.setter
+    def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class PathOptions:
+    """
+    Traversability options for path search
+    """
+    def __init__(self, unknown_passable: bool = True, inflation_penalty: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+        """
+        unknown_passable: unknown cells traversable; inflation_penalty: extra cost factor (>= 0, unitless)
+        """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def inflation_penalty(self) -> float:
+        """
+        a step into an inflated cell costs (1 + inflation_penalty) x its length (unitless)
+        """
+    @inflation_penalty.setter
+    def inflation_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def unknown_passable(self) -> bool:
+        """
+        unknown cells are traversable
+        """
+    @unknown_passable.setter
+    def unknown_passable(self, arg0: bool) -> None:
+        ...
+class PathPlanner:
+    """
+    A*/Dijkstra on an 8-connected belief map; reuses buffers across calls
+    """
+    def __init__(self) -> None:
+        ...
+    def distance_field(self, belief: OccupancyGrid, inflated: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], options: PathOptions = ...) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        Dijkstra cost-to-go (m) from start (m) as a (height, width) float32 array, row 0 = lowest y; inf = unreachable
+        """
+    def plan(self, belief: OccupancyGrid, inflated: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], options: PathOptions = ...) -> list[tuple[float, float]] | None:
+        """
+        A* from start to goal (m): list of (x, y) cell centres (m) after the start cell, or None if unreachable
+        """
+class FrontierCluster:
+    """
+    An 8-connected component of frontier cells
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def cells(self) -> list[int]:
+        """
+        linear cell indices, ascending
+        """
+    @property
+    def centroid(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        mean of the cell centres, metres
+        """
+    @property
+    def nearest_cell_to_centroid(self) -> int:
+        """
+        linear index of the member cell closest to the centroid
+        """
+class RobotParams:
+    """
+    physical robot parameters shared by every method
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def diameter_m(self) -> float:
+        """
+        robot diameter, metres
+        """
+    @diameter_m.setter
+    def diameter_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inflation_factor(self) -> float:
+        """
+        obstacle inflation radius as a multiple of the diameter
+        """
+    @inflation_factor.setter
+    def inflation_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lidar(self) -> LidarParams:
+        """
+        onboard lidar
+        """
+    @lidar.setter
+    def lidar(self, arg0: LidarParams) -> None:
+        ...
+    @property
+    def speed_mps(self) -> float:
+        """
+        cruise speed, m/s
+        """
+    @speed_mps.setter
+    def speed_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class EpisodeParams:
+    """
+    episode loop parameters
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raise ValueError naming the first out-of-range field
+        """
+    @property
+    def dt_s(self) -> float:
+        """
+        fixed time step, seconds
+        """
+    @dt_s.setter
+    def dt_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def duration_s(self) -> float:
+        """
+        time limit, seconds
+        """
+    @duration_s.setter
+    def duration_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def idle_retry_s(self) -> float:
+        """
+        a robot with no goal asks its planner again after this, seconds
+        """
+    @idle_retry_s.setter
+    def idle_retry_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def iterations_per_s(self) -> int:
+        """
+        planner iterations per simulated second per robot
+        """
+    @iterations_per_s.setter
+    def iterations_per_s(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def map_share_period_s(self) -> float:
+        """
+        robots in radio range merge maps this often, seconds
+        """
+    @map_share_period_s.setter
+    def map_share_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radio(self) -> RadioParams:
+        """
+        radio model
+        """
+    @radio.setter
+    def radio(self, arg0: RadioParams) -> None:
+        ...
+    @property
+    def robot(self) -> RobotParams:
+        """
+        robot model
+        """
+    @robot.setter
+    def robot(self, arg0: RobotParams) -> None:
+        ...
+    @property
+    def sample_period_s(self) -> float:
+        """
+        time-series sampling period, seconds
+        """
+    @sample_period_s.setter
+    def sample_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def start_area_m(self) -> float:
+        """
+        side of the square start area, metres
+        """
+    @start_area_m.setter
+    def start_area_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stop_coverage(self) -> float:
+        """
+        stop once coverage >= this (fraction)
+        """
+    @stop_coverage.setter
+    def stop_coverage(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stuck_timeout_s(self) -> float:
+        """
+        no progress for this long forces a new decision, seconds
+        """
+    @stuck_timeout_s.setter
+    def stuck_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def trajectory_period_s(self) -> float:
+        """
+        trajectory recording period, seconds
+        """
+    @trajectory_period_s.setter
+    def trajectory_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class Episode:
+    """
+    one deterministic multi-robot exploration episode
+    """
+    def belief(self, robot: typing.SupportsInt | typing.SupportsIndex) -> OccupancyGrid:
+        """
+        robot's belief map
+        """
+    def current_plan(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        plan the robot would publish now (n, 2), metres
+        """
+    def explorable(self) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        explorable set as a (height, width) uint8 array, row 0 = lowest y
+        """
+    def goal(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Any:
+        """
+        current goal (m) or None
+        """
+    def last_plan(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        latest shared plan (n, 2), metres; empty if the method shares none
+        """
+    def metrics(self) -> dict[str, float]:
+        """
+        scalar metrics (t90_s/t95_s < 0 when not reached)
+        """
+    def observers(self) -> numpy.typing.NDArray[numpy.uint64]:
+        """
+        bitmask of robots whose own sensor observed each cell, (height, width) uint64
+        """
+    def peer_plans(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[...]:
+        """
+        the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared
+        """
+    def position(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        current position, metres
+        """
+    def run_until(self, t_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        step until sim time >= t_s (s) or done
+        """
+    def start(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        start position, metres
+        """
+    def step(self) -> None:
+        """
+        advance one time step
+        """
+    def team_map(self) -> OccupancyGrid:
+        """
+        union of all beliefs
+        """
+    def trajectory(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        sampled positions (n, 2), metres
+        """
+    @property
+    def coverage_series(self) -> list[float]:
+        """
+        coverage at each sample
+        """
+    @property
+    def done(self) -> bool:
+        """
+        time limit or coverage saturation reached
+        """
+    @property
+    def knowledge_series(self) -> list[list[float]]:
+        """
+        per robot, knowledge at each sample
+        """
+    @property
+    def num_robots(self) -> int:
+        """
+        team size
+        """
+    @property
+    def params(self) -> EpisodeParams:
+        """
+        the episode's parameters (copy)
+        """
+    @property
+    def sample_times(self) -> list[float]:
+        """
+        time-series sample times, seconds
+        """
+    @property
+    def time_s(self) -> float:
+        """
+        sim time, seconds
+        """
+    @property
+    def truth(self) -> OccupancyGrid:
+        """
+        ground-truth grid
+        """
+class FrontierParams:
+    """
+    greedy nearest-frontier baseline
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def min_cluster_cells(self) -> int:
+        """
+        ignore frontier clusters smaller than this (cells)
+        """
+    @min_cluster_cells.setter
+    def min_cluster_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def replan_period_s(self) -> float:
+        """
+        re-choose the goal this often, seconds
+        """
+    @replan_period_s.setter
+    def replan_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class MethodParams:
+    """
+    parameters of every method, by group
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def frontier(self) -> FrontierParams:
+        """
+        frontier baseline
+        """
+    @frontier.setter
+    def frontier(self, arg0: FrontierParams) -> None:
+        ...
+    @property
+    def gossip(self) -> GossipParams:
+        """
+        plan exchange (GossipParams)
+        """
+    @gossip.setter
+    def gossip(self, arg0: GossipParams) -> None:
+        ...
+    @property
+    def mcts(self) -> MctsParams:
+        """
+        MCTS / DMCE planner (MctsParams)
+        """
+    @mcts.setter
+    def mcts(self, arg0: MctsParams) -> None:
+        ...
+    @property
+    def mmpf(self) -> MmpfParams:
+        """
+        mmpf baseline (MmpfParams)
+        """
+    @mmpf.setter
+    def mmpf(self, arg0: MmpfParams) -> None:
+        ...
+    @property
+    def ppi(self) -> PpiParams:
+        """
+        PPI penalty (PpiParams; enabled by the method)
+        """
+    @ppi.setter
+    def ppi(self, arg0: PpiParams) -> None:
+        ...
+    @property
+    def rrt(self) -> RrtParams:
+        """
+        rrt baseline (RrtParams)
+        """
+    @rrt.setter
+    def rrt(self, arg0: RrtParams) -> None:
+        ...
+class MctsParams:
+    """
+    MCTS / DMCE planner (DESIGN.md Appendix A)
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raises ValueError naming the first out-of-range field
+        """
+    @property
+    def action_length_m(self) -> float:
+        """
+        displacement length, metres; 0 = 12 belief cells (6 m at 0.5 m, 3 m at 0.25 m)
+        """
+    @action_length_m.setter
+    def action_length_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def action_overhead_s(self) -> float:
+        """
+        action duration = this + distance / speed, seconds
+        """
+    @action_overhead_s.setter
+    def action_overhead_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def actions_per_node(self) -> int:
+        """
+        displacement actions sampled per node, count
+        """
+    @actions_per_node.setter
+    def actions_per_node(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def exploration_c(self) -> float:
+        """
+        UCB exploration constant c, unitless
+        """
+    @exploration_c.setter
+    def exploration_c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def fallback_min_distance_m(self) -> float:
+        """
+        the fallback frontier is at least this far (path length), metres
+        """
+    @fallback_min_distance_m.setter
+    def fallback_min_distance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def frontier_actions(self) -> int:
+        """
+        root actions to the nearest frontier-cluster centroids, count
+        """
+    @frontier_actions.setter
+    def frontier_actions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gain_discount(self) -> float:
+        """
+        gain discounted by this^t (t in seconds), unitless
+        """
+    @gain_discount.setter
+    def gain_discount(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gamma(self) -> float:
+        """
+        discount of the UCT statistics per visit, unitless (0, 1]
+        """
+    @gamma.setter
+    def gamma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_plan_waypoints(self) -> int:
+        """
+        longest shared plan incl. start, count
+        """
+    @max_plan_waypoints.setter
+    def max_plan_waypoints(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_turn_deg(self) -> float:
+        """
+        below the root, actions within +- this of the node's heading, degrees
+        """
+    @max_turn_deg.setter
+    def max_turn_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_gain(self) -> float:
+        """
+        best-plan gain (known fraction) below this falls back to the nearest frontier
+        """
+    @min_gain.setter
+    def min_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_root_visits(self) -> int:
+        """
+        a decision tops up iterations to this many root visits, count
+        """
+    @min_root_visits.setter
+    def min_root_visits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def peer_fresh_s(self) -> float:
+        """
+        peer plans this young count as fresh (freshest-plan replay, diagnostics), seconds
+        """
+    @peer_fresh_s.setter
+    def peer_fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def reuse_tolerance_m(self) -> float:
+        """
+        the tree is reused if the robot is this close to its root, metres
+        """
+    @reuse_tolerance_m.setter
+    def reuse_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rollout_beams(self) -> int:
+        """
+        beams of the simulated rollout sensor, count
+        """
+    @rollout_beams.setter
+    def rollout_beams(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rollout_depth(self) -> int:
+        """
+        random displacements after the new node, count
+        """
+    @rollout_depth.setter
+    def rollout_depth(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rollout_range_m(self) -> float:
+        """
+        simulated sensor range, metres; 0 = the robot's lidar range
+        """
+    @rollout_range_m.setter
+    def rollout_range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sample_attempts(self) -> int:
+        """
+        tries per random displacement, count
+        """
+    @sample_attempts.setter
+    def sample_attempts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sibling_min_sep_deg(self) -> float:
+        """
+        minimum angle between sibling actions, degrees
+        """
+    @sibling_min_sep_deg.setter
+    def sibling_min_sep_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class PpiParams:
+    """
+    Probabilistic Peer Intent field and penalty (DESIGN.md section 2)
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raises ValueError naming the first out-of-range field
+        """
+    @property
+    def enabled(self) -> bool:
+        """
+        apply the penalty (set by the +ppi methods), bool
+        """
+    @enabled.setter
+    def enabled(self, arg0: bool) -> None:
+        ...
+    @property
+    def fresh_s(self) -> float:
+        """
+        plans older than this (T_c) are ignored, seconds
+        """
+    @fresh_s.setter
+    def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lambda_ppi(self) -> float:
+        """
+        R = IG - lambda_ppi * C, known fraction per unit exposure
+        """
+    @lambda_ppi.setter
+    def lambda_ppi(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lambda_s(self) -> float:
+        """
+        future-step decay exp(-lambda_s k), per segment
+        """
+    @lambda_s.setter
+    def lambda_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sigma_m(self) -> float:
+        """
+        Gaussian width sigma, metres
+        """
+    @sigma_m.setter
+    def sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def spacing_m(self) -> float:
+        """
+        interpolation spacing dp along plans, metres
+        """
+    @spacing_m.setter
+    def spacing_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def truncate_sigmas(self) -> float:
+        """
+        rasterisation cut-off radius, sigmas
+        """
+    @truncate_sigmas.setter
+    def truncate_sigmas(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class GossipParams:
+    """
+    plan exchange of the DMCE methods
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raises ValueError naming the first out-of-range field
+        """
+    @property
+    def buffer_per_peer(self) -> int:
+        """
+        dmce: plans kept per peer, count
+        """
+    @buffer_per_peer.setter
+    def buffer_per_peer(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def bytes_per_s(self) -> float:
+        """
+        byte-budget: broadcast budget per robot, bytes/s
+        """
+    @bytes_per_s.setter
+    def bytes_per_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def fresh_s(self) -> float:
+        """
+        ppi/mh stores drop plans older than this (T_c), seconds
+        """
+    @fresh_s.setter
+    def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def future_tolerance_s(self) -> float:
+        """
+        decoder rejects generation times beyond now + this, seconds
+        """
+    @future_tolerance_s.setter
+    def future_tolerance_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hop_limit(self) -> int:
+        """
+        hop-limited: at most this many relays, count
+        """
+    @hop_limit.setter
+    def hop_limit(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_hop_count(self) -> int:
+        """
+        decoder rejects larger hop counts, count
+        """
+    @max_hop_count.setter
+    def max_hop_count(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_waypoints(self) -> int:
+        """
+        decoder rejects longer plans, count
+        """
+    @max_waypoints.setter
+    def max_waypoints(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def publish_period_s(self) -> float:
+        """
+        plan publish period, seconds
+        """
+    @publish_period_s.setter
+    def publish_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def relay_policy(self) -> str:
+        """
+        "" (method default), one-hop, flood-latest, hop-limited or byte-budget
+        """
+    @relay_policy.setter
+    def relay_policy(self, arg0: str) -> None:
+        ...
+class PeerPlan:
+    """
+    a peer's plan as a receiver holds it (decoded from an LCM plan_t)
+    """
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def generation_time_s(self) -> float:
+        """
+        source's sim time at generation, seconds
+        """
+    @generation_time_s.setter
+    def generation_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hop_count(self) -> int:
+        """
+        relays so far (0 = direct from the source)
+        """
+    @hop_count.setter
+    def hop_count(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def received_time_s(self) -> float:
+        """
+        receiver's sim time at reception, seconds
+        """
+    @received_time_s.setter
+    def received_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sender_id(self) -> int:
+        """
+        robot that transmitted this copy
+        """
+    @sender_id.setter
+    def sender_id(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sequence(self) -> int:
+        """
+        source's plan counter
+        """
+    @sequence.setter
+    def sequence(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def source_id(self) -> int:
+        """
+        robot that generated the plan
+        """
+    @source_id.setter
+    def source_id(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def waypoints(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n, 2) array of waypoints, metres, map frame; row 0 = the source's position
+        """
+    @waypoints.setter
+    def waypoints(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+class RelayContext:
+    """
+    what a relay policy sees when a robot publishes
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def has_own_plan(self) -> bool:
+        """
+        False before the robot's first decision
+        """
+    @has_own_plan.setter
+    def has_own_plan(self, arg0: bool) -> None:
+        ...
+    @property
+    def neighbors(self) -> list[int]:
+        """
+        robots that will receive this publish
+        """
+    @neighbors.setter
+    def neighbors(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def own_plan(self) -> PeerPlan:
+        """
+        this publish's own plan (hop_count 0)
+        """
+    @own_plan.setter
+    def own_plan(self, arg0: PeerPlan) -> None:
+        ...
+    @property
+    def publish_period_s(self) -> float:
+        """
+        time since the previous publish, seconds
+        """
+    @publish_period_s.setter
+    def publish_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def robot_id(self) -> int:
+        """
+        the publishing robot
+        """
+    @robot_id.setter
+    def robot_id(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stored(self) -> list[PeerPlan]:
+        """
+        newest held plan per other source (list of PeerPlan, source order); indices for RelayChoice
+        """
+    @stored.setter
+    def stored(self, arg0: collections.abc.Sequence[PeerPlan]) -> None:
+        ...
+    @property
+    def time_s(self) -> float:
+        """
+        sim time, seconds
+        """
+    @time_s.setter
+    def time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class RelayChoice:
+    """
+    send_own: send the own plan; relay: indices into RelayContext.stored
+    """
+    def __init__(self, send_own: bool = True, relay: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> None:
+        ...
+    @property
+    def relay(self) -> list[int]:
+        """
+        indices into RelayContext.stored to forward, in order
+        """
+    @relay.setter
+    def relay(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def send_own(self) -> bool:
+        """
+        send the own plan
+        """
+    @send_own.setter
+    def send_own(self, arg0: bool) -> None:
+        ...
+class RelayPolicy:
+    """
+    relay policy base class: subclass it and implement select(ctx) (and optionally name())
+    """
+    def __init__(self) -> None:
+        ...
+    def name(self) -> str:
+        """
+        policy name
+        """
+    def select(self, ctx: RelayContext) -> RelayChoice:
+        """
+        RelayChoice (or a list of indices into ctx.stored) for one robot's publish
+        """
+class OneHopRelay(RelayPolicy):
+    """
+    own plan only (dmce, dmce+ppi)
+    """
+    def __init__(self) -> None:
+        ...
+class FloodLatestRelay(RelayPolicy):
+    """
+    own plan and every stored plan (the paper's MH)
+    """
+    def __init__(self) -> None:
+        ...
+class HopLimitedRelay(RelayPolicy):
+    """
+    own plan and stored plans with hop_count < hop_limit (at most hop_limit relays)
+    """
+    def __init__(self, hop_limit: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hop_limit(self) -> int:
+        """
+        maximum relays of a plan, count
+        """
+class ByteBudgetRelay(RelayPolicy):
+    """
+    token bucket of bytes_per_s per robot: own plan first, then the freshest stored plans
+    """
+    def __init__(self, bytes_per_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def bytes_per_s(self) -> float:
+        """
+        broadcast budget, bytes per second
+        """
+class StoreMode:
+    """
+    storage rule of received plans
+    
+    Members:
+    
+      BUFFER_PER_SOURCE
+    
+      LATEST_PER_SOURCE
+    """
+    BUFFER_PER_SOURCE: typing.ClassVar[StoreMode]
+    LATEST_PER_SOURCE: typing.ClassVar[StoreMode]
+    __members__: typing.ClassVar[dict[str, StoreMode]]
+    @typing.overload
+    def __eq__(self, other: StoreMode) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: StoreMode) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class PlanGossip:
+    """
+    in-process plan exchange of the DMCE family (real LCM bytes)
+    """
+    def __init__(self, params: GossipParams, store: StoreMode, global_delivery: bool, num_robots: typing.SupportsInt | typing.SupportsIndex, relay: RelayPolicy = None, map: GridGeometry = None) -> None:
+        """
+        params: GossipParams; relay: a RelayPolicy (None: one-hop); map: reject waypoints outside it
+        """
+    def exchange(self, time_s: typing.SupportsFloat | typing.SupportsIndex, neighbors: collections.abc.Sequence[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]], own_plans: collections.abc.Sequence[collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]]]) -> None:
+        """
+        publish if a period has elapsed: neighbors[i] = robots i hears, own_plans[i] = list of (x, y) metres
+        """
+    def plans_for(self, robot: typing.SupportsInt | typing.SupportsIndex, time_s: typing.SupportsFloat | typing.SupportsIndex) -> list[PeerPlan]:
+        """
+        the plans robot holds at time_s (s) under the store rule (list of PeerPlan)
+        """
+    def receive(self, receiver: typing.SupportsInt | typing.SupportsIndex, transmitter: typing.SupportsInt | typing.SupportsIndex, data: bytes, time_s: typing.SupportsFloat | typing.SupportsIndex) -> str:
+        """
+        hand raw bytes to a robot as if transmitter sent them at time_s (s); returns the reject reason or "none"
+        """
+    def set_map_geometry(self, map: GridGeometry) -> None:
+        """
+        reject received waypoints outside map
+        """
+    def set_relay_policy(self, relay: RelayPolicy) -> None:
+        """
+        replace the relay policy (None: one-hop)
+        """
+    def stats(self) -> dict:
+        """
+        totals: messages, bytes, accepted (new / relayed), rejected by reason
+        """
+    @property
+    def relay_policy_name(self) -> str:
+        """
+        name of the relay policy in use
+        """
+class PpiField:
+    """
+    PPI field P(x) in [0, 1] rasterised at cell centres
+    """
+    def __init__(self, params: PpiParams = ...) -> None:
+        ...
+    def at(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> float:
+        """
+        P at the cell containing p (m); 0 outside
+        """
+    def build(self, geometry: GridGeometry, plans: collections.abc.Sequence[PeerPlan], self_id: typing.SupportsInt | typing.SupportsIndex, now_s: typing.SupportsFloat | typing.SupportsIndex) -> int:
+        """
+        rasterise from the fresh peer plans at now_s (s); returns the number of plans used
+        """
+    def values(self) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        the field as a (height, width) float32 array, row 0 = lowest y
+        """
+    @property
+    def plans_used(self) -> int:
+        """
+        fresh peer plans in the field
+        """
+class GeneratedWorld:
+    """
+    A generated ground truth with the defaults that suit it
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def default_start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        centre of the default start area, metres
+        """
+    @property
+    def kind(self) -> str:
+        """
+        'open', 'forest', 'urban' or 'tunnel'
+        """
+    @property
+    def suggested_diameter_m(self) -> float:
+        """
+        robot diameter, metres
+        """
+    @property
+    def suggested_speed_mps(self) -> float:
+        """
+        robot speed, m/s
+        """
+    @property
+    def truth(self) -> OccupancyGrid:
+        """
+        ground-truth OccupancyGrid (free/occupied only, border occupied)
+        """
+class RrtParams:
+    """
+    RRT frontier exploration (Umari & Mukhopadhyay 2017)
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raises ValueError naming the first out-of-range field
+        """
+    @property
+    def bandwidth_m(self) -> float:
+        """
+        mean-shift bandwidth of the point filter, metres
+        """
+    @bandwidth_m.setter
+    def bandwidth_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def bucket_m(self) -> float:
+        """
+        nearest-vertex bucket size of the trees, metres
+        """
+    @bucket_m.setter
+    def bucket_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def decide_iterations(self) -> int:
+        """
+        extra iterations (local + global extension) per decision, count
+        """
+    @decide_iterations.setter
+    def decide_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drop_gain_m2(self) -> float:
+        """
+        see drop_radius_m, square metres
+        """
+    @drop_gain_m2.setter
+    def drop_gain_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drop_radius_m(self) -> float:
+        """
+        a point is dropped when the unknown area within this falls below drop_gain_m2, metres
+        """
+    @drop_radius_m.setter
+    def drop_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def global_eta_m(self) -> float:
+        """
+        global tree step eta, metres
+        """
+    @global_eta_m.setter
+    def global_eta_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def goal_tolerance_m(self) -> float:
+        """
+        a goal this close counts as reached, metres
+        """
+    @goal_tolerance_m.setter
+    def goal_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hysteresis_gain(self) -> float:
+        """
+        gain multiplier near the current goal, unitless
+        """
+    @hysteresis_gain.setter
+    def hysteresis_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hysteresis_radius_m(self) -> float:
+        """
+        points this close to the current goal get the hysteresis gain, metres
+        """
+    @hysteresis_radius_m.setter
+    def hysteresis_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inflation_penalty(self) -> float:
+        """
+        path cost factor inside the inflation band, unitless (>= 0)
+        """
+    @inflation_penalty.setter
+    def inflation_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def info_multiplier(self) -> float:
+        """
+        revenue = gain [m^2] x this - path cost [m], unitless
+        """
+    @info_multiplier.setter
+    def info_multiplier(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def info_radius_m(self) -> float:
+        """
+        information gain = unknown area within this, metres
+        """
+    @info_radius_m.setter
+    def info_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def local_eta_m(self) -> float:
+        """
+        local tree step eta, metres
+        """
+    @local_eta_m.setter
+    def local_eta_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_raw_points(self) -> int:
+        """
+        cap on detections between two filter runs, count
+        """
+    @max_raw_points.setter
+    def max_raw_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def replan_period_s(self) -> float:
+        """
+        decide again at least this often, seconds
+        """
+    @replan_period_s.setter
+    def replan_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class MmpfParams:
+    """
+    multi-robot multi-target potential field (SMMR-Explore), metric units
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raises ValueError naming the first out-of-range field
+        """
+    @property
+    def cluster_radius_m(self) -> float:
+        """
+        frontier cells within this of a seed form one target, metres
+        """
+    @cluster_radius_m.setter
+    def cluster_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def descent_length_m(self) -> float:
+        """
+        descend round(this / resolution) 4-neighbour steps, metres
+        """
+    @descent_length_m.setter
+    def descent_length_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def eight_connected_wavefront(self) -> bool:
+        """
+        wave-front over 8 instead of 4 neighbours, bool
+        """
+    @eight_connected_wavefront.setter
+    def eight_connected_wavefront(self, arg0: bool) -> None:
+        ...
+    @property
+    def gain_k(self) -> float:
+        """
+        K, attraction weight of -K gain / d, unitless
+        """
+    @gain_k.setter
+    def gain_k(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def goal_tolerance_m(self) -> float:
+        """
+        a committed target this close counts as reached, metres
+        """
+    @goal_tolerance_m.setter
+    def goal_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def interference_radius_m(self) -> float:
+        """
+        teammates within this add (r - d) to the potential, metres
+        """
+    @interference_radius_m.setter
+    def interference_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_distance_m(self) -> float:
+        """
+        wave-front distance d clamped to >= this, metres
+        """
+    @min_distance_m.setter
+    def min_distance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def replan_period_s(self) -> float:
+        """
+        decision period, seconds
+        """
+    @replan_period_s.setter
+    def replan_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def revisit_penalty(self) -> float:
+        """
+        weight of one recent own position, potential units
+        """
+    @revisit_penalty.setter
+    def revisit_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def revisit_radius_m(self) -> float:
+        """
+        a recent position penalises cells within this (linear fall-off), metres
+        """
+    @revisit_radius_m.setter
+    def revisit_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def revisit_window_s(self) -> float:
+        """
+        own positions are remembered this long, seconds
+        """
+    @revisit_window_s.setter
+    def revisit_window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+def bench_mcts(seconds: typing.SupportsFloat | typing.SupportsIndex = 2.0) -> dict[str, float]:
+    """
+    DMCE MCTS iterations per second (0.5 m forest, 90 beams, depth 5, 4 peers, PPI on; dict of figures)
+    """
+def bench_scan(seconds: typing.SupportsFloat | typing.SupportsIndex = 2.0) -> dict[str, float]:
+    """
+    lidar scans/s into a 0.1 m grid vs OctoMap insertPointCloud (dict of figures)
+    """
+def can_talk(truth: OccupancyGrid, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], range_m: typing.SupportsFloat | typing.SupportsIndex = 15.0) -> bool:
+    """
+    True iff points a, b (m) are within range_m (m) and their segment crosses no occupied truth cell
+    """
+def cluster_frontiers(belief: OccupancyGrid, frontier_cells: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], min_size: typing.SupportsInt | typing.SupportsIndex = 1) -> list[FrontierCluster]:
+    """
+    8-connected clusters of frontier cells ordered by smallest index; drops clusters under min_size cells
+    """
+def comms_stats(episode: Episode) -> typing.Any:
+    """
+    plan-exchange totals of an episode (None if its method shares no plans)
+    """
+def decode_plan(data: bytes, num_robots: typing.SupportsInt | typing.SupportsIndex, now_s: typing.SupportsFloat | typing.SupportsIndex, map: GridGeometry = None, max_waypoints: typing.SupportsInt | typing.SupportsIndex = 64, max_hop_count: typing.SupportsInt | typing.SupportsIndex = 64, transmitter: typing.SupportsInt | typing.SupportsIndex = -1) -> tuple:
+    """
+    validate and decode plan_t bytes received at now_s (s): ("none", PeerPlan) or (reason, None); never raises
+    """
+def default_resolution(kind: str) -> float:
+    """
+    default planning resolution for a kind, metres (0.25 urban, else 0.5)
+    """
+def encode_plan(plan: PeerPlan) -> bytes:
+    """
+    LCM plan_t bytes of a plan (utime in microseconds, float metres)
+    """
+def encoded_plan_size(num_waypoints: typing.SupportsInt | typing.SupportsIndex) -> int:
+    """
+    LCM-encoded size of a plan_t with that many waypoints, bytes (40 + 8 n)
+    """
+def evaluate_ppi(plans: collections.abc.Sequence[PeerPlan], self_id: typing.SupportsInt | typing.SupportsIndex, now_s: typing.SupportsFloat | typing.SupportsIndex, params: PpiParams, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> float:
+    """
+    exact P(x) at a point x (m) from the fresh peer plans at now_s (s)
+    """
+def export_octomap(grid: OccupancyGrid, path: str, z_min: typing.SupportsFloat | typing.SupportsIndex = 0.0, z_max: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> None:
+    """
+    write a belief map as a binary OctoMap .bt (z band in metres)
+    """
+def find_frontier_cells(belief: OccupancyGrid) -> list[int]:
+    """
+    linear indices (iy * width + ix) of free cells with an unknown 8-neighbour, ascending
+    """
+def generate_world(kind: str, seed: typing.SupportsInt | typing.SupportsIndex, resolution_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> GeneratedWorld:
+    """
+    deterministic procedural world; resolution_m in metres (<= 0: default_resolution(kind))
+    """
+def import_octomap(path: str, slice: OctomapSlice = ...) -> OccupancyGrid:
+    """
+    read a .bt/.ot OctoMap and slice a height band into a 2-D grid
+    """
+def make_episode(truth: OccupancyGrid, starts: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]], params: EpisodeParams, method: str, method_params: ..., seed: typing.SupportsInt | typing.SupportsIndex) -> Episode:
+    """
+    an Episode for a method by name
+    """
+def make_relay_policy(name: str, hop_limit: typing.SupportsInt | typing.SupportsIndex = 2, bytes_per_s: typing.SupportsFloat | typing.SupportsIndex = 2000.0) -> RelayPolicy:
+    """
+    a built-in relay policy by name (hop_limit: relays; bytes_per_s: bytes per second)
+    """
+def method_names() -> list[str]:
+    """
+    every method name accepted by make_episode
+    """
+def method_shares_plans(method: str) -> bool:
+    """
+    True iff the method exchanges plans
+    """
+def ppi_field(episode: Episode, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float32]:
+    """
+    the PPI field robot last planned with, (height, width) float32 (zeros unless the method uses PPI)
+    """
+def relay_copy(plan: PeerPlan, relayer: typing.SupportsInt | typing.SupportsIndex) -> PeerPlan:
+    """
+    the copy `relayer` forwards: same source, sequence and time; hop_count + 1
+    """
+def relay_policy_names() -> list[str]:
+    """
+    names accepted by make_relay_policy
+    """
+def sample_starts(truth: OccupancyGrid, centre: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], area_m: typing.SupportsFloat | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex, diameter_m: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
+    """
+    seeded start positions (m) in a square start area around centre (m)
+    """
+def set_relay_policy(episode: Episode, relay: RelayPolicy) -> None:
+    """
+    install a relay policy (C++ built-in or Python RelayPolicy subclass) in a DMCE episode's comms layer
+    """
+def world_kinds() -> list[str]:
+    """
+    names accepted by generate_world
+    """
+__version__: str = '0.1.0'
