@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -13,12 +14,17 @@ namespace {
 void Require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
+std::string Num(double v) {  // shortest readable form, e.g. "450" or "0.25", not "450.000000"
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 bool Positive(double v) { return v > 0.0 && std::isfinite(v); }
 }  // namespace
 
 void EpisodeParams::Validate() const {
-  Require(Positive(dt_s) && dt_s <= 1.0, "dt_s must be in (0, 1] seconds, got " + std::to_string(dt_s));
-  Require(Positive(duration_s), "duration must be positive (seconds), got " + std::to_string(duration_s));
+  Require(Positive(dt_s) && dt_s <= 1.0, "dt_s must be in (0, 1] seconds, got " + Num(dt_s));
+  Require(Positive(duration_s), "duration must be positive (seconds), got " + Num(duration_s));
   Require(stop_coverage > 0.0 && stop_coverage <= 1.0, "stop_coverage must be in (0, 1]");
   Require(Positive(sample_period_s), "sample_period_s must be positive (seconds)");
   Require(Positive(map_share_period_s), "map_share_period_s must be positive (seconds)");
@@ -375,8 +381,8 @@ std::vector<Eigen::Vector2d> SampleStarts(const OccupancyGrid& truth, const Eige
     if (apart) starts.push_back(p);
     if (static_cast<int>(starts.size()) == count) return starts;
   }
-  throw std::invalid_argument("the start area (" + std::to_string(area_m) + " m square around (" +
-                              std::to_string(centre.x()) + ", " + std::to_string(centre.y()) + ")) holds only " +
+  throw std::invalid_argument("the start area (" + Num(area_m) + " m square around (" + Num(centre.x()) + ", " +
+                              Num(centre.y()) + ")) holds only " +
                               std::to_string(starts.size()) + " robots but " + std::to_string(count) +
                               " were asked for; use fewer robots, a larger start_area_m, or --start elsewhere");
 }
