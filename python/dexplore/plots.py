@@ -18,7 +18,8 @@ if TYPE_CHECKING:  # pragma: no cover
 MAP_COLORS = ListedColormap(["#b9b9b9", "#ffffff", "#2b2b2b"])
 
 
-def robot_colors(n: int):
+def distinct_colors(n: int):
+    """n colours told apart easily (tab10, tab20 beyond ten), for robots or methods."""
     cmap = plt.get_cmap("tab10" if n <= 10 else "tab20")
     return [cmap(i % cmap.N) for i in range(n)]
 
@@ -40,7 +41,7 @@ def plot_episode(result: "EpisodeResult", path: "str | Path") -> Path:
     truth = result.world.truth
     res, origin = truth.resolution, np.asarray(truth.geometry.origin)
     m = result.metrics
-    colors = robot_colors(len(result.trajectories))
+    colors = distinct_colors(len(result.trajectories))
     fig = plt.figure(figsize=(15, 5.2))
     grid = fig.add_gridspec(1, 3, width_ratios=[1, 1, 0.9])
     ax_truth, ax_team, ax_cov = fig.add_subplot(grid[0]), fig.add_subplot(grid[1]), fig.add_subplot(grid[2])
@@ -89,7 +90,7 @@ def plot_ppi_snapshot(result: "EpisodeResult", snap: dict, path: "str | Path") -
     im = ax.imshow(field, origin="lower", extent=extent, cmap="inferno_r", vmin=0.0, vmax=1.0, alpha=0.75,
                    interpolation="nearest")
     fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04, label="PPI field P(x)")
-    colors = robot_colors(len(result.trajectories))
+    colors = distinct_colors(len(result.trajectories))
     for source, hops, age, plan in snap["peer_plans"]:
         if len(plan):
             ax.plot(plan[:, 0], plan[:, 1], "--", color=colors[source], lw=1.2,

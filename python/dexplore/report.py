@@ -429,11 +429,11 @@ def _panels(n: int):
     return fig, flat[:n]
 
 
-def _colors(n: int):
-    import matplotlib.pyplot as plt
+def distinct_colors(n: int):
+    """dexplore.plots.distinct_colors, imported when a figure is drawn (keeps the CLI start fast)."""
+    from .plots import distinct_colors as colors
 
-    cmap = plt.get_cmap("tab10" if n <= 10 else "tab20")
-    return [cmap(i % cmap.N) for i in range(n)]
+    return colors(n)
 
 
 def figure_coverage(rows, trials_dir: Optional[Path], out: Path, formats) -> List[Path]:
@@ -453,7 +453,7 @@ def figure_coverage(rows, trials_dir: Optional[Path], out: Path, formats) -> Lis
             continue
         envs = [e for e in envs if e in series]
         all_keys = list(_group(trows, lay.row_keys))
-        colors = dict(zip(all_keys, _colors(len(all_keys))))
+        colors = dict(zip(all_keys, distinct_colors(len(all_keys))))
         fig, axes = _panels(len(envs))
         for ax, env in zip(axes, envs):
             t_end = max(float(t[-1]) for runs in series[env].values() for t, _ in runs)
@@ -507,7 +507,7 @@ def figure_knowledge(rows, trials_dir: Optional[Path], out: Path, formats) -> Li
             continue
         envs = [e for e in _world_sort(_distinct(trows, "env")) if e in data]
         all_keys = list(_group(trows, lay.row_keys))
-        colors = dict(zip(all_keys, _colors(len(all_keys))))
+        colors = dict(zip(all_keys, distinct_colors(len(all_keys))))
         fig, axes = _panels(len(envs))
         for ax, env in zip(axes, envs):
             keys = list(data[env])
@@ -542,7 +542,7 @@ def figure_communication(rows, out: Path, formats) -> List[Path]:
         if not senders:
             continue
         envs = _world_sort(_distinct(trows, "env"))
-        colors = dict(zip(senders, _colors(len(senders))))
+        colors = dict(zip(senders, distinct_colors(len(senders))))
         fig, axes = _panels(2)
         width = 0.8 / len(senders)
         for ax, metric, ylabel, scale in ((axes[0], "payload_kBps", "payload [kB/s]", 1.0),
@@ -608,7 +608,7 @@ def figure_sweeps(rows, out: Path, formats) -> List[Path]:
         if not metrics:
             continue
         lines = _group(srows, line_keys)
-        colors = dict(zip(lines, _colors(len(lines))))
+        colors = dict(zip(lines, distinct_colors(len(lines))))
         curves: Dict[str, List[Tuple[Tuple, List[Any], List[float], List[float]]]] = {}
         for metric, _, scale, threshold in metrics:
             for lkey, lrows in lines.items():
