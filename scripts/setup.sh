@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 sudo_cmd=""
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
 packages="build-essential cmake pkg-config libeigen3-dev liboctomap-dev libgtest-dev libglib2.0-0 iproute2 util-linux"
-python3 -m venv --help >/dev/null 2>&1 || packages="$packages python3-venv"
+python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || packages="$packages python3-venv"  # Debian splits ensurepip out
 python3 -c 'import os, sysconfig, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' \
   || packages="$packages python3-dev"
 missing=""
