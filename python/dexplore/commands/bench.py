@@ -1,8 +1,9 @@
 """dexplore bench: measured throughputs as one JSON object (numbers, never asserted in tests)."""
 from __future__ import annotations
 
-import argparse
 import json
+
+from . import HelpFormatter
 
 
 def register(sub) -> None:
@@ -12,7 +13,7 @@ def register(sub) -> None:
         description="Measure throughputs on this machine and print one JSON object: scan_per_s (360 beams, "
                     "8 m, 0.1 m grid), octomap_scan_per_s (OctoMap insertPointCloud of the same scans), and "
                     "whatever else the built core measures.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--seconds", type=float, default=2.0, help="wall time per measurement, seconds")
     p.add_argument("--only", default=None,

@@ -1,7 +1,8 @@
 """dexplore log: summarise an LCM log of a dexplore run."""
 from __future__ import annotations
 
-import argparse
+
+from . import HelpFormatter
 
 
 def register(sub) -> None:
@@ -11,7 +12,7 @@ def register(sub) -> None:
         description="Read an lcm-logger file (e.g. DIR/swarm.lcmlog of dexplore swarm) and print messages and "
                     "bytes per channel and per type, plan traffic (own plans, relays, delivered hop counts) and "
                     "each daemon's last status (decisions, planning time, memory, rejected input).",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("logfile", metavar="LOGFILE", help="LCM log file")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")

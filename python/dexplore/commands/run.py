@@ -1,11 +1,11 @@
 """dexplore run: one exploration episode -> metrics.json, timeseries.csv, episode.png."""
 from __future__ import annotations
 
-import argparse
 import functools
 import json
 import sys
 
+from . import HelpFormatter
 from ..config import EpisodeConfig, parse_start, parse_value
 from ..errors import DexploreError
 
@@ -16,7 +16,7 @@ def register(sub) -> None:
         help="run one exploration episode",
         description="Run one deterministic exploration episode and write DIR/metrics.json, "
                     "DIR/timeseries.csv and DIR/episode.png. Same config and seed, same episode.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--config", metavar="FILE", help="TOML or YAML episode config; flags below override it")
     p.add_argument("--env", help="world: open, forest, urban, tunnel, or a map file "

@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from . import HelpFormatter
 from ..errors import DexploreError
 
 
@@ -20,7 +21,7 @@ def register(sub) -> None:
                     "DIR/timeseries.csv, DIR/episode.png (as dexplore run), DIR/swarm.lcmlog (replay with "
                     "lcm-logplayer, summarise with dexplore log) and DIR/daemons/ (configs and logs). "
                     "LCM multicast needs a route; --private-net runs everything in a private network namespace.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--config", metavar="FILE", help="TOML or YAML episode config; flags below override it")
     p.add_argument("--env", help="world: open, forest, urban, tunnel, or a map file [forest]")
