@@ -59,6 +59,10 @@ PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits
                       int transmitter) noexcept {
   constexpr size_t kHeader = static_cast<size_t>(EncodedPlanSize(0));
   if (data == nullptr || size < kHeader || size > (size_t{1} << 24)) return PlanReject::kMalformed;
+  // A message of another type is malformed, whatever its bytes at the count's offset say.
+  uint64_t fingerprint = 0;
+  for (int i = 0; i < 8; ++i) fingerprint = (fingerprint << 8) | data[i];
+  if (fingerprint != static_cast<uint64_t>(dexplore_msgs::plan_t::getHash())) return PlanReject::kMalformed;
   // lcm-gen resizes the arrays to num_waypoints before it checks the length:
   // read the count (big-endian int32 after hash, utime, 3 ids, sequence) first.
   const uint8_t* c = data + kHeader - 4;

@@ -100,6 +100,9 @@ TEST(PlanCodec, RejectsEachKindOfBadMessage) {
   auto bytes = Raw(m);
   bytes[0] ^= 0x40;  // fingerprint
   EXPECT_EQ(Decode(bytes), PlanReject::kMalformed);
+  // Another type's bytes are malformed even where the count would be absurd.
+  bytes[static_cast<size_t>(EncodedPlanSize(0)) - 4] = 0x7f;
+  EXPECT_EQ(Decode(bytes), PlanReject::kMalformed);
   bytes = Raw(m);
   bytes.pop_back();
   EXPECT_EQ(Decode(bytes), PlanReject::kMalformed);
