@@ -191,10 +191,16 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         knowledge=knowledge,
         trajectories=[np.vstack([episode.trajectory(i), episode.position(i)[None, :]]) for i in range(n)],
         starts=np.asarray([episode.start(i) for i in range(n)], dtype=float),
-        plans=[episode.current_plan(i) if len(episode.current_plan(i)) else episode.last_plan(i) for i in range(n)],
+        plans=[last_shared_plan(episode, i) for i in range(n)],
         team_map=episode.team_map().cells(),
         explorable=episode.explorable(),
     )
+
+
+def last_shared_plan(episode, robot: int) -> np.ndarray:
+    """The plan the robot would publish now, else the one it last decided on (empty if it shares none)."""
+    plan = episode.current_plan(robot)
+    return plan if len(plan) else episode.last_plan(robot)
 
 
 def planner_diagnostics(raw: Dict[str, float]) -> Dict[str, Any]:
