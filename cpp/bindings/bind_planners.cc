@@ -42,8 +42,10 @@ void BindPlanners(py::module_& m) {
                      "action duration = this + distance / speed, seconds")
       .def_readwrite("min_root_visits", &MctsParams::min_root_visits,
                      "a decision tops up iterations to this many root visits, count")
-      .def_readwrite("min_gain", &MctsParams::min_gain,
-                     "best-plan gain (known fraction) below this falls back to the nearest frontier")
+      .def_readwrite("value_area_m2", &MctsParams::value_area_m2,
+                     "newly known area worth a value of 1 (values do not depend on map size or resolution), m^2")
+      .def_readwrite("min_gain_m2", &MctsParams::min_gain_m2,
+                     "best plan's expected new area below this falls back to the nearest frontier, m^2")
       .def_readwrite("max_plan_waypoints", &MctsParams::max_plan_waypoints, "longest shared plan incl. start, count")
       .def_readwrite("reuse_tolerance_m", &MctsParams::reuse_tolerance_m,
                      "the tree is reused if the robot is this close to its root, metres")
@@ -52,6 +54,11 @@ void BindPlanners(py::module_& m) {
       .def_readwrite("sample_attempts", &MctsParams::sample_attempts, "tries per random displacement, count")
       .def_readwrite("fallback_min_distance_m", &MctsParams::fallback_min_distance_m,
                      "the fallback frontier is at least this far (path length), metres")
+      .def_readwrite("reachable_root_actions", &MctsParams::reachable_root_actions,
+                     "root actions end on reachable known-free cells, durations by path length (false: DMCE's "
+                     "straight lines through unknown space), bool")
+      .def_readwrite("min_displacement_fraction", &MctsParams::min_displacement_fraction,
+                     "a cut-short root displacement keeps at least this fraction of the action length, unitless")
       .def("validate", &MctsParams::Validate, "raises ValueError naming the first out-of-range field");
   py::class_<PpiParams>(m, "PpiParams", "Probabilistic Peer Intent field and penalty (DESIGN.md section 2)")
       .def(py::init<>())

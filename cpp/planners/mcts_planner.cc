@@ -35,13 +35,16 @@ void MctsParams::Validate() const {
   Require(Finite(gain_discount) && gain_discount > 0.0 && gain_discount <= 1.0, "mcts.gain_discount must be in (0, 1]");
   Require(Finite(action_overhead_s) && action_overhead_s >= 0.0, "mcts.action_overhead_s must be >= 0 seconds");
   Require(min_root_visits >= 1 && min_root_visits <= 1000000, "mcts.min_root_visits must be in [1, 1e6]");
-  Require(Finite(min_gain), "mcts.min_gain must be finite");
+  Require(Finite(value_area_m2) && value_area_m2 > 0.0, "mcts.value_area_m2 must be positive (m^2)");
+  Require(Finite(min_gain_m2), "mcts.min_gain_m2 must be finite (m^2)");
   Require(max_plan_waypoints >= 2 && max_plan_waypoints <= 64, "mcts.max_plan_waypoints must be in [2, 64]");
   Require(Finite(reuse_tolerance_m) && reuse_tolerance_m >= 0.0, "mcts.reuse_tolerance_m must be >= 0 metres");
   Require(Finite(peer_fresh_s) && peer_fresh_s >= 0.0, "mcts.peer_fresh_s must be >= 0 seconds");
   Require(sample_attempts >= 1 && sample_attempts <= 1000, "mcts.sample_attempts must be in [1, 1000]");
   Require(Finite(fallback_min_distance_m) && fallback_min_distance_m >= 0.0,
           "mcts.fallback_min_distance_m must be >= 0 metres");
+  Require(Finite(min_displacement_fraction) && min_displacement_fraction > 0.0 && min_displacement_fraction <= 1.0,
+          "mcts.min_displacement_fraction must be in (0, 1]");
 }
 
 MctsPlanner::MctsPlanner(const MctsParams& params, const PpiParams& ppi, PeerPlanUse peers, const RobotParams& robot,
@@ -68,7 +71,7 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
     ppi_built_ = false;
   }
   predicted_->Reset(*belief_);
-  inv_cells_ = 1.0 / static_cast<double>(g.size());
+  cell_value_ = g.resolution * g.resolution / params_.value_area_m2;
 
   for (auto& group : peer_groups_) group.clear();
   fresh_peers_ = 0;
@@ -181,10 +184,43 @@ bool MctsPlanner::SampleDisplacement(const Eigen::Vector2d& from, double heading
   return false;
 }
 
+void MctsPlanner::RootDistances(const MctsNode* root, const std::vector<uint8_t>& inflated) {
+  PathOptions options;
+  options.unknown_passable = false;
+  paths_.DistanceField(*belief_, inflated, root->position, options, &root_dist_);
+  root_dist_owner_ = root;
+}
+
+float MctsPlanner::RootDistance(const Eigen::Vector2d& p) const {
+  const GridGeometry& g = belief_->geometry();
+  const Eigen::Vector2i c = g.WorldToCell(p);
+  if (!g.InBounds(c.x(), c.y())) return PathPlanner::kUnreachable;
+  const int index = g.Index(c.x(), c.y());
+  if (belief_->at(index) != Cell::kFree) return PathPlanner::kUnreachable;
+  return root_dist_[static_cast<size_t>(index)];
+}
+
+bool MctsPlanner::RootDisplacement(const Eigen::Vector2d& from, double angle, Eigen::Vector2d* end) const {
+  // Walk the straight segment while it stays on reachable known-free cells;
+  // the action ends at the last such point.
+  const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
+  const double step = 0.25 * belief_->geometry().resolution;
+  double good = 0.0;
+  for (double s = step; s <= action_length_ + 1e-9; s += step) {
+    if (!std::isfinite(RootDistance(from + s * dir))) break;
+    good = s;
+  }
+  if (good < params_.min_displacement_fraction * action_length_) return false;
+  *end = from + good * dir;
+  return true;
+}
+
 void MctsPlanner::EnsureCandidates(MctsNode* node) {
   if (node->candidates_ready) return;
   node->candidates_ready = true;
   const bool unrestricted = node->parent == nullptr;
+  const bool reachable = unrestricted && params_.reachable_root_actions;
+  if (reachable && root_dist_owner_ != node) RootDistances(node, kNoInflation);
   const double turn = params_.max_turn_deg * kDeg, sep = params_.sibling_min_sep_deg * kDeg;
   double angles[64];
   int accepted = 0;
@@ -194,10 +230,16 @@ void MctsPlanner::EnsureCandidates(MctsNode* node) {
     bool apart = true;
     for (int j = 0; j < accepted && apart; ++j) apart = AngleDiff(a, angles[j]) >= sep;
     if (!apart) continue;
-    const Eigen::Vector2d end = node->position + action_length_ * Eigen::Vector2d(std::cos(a), std::sin(a));
-    if (!Feasible(node->position, end)) continue;
+    Eigen::Vector2d end = node->position + action_length_ * Eigen::Vector2d(std::cos(a), std::sin(a));
+    double duration = 0.0;
+    if (reachable) {
+      if (!RootDisplacement(node->position, a, &end)) continue;
+      duration = params_.action_overhead_s + RootDistance(end) / robot_.speed_mps;
+    } else if (!Feasible(node->position, end)) {
+      continue;
+    }
     angles[accepted++] = a;
-    node->untried.push_back({end, false});
+    node->untried.push_back({end, false, duration});
   }
 }
 
@@ -206,9 +248,33 @@ void MctsPlanner::AddFrontierActions(MctsNode* root) {
   if (params_.frontier_actions <= 0) return;
   EnsureCandidates(root);  // frontier actions go last, so they are expanded first
   const GridGeometry& g = belief_->geometry();
+  const bool reachable = params_.reachable_root_actions;
+  if (reachable && root_dist_owner_ != root) RootDistances(root, kNoInflation);
   const std::vector<FrontierCluster> clusters = ClusterFrontiers(*belief_, FindFrontierCells(*belief_));
   std::vector<std::pair<double, Eigen::Vector2d>> targets;
   for (const FrontierCluster& c : clusters) {
+    if (reachable) {
+      // The centroid if it is reachable, else the reachable member nearest to it;
+      // ranked by path length.
+      Eigen::Vector2d target = c.centroid;
+      double d = RootDistance(target);
+      if (!std::isfinite(d) || (target - g.CellCenter(c.nearest_cell_to_centroid)).norm() > 1.5) {
+        d = PathPlanner::kUnreachable;
+        for (int cell : c.cells) {
+          const double dc = root_dist_[static_cast<size_t>(cell)];
+          if (!std::isfinite(dc)) continue;
+          const double off = (g.CellCenter(cell) - c.centroid).squaredNorm();
+          if (!std::isfinite(d) || off < (target - c.centroid).squaredNorm()) {
+            target = g.CellCenter(cell);
+            d = dc;
+          }
+        }
+      }
+      if (!std::isfinite(d) || (target - root->position).norm() < 0.5 * g.resolution + 1e-9 || Blacklisted(target))
+        continue;
+      targets.emplace_back(d, target);
+      continue;
+    }
     // The centroid, unless it is blocked or far off its cluster (a ring of
     // frontier around the robot has its centroid at the robot): then the
     // member cell nearest to it.
@@ -224,10 +290,33 @@ void MctsPlanner::AddFrontierActions(MctsNode* root) {
   }
   std::stable_sort(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   const size_t count = std::min(targets.size(), static_cast<size_t>(params_.frontier_actions));
-  for (size_t i = count; i-- > 0;) root->untried.push_back({targets[i].second, true});
+  for (size_t i = count; i-- > 0;) {
+    const double duration = reachable ? params_.action_overhead_s + targets[i].first / robot_.speed_mps : 0.0;
+    root->untried.push_back({targets[i].second, true, duration});
+  }
+}
+
+void MctsPlanner::RefreshRoot(const PlannerContext& ctx) {
+  // The robot has reached the root: its children were planned optimistically
+  // from afar. Keep those that are reachable now (with path durations) and
+  // draw the root's candidates again from the current belief.
+  const std::vector<uint8_t>& inflated = ctx.inflated != nullptr ? *ctx.inflated : kNoInflation;
+  root_->position = ctx.position;
+  RootDistances(root_.get(), inflated);
+  auto& children = root_->children;
+  children.erase(std::remove_if(children.begin(), children.end(),
+                                [&](const std::unique_ptr<MctsNode>& c) {
+                                  return !std::isfinite(RootDistance(c->position)) || Blacklisted(c->position);
+                                }),
+                 children.end());
+  for (auto& c : children) c->duration_s = params_.action_overhead_s + RootDistance(c->position) / robot_.speed_mps;
+  root_->untried.clear();
+  root_->candidates_ready = false;
+  root_->frontier_ready = false;
 }
 
 void MctsPlanner::NewRoot(const Eigen::Vector2d& position, double heading) {
+  root_dist_owner_ = nullptr;
   root_ = std::make_unique<MctsNode>();
   root_->position = position;
   root_->heading_rad = heading;
@@ -237,16 +326,14 @@ void MctsPlanner::NewRoot(const Eigen::Vector2d& position, double heading) {
 void MctsPlanner::Accumulate(const Eigen::Vector2d& position, double duration_s) {
   t_s_ += duration_s;
   const int gained = predicted_->Sense(position);
-  if (gained > 0) ig_ += std::pow(params_.gain_discount, t_s_) * gained * inv_cells_;
+  if (gained > 0) ig_ += std::pow(params_.gain_discount, t_s_) * gained * cell_value_;
   if (ppi_params_.enabled) exposure_ += ppi_.At(position);
 }
 
-void MctsPlanner::Iterate() {
-  ++iterations_;
-  predicted_->BeginRollout();
+void MctsPlanner::ReplayPeers(bool sample) {
   for (const auto& group : peer_groups_) {
     if (group.empty()) continue;
-    const int pick = group.size() > 1 && peers_ == PeerPlanUse::kSampleBuffer
+    const int pick = sample && group.size() > 1 && peers_ == PeerPlanUse::kSampleBuffer
                          ? group[static_cast<size_t>(rng_->UniformInt(group.size()))]
                          : group.back();
     Replay& replay = replays_[static_cast<size_t>(pick)];
@@ -258,6 +345,26 @@ void MctsPlanner::Iterate() {
     }
     predicted_->MarkKnown(replay.cells);
   }
+}
+
+bool MctsPlanner::ClaimedByPeers(int cell) const {
+  // A frontier cell is claimed when every unknown neighbour of it will be seen
+  // by a peer's plan (known in the prediction after the replays).
+  const GridGeometry& g = belief_->geometry();
+  const int x = cell % g.width, y = cell / g.width;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (!g.InBounds(x + dx, y + dy)) continue;
+      const int n = g.Index(x + dx, y + dy);
+      if (!belief_->IsKnown(n) && !predicted_->IsKnown(n)) return false;
+    }
+  return true;
+}
+
+void MctsPlanner::Iterate() {
+  ++iterations_;
+  predicted_->BeginRollout();
+  ReplayPeers(true);
   fresh_sum_ += fresh_peers_;
 
   t_s_ = ig_ = exposure_ = 0.0;
@@ -269,7 +376,8 @@ void MctsPlanner::Iterate() {
       const MctsAction action = node->untried.back();
       node->untried.pop_back();
       const Eigen::Vector2d d = action.end - node->position;
-      node = node->AddChild(action, std::atan2(d.y(), d.x()), Duration(node->position, action.end));
+      const double duration = action.duration_s > 0.0 ? action.duration_s : Duration(node->position, action.end);
+      node = node->AddChild(action, std::atan2(d.y(), d.x()), duration);
       Accumulate(node->position, node->duration_s);
       break;
     }
@@ -324,12 +432,38 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
   Sync(ctx);
   ++decisions_;
   if (root_ && (root_->position - ctx.position).norm() > params_.reuse_tolerance_m) root_.reset();
-  if (!root_) NewRoot(ctx.position, ctx.heading_rad);
+  root_dist_owner_ = nullptr;
+  const std::vector<uint8_t>& inflated = ctx.inflated != nullptr ? *ctx.inflated : kNoInflation;
+  if (!root_) {
+    root_ = std::make_unique<MctsNode>();
+    root_->position = ctx.position;
+    root_->heading_rad = ctx.heading_rad;
+    if (params_.reachable_root_actions) RootDistances(root_.get(), inflated);
+    AddFrontierActions(root_.get());
+  } else if (params_.reachable_root_actions) {
+    RefreshRoot(ctx);
+  }
   if (!root_->frontier_ready) AddFrontierActions(root_.get());
-  while (root_->visits < params_.min_root_visits) Iterate();
+  if (params_.reachable_root_actions) {
+    // The root's candidates are new: give them the minimum number of visits.
+    const int64_t start = root_->visits;
+    while (root_->visits - start < params_.min_root_visits) Iterate();
+  } else {
+    while (root_->visits < params_.min_root_visits) Iterate();
+  }
 
   const std::vector<const MctsNode*> branch = GreedyBranch(*root_, params_.max_plan_waypoints - 1);
-  if (branch.empty() || branch.front()->MeanGain() < params_.min_gain) return Fallback(ctx);
+  if (branch.empty()) {
+    ++fallback_no_branch_;
+    return Fallback(ctx);
+  }
+  if (branch.front()->MeanGain() * params_.value_area_m2 < params_.min_gain_m2) {
+    ++fallback_low_gain_;
+    return Fallback(ctx);
+  }
+  ++(branch.front()->frontier ? chose_frontier_ : chose_displacement_);
+  chosen_gain_sum_ += branch.front()->MeanGain();
+  goal_distance_sum_ += (branch.front()->position - ctx.position).norm();
   Decision d;
   d.has_goal = true;
   d.goal = branch.front()->position;
@@ -337,6 +471,7 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
   for (const MctsNode* n : branch) d.plan.push_back(n->position);
   current_plan_ = d.plan;
   root_ = Reroot(std::move(root_), branch.front());
+  root_dist_owner_ = nullptr;
   return d;
 }
 
@@ -355,19 +490,32 @@ Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
   frontier.erase(std::remove_if(frontier.begin(), frontier.end(),
                                 [&](int c) { return stood_on_[static_cast<size_t>(c)] != 0; }),
                  frontier.end());
-  if (frontier.empty()) return d;
+  if (frontier.empty()) {
+    ++no_goal_;
+    return d;
+  }
   const std::vector<uint8_t>& inflated = ctx.inflated != nullptr ? *ctx.inflated : kNoInflation;
   paths_.DistanceField(*belief_, inflated, ctx.position, PathOptions{}, &dist_);
   const GridGeometry& g = belief_->geometry();
-  int best = -1, nearest = -1;
+  // The nearest frontier no peer's plan is about to cover (coordination also
+  // when the tree finds nothing); the nearest of all if peers cover them all.
+  predicted_->BeginRollout();
+  ReplayPeers(false);
+  int best = -1, best_claimed = -1, nearest = -1;
   for (int c : frontier) {
     const float dist = dist_[static_cast<size_t>(c)];
     if (!std::isfinite(dist) || Blacklisted(g.CellCenter(c))) continue;
     if (nearest < 0 || dist < dist_[static_cast<size_t>(nearest)]) nearest = c;
-    if (dist >= params_.fallback_min_distance_m && (best < 0 || dist < dist_[static_cast<size_t>(best)])) best = c;
+    if (dist < params_.fallback_min_distance_m) continue;
+    int& slot = ClaimedByPeers(c) ? best_claimed : best;
+    if (slot < 0 || dist < dist_[static_cast<size_t>(slot)]) slot = c;
   }
+  if (best < 0) best = best_claimed;
   if (best < 0) best = nearest;
-  if (best < 0) return d;
+  if (best < 0) {
+    ++no_goal_;
+    return d;
+  }
   d.has_goal = true;
   d.goal = g.CellCenter(best);
   d.plan = {ctx.position, d.goal};
@@ -378,6 +526,7 @@ Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
 }
 
 void MctsPlanner::OnGoalUnreachable(const Eigen::Vector2d& goal) {
+  ++unreachable_;
   blacklist_.push_back(goal);
   if (blacklist_.size() > 32) blacklist_.erase(blacklist_.begin());
   root_.reset();
@@ -393,6 +542,15 @@ std::map<std::string, double> MctsPlanner::Diagnostics() const {
       {"failed_iterations", static_cast<double>(failed_)},
       {"decisions", static_cast<double>(decisions_)},
       {"fallbacks", static_cast<double>(fallbacks_)},
+      {"decisions_displacement", static_cast<double>(chose_displacement_)},
+      {"decisions_frontier", static_cast<double>(chose_frontier_)},
+      {"fallback_low_gain", static_cast<double>(fallback_low_gain_)},
+      {"fallback_no_branch", static_cast<double>(fallback_no_branch_)},
+      {"fallback_failed_iterations", static_cast<double>(fallback_failures_)},
+      {"decisions_no_goal", static_cast<double>(no_goal_)},
+      {"goals_unreachable", static_cast<double>(unreachable_)},
+      {"chosen_gain_sum", chosen_gain_sum_},
+      {"goal_distance_sum_m", goal_distance_sum_},
   };
 }
 

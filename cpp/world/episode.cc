@@ -11,6 +11,17 @@ namespace dexplore {
 const std::vector<PeerPlan> Episode::kNoPlans;
 
 namespace {
+/// Length of the rest of a path from `position` through path[next..], metres.
+double RemainingLength(const Eigen::Vector2d& position, const std::vector<Eigen::Vector2d>& path, size_t next) {
+  double length = 0.0;
+  Eigen::Vector2d at = position;
+  for (size_t i = next; i < path.size(); ++i) {
+    length += (path[i] - at).norm();
+    at = path[i];
+  }
+  return length;
+}
+
 void Require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
@@ -183,11 +194,15 @@ void Episode::DecideIfNeeded(int id) {
   r.goal = decision.goal;
   r.path = std::move(path);
   r.path_next = 0;
+  r.best_remaining_m = RemainingLength(r.position, r.path, 0);
 }
 
 void Episode::Move(int id) {
   RobotState& r = robots_[id];
-  if (!r.has_goal) return;
+  if (!r.has_goal) {
+    r.idle_s += params_.dt_s;
+    return;
+  }
   const GridGeometry& g = truth_.geometry();
   double budget = params_.robot.speed_mps * params_.dt_s;
   bool replanned = false;
@@ -231,7 +246,16 @@ void Episode::Move(int id) {
       budget = 0.0;
     }
     if (dist > 1e-9) r.heading_rad = std::atan2(delta.y(), delta.x());
-    r.last_progress_s = time_s_;
+  }
+  // Progress means getting closer to the goal than ever before: a robot that
+  // keeps moving on ever longer detours (its path replanned around newly seen
+  // walls) is stuck just the same and asks for a new decision.
+  if (r.has_goal) {
+    const double remaining = RemainingLength(r.position, r.path, r.path_next);
+    if (remaining < r.best_remaining_m - 1e-6) {
+      r.best_remaining_m = remaining;
+      r.last_progress_s = time_s_;
+    }
   }
 }
 
@@ -326,13 +350,16 @@ std::map<std::string, double> Episode::Metrics() const {
   m["knowledge_mean"] = sum / static_cast<double>(knowledge.size());
   m["knowledge_worst"] = worst;
   m["knowledge_gap"] = best - worst;
-  double distance = 0.0;
+  double distance = 0.0, idle = 0.0;
   int64_t decisions = 0;
   for (const RobotState& r : robots_) {
     distance += r.distance_m;
+    idle += r.idle_s;
     decisions += r.decisions;
   }
   m["distance_mean_m"] = distance / num_robots();
+  // Share of robot-time spent waiting for a goal (the rest is travel): how much deciding costs.
+  m["idle_fraction"] = time_s_ > 0 ? idle / (time_s_ * num_robots()) : 0.0;
   m["decisions"] = static_cast<double>(decisions);
   const CommsStats stats = comms_ ? comms_->stats() : CommsStats{};
   m["plan_messages"] = static_cast<double>(stats.messages_sent);

@@ -531,7 +531,7 @@ int FindRoot(std::vector<int>& parent, int i) {
 }
 
 void CarveTunnel(Canvas& cv, Rng& rng, const Vector2d& a, const Vector2d& b) {
-  const double r = 0.5 * rng.Uniform(2.5, 4.0);
+  const double r = 0.5 * rng.Uniform(3.5, 5.0);
   const Vector2d d = b - a;
   const Vector2d n(-d.y(), d.x());
   Vector2d prev = a;
@@ -555,7 +555,7 @@ void CarveCavern(Canvas& cv, Rng& rng, const Vector2d& c) {
 
 void GenerateTunnel(Canvas& cv, Rng& rng, const Vector2d& start) {
   constexpr double kTarget = 0.60;
-  constexpr double kSpacing = 7.0;  // minimum distance between junctions, metres
+  constexpr double kSpacing = 11.0;  // minimum distance between junctions, metres
   constexpr double kMargin = 5.0;
   const double w = cv.width_m(), h = cv.height_m();
 
@@ -608,6 +608,28 @@ void GenerateTunnel(Canvas& cv, Rng& rng, const Vector2d& start) {
     }
     parent[ra] = rb;
     tunnel(e);
+  }
+  // Junctions the candidate edges leave apart (e.g. the start in its corner)
+  // join the start's network through their shortest link.
+  while (true) {
+    const int home = FindRoot(parent, 0);
+    int best_a = -1, best_b = -1;
+    double best = 0.0;
+    for (int a = 0; a < n; ++a) {
+      if (FindRoot(parent, a) != home) continue;
+      for (int b = 0; b < n; ++b) {
+        if (FindRoot(parent, b) == home) continue;
+        const double d = (nodes[a] - nodes[b]).squaredNorm();
+        if (best_a < 0 || d < best) {
+          best = d;
+          best_a = a;
+          best_b = b;
+        }
+      }
+    }
+    if (best_a < 0) break;
+    parent[FindRoot(parent, best_b)] = home;
+    tunnel({0.0, std::min(best_a, best_b), std::max(best_a, best_b)});
   }
   const double hs = 3.0;
   cv.FillRect({start.x() - hs, start.y() - hs, start.x() + hs, start.y() + hs}, kFreeV);

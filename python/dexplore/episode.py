@@ -167,6 +167,7 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         "python_share": max(0.0, 1.0 - core_s / wall_s) if wall_s > 0 else 0.0,
         "explorable_cells": int(raw["explorable_cells"]),
         "distance_mean_m": raw["distance_mean_m"],
+        "idle_fraction": raw["idle_fraction"],
         "decisions": int(raw["decisions"]),
         "plan_messages": int(raw["plan_messages"]),
         "plan_bytes": int(raw["plan_bytes"]),

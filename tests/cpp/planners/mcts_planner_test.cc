@@ -137,10 +137,11 @@ TEST(MctsPlanner, DecideTopsUpToTheMinimumRootVisitsAndReusesTheSubtree) {
   EXPECT_EQ(d.plan.front(), f.position);
   EXPECT_EQ(d.plan[1], d.goal);
   EXPECT_EQ(p.CurrentPlan(), d.plan);
-  // At the goal, the next decision reuses the tree: only the missing visits are added.
+  // At the goal, the next decision reuses the tree; the root's candidates are
+  // drawn again from the belief there and get a full 48 new visits.
   f.position = d.goal;
   p.Decide(f.Context());
-  EXPECT_EQ(p.Diagnostics().at("iterations"), 48.0 + static_cast<double>(std::max<int64_t>(0, 48 - kept)));
+  EXPECT_EQ(p.Diagnostics().at("iterations"), 96.0);
   // Far from the root the tree is rebuilt: a full 48 again.
   const double before = p.Diagnostics().at("iterations");
   f.position = {10.0, 40.0};
@@ -150,9 +151,47 @@ TEST(MctsPlanner, DecideTopsUpToTheMinimumRootVisitsAndReusesTheSubtree) {
   EXPECT_EQ(p.Diagnostics().at("decisions"), 3.0);
 }
 
-TEST(MctsPlanner, ActionsRespectLengthSpreadTurnsAndObstacles) {
+TEST(MctsPlanner, DmceReferenceRuleTopsUpOnlyTheMissingRootVisits) {
+  Fixture f;
+  MctsParams params = Params();
+  params.reachable_root_actions = false;
+  MctsPlanner p(params, PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
+  const Decision d = p.Decide(f.Context());
+  ASSERT_TRUE(d.has_goal);
+  const int64_t kept = p.root()->visits;
+  f.position = d.goal;
+  p.Decide(f.Context());
+  EXPECT_EQ(p.Diagnostics().at("iterations"), 48.0 + static_cast<double>(std::max<int64_t>(0, 48 - kept)));
+}
+
+TEST(MctsPlanner, RootActionsEndOnReachableKnownFreeCellsWithPathDurations) {
   Fixture f;
   MctsPlanner p(Params(), PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
+  p.Think(f.Context(), 300);
+  ASSERT_NE(p.root(), nullptr);
+  const GridGeometry& g = f.belief.geometry();
+  int checked = 0;
+  for (const auto& c : p.root()->children) {
+    const Eigen::Vector2i cell = g.WorldToCell(c->position);
+    ASSERT_TRUE(g.InBounds(cell.x(), cell.y()));
+    EXPECT_EQ(f.belief.at(cell.x(), cell.y()), Cell::kFree);
+    const double length = (c->position - p.root()->position).norm();
+    if (!c->frontier) {
+      EXPECT_GE(length, 0.5 * 6.0 - 1e-9);  // cut short where known free space ends, never below half
+      EXPECT_LE(length, 6.0 + 1e-9);
+    }
+    // Path length through known free space is never shorter than the straight line.
+    EXPECT_GE(c->duration_s, 1.0 + length / f.robot.speed_mps - 1e-3);
+    ++checked;
+  }
+  EXPECT_GT(checked, 3);
+}
+
+TEST(MctsPlanner, ActionsRespectLengthSpreadTurnsAndObstacles) {
+  Fixture f;
+  MctsParams params = Params();
+  params.reachable_root_actions = false;  // DMCE's rule at every node, the root included
+  MctsPlanner p(params, PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
   p.Think(f.Context(), 600);
   ASSERT_NE(p.root(), nullptr);
   EXPECT_DOUBLE_EQ(p.action_length_m(), 6.0);  // auto: 12 cells of 0.5 m

@@ -35,12 +35,24 @@ struct MctsParams {
   double gain_discount = 0.9;       ///< information gain discounted by this^t (t = seconds from now)
   double action_overhead_s = 1.0;   ///< action duration = this + distance / speed, seconds
   int min_root_visits = 48;         ///< Decide() tops up iterations until the root has this many visits
-  double min_gain = 0.001;          ///< best plan gain (known fraction) below this: nearest-frontier fallback
+  /// Newly known area worth a value of 1, m^2. Values and gains are in these
+  /// units whatever the map's size or resolution (DMCE normalises by its
+  /// whole map, 100 x 100 m in its open and tunnel scenarios).
+  double value_area_m2 = 10000.0;
+  double min_gain_m2 = 10.0;        ///< best plan's expected new area below this, m^2: nearest-frontier fallback
   int max_plan_waypoints = 12;      ///< longest plan shared with peers (start included)
   double reuse_tolerance_m = 1.0;   ///< the tree is reused if the robot is this close to its root, metres
   double peer_fresh_s = 5.0;        ///< a peer plan this young (seconds) counts as fresh (freshest-plan replay, diagnostics)
   int sample_attempts = 12;         ///< tries per random rollout displacement
   double fallback_min_distance_m = 1.0;  ///< the fallback frontier is at least this far (path length), metres
+  /// true: the root's actions (the ones the robot executes) end on known-free
+  /// cells reachable through known free space, a displacement is cut short
+  /// where known free space ends, and their durations use the path length.
+  /// false: DMCE's reference rule, straight segments through unknown space
+  /// with straight-line durations (see docs/planner-investigation.md).
+  bool reachable_root_actions = true;
+  /// A cut-short root displacement must keep at least this fraction of the action length.
+  double min_displacement_fraction = 0.5;
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const;
 };
@@ -92,6 +104,10 @@ class MctsPlanner final : public Planner {
 
  private:
   void Sync(const PlannerContext& ctx);
+  void RootDistances(const MctsNode* root, const std::vector<uint8_t>& inflated);
+  float RootDistance(const Eigen::Vector2d& p) const;
+  bool RootDisplacement(const Eigen::Vector2d& from, double angle, Eigen::Vector2d* end) const;
+  void RefreshRoot(const PlannerContext& ctx);
   void NewRoot(const Eigen::Vector2d& position, double heading);
   void AddFrontierActions(MctsNode* root);
   void EnsureCandidates(MctsNode* node);
@@ -101,6 +117,9 @@ class MctsPlanner final : public Planner {
   double Duration(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
   bool Blacklisted(const Eigen::Vector2d& p) const;
   void Iterate();
+  /// Replays one plan per peer into the predicted map (sampled from its buffer, or its newest).
+  void ReplayPeers(bool sample);
+  bool ClaimedByPeers(int cell) const;
   void Accumulate(const Eigen::Vector2d& position, double duration_s);
   void UpdateCurrentPlan(const Eigen::Vector2d& position);
   Decision Fallback(const PlannerContext& ctx);
@@ -142,12 +161,18 @@ class MctsPlanner final : public Planner {
   std::vector<uint8_t> stood_on_;  // per cell: the robot fell back while standing there
   PathPlanner paths_;
   std::vector<float> dist_;
+  std::vector<float> root_dist_;              // path length from the root through known free space, metres
+  const MctsNode* root_dist_owner_ = nullptr;  // the root root_dist_ was computed for
 
   // per-iteration accumulators
   double t_s_ = 0.0, ig_ = 0.0, exposure_ = 0.0;
-  double inv_cells_ = 0.0;
+  double cell_value_ = 0.0;  // value of one newly known cell (res^2 / value_area_m2)
 
   int64_t iterations_ = 0, failed_ = 0, decisions_ = 0, fallbacks_ = 0;
+  // why decisions went the way they did (the "decisions_*" / "fallback_*" diagnostics)
+  int64_t chose_displacement_ = 0, chose_frontier_ = 0, fallback_low_gain_ = 0, fallback_no_branch_ = 0,
+          fallback_failures_ = 0, no_goal_ = 0, unreachable_ = 0;
+  double chosen_gain_sum_ = 0.0, goal_distance_sum_ = 0.0;
   double fresh_sum_ = 0.0, exposure_sum_ = 0.0;
   int64_t ppi_rollouts_ = 0, ppi_nonzero_ = 0;
 };

@@ -15,6 +15,7 @@ namespace dexplore {
 struct MctsAction {
   Eigen::Vector2d end = Eigen::Vector2d::Zero();  ///< where the action ends, metres
   bool frontier = false;                           ///< a root frontier-cluster action
+  double duration_s = 0.0;  ///< > 0: the action's duration, seconds (e.g. by path length); 0: straight line
 };
 
 /// One node: the state after an action. Owns its children; `parent` is a

@@ -51,8 +51,10 @@ struct RobotState {
   size_t path_next = 0;                ///< index of the next path point
   double last_decision_s = -1e9;
   double next_decision_allowed_s = 0.0;  ///< idle robots retry only from then
-  double last_progress_s = 0.0;
+  double last_progress_s = 0.0;        ///< last time the remaining path to the goal got shorter than ever before
+  double best_remaining_m = 0.0;       ///< shortest remaining path length to the current goal so far, metres
   double distance_m = 0.0;             ///< travelled so far
+  double idle_s = 0.0;                 ///< time spent without a goal (waiting for a decision), seconds
   std::vector<Eigen::Vector2d> trajectory;  ///< sampled every trajectory_period_s
   std::vector<Eigen::Vector2d> last_plan;   ///< latest Decision::plan (for pictures)
   int64_t decisions = 0;
