@@ -46,6 +46,11 @@ void BindWorld(py::module_& m) {
                      "trajectory recording period, seconds")
       .def_readwrite("idle_retry_s", &EpisodeParams::idle_retry_s,
                      "a robot with no goal asks its planner again after this, seconds")
+      .def_readwrite("planning_resolution_m", &EpisodeParams::planning_resolution_m,
+                     "belief-map resolution (planning, scan insertion), metres; 0 = automatic (half the robot "
+                     "diameter, at most 0.5 m, never finer than the map)")
+      .def_readwrite("share_maps_globally", &EpisodeParams::share_maps_globally,
+                     "every robot's map merges with every other's, in range or not (dmce-global sets it), bool")
       .def_readwrite("radio", &EpisodeParams::radio, "radio model")
       .def_readwrite("robot", &EpisodeParams::robot, "robot model")
       .def("validate", &EpisodeParams::Validate, "raise ValueError naming the first out-of-range field");
@@ -58,6 +63,8 @@ void BindWorld(py::module_& m) {
       .def_property_readonly("time_s", &Episode::time_s, "sim time, seconds")
       .def_property_readonly("num_robots", &Episode::num_robots, "team size")
       .def_property_readonly("params", &Episode::params, "the episode's parameters (copy)")
+      .def_property_readonly("belief_geometry", &Episode::belief_geometry,
+                             "geometry of every robot's belief map (the planning resolution)")
       .def_property_readonly("truth", &Episode::truth, py::return_value_policy::reference_internal,
                              "ground-truth grid")
       .def("belief", &Episode::belief, py::arg("robot"), py::return_value_policy::reference_internal,

@@ -58,8 +58,9 @@ RobotNode::RobotNode(const DaemonConfig& config, Transport* transport)
   planner_ = MakePlanner(config_.method, config_.method_params, config_.robot, config_.robot_id);
   if (MethodSharesPlans(config_.method)) {
     const GossipParams& g = config_.method_params.gossip;
-    const bool latest = config_.method != "dmce" && config_.method != "dmce-global";
-    const bool multihop = config_.method == "dmce+mh" || config_.method == "dmce+ppi+mh";
+    const MethodComms traits = CommsOf(config_.method);
+    const bool latest = traits.latest_per_source;
+    const bool multihop = traits.multihop;
     store_ = std::make_unique<PlanStore>(config_.robot_id, config_.num_robots,
                                          latest ? StoreMode::kLatestPerSource : StoreMode::kBufferPerSource,
                                          g.buffer_per_peer, g.fresh_s);

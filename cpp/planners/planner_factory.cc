@@ -28,6 +28,7 @@ const std::map<std::string, Maker>& Registry() {
       {"mcts", MctsMaker("mcts", PeerPlanUse::kNone, false)},
       {"dmce", MctsMaker("dmce", PeerPlanUse::kSampleBuffer, false)},
       {"dmce-global", MctsMaker("dmce-global", PeerPlanUse::kSampleBuffer, false)},
+      {"dmce-global-plans", MctsMaker("dmce-global-plans", PeerPlanUse::kSampleBuffer, false)},
       {"dmce+ppi", MctsMaker("dmce+ppi", PeerPlanUse::kFreshest, true)},
       {"dmce+mh", MctsMaker("dmce+mh", PeerPlanUse::kFreshest, false)},
       {"dmce+ppi+mh", MctsMaker("dmce+ppi+mh", PeerPlanUse::kFreshest, true)},

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dexplore/sensing/scan_insertion.h"
+
 namespace dexplore {
 
 const std::vector<PeerPlan> Episode::kNoPlans;
@@ -44,6 +46,10 @@ void EpisodeParams::Validate() const {
   Require(Positive(stuck_timeout_s), "stuck_timeout_s must be positive (seconds)");
   Require(Positive(trajectory_period_s), "trajectory_period_s must be positive (seconds)");
   Require(idle_retry_s >= 0.0, "idle_retry_s must be >= 0 (seconds)");
+  Require(std::isfinite(planning_resolution_m) && planning_resolution_m >= 0.0 &&
+              (planning_resolution_m == 0.0 || (planning_resolution_m >= 0.01 && planning_resolution_m <= 5.0)),
+          "episode.planning_resolution_m must be 0 (automatic) or in [0.01, 5] metres, got " +
+              Num(planning_resolution_m));
   Require(Positive(radio.range_m), "radio range_m must be positive (metres)");
   Require(Positive(robot.speed_mps), "robot speed_mps must be positive (m/s)");
   Require(Positive(robot.diameter_m), "robot diameter_m must be positive (metres)");
@@ -77,7 +83,20 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
           }(),
           static_cast<int>(starts.size())) {
   const int n = static_cast<int>(starts.size());
-  beliefs_.assign(n, OccupancyGrid(truth_.geometry()));
+  const GridGeometry& tg = truth_.geometry();
+  belief_geometry_ = BeliefGeometry(tg, PlanningResolution(params_, tg.resolution));
+  fine_truth_ = !(belief_geometry_ == tg);
+  if (fine_truth_) lidar_scratch_ = OccupancyGrid(tg);
+  // Coverage is exact on truth cells; a robot knows a truth cell when it knows
+  // the belief cell containing that cell's centre.
+  knowledge_weights_.assign(static_cast<size_t>(belief_geometry_.size()), 0);
+  const std::vector<uint8_t>& explorable = coverage_.explorable();
+  for (int i = 0; i < tg.size(); ++i) {
+    if (!explorable[static_cast<size_t>(i)]) continue;
+    const Eigen::Vector2i c = belief_geometry_.WorldToCell(tg.CellCenter(i));
+    ++knowledge_weights_[static_cast<size_t>(belief_geometry_.Index(c.x(), c.y()))];
+  }
+  beliefs_.assign(n, OccupancyGrid(belief_geometry_));
   inflated_.assign(n, {});
   inflated_dirty_.assign(n, true);
   neighbors_.assign(n, {});
@@ -104,9 +123,36 @@ Episode::~Episode() = default;
 void Episode::SenseAll() {
   for (RobotState& r : robots_) {
     observed_.clear();
-    if (lidar_.Scan(truth_, r.position, &beliefs_[r.id], &observed_) > 0) inflated_dirty_[r.id] = true;
+    if (!fine_truth_) {
+      if (lidar_.Scan(truth_, r.position, &beliefs_[r.id], &observed_) > 0) inflated_dirty_[r.id] = true;
+    } else {
+      // The beam is cast on the fine truth (exact coverage); the belief gets
+      // the scan as ranges, like a real robot's map does.
+      lidar_.Scan(truth_, r.position, &lidar_scratch_, &observed_);
+      lidar_.Ranges(truth_, r.position, &ranges_);
+      ranges_f_.assign(ranges_.begin(), ranges_.end());
+      const GridGeometry& tg = truth_.geometry();
+      const Eigen::Vector2i c = tg.WorldToCell(r.position);
+      RangeScan scan;
+      scan.origin = tg.InBounds(c.x(), c.y()) ? tg.CellCenter(c.x(), c.y()) : r.position;
+      scan.angle_increment = 2.0 * M_PI / params_.robot.lidar.beams;
+      scan.range_max = params_.robot.lidar.range_m;
+      scan.ranges = ranges_f_.data();
+      scan.num_ranges = ranges_f_.size();
+      if (InsertScan(scan, &beliefs_[r.id]).changed > 0) inflated_dirty_[r.id] = true;
+    }
     for (int32_t c : observed_) coverage_.Mark(c, r.id);
   }
+}
+
+double Episode::KnowledgeOf(int robot) const {
+  const int64_t total = coverage_.explorable_count();
+  if (total <= 0) return 0.0;
+  const OccupancyGrid& b = beliefs_[static_cast<size_t>(robot)];
+  int64_t known = 0;
+  for (int i = 0; i < belief_geometry_.size(); ++i)
+    if (b.IsKnown(i)) known += knowledge_weights_[static_cast<size_t>(i)];
+  return static_cast<double>(known) / static_cast<double>(total);
 }
 
 void Episode::UpdateNeighbors() {
@@ -126,6 +172,13 @@ void Episode::UpdateNeighbors() {
 }
 
 void Episode::ShareMaps() {
+  if (params_.share_maps_globally) {
+    // Everyone talks to everyone: each robot ends with the union of all maps.
+    OccupancyGrid team = TeamMap();
+    for (int i = 0; i < num_robots(); ++i)
+      if (beliefs_[i].MergeFrom(team) > 0) inflated_dirty_[i] = true;
+    return;
+  }
   // Pairwise in a fixed order; both robots of a pair end with the union.
   for (int i = 0; i < num_robots(); ++i) {
     for (int j : neighbors_[i]) {
@@ -203,7 +256,7 @@ void Episode::Move(int id) {
     r.idle_s += params_.dt_s;
     return;
   }
-  const GridGeometry& g = truth_.geometry();
+  const GridGeometry& g = belief_geometry_;
   double budget = params_.robot.speed_mps * params_.dt_s;
   bool replanned = false;
   while (budget > 1e-12) {
@@ -263,7 +316,7 @@ void Episode::Sample() {
   sample_times_.push_back(time_s_);
   coverage_series_.push_back(coverage_.coverage());
   for (int i = 0; i < num_robots(); ++i)
-    knowledge_series_[i].push_back(Knowledge(beliefs_[i], coverage_.explorable(), coverage_.explorable_count()));
+    knowledge_series_[i].push_back(KnowledgeOf(i));
   next_sample_s_ = time_s_ + params_.sample_period_s;
 }
 
@@ -303,9 +356,10 @@ void Episode::Step() {
   };
   crossing(0.90, &t90_s_);
   if (crossing(0.95, &t95_s_)) {
+    overlap_t95_ = coverage_.overlap();
     knowledge_at_t95_.clear();
     for (int i = 0; i < num_robots(); ++i)
-      knowledge_at_t95_.push_back(Knowledge(beliefs_[i], coverage_.explorable(), coverage_.explorable_count()));
+      knowledge_at_t95_.push_back(KnowledgeOf(i));
   }
   prev_coverage_ = cov;
   if (time_s_ + 1e-9 >= next_trajectory_s_) {
@@ -324,7 +378,7 @@ bool Episode::done() const {
 }
 
 OccupancyGrid Episode::TeamMap() const {
-  OccupancyGrid team(truth_.geometry());
+  OccupancyGrid team(belief_geometry_);
   for (const OccupancyGrid& b : beliefs_) team.MergeFrom(b);
   return team;
 }
@@ -336,11 +390,16 @@ std::map<std::string, double> Episode::Metrics() const {
   m["t95_s"] = t95_s_;
   m["coverage_final"] = coverage_.coverage();
   m["overlap"] = coverage_.overlap();
+  // Overlap among the cells observed by T95, and the time from T95 to the end
+  // (both negative if T95 was not reached): lifetime overlap keeps growing in
+  // the tail, while robots look for the last few cells.
+  m["overlap_t95"] = overlap_t95_;
+  m["tail_s"] = t95_s_ >= 0.0 ? time_s_ - t95_s_ : -1.0;
   m["explorable_cells"] = static_cast<double>(coverage_.explorable_count());
   std::vector<double> knowledge = knowledge_at_t95_;
   if (knowledge.empty())
     for (int i = 0; i < num_robots(); ++i)
-      knowledge.push_back(Knowledge(beliefs_[i], coverage_.explorable(), coverage_.explorable_count()));
+      knowledge.push_back(KnowledgeOf(i));
   double sum = 0.0, worst = 1.0, best = 0.0;
   for (double k : knowledge) {
     sum += k;
@@ -373,6 +432,27 @@ std::map<std::string, double> Episode::Metrics() const {
   for (const auto& p : planners_)
     for (const auto& [key, value] : p->Diagnostics()) m["diag_" + key] += value;
   return m;
+}
+
+double PlanningResolution(const EpisodeParams& params, double truth_resolution_m) {
+  if (params.planning_resolution_m > 0.0) {
+    Require(params.planning_resolution_m >= truth_resolution_m - 1e-9,
+            "episode.planning_resolution_m (" + Num(params.planning_resolution_m) +
+                " m) is finer than the map's resolution (" + Num(truth_resolution_m) +
+                " m); use a value >= the map's, or 0 for the automatic choice");
+    return params.planning_resolution_m;
+  }
+  return std::max(truth_resolution_m, std::min(0.5, 0.5 * params.robot.diameter_m));
+}
+
+GridGeometry BeliefGeometry(const GridGeometry& truth, double resolution_m) {
+  if (std::abs(resolution_m - truth.resolution) <= 1e-9 * truth.resolution) return truth;
+  GridGeometry g;
+  g.origin = truth.origin;
+  g.resolution = resolution_m;
+  g.width = static_cast<int>(std::ceil(truth.width * truth.resolution / resolution_m - 1e-9));
+  g.height = static_cast<int>(std::ceil(truth.height * truth.resolution / resolution_m - 1e-9));
+  return g;
 }
 
 std::vector<Eigen::Vector2d> SampleStarts(const OccupancyGrid& truth, const Eigen::Vector2d& centre, double area_m,

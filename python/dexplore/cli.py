@@ -28,9 +28,28 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Options whose value may start with a minus sign (a coordinate pair such as -5,2.5).
+SIGNED_VALUE_OPTIONS = ("--start",)
+
+
+def join_signed_values(argv: List[str]) -> List[str]:
+    """`--start -5,2.5` -> `--start=-5,2.5`: argparse would take "-5,2.5" for an option."""
+    out: List[str] = []
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if a in SIGNED_VALUE_OPTIONS and i + 1 < len(argv) and argv[i + 1][:1] == "-" and argv[i + 1][1:2].isdigit():
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(join_signed_values(list(sys.argv[1:] if argv is None else argv)))
     if args.version:
         from . import __version__
 

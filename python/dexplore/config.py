@@ -185,8 +185,11 @@ class EpisodeConfig:
             raise DexploreError(f"resolution_m must be a positive number of metres, got {self.resolution_m!r}")
         self.lower(world_kind=None)  # checks every override against the C++ structs
 
-    def lower(self, world_kind: Optional[str]):
-        """The C++ (EpisodeParams, MethodParams) for this config and world kind."""
+    def lower(self, world_kind: Optional[str], world_defaults: Optional[Dict[str, Dict[str, Any]]] = None):
+        """The C++ (EpisodeParams, MethodParams) for this config and world kind.
+
+        Precedence: C++ defaults, then the kind's WORLD_DEFAULTS, then the
+        world's own defaults (e.g. a DMCE scenario's), then the config's values."""
         episode = _core.EpisodeParams()
         episode.duration_s = float(self.duration_s)
         method = _core.MethodParams()
@@ -204,6 +207,8 @@ class EpisodeConfig:
                 merged.setdefault(group, {}).update(
                     {k: v for k, v in values.items() if _has_field(targets[group], k)}
                 )
+        for group, values in (world_defaults or {}).items():
+            merged.setdefault(group, {}).update(values)
         for group, values in self.params.items():
             merged.setdefault(group, {}).update(values)
         for group, values in merged.items():

@@ -19,7 +19,8 @@ from .worlds import World, make_world
 
 #: Keys every metrics.json has (see DESIGN.md section 4 for the definitions).
 METRIC_KEYS = (
-    "method", "env", "robots", "seed", "duration_s", "t90_s", "t95_s", "coverage_final", "overlap",
+    "method", "env", "robots", "seed", "duration_s", "t90_s", "t95_s", "coverage_final", "overlap", "overlap_t95",
+    "tail_s",
     "knowledge_mean", "knowledge_worst", "knowledge_gap", "payload_kBps", "relay_fraction", "wall_s", "sim_s",
 )
 
@@ -48,10 +49,12 @@ class EpisodeResult:
     plans: List[np.ndarray]
     """Per robot, its last shared plan (n, 2), metres (empty if the method shares none)."""
     team_map: np.ndarray
-    """(height, width) union of all beliefs at the end (0 unknown, 1 free, 2 occupied)."""
+    """Union of all beliefs at the end (0 unknown, 1 free, 2 occupied), at the planning resolution."""
     explorable: np.ndarray
     """(height, width) explorable set (1 = explorable)."""
     snapshots: Dict[str, Any] = dataclasses.field(default_factory=dict)
+    belief_resolution_m: float = 0.0
+    """Cell size of team_map and of every belief map, metres (the planning resolution)."""
 
     def save(self, out_dir: "str | Path", picture: bool = True) -> Path:
         """Write metrics.json, timeseries.csv and (optionally) episode.png into out_dir."""
@@ -89,7 +92,7 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None):
     config.validate()
     if world is None:
         world = make_world(config.env, seed=config.seed, resolution_m=config.resolution_m)
-    episode_params, method_params = config.lower(world.kind)
+    episode_params, method_params = config.lower(world.kind, world.defaults)
     centre = config.start if config.start is not None else world.default_start
     if not world.truth.geometry.contains(np.asarray(centre, dtype=float)):
         raise DexploreError(f"start {centre[0]:g},{centre[1]:g} lies outside the map; pick a point inside it")
@@ -156,6 +159,8 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         "t90_s": raw["t90_s"] if raw["t90_s"] >= 0 else None,
         "t95_s": raw["t95_s"] if raw["t95_s"] >= 0 else None,
         "coverage_final": raw["coverage_final"],
+        "overlap_t95": raw["overlap_t95"] if raw["overlap_t95"] >= 0 else None,
+        "tail_s": raw["tail_s"] if raw["tail_s"] >= 0 else None,
         "overlap": raw["overlap"],
         "knowledge_mean": raw["knowledge_mean"],
         "knowledge_worst": raw["knowledge_worst"],
@@ -194,6 +199,7 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         starts=np.asarray([episode.start(i) for i in range(n)], dtype=float),
         plans=[last_shared_plan(episode, i) for i in range(n)],
         team_map=episode.team_map().cells(),
+        belief_resolution_m=episode.belief_geometry.resolution,
         explorable=episode.explorable(),
     )
 
@@ -218,4 +224,8 @@ def planner_diagnostics(raw: Dict[str, float]) -> Dict[str, Any]:
         "fresh_peer_plans_mean": ratio("fresh_peer_plans_sum", "iterations"),
         "ppi_exposure_mean": ratio("ppi_exposure_sum", "ppi_rollouts"),
         "ppi_nonzero_fraction": ratio("ppi_nonzero_rollouts", "ppi_rollouts"),
+        # Why MCTS decisions went the way they did (docs/planner-investigation.md).
+        "fallback_fraction": ratio("fallbacks", "decisions"),
+        "frontier_action_fraction": ratio("decisions_frontier", "decisions"),
+        "goals_unreachable": int(raw.get("diag_goals_unreachable", 0.0)),
     }

@@ -46,7 +46,8 @@ def plot_episode(result: "EpisodeResult", path: "str | Path") -> Path:
     grid = fig.add_gridspec(1, 3, width_ratios=[1, 1, 0.9])
     ax_truth, ax_team, ax_cov = fig.add_subplot(grid[0]), fig.add_subplot(grid[1]), fig.add_subplot(grid[2])
     show_grid(ax_truth, truth.cells(), res, origin, f"ground truth ({result.world.source})")
-    show_grid(ax_team, result.team_map, res, origin, "team map, trajectories and last plans")
+    show_grid(ax_team, result.team_map, result.belief_resolution_m or res, origin,
+              "team map, trajectories and last plans")
     for i, (traj, color) in enumerate(zip(result.trajectories, colors)):
         for ax in (ax_truth, ax_team):
             ax.plot(traj[:, 0], traj[:, 1], "-", color=color, lw=1.0, alpha=0.9)
@@ -81,7 +82,7 @@ def plot_episode(result: "EpisodeResult", path: "str | Path") -> Path:
 def plot_ppi_snapshot(result: "EpisodeResult", snap: dict, path: "str | Path") -> Path:
     """The PPI field one robot planned with at one time, over its belief map, with its plan and the peer plans it holds."""
     truth = result.world.truth
-    res, origin = truth.resolution, np.asarray(truth.geometry.origin)
+    res, origin = snap.get("resolution", truth.resolution), np.asarray(truth.geometry.origin)
     h, w = snap["belief"].shape
     extent = (origin[0], origin[0] + w * res, origin[1], origin[1] + h * res)
     fig, ax = plt.subplots(figsize=(7.5, 6.5))

@@ -66,6 +66,9 @@ COLUMNS: Dict[str, Tuple[Column, ...]] = {
         Column("t95_s", "T95 [s]", r"$T_{95}$ [s]", better="low", threshold=True),
         Column("coverage_final", "Coverage [%]", r"Coverage [\%]", scale=100.0, better="high"),
         Column("overlap", "Overlap [%]", r"Overlap [\%]", scale=100.0, better="low"),
+        Column("overlap_t95", "Overlap@T95 [%]", r"Overlap@$T_{95}$ [\%]", scale=100.0, better="low",
+               threshold=True),
+        Column("tail_s", "Tail [s]", r"Tail [s]", better="low", threshold=True),
     ),
     "communication": (
         Column("payload_kBps", "Payload [kB/s]", r"Payload [kB/s]", digits=2, better="low", nonzero=True),
@@ -79,6 +82,9 @@ COLUMNS: Dict[str, Tuple[Column, ...]] = {
         Column("ppi_exposure_mean", "PPI exposure / rollout", r"PPI exposure", digits=3),
         Column("ppi_nonzero_fraction", "Non-zero exposure [%]", r"Non-zero exposure [\%]", scale=100.0),
         Column("mcts_iterations_per_decision", "Iterations / decision", r"Iterations / decision", digits=0),
+        Column("fallback_fraction", "Fallback [%]", r"Fallback [\%]", scale=100.0),
+        Column("frontier_action_fraction", "Frontier actions [%]", r"Frontier actions [\%]", scale=100.0),
+        Column("idle_fraction", "Idle [%]", r"Idle [\%]", scale=100.0),
     ),
 }
 

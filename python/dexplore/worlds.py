@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import Optional, Tuple
+from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
@@ -24,6 +24,8 @@ class World:
     default_start: Tuple[float, float]
     source: str
     """Where the map came from: "generated:<kind>:<seed>" or the file path."""
+    defaults: Dict[str, Dict[str, Any]] = dataclasses.field(default_factory=dict)
+    """Parameter defaults the map comes with (a DMCE scenario's robot and planner settings), by group."""
 
 
 def world_kinds():
@@ -44,6 +46,17 @@ def make_world(env: str, seed: int = 1, resolution_m: Optional[float] = None) ->
         )
     if not path.is_file():
         raise DexploreError(f"map file not found: {path}")
+    from .dmce_scenario import is_dmce_scenario, load_dmce_scenario
+    from .maps import MapError
+
+    if is_dmce_scenario(path):
+        try:
+            scenario = load_dmce_scenario(path)
+        except MapError as err:
+            raise DexploreError(str(err)) from None
+        start = scenario.start if scenario.start is not None else free_spot_near_centre(scenario.grid)
+        return World(kind="file", truth=scenario.grid, default_start=start, source=str(path),
+                     defaults=scenario.defaults)
     if path.suffix.lower() in (".bt", ".ot"):
         truth = _load_octomap(path, resolution_m)
     else:

@@ -87,7 +87,7 @@ def main(args) -> int:
         from .. import _core
 
         truth = result.world.truth
-        team = _core.OccupancyGrid(result.team_map, truth.resolution, truth.geometry.origin)
+        team = _core.OccupancyGrid(result.team_map, result.belief_resolution_m, truth.geometry.origin)
         _core.export_octomap(team, str(out / "team_map.bt"))
         print(f"wrote {out / 'team_map.bt'}", file=sys.stderr)
     if result.snapshots:
@@ -132,6 +132,7 @@ def capture_ppi(episode, robot: int) -> dict:
         "robot": robot,
         "field": _core.ppi_field(episode, robot),
         "belief": episode.belief(robot).cells(),
+        "resolution": episode.belief_geometry.resolution,
         "position": episode.position(robot),
         "plan": episode.current_plan(robot),
         "peer_plans": [(p.source_id, p.hop_count, round(episode.time_s - p.generation_time_s, 2), p.waypoints)

@@ -205,7 +205,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
     wall0 = time.perf_counter()
     episode, world_info = build_episode(cfg.episode)
     params = episode.params
-    _, method_params = cfg.episode.lower(world_info.kind)
+    _, method_params = cfg.episode.lower(world_info.kind, world_info.defaults)
     truth = world_info.truth
     n = cfg.episode.robots
     starts = np.asarray([episode.start(i) for i in range(n)], dtype=float)

@@ -126,5 +126,82 @@ TEST(EpisodeParams, ValidateNamesTheField) {
   }
 }
 
+// The cluttered world at 0.1 m cells (each 0.5 m cell becomes 5 x 5).
+OccupancyGrid FineWorld(uint64_t seed) {
+  const OccupancyGrid coarse = ClutteredWorld(seed);
+  const GridGeometry& c = coarse.geometry();
+  GridGeometry g{c.width * 5, c.height * 5, 0.1, c.origin};
+  OccupancyGrid fine(g, Cell::kFree);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) fine.Set(g.Index(x, y), coarse.at(x / 5, y / 5));
+  return fine;
+}
+
+TEST(Episode, PlansAtThePlanningResolutionWhileCoverageStaysOnTheTruth) {
+  OccupancyGrid truth = FineWorld(2);
+  Rng rng(2);
+  const Eigen::Vector2d centre = truth.geometry().CellCenter(200, 200);
+  auto starts = SampleStarts(truth, centre, 5.0, 3, 1.0, rng);
+  EpisodeParams params;
+  params.duration_s = 120.0;
+  params.stop_coverage = 1.0;
+  auto episode = MakeEpisode(truth, starts, params, "frontier", MethodParams{}, 2);
+  // Automatic: half the 1 m diameter.
+  EXPECT_DOUBLE_EQ(episode->belief_geometry().resolution, 0.5);
+  EXPECT_EQ(episode->belief_geometry().width, 80);
+  EXPECT_EQ(episode->belief(0).geometry(), episode->belief_geometry());
+  EXPECT_EQ(episode->truth().geometry().resolution, 0.1);
+  episode->RunUntil(120.0);
+  const auto m = episode->Metrics();
+  EXPECT_EQ(m.at("explorable_cells"), static_cast<double>(episode->coverage().explorable_count()));
+  EXPECT_GT(m.at("coverage_final"), 0.5);
+  // Coverage counts truth cells a beam crossed; a robot's knowledge counts the
+  // truth cells whose belief cell it knows: with 25 truth cells per belief
+  // cell, knowledge of a robot that saw everything it knows is close to coverage.
+  EXPECT_GT(m.at("knowledge_mean"), 0.3);
+  EXPECT_LE(m.at("knowledge_mean"), 1.0);
+  for (int i = 0; i < episode->num_robots(); ++i) {
+    const Eigen::Vector2i c = truth.geometry().WorldToCell(episode->robot(i).position);
+    EXPECT_EQ(truth.at(c.x(), c.y()), Cell::kFree);
+  }
+  // An explicit resolution finer than the truth is an error naming the key.
+  params.planning_resolution_m = 0.05;
+  try {
+    MakeEpisode(truth, starts, params, "frontier", MethodParams{}, 2);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("planning_resolution_m"), std::string::npos);
+  }
+}
+
+TEST(Episode, SameResolutionBeliefsKeepTheTruthGeometry) {
+  auto episode = Make(1, 2, 10.0);
+  EXPECT_EQ(episode->belief_geometry(), episode->truth().geometry());
+}
+
+TEST(Episode, DmceGlobalMergesEveryMapWhileDmceGlobalPlansMergesOnlyInRange) {
+  OccupancyGrid truth = ClutteredWorld(3);
+  const GridGeometry& g = truth.geometry();
+  // Two robots far apart, behind walls: no radio link.
+  std::vector<Eigen::Vector2d> starts{g.CellCenter(5, 5), g.CellCenter(74, 74)};
+  for (const auto& s : starts) {
+    const Eigen::Vector2i c = g.WorldToCell(s);
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) truth.Set(g.Index(c.x() + dx, c.y() + dy), Cell::kFree);
+  }
+  EpisodeParams params;
+  params.duration_s = 3.0;
+  params.radio.range_m = 5.0;
+  for (const char* method : {"dmce-global", "dmce-global-plans"}) {
+    auto episode = MakeEpisode(truth, starts, params, method, MethodParams{}, 3);
+    episode->RunUntil(3.0);
+    const bool global = std::string(method) == "dmce-global";
+    // Each robot knows the other's start surroundings only through a merge.
+    const Eigen::Vector2i c0 = g.WorldToCell(starts[0]), c1 = g.WorldToCell(starts[1]);
+    EXPECT_EQ(episode->belief(0).IsKnown(g.Index(c1.x(), c1.y())), global) << method;
+    EXPECT_EQ(episode->belief(1).IsKnown(g.Index(c0.x(), c0.y())), global) << method;
+  }
+}
+
 }  // namespace
 }  // namespace dexplore

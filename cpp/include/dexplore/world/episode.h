@@ -33,11 +33,28 @@ struct EpisodeParams {
   double stuck_timeout_s = 10.0;     ///< no progress for this long: ask for a new decision
   double trajectory_period_s = 0.5;  ///< trajectory recording period, seconds
   double idle_retry_s = 1.0;         ///< a robot whose planner gave no goal asks again after this, seconds
+  /// Unrestricted communication for maps: every robot's map merges with every
+  /// other's at each share, in radio range or not (set by dmce-global).
+  bool share_maps_globally = false;
+  /// Resolution of the robots' belief maps (scan insertion, planning, paths),
+  /// metres; independent of the ground truth's. 0 = automatic: half the robot
+  /// diameter, at most 0.5 m (0.5 m for the default 1 m robot, 0.25 m for the
+  /// 0.5 m urban robot), never finer than the ground truth.
+  double planning_resolution_m = 0.0;
   RadioParams radio;
   RobotParams robot;
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const;
 };
+
+/// The belief-map resolution an episode uses for a ground truth of
+/// `truth_resolution_m` (see EpisodeParams::planning_resolution_m).
+/// @throws std::invalid_argument if an explicit value is finer than the truth.
+double PlanningResolution(const EpisodeParams& params, double truth_resolution_m);
+
+/// The belief grid over the same extent as `truth` at `resolution_m`: same
+/// origin, cells rounded up so the whole truth is covered.
+GridGeometry BeliefGeometry(const GridGeometry& truth, double resolution_m);
 
 /// One robot as the episode keeps it.
 struct RobotState {
@@ -83,7 +100,10 @@ class Episode {
   double time_s() const { return time_s_; }
   int num_robots() const { return static_cast<int>(robots_.size()); }
   const EpisodeParams& params() const { return params_; }
+  /// Ground truth, at its own resolution (coverage and the explorable set live on it).
   const OccupancyGrid& truth() const { return truth_; }
+  /// Geometry of every robot's belief map (the planning resolution).
+  const GridGeometry& belief_geometry() const { return belief_geometry_; }
   const OccupancyGrid& belief(int robot) const { return beliefs_.at(robot); }
   /// Union of all beliefs (the team's map).
   OccupancyGrid TeamMap() const;
@@ -116,6 +136,14 @@ class Episode {
 
   OccupancyGrid truth_;
   EpisodeParams params_;
+  GridGeometry belief_geometry_;
+  bool fine_truth_ = false;       // truth finer than the beliefs: lidar on the truth, scans inserted by range
+  OccupancyGrid lidar_scratch_;   // truth-sized grid the fine lidar writes into (only its observed cells count)
+  std::vector<double> ranges_;
+  std::vector<float> ranges_f_;
+  /// Per belief cell: explorable truth cells whose centre lies in it (knowledge weights).
+  std::vector<uint32_t> knowledge_weights_;
+  double KnowledgeOf(int robot) const;
   std::vector<OccupancyGrid> beliefs_;
   std::vector<std::vector<uint8_t>> inflated_;
   std::vector<bool> inflated_dirty_;
@@ -139,6 +167,7 @@ class Episode {
   std::vector<std::vector<double>> knowledge_series_;
   // exact threshold crossings, interpolated between steps
   double t90_s_ = -1.0, t95_s_ = -1.0;
+  double overlap_t95_ = -1.0;  // lifetime overlap of the cells observed by T95
   double prev_coverage_ = 0.0;
   std::vector<double> knowledge_at_t95_;
   static const std::vector<PeerPlan> kNoPlans;
