@@ -57,6 +57,9 @@ void BindPlanners(py::module_& m) {
       .def_readwrite("reachable_root_actions", &MctsParams::reachable_root_actions,
                      "root actions end on reachable known-free cells, durations by path length (false: DMCE's "
                      "straight lines through unknown space), bool")
+      .def_readwrite("replan_exhausted_goals", &MctsParams::replan_exhausted_goals,
+                     "decide again once nothing unknown is left in sensor range of the goal (false: DMCE, drive "
+                     "on to the goal), bool")
       .def_readwrite("min_displacement_fraction", &MctsParams::min_displacement_fraction,
                      "a cut-short root displacement keeps at least this fraction of the action length, unitless")
       .def("validate", &MctsParams::Validate, "raises ValueError naming the first out-of-range field");

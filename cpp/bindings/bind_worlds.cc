@@ -15,6 +15,8 @@ void BindWorlds(py::module_& m) {
       .def_readonly("default_start", &GeneratedWorld::default_start, "centre of the default start area, metres")
       .def_readonly("suggested_speed_mps", &GeneratedWorld::suggested_speed_mps, "robot speed, m/s")
       .def_readonly("suggested_diameter_m", &GeneratedWorld::suggested_diameter_m, "robot diameter, metres")
+      .def_readonly("stats", &GeneratedWorld::stats, "what the generator built, by name (tunnel: junctions, "
+                    "tunnels, loops, caverns), counts")
       .def("__repr__", [](const GeneratedWorld& w) {
         std::ostringstream os;
         os << "<GeneratedWorld " << w.kind << " " << w.truth.width() << "x" << w.truth.height() << " cells at "

@@ -92,6 +92,7 @@ const std::vector<Field>& Fields() {
       DX_FIELD("mcts.fallback_min_distance_m", kDouble, method_params.mcts.fallback_min_distance_m),
       DX_FIELD("mcts.reachable_root_actions", kBool, method_params.mcts.reachable_root_actions),
       DX_FIELD("mcts.min_displacement_fraction", kDouble, method_params.mcts.min_displacement_fraction),
+      DX_FIELD("mcts.replan_exhausted_goals", kBool, method_params.mcts.replan_exhausted_goals),
       DX_FIELD("ppi.lambda_ppi", kDouble, method_params.ppi.lambda_ppi),
       DX_FIELD("ppi.sigma_m", kDouble, method_params.ppi.sigma_m),
       DX_FIELD("ppi.lambda_s", kDouble, method_params.ppi.lambda_s),

@@ -438,7 +438,7 @@ bool RobotNode::PlanPath(const Eigen::Vector2d& goal) {
 void RobotNode::DecideIfNeeded() {
   const double period = planner_->replan_period_s();
   const bool due = !has_goal_ || (period > 0.0 && time_s_ - last_decision_s_ >= period - 1e-9) ||
-                   time_s_ - last_progress_s_ >= config_.stuck_timeout_s;
+                   time_s_ - last_progress_s_ >= config_.stuck_timeout_s || planner_->GoalExhausted(Context());
   if (!due || time_s_ < next_decision_allowed_s_) return;
   EnsureInflated();
   PlannerContext ctx = Context();

@@ -467,6 +467,8 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
   Decision d;
   d.has_goal = true;
   d.goal = branch.front()->position;
+  has_goal_ = true;
+  goal_ = d.goal;
   d.plan.push_back(ctx.position);
   for (const MctsNode* n : branch) d.plan.push_back(n->position);
   current_plan_ = d.plan;
@@ -477,6 +479,7 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
 
 Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
   ++fallbacks_;
+  has_goal_ = false;
   root_.reset();
   current_plan_.clear();
   Decision d;
@@ -518,6 +521,8 @@ Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
   }
   d.has_goal = true;
   d.goal = g.CellCenter(best);
+  has_goal_ = true;
+  goal_ = d.goal;
   d.plan = {ctx.position, d.goal};
   current_plan_ = d.plan;
   const Eigen::Vector2d dir = d.goal - ctx.position;
@@ -525,8 +530,22 @@ Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
   return d;
 }
 
+bool MctsPlanner::GoalExhausted(const PlannerContext& ctx) {
+  if (!params_.replan_exhausted_goals || !has_goal_ || predicted_ == nullptr || ctx.belief == nullptr ||
+      !(ctx.belief->geometry() == predicted_->geometry()))
+    return false;
+  if ((goal_ - ctx.position).norm() < 1e-6) return false;
+  // The predicted map's base is the belief of the last Think/Decide (at most a step old).
+  predicted_->BeginRollout();
+  if (predicted_->Sense(goal_) > 0) return false;
+  ++exhausted_;
+  has_goal_ = false;
+  return true;
+}
+
 void MctsPlanner::OnGoalUnreachable(const Eigen::Vector2d& goal) {
   ++unreachable_;
+  has_goal_ = false;
   blacklist_.push_back(goal);
   if (blacklist_.size() > 32) blacklist_.erase(blacklist_.begin());
   root_.reset();
@@ -549,6 +568,7 @@ std::map<std::string, double> MctsPlanner::Diagnostics() const {
       {"fallback_failed_iterations", static_cast<double>(fallback_failures_)},
       {"decisions_no_goal", static_cast<double>(no_goal_)},
       {"goals_unreachable", static_cast<double>(unreachable_)},
+      {"goals_exhausted", static_cast<double>(exhausted_)},
       {"chosen_gain_sum", chosen_gain_sum_},
       {"goal_distance_sum_m", goal_distance_sum_},
   };

@@ -214,7 +214,7 @@ void Episode::DecideIfNeeded(int id) {
   Planner& planner = *planners_[id];
   const double period = planner.replan_period_s();
   const bool due = !r.has_goal || (period > 0.0 && time_s_ - r.last_decision_s >= period - 1e-9) ||
-                   time_s_ - r.last_progress_s >= params_.stuck_timeout_s;
+                   time_s_ - r.last_progress_s >= params_.stuck_timeout_s || planner.GoalExhausted(ContextFor(id));
   if (!due || time_s_ < r.next_decision_allowed_s) return;
   if (inflated_dirty_[id]) {
     inflated_[id] = InflateObstacles(beliefs_[id], params_.robot.inflation_radius_m());

@@ -553,7 +553,7 @@ void CarveCavern(Canvas& cv, Rng& rng, const Vector2d& c) {
   }
 }
 
-void GenerateTunnel(Canvas& cv, Rng& rng, const Vector2d& start) {
+void GenerateTunnel(Canvas& cv, Rng& rng, const Vector2d& start, std::map<std::string, double>* stats) {
   constexpr double kTarget = 0.60;
   constexpr double kSpacing = 11.0;  // minimum distance between junctions, metres
   constexpr double kMargin = 5.0;
@@ -655,6 +655,10 @@ void GenerateTunnel(Canvas& cv, Rng& rng, const Vector2d& start) {
   for (; cv.OccupiedFraction() > kTarget + 0.01 && next_cavern < cavern_nodes.size(); ++next_cavern)
     cavern(cavern_nodes[next_cavern]);
   RemoveSmallIslands(cv, 3.0);
+  (*stats)["junctions"] = n;
+  (*stats)["tunnels"] = n - 1 + static_cast<double>(loops);  // a spanning tree, plus the loops
+  (*stats)["loops"] = static_cast<double>(loops);
+  (*stats)["caverns"] = static_cast<double>(next_cavern);
 }
 
 }  // namespace
@@ -693,7 +697,7 @@ GeneratedWorld GenerateWorld(const std::string& kind, uint64_t seed, double reso
     start = GenerateUrban(cv, rng);
     world.suggested_diameter_m = 0.5;
   } else {
-    GenerateTunnel(cv, rng, start);
+    GenerateTunnel(cv, rng, start, &world.stats);
   }
   Finalize(cv, start);
 

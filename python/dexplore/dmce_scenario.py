@@ -141,8 +141,8 @@ def load_dmce_scenario(path: "str | Path") -> DmceScenario:
     defaults: Dict[str, Dict[str, Any]] = {}
     for keys, group, field, kind in _PARAMETERS:
         value = _get(doc, keys)
-        if value is None or isinstance(value, str):  # absent, or a launch substitution such as $(arg ...)
-            continue
+        if value is None or (isinstance(value, str) and value.strip().startswith("$(")):
+            continue  # absent, or a launch substitution such as $(arg ...)
         if isinstance(value, bool) or not _is_number(value):
             raise MapError(f"{p}: {'.'.join(keys)} must be a number, got {value!r}")
         defaults.setdefault(group, {})[field] = kind(value)

@@ -73,7 +73,8 @@ def test_every_shipped_config_is_tested():
 
 def test_main_config_is_the_standard_study():
     spec = sweep.load_sweep(CONFIGS / "main.toml")
-    assert spec.methods == ["mcts", "rrt", "mmpf", "dmce", "dmce-global", "dmce+ppi", "dmce+mh", "dmce+ppi+mh"]
+    assert spec.methods == ["mcts", "frontier", "rrt", "mmpf", "dmce", "dmce-global", "dmce-global-plans", "dmce+ppi",
+                            "dmce+mh", "dmce+ppi+mh"]
     assert spec.grid["env"] == ["open", "forest", "urban", "tunnel"]
     assert spec.grid["seed"] == list(range(1, 11))
     assert spec.base["robots"] == 5 and spec.base["duration_s"] == 450

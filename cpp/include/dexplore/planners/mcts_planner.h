@@ -53,6 +53,9 @@ struct MctsParams {
   bool reachable_root_actions = true;
   /// A cut-short root displacement must keep at least this fraction of the action length.
   double min_displacement_fraction = 0.5;
+  /// Decide again, before arriving, once nothing unknown is left in sensor
+  /// range of the goal (false: DMCE's rule, drive on until the goal is reached).
+  bool replan_exhausted_goals = true;
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const;
 };
@@ -89,6 +92,9 @@ class MctsPlanner final : public Planner {
   Decision Decide(const PlannerContext& ctx) override;
   std::vector<Eigen::Vector2d> CurrentPlan() const override { return current_plan_; }
   void OnGoalUnreachable(const Eigen::Vector2d& goal) override;
+  /// With mcts.replan_exhausted_goals: true once an optimistic scan from the
+  /// goal would see no unknown cell (the goal's surroundings became known on the way).
+  bool GoalExhausted(const PlannerContext& ctx) override;
   std::map<std::string, double> Diagnostics() const override;
 
   const MctsParams& params() const { return params_; }
@@ -157,6 +163,8 @@ class MctsPlanner final : public Planner {
   bool ppi_built_ = false;
   std::unique_ptr<MctsNode> root_;
   std::vector<Eigen::Vector2d> current_plan_;
+  bool has_goal_ = false;
+  Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();  // goal of the last decision
   std::vector<Eigen::Vector2d> blacklist_;
   std::vector<uint8_t> stood_on_;  // per cell: the robot fell back while standing there
   PathPlanner paths_;
@@ -171,7 +179,7 @@ class MctsPlanner final : public Planner {
   int64_t iterations_ = 0, failed_ = 0, decisions_ = 0, fallbacks_ = 0;
   // why decisions went the way they did (the "decisions_*" / "fallback_*" diagnostics)
   int64_t chose_displacement_ = 0, chose_frontier_ = 0, fallback_low_gain_ = 0, fallback_no_branch_ = 0,
-          fallback_failures_ = 0, no_goal_ = 0, unreachable_ = 0;
+          fallback_failures_ = 0, no_goal_ = 0, unreachable_ = 0, exhausted_ = 0;
   double chosen_gain_sum_ = 0.0, goal_distance_sum_ = 0.0;
   double fresh_sum_ = 0.0, exposure_sum_ = 0.0;
   int64_t ppi_rollouts_ = 0, ppi_nonzero_ = 0;

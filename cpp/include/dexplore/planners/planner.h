@@ -79,6 +79,11 @@ class Planner {
   /// The world found no path to the goal of the last decision; Decide() will
   /// be called again on a later step. Default: nothing.
   virtual void OnGoalUnreachable(const Eigen::Vector2d& /*goal*/) {}
+  /// True if the goal of the last decision is no longer worth reaching (e.g.
+  /// nothing unknown is left in sensor range of it): the world then asks for a
+  /// new decision before the robot gets there. Called every step while the
+  /// robot has a goal. Default: never.
+  virtual bool GoalExhausted(const PlannerContext& /*ctx*/) { return false; }
   /// > 0: also decide again after this many seconds even if the goal is not
   /// reached (e.g. potential fields at 1 Hz). 0: only when needed.
   virtual double replan_period_s() const { return 0.0; }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ struct GeneratedWorld {
   Eigen::Vector2d default_start;    ///< centre of the default start area, metres (known free)
   double suggested_speed_mps = 1.0; ///< 2 m/s in open worlds, else 1 m/s
   double suggested_diameter_m = 1.0;///< 0.5 m in urban worlds
+  /// What the generator built, by name (tunnel: junctions, tunnels, loops, caverns).
+  std::map<std::string, double> stats;
 };
 
 /// Names accepted by GenerateWorld.
