@@ -404,6 +404,14 @@ class EpisodeParams:
     def map_share_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def planning_resolution_m(self) -> float:
+        """
+        belief-map resolution (planning, scan insertion), metres; 0 = automatic (half the robot diameter, at most 0.5 m, never finer than the map)
+        """
+    @planning_resolution_m.setter
+    def planning_resolution_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def radio(self) -> RadioParams:
         """
         radio model
@@ -426,6 +434,14 @@ class EpisodeParams:
         """
     @sample_period_s.setter
     def sample_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def share_maps_globally(self) -> bool:
+        """
+        every robot's map merges with every other's, in range or not (dmce-global sets it), bool
+        """
+    @share_maps_globally.setter
+    def share_maps_globally(self, arg0: bool) -> None:
         ...
     @property
     def start_area_m(self) -> float:
@@ -518,6 +534,11 @@ class Episode:
     def trajectory(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
         """
         sampled positions (n, 2), metres
+        """
+    @property
+    def belief_geometry(self) -> GridGeometry:
+        """
+        geometry of every robot's belief map (the planning resolution)
         """
     @property
     def coverage_series(self) -> list[float]:
@@ -726,12 +747,20 @@ class MctsParams:
     def max_turn_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def min_gain(self) -> float:
+    def min_displacement_fraction(self) -> float:
         """
-        best-plan gain (known fraction) below this falls back to the nearest frontier
+        a cut-short root displacement keeps at least this fraction of the action length, unitless
         """
-    @min_gain.setter
-    def min_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    @min_displacement_fraction.setter
+    def min_displacement_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_gain_m2(self) -> float:
+        """
+        best plan's expected new area below this falls back to the nearest frontier, m^2
+        """
+    @min_gain_m2.setter
+    def min_gain_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_root_visits(self) -> int:
@@ -748,6 +777,22 @@ class MctsParams:
         """
     @peer_fresh_s.setter
     def peer_fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def reachable_root_actions(self) -> bool:
+        """
+        root actions end on reachable known-free cells, durations by path length (false: DMCE's straight lines through unknown space), bool
+        """
+    @reachable_root_actions.setter
+    def reachable_root_actions(self, arg0: bool) -> None:
+        ...
+    @property
+    def replan_exhausted_goals(self) -> bool:
+        """
+        decide again once nothing unknown is left in sensor range of the goal (false: DMCE, drive on to the goal), bool
+        """
+    @replan_exhausted_goals.setter
+    def replan_exhausted_goals(self, arg0: bool) -> None:
         ...
     @property
     def reuse_tolerance_m(self) -> float:
@@ -796,6 +841,14 @@ class MctsParams:
         """
     @sibling_min_sep_deg.setter
     def sibling_min_sep_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def value_area_m2(self) -> float:
+        """
+        newly known area worth a value of 1 (values do not depend on map size or resolution), m^2
+        """
+    @value_area_m2.setter
+    def value_area_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class PpiParams:
     """
@@ -1263,6 +1316,11 @@ class GeneratedWorld:
     def kind(self) -> str:
         """
         'open', 'forest', 'urban' or 'tunnel'
+        """
+    @property
+    def stats(self) -> dict[str, float]:
+        """
+        what the generator built, by name (tunnel: junctions, tunnels, loops, caverns), counts
         """
     @property
     def suggested_diameter_m(self) -> float:

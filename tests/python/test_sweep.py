@@ -21,7 +21,8 @@ CONFIGS = REPO / "configs"
 SMOKE = CONFIGS / "smoke.toml"
 
 #: Trials each shipped config expands to (ppi_sensitivity: the (1, 1) point is shared by both variants).
-EXPECTED_TRIALS = {"smoke": 12, "main": 320, "team_size": 360, "communication": 80, "ppi_sensitivity": 100,
+EXPECTED_TRIALS = {"smoke": 12, "main": 400, "team_size": 360, "communication": 80, "ppi_sensitivity": 100,
+                   "ablation": 160,
                    "diagnostics": 20}
 
 

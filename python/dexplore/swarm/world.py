@@ -111,6 +111,7 @@ class RadioWorld:
         self.t90_s: Optional[float] = None
         self.t95_s: Optional[float] = None
         self.knowledge_at_t95: Optional[List[float]] = None
+        self.overlap_t95: Optional[float] = None
         self._prev_coverage = 0.0
         self._next_sample = 0.0
         self._next_trajectory = params.trajectory_period_s
@@ -221,6 +222,7 @@ class RadioWorld:
                 setattr(self, attr, self.time_s - dt + min(max(f, 0.0), 1.0) * dt)
                 if attr == "t95_s":
                     self.knowledge_at_t95 = self.knowledge()
+                    self.overlap_t95 = self.overlap()
         self._prev_coverage = cov
         if self.time_s + 1e-9 >= self._next_trajectory:
             for r in self.robots:
