@@ -151,6 +151,52 @@ TEST(MctsPlanner, DecideTopsUpToTheMinimumRootVisitsAndReusesTheSubtree) {
   EXPECT_EQ(p.Diagnostics().at("decisions"), 3.0);
 }
 
+TEST(MctsPlanner, AGoalWhoseSurroundingsBecameKnownIsExhausted) {
+  for (bool replan : {true, false}) {
+    Fixture f;
+    MctsParams params = Params();
+    params.replan_exhausted_goals = replan;
+    MctsPlanner p(params, PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
+    const Decision d = p.Decide(f.Context());
+    ASSERT_TRUE(d.has_goal);
+    p.Think(f.Context(), 1);
+    EXPECT_FALSE(p.GoalExhausted(f.Context()));  // unknown space is still in sensor range of the goal
+    // The whole world becomes known (e.g. a teammate's merged map).
+    for (int i = 0; i < f.truth.geometry().size(); ++i) f.belief.Set(i, f.truth.at(i));
+    p.Think(f.Context(), 1);
+    EXPECT_EQ(p.GoalExhausted(f.Context()), replan);
+    EXPECT_EQ(p.Diagnostics().at("goals_exhausted"), replan ? 1.0 : 0.0);
+    EXPECT_FALSE(p.GoalExhausted(f.Context()));  // reported once per goal
+  }
+}
+
+TEST(MctsPlanner, FallbackSkipsTheFrontierAPeersPlanWillSee) {
+  // Everything is known but two small pockets: one 8 m west of the robot, one 15 m east.
+  Fixture f(false);
+  const GridGeometry& g = f.truth.geometry();
+  for (int i = 0; i < g.size(); ++i) f.belief.Set(i, f.truth.at(i));
+  const Eigen::Vector2i here = g.WorldToCell(f.position);
+  const auto pocket = [&](int cx) {
+    for (int y = here.y() - 1; y <= here.y() + 1; ++y)
+      for (int x = cx - 1; x <= cx + 1; ++x) f.belief.Set(g.Index(x, y), Cell::kUnknown);
+  };
+  const int west = here.x() - 16, east = here.x() + 30;
+  pocket(west);
+  pocket(east);
+  f.inflated = InflateObstacles(f.belief, f.robot.inflation_radius_m());
+  const auto goal_x = [&](bool peer) {
+    Fixture run = f;
+    if (peer) run.plans = {Plan(1, run.time_s, {g.CellCenter(west, here.y()), g.CellCenter(west, here.y() + 2)})};
+    MctsPlanner p(Params(), PpiParams{}, PeerPlanUse::kFreshest, run.robot, 0, "dmce+mh");
+    const Decision d = p.Decide(run.Context());
+    EXPECT_EQ(p.Diagnostics().at("fallbacks"), 1.0);
+    EXPECT_TRUE(d.has_goal);
+    return g.WorldToCell(d.goal).x();
+  };
+  EXPECT_LT(goal_x(false), here.x());  // alone: the nearer, western pocket
+  EXPECT_GT(goal_x(true), here.x());   // the peer will see the western one: go east
+}
+
 TEST(MctsPlanner, DmceReferenceRuleTopsUpOnlyTheMissingRootVisits) {
   Fixture f;
   MctsParams params = Params();
