@@ -20,7 +20,7 @@ void BindPlanners(py::module_& m) {
   m.def("method_names", &MethodNames, "every method name accepted by make_episode");
 
   // --- DMCE family: MctsParams, PpiParams, GossipParams (groups mcts, ppi, gossip) ---
-  py::class_<MctsParams>(m, "MctsParams", "MCTS / DMCE planner (DESIGN.md Appendix A)")
+  py::class_<MctsParams>(m, "MctsParams", "MCTS / DMCE planner (docs/design.md Appendix A)")
       .def(py::init<>())
       .def_readwrite("gamma", &MctsParams::gamma, "discount of the UCT statistics per visit, unitless (0, 1]")
       .def_readwrite("exploration_c", &MctsParams::exploration_c, "UCB exploration constant c, unitless")
@@ -63,7 +63,7 @@ void BindPlanners(py::module_& m) {
       .def_readwrite("min_displacement_fraction", &MctsParams::min_displacement_fraction,
                      "a cut-short root displacement keeps at least this fraction of the action length, unitless")
       .def("validate", &MctsParams::Validate, "raises ValueError naming the first out-of-range field");
-  py::class_<PpiParams>(m, "PpiParams", "Probabilistic Peer Intent field and penalty (DESIGN.md section 2)")
+  py::class_<PpiParams>(m, "PpiParams", "Probabilistic Peer Intent field and penalty (docs/design.md section 2)")
       .def(py::init<>())
       .def_readwrite("enabled", &PpiParams::enabled, "apply the penalty (set by the +ppi methods), bool")
       .def_readwrite("lambda_ppi", &PpiParams::lambda_ppi, "R = IG - lambda_ppi * C, known fraction per unit exposure")

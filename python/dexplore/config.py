@@ -35,7 +35,7 @@ TOP_LEVEL = ("env", "robots", "method", "seed", "duration_s", "start", "resoluti
 #: Parameter groups not belonging to a method.
 EPISODE_GROUPS = ("episode", "robot", "lidar", "radio")
 
-#: Defaults that suit a generated world kind (DESIGN.md: 2 m/s in open worlds;
+#: Defaults that suit a generated world kind (docs/design.md: 2 m/s in open worlds;
 #: a 0.5 m robot and 3 m displacement actions in urban worlds). User values win.
 WORLD_DEFAULTS: Dict[str, Dict[str, Dict[str, Any]]] = {
     "open": {"robot": {"speed_mps": 2.0}},

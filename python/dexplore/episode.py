@@ -17,7 +17,7 @@ from .config import EpisodeConfig
 from .errors import DexploreError
 from .worlds import World, make_world
 
-#: Keys every metrics.json has (see DESIGN.md section 4 for the definitions).
+#: Keys every metrics.json has (see docs/design.md section 4 for the definitions).
 METRIC_KEYS = (
     "method", "env", "robots", "seed", "duration_s", "t90_s", "t95_s", "coverage_final", "overlap", "overlap_t95",
     "tail_s",
@@ -211,7 +211,7 @@ def last_shared_plan(episode, robot: int) -> np.ndarray:
 
 
 def planner_diagnostics(raw: Dict[str, float]) -> Dict[str, Any]:
-    """DESIGN.md section 4 diagnostics from the planners' summed counters."""
+    """docs/design.md section 4 diagnostics from the planners' summed counters."""
     def ratio(num: str, den: str) -> float:
         d = raw.get("diag_" + den, 0.0)
         return raw.get("diag_" + num, 0.0) / d if d > 0 else 0.0

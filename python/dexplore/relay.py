@@ -1,4 +1,4 @@
-"""Relay policies for multi-hop plan gossip (DESIGN.md section 2, MH).
+"""Relay policies for multi-hop plan gossip (docs/design.md section 2, MH).
 
 At every publish (2 Hz by default) each robot that has radio neighbours asks
 the episode's relay policy what to broadcast: its own plan and/or some of the

@@ -18,7 +18,7 @@ PeerPlan Plan(int source, double generation_s, std::vector<Eigen::Vector2d> wayp
   return p;
 }
 
-// The formula of DESIGN.md section 2, written out independently: points every
+// The formula of docs/design.md section 2, written out independently: points every
 // dp along each segment (from its start), the last waypoint closing the plan.
 double Reference(const std::vector<Eigen::Vector2d>& w, const Eigen::Vector2d& x, double sigma, double lambda_s,
                  double dp) {

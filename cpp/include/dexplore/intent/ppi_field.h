@@ -1,6 +1,6 @@
 #pragma once
 /// @file ppi_field.h
-/// Probabilistic Peer Intent (DESIGN.md section 2): peers' communicated
+/// Probabilistic Peer Intent (docs/design.md section 2): peers' communicated
 /// trajectories as a continuous spatial field P(x) in [0, 1], used to penalise
 /// candidate trajectories that run through where peers intend to go.
 
@@ -13,7 +13,7 @@
 
 namespace dexplore {
 
-/// Parameters of the PPI field and penalty (defaults of DESIGN.md section 2).
+/// Parameters of the PPI field and penalty (defaults of docs/design.md section 2).
 struct PpiParams {
   bool enabled = false;         ///< apply R = IG - lambda_ppi * C in MCTS rollouts
   double lambda_ppi = 1.0;      ///< weight of the exposure penalty (known-fraction units per unit exposure)

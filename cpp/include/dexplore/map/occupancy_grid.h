@@ -79,7 +79,7 @@ class OccupancyGrid {
   int64_t MergeFrom(const OccupancyGrid& peer);
 
   int64_t known_count() const { return known_count_; }
-  /// Known fraction of all cells, V(M) = 1 - H_rel(M) of DESIGN.md.
+  /// Known fraction of all cells, V(M) = 1 - H_rel(M) of docs/design.md.
   double known_fraction() const { return size() > 0 ? double(known_count_) / size() : 0.0; }
   /// Number of cells in `mask` (nonzero entries) that are known here.
   int64_t CountKnownIn(const std::vector<uint8_t>& mask) const;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file coverage_tracker.h
-/// Exact coverage and lifetime overlap (DESIGN.md section 4), kept incrementally.
+/// Exact coverage and lifetime overlap (docs/design.md section 4), kept incrementally.
 
 #include <cstdint>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file mcts_planner.h
-/// The MCTS / DMCE exploration planner (DESIGN.md section 2 and Appendix A),
+/// The MCTS / DMCE exploration planner (docs/design.md section 2 and Appendix A),
 /// with DMCE peer-plan replay and the PPI exposure penalty.
 
 #include <Eigen/Core>
@@ -18,7 +18,7 @@
 
 namespace dexplore {
 
-/// Parameters of the MCTS/DMCE planner (defaults of DESIGN.md Appendix A).
+/// Parameters of the MCTS/DMCE planner (defaults of docs/design.md Appendix A).
 struct MctsParams {
   double gamma = 0.8;               ///< discount of the UCT statistics per visit
   double exploration_c = 0.2;       ///< UCB exploration constant c

@@ -1,7 +1,7 @@
 #pragma once
 /// @file mcts_tree.h
 /// The search tree of the MCTS/DMCE planner and its discounted UCT statistics
-/// (DESIGN.md Appendix A): on every visit V <- gamma V + v, N <- gamma N + 1;
+/// (docs/design.md Appendix A): on every visit V <- gamma V + v, N <- gamma N + 1;
 /// UCB = V/N + c sqrt(ln N_parent / N_child).
 
 #include <Eigen/Core>

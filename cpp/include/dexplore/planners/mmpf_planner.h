@@ -27,7 +27,7 @@
 namespace dexplore {
 
 /// Parameters of `mmpf`; every length in metres. Published defaults where the
-/// paper's code has them (converted from cells at 0.05 m, DESIGN.md App. A).
+/// paper's code has them (converted from cells at 0.05 m, docs/design.md Appendix A).
 struct MmpfParams {
   double cluster_radius_m = 0.15;      ///< frontier cells within this of a seed form one target (published: 3 cells x 0.05 m)
   double gain_k = 1.0;                 ///< K, attraction weight (published: 1)

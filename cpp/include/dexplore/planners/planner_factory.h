@@ -1,6 +1,6 @@
 #pragma once
 /// @file planner_factory.h
-/// Methods by name (DESIGN.md section 2 table).
+/// Methods by name (docs/design.md section 2 table).
 
 #include <memory>
 #include <string>

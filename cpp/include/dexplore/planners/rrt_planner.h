@@ -19,7 +19,7 @@
 namespace dexplore {
 
 /// Parameters of `rrt`. Defaults follow the reference implementation
-/// (DESIGN.md Appendix A) where it defines them.
+/// (docs/design.md Appendix A) where it defines them.
 struct RrtParams {
   double local_eta_m = 1.0;          ///< local tree step eta, metres (published: 1 m)
   double global_eta_m = 1.0;         ///< global tree step eta, metres

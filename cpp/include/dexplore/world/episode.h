@@ -3,7 +3,7 @@
 /// One deterministic multi-robot exploration episode: N kinematic robots step
 /// along their paths in fixed time steps, scan, merge maps with robots they
 /// can talk to, exchange plans through the method's comms layer, and the
-/// episode accumulates the metrics of DESIGN.md section 4.
+/// episode accumulates the metrics of docs/design.md section 4.
 
 #include <Eigen/Core>
 #include <functional>
@@ -121,7 +121,7 @@ class Episode {
   const std::vector<double>& coverage_series() const { return coverage_series_; }
   const std::vector<std::vector<double>>& knowledge_series() const { return knowledge_series_; }
 
-  /// Scalar metrics of DESIGN.md section 4 (t90_s / t95_s negative if not
+  /// Scalar metrics of docs/design.md section 4 (t90_s / t95_s negative if not
   /// reached), plus summed planner diagnostics.
   std::map<std::string, double> Metrics() const;
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file world_generators.h
-/// Seeded procedural worlds (DESIGN.md section 3). Deterministic: the same
+/// Seeded procedural worlds (docs/design.md section 3). Deterministic: the same
 /// kind, seed and resolution give the same grid on any machine.
 
 #include <Eigen/Core>
