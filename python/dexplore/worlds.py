@@ -35,7 +35,10 @@ def world_kinds():
 def make_world(env: str, seed: int = 1, resolution_m: Optional[float] = None) -> World:
     """A generated world (``env`` is a kind) or a map loaded from a file (``env`` is a path)."""
     if env in world_kinds():
-        gen = _core.generate_world(env, int(seed), float(resolution_m or 0.0))
+        try:
+            gen = _core.generate_world(env, int(seed), float(resolution_m or 0.0))
+        except ValueError as err:
+            raise DexploreError(f"{err} (--resolution)") from None
         start = (float(gen.default_start[0]), float(gen.default_start[1]))
         return World(kind=env, truth=gen.truth, default_start=start, source=f"generated:{env}:{seed}")
     path = Path(env)

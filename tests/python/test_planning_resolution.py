@@ -152,3 +152,10 @@ def test_overlap_at_t95_and_tail_in_metrics():
     assert m["tail_s"] == pytest.approx(m["sim_s"] - m["t95_s"])
     short = dexplore.run_episode(dexplore.EpisodeConfig(env="forest", robots=1, method="frontier", duration_s=5))
     assert short.metrics["t95_s"] is None and short.metrics["overlap_t95"] is None and short.metrics["tail_s"] is None
+
+
+def test_out_of_range_world_resolution_is_a_one_line_error(tmp_path):
+    p = run_cli("run", "--env", "urban", "--resolution", "0.03", "--robots", "1", "--duration", "1",
+                "--out", str(tmp_path), "--quiet", "--no-picture")
+    assert p.returncode == 2
+    assert "Traceback" not in p.stderr and "resolution" in p.stderr and len(p.stderr.strip().splitlines()) == 1
