@@ -21,6 +21,13 @@ py::array_t<double> PointsArray(const std::vector<Eigen::Vector2d>& points) {
 }  // namespace
 
 void BindWorld(py::module_& m) {
+  py::class_<DecisionRecord>(m, "DecisionRecord", "one planner decision with its reasons")
+      .def_readonly("time_s", &DecisionRecord::time_s, "sim time of the decision, seconds")
+      .def_readonly("kind", &DecisionRecord::kind, "displacement, frontier, fallback or none (no goal)")
+      .def_readonly("reason", &DecisionRecord::reason, "for fallbacks: low_gain or no_branch; else empty")
+      .def_readonly("gain_m2", &DecisionRecord::gain_m2, "expected newly known area of the chosen plan, m^2")
+      .def_readonly("goal", &DecisionRecord::goal, "goal, metres")
+      .def_readonly("goal_distance_m", &DecisionRecord::goal_distance_m, "straight line from the robot, metres");
   // RadioParams and LidarParams are bound with their areas (bind_sensing.cc).
   py::class_<RobotParams>(m, "RobotParams", "physical robot parameters shared by every method")
       .def(py::init<>())
@@ -97,6 +104,9 @@ void BindWorld(py::module_& m) {
              if (!r.has_goal) return py::none();
              return py::cast(r.goal);
            }, py::arg("robot"), "current goal (m) or None")
+      .def("decision_log", [](const Episode& e, int id) { return e.planner(id).DecisionLog(); },
+           py::arg("robot"), "every decision of the robot's planner with its reasons (DecisionRecord); "
+           "empty for methods that keep none")
       .def("peer_plans", &Episode::PeerPlans, py::arg("robot"),
            "the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared")
       .def_property_readonly("sample_times", &Episode::sample_times, "time-series sample times, seconds")

@@ -455,11 +455,12 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
   const std::vector<const MctsNode*> branch = GreedyBranch(*root_, params_.max_plan_waypoints - 1);
   if (branch.empty()) {
     ++fallback_no_branch_;
-    return Fallback(ctx);
+    return Logged(ctx, Fallback(ctx), "fallback", "no_branch", 0.0);
   }
-  if (branch.front()->MeanGain() * params_.value_area_m2 < params_.min_gain_m2) {
+  const double gain_m2 = branch.front()->MeanGain() * params_.value_area_m2;
+  if (gain_m2 < params_.min_gain_m2) {
     ++fallback_low_gain_;
-    return Fallback(ctx);
+    return Logged(ctx, Fallback(ctx), "fallback", "low_gain", gain_m2);
   }
   ++(branch.front()->frontier ? chose_frontier_ : chose_displacement_);
   chosen_gain_sum_ += branch.front()->MeanGain();
@@ -472,8 +473,24 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
   d.plan.push_back(ctx.position);
   for (const MctsNode* n : branch) d.plan.push_back(n->position);
   current_plan_ = d.plan;
+  const char* kind = branch.front()->frontier ? "frontier" : "displacement";
   root_ = Reroot(std::move(root_), branch.front());
   root_dist_owner_ = nullptr;
+  return Logged(ctx, d, kind, "", gain_m2);
+}
+
+Decision MctsPlanner::Logged(const PlannerContext& ctx, Decision d, const char* kind, const char* reason,
+                             double gain_m2) {
+  DecisionRecord r;
+  r.time_s = ctx.time_s;
+  r.kind = d.has_goal ? kind : "none";
+  r.reason = reason;
+  r.gain_m2 = gain_m2;
+  if (d.has_goal) {
+    r.goal = d.goal;
+    r.goal_distance_m = (d.goal - ctx.position).norm();
+  }
+  log_.push_back(std::move(r));
   return d;
 }
 

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ByteBudgetRelay', 'Cell', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PlanGossip', 'PpiField', 'PpiParams', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'method_names', 'method_shares_plans', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
+__all__: list[str] = ['ByteBudgetRelay', 'Cell', 'DecisionRecord', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PlanGossip', 'PpiField', 'PpiParams', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'method_names', 'method_shares_plans', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
 class Cell:
     """
     Ternary cell state; merge is max()
@@ -315,6 +315,40 @@ class FrontierCluster:
         """
         linear index of the member cell closest to the centroid
         """
+class DecisionRecord:
+    """
+    one planner decision with its reasons
+    """
+    @property
+    def gain_m2(self) -> float:
+        """
+        expected newly known area of the chosen plan, m^2
+        """
+    @property
+    def goal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        goal, metres
+        """
+    @property
+    def goal_distance_m(self) -> float:
+        """
+        straight line from the robot, metres
+        """
+    @property
+    def kind(self) -> str:
+        """
+        displacement, frontier, fallback or none (no goal)
+        """
+    @property
+    def reason(self) -> str:
+        """
+        for fallbacks: low_gain or no_branch; else empty
+        """
+    @property
+    def time_s(self) -> float:
+        """
+        sim time of the decision, seconds
+        """
 class RobotParams:
     """
     physical robot parameters shared by every method
@@ -487,6 +521,10 @@ class Episode:
         """
         plan the robot would publish now (n, 2), metres
         """
+    def decision_log(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[DecisionRecord]:
+        """
+        every decision of the robot's planner with its reasons (DecisionRecord); empty for methods that keep none
+        """
     def explorable(self) -> numpy.typing.NDArray[numpy.uint8]:
         """
         explorable set as a (height, width) uint8 array, row 0 = lowest y
@@ -658,7 +696,7 @@ class MethodParams:
         ...
 class MctsParams:
     """
-    MCTS / DMCE planner (DESIGN.md Appendix A)
+    MCTS / DMCE planner (docs/design.md Appendix A)
     """
     def __init__(self) -> None:
         ...
@@ -852,7 +890,7 @@ class MctsParams:
         ...
 class PpiParams:
     """
-    Probabilistic Peer Intent field and penalty (DESIGN.md section 2)
+    Probabilistic Peer Intent field and penalty (docs/design.md section 2)
     """
     def __init__(self) -> None:
         ...

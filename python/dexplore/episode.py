@@ -55,6 +55,8 @@ class EpisodeResult:
     snapshots: Dict[str, Any] = dataclasses.field(default_factory=dict)
     belief_resolution_m: float = 0.0
     """Cell size of team_map and of every belief map, metres (the planning resolution)."""
+    decisions: List[Dict[str, Any]] = dataclasses.field(default_factory=list)
+    """Every planner decision with its reasons (MCTS methods): robot, time_s, kind, reason, gain_m2, goal."""
 
     def save(self, out_dir: "str | Path", picture: bool = True) -> Path:
         """Write metrics.json, timeseries.csv and (optionally) episode.png into out_dir."""
@@ -65,6 +67,12 @@ class EpisodeResult:
         for t, c, k in zip(self.times, self.coverage, self.knowledge):
             rows.append(f"{t:.3f},{c:.6f}," + ",".join(f"{v:.6f}" for v in k))
         write_atomic(out / "timeseries.csv", "\n".join(rows) + "\n")
+        if self.decisions:
+            lines = ["robot,time_s,kind,reason,gain_m2,goal_x,goal_y,goal_distance_m"]
+            for d in self.decisions:
+                lines.append(f"{d['robot']},{d['time_s']:.3f},{d['kind']},{d['reason']},{d['gain_m2']:.3f},"
+                             f"{d['goal'][0]:.3f},{d['goal'][1]:.3f},{d['goal_distance_m']:.3f}")
+            write_atomic(out / "decisions.csv", "\n".join(lines) + "\n")
         if picture:
             from .plots import plot_episode
 
@@ -204,6 +212,9 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         plans=[last_shared_plan(episode, i) for i in range(n)],
         team_map=episode.team_map().cells(),
         belief_resolution_m=episode.belief_geometry.resolution,
+        decisions=[{"robot": i, "time_s": r.time_s, "kind": r.kind, "reason": r.reason, "gain_m2": r.gain_m2,
+                    "goal": (float(r.goal[0]), float(r.goal[1])), "goal_distance_m": r.goal_distance_m}
+                   for i in range(n) for r in episode.decision_log(i)],
         explorable=episode.explorable(),
     )
 

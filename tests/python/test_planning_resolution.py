@@ -159,3 +159,23 @@ def test_out_of_range_world_resolution_is_a_one_line_error(tmp_path):
                 "--out", str(tmp_path), "--quiet", "--no-picture")
     assert p.returncode == 2
     assert "Traceback" not in p.stderr and "resolution" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_decision_log_explains_every_mcts_decision(tmp_path):
+    cfg = dexplore.EpisodeConfig(env="forest", robots=2, method="dmce", seed=2, duration_s=60)
+    result = dexplore.run_episode(cfg)
+    counters = result.metrics["planner_counters"]
+    log = result.decisions
+    assert len(log) == counters["decisions"]
+    kinds = [d["kind"] for d in log]
+    assert kinds.count("frontier") == counters["decisions_frontier"]
+    assert kinds.count("displacement") == counters["decisions_displacement"]
+    assert sum(1 for d in log if d["reason"] == "low_gain") == counters["fallback_low_gain"]
+    for d in log:
+        if d["kind"] in ("frontier", "displacement"):
+            assert d["gain_m2"] >= 10.0  # mcts.min_gain_m2
+    result.save(tmp_path, picture=False)
+    lines = (tmp_path / "decisions.csv").read_text().splitlines()
+    assert lines[0].startswith("robot,time_s,kind,reason,gain_m2") and len(lines) == len(log) + 1
+    frontier = dexplore.run_episode(dexplore.EpisodeConfig(env="forest", robots=1, method="frontier", duration_s=5))
+    assert frontier.decisions == []

@@ -102,6 +102,7 @@ def main(args) -> int:
                                               "relay_fraction", "sim_s", "wall_s")}
     print(json.dumps(summary))
     print(f"wrote {out / 'metrics.json'}, {out / 'timeseries.csv'}"
+          + (f", {out / 'decisions.csv'}" if result.decisions else "")
           + ("" if args.no_picture else f", {out / 'episode.png'}"), file=sys.stderr)
     return 0
 

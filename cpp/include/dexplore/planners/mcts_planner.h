@@ -96,6 +96,7 @@ class MctsPlanner final : public Planner {
   /// goal would see no unknown cell (the goal's surroundings became known on the way).
   bool GoalExhausted(const PlannerContext& ctx) override;
   std::map<std::string, double> Diagnostics() const override;
+  const std::vector<DecisionRecord>& DecisionLog() const override { return log_; }
 
   const MctsParams& params() const { return params_; }
   const PpiParams& ppi_params() const { return ppi_params_; }
@@ -129,6 +130,8 @@ class MctsPlanner final : public Planner {
   void Accumulate(const Eigen::Vector2d& position, double duration_s);
   void UpdateCurrentPlan(const Eigen::Vector2d& position);
   Decision Fallback(const PlannerContext& ctx);
+  Decision Logged(const PlannerContext& ctx, Decision d, const char* kind, const char* reason, double gain_m2);
+  std::vector<DecisionRecord> log_;
 
   MctsParams params_;
   PpiParams ppi_params_;

@@ -64,6 +64,16 @@ struct Decision {
   std::vector<Eigen::Vector2d> plan;
 };
 
+/// One decision as the planner explains it (docs/planner-investigation.md).
+struct DecisionRecord {
+  double time_s = 0.0;            ///< sim time of the decision, seconds
+  std::string kind;               ///< "displacement", "frontier" (a tree action), "fallback", or "none" (no goal)
+  std::string reason;             ///< for fallbacks: "low_gain" or "no_branch"; else empty
+  double gain_m2 = 0.0;           ///< expected newly known area of the chosen plan, m^2 (tree actions)
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  ///< metres (unset for "none")
+  double goal_distance_m = 0.0;   ///< straight line from the robot to the goal, metres
+};
+
 /// An exploration method for one robot. The world calls Think() every step
 /// with the step's iteration budget, and Decide() when the robot needs a goal
 /// (none yet, goal reached, goal unreachable, or replan_period_s() elapsed).
@@ -87,6 +97,11 @@ class Planner {
   /// > 0: also decide again after this many seconds even if the goal is not
   /// reached (e.g. potential fields at 1 Hz). 0: only when needed.
   virtual double replan_period_s() const { return 0.0; }
+  /// Every decision so far with its reasons (empty for methods that keep none).
+  virtual const std::vector<DecisionRecord>& DecisionLog() const {
+    static const std::vector<DecisionRecord> kNone;
+    return kNone;
+  }
   /// Method-specific diagnostics accumulated so far (name -> value).
   virtual std::map<std::string, double> Diagnostics() const { return {}; }
 };
