@@ -463,7 +463,7 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
     return Logged(ctx, Fallback(ctx), "fallback", "low_gain", gain_m2);
   }
   ++(branch.front()->frontier ? chose_frontier_ : chose_displacement_);
-  chosen_gain_sum_ += branch.front()->MeanGain();
+  chosen_gain_sum_m2_ += gain_m2;
   goal_distance_sum_ += (branch.front()->position - ctx.position).norm();
   Decision d;
   d.has_goal = true;
@@ -582,11 +582,10 @@ std::map<std::string, double> MctsPlanner::Diagnostics() const {
       {"decisions_frontier", static_cast<double>(chose_frontier_)},
       {"fallback_low_gain", static_cast<double>(fallback_low_gain_)},
       {"fallback_no_branch", static_cast<double>(fallback_no_branch_)},
-      {"fallback_failed_iterations", static_cast<double>(fallback_failures_)},
       {"decisions_no_goal", static_cast<double>(no_goal_)},
       {"goals_unreachable", static_cast<double>(unreachable_)},
       {"goals_exhausted", static_cast<double>(exhausted_)},
-      {"chosen_gain_sum", chosen_gain_sum_},
+      {"chosen_gain_sum_m2", chosen_gain_sum_m2_},
       {"goal_distance_sum_m", goal_distance_sum_},
   };
 }

@@ -96,7 +96,17 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
     const Eigen::Vector2i c = belief_geometry_.WorldToCell(tg.CellCenter(i));
     ++knowledge_weights_[static_cast<size_t>(belief_geometry_.Index(c.x(), c.y()))];
   }
-  beliefs_.assign(n, OccupancyGrid(belief_geometry_));
+  // Belief cells the truth does not reach (its extent rounded up to whole
+  // planning cells) are walls: nobody may plan or drive into them.
+  OccupancyGrid blank(belief_geometry_);
+  if (fine_truth_) {
+    const Eigen::Vector2d hi = tg.origin + tg.resolution * Eigen::Vector2d(tg.width, tg.height);
+    for (int i = 0; i < belief_geometry_.size(); ++i) {
+      const Eigen::Vector2d c = belief_geometry_.CellCenter(i);
+      if (c.x() > hi.x() || c.y() > hi.y()) blank.Set(i, Cell::kOccupied);
+    }
+  }
+  beliefs_.assign(n, blank);
   inflated_.assign(n, {});
   inflated_dirty_.assign(n, true);
   neighbors_.assign(n, {});
@@ -133,8 +143,9 @@ void Episode::SenseAll() {
       ranges_f_.assign(ranges_.begin(), ranges_.end());
       const GridGeometry& tg = truth_.geometry();
       const Eigen::Vector2i c = tg.WorldToCell(r.position);
+      if (!tg.InBounds(c.x(), c.y())) continue;  // outside the truth the lidar sees nothing
       RangeScan scan;
-      scan.origin = tg.InBounds(c.x(), c.y()) ? tg.CellCenter(c.x(), c.y()) : r.position;
+      scan.origin = tg.CellCenter(c.x(), c.y());
       scan.angle_increment = 2.0 * M_PI / params_.robot.lidar.beams;
       scan.range_max = params_.robot.lidar.range_m;
       scan.ranges = ranges_f_.data();

@@ -38,7 +38,11 @@ def join_signed_values(argv: List[str]) -> List[str]:
     i = 0
     while i < len(argv):
         a = argv[i]
-        if a in SIGNED_VALUE_OPTIONS and i + 1 < len(argv) and argv[i + 1][:1] == "-" and argv[i + 1][1:2].isdigit():
+        if a == "--":  # everything after it is positional
+            out.extend(argv[i:])
+            break
+        nxt = argv[i + 1] if i + 1 < len(argv) else ""
+        if a in SIGNED_VALUE_OPTIONS and nxt[:1] == "-" and (nxt[1:2].isdigit() or (nxt[1:2] == "." and nxt[2:3].isdigit())):
             out.append(f"{a}={argv[i + 1]}")
             i += 2
             continue

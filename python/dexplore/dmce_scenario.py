@@ -145,6 +145,8 @@ def load_dmce_scenario(path: "str | Path") -> DmceScenario:
             continue  # absent, or a launch substitution such as $(arg ...)
         if isinstance(value, bool) or not _is_number(value):
             raise MapError(f"{p}: {'.'.join(keys)} must be a number, got {value!r}")
+        if kind is int and float(value) != int(value):
+            raise MapError(f"{p}: {'.'.join(keys)} must be a whole number, got {value!r}")
         defaults.setdefault(group, {})[field] = kind(value)
     area = _get(doc, ("robot", "startingArea")) or {}
     if not isinstance(area, Mapping):

@@ -179,3 +179,24 @@ def test_decision_log_explains_every_mcts_decision(tmp_path):
     assert lines[0].startswith("robot,time_s,kind,reason,gain_m2") and len(lines) == len(log) + 1
     frontier = dexplore.run_episode(dexplore.EpisodeConfig(env="forest", robots=1, method="frontier", duration_s=5))
     assert frontier.decisions == []
+
+
+def test_signed_values_are_joined_only_where_they_belong():
+    from dexplore.cli import join_signed_values
+
+    assert join_signed_values(["run", "--start", "-5,2.5"]) == ["run", "--start=-5,2.5"]
+    assert join_signed_values(["run", "--start", "-.5,2"]) == ["run", "--start=-.5,2"]
+    assert join_signed_values(["run", "--start", "--quiet"]) == ["run", "--start", "--quiet"]
+    assert join_signed_values(["run", "--", "--start", "-5,2"]) == ["run", "--", "--start", "-5,2"]
+
+
+def test_belief_cells_beyond_the_map_are_walls(tmp_path):
+    a = np.full((100, 207), 255, dtype=np.uint8)  # 20.7 x 10 m at 0.1 m, no border walls
+    Image.fromarray(a).save(tmp_path / "open.png")
+    cfg = dexplore.EpisodeConfig(env=str(tmp_path / "open.png"), resolution_m=0.1, robots=1, method="frontier",
+                                 duration_s=1)
+    episode, _ = dexplore.build_episode(cfg)
+    cells = episode.belief(0).cells()
+    assert cells.shape == (20, 42)  # 20.7 m rounded up to 21 m of 0.5 m cells
+    assert (cells[:, 41] == 2).all()  # that cell's centre (20.75 m) lies beyond the map
+    assert (cells[:, 40] != 2).any()

@@ -182,8 +182,8 @@ class MctsPlanner final : public Planner {
   int64_t iterations_ = 0, failed_ = 0, decisions_ = 0, fallbacks_ = 0;
   // why decisions went the way they did (the "decisions_*" / "fallback_*" diagnostics)
   int64_t chose_displacement_ = 0, chose_frontier_ = 0, fallback_low_gain_ = 0, fallback_no_branch_ = 0,
-          fallback_failures_ = 0, no_goal_ = 0, unreachable_ = 0, exhausted_ = 0;
-  double chosen_gain_sum_ = 0.0, goal_distance_sum_ = 0.0;
+          no_goal_ = 0, unreachable_ = 0, exhausted_ = 0;
+  double chosen_gain_sum_m2_ = 0.0, goal_distance_sum_ = 0.0;
   double fresh_sum_ = 0.0, exposure_sum_ = 0.0;
   int64_t ppi_rollouts_ = 0, ppi_nonzero_ = 0;
 };
