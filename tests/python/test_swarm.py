@@ -147,7 +147,7 @@ def test_lcm_logplayer_replays_the_log(main_run, tmp_path):
         lc = lcm.LCM(url)
         count = [0]
         lc.subscribe(".*", lambda ch, data: count.__setitem__(0, count[0] + 1))
-        p = subprocess.Popen([{str(player)!r}, "--speed=1", "-l", url, {str(out / "swarm.lcmlog")!r}],
+        p = subprocess.Popen([{str(player)!r}, "--speed=0.5", "-l", url, {str(out / "swarm.lcmlog")!r}],
                              stdout=subprocess.DEVNULL)
         while p.poll() is None:
             lc.handle_timeout(50)
