@@ -4,8 +4,6 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
-import os
-import tempfile
 import time
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Tuple
@@ -15,6 +13,7 @@ import numpy as np
 from . import _core
 from .config import EpisodeConfig
 from .errors import DexploreError
+from .io import write_atomic
 from .worlds import World, make_world
 
 #: Keys every metrics.json has (see docs/design.md section 4 for the definitions).
@@ -78,37 +77,6 @@ class EpisodeResult:
 
             plot_episode(self, out / "episode.png")
         return out
-
-
-def _umask() -> int:
-    """The process umask, read without changing it where /proc allows (os.umask sets it to read it)."""
-    try:
-        with open("/proc/self/status", encoding="ascii") as f:
-            for line in f:
-                if line.startswith("Umask:"):
-                    return int(line.split()[1], 8)
-    except (OSError, ValueError, IndexError):
-        pass
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write a file so that readers see the old or the new content, never a torn one."""
-    fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        # mkstemp makes the file 0600; a result is as readable as any file the user writes.
-        os.fchmod(fd, 0o666 & ~_umask())
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def build_episode(config: EpisodeConfig, world: Optional[World] = None):

@@ -29,6 +29,7 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .errors import DexploreError
+from .io import write_atomic
 
 #: Table names, in output order.
 TABLES = ("performance", "communication", "diagnostics")
@@ -709,8 +710,6 @@ def write_report(sweep_dir: "str | Path", out: "str | Path | None" = None, table
     out_dir.mkdir(parents=True, exist_ok=True)
     fig_dir = out_dir / "figures"
     trials_dir = root / "trials" if (root / "trials").is_dir() else None
-
-    from .episode import write_atomic
 
     made = make_tables(rows, tables)
     files: List[Path] = []

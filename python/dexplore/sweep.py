@@ -57,6 +57,7 @@ from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tupl
 
 from .config import EPISODE_GROUPS, TOP_LEVEL, EpisodeConfig, load_table
 from .errors import DexploreError
+from .io import fsync_dir, write_atomic
 
 #: Keys of a sweep file.
 SWEEP_KEYS = ("name", "description", "base", "grid", "variants", "report")
@@ -563,7 +564,7 @@ class SweepDir:
             if final.exists():
                 return False
             raise
-        _fsync_dir(self.trials)
+        fsync_dir(self.trials)
         err = self.errors / f"{tid}.txt"
         if err.exists():
             err.unlink()
@@ -571,26 +572,7 @@ class SweepDir:
 
     def write_error(self, tid: str, text: str) -> None:
         self.errors.mkdir(parents=True, exist_ok=True)
-        _write_atomic(self.errors / f"{tid}.txt", text)
-
-
-def _fsync_dir(path: Path) -> None:
-    try:
-        fd = os.open(str(path), os.O_RDONLY)
-    except OSError:  # pragma: no cover
-        return
-    try:
-        os.fsync(fd)
-    except OSError:  # pragma: no cover
-        pass
-    finally:
-        os.close(fd)
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    from .episode import write_atomic
-
-    write_atomic(path, text)
+        write_atomic(self.errors / f"{tid}.txt", text)
 
 
 class _Lock:
@@ -664,7 +646,7 @@ def write_results(sweep_dir: SweepDir, trials: Sequence[Trial],
         row = {"trial_id": t.id, "variants": ";".join(t.variants), **m, **t.fields}
         writer.writerow([_cell(row.get(c)) for c in cols])
     path = sweep_dir.root / "results.csv"
-    _write_atomic(path, buf.getvalue())
+    write_atomic(path, buf.getvalue())
     return path
 
 
@@ -812,7 +794,7 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
         with _Lock(sdir.root):
             sdir.prepare()
             manifest = {"sweep": spec.to_dict(), "trials": [dataclasses.asdict(t) for t in trials]}
-            _write_atomic(sdir.root / "sweep.json", json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+            write_atomic(sdir.root / "sweep.json", json.dumps(manifest, indent=1, sort_keys=True) + "\n")
             for t in trials:
                 m = sdir.finished(t.id)
                 if m is not None:

@@ -82,20 +82,3 @@ def test_save_writes_three_files(tmp_path):
     header = (tmp_path / "timeseries.csv").read_text().splitlines()[0]
     assert header == "time_s,coverage,knowledge_r0,knowledge_r1,knowledge_r2"
     assert (tmp_path / "episode.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
-def test_result_files_keep_the_users_umask(tmp_path):
-    import os
-    import stat
-
-    from dexplore.episode import write_atomic
-
-    old = os.umask(0o022)
-    try:
-        write_atomic(tmp_path / "m.json", "{}\n")
-        assert stat.S_IMODE(os.stat(tmp_path / "m.json").st_mode) == 0o644
-        os.umask(0o077)
-        write_atomic(tmp_path / "p.json", "{}\n")
-        assert stat.S_IMODE(os.stat(tmp_path / "p.json").st_mode) == 0o600
-    finally:
-        os.umask(old)

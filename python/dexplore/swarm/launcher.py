@@ -17,8 +17,9 @@ import numpy as np
 
 from .. import _core
 from ..config import EpisodeConfig
-from ..episode import EpisodeResult, build_episode, planner_diagnostics, write_atomic
+from ..episode import EpisodeResult, build_episode, planner_diagnostics
 from ..errors import DexploreError
+from ..io import write_atomic
 from .binaries import daemon_env, find_dexplored, lcm_tool
 from .world import RadioWorld
 
