@@ -19,7 +19,6 @@ lines with error bars (T90, T95, coverage, overlap).
 """
 from __future__ import annotations
 
-import csv
 import dataclasses
 import math
 import re
@@ -30,15 +29,13 @@ import numpy as np
 
 from .errors import DexploreError
 from .io import write_atomic
+from .study.results import load_trials, read_results, write_results
 
 #: Table names, in output order.
 TABLES = ("performance", "communication", "diagnostics")
 
 #: Figure kinds.
 FIGURES = ("coverage", "knowledge", "communication", "sweeps")
-
-#: Columns read as text, never as numbers.
-TEXT_COLUMNS = ("trial_id", "variants", "method", "env", "world_source", "version", "relay_policy")
 
 #: Preferred order of generated worlds (others follow in order of appearance).
 WORLD_ORDER = ("open", "forest", "urban", "tunnel")
@@ -99,35 +96,6 @@ TABLE_TITLES = {
 # ---------------------------------------------------------------------------
 # Reading results
 # ---------------------------------------------------------------------------
-def _parse(col: str, text: str) -> Any:
-    if text == "":
-        return None
-    if col in TEXT_COLUMNS:
-        return text
-    if text in ("true", "false"):
-        return text == "true"
-    try:
-        return int(text)
-    except ValueError:
-        pass
-    try:
-        return float(text)
-    except ValueError:
-        return text
-
-
-def read_results(path: "str | Path") -> List[Dict[str, Any]]:
-    """Rows of a results.csv, numbers parsed, empty cells as None."""
-    p = Path(path)
-    try:
-        with open(p, newline="", encoding="utf-8") as f:
-            reader = csv.DictReader(f)
-            rows = [{k: _parse(k, v if v is not None else "") for k, v in row.items()} for row in reader]
-    except OSError:
-        raise DexploreError(f"{p} not found; run `dexplore sweep CONFIG --out DIR` first") from None
-    return rows
-
-
 def override_columns(rows: Sequence[Dict[str, Any]]) -> List[str]:
     """Swept parameter columns ("group.field") present in the rows."""
     cols: List[str] = []
@@ -687,13 +655,11 @@ def write_report(sweep_dir: "str | Path", out: "str | Path | None" = None, table
     results_path = Path(results) if results else root / "results.csv"
     name, spec_report = root.name, {}
     if (root / "sweep.json").is_file():
-        from .sweep import SweepDir, load_trials, write_results
-
         sweep, trials = load_trials(root)
         name = sweep.get("name", name)
         spec_report = sweep.get("report", {}) or {}
         if not results_path.is_file():
-            write_results(SweepDir(root), trials)
+            write_results(root, trials)
     rows = read_results(results_path)
     if not rows:
         raise DexploreError(f"{results_path} has no finished trials yet")

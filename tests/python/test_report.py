@@ -9,7 +9,9 @@ import pytest
 from PIL import Image
 
 import dexplore
-from dexplore import report, sweep
+from dexplore import report
+from dexplore.study.results import read_results
+from dexplore.study.runner import run_sweep
 
 REPO = Path(__file__).resolve().parents[2]
 SMOKE = REPO / "configs" / "smoke.toml"
@@ -154,7 +156,7 @@ def test_unknown_table_is_an_error(tmp_path, hand_made):
 def smoke_sweep(tmp_path_factory):
     out = tmp_path_factory.mktemp("report") / "smoke"
     with cf.ThreadPoolExecutor(2) as ex:
-        outcome = sweep.run_sweep(SMOKE, out, executor=ex, progress=False)
+        outcome = run_sweep(SMOKE, out, executor=ex, progress=False)
     assert not outcome.failed
     return out
 
@@ -176,7 +178,7 @@ def test_report_from_smoke_sweep(smoke_sweep):
     assert "| World | Method | frontier.replan_period_s |" in md
     assert md.count("| forest | frontier |") == 2 and md.count("| urban | frontier |") == 2  # two tables
     assert (rep / "performance.tex").read_text().count(r"\midrule") == 2
-    rows = report.read_results(smoke_sweep / "results.csv")
+    rows = read_results(smoke_sweep / "results.csv")
     for r in rows:  # knowledge at T95 from the time series is within the run's knowledge range
         k = report.knowledge_at_t95(r, report._timeseries(smoke_sweep / "trials", r["trial_id"]))
         assert len(k) == 3 and min(k) == pytest.approx(r["knowledge_worst"], abs=0.02)

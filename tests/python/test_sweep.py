@@ -13,8 +13,11 @@ from pathlib import Path
 import pytest
 
 import dexplore
-from dexplore import sweep
 from dexplore.config import known_groups
+from dexplore.study.results import comparable_metrics
+from dexplore.study.runner import run_sweep
+from dexplore.study.spec import SweepSpec, load_sweep, trial_id
+from dexplore.study.store import SweepLock
 
 REPO = Path(__file__).resolve().parents[2]
 CONFIGS = REPO / "configs"
@@ -46,7 +49,7 @@ def results_rows(out: Path):
 def pool_sweep(tmp_path_factory):
     """The smoke sweep, run once on the local process pool (the reference for the other tests)."""
     out = tmp_path_factory.mktemp("pool") / "smoke"
-    outcome = sweep.run_sweep(SMOKE, out, workers=2, progress=False)
+    outcome = run_sweep(SMOKE, out, workers=2, progress=False)
     assert not outcome.failed, outcome.failed
     return out, outcome
 
@@ -54,7 +57,7 @@ def pool_sweep(tmp_path_factory):
 # -- shipped configs --------------------------------------------------------
 @pytest.mark.parametrize("path", sorted(CONFIGS.glob("*.toml")), ids=lambda p: p.stem)
 def test_shipped_config_expands(path):
-    spec = sweep.load_sweep(path)
+    spec = load_sweep(path)
     missing = [m for m in spec.methods if m not in dexplore.method_names()]
     if missing:
         pytest.skip(f"{path.name}: methods not built yet: {', '.join(missing)}")
@@ -73,7 +76,7 @@ def test_every_shipped_config_is_tested():
 
 
 def test_main_config_is_the_standard_study():
-    spec = sweep.load_sweep(CONFIGS / "main.toml")
+    spec = load_sweep(CONFIGS / "main.toml")
     assert spec.methods == ["mcts", "frontier", "rrt", "mmpf", "dmce", "dmce-global", "dmce-global-plans", "dmce+ppi",
                             "dmce+mh", "dmce+ppi+mh"]
     assert spec.grid["env"] == ["open", "forest", "urban", "tunnel"]
@@ -82,7 +85,7 @@ def test_main_config_is_the_standard_study():
 
 
 def test_ppi_sensitivity_variants_share_the_reference_point():
-    spec = sweep.load_sweep(CONFIGS / "ppi_sensitivity.toml")
+    spec = load_sweep(CONFIGS / "ppi_sensitivity.toml")
     by_name = dict(spec.variants)
     assert by_name["lambda"]["ppi.lambda_ppi"] == [0.1, 0.3, 0.5, 1.0, 2.0] and by_name["lambda"]["ppi.sigma_m"] == [1.0]
     assert by_name["sigma"]["ppi.sigma_m"] == [0.5, 0.8, 1.0, 1.5, 2.0, 3.0]
@@ -90,14 +93,14 @@ def test_ppi_sensitivity_variants_share_the_reference_point():
 
 
 # -- expansion and trial ids --------------------------------------------------
-def spec_from(text: str, tmp_path: Path) -> sweep.SweepSpec:
+def spec_from(text: str, tmp_path: Path) -> SweepSpec:
     path = tmp_path / "s.toml"
     path.write_text(text)
-    return sweep.load_sweep(path)
+    return load_sweep(path)
 
 
 def test_smoke_expansion_dedups_shared_trials():
-    trials = sweep.load_sweep(SMOKE).expand()
+    trials = load_sweep(SMOKE).expand()
     assert len(trials) == 12  # 2 worlds x 3 seeds + 3 periods x 3 seeds - the 3 default-period forest trials
     shared = [t for t in trials if len(t.variants) == 2]
     assert len(shared) == 3
@@ -111,13 +114,13 @@ def test_trial_id_is_canonical():
     explicit = dexplore.EpisodeConfig(env="forest", robots=3, method="frontier", seed=2, duration_s=60.0)
     default = dexplore._core.FrontierParams().replan_period_s
     explicit.set("frontier.replan_period_s", int(default) if default == int(default) else default)
-    assert sweep.trial_id(base) == sweep.trial_id(explicit)  # default values and int/float spelling do not matter
+    assert trial_id(base) == trial_id(explicit)  # default values and int/float spelling do not matter
     other = dexplore.EpisodeConfig(env="forest", robots=3, method="frontier", seed=2, duration_s=60)
     other.set("frontier.replan_period_s", default + 1.5)
-    assert sweep.trial_id(other) != sweep.trial_id(base)
-    assert sweep.trial_id(dexplore.EpisodeConfig(env="forest", robots=3, method="frontier", seed=3,
-                                                 duration_s=60)) != sweep.trial_id(base)
-    assert len(sweep.trial_id(base)) == 16
+    assert trial_id(other) != trial_id(base)
+    assert trial_id(dexplore.EpisodeConfig(env="forest", robots=3, method="frontier", seed=3,
+                                                 duration_s=60)) != trial_id(base)
+    assert len(trial_id(base)) == 16
 
 
 def test_trial_ids_do_not_depend_on_key_order(tmp_path):
@@ -181,7 +184,7 @@ def test_yaml_sweep(tmp_path):
     path = tmp_path / "s.yaml"
     path.write_text("base: {duration_s: 5, env: open}\ngrid:\n  method: frontier\n  robots: [1, 2]\n"
                     "  frontier: {replan_period_s: [1.0, 3.0]}\n")
-    trials = sweep.load_sweep(path).expand()
+    trials = load_sweep(path).expand()
     assert len(trials) == 4
     assert {t.fields["frontier.replan_period_s"] for t in trials} == {1.0, 3.0}
 
@@ -224,7 +227,7 @@ def test_rerun_skips_finished_trials(pool_sweep):
     out, outcome = pool_sweep
     before = {tid: os.stat(out / "trials" / tid / "metrics.json").st_mtime_ns for tid in finished_ids(out)}
     stream = io.StringIO()
-    again = sweep.run_sweep(SMOKE, out, workers=2, stream=stream)
+    again = run_sweep(SMOKE, out, workers=2, stream=stream)
     assert again.ran == [] and sorted(again.skipped) == sorted(before)
     assert {tid: os.stat(out / "trials" / tid / "metrics.json").st_mtime_ns for tid in finished_ids(out)} == before
     text = stream.getvalue()
@@ -237,14 +240,14 @@ def test_failed_trial_is_recorded_and_retried(tmp_path):
     cfg.write_text('[base]\nenv = "open"\nmethod = "frontier"\nduration_s = 3\n[base.episode]\nstart_area_m = 2.0\n'
                    '[grid]\nrobots = [1, 40]\n')
     with cf.ThreadPoolExecutor(1) as ex:
-        outcome = sweep.run_sweep(cfg, tmp_path / "out", executor=ex, progress=False)
+        outcome = run_sweep(cfg, tmp_path / "out", executor=ex, progress=False)
     assert len(outcome.failed) == 1 and len(outcome.ran) == 1
     (bad,) = outcome.failed
     assert "holds only" in outcome.failed[bad]
     assert (tmp_path / "out" / "errors" / f"{bad}.txt").is_file()
     assert [r["robots"] for r in results_rows(tmp_path / "out")] == ["1"]
     with cf.ThreadPoolExecutor(1) as ex:
-        again = sweep.run_sweep(cfg, tmp_path / "out", executor=ex, progress=False)
+        again = run_sweep(cfg, tmp_path / "out", executor=ex, progress=False)
     assert list(again.failed) == [bad] and again.ran == [] and len(again.skipped) == 1  # retried, not skipped
     p = run_cli("sweep", str(cfg), "--out", str(tmp_path / "out"), "--workers", "1")
     assert p.returncode == 1 and "failed" in p.stderr
@@ -281,7 +284,7 @@ def test_kill_midway_then_resume(tmp_path, pool_sweep):
     for tid in expected:  # nothing torn: the same results as an uninterrupted sweep
         a = json.loads((out / "trials" / tid / "metrics.json").read_text())
         b = json.loads((ref / "trials" / tid / "metrics.json").read_text())
-        assert sweep.comparable_metrics(a) == sweep.comparable_metrics(b)
+        assert comparable_metrics(a) == comparable_metrics(b)
         assert (out / "trials" / tid / "timeseries.csv").read_bytes() == \
             (ref / "trials" / tid / "timeseries.csv").read_bytes()
 
@@ -289,9 +292,9 @@ def test_kill_midway_then_resume(tmp_path, pool_sweep):
 def test_concurrent_sweeps_on_one_dir_are_refused(tmp_path):
     out = tmp_path / "locked"
     out.mkdir()
-    with sweep._Lock(out):
+    with SweepLock(out):
         with pytest.raises(dexplore.DexploreError, match="another sweep is running"):
-            sweep.run_sweep(SMOKE, out, workers=1, progress=False)
+            run_sweep(SMOKE, out, workers=1, progress=False)
 
 
 def test_dask_cluster_gives_identical_metrics(tmp_path, pool_sweep):
@@ -308,8 +311,8 @@ def test_dask_cluster_gives_identical_metrics(tmp_path, pool_sweep):
         a = json.loads((out / "trials" / tid / "metrics.json").read_text())
         b = json.loads((ref / "trials" / tid / "metrics.json").read_text())
         assert a["wall_s"] > 0
-        assert json.dumps(sweep.comparable_metrics(a), sort_keys=True) == \
-            json.dumps(sweep.comparable_metrics(b), sort_keys=True)
+        assert json.dumps(comparable_metrics(a), sort_keys=True) == \
+            json.dumps(comparable_metrics(b), sort_keys=True)
         assert (out / "trials" / tid / "timeseries.csv").read_bytes() == \
             (ref / "trials" / tid / "timeseries.csv").read_bytes()
 

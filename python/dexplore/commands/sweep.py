@@ -30,7 +30,8 @@ def register(sub) -> None:
 
 
 def main(args) -> int:
-    from ..sweep import load_sweep, run_sweep
+    from ..study.runner import run_sweep
+    from ..study.spec import load_sweep
 
     spec = load_sweep(args.config)
     trials = spec.expand()
