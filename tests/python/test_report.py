@@ -10,6 +10,7 @@ from PIL import Image
 
 import dexplore
 from dexplore import report
+from dexplore.report import figures, tables
 from dexplore.study.results import read_results
 from dexplore.study.runner import run_sweep
 
@@ -54,7 +55,7 @@ def md_rows(table):
 
 
 def test_mean_std_dashes_and_bold(hand_made):
-    table = report.build_table(hand_made, "performance")
+    table = tables.build_table(hand_made, "performance")
     assert table.label_headers == ["World", "Method"]
     cells = md_rows(table)
     # T90: sample std; B missed T90 once -> "--" (never bold); lowest shown mean (C, 106) is bold
@@ -74,7 +75,7 @@ def test_mean_std_dashes_and_bold(hand_made):
 
 
 def test_no_bold_when_all_equal_and_lowest_payload(hand_made):
-    comm = md_rows(report.build_table(hand_made, "communication"))
+    comm = md_rows(tables.build_table(hand_made, "communication"))
     assert comm[("forest", "B")][0] == "**0.25 ± 0.00**" and comm[("forest", "C")][0] == "**0.25 ± 0.00**"
     assert comm[("forest", "A")][0] == "1.50 ± 0.00"
     assert all("**" not in c for c in comm[("forest", "A")][2:])  # knowledge all equal: nothing is best
@@ -83,20 +84,20 @@ def test_no_bold_when_all_equal_and_lowest_payload(hand_made):
 
 def test_zero_payload_is_not_best(hand_made):
     rows = hand_made + [row("D", "forest", s, payload_kBps=0.0) for s in (1, 2, 3)]
-    comm = md_rows(report.build_table(rows, "communication"))
+    comm = md_rows(tables.build_table(rows, "communication"))
     assert comm[("forest", "D")][0] == "0.00 ± 0.00"  # sends no plans: not the "best" payload
     assert comm[("forest", "B")][0] == "**0.25 ± 0.00**"
 
 
 def test_never_reached_threshold_keeps_its_column():
     rows = [row("A", "open", s, t90_s=None) for s in (1, 2)] + [row("B", "open", s, t90_s=None) for s in (1, 2)]
-    table = report.build_table(rows, "performance")
+    table = tables.build_table(rows, "performance")
     assert [c.key for c in table.columns][:2] == ["t90_s", "t95_s"]
     assert all(cells[:2] == ["--", "--"] for cells in md_rows(table).values())
 
 
 def test_latex_table(hand_made):
-    tex = report.build_table(hand_made, "performance").to_latex(label="tab:x")
+    tex = tables.build_table(hand_made, "performance").to_latex(label="tab:x")
     assert r"\begin{tabular}{llrrrr}" in tex and r"\label{tab:x}" in tex
     assert r"forest & A & $110.0 \pm 10.0$ & $201.0 \pm 1.0$ & $92.0 \pm 2.0$ & $\mathbf{50.0 \pm 0.0}$ \\" in tex
     assert r" & B & -- & -- & $80.0 \pm 0.0$ & $60.0 \pm 0.0$ \\" in tex
@@ -106,14 +107,14 @@ def test_latex_table(hand_made):
 
 
 def test_single_run_shows_the_mean_only():
-    cell = report.summarize([0.5], report.COLUMNS["performance"][2])
+    cell = tables.summarize([0.5], tables.COLUMNS["performance"][2])
     assert cell.text() == "50.0"
 
 
 def test_team_sizes_and_parameters_become_columns():
     rows = [row("A", "forest", s, robots=n, t90_s=100.0 + n, **{"ppi.sigma_m": sig})
             for s in (1, 2) for n in (5, 8) for sig in (0.5, 1.0)]
-    table = report.build_table(rows, "performance")
+    table = tables.build_table(rows, "performance")
     assert table.label_headers == ["World", "Robots", "Method", "ppi.sigma_m"]
     lines = [line for line in table.to_markdown().splitlines() if line.startswith("| forest") or line.startswith("|  |")]
     assert len(lines) == 4 and lines[0].startswith("| forest | 5 | A | 0.5 |") and "| 8 | A | 0.5 |" in lines[2]
@@ -180,7 +181,7 @@ def test_report_from_smoke_sweep(smoke_sweep):
     assert (rep / "performance.tex").read_text().count(r"\midrule") == 2
     rows = read_results(smoke_sweep / "results.csv")
     for r in rows:  # knowledge at T95 from the time series is within the run's knowledge range
-        k = report.knowledge_at_t95(r, report._timeseries(smoke_sweep / "trials", r["trial_id"]))
+        k = figures.knowledge_at_t95(r, figures._timeseries(smoke_sweep / "trials", r["trial_id"]))
         assert len(k) == 3 and min(k) == pytest.approx(r["knowledge_worst"], abs=0.02)
 
 
