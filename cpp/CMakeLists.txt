@@ -18,7 +18,8 @@ set(_areas_and_deps
   "gossip|dexplore::map,dexplore::msgs"
   "metrics|dexplore::map"
   "planners|dexplore::sensing,dexplore::navigation,dexplore::intent,dexplore::gossip"
-  "world|dexplore::planners,dexplore::metrics,dexplore::gossip"
+  "agent|dexplore::planners,dexplore::gossip,dexplore::navigation,dexplore::sensing"
+  "world|dexplore::agent,dexplore::metrics"
   "bench|dexplore::world"
 )
 foreach(entry IN LISTS _areas_and_deps)

@@ -6,7 +6,7 @@
 #include <pybind11/trampoline_self_life_support.h>
 
 #include "bindings.h"
-#include "dexplore/gossip/comms_factory.h"
+#include "dexplore/common/method_traits.h"
 #include "dexplore/gossip/plan_codec.h"
 #include "dexplore/gossip/plan_gossip.h"
 #include "dexplore/gossip/relay_policy.h"
@@ -54,14 +54,6 @@ std::vector<Eigen::Vector2d> FromPoints(py::array_t<double, py::array::c_style |
   auto r = a.unchecked<2>();
   for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(r(i, 0), r(i, 1));
   return out;
-}
-
-PlanGossip& GossipOf(Episode& episode) {
-  auto* gossip = dynamic_cast<PlanGossip*>(episode.mutable_comms());
-  if (gossip == nullptr)
-    throw std::invalid_argument("this episode's method exchanges no plans (mcts or a baseline); "
-                                "relay policies need one of the dmce methods");
-  return *gossip;
 }
 
 py::dict StatsDict(const PlanGossip& g) {
@@ -205,14 +197,40 @@ void BindGossip(py::module_& m) {
                              "name of the relay policy in use");
 
   m.def("set_relay_policy", [](Episode& episode, std::shared_ptr<RelayPolicy> relay) {
-          GossipOf(episode).SetRelayPolicy(std::move(relay));
+          episode.SetRelayPolicy(std::move(relay));
         }, py::arg("episode"), py::arg("relay"),
-        "install a relay policy (C++ built-in or Python RelayPolicy subclass) in a DMCE episode's comms layer");
+        "install a relay policy (C++ built-in or Python RelayPolicy subclass) in every robot of a DMCE episode");
   m.def("comms_stats", [](Episode& episode) -> py::object {
-          if (dynamic_cast<const PlanGossip*>(episode.comms()) == nullptr) return py::none();
-          return StatsDict(GossipOf(episode));
+          if (!TraitsOf(episode.method()).shares_plans) return py::none();
+          py::dict d;
+          int64_t accepted = 0, relayed = 0, rejected = 0;
+          RejectCounts reasons_sum;
+          for (int i = 0; i < episode.num_robots(); ++i) {
+            const GossipCounters& c = *episode.agent(i).gossip_counters();
+            accepted += c.accepted_new;
+            relayed += c.accepted_relayed;
+            rejected += c.rejects.total();
+            for (size_t r = 0; r < reasons_sum.by_reason.size(); ++r) reasons_sum.by_reason[r] += c.rejects.by_reason[r];
+          }
+          d["messages_sent"] = episode.plan_copies();
+          d["bytes_sent"] = episode.plan_copy_bytes();
+          d["accepted_new"] = accepted;
+          d["accepted_relayed"] = relayed;
+          d["rejected"] = rejected;
+          py::dict reasons;
+          for (int r = 1; r < kNumPlanRejects; ++r)
+            reasons[PlanRejectName(static_cast<PlanReject>(r))] = reasons_sum.by_reason[static_cast<size_t>(r)];
+          d["rejected_by_reason"] = reasons;
+          d["relay_policy"] = episode.agent(0).gossip()->relay_policy().name();
+          return d;
         }, py::arg("episode"), "plan-exchange totals of an episode (None if its method shares no plans)");
-  m.def("method_shares_plans", &MethodSharesPlans, py::arg("method"), "True iff the method exchanges plans");
+  m.def("method_shares_plans", [](const std::string& method) {
+          try {
+            return TraitsOf(method).shares_plans;
+          } catch (const std::invalid_argument&) {
+            return false;
+          }
+        }, py::arg("method"), "True iff the method exchanges plans");
 }
 
 }  // namespace dexplore::bindings

@@ -5,6 +5,7 @@
 #include "bindings.h"
 #include "dexplore/world/episode.h"
 #include "dexplore/world/episode_builder.h"
+#include "dexplore/world/motion.h"
 
 namespace dexplore::bindings {
 
@@ -36,31 +37,46 @@ void BindWorld(py::module_& m) {
       .def_readwrite("inflation_factor", &RobotParams::inflation_factor,
                      "obstacle inflation radius as a multiple of the diameter")
       .def_readwrite("lidar", &RobotParams::lidar, "onboard lidar");
+  py::class_<AgentParams>(m, "AgentParams", "every robot's decision loop and exchange (the same in dexplored)")
+      .def(py::init<>())
+      .def_readwrite("iterations_per_s", &AgentParams::iterations_per_s,
+                     "planner iterations per second of the robot's clock")
+      .def_readwrite("iterations_per_decision", &AgentParams::iterations_per_decision,
+                     "extra planner iterations right before every decision")
+      .def_readwrite("stuck_timeout_s", &AgentParams::stuck_timeout_s,
+                     "no progress for this long forces a new decision, seconds")
+      .def_readwrite("idle_retry_s", &AgentParams::idle_retry_s,
+                     "a robot with no goal asks its planner again after this, seconds")
+      .def_readwrite("goal_tolerance_m", &AgentParams::goal_tolerance_m,
+                     "the goal counts as reached this close to it or its path's end, metres")
+      .def_readwrite("map_share_period_s", &AgentParams::map_share_period_s,
+                     "changed map tiles are broadcast this often, seconds")
+      .def_readwrite("beacon_period_s", &AgentParams::beacon_period_s, "own pose broadcast period, seconds")
+      .def_readwrite("neighbor_timeout_s", &AgentParams::neighbor_timeout_s,
+                     "a peer not heard for this long is out of range, seconds")
+      .def_readwrite("tile_cells", &AgentParams::tile_cells, "map tiles are tile_cells x tile_cells cells")
+      .def_readwrite("refresh_tiles", &AgentParams::refresh_tiles,
+                     "known tiles re-sent per share besides the changed ones")
+      .def_readwrite("max_path_points", &AgentParams::max_path_points, "longest path handed to the controller, points")
+      .def("validate", &AgentParams::Validate, "raise ValueError naming the first out-of-range field");
   py::class_<EpisodeParams>(m, "EpisodeParams", "episode loop parameters")
       .def(py::init<>())
       .def_readwrite("dt_s", &EpisodeParams::dt_s, "fixed time step, seconds")
       .def_readwrite("duration_s", &EpisodeParams::duration_s, "time limit, seconds")
       .def_readwrite("stop_coverage", &EpisodeParams::stop_coverage, "stop once coverage >= this (fraction)")
       .def_readwrite("sample_period_s", &EpisodeParams::sample_period_s, "time-series sampling period, seconds")
-      .def_readwrite("map_share_period_s", &EpisodeParams::map_share_period_s,
-                     "robots in radio range merge maps this often, seconds")
       .def_readwrite("start_area_m", &EpisodeParams::start_area_m, "side of the square start area, metres")
-      .def_readwrite("iterations_per_s", &EpisodeParams::iterations_per_s,
-                     "planner iterations per simulated second per robot")
-      .def_readwrite("stuck_timeout_s", &EpisodeParams::stuck_timeout_s,
-                     "no progress for this long forces a new decision, seconds")
       .def_readwrite("trajectory_period_s", &EpisodeParams::trajectory_period_s,
                      "trajectory recording period, seconds")
-      .def_readwrite("idle_retry_s", &EpisodeParams::idle_retry_s,
-                     "a robot with no goal asks its planner again after this, seconds")
       .def_readwrite("planning_resolution_m", &EpisodeParams::planning_resolution_m,
                      "belief-map resolution (planning, scan insertion), metres; 0 = automatic (half the robot "
                      "diameter, at most 0.5 m, never finer than the map)")
-      .def_readwrite("share_maps_globally", &EpisodeParams::share_maps_globally,
-                     "every robot's map merges with every other's, in range or not (dmce-global sets it), bool")
       .def_readwrite("radio", &EpisodeParams::radio, "radio model")
       .def_readwrite("robot", &EpisodeParams::robot, "robot model")
+      .def_readwrite("agent", &EpisodeParams::agent, "every robot's decision loop and exchange (AgentParams)")
       .def("validate", &EpisodeParams::Validate, "raise ValueError naming the first out-of-range field");
+
+  BindAgentPorts(m);
 
   py::class_<Episode>(m, "Episode", "one deterministic multi-robot exploration episode")
       .def("step", &Episode::Step, "advance one time step")
@@ -76,6 +92,8 @@ void BindWorld(py::module_& m) {
                              "ground-truth grid")
       .def("belief", &Episode::belief, py::arg("robot"), py::return_value_policy::reference_internal,
            "robot's belief map")
+      .def_property_readonly("initial_belief", &Episode::initial_belief, py::return_value_policy::reference_internal,
+                             "the belief every robot starts with (cells beyond the truth's extent are walls)")
       .def("team_map", &Episode::TeamMap, "union of all beliefs")
       .def("explorable", [](const Episode& e) {
              const auto& mask = e.coverage().explorable();
@@ -97,26 +115,56 @@ void BindWorld(py::module_& m) {
            py::arg("robot"), "sampled positions (n, 2), metres")
       .def("last_plan", [](const Episode& e, int id) { return PointsArray(e.robot(id).last_plan); },
            py::arg("robot"), "latest shared plan (n, 2), metres; empty if the method shares none")
-      .def("current_plan", [](const Episode& e, int id) { return PointsArray(e.planner(id).CurrentPlan()); },
+      .def("current_plan", [](const Episode& e, int id) {
+             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             // A robot in another process: the plan it last broadcast.
+             return PointsArray(e.is_local(id) ? e.planner(id).CurrentPlan() : e.robot(id).last_plan);
+           },
            py::arg("robot"), "plan the robot would publish now (n, 2), metres")
       .def("goal", [](const Episode& e, int id) -> py::object {
              const RobotState& r = e.robot(id);
-             if (!r.has_goal) return py::none();
-             return py::cast(r.goal);
+             if (!r.goal.active) return py::none();
+             return py::cast(r.goal.goal);
            }, py::arg("robot"), "current goal (m) or None")
-      .def("decision_log", [](const Episode& e, int id) { return e.planner(id).DecisionLog(); },
+      .def("decision_log", [](const Episode& e, int id) {
+             // Robots in other processes (dexplore swarm --lockstep) keep their log there.
+             static const std::vector<DecisionRecord> kNone;
+             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             return e.is_local(id) ? e.planner(id).DecisionLog() : kNone;
+           },
            py::arg("robot"), "every decision of the robot's planner with its reasons (DecisionRecord); "
            "empty for methods that keep none")
       .def("peer_plans", &Episode::PeerPlans, py::arg("robot"),
            "the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared")
       .def_property_readonly("sample_times", &Episode::sample_times, "time-series sample times, seconds")
       .def_property_readonly("coverage_series", &Episode::coverage_series, "coverage at each sample")
+      .def_property_readonly("method", &Episode::method, "the exploration method")
       .def_property_readonly("knowledge_series", &Episode::knowledge_series,
                              "per robot, knowledge at each sample")
       .def("metrics", &Episode::Metrics, "scalar metrics (t90_s/t95_s < 0 when not reached)");
 
-  m.def("make_episode", &MakeEpisode, py::arg("truth"), py::arg("starts"), py::arg("params"), py::arg("method"),
-        py::arg("method_params"), py::arg("seed"), "an Episode for a method by name");
+  m.def("make_episode",
+        [](OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const EpisodeParams& params,
+           const std::string& method, const MethodParams& method_params, uint64_t seed,
+           std::vector<std::shared_ptr<AgentPort>> ports) {
+          return std::make_unique<Episode>(std::move(truth), std::move(starts), params, method, method_params, seed,
+                                           std::move(ports));
+        },
+        py::arg("truth"), py::arg("starts"), py::arg("params"), py::arg("method"), py::arg("method_params"),
+        py::arg("seed"), py::arg("ports") = std::vector<std::shared_ptr<AgentPort>>{},
+        "an Episode for a method by name; ports (one per robot, AgentPort) run the agents elsewhere "
+        "(default: in this process)");
+  m.def("belief_geometry", [](const EpisodeParams& params, const GridGeometry& truth) {
+          return BeliefGeometry(truth, PlanningResolution(params, truth.resolution));
+        }, py::arg("params"), py::arg("truth"), "the geometry of every robot's belief for a truth geometry");
+  m.def("follow_path", [](const OccupancyGrid& truth, const std::vector<Eigen::Vector2d>& path, size_t next,
+                          const Eigen::Vector2d& position, double heading, double budget_m) {
+          Eigen::Vector2d p = position;
+          const double moved = FollowPath(truth, path, &next, &p, &heading, budget_m);
+          return py::make_tuple(p, heading, next, moved);
+        }, py::arg("truth"), py::arg("path"), py::arg("next"), py::arg("position"), py::arg("heading"),
+        py::arg("budget_m"), "the simulated robots' motion: (position, heading, next, moved_m) after driving "
+        "path[next..] for at most budget_m metres");
   m.def("sample_starts", [](const OccupancyGrid& truth, const Eigen::Vector2d& centre, double area_m, int count,
                             double diameter_m, uint64_t seed) {
           Rng rng(seed);

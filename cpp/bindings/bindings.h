@@ -7,6 +7,7 @@ void BindMap(py::module_& m);
 void BindSensing(py::module_& m);
 void BindNavigation(py::module_& m);
 void BindWorld(py::module_& m);
+void BindAgentPorts(py::module_& m);
 void BindPlanners(py::module_& m);
 void BindGossip(py::module_& m);
 void BindIntent(py::module_& m);

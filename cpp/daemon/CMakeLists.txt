@@ -2,8 +2,8 @@
 # liblcm: tests drive it through an in-memory bus); only the dexplored
 # executable links liblcm.
 dexplore_add_library(daemon
-  SOURCES channels.cc daemon_config.cc messages.cc robot_node.cc transport.cc
-  DEPS dexplore::planners dexplore::gossip dexplore::sensing dexplore::navigation dexplore::msgs)
+  SOURCES channels.cc daemon_config.cc robot_node.cc transport.cc
+  DEPS dexplore::agent dexplore::msgs)
 
 add_executable(dexplored dexplored_main.cc)
 target_link_libraries(dexplored PRIVATE dexplore::daemon lcm)

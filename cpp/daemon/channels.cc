@@ -39,15 +39,6 @@ bool Expect(const std::string& s, size_t* pos, const char* text) {
 }
 }  // namespace
 
-const char* RadioKindName(RadioKind kind) {
-  switch (kind) {
-    case RadioKind::kPlan: return "PLAN";
-    case RadioKind::kMap: return "MAP";
-    case RadioKind::kBeacon: return "BEACON";
-  }
-  return "?";
-}
-
 bool ChannelNames::ParseTx(const std::string& channel, int* transmitter, RadioKind* kind) const {
   size_t pos = 0;
   return Expect(channel, &pos, prefix.c_str()) && ReadId(channel, &pos, transmitter) && Expect(channel, &pos, "_TX_") &&

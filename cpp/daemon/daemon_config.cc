@@ -42,31 +42,28 @@ const std::vector<Field>& Fields() {
       DX_FIELD("robot.inflation_factor", kDouble, robot.inflation_factor),
       DX_FIELD("lidar.beams", kInt, robot.lidar.beams),
       DX_FIELD("lidar.range_m", kDouble, robot.lidar.range_m),
-      DX_FIELD("iterations_per_s", kInt, iterations_per_s),
-      DX_FIELD("iterations_per_decision", kInt, iterations_per_decision),
-      DX_FIELD("stuck_timeout_s", kDouble, stuck_timeout_s),
-      DX_FIELD("idle_retry_s", kDouble, idle_retry_s),
-      DX_FIELD("goal_tolerance_m", kDouble, goal_tolerance_m),
-      DX_FIELD("map_share_period_s", kDouble, map_share_period_s),
-      DX_FIELD("beacon_period_s", kDouble, beacon_period_s),
-      DX_FIELD("neighbor_timeout_s", kDouble, neighbor_timeout_s),
-      DX_FIELD("tile_cells", kInt, tile_cells),
-      DX_FIELD("refresh_tiles", kInt, refresh_tiles),
       DX_FIELD("status_period_s", kDouble, status_period_s),
       DX_FIELD("goal_repeat_s", kDouble, goal_repeat_s),
       DX_FIELD("max_message_bytes", kInt, max_message_bytes),
       DX_FIELD("max_clock_jump_s", kDouble, max_clock_jump_s),
-      DX_FIELD("max_path_points", kInt, max_path_points),
       DX_FIELD("lcm_url", kString, lcm_url),
       DX_FIELD("channel_prefix", kString, channel_prefix),
       DX_FIELD("radio", kString, radio),
       DX_FIELD("input", kString, input),
       DX_FIELD("verbose", kInt, verbose),
-      // episode-group aliases, so a `dexplore run` config's [episode] keys apply
-      DX_FIELD("episode.iterations_per_s", kInt, iterations_per_s),
-      DX_FIELD("episode.stuck_timeout_s", kDouble, stuck_timeout_s),
-      DX_FIELD("episode.idle_retry_s", kDouble, idle_retry_s),
-      DX_FIELD("episode.map_share_period_s", kDouble, map_share_period_s),
+      DX_FIELD("lockstep", kBool, lockstep),
+      // the agent's loop and exchange: the same [agent] keys as a `dexplore run` config
+      DX_FIELD("agent.iterations_per_s", kInt, agent.iterations_per_s),
+      DX_FIELD("agent.iterations_per_decision", kInt, agent.iterations_per_decision),
+      DX_FIELD("agent.stuck_timeout_s", kDouble, agent.stuck_timeout_s),
+      DX_FIELD("agent.idle_retry_s", kDouble, agent.idle_retry_s),
+      DX_FIELD("agent.goal_tolerance_m", kDouble, agent.goal_tolerance_m),
+      DX_FIELD("agent.map_share_period_s", kDouble, agent.map_share_period_s),
+      DX_FIELD("agent.beacon_period_s", kDouble, agent.beacon_period_s),
+      DX_FIELD("agent.neighbor_timeout_s", kDouble, agent.neighbor_timeout_s),
+      DX_FIELD("agent.tile_cells", kInt, agent.tile_cells),
+      DX_FIELD("agent.refresh_tiles", kInt, agent.refresh_tiles),
+      DX_FIELD("agent.max_path_points", kInt, agent.max_path_points),
       // method parameters
       DX_FIELD("frontier.min_cluster_cells", kInt, method_params.frontier.min_cluster_cells),
       DX_FIELD("frontier.replan_period_s", kDouble, method_params.frontier.replan_period_s),
@@ -307,22 +304,11 @@ void DaemonConfig::Validate() const {
   Require(robot.inflation_factor >= 0.0, "robot.inflation_factor must be >= 0");
   Require(robot.lidar.beams >= 1 && robot.lidar.beams <= 100000, "lidar.beams must be in [1, 100000]");
   Require(Positive(robot.lidar.range_m), "lidar.range_m must be positive (metres)");
-  Require(iterations_per_s >= 0, "iterations_per_s must be >= 0");
-  Require(iterations_per_decision >= 0, "iterations_per_decision must be >= 0");
-  Require(Positive(stuck_timeout_s), "stuck_timeout_s must be positive (seconds)");
-  Require(idle_retry_s >= 0.0, "idle_retry_s must be >= 0 (seconds)");
-  Require(goal_tolerance_m >= 0.0, "goal_tolerance_m must be >= 0 (metres)");
-  Require(Positive(map_share_period_s), "map_share_period_s must be positive (seconds)");
-  Require(Positive(beacon_period_s), "beacon_period_s must be positive (seconds)");
-  Require(Positive(neighbor_timeout_s), "neighbor_timeout_s must be positive (seconds)");
-  Require(tile_cells >= 4 && tile_cells <= 200,
-          "tile_cells must be in [4, 200] (a 200 x 200 tile is 10 kB, well under the 64 kB LCM limit)");
-  Require(refresh_tiles >= 0, "refresh_tiles must be >= 0");
+  agent.Validate();
   Require(status_period_s >= 0.0, "status_period_s must be >= 0 (seconds; 0 = every tick)");
   Require(Positive(goal_repeat_s), "goal_repeat_s must be positive (seconds)");
   Require(max_message_bytes >= 1024 && max_message_bytes <= (1 << 24), "max_message_bytes must be in [1024, 2^24]");
   Require(Positive(max_clock_jump_s), "max_clock_jump_s must be positive (seconds)");
-  Require(max_path_points >= 1 && max_path_points <= 8000, "max_path_points must be in [1, 8000] (8 bytes each)");
   Require(!channel_prefix.empty() && channel_prefix.size() <= 16 &&
               channel_prefix.find_first_of("0123456789_.*+?()[]{}|^$\\ ") == std::string::npos,
           "channel_prefix must be 1-16 characters without digits, '_', spaces or regex characters");

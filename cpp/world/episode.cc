@@ -6,24 +6,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "dexplore/sensing/scan_insertion.h"
+#include "dexplore/common/method_traits.h"
+#include "dexplore/planners/planner_factory.h"
+#include "dexplore/world/motion.h"
 
 namespace dexplore {
 
-const std::vector<PeerPlan> Episode::kNoPlans;
-
 namespace {
-/// Length of the rest of a path from `position` through path[next..], metres.
-double RemainingLength(const Eigen::Vector2d& position, const std::vector<Eigen::Vector2d>& path, size_t next) {
-  double length = 0.0;
-  Eigen::Vector2d at = position;
-  for (size_t i = next; i < path.size(); ++i) {
-    length += (path[i] - at).norm();
-    at = path[i];
-  }
-  return length;
-}
-
 void Require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
@@ -40,12 +29,9 @@ void EpisodeParams::Validate() const {
   Require(Positive(duration_s), "duration must be positive (seconds), got " + Num(duration_s));
   Require(stop_coverage > 0.0 && stop_coverage <= 1.0, "stop_coverage must be in (0, 1]");
   Require(Positive(sample_period_s), "sample_period_s must be positive (seconds)");
-  Require(Positive(map_share_period_s), "map_share_period_s must be positive (seconds)");
   Require(Positive(start_area_m), "start_area_m must be positive (metres)");
-  Require(iterations_per_s >= 0, "iterations_per_s must be >= 0");
-  Require(Positive(stuck_timeout_s), "stuck_timeout_s must be positive (seconds)");
   Require(Positive(trajectory_period_s), "trajectory_period_s must be positive (seconds)");
-  Require(idle_retry_s >= 0.0, "idle_retry_s must be >= 0 (seconds)");
+  agent.Validate();
   Require(std::isfinite(planning_resolution_m) && planning_resolution_m >= 0.0 &&
               (planning_resolution_m == 0.0 || (planning_resolution_m >= 0.01 && planning_resolution_m <= 5.0)),
           "episode.planning_resolution_m must be 0 (automatic) or in [0.01, 5] metres, got " +
@@ -59,10 +45,11 @@ void EpisodeParams::Validate() const {
 }
 
 Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const EpisodeParams& params,
-                 const PlannerFactory& make_planner, std::unique_ptr<CommsLayer> comms, uint64_t seed)
+                 const std::string& method, const MethodParams& method_params, uint64_t seed,
+                 std::vector<std::shared_ptr<AgentPort>> ports)
     : truth_(std::move(truth)),
       params_(params),
-      comms_(std::move(comms)),
+      method_(method),
       lidar_((params.Validate(), params.robot.lidar), truth_.geometry()),
       coverage_(
           [&] {
@@ -83,10 +70,12 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
           }(),
           static_cast<int>(starts.size())) {
   const int n = static_cast<int>(starts.size());
+  const MethodTraits traits = TraitsOf(method_);
+  global_plans_ = traits.global_plans;
+  global_maps_ = traits.global_maps;
   const GridGeometry& tg = truth_.geometry();
   belief_geometry_ = BeliefGeometry(tg, PlanningResolution(params_, tg.resolution));
-  fine_truth_ = !(belief_geometry_ == tg);
-  if (fine_truth_) lidar_scratch_ = OccupancyGrid(tg);
+  lidar_scratch_ = OccupancyGrid(tg);
   // Coverage is exact on truth cells; a robot knows a truth cell when it knows
   // the belief cell containing that cell's centre.
   knowledge_weights_.assign(static_cast<size_t>(belief_geometry_.size()), 0);
@@ -98,29 +87,31 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
   }
   // Belief cells the truth does not reach (its extent rounded up to whole
   // planning cells) are walls: nobody may plan or drive into them.
-  OccupancyGrid blank(belief_geometry_);
-  if (fine_truth_) {
-    const Eigen::Vector2d hi = tg.origin + tg.resolution * Eigen::Vector2d(tg.width, tg.height);
-    for (int i = 0; i < belief_geometry_.size(); ++i) {
-      const Eigen::Vector2d c = belief_geometry_.CellCenter(i);
-      if (c.x() > hi.x() || c.y() > hi.y()) blank.Set(i, Cell::kOccupied);
-    }
+  initial_belief_ = OccupancyGrid(belief_geometry_);
+  const Eigen::Vector2d hi = tg.origin + tg.resolution * Eigen::Vector2d(tg.width, tg.height);
+  for (int i = 0; i < belief_geometry_.size(); ++i) {
+    const Eigen::Vector2d c = belief_geometry_.CellCenter(i);
+    if (c.x() > hi.x() || c.y() > hi.y()) initial_belief_.Set(i, Cell::kOccupied);
   }
-  beliefs_.assign(n, blank);
-  inflated_.assign(n, {});
-  inflated_dirty_.assign(n, true);
-  neighbors_.assign(n, {});
-  neighbor_positions_.assign(n, {});
-  knowledge_series_.assign(n, {});
+  if (ports.empty()) {
+    MakePlanner(method_, method_params, params_.robot, 0);  // fail fast on unknown methods / bad parameters
+    for (int i = 0; i < n; ++i)
+      ports.push_back(std::make_shared<LocalAgentPort>(std::make_unique<RobotAgent>(
+          i, n, method_, method_params, params_.robot, params_.agent, belief_geometry_,
+          MakePlanner(method_, method_params, params_.robot, i), seed, &initial_belief_)));
+  }
+  Require(static_cast<int>(ports.size()) == n, "expected one agent port per robot (" + std::to_string(n) +
+                                                   "), got " + std::to_string(ports.size()));
+  for (const auto& p : ports) Require(p != nullptr, "an agent port is null");
+  ports_ = std::move(ports);
+  inputs_.assign(static_cast<size_t>(n), TickInput{});
+  knowledge_series_.assign(static_cast<size_t>(n), {});
   for (int i = 0; i < n; ++i) {
     RobotState r;
     r.id = i;
-    r.position = r.start = starts[i];
+    r.position = r.start = starts[static_cast<size_t>(i)];
     r.trajectory.push_back(r.position);
-    robots_.push_back(std::move(r));
-    rngs_.push_back(Rng::Derive(seed, static_cast<uint64_t>(i)));
-    planners_.push_back(make_planner(i));
-    Require(planners_.back() != nullptr, "the planner factory returned no planner");
+    bodies_.push_back(std::move(r));
   }
   next_trajectory_s_ = params_.trajectory_period_s;
   SenseAll();
@@ -130,228 +121,118 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
 
 Episode::~Episode() = default;
 
+RobotAgent& Episode::agent(int id) const {
+  RobotAgent* a = Port(id).local();
+  if (a == nullptr) throw std::logic_error("robot " + std::to_string(id) + " runs in another process");
+  return *a;
+}
+
+void Episode::SetRelayPolicy(std::shared_ptr<RelayPolicy> relay) {
+  if (!TraitsOf(method_).shares_plans)
+    throw std::invalid_argument("method " + method_ + " exchanges no plans: it has no relay policy");
+  for (int i = 0; i < num_robots(); ++i)
+    if (GossipEndpoint* g = agent(i).gossip()) g->SetRelayPolicy(relay);
+}
+
 void Episode::SenseAll() {
-  for (RobotState& r : robots_) {
+  // Each robot scans the truth from its cell centre; coverage counts the
+  // cells its beams observed, and its agent gets the ranges (a real scan).
+  const GridGeometry& tg = truth_.geometry();
+  for (RobotState& r : bodies_) {
+    TickInput& in = inputs_[static_cast<size_t>(r.id)];
+    in.utime = static_cast<int64_t>(std::llround(time_s_ * 1e6));
+    in.position = r.position;
+    in.heading_rad = r.heading_rad;
+    in.ranges.clear();
+    const Eigen::Vector2i c = tg.WorldToCell(r.position);
+    if (!tg.InBounds(c.x(), c.y())) continue;  // outside the truth the lidar sees nothing
     observed_.clear();
-    if (!fine_truth_) {
-      if (lidar_.Scan(truth_, r.position, &beliefs_[r.id], &observed_) > 0) inflated_dirty_[r.id] = true;
-    } else {
-      // The beam is cast on the fine truth (exact coverage); the belief gets
-      // the scan as ranges, like a real robot's map does.
-      lidar_.Scan(truth_, r.position, &lidar_scratch_, &observed_);
-      lidar_.Ranges(truth_, r.position, &ranges_);
-      ranges_f_.assign(ranges_.begin(), ranges_.end());
-      const GridGeometry& tg = truth_.geometry();
-      const Eigen::Vector2i c = tg.WorldToCell(r.position);
-      if (!tg.InBounds(c.x(), c.y())) continue;  // outside the truth the lidar sees nothing
-      RangeScan scan;
-      scan.origin = tg.CellCenter(c.x(), c.y());
-      scan.angle_increment = 2.0 * M_PI / params_.robot.lidar.beams;
-      scan.range_max = params_.robot.lidar.range_m;
-      scan.ranges = ranges_f_.data();
-      scan.num_ranges = ranges_f_.size();
-      if (InsertScan(scan, &beliefs_[r.id]).changed > 0) inflated_dirty_[r.id] = true;
-    }
-    for (int32_t c : observed_) coverage_.Mark(c, r.id);
+    lidar_.Scan(truth_, r.position, &lidar_scratch_, &observed_);
+    for (int32_t cell : observed_) coverage_.Mark(cell, r.id);
+    lidar_.Ranges(truth_, r.position, &ranges_);
+    in.scan_origin = tg.CellCenter(c.x(), c.y());
+    in.angle_increment = 2.0 * M_PI / params_.robot.lidar.beams;
+    in.range_max = static_cast<float>(params_.robot.lidar.range_m);  // scan_t carries it as float
+    in.ranges.assign(ranges_.begin(), ranges_.end());
   }
 }
 
 double Episode::KnowledgeOf(int robot) const {
   const int64_t total = coverage_.explorable_count();
   if (total <= 0) return 0.0;
-  const OccupancyGrid& b = beliefs_[static_cast<size_t>(robot)];
+  const OccupancyGrid& b = belief(robot);
   int64_t known = 0;
   for (int i = 0; i < belief_geometry_.size(); ++i)
     if (b.IsKnown(i)) known += knowledge_weights_[static_cast<size_t>(i)];
   return static_cast<double>(known) / static_cast<double>(total);
 }
 
-void Episode::UpdateNeighbors() {
+void Episode::Route(int sender, std::vector<RadioMessage>* outbox) {
   const int n = num_robots();
-  for (auto& list : neighbors_) list.clear();
-  for (auto& list : neighbor_positions_) list.clear();
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      if (CanTalk(truth_, robots_[i].position, robots_[j].position, params_.radio)) {
-        neighbors_[i].push_back(j);
-        neighbors_[j].push_back(i);
+  const Eigen::Vector2d& from = bodies_[static_cast<size_t>(sender)].position;
+  std::vector<uint8_t> in_range(static_cast<size_t>(n), 0);
+  for (int j = 0; j < n; ++j)
+    in_range[static_cast<size_t>(j)] =
+        j != sender && CanTalk(truth_, from, bodies_[static_cast<size_t>(j)].position, params_.radio);
+  for (RadioMessage& m : *outbox) {
+    const bool global = (m.kind == RadioKind::kPlan && global_plans_) || (m.kind == RadioKind::kMap && global_maps_);
+    for (int j = 0; j < n; ++j) {
+      if (j == sender || !(global || in_range[static_cast<size_t>(j)])) continue;
+      if (m.kind == RadioKind::kPlan) {
+        ++plan_copies_;
+        plan_copy_bytes_ += static_cast<int64_t>(m.bytes.size());
       }
+      inputs_[static_cast<size_t>(j)].inbox.push_back({sender, m.kind, m.bytes});
     }
   }
-  for (int i = 0; i < n; ++i)
-    for (int j : neighbors_[i]) neighbor_positions_[i].push_back(robots_[j].position);
-}
-
-void Episode::ShareMaps() {
-  if (params_.share_maps_globally) {
-    // Everyone talks to everyone: each robot ends with the union of all maps.
-    OccupancyGrid team = TeamMap();
-    for (int i = 0; i < num_robots(); ++i)
-      if (beliefs_[i].MergeFrom(team) > 0) inflated_dirty_[i] = true;
-    return;
-  }
-  // Pairwise in a fixed order; both robots of a pair end with the union.
-  for (int i = 0; i < num_robots(); ++i) {
-    for (int j : neighbors_[i]) {
-      if (j <= i) continue;
-      if (beliefs_[i].MergeFrom(beliefs_[j]) > 0) inflated_dirty_[i] = true;
-      if (beliefs_[j].MergeFrom(beliefs_[i]) > 0) inflated_dirty_[j] = true;
-    }
-  }
-}
-
-PlannerContext Episode::ContextFor(int id) {
-  PlannerContext ctx;
-  ctx.robot_id = id;
-  ctx.num_robots = num_robots();
-  ctx.time_s = time_s_;
-  ctx.position = robots_[id].position;
-  ctx.heading_rad = robots_[id].heading_rad;
-  ctx.belief = &beliefs_[id];
-  ctx.robot = &params_.robot;
-  ctx.neighbor_positions = &neighbor_positions_[id];
-  ctx.peer_plans = comms_ ? &comms_->PlansFor(id, time_s_) : &kNoPlans;
-  ctx.rng = &rngs_[id];
-  return ctx;
-}
-
-const std::vector<PeerPlan>& Episode::PeerPlans(int robot) {
-  if (robot < 0 || robot >= num_robots()) throw std::out_of_range("no robot " + std::to_string(robot));
-  return comms_ ? comms_->PlansFor(robot, time_s_) : kNoPlans;
-}
-
-void Episode::DecideIfNeeded(int id) {
-  RobotState& r = robots_[id];
-  Planner& planner = *planners_[id];
-  const double period = planner.replan_period_s();
-  const bool due = !r.has_goal || (period > 0.0 && time_s_ - r.last_decision_s >= period - 1e-9) ||
-                   time_s_ - r.last_progress_s >= params_.stuck_timeout_s || planner.GoalExhausted(ContextFor(id));
-  if (!due || time_s_ < r.next_decision_allowed_s) return;
-  if (inflated_dirty_[id]) {
-    inflated_[id] = InflateObstacles(beliefs_[id], params_.robot.inflation_radius_m());
-    inflated_dirty_[id] = false;
-  }
-  PlannerContext ctx = ContextFor(id);
-  ctx.inflated = &inflated_[id];
-  const Decision decision = planner.Decide(ctx);
-  r.last_decision_s = time_s_;
-  r.last_progress_s = time_s_;
-  ++r.decisions;
-  if (!decision.plan.empty()) r.last_plan = decision.plan;
-  if (!decision.has_goal) {
-    r.has_goal = false;
-    r.path.clear();
-    r.next_decision_allowed_s = time_s_ + params_.idle_retry_s;
-    return;
-  }
-  PathOptions options;
-  options.unknown_passable = true;
-  std::vector<Eigen::Vector2d> path;
-  if (!paths_.Plan(beliefs_[id], inflated_[id], r.position, decision.goal, options, &path)) {
-    planner.OnGoalUnreachable(decision.goal);
-    r.has_goal = false;
-    r.path.clear();
-    r.next_decision_allowed_s = time_s_ + params_.idle_retry_s;
-    return;
-  }
-  r.has_goal = true;
-  r.goal = decision.goal;
-  r.path = std::move(path);
-  r.path_next = 0;
-  r.best_remaining_m = RemainingLength(r.position, r.path, 0);
 }
 
 void Episode::Move(int id) {
-  RobotState& r = robots_[id];
-  if (!r.has_goal) {
+  RobotState& r = bodies_[static_cast<size_t>(id)];
+  if (!r.goal.active) {
     r.idle_s += params_.dt_s;
     return;
   }
-  const GridGeometry& g = belief_geometry_;
-  double budget = params_.robot.speed_mps * params_.dt_s;
-  bool replanned = false;
-  while (budget > 1e-12) {
-    if (r.path_next >= r.path.size()) {
-      r.has_goal = false;  // goal reached: decide again next step
-      break;
-    }
-    const Eigen::Vector2d target = r.path[r.path_next];
-    const Eigen::Vector2i c = g.WorldToCell(target);
-    const int index = g.Index(c.x(), c.y());
-    if (beliefs_[id].at(index) != Cell::kFree) {
-      // The next cell is not known free (seen occupied since planning): replan once.
-      if (inflated_dirty_[id]) {
-        inflated_[id] = InflateObstacles(beliefs_[id], params_.robot.inflation_radius_m());
-        inflated_dirty_[id] = false;
-      }
-      std::vector<Eigen::Vector2d> path;
-      PathOptions options;
-      if (replanned || !paths_.Plan(beliefs_[id], inflated_[id], r.position, r.goal, options, &path)) {
-        if (!replanned) planners_[id]->OnGoalUnreachable(r.goal);
-        r.has_goal = false;
-        r.path.clear();
-        break;
-      }
-      replanned = true;
-      r.path = std::move(path);
-      r.path_next = 0;
-      continue;
-    }
-    const Eigen::Vector2d delta = target - r.position;
-    const double dist = delta.norm();
-    if (dist <= budget) {
-      r.position = target;
-      budget -= dist;
-      r.distance_m += dist;
-      ++r.path_next;
-    } else {
-      r.position += delta * (budget / dist);
-      r.distance_m += budget;
-      budget = 0.0;
-    }
-    if (dist > 1e-9) r.heading_rad = std::atan2(delta.y(), delta.x());
-  }
-  // Progress means getting closer to the goal than ever before: a robot that
-  // keeps moving on ever longer detours (its path replanned around newly seen
-  // walls) is stuck just the same and asks for a new decision.
-  if (r.has_goal) {
-    const double remaining = RemainingLength(r.position, r.path, r.path_next);
-    if (remaining < r.best_remaining_m - 1e-6) {
-      r.best_remaining_m = remaining;
-      r.last_progress_s = time_s_;
-    }
-  }
+  r.distance_m += FollowPath(truth_, r.goal.path, &r.path_next, &r.position, &r.heading_rad,
+                             params_.robot.speed_mps * params_.dt_s);
 }
 
 void Episode::Sample() {
   sample_times_.push_back(time_s_);
   coverage_series_.push_back(coverage_.coverage());
-  for (int i = 0; i < num_robots(); ++i)
-    knowledge_series_[i].push_back(KnowledgeOf(i));
+  for (int i = 0; i < num_robots(); ++i) knowledge_series_[static_cast<size_t>(i)].push_back(KnowledgeOf(i));
   next_sample_s_ = time_s_ + params_.sample_period_s;
 }
 
 void Episode::Step() {
   if (done()) return;
-  UpdateNeighbors();
-  if (time_s_ + 1e-9 >= next_share_s_) {
-    ShareMaps();
-    next_share_s_ = time_s_ + params_.map_share_period_s;
+  const int n = num_robots();
+  std::vector<std::vector<RadioMessage>> outboxes(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    TickInput& in = inputs_[static_cast<size_t>(i)];
+    TickOutput out = Port(i).Tick(in);
+    in.inbox.clear();
+    RobotState& r = bodies_[static_cast<size_t>(i)];
+    if (out.goal.sequence != r.goal.sequence) {
+      r.goal = std::move(out.goal);
+      r.path_next = 0;
+    }
+    outboxes[static_cast<size_t>(i)] = std::move(out.outbox);
   }
-  if (comms_) {
-    std::vector<std::vector<Eigen::Vector2d>> plans;
-    plans.reserve(planners_.size());
-    for (const auto& p : planners_) plans.push_back(p->CurrentPlan());
-    comms_->Exchange(time_s_, neighbors_, plans);
+  for (int i = 0; i < n; ++i) {
+    for (const RadioMessage& m : outboxes[static_cast<size_t>(i)]) {
+      if (m.kind != RadioKind::kPlan) continue;
+      PeerPlan own;
+      PlanLimits limits;
+      limits.num_robots = n;
+      limits.max_waypoints = 1 << 20;
+      // The own plan (hop 0) is what pictures show as the robot's plan.
+      if (DecodePlan(m.bytes.data(), m.bytes.size(), limits, 1e300, &own) == PlanReject::kNone && own.hop_count == 0)
+        bodies_[static_cast<size_t>(i)].last_plan = own.waypoints;
+    }
+    Route(i, &outboxes[static_cast<size_t>(i)]);
   }
-  iteration_carry_ += params_.iterations_per_s * params_.dt_s;
-  const int iterations = static_cast<int>(std::floor(iteration_carry_ + 1e-9));
-  iteration_carry_ -= iterations;
-  for (int i = 0; i < num_robots(); ++i) {
-    if (iterations > 0) planners_[i]->Think(ContextFor(i), iterations);
-    DecideIfNeeded(i);
-    Move(i);
-  }
+  for (int i = 0; i < n; ++i) Move(i);
   ++step_;
   time_s_ = static_cast<double>(step_) * params_.dt_s;  // no accumulated rounding
   SenseAll();
@@ -369,12 +250,11 @@ void Episode::Step() {
   if (crossing(0.95, &t95_s_)) {
     overlap_t95_ = coverage_.overlap();
     knowledge_at_t95_.clear();
-    for (int i = 0; i < num_robots(); ++i)
-      knowledge_at_t95_.push_back(KnowledgeOf(i));
+    for (int i = 0; i < n; ++i) knowledge_at_t95_.push_back(KnowledgeOf(i));
   }
   prev_coverage_ = cov;
   if (time_s_ + 1e-9 >= next_trajectory_s_) {
-    for (RobotState& r : robots_) r.trajectory.push_back(r.position);
+    for (RobotState& r : bodies_) r.trajectory.push_back(r.position);
     next_trajectory_s_ = time_s_ + params_.trajectory_period_s;
   }
   if (time_s_ + 1e-9 >= next_sample_s_ || done()) Sample();
@@ -390,7 +270,7 @@ bool Episode::done() const {
 
 OccupancyGrid Episode::TeamMap() const {
   OccupancyGrid team(belief_geometry_);
-  for (const OccupancyGrid& b : beliefs_) team.MergeFrom(b);
+  for (int i = 0; i < num_robots(); ++i) team.MergeFrom(belief(i));
   return team;
 }
 
@@ -409,8 +289,7 @@ std::map<std::string, double> Episode::Metrics() const {
   m["explorable_cells"] = static_cast<double>(coverage_.explorable_count());
   std::vector<double> knowledge = knowledge_at_t95_;
   if (knowledge.empty())
-    for (int i = 0; i < num_robots(); ++i)
-      knowledge.push_back(KnowledgeOf(i));
+    for (int i = 0; i < num_robots(); ++i) knowledge.push_back(KnowledgeOf(i));
   double sum = 0.0, worst = 1.0, best = 0.0;
   for (double k : knowledge) {
     sum += k;
@@ -421,27 +300,32 @@ std::map<std::string, double> Episode::Metrics() const {
   m["knowledge_worst"] = worst;
   m["knowledge_gap"] = best - worst;
   double distance = 0.0, idle = 0.0;
-  int64_t decisions = 0;
-  for (const RobotState& r : robots_) {
+  for (const RobotState& r : bodies_) {
     distance += r.distance_m;
     idle += r.idle_s;
-    decisions += r.decisions;
   }
   m["distance_mean_m"] = distance / num_robots();
   // Share of robot-time spent waiting for a goal (the rest is travel): how much deciding costs.
   m["idle_fraction"] = time_s_ > 0 ? idle / (time_s_ * num_robots()) : 0.0;
+  int64_t decisions = 0, accepted = 0, relayed = 0, rejected = 0;
+  std::map<std::string, double> diagnostics;
+  for (int i = 0; i < num_robots(); ++i) {
+    const AgentReport report = Port(i).Report();
+    decisions += report.decisions;
+    accepted += report.plans_accepted;
+    relayed += report.plans_accepted_relayed;
+    rejected += report.plans_rejected;
+    for (const auto& [key, value] : report.diagnostics) diagnostics[key] += value;
+  }
   m["decisions"] = static_cast<double>(decisions);
-  const CommsStats stats = comms_ ? comms_->stats() : CommsStats{};
-  m["plan_messages"] = static_cast<double>(stats.messages_sent);
-  m["plan_bytes"] = static_cast<double>(stats.bytes_sent);
-  m["payload_kBps"] = time_s_ > 0 ? static_cast<double>(stats.bytes_sent) / 1000.0 / time_s_ : 0.0;
-  m["plans_accepted"] = static_cast<double>(stats.accepted_new);
-  m["plans_relayed"] = static_cast<double>(stats.accepted_relayed);
-  m["plans_rejected"] = static_cast<double>(stats.rejected);
-  m["relay_fraction"] =
-      stats.accepted_new > 0 ? double(stats.accepted_relayed) / double(stats.accepted_new) : 0.0;
-  for (const auto& p : planners_)
-    for (const auto& [key, value] : p->Diagnostics()) m["diag_" + key] += value;
+  m["plan_messages"] = static_cast<double>(plan_copies_);
+  m["plan_bytes"] = static_cast<double>(plan_copy_bytes_);
+  m["payload_kBps"] = time_s_ > 0 ? static_cast<double>(plan_copy_bytes_) / 1000.0 / time_s_ : 0.0;
+  m["plans_accepted"] = static_cast<double>(accepted);
+  m["plans_relayed"] = static_cast<double>(relayed);
+  m["plans_rejected"] = static_cast<double>(rejected);
+  m["relay_fraction"] = accepted > 0 ? double(relayed) / double(accepted) : 0.0;
+  for (const auto& [key, value] : diagnostics) m["diag_" + key] = value;
   return m;
 }
 

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ByteBudgetRelay', 'Cell', 'DecisionRecord', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PlanGossip', 'PpiField', 'PpiParams', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'method_names', 'method_shares_plans', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
+__all__: list[str] = ['AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PlanGossip', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'merge_map_patch', 'method_names', 'method_shares_plans', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
 class Cell:
     """
     Ternary cell state; merge is max()
@@ -387,6 +387,104 @@ class RobotParams:
     @speed_mps.setter
     def speed_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class AgentParams:
+    """
+    every robot's decision loop and exchange (the same in dexplored)
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raise ValueError naming the first out-of-range field
+        """
+    @property
+    def beacon_period_s(self) -> float:
+        """
+        own pose broadcast period, seconds
+        """
+    @beacon_period_s.setter
+    def beacon_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def goal_tolerance_m(self) -> float:
+        """
+        the goal counts as reached this close to it or its path's end, metres
+        """
+    @goal_tolerance_m.setter
+    def goal_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def idle_retry_s(self) -> float:
+        """
+        a robot with no goal asks its planner again after this, seconds
+        """
+    @idle_retry_s.setter
+    def idle_retry_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def iterations_per_decision(self) -> int:
+        """
+        extra planner iterations right before every decision
+        """
+    @iterations_per_decision.setter
+    def iterations_per_decision(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def iterations_per_s(self) -> int:
+        """
+        planner iterations per second of the robot's clock
+        """
+    @iterations_per_s.setter
+    def iterations_per_s(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def map_share_period_s(self) -> float:
+        """
+        changed map tiles are broadcast this often, seconds
+        """
+    @map_share_period_s.setter
+    def map_share_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_path_points(self) -> int:
+        """
+        longest path handed to the controller, points
+        """
+    @max_path_points.setter
+    def max_path_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def neighbor_timeout_s(self) -> float:
+        """
+        a peer not heard for this long is out of range, seconds
+        """
+    @neighbor_timeout_s.setter
+    def neighbor_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def refresh_tiles(self) -> int:
+        """
+        known tiles re-sent per share besides the changed ones
+        """
+    @refresh_tiles.setter
+    def refresh_tiles(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stuck_timeout_s(self) -> float:
+        """
+        no progress for this long forces a new decision, seconds
+        """
+    @stuck_timeout_s.setter
+    def stuck_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tile_cells(self) -> int:
+        """
+        map tiles are tile_cells x tile_cells cells
+        """
+    @tile_cells.setter
+    def tile_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class EpisodeParams:
     """
     episode loop parameters
@@ -397,6 +495,14 @@ class EpisodeParams:
         """
         raise ValueError naming the first out-of-range field
         """
+    @property
+    def agent(self) -> AgentParams:
+        """
+        every robot's decision loop and exchange (AgentParams)
+        """
+    @agent.setter
+    def agent(self, arg0: AgentParams) -> None:
+        ...
     @property
     def dt_s(self) -> float:
         """
@@ -412,30 +518,6 @@ class EpisodeParams:
         """
     @duration_s.setter
     def duration_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def idle_retry_s(self) -> float:
-        """
-        a robot with no goal asks its planner again after this, seconds
-        """
-    @idle_retry_s.setter
-    def idle_retry_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def iterations_per_s(self) -> int:
-        """
-        planner iterations per simulated second per robot
-        """
-    @iterations_per_s.setter
-    def iterations_per_s(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def map_share_period_s(self) -> float:
-        """
-        robots in radio range merge maps this often, seconds
-        """
-    @map_share_period_s.setter
-    def map_share_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def planning_resolution_m(self) -> float:
@@ -470,14 +552,6 @@ class EpisodeParams:
     def sample_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def share_maps_globally(self) -> bool:
-        """
-        every robot's map merges with every other's, in range or not (dmce-global sets it), bool
-        """
-    @share_maps_globally.setter
-    def share_maps_globally(self, arg0: bool) -> None:
-        ...
-    @property
     def start_area_m(self) -> float:
         """
         side of the square start area, metres
@@ -494,20 +568,230 @@ class EpisodeParams:
     def stop_coverage(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def stuck_timeout_s(self) -> float:
-        """
-        no progress for this long forces a new decision, seconds
-        """
-    @stuck_timeout_s.setter
-    def stuck_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
     def trajectory_period_s(self) -> float:
         """
         trajectory recording period, seconds
         """
     @trajectory_period_s.setter
     def trajectory_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class RadioKind:
+    """
+    what travels over the robots' radio
+    
+    Members:
+    
+      PLAN
+    
+      MAP
+    
+      BEACON
+    """
+    BEACON: typing.ClassVar[RadioKind]
+    MAP: typing.ClassVar[RadioKind]
+    PLAN: typing.ClassVar[RadioKind]
+    __members__: typing.ClassVar[dict[str, RadioKind]]
+    @typing.overload
+    def __eq__(self, other: RadioKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: RadioKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Delivery:
+    """
+    a peer's broadcast as the radio delivered it
+    """
+    @property
+    def data(self) -> bytes:
+        """
+        the LCM-encoded bytes
+        """
+    @property
+    def kind(self) -> RadioKind:
+        """
+        RadioKind
+        """
+    @property
+    def transmitter(self) -> int:
+        """
+        robot that sent it
+        """
+class TickInput:
+    """
+    what one robot gets in one tick
+    """
+    @property
+    def angle_increment(self) -> float:
+        """
+        radians between beams
+        """
+    @property
+    def heading_rad(self) -> float:
+        """
+        radians
+        """
+    @property
+    def inbox(self) -> list[Delivery]:
+        """
+        list of Delivery, in delivery order
+        """
+    @property
+    def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        metres
+        """
+    @property
+    def range_max(self) -> float:
+        """
+        metres
+        """
+    @property
+    def ranges(self) -> list[float]:
+        """
+        metres per beam (empty: no scan)
+        """
+    @property
+    def scan_origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        lidar origin, metres
+        """
+    @property
+    def utime(self) -> int:
+        """
+        microseconds
+        """
+class AgentGoal:
+    """
+    the goal output of an agent
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def active(self) -> bool:
+        """
+        False: stand still
+        """
+    @active.setter
+    def active(self, arg0: bool) -> None:
+        ...
+    @property
+    def goal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        metres
+        """
+    @goal.setter
+    def goal(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> None:
+        ...
+    @property
+    def path(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
+        """
+        list of points, metres
+        """
+    @path.setter
+    def path(self, arg0: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]]) -> None:
+        ...
+    @property
+    def sequence(self) -> int:
+        """
+        changes whenever the goal or its path changes
+        """
+    @sequence.setter
+    def sequence(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class TickOutput:
+    """
+    what one robot produced in one tick
+    """
+    def __init__(self) -> None:
+        ...
+    def add_message(self, kind: RadioKind, data: bytes) -> None:
+        """
+        append a broadcast (RadioKind, bytes)
+        """
+    @property
+    def goal(self) -> AgentGoal:
+        """
+        AgentGoal
+        """
+    @goal.setter
+    def goal(self, arg0: AgentGoal) -> None:
+        ...
+    @property
+    def messages(self) -> list:
+        """
+        [(RadioKind, bytes)]
+        """
+class AgentReport:
+    """
+    a robot's totals for the episode's metrics
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def decisions(self) -> int:
+        ...
+    @decisions.setter
+    def decisions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def diagnostics(self) -> dict[str, float]:
+        """
+        planner diagnostics, name -> value
+        """
+    @diagnostics.setter
+    def diagnostics(self, arg0: collections.abc.Mapping[str, typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def plans_accepted(self) -> int:
+        ...
+    @plans_accepted.setter
+    def plans_accepted(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def plans_accepted_relayed(self) -> int:
+        ...
+    @plans_accepted_relayed.setter
+    def plans_accepted_relayed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def plans_rejected(self) -> int:
+        ...
+    @plans_rejected.setter
+    def plans_rejected(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class AgentPort:
+    """
+    how the world reaches one robot: subclass it and implement tick(input) -> TickOutput, belief() -> OccupancyGrid and report() -> AgentReport
+    """
+    def __init__(self) -> None:
         ...
 class Episode:
     """
@@ -589,9 +873,19 @@ class Episode:
         time limit or coverage saturation reached
         """
     @property
+    def initial_belief(self) -> OccupancyGrid:
+        """
+        the belief every robot starts with (cells beyond the truth's extent are walls)
+        """
+    @property
     def knowledge_series(self) -> list[list[float]]:
         """
         per robot, knowledge at each sample
+        """
+    @property
+    def method(self) -> str:
+        """
+        the exploration method
         """
     @property
     def num_robots(self) -> int:
@@ -1603,6 +1897,10 @@ class MmpfParams:
     @revisit_window_s.setter
     def revisit_window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+def belief_geometry(params: EpisodeParams, truth: GridGeometry) -> GridGeometry:
+    """
+    the geometry of every robot's belief for a truth geometry
+    """
 def bench_mcts(seconds: typing.SupportsFloat | typing.SupportsIndex = 2.0) -> dict[str, float]:
     """
     DMCE MCTS iterations per second (0.5 m forest, 90 beams, depth 5, 4 peers, PPI on; dict of figures)
@@ -1651,6 +1949,10 @@ def find_frontier_cells(belief: OccupancyGrid) -> list[int]:
     """
     linear indices (iy * width + ix) of free cells with an unknown 8-neighbour, ascending
     """
+def follow_path(truth: OccupancyGrid, path: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]], next: typing.SupportsInt | typing.SupportsIndex, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], heading: typing.SupportsFloat | typing.SupportsIndex, budget_m: typing.SupportsFloat | typing.SupportsIndex) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"], float, int, float]:
+    """
+    the simulated robots' motion: (position, heading, next, moved_m) after driving path[next..] for at most budget_m metres
+    """
 def generate_world(kind: str, seed: typing.SupportsInt | typing.SupportsIndex, resolution_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> GeneratedWorld:
     """
     deterministic procedural world; resolution_m in metres (<= 0: default_resolution(kind))
@@ -1659,13 +1961,17 @@ def import_octomap(path: str, slice: OctomapSlice = ...) -> OccupancyGrid:
     """
     read a .bt/.ot OctoMap and slice a height band into a 2-D grid
     """
-def make_episode(truth: OccupancyGrid, starts: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]], params: EpisodeParams, method: str, method_params: ..., seed: typing.SupportsInt | typing.SupportsIndex) -> Episode:
+def make_episode(truth: OccupancyGrid, starts: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]], params: EpisodeParams, method: str, method_params: ..., seed: typing.SupportsInt | typing.SupportsIndex, ports: collections.abc.Sequence[AgentPort] = []) -> Episode:
     """
-    an Episode for a method by name
+    an Episode for a method by name; ports (one per robot, AgentPort) run the agents elsewhere (default: in this process)
     """
 def make_relay_policy(name: str, hop_limit: typing.SupportsInt | typing.SupportsIndex = 2, bytes_per_s: typing.SupportsFloat | typing.SupportsIndex = 2000.0) -> RelayPolicy:
     """
     a built-in relay policy by name (hop_limit: relays; bytes_per_s: bytes per second)
+    """
+def merge_map_patch(grid: OccupancyGrid, data: bytes) -> int:
+    """
+    merge an encoded map_patch_t into grid; returns cells newly known
     """
 def method_names() -> list[str]:
     """
@@ -1693,7 +1999,7 @@ def sample_starts(truth: OccupancyGrid, centre: typing.Annotated[numpy.typing.Ar
     """
 def set_relay_policy(episode: Episode, relay: RelayPolicy) -> None:
     """
-    install a relay policy (C++ built-in or Python RelayPolicy subclass) in a DMCE episode's comms layer
+    install a relay policy (C++ built-in or Python RelayPolicy subclass) in every robot of a DMCE episode
     """
 def world_kinds() -> list[str]:
     """

@@ -33,7 +33,7 @@ except ModuleNotFoundError:  # pragma: no cover
 TOP_LEVEL = ("env", "robots", "method", "seed", "duration_s", "start", "resolution_m", "relay_policy")
 
 #: Parameter groups not belonging to a method.
-EPISODE_GROUPS = ("episode", "robot", "lidar", "radio")
+EPISODE_GROUPS = ("episode", "agent", "robot", "lidar", "radio")
 
 #: Defaults that suit a generated world kind (docs/design.md: 2 m/s in open worlds;
 #: a 0.5 m robot and 3 m displacement actions in urban worlds). User values win.
@@ -195,6 +195,7 @@ class EpisodeConfig:
         method = _core.MethodParams()
         targets = {
             "episode": (episode, None),
+            "agent": (episode, "agent"),
             "robot": (episode, "robot"),
             "lidar": (episode, "robot.lidar"),
             "radio": (episode, "radio"),

@@ -79,8 +79,11 @@ class EpisodeResult:
         return out
 
 
-def build_episode(config: EpisodeConfig, world: Optional[World] = None):
-    """The C++ Episode for a config (and its World). Validates everything first."""
+def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: Optional[list] = None):
+    """The C++ Episode for a config (and its World). Validates everything first.
+
+    ``ports`` (one _core.AgentPort per robot) run the robots' agents elsewhere
+    (``dexplore swarm --lockstep``); by default they run in this process."""
     config.validate()
     if world is None:
         world = make_world(config.env, seed=config.seed, resolution_m=config.resolution_m)
@@ -93,10 +96,10 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None):
                                      config.robots, episode_params.robot.diameter_m,
                                      (config.seed * 1_000_003 + _START_STREAM) & 0xFFFFFFFFFFFFFFFF)
         episode = _core.make_episode(world.truth, starts, episode_params, config.method, method_params,
-                                     config.seed)
+                                     config.seed, ports or [])
     except ValueError as err:
         raise DexploreError(str(err)) from None
-    if config.relay_policy is not None:
+    if config.relay_policy is not None and not ports:  # remote agents take their policy from their config
         from .relay import install_relay_policy
 
         install_relay_policy(episode, config.relay_policy)

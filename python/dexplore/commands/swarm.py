@@ -45,6 +45,9 @@ def register(sub) -> None:
                    help="run inside a private network namespace (unshare -n) with a loopback multicast route")
     p.add_argument("--pace", type=float, default=0.0, metavar="X",
                    help="at most X sim seconds per wall second (1 = real time, e.g. for lcm-spy); 0 = unpaced")
+    p.add_argument("--lockstep", action="store_true",
+                   help="parity mode: the C++ world of `dexplore run` steps the daemons tick by tick with no loss; "
+                        "metrics.json equals `dexplore run`'s for the same config and seed (wall-clock fields aside)")
     p.add_argument("--no-log", action="store_true", help="do not record swarm.lcmlog")
     p.add_argument("--daemon", metavar="PATH", help="dexplored binary [the installed one, or $DEXPLORED]")
     p.add_argument("--daemon-set", action="append", default=[], metavar="KEY=VALUE",
@@ -75,7 +78,8 @@ def _rebuild_argv(args) -> list:
 
 
 def main(args) -> int:
-    from ..swarm import DEFAULT_LCM_URL, SwarmConfig, inside_private_net, parse_kill, run_in_private_net, run_swarm
+    from ..swarm import (DEFAULT_LCM_URL, SwarmConfig, inside_private_net, parse_kill, run_in_private_net,
+                         run_lockstep, run_swarm)
     from .run import config_from_args
 
     if args.private_net and not inside_private_net():
@@ -104,6 +108,14 @@ def main(args) -> int:
             print(f"\r  t = {t:6.1f} / {cfg.episode.duration_s:g} s   coverage {coverage:6.3f}", end="",
                   file=sys.stderr, flush=True)
 
+    if args.lockstep:
+        m = run_lockstep(cfg, progress=progress).metrics
+        if not args.quiet:
+            print(file=sys.stderr)
+        print(json.dumps({k: m[k] for k in ("method", "env", "robots", "seed", "coverage_final", "t90_s", "t95_s",
+                                            "overlap", "knowledge_mean", "payload_kBps", "sim_s", "wall_s")}))
+        print(f"wrote {Path(args.out) / 'metrics.json'}", file=sys.stderr)
+        return 0
     result = run_swarm(cfg, progress=progress)
     if not args.quiet:
         print(file=sys.stderr)

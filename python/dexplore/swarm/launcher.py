@@ -26,8 +26,10 @@ from .world import RadioWorld
 #: Loopback multicast with ttl=0: nothing leaves the host (or the private namespace).
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 
-#: Episode-group keys the daemon takes itself (the rest configure the world).
-_DAEMON_EPISODE_KEYS = ("iterations_per_s", "stuck_timeout_s", "idle_retry_s", "map_share_period_s")
+#: The agent's parameters (every robot's loop and exchange): the daemon takes them as agent.<name>.
+AGENT_KEYS = ("iterations_per_s", "iterations_per_decision", "stuck_timeout_s", "idle_retry_s", "goal_tolerance_m",
+              "map_share_period_s", "beacon_period_s", "neighbor_timeout_s", "tile_cells", "refresh_tiles",
+              "max_path_points")
 
 
 @dataclasses.dataclass
@@ -86,7 +88,7 @@ def daemon_settings(cfg: SwarmConfig, robot_id: int, truth, episode_params, meth
                     known_keys: List[str]) -> Dict[str, Any]:
     """The key = value settings of one robot's dexplored (effective values, world defaults applied)."""
     ep = cfg.episode
-    g = truth.geometry
+    g = _core.belief_geometry(episode_params, truth.geometry)  # the daemons map at the planning resolution
     s: Dict[str, Any] = {
         "robot_id": robot_id, "num_robots": ep.robots, "method": ep.method, "seed": ep.seed,
         "map.width": g.width, "map.height": g.height, "map.resolution": g.resolution,
@@ -97,8 +99,8 @@ def daemon_settings(cfg: SwarmConfig, robot_id: int, truth, episode_params, meth
         "lcm_url": cfg.lcm_url, "radio": "world", "input": "scan", "status_period_s": 0.0,
         "verbose": cfg.verbose,
     }
-    for key in _DAEMON_EPISODE_KEYS:
-        s[key] = getattr(episode_params, key)
+    for name in AGENT_KEYS:
+        s[f"agent.{name}"] = getattr(episode_params.agent, name)
     for key in known_keys:
         group, _, field = key.partition(".")
         if not field or group in ("map", "robot", "lidar", "episode"):
@@ -112,11 +114,9 @@ def daemon_settings(cfg: SwarmConfig, robot_id: int, truth, episode_params, meth
     for group, values in ep.params.items():
         for name in values:
             key = f"{group}.{name}"
-            if group in ("episode",) and name not in _DAEMON_EPISODE_KEYS:
-                continue  # a world setting (dt_s, duration_s, ...)
-            if group in ("radio",):
-                continue
-            if key not in known_keys and not (group == "episode" and name in _DAEMON_EPISODE_KEYS):
+            if group in ("episode", "radio"):
+                continue  # a world setting (dt_s, duration_s, radio range, ...)
+            if key not in known_keys:
                 raise DexploreError(f"parameter {key} cannot be passed to dexplored (it knows: "
                                     f"dexplored --list-keys); drop it for swarm runs")
     return s

@@ -72,7 +72,7 @@ class MiniWorld {
       c.method = method;
       c.map = truth_.geometry();
       c.robot.lidar = lidar_.params();
-      c.iterations_per_s = 100;
+      c.agent.iterations_per_s = 100;
       configs_.push_back(c);
     }
   }
@@ -193,8 +193,8 @@ TEST(RobotNode, OneRobotMapsDecidesAndDrives) {
   world.Start();
   world.Run(40.0);
   const RobotNode& node = *world.nodes_[0];
-  EXPECT_EQ(node.counters().ticks, 400);
-  EXPECT_GT(node.counters().decisions, 3);
+  EXPECT_EQ(node.agent().counters().ticks, 400);
+  EXPECT_GT(node.agent().counters().decisions, 3);
   EXPECT_GT(world.goals_, 3);
   EXPECT_GT((world.positions_[0] - Eigen::Vector2d(3.0, 3.0)).norm(), 3.0);
   EXPECT_GT(node.belief().known_fraction(), 0.5);
@@ -210,16 +210,16 @@ TEST(RobotNode, OneRobotMapsDecidesAndDrives) {
   EXPECT_EQ(s.method, "frontier");
   EXPECT_EQ(s.utime, 39900000);
   EXPECT_EQ(node.counters().rejected_total(), 0);
-  EXPECT_GT(node.counters().patches_sent, 0);
+  EXPECT_GT(node.agent().counters().patches_sent, 0);
 }
 
 TEST(RobotNode, PlanningBudgetIsCountedInIterations) {
   MiniWorld world(1, "dmce+ppi+mh", {{3.0, 3.0}});
-  world.config(0).iterations_per_s = 50;
-  world.config(0).iterations_per_decision = 30;
+  world.config(0).agent.iterations_per_s = 50;
+  world.config(0).agent.iterations_per_decision = 30;
   world.Start();
   world.Run(10.0);
-  const NodeCounters& c = world.nodes_[0]->counters();
+  const AgentCounters& c = world.nodes_[0]->agent().counters();
   // 50 per second of sensor time over 99 tick intervals (0.1 s each), plus 30 per decision.
   EXPECT_EQ(c.iterations, 50 * 99 / 10 + 30 * c.decisions);
   EXPECT_GT(c.decisions, 0);
@@ -243,18 +243,18 @@ TEST(RobotNode, RelaysCarryPlansBeyondRadioRangeUnderMultiHop) {
       EXPECT_EQ(from0->hop_count, 1);
       EXPECT_EQ(from0->sender_id, 1);
       EXPECT_EQ(from0->source_id, 0);
-      EXPECT_GT(world.nodes_[1]->counters().plans_relayed, 0);
-      EXPECT_GT(world.nodes_[2]->counters().plans_accepted_relayed, 0);
+      EXPECT_GT(world.nodes_[1]->agent().gossip_counters()->relayed_sent, 0);
+      EXPECT_GT(world.nodes_[2]->agent().gossip_counters()->accepted_relayed, 0);
       EXPECT_GE(world.last_status_[2].plan_hops[0], 1);
     } else {
       EXPECT_EQ(from0, nullptr);
-      EXPECT_EQ(world.nodes_[1]->counters().plans_relayed, 0);
+      EXPECT_EQ(world.nodes_[1]->agent().gossip_counters()->relayed_sent, 0);
       EXPECT_EQ(world.last_status_[2].plan_hops[0], -1);
     }
     EXPECT_EQ(world.nodes_[0]->Neighbors(), std::vector<int>{1});
     EXPECT_EQ(world.nodes_[1]->Neighbors(), (std::vector<int>{0, 2}));
     // Map knowledge flows along the chain too (1 re-broadcasts what it merged).
-    EXPECT_GT(world.nodes_[2]->counters().cells_from_peers, 0);
+    EXPECT_GT(world.nodes_[2]->agent().counters().cells_from_peers, 0);
     for (const auto& node : world.nodes_) EXPECT_EQ(node->counters().rejected_total(), 0) << method;
   }
 }
@@ -275,9 +275,9 @@ TEST(RobotNode, PlansOfADeadRobotExpireAfterTc) {
   EXPECT_EQ(world.nodes_[0]->store()->NewestFrom(1), nullptr);
   EXPECT_TRUE(world.nodes_[0]->Neighbors().empty());
   // The survivor keeps deciding.
-  const int64_t before = world.nodes_[0]->counters().decisions;
+  const int64_t before = world.nodes_[0]->agent().counters().decisions;
   world.Run(10.0);
-  EXPECT_GT(world.nodes_[0]->counters().decisions, before);
+  EXPECT_GT(world.nodes_[0]->agent().counters().decisions, before);
   EXPECT_GT(world.time_s_, killed + tc);
 }
 
@@ -336,9 +336,9 @@ TEST(RobotNode, HostileInputsAreRejectedCountedAndDoNotStopPlanning) {
   const size_t plan_input = static_cast<size_t>(Input::kPlan);
   EXPECT_EQ(after.rejects_by_input[plan_input] - before.rejects_by_input[plan_input], 7);
   // Still planning, and the status carries the counts.
-  const int64_t decisions = after.decisions;
+  const int64_t decisions = node.agent().counters().decisions;
   world.Run(15.0);
-  EXPECT_GT(node.counters().decisions, decisions);
+  EXPECT_GT(node.agent().counters().decisions, decisions);
   const status_t& s = world.last_status_[0];
   EXPECT_EQ(s.num_rejects, status_t::REJECT_COUNT);
   EXPECT_EQ(s.rejects[status_t::REJECT_OVERSIZED], 1);
@@ -373,9 +373,9 @@ TEST(RobotNode, RandomFloodOnEveryChannelNeverCrashes) {
     node.OnMessage(c, b.data(), b.size());
   }
   EXPECT_GT(node.counters().rejected_total(), 3000);
-  const int64_t decisions = node.counters().decisions;
+  const int64_t decisions = node.agent().counters().decisions;
   world.Run(10.0);
-  EXPECT_GT(node.counters().decisions, decisions);
+  EXPECT_GT(node.agent().counters().decisions, decisions);
   EXPECT_LE(world.log_.size(), 200u);  // rejects are logged rate-limited
 }
 

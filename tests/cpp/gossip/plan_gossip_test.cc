@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "dexplore/gossip/comms_factory.h"
 
 namespace dexplore {
 namespace {
@@ -177,42 +176,6 @@ TEST(PlanGossip, SpoofedAndOutOfMapCopiesAreRejected) {
   EXPECT_EQ(g->Receive(0, 1, bytes.data(), bytes.size(), 1.0), PlanReject::kOutOfMap);
   EXPECT_EQ(g->stats().rejected, 2);
   EXPECT_EQ(g->reject_counts().by_reason[static_cast<size_t>(PlanReject::kOutOfMap)], 1);
-}
-
-TEST(CommsFactory, MethodsAndTheirRules) {
-  MethodParams params;
-  EXPECT_EQ(MakeComms("mcts", params, 3, 1), nullptr);
-  EXPECT_EQ(MakeComms("frontier", params, 3, 1), nullptr);
-  struct Want {
-    const char* method;
-    StoreMode mode;
-    bool global;
-    const char* relay;
-  };
-  for (const Want& w : {Want{"dmce", StoreMode::kBufferPerSource, false, "one-hop"},
-                        Want{"dmce-global", StoreMode::kBufferPerSource, true, "one-hop"},
-                        Want{"dmce+ppi", StoreMode::kLatestPerSource, false, "one-hop"},
-                        Want{"dmce+mh", StoreMode::kLatestPerSource, false, "flood-latest"},
-                        Want{"dmce+ppi+mh", StoreMode::kLatestPerSource, false, "flood-latest"}}) {
-    auto comms = MakeComms(w.method, params, 3, 1);
-    auto* g = dynamic_cast<PlanGossip*>(comms.get());
-    ASSERT_NE(g, nullptr) << w.method;
-    EXPECT_EQ(g->store(0).mode(), w.mode) << w.method;
-    EXPECT_EQ(g->global_delivery(), w.global) << w.method;
-    EXPECT_EQ(g->relay_policy().name(), w.relay) << w.method;
-  }
-  params.gossip.relay_policy = "hop-limited";
-  auto comms = MakeComms("dmce+mh", params, 3, 1);
-  EXPECT_EQ(dynamic_cast<PlanGossip&>(*comms).relay_policy().name(), "hop-limited");
-  CommsOptions options;
-  options.relay = std::make_shared<ByteBudgetRelay>(100.0);
-  comms = MakeComms("dmce+mh", params, 3, 1, options);
-  EXPECT_EQ(dynamic_cast<PlanGossip&>(*comms).relay_policy().name(), "byte-budget");
-  params.gossip.relay_policy = "gossip-everything";
-  EXPECT_THROW(MakeComms("dmce+mh", params, 3, 1), std::invalid_argument);
-  params.gossip.relay_policy = "";
-  params.gossip.publish_period_s = 0.0;
-  EXPECT_THROW(MakeComms("dmce", params, 3, 1), std::invalid_argument);
 }
 
 }  // namespace

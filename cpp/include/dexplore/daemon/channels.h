@@ -7,6 +7,7 @@
 ///   DX<i>_LOCAL_MAP   map_patch_t  robot -> daemon   (ready-made map, input = "map")
 ///   DX<i>_GOAL        goal_t       daemon -> robot   (navigation goal)
 ///   DX<i>_STATUS      status_t     daemon -> anyone  (heartbeat, counters)
+///   DX<i>_BELIEF      map_patch_t  daemon -> world   (lockstep only: changed belief tiles)
 ///   DX<i>_TX_PLAN     plan_t       daemon -> radio   (own and relayed plans)
 ///   DX<i>_TX_MAP      map_patch_t  daemon -> radio   (belief tiles)
 ///   DX<i>_TX_BEACON   pose_t       daemon -> radio   (who is in range)
@@ -17,14 +18,9 @@
 
 #include <string>
 
+#include "dexplore/gossip/messages.h"
+
 namespace dexplore {
-
-/// What travels over the robots' radio.
-enum class RadioKind { kPlan = 0, kMap = 1, kBeacon = 2 };
-constexpr int kNumRadioKinds = 3;
-
-/// "PLAN", "MAP", "BEACON".
-const char* RadioKindName(RadioKind kind);
 
 struct ChannelNames {
   std::string prefix = "DX";
@@ -34,6 +30,7 @@ struct ChannelNames {
   std::string LocalMap(int robot) const { return Robot(robot) + "_LOCAL_MAP"; }
   std::string Goal(int robot) const { return Robot(robot) + "_GOAL"; }
   std::string Status(int robot) const { return Robot(robot) + "_STATUS"; }
+  std::string Belief(int robot) const { return Robot(robot) + "_BELIEF"; }
   std::string Tx(int robot, RadioKind kind) const { return Robot(robot) + "_TX_" + RadioKindName(kind); }
   std::string Rx(int receiver, int transmitter, RadioKind kind) const {
     return Robot(receiver) + "_RX" + std::to_string(transmitter) + "_" + RadioKindName(kind);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "dexplore/agent/robot_agent.h"
 #include "dexplore/map/occupancy_grid.h"
 #include "dexplore/planners/method_params.h"
 #include "dexplore/planners/planner.h"
@@ -30,24 +31,14 @@ struct DaemonConfig {
   RobotParams robot;
   MethodParams method_params;
 
-  // -- decision loop (mirrors the in-process episode) --------------------------
-  /// Planner budget: Think() iterations per second of the daemon's clock
-  /// (sensor time), granted at every tick; counted in iterations, never in
-  /// wall time, so the planning budget is deterministic.
-  int iterations_per_s = 100;
-  /// Extra Think() iterations run right before every Decide() (0 = none): a
-  /// per-decision budget on top of the per-second one, also in iterations.
-  int iterations_per_decision = 0;
-  double stuck_timeout_s = 10.0;  ///< no progress for this long: decide again, seconds
-  double idle_retry_s = 1.0;      ///< after no goal / an unreachable goal, ask again after this, seconds
-  double goal_tolerance_m = 0.25; ///< the goal counts as reached this close, metres
+  // -- the agent: decision loop and exchange, the same as in `dexplore run` ----
+  AgentParams agent;
 
-  // -- exchange ----------------------------------------------------------------
-  double map_share_period_s = 1.0;  ///< changed map tiles are broadcast this often, seconds
-  double beacon_period_s = 0.5;     ///< own pose broadcast (peers learn who is in range), seconds
-  double neighbor_timeout_s = 2.0;  ///< a peer not heard for this long is out of range, seconds
-  int tile_cells = 32;              ///< map patches are tiles of tile_cells x tile_cells cells
-  int refresh_tiles = 2;            ///< known tiles re-sent per share besides the changed ones (loss repair)
+  // -- daemon --------------------------------------------------------------------
+  /// Lockstep with a world process (`dexplore swarm --lockstep`): after every
+  /// tick also publish the belief tiles that changed on <prefix><id>_BELIEF,
+  /// so the world measures knowledge on the real belief.
+  bool lockstep = false;
   double status_period_s = 0.0;     ///< status period, seconds; 0 = after every sensor tick
   double goal_repeat_s = 1.0;       ///< the current goal is republished this often, seconds
   int max_message_bytes = 65000;    ///< larger incoming messages are rejected unread, bytes
@@ -55,7 +46,6 @@ struct DaemonConfig {
   /// rejected (from_future) unless three consecutive inputs agree on the new
   /// time (a real clock jump): one forged time stamp cannot stall the daemon's clock, seconds.
   double max_clock_jump_s = 5.0;
-  int max_path_points = 2000;       ///< longest path sent in goal_t
 
   // -- transport -----------------------------------------------------------------
   std::string lcm_url;              ///< LCM provider URL ("" = LCM's default / $LCM_DEFAULT_URL)

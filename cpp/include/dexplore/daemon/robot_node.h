@@ -1,11 +1,11 @@
 #pragma once
 /// @file robot_node.h
-/// The logic of one robot's daemon, transport-agnostic: it consumes the
-/// robot's pose and scans (or a ready-made map) and its peers' plans, map
-/// tiles and beacons, runs mapping, the method's planner and the plan store /
-/// relay policy of the gossip library, and publishes a goal, its plan, map
-/// tiles, a beacon and a status. dexplored wraps it around real LCM; tests
-/// drive it through a MemoryBus.
+/// One robot's daemon, transport-agnostic: LCM decoding and encoding around
+/// the robot agent (agent/robot_agent.h), the same agent the simulator runs.
+/// It validates the robot's pose and scans (or a ready-made map) and its
+/// peers' plans, map tiles and beacons, hands them to the agent, and
+/// publishes the agent's goal and broadcasts, and a status. dexplored wraps
+/// it around real LCM; tests drive it through a MemoryBus.
 ///
 /// Time is the robot's sensor clock: every own scan (pose, with input =
 /// "map") is a tick at its utime; planning budgets are granted per second of
@@ -20,15 +20,11 @@
 #include <string>
 #include <vector>
 
-#include "dexplore/common/rng.h"
+#include "dexplore/agent/robot_agent.h"
 #include "dexplore/daemon/channels.h"
 #include "dexplore/daemon/daemon_config.h"
-#include "dexplore/daemon/messages.h"
 #include "dexplore/daemon/transport.h"
-#include "dexplore/gossip/plan_store.h"
-#include "dexplore/gossip/relay_policy.h"
-#include "dexplore/navigation/path_planner.h"
-#include "dexplore/planners/planner.h"
+#include "dexplore/gossip/messages.h"
 
 namespace dexplore {
 
@@ -36,30 +32,20 @@ namespace dexplore {
 enum class Input : int8_t { kPose = 0, kScan, kLocalMap, kPlan, kMap, kBeacon };
 constexpr int kNumInputs = 6;
 
-/// Everything the node counts (reported in status_t).
+/// What the node counts besides its agent (reported in status_t).
 struct NodeCounters {
-  int64_t ticks = 0;
-  int64_t decisions = 0;
-  int64_t iterations = 0;
-  int64_t plans_sent = 0;
-  int64_t plans_relayed = 0;
-  int64_t plans_received = 0;
-  int64_t plans_accepted = 0;
-  int64_t plans_accepted_relayed = 0;
-  int64_t patches_sent = 0;
-  int64_t patches_merged = 0;
-  int64_t cells_from_peers = 0;
-  int64_t beacons_sent = 0;
-  int64_t goals_sent = 0;
   int64_t messages_received = 0;
-  int64_t ignored = 0;  ///< messages on channels the node does not handle (e.g. its own echoes)
+  int64_t ignored = 0;     ///< messages on channels the node does not handle (e.g. its own echoes)
   int64_t duplicates = 0;  ///< repeats of the last scan (same time stamp): acknowledged, not processed
-  std::array<int64_t, kNumRejects> rejects{};
+  int64_t goals_sent = 0;
+  int64_t belief_patches_sent = 0;  ///< lockstep only
+  std::array<int64_t, kNumRejects> rejects{};        ///< own inputs and radio, by reason
   std::array<int64_t, kNumInputs> rejects_by_input{};
   int64_t plan_wall_us_last = 0, plan_wall_us_max = 0, plan_wall_us_sum = 0;
   int64_t rejected_total() const;
 };
 
+/// One robot's daemon: a RobotAgent plus LCM decoding and encoding.
 class RobotNode {
  public:
   /// @throws std::invalid_argument on an invalid config (Validate()).
@@ -85,19 +71,20 @@ class RobotNode {
   const DaemonConfig& config() const { return config_; }
   const ChannelNames& channels() const { return channels_; }
   /// The daemon's clock: time of the last own sensor tick, seconds.
-  double time_s() const { return time_s_; }
-  bool started() const { return counters_.ticks > 0; }
-  const OccupancyGrid& belief() const { return belief_; }
-  const Planner& planner() const { return *planner_; }
+  double time_s() const { return agent_->time_s(); }
+  bool started() const { return agent_->counters().ticks > 0; }
+  const RobotAgent& agent() const { return *agent_; }
+  const OccupancyGrid& belief() const { return agent_->belief(); }
+  const Planner& planner() const { return agent_->planner(); }
   const NodeCounters& counters() const { return counters_; }
   const Eigen::Vector2d& position() const { return position_; }
-  bool has_goal() const { return has_goal_; }
-  const Eigen::Vector2d& goal() const { return goal_; }
-  const std::vector<Eigen::Vector2d>& path() const { return path_; }
+  bool has_goal() const { return agent_->goal().active; }
+  const Eigen::Vector2d& goal() const { return agent_->goal().goal; }
+  const std::vector<Eigen::Vector2d>& path() const { return agent_->goal().path; }
   /// The peer plans held (null if the method shares no plans).
-  const PlanStore* store() const { return store_.get(); }
+  const PlanStore* store() const { return agent_->gossip() ? &agent_->gossip()->store() : nullptr; }
   /// Peers heard within neighbor_timeout_s, in id order.
-  std::vector<int> Neighbors() const;
+  std::vector<int> Neighbors() const { return agent_->Neighbors(); }
   /// The status message as it would be published now (encoded status_t).
   std::vector<uint8_t> EncodeStatus(int8_t state) const;
 
@@ -108,25 +95,15 @@ class RobotNode {
   void HandlePose(const uint8_t* data, size_t size);
   void HandleScan(const uint8_t* data, size_t size);
   void HandleLocalMap(const uint8_t* data, size_t size);
-  void HandleRadio(int transmitter, RadioKind kind, const uint8_t* data, size_t size);
   void Tick(int64_t utime);
   struct JumpVotes {
     int64_t utime = 0;  // candidate new clock after a jump
     int votes = 0;
   };
   Reject CheckOwnTime(int64_t utime, int64_t last, JumpVotes* votes);
-  void CheckPath();
-  void DecideIfNeeded();
-  bool PlanPath(const Eigen::Vector2d& goal);
-  void PublishGoal(bool changed);
-  void PublishPlans();
-  void PublishBeacon();
-  void PublishMap();
+  void PublishGoal();
+  void PublishBelief();
   void PublishStatus(int8_t state);
-  void Heard(int peer);
-  void MarkChanged(const std::vector<int32_t>& cells);
-  void EnsureInflated();
-  PlannerContext Context();
   void Rejected(Input input, Reject reason, const std::string& channel);
   void Log(const std::string& line) const;
 
@@ -135,61 +112,21 @@ class RobotNode {
   ChannelNames channels_;
   std::function<void(const std::string&)> log_;
   NodeCounters counters_;
-
-  // mapping
-  OccupancyGrid belief_;
-  std::vector<uint8_t> inflated_;
-  bool inflated_dirty_ = true;
-  int tiles_x_ = 0, tiles_y_ = 0;
-  std::vector<uint8_t> tile_dirty_;
-  bool send_all_tiles_ = true;
-  int refresh_cursor_ = 0;
-  int64_t patch_sequence_ = 0;
-  std::vector<int32_t> changed_;
+  std::unique_ptr<RobotAgent> agent_;
   ScanInput scan_;
   PatchInput patch_;
 
-  // state of the robot
-  double time_s_ = 0.0;
   int64_t last_utime_ = INT64_MIN;
   int64_t last_pose_utime_ = INT64_MIN;
   bool have_pose_ = false;
   JumpVotes pose_jump_, scan_jump_;
   Eigen::Vector2d position_ = Eigen::Vector2d::Zero();
   double heading_ = 0.0;
-  Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();
-  double last_tick_s_ = 0.0;
-  double iteration_carry_ = 0.0;
 
-  // planning and execution
-  std::unique_ptr<Planner> planner_;
-  Rng rng_;
-  PathPlanner paths_;
-  bool has_goal_ = false;
-  Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
-  std::vector<Eigen::Vector2d> path_;
-  size_t path_next_ = 0;
-  double last_decision_s_ = -1e300;
-  double last_progress_s_ = 0.0;
-  double next_decision_allowed_s_ = -1e300;
-  int64_t goal_sequence_ = 0;
-  bool goal_active_sent_ = false;
+  int64_t goal_sequence_sent_ = 0;   // the agent's goal sequence last published
   double next_goal_repeat_s_ = -1e300;
-  int64_t think_wall_us_ = 0;
-
-  // peers
-  std::unique_ptr<PlanStore> store_;
-  std::shared_ptr<RelayPolicy> relay_;
-  PlanLimits plan_limits_;
-  PeerPlan decoded_plan_;
-  int64_t plan_sequence_ = 0;
-  std::vector<double> last_heard_s_;
-  std::vector<Eigen::Vector2d> peer_position_;
-  std::vector<Eigen::Vector2d> neighbor_positions_;
-  static const std::vector<PeerPlan> kNoPlans;
-
-  // periodic publishing
-  double next_plan_s_ = -1e300, next_beacon_s_ = -1e300, next_map_s_ = -1e300, next_status_s_ = -1e300;
+  double next_status_s_ = -1e300;
+  OccupancyGrid reported_belief_;    // lockstep: the belief as the world has it
   std::vector<uint8_t> wire_;
   std::array<int64_t, kNumRejects> logged_{};
 };

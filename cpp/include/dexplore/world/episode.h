@@ -1,9 +1,9 @@
 #pragma once
 /// @file episode.h
-/// One deterministic multi-robot exploration episode: N kinematic robots step
-/// along their paths in fixed time steps, scan, merge maps with robots they
-/// can talk to, exchange plans through the method's comms layer, and the
-/// episode accumulates the metrics of docs/design.md section 4.
+/// One deterministic multi-robot exploration episode: a world of N kinematic
+/// robots, each driven by its robot agent (agent/robot_agent.h), stepping in
+/// fixed time steps; the episode accumulates the metrics of docs/design.md
+/// section 4.
 
 #include <Eigen/Core>
 #include <functional>
@@ -12,12 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "dexplore/agent/robot_agent.h"
 #include "dexplore/metrics/coverage_tracker.h"
-#include "dexplore/navigation/path_planner.h"
 #include "dexplore/planners/method_params.h"
-#include "dexplore/planners/planner.h"
 #include "dexplore/sensing/lidar.h"
-#include "dexplore/world/comms.h"
+#include "dexplore/world/agent_port.h"
 #include "dexplore/world/radio.h"
 
 namespace dexplore {
@@ -27,15 +26,8 @@ struct EpisodeParams {
   double duration_s = 450.0;         ///< time limit, seconds
   double stop_coverage = 0.99;       ///< coverage saturation: stop once coverage >= this (1 = only when complete)
   double sample_period_s = 1.0;      ///< time-series sampling period, seconds
-  double map_share_period_s = 1.0;   ///< robots in radio range merge maps this often, seconds
   double start_area_m = 5.0;         ///< side of the square start area, metres
-  int iterations_per_s = 100;        ///< planner budget: iterations per simulated second per robot
-  double stuck_timeout_s = 10.0;     ///< no progress for this long: ask for a new decision
   double trajectory_period_s = 0.5;  ///< trajectory recording period, seconds
-  double idle_retry_s = 1.0;         ///< a robot whose planner gave no goal asks again after this, seconds
-  /// Unrestricted communication for maps: every robot's map merges with every
-  /// other's at each share, in radio range or not (set by dmce-global).
-  bool share_maps_globally = false;
   /// Resolution of the robots' belief maps (scan insertion, planning, paths),
   /// metres; independent of the ground truth's. 0 = automatic: half the robot
   /// diameter, at most 0.5 m (0.5 m for the default 1 m robot, 0.25 m for the
@@ -43,6 +35,7 @@ struct EpisodeParams {
   double planning_resolution_m = 0.0;
   RadioParams radio;
   RobotParams robot;
+  AgentParams agent;                 ///< every robot's decision loop and exchange
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const;
 };
@@ -56,38 +49,39 @@ double PlanningResolution(const EpisodeParams& params, double truth_resolution_m
 /// origin, cells rounded up so the whole truth is covered.
 GridGeometry BeliefGeometry(const GridGeometry& truth, double resolution_m);
 
-/// One robot as the episode keeps it.
+/// One robot's body as the world keeps it (its mind is the agent).
 struct RobotState {
   int id = 0;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< metres
   Eigen::Vector2d start = Eigen::Vector2d::Zero();     ///< metres
   double heading_rad = 0.0;
-  bool has_goal = false;
-  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
-  std::vector<Eigen::Vector2d> path;   ///< remaining cell centres to the goal
-  size_t path_next = 0;                ///< index of the next path point
-  double last_decision_s = -1e9;
-  double next_decision_allowed_s = 0.0;  ///< idle robots retry only from then
-  double last_progress_s = 0.0;        ///< last time the remaining path to the goal got shorter than ever before
-  double best_remaining_m = 0.0;       ///< shortest remaining path length to the current goal so far, metres
+  AgentGoal goal;                      ///< the agent's latest goal output (what the body drives)
+  size_t path_next = 0;                ///< index of the next point of goal.path
   double distance_m = 0.0;             ///< travelled so far
   double idle_s = 0.0;                 ///< time spent without a goal (waiting for a decision), seconds
   std::vector<Eigen::Vector2d> trajectory;  ///< sampled every trajectory_period_s
-  std::vector<Eigen::Vector2d> last_plan;   ///< latest Decision::plan (for pictures)
-  int64_t decisions = 0;
+  std::vector<Eigen::Vector2d> last_plan;   ///< latest own plan broadcast (for pictures)
 };
 
-/// Builds the planner of one robot.
-using PlannerFactory = std::function<std::unique_ptr<Planner>(int robot_id)>;
-
+/// The world: ground truth, the robots' bodies (motion, lidar), the radio
+/// that carries their broadcasts, and the metrics; it drives one agent per
+/// robot through an AgentPort, tick by tick:
+///   1. each agent gets what the radio delivered since the last tick, its
+///      pose and its scan, and ticks (robots in id order);
+///   2. the radio carries each broadcast to every robot in range now (or to
+///      all, for the method's global kinds), for delivery at the next tick;
+///   3. bodies drive along their agents' paths for dt; time advances; the
+///      lidar scans for the next tick and coverage is counted.
 class Episode {
  public:
   /// `truth` holds only free/occupied cells; `starts` are the robots' start
-  /// positions (metres, free cells). `comms` may be null (no plan exchange).
+  /// positions (metres, free cells). Robots are in-process agents of
+  /// `method` unless `ports` (one per robot) are given.
   /// @throws std::invalid_argument on invalid params, no robots, more than
-  /// 64 robots, or a start outside the map or not on a free cell.
+  /// 64 robots, an unknown method, or a start outside the map or not on a free cell.
   Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const EpisodeParams& params,
-          const PlannerFactory& make_planner, std::unique_ptr<CommsLayer> comms, uint64_t seed);
+          const std::string& method, const MethodParams& method_params, uint64_t seed,
+          std::vector<std::shared_ptr<AgentPort>> ports = {});
   ~Episode();
 
   /// Advances one time step.
@@ -98,23 +92,32 @@ class Episode {
   bool done() const;
 
   double time_s() const { return time_s_; }
-  int num_robots() const { return static_cast<int>(robots_.size()); }
+  int num_robots() const { return static_cast<int>(bodies_.size()); }
   const EpisodeParams& params() const { return params_; }
+  const std::string& method() const { return method_; }
   /// Ground truth, at its own resolution (coverage and the explorable set live on it).
   const OccupancyGrid& truth() const { return truth_; }
   /// Geometry of every robot's belief map (the planning resolution).
   const GridGeometry& belief_geometry() const { return belief_geometry_; }
-  const OccupancyGrid& belief(int robot) const { return beliefs_.at(robot); }
+  /// The belief every agent starts with (cells beyond the truth's extent are walls).
+  const OccupancyGrid& initial_belief() const { return initial_belief_; }
+  const OccupancyGrid& belief(int robot) const { return Port(robot).belief(); }
   /// Union of all beliefs (the team's map).
   OccupancyGrid TeamMap() const;
-  const RobotState& robot(int id) const { return robots_.at(id); }
+  const RobotState& robot(int id) const { return bodies_.at(static_cast<size_t>(id)); }
   const CoverageTracker& coverage() const { return coverage_; }
-  const Planner& planner(int id) const { return *planners_.at(id); }
-  const CommsLayer* comms() const { return comms_.get(); }
-  /// For installing a relay policy between steps; null if the method shares no plans.
-  CommsLayer* mutable_comms() { return comms_.get(); }
+  /// The in-process agent of robot `id`. @throws std::logic_error if it runs elsewhere.
+  RobotAgent& agent(int id) const;
+  bool is_local(int id) const { return Port(id).local() != nullptr; }
+  const Planner& planner(int id) const { return agent(id).planner(); }
   /// The peer plans robot `robot` holds now (empty if the method shares none).
-  const std::vector<PeerPlan>& PeerPlans(int robot);
+  const std::vector<PeerPlan>& PeerPlans(int robot) const { return agent(robot).PeerPlans(); }
+  /// Installs a relay policy in every in-process agent. @throws std::invalid_argument
+  /// if the method shares no plans.
+  void SetRelayPolicy(std::shared_ptr<RelayPolicy> relay);
+  /// Plan messages the radio carried (copies, one per receiver) and their bytes.
+  int64_t plan_copies() const { return plan_copies_; }
+  int64_t plan_copy_bytes() const { return plan_copy_bytes_; }
 
   /// Sampled time series: times (s), coverage, and knowledge per robot.
   const std::vector<double>& sample_times() const { return sample_times_; }
@@ -126,43 +129,34 @@ class Episode {
   std::map<std::string, double> Metrics() const;
 
  private:
+  AgentPort& Port(int robot) const { return *ports_.at(static_cast<size_t>(robot)); }
   void SenseAll();
-  void ShareMaps();
-  void UpdateNeighbors();
-  void DecideIfNeeded(int id);
+  void Route(int sender, std::vector<RadioMessage>* outbox);
   void Move(int id);
   void Sample();
-  PlannerContext ContextFor(int id);
+  double KnowledgeOf(int robot) const;
 
   OccupancyGrid truth_;
   EpisodeParams params_;
+  std::string method_;
+  bool global_plans_ = false, global_maps_ = false;
   GridGeometry belief_geometry_;
-  bool fine_truth_ = false;       // truth finer than the beliefs: lidar on the truth, scans inserted by range
-  OccupancyGrid lidar_scratch_;   // truth-sized grid the fine lidar writes into (only its observed cells count)
-  std::vector<double> ranges_;
-  std::vector<float> ranges_f_;
-  /// Per belief cell: explorable truth cells whose centre lies in it (knowledge weights).
-  std::vector<uint32_t> knowledge_weights_;
-  double KnowledgeOf(int robot) const;
-  std::vector<OccupancyGrid> beliefs_;
-  std::vector<std::vector<uint8_t>> inflated_;
-  std::vector<bool> inflated_dirty_;
-  std::vector<RobotState> robots_;
-  std::vector<std::unique_ptr<Planner>> planners_;
-  std::vector<Rng> rngs_;
-  std::unique_ptr<CommsLayer> comms_;
+  OccupancyGrid initial_belief_;
   Lidar lidar_;
   CoverageTracker coverage_;
-  PathPlanner paths_;
-  std::vector<std::vector<int>> neighbors_;
-  std::vector<std::vector<Eigen::Vector2d>> neighbor_positions_;
+  std::vector<RobotState> bodies_;
+  std::vector<std::shared_ptr<AgentPort>> ports_;
+  std::vector<TickInput> inputs_;        // per robot: the next tick's input (sensors and inbox)
+  /// Per belief cell: explorable truth cells whose centre lies in it (knowledge weights).
+  std::vector<uint32_t> knowledge_weights_;
+  OccupancyGrid lidar_scratch_;          // truth-sized grid the lidar writes into (only its observed cells count)
+  std::vector<double> ranges_;
   std::vector<int32_t> observed_;
   double time_s_ = 0.0;
   int64_t step_ = 0;
   double next_sample_s_ = 0.0;
-  double next_share_s_ = 0.0;
   double next_trajectory_s_ = 0.0;
-  double iteration_carry_ = 0.0;
+  int64_t plan_copies_ = 0, plan_copy_bytes_ = 0;
   std::vector<double> sample_times_, coverage_series_;
   std::vector<std::vector<double>> knowledge_series_;
   // exact threshold crossings, interpolated between steps
@@ -170,7 +164,6 @@ class Episode {
   double overlap_t95_ = -1.0;  // lifetime overlap of the cells observed by T95
   double prev_coverage_ = 0.0;
   std::vector<double> knowledge_at_t95_;
-  static const std::vector<PeerPlan> kNoPlans;
 };
 
 /// Start positions: `count` distinct free cell centres in the square start

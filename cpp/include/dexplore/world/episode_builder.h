@@ -1,6 +1,6 @@
 #pragma once
 /// @file episode_builder.h
-/// An Episode for a method by name: its planners and its comms layer.
+/// An Episode for a method by name (in-process agents).
 
 #include <memory>
 #include <string>

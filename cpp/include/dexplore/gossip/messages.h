@@ -16,6 +16,13 @@
 
 namespace dexplore {
 
+/// What travels over the robots' radio.
+enum class RadioKind { kPlan = 0, kMap = 1, kBeacon = 2 };
+constexpr int kNumRadioKinds = 3;
+
+/// "PLAN", "MAP", "BEACON".
+const char* RadioKindName(RadioKind kind);
+
 /// Why an input message was dropped; the values are status_t's REJECT_ indices.
 enum class Reject : int8_t {
   kNone = -1,

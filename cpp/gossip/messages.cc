@@ -1,4 +1,4 @@
-#include "dexplore/daemon/messages.h"
+#include "dexplore/gossip/messages.h"
 
 #include <cmath>
 #include <dexplore_msgs/map_patch_t.hpp>
@@ -14,6 +14,15 @@ static_assert(kNumRejects == dexplore_msgs::status_t::REJECT_COUNT, "Reject must
 static_assert(static_cast<int>(Reject::kBadGeometry) == dexplore_msgs::status_t::REJECT_BAD_GEOMETRY, "");
 static_assert(static_cast<int>(Reject::kStale) == dexplore_msgs::status_t::REJECT_STALE, "");
 static_assert(static_cast<int>(Reject::kOversized) == dexplore_msgs::status_t::REJECT_OVERSIZED, "");
+
+const char* RadioKindName(RadioKind kind) {
+  switch (kind) {
+    case RadioKind::kPlan: return "PLAN";
+    case RadioKind::kMap: return "MAP";
+    case RadioKind::kBeacon: return "BEACON";
+  }
+  return "?";
+}
 
 namespace {
 

@@ -1,0 +1,420 @@
+#include "dexplore/agent/robot_agent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "dexplore/common/method_traits.h"
+#include "dexplore/sensing/scan_insertion.h"
+
+namespace dexplore {
+
+namespace {
+constexpr double kNever = -1e300;
+/// How far ahead along the path the follower looks for the robot, points.
+constexpr size_t kFollowWindow = 32;
+
+void Require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+std::string Num(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+bool Positive(double v) { return v > 0.0 && std::isfinite(v); }
+
+/// Length of the rest of a path from `position` through path[next..], metres.
+double RemainingLength(const Eigen::Vector2d& position, const std::vector<Eigen::Vector2d>& path, size_t next) {
+  double length = 0.0;
+  Eigen::Vector2d at = position;
+  for (size_t i = next; i < path.size(); ++i) {
+    length += (path[i] - at).norm();
+    at = path[i];
+  }
+  return length;
+}
+}  // namespace
+
+void AgentParams::Validate() const {
+  Require(iterations_per_s >= 0, "agent.iterations_per_s must be >= 0, got " + std::to_string(iterations_per_s));
+  Require(iterations_per_decision >= 0,
+          "agent.iterations_per_decision must be >= 0, got " + std::to_string(iterations_per_decision));
+  Require(Positive(stuck_timeout_s), "agent.stuck_timeout_s must be positive (seconds), got " + Num(stuck_timeout_s));
+  Require(idle_retry_s >= 0.0 && std::isfinite(idle_retry_s),
+          "agent.idle_retry_s must be >= 0 (seconds), got " + Num(idle_retry_s));
+  Require(goal_tolerance_m >= 0.0 && std::isfinite(goal_tolerance_m),
+          "agent.goal_tolerance_m must be >= 0 (metres), got " + Num(goal_tolerance_m));
+  Require(Positive(map_share_period_s),
+          "agent.map_share_period_s must be positive (seconds), got " + Num(map_share_period_s));
+  Require(Positive(beacon_period_s), "agent.beacon_period_s must be positive (seconds), got " + Num(beacon_period_s));
+  Require(Positive(neighbor_timeout_s),
+          "agent.neighbor_timeout_s must be positive (seconds), got " + Num(neighbor_timeout_s));
+  Require(tile_cells >= 4 && tile_cells <= 200,
+          "agent.tile_cells must be in [4, 200] (a 200 x 200 tile is 10 kB, well under the 64 kB LCM limit), got " +
+              std::to_string(tile_cells));
+  Require(refresh_tiles >= 0, "agent.refresh_tiles must be >= 0, got " + std::to_string(refresh_tiles));
+  Require(max_path_points >= 1 && max_path_points <= 8000,
+          "agent.max_path_points must be in [1, 8000] (8 bytes each in goal_t), got " + std::to_string(max_path_points));
+}
+
+RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, const MethodParams& method_params,
+                       const RobotParams& robot, const AgentParams& params, const GridGeometry& map,
+                       std::unique_ptr<Planner> planner, uint64_t seed, const OccupancyGrid* initial_belief)
+    : robot_id_(robot_id),
+      num_robots_(num_robots),
+      method_(method),
+      robot_(robot),
+      params_((params.Validate(), params)),
+      map_(map),
+      planner_(std::move(planner)),
+      rng_(Rng::Derive(seed, static_cast<uint64_t>(robot_id))),
+      belief_(initial_belief != nullptr ? *initial_belief : OccupancyGrid(map)) {
+  Require(num_robots >= 1, "the team needs at least one robot, got " + std::to_string(num_robots));
+  Require(robot_id >= 0 && robot_id < num_robots,
+          "robot id " + std::to_string(robot_id) + " is outside the team [0, " + std::to_string(num_robots) + ")");
+  Require(planner_ != nullptr, "RobotAgent: no planner");
+  Require(belief_.geometry() == map_, "RobotAgent: the initial belief has another geometry than the map");
+  const MethodTraits traits = TraitsOf(method);
+  global_plans_ = traits.global_plans;
+  future_tolerance_s_ = method_params.gossip.future_tolerance_s;
+  if (traits.shares_plans) {
+    const GossipParams& g = method_params.gossip;
+    endpoint_ = std::make_unique<GossipEndpoint>(
+        robot_id, num_robots, g, traits.latest_per_source ? StoreMode::kLatestPerSource : StoreMode::kBufferPerSource,
+        MakeRelayPolicy(!g.relay_policy.empty() ? g.relay_policy : traits.multihop ? "flood-latest" : "one-hop",
+                        g.hop_limit, g.bytes_per_s),
+        &map_);
+  }
+  const int t = params_.tile_cells;
+  tiles_x_ = (map_.width + t - 1) / t;
+  tiles_y_ = (map_.height + t - 1) / t;
+  tile_dirty_.assign(static_cast<size_t>(tiles_x_ * tiles_y_), 0);
+  last_heard_s_.assign(static_cast<size_t>(num_robots), kNever);
+  peer_position_.assign(static_cast<size_t>(num_robots), Eigen::Vector2d::Zero());
+}
+
+RobotAgent::~RobotAgent() = default;
+
+// -- inputs ---------------------------------------------------------------------------------
+
+Reject RobotAgent::Rejected(RadioKind kind, Reject reason) {
+  ++counters_.rejects[static_cast<size_t>(reason)];
+  ++counters_.rejects_by_kind[static_cast<size_t>(kind)];
+  return reason;
+}
+
+Reject RobotAgent::ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* data, size_t size) {
+  ++counters_.radio_received;
+  if (transmitter < 0 || transmitter >= num_robots_ || transmitter == robot_id_) return Rejected(kind, Reject::kBadId);
+  const double now = time_s_;
+  switch (kind) {
+    case RadioKind::kPlan: {
+      if (!endpoint_) return Reject::kNone;  // this method ignores plans
+      const PlanReject verdict = endpoint_->Receive(transmitter, data, size, now);
+      if (verdict != PlanReject::kNone) return Rejected(kind, FromPlanReject(verdict));
+      break;
+    }
+    case RadioKind::kMap: {
+      Reject r = DecodePatch(data, size, map_, params_.tile_cells * params_.tile_cells * 4, &patch_);
+      if (r == Reject::kNone && patch_.robot_id != transmitter) r = Reject::kBadId;
+      if (r == Reject::kNone && static_cast<double>(patch_.utime) * 1e-6 > now + future_tolerance_s_)
+        r = Reject::kFromFuture;
+      if (r != Reject::kNone) return Rejected(kind, r);
+      changed_.clear();
+      counters_.cells_from_peers += MergePatch(patch_, &belief_, &changed_);
+      ++counters_.patches_merged;
+      MarkChanged(changed_);
+      break;
+    }
+    case RadioKind::kBeacon: {
+      PoseInput pose;
+      Reject r = DecodePose(data, size, map_, &pose);
+      if (r == Reject::kNone && pose.robot_id != transmitter) r = Reject::kBadId;
+      if (r == Reject::kNone && static_cast<double>(pose.utime) * 1e-6 > now + future_tolerance_s_)
+        r = Reject::kFromFuture;
+      if (r != Reject::kNone) return Rejected(kind, r);
+      peer_position_[static_cast<size_t>(transmitter)] = pose.position;
+      break;
+    }
+  }
+  Heard(transmitter);
+  return Reject::kNone;
+}
+
+void RobotAgent::InsertScan(const RangeScan& scan) {
+  changed_.clear();
+  dexplore::InsertScan(scan, &belief_, &changed_);
+  MarkChanged(changed_);
+}
+
+void RobotAgent::MergeLocalMap(const PatchInput& patch) {
+  changed_.clear();
+  MergePatch(patch, &belief_, &changed_);
+  MarkChanged(changed_);
+}
+
+void RobotAgent::Heard(int peer) {
+  double& last = last_heard_s_[static_cast<size_t>(peer)];
+  if (!(time_s_ - last <= params_.neighbor_timeout_s)) send_all_tiles_ = true;  // a new encounter: send the whole map
+  last = time_s_;
+}
+
+std::vector<int> RobotAgent::Neighbors() const {
+  std::vector<int> out;
+  for (int j = 0; j < num_robots_; ++j)
+    if (j != robot_id_ && time_s_ - last_heard_s_[static_cast<size_t>(j)] <= params_.neighbor_timeout_s)
+      out.push_back(j);
+  return out;
+}
+
+void RobotAgent::MarkChanged(const std::vector<int32_t>& cells) {
+  if (cells.empty()) return;
+  inflated_dirty_ = true;
+  const int w = map_.width, t = params_.tile_cells;
+  for (int32_t c : cells) tile_dirty_[static_cast<size_t>((c / w / t) * tiles_x_ + (c % w) / t)] = 1;
+}
+
+void RobotAgent::EnsureInflated() {
+  if (!inflated_dirty_) return;
+  inflated_ = InflateObstacles(belief_, robot_.inflation_radius_m());
+  inflated_dirty_ = false;
+}
+
+const std::vector<PeerPlan>& RobotAgent::PeerPlans() {
+  static const std::vector<PeerPlan> kNone;
+  return endpoint_ ? endpoint_->Plans(time_s_) : kNone;
+}
+
+PlannerContext RobotAgent::Context() {
+  PlannerContext ctx;
+  ctx.robot_id = robot_id_;
+  ctx.num_robots = num_robots_;
+  ctx.time_s = time_s_;
+  ctx.position = position_;
+  ctx.heading_rad = heading_;
+  ctx.belief = &belief_;
+  ctx.robot = &robot_;
+  neighbor_positions_.clear();
+  for (int j : Neighbors()) neighbor_positions_.push_back(peer_position_[static_cast<size_t>(j)]);
+  ctx.neighbor_positions = &neighbor_positions_;
+  ctx.peer_plans = &PeerPlans();
+  ctx.rng = &rng_;
+  return ctx;
+}
+
+// -- the loop -------------------------------------------------------------------------------
+
+void RobotAgent::Tick(int64_t utime, const Eigen::Vector2d& position, double heading_rad) {
+  if (counters_.ticks > 0 && utime < utime_)
+    throw std::invalid_argument("RobotAgent::Tick: the clock went backwards (" + std::to_string(utime) + " us after " +
+                                std::to_string(utime_) + " us)");
+  const double dt = counters_.ticks == 0 ? 0.0 : static_cast<double>(utime - utime_) * 1e-6;
+  utime_ = utime;
+  time_s_ = static_cast<double>(utime) * 1e-6;
+  position_ = position;
+  heading_ = heading_rad;
+  if (counters_.ticks == 0) last_progress_s_ = time_s_;
+  ++counters_.ticks;
+  const bool had_goal = has_goal_;
+  path_changed_ = false;
+  if (has_goal_) FollowPath();
+  // Cap the grant so a long gap in sensor time (a stalled robot) cannot stall the loop.
+  iteration_carry_ += params_.iterations_per_s * std::min(dt, 1.0);
+  const int iterations = static_cast<int>(std::floor(iteration_carry_ + 1e-9));
+  iteration_carry_ -= iterations;
+  if (iterations > 0) {
+    planner_->Think(Context(), iterations);
+    counters_.iterations += iterations;
+  }
+  DecideIfNeeded();
+  // A new goal output whenever the path changed or the robot stops.
+  if (path_changed_ || had_goal != has_goal_) SetGoal(has_goal_);
+  if (endpoint_ && time_s_ + 1e-9 >= next_plan_s_) {
+    next_plan_s_ = time_s_ + endpoint_->params().publish_period_s;
+    PublishPlans();
+  }
+  if (time_s_ + 1e-9 >= next_beacon_s_) {
+    next_beacon_s_ = time_s_ + params_.beacon_period_s;
+    PublishBeacon();
+  }
+  if (time_s_ + 1e-9 >= next_map_s_) {
+    next_map_s_ = time_s_ + params_.map_share_period_s;
+    PublishMap();
+  }
+}
+
+void RobotAgent::FollowPath() {
+  const size_t n = path_.size();
+  const double tol = params_.goal_tolerance_m;
+  if (n == 0 || (position_ - goal_.goal).norm() <= tol || (position_ - path_.back()).norm() <= tol) {
+    has_goal_ = false;  // reached: decide now
+    path_.clear();
+    return;
+  }
+  // Where the robot is along its path: the nearest of the next few points,
+  // or the one after it once the robot has passed it.
+  size_t best = path_next_;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (size_t k = path_next_; k < std::min(n, path_next_ + kFollowWindow); ++k) {
+    const double d = (path_[k] - position_).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  if (best + 1 < n && (position_ - path_[best]).dot(path_[best + 1] - path_[best]) > 0.0) ++best;
+  path_next_ = best;
+  // Blocked: a step into a cell seen occupied since planning, or a diagonal
+  // step past one (no corner cutting). Replan to the same goal once, else give it up.
+  const GridGeometry& g = belief_.geometry();
+  const auto occupied = [&](int x, int y) { return g.InBounds(x, y) && belief_.IsOccupied(g.Index(x, y)); };
+  Eigen::Vector2i prev = g.WorldToCell(position_);
+  for (size_t k = path_next_; k < n; ++k) {
+    const Eigen::Vector2i c = g.WorldToCell(path_[k]);
+    const int dx = c.x() - prev.x(), dy = c.y() - prev.y();
+    const bool blocked = occupied(c.x(), c.y()) || (dx != 0 && dy != 0 && (occupied(prev.x() + dx, prev.y()) ||
+                                                                            occupied(prev.x(), prev.y() + dy)));
+    prev = c;
+    if (!blocked) continue;
+    ++counters_.replans;
+    if (!PlanPath(goal_.goal)) {
+      planner_->OnGoalUnreachable(goal_.goal);
+      has_goal_ = false;
+      path_.clear();
+      next_decision_allowed_s_ = time_s_ + params_.idle_retry_s;
+    }
+    return;
+  }
+  // Progress means getting closer to the goal than ever before: a robot that
+  // keeps moving on ever longer detours is stuck just the same.
+  const double remaining = RemainingLength(position_, path_, path_next_);
+  if (remaining < best_remaining_m_ - 1e-6) {
+    best_remaining_m_ = remaining;
+    last_progress_s_ = time_s_;
+  }
+}
+
+bool RobotAgent::PlanPath(const Eigen::Vector2d& goal) {
+  EnsureInflated();
+  PathOptions options;
+  options.unknown_passable = true;
+  std::vector<Eigen::Vector2d> path;
+  if (!paths_.Plan(belief_, inflated_, position_, goal, options, &path)) return false;
+  // The controller gets float coordinates (goal_t) and at most max_path_points:
+  // the agent follows exactly what it hands out.
+  if (path.size() > static_cast<size_t>(params_.max_path_points)) path.resize(static_cast<size_t>(params_.max_path_points));
+  for (Eigen::Vector2d& p : path) p = p.cast<float>().cast<double>();
+  path_ = std::move(path);
+  path_next_ = 0;
+  path_changed_ = true;
+  return true;
+}
+
+void RobotAgent::DecideIfNeeded() {
+  const double period = planner_->replan_period_s();
+  const bool due = !has_goal_ || (period > 0.0 && time_s_ - last_decision_s_ >= period - 1e-9) ||
+                   time_s_ - last_progress_s_ >= params_.stuck_timeout_s || planner_->GoalExhausted(Context());
+  if (!due || time_s_ < next_decision_allowed_s_) return;
+  EnsureInflated();
+  PlannerContext ctx = Context();
+  ctx.inflated = &inflated_;
+  if (params_.iterations_per_decision > 0) {
+    planner_->Think(ctx, params_.iterations_per_decision);
+    counters_.iterations += params_.iterations_per_decision;
+  }
+  const Decision decision = planner_->Decide(ctx);
+  ++counters_.decisions;
+  last_decision_s_ = time_s_;
+  last_progress_s_ = time_s_;
+  if (!decision.plan.empty()) last_plan_ = decision.plan;
+  if (decision.has_goal && PlanPath(decision.goal)) {
+    has_goal_ = true;
+    goal_.goal = decision.goal;
+    best_remaining_m_ = RemainingLength(position_, path_, 0);
+    return;
+  }
+  if (decision.has_goal) planner_->OnGoalUnreachable(decision.goal);
+  has_goal_ = false;
+  path_.clear();
+  next_decision_allowed_s_ = time_s_ + params_.idle_retry_s;
+}
+
+void RobotAgent::SetGoal(bool active) {
+  ++goal_.sequence;
+  goal_.active = active;
+  if (active) {
+    goal_.path = path_;
+  } else {
+    goal_.path.clear();
+  }
+}
+
+// -- broadcasting ---------------------------------------------------------------------------
+
+std::vector<RadioMessage> RobotAgent::TakeOutbox() {
+  std::vector<RadioMessage> out;
+  out.swap(outbox_);
+  return out;
+}
+
+void RobotAgent::PublishPlans() {
+  recipients_.clear();
+  if (global_plans_) {
+    for (int j = 0; j < num_robots_; ++j)
+      if (j != robot_id_) recipients_.push_back(j);
+  } else {
+    recipients_ = Neighbors();
+  }
+  plan_bytes_.clear();
+  endpoint_->Publish(time_s_, planner_->CurrentPlan(), recipients_, &plan_bytes_);
+  for (std::vector<uint8_t>& bytes : plan_bytes_) outbox_.push_back({RadioKind::kPlan, std::move(bytes)});
+}
+
+void RobotAgent::PublishBeacon() {
+  outbox_.push_back({RadioKind::kBeacon, EncodePose(utime_, robot_id_, position_, heading_)});
+  ++counters_.beacons_sent;
+}
+
+void RobotAgent::PublishMap() {
+  const int t = params_.tile_cells, w = map_.width, h = map_.height;
+  const int num_tiles = tiles_x_ * tiles_y_;
+  std::vector<uint8_t> send(tile_dirty_);
+  const auto known = [&](int tile) {
+    const int x0 = (tile % tiles_x_) * t, y0 = (tile / tiles_x_) * t;
+    for (int y = y0; y < std::min(y0 + t, h); ++y)
+      for (int x = x0; x < std::min(x0 + t, w); ++x)
+        if (belief_.IsKnown(map_.Index(x, y))) return true;
+    return false;
+  };
+  if (send_all_tiles_) {
+    for (int i = 0; i < num_tiles; ++i)
+      if (!send[static_cast<size_t>(i)] && known(i)) send[static_cast<size_t>(i)] = 1;
+    send_all_tiles_ = false;
+  } else {
+    int added = 0;
+    for (int tries = 0; tries < num_tiles && added < params_.refresh_tiles; ++tries) {
+      const int i = refresh_cursor_;
+      refresh_cursor_ = (refresh_cursor_ + 1) % num_tiles;
+      if (!send[static_cast<size_t>(i)] && known(i)) {
+        send[static_cast<size_t>(i)] = 1;
+        ++added;
+      }
+    }
+  }
+  for (int i = 0; i < num_tiles; ++i) {
+    if (!send[static_cast<size_t>(i)]) continue;
+    const int x0 = (i % tiles_x_) * t, y0 = (i / tiles_x_) * t;
+    RadioMessage m;
+    m.kind = RadioKind::kMap;
+    EncodePatch(belief_, x0, y0, std::min(t, w - x0), std::min(t, h - y0), robot_id_, ++patch_sequence_, utime_,
+                &m.bytes);
+    outbox_.push_back(std::move(m));
+    ++counters_.patches_sent;
+  }
+  std::fill(tile_dirty_.begin(), tile_dirty_.end(), 0);
+}
+
+}  // namespace dexplore

@@ -1,0 +1,207 @@
+#pragma once
+/// @file robot_agent.h
+/// One robot: its belief map, its planner and decision loop, its path
+/// follower and its gossip endpoint. The simulator (world/episode.h) drives
+/// N agents in one process; dexplored (daemon/robot_node.h) wraps one agent
+/// in LCM decoding and encoding. Both feed the same typed inputs and read
+/// the same typed outputs, so the robot studied in simulation is the robot
+/// that runs onboard (docs/design.md, "The robot agent").
+///
+/// Inputs: radio messages from peers (ReceiveRadio), a range scan or map
+/// patch (InsertScan / MergeLocalMap), then a tick with the pose (Tick).
+/// Outputs: the radio messages to broadcast (outbox), the goal and its path
+/// (goal), and counters. Time is the robot's sensor clock in microseconds.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dexplore/common/rng.h"
+#include "dexplore/gossip/gossip_endpoint.h"
+#include "dexplore/gossip/messages.h"
+#include "dexplore/navigation/path_planner.h"
+#include "dexplore/planners/method_params.h"
+#include "dexplore/planners/planner.h"
+
+namespace dexplore {
+
+/// The decision loop and the exchange, identical in every harness.
+struct AgentParams {
+  /// Planner budget: Think() iterations per second of the robot's clock,
+  /// granted at every tick (counted in iterations, never in wall time).
+  int iterations_per_s = 100;
+  /// Extra Think() iterations right before every Decide() (0 = none).
+  int iterations_per_decision = 0;
+  double stuck_timeout_s = 10.0;  ///< no progress (remaining path shorter than ever) for this long: decide again, s
+  double idle_retry_s = 1.0;      ///< after no goal / an unreachable goal, ask again after this, seconds
+  double goal_tolerance_m = 0.25; ///< the goal counts as reached this close to it or to its path's end, metres
+  double map_share_period_s = 1.0;  ///< changed map tiles are broadcast this often, seconds
+  double beacon_period_s = 0.5;     ///< own pose broadcast (peers learn who is in range), seconds
+  double neighbor_timeout_s = 2.0;  ///< a peer not heard for this long is out of range, seconds
+  int tile_cells = 32;              ///< map tiles are tile_cells x tile_cells cells
+  int refresh_tiles = 2;            ///< known tiles re-sent per share besides the changed ones (loss repair)
+  int max_path_points = 2000;       ///< longest path handed to the controller (goal_t), points
+  /// @throws std::invalid_argument naming the first invalid field and the fix.
+  void Validate() const;
+};
+
+/// A message for the radio: broadcast to whoever is in range.
+struct RadioMessage {
+  RadioKind kind = RadioKind::kPlan;
+  std::vector<uint8_t> bytes;
+};
+
+/// What the robot should drive: a new sequence number whenever the goal or
+/// its path changes (or the robot stops). Path points are rounded to float,
+/// as goal_t carries them, so every controller follows the same points.
+struct AgentGoal {
+  int64_t sequence = 0;
+  bool active = false;                      ///< false: stand still (no goal)
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> path;        ///< cell centres from the robot's cell to the goal
+};
+
+/// Everything the agent counts.
+struct AgentCounters {
+  int64_t ticks = 0;
+  int64_t decisions = 0;
+  int64_t iterations = 0;
+  int64_t replans = 0;            ///< paths replanned because the old one was blocked
+  int64_t patches_sent = 0;
+  int64_t patches_merged = 0;
+  int64_t cells_from_peers = 0;
+  int64_t beacons_sent = 0;
+  int64_t radio_received = 0;     ///< radio messages handed to ReceiveRadio
+  std::array<int64_t, kNumRejects> rejects{};  ///< radio rejects by reason
+  std::array<int64_t, kNumRadioKinds> rejects_by_kind{};
+};
+
+class RobotAgent {
+ public:
+  /// `map`: the team's shared grid (every belief has this geometry);
+  /// `initial_belief`, if non-null, is the starting belief (e.g. walls
+  /// beyond the world's extent). @throws std::invalid_argument on invalid
+  /// parameters, ids, or a null planner.
+  RobotAgent(int robot_id, int num_robots, const std::string& method, const MethodParams& method_params,
+             const RobotParams& robot, const AgentParams& params, const GridGeometry& map,
+             std::unique_ptr<Planner> planner, uint64_t seed, const OccupancyGrid* initial_belief = nullptr);
+  ~RobotAgent();
+  RobotAgent(const RobotAgent&) = delete;
+  RobotAgent& operator=(const RobotAgent&) = delete;
+
+  // -- inputs -----------------------------------------------------------------------------
+  /// A peer's broadcast as this robot received it. Validates (never throws
+  /// on bad bytes), stores or merges, and marks the peer heard. Returns the
+  /// reason it was dropped, or kNone.
+  Reject ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* data, size_t size);
+  /// Inserts a range scan into the belief.
+  void InsertScan(const RangeScan& scan);
+  /// Merges a patch of a ready-made map (the "map" input of dexplored).
+  void MergeLocalMap(const PatchInput& patch);
+  /// One tick of the loop at sensor time `utime` (microseconds) with the
+  /// robot at `position` (metres) heading `heading_rad`: follow the path
+  /// (reached? blocked: replan), think, decide if due, and queue the
+  /// broadcasts that are due. `utime` must not decrease.
+  void Tick(int64_t utime, const Eigen::Vector2d& position, double heading_rad);
+
+  // -- outputs ----------------------------------------------------------------------------
+  /// Broadcasts queued since the last TakeOutbox(), in sending order.
+  std::vector<RadioMessage> TakeOutbox();
+  const AgentGoal& goal() const { return goal_; }
+  /// Index into goal().path of the point the robot is heading for (0 right after a new goal).
+  size_t path_next() const { return goal_.active ? path_next_ : 0; }
+  const AgentCounters& counters() const { return counters_; }
+  const GossipCounters* gossip_counters() const { return endpoint_ ? &endpoint_->counters() : nullptr; }
+
+  // -- state ------------------------------------------------------------------------------
+  int robot_id() const { return robot_id_; }
+  const std::string& method() const { return method_; }
+  const AgentParams& params() const { return params_; }
+  double time_s() const { return time_s_; }
+  const OccupancyGrid& belief() const { return belief_; }
+  const Planner& planner() const { return *planner_; }
+  const Eigen::Vector2d& position() const { return position_; }
+  double heading_rad() const { return heading_; }
+  /// The planner's latest non-empty Decision::plan (for pictures).
+  const std::vector<Eigen::Vector2d>& last_plan() const { return last_plan_; }
+  /// Peer plans held now (empty if the method shares none).
+  const std::vector<PeerPlan>& PeerPlans();
+  GossipEndpoint* gossip() { return endpoint_.get(); }
+  const GossipEndpoint* gossip() const { return endpoint_.get(); }
+  /// Peers heard within neighbor_timeout_s, in id order.
+  std::vector<int> Neighbors() const;
+
+ private:
+  void FollowPath();
+  void DecideIfNeeded();
+  bool PlanPath(const Eigen::Vector2d& goal);
+  void SetGoal(bool active);
+  void PublishPlans();
+  void PublishBeacon();
+  void PublishMap();
+  void Heard(int peer);
+  void MarkChanged(const std::vector<int32_t>& cells);
+  void EnsureInflated();
+  PlannerContext Context();
+  Reject Rejected(RadioKind kind, Reject reason);
+
+  int robot_id_, num_robots_;
+  std::string method_;
+  bool global_plans_ = false;
+  RobotParams robot_;
+  AgentParams params_;
+  GridGeometry map_;
+  std::unique_ptr<Planner> planner_;
+  Rng rng_;
+  PathPlanner paths_;
+  std::unique_ptr<GossipEndpoint> endpoint_;
+  double future_tolerance_s_ = 1e-3;
+
+  // mapping
+  OccupancyGrid belief_;
+  std::vector<uint8_t> inflated_;
+  bool inflated_dirty_ = true;
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<uint8_t> tile_dirty_;
+  bool send_all_tiles_ = true;
+  int refresh_cursor_ = 0;
+  int64_t patch_sequence_ = 0;
+  std::vector<int32_t> changed_;
+  PatchInput patch_;
+
+  // the clock and the robot
+  int64_t utime_ = 0;
+  double time_s_ = 0.0;
+  double iteration_carry_ = 0.0;
+  Eigen::Vector2d position_ = Eigen::Vector2d::Zero();
+  double heading_ = 0.0;
+
+  // decisions and the path
+  AgentGoal goal_;
+  bool has_goal_ = false;
+  std::vector<Eigen::Vector2d> path_;
+  size_t path_next_ = 0;
+  bool path_changed_ = false;  // this tick
+  double last_decision_s_ = -1e300;
+  double last_progress_s_ = 0.0;
+  double best_remaining_m_ = 0.0;
+  double next_decision_allowed_s_ = -1e300;
+  std::vector<Eigen::Vector2d> last_plan_;
+
+  // peers
+  std::vector<double> last_heard_s_;
+  std::vector<Eigen::Vector2d> peer_position_;
+  std::vector<Eigen::Vector2d> neighbor_positions_;
+  std::vector<int> recipients_;
+
+  // broadcasting
+  double next_plan_s_ = -1e300, next_beacon_s_ = -1e300, next_map_s_ = -1e300;
+  std::vector<RadioMessage> outbox_;
+  std::vector<std::vector<uint8_t>> plan_bytes_;
+  AgentCounters counters_;
+};
+
+}  // namespace dexplore

@@ -1,0 +1,75 @@
+#pragma once
+/// @file gossip_endpoint.h
+/// One robot's end of the plan gossip: its plan store, its relay policy and
+/// the codec. It decides what the robot broadcasts at a publish (its own plan
+/// and the relays its policy chooses, as encoded plan_t bytes) and validates
+/// and stores what it receives. The robot agent owns one; PlanGossip wires N
+/// of them to a fixed neighbour graph for relay-policy studies.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "dexplore/gossip/gossip_params.h"
+#include "dexplore/gossip/plan_codec.h"
+#include "dexplore/gossip/plan_store.h"
+#include "dexplore/gossip/relay_policy.h"
+
+namespace dexplore {
+
+/// What one endpoint sent and received since it was made.
+struct GossipCounters {
+  int64_t own_sent = 0;          ///< own plans broadcast
+  int64_t relayed_sent = 0;      ///< stored plans forwarded
+  int64_t received = 0;          ///< plan messages handed to Receive()
+  int64_t accepted_new = 0;      ///< stored as the newest plan of their source
+  int64_t accepted_relayed = 0;  ///< ... of which arrived through a relay (hop_count >= 1)
+  RejectCounts rejects;          ///< dropped messages by reason (stale included)
+};
+
+class GossipEndpoint {
+ public:
+  /// `relay` null means one-hop. `map`, if given, is the world's extent:
+  /// received waypoints outside it are rejected.
+  /// @throws std::invalid_argument on invalid params or ids.
+  GossipEndpoint(int robot_id, int num_robots, const GossipParams& params, StoreMode store,
+                 std::shared_ptr<RelayPolicy> relay, const GridGeometry* map);
+
+  /// One publish at `time_s`: the own plan (if `own_plan` is non-empty; cut
+  /// to gossip.max_waypoints, a new sequence number) and the relays the
+  /// policy chooses from the store as it is now, for `recipients` (nothing
+  /// is sent if there are none). Appends one encoded plan_t per message.
+  /// @throws std::runtime_error if the relay policy returns an invalid index.
+  void Publish(double time_s, const std::vector<Eigen::Vector2d>& own_plan, const std::vector<int>& recipients,
+               std::vector<std::vector<uint8_t>>* out);
+
+  /// Decodes, validates and stores bytes `transmitter` sent, received at
+  /// `time_s`. Returns kNone for a valid plan (new or already known). Never
+  /// throws on bad bytes (a wrong type fingerprint is kMalformed).
+  PlanReject Receive(int transmitter, const uint8_t* data, size_t size, double time_s);
+
+  /// The plans held at `time_s` under the store rule.
+  const std::vector<PeerPlan>& Plans(double time_s) { return store_.Plans(time_s); }
+  PlanStore& store() { return store_; }
+  const PlanStore& store() const { return store_; }
+  void SetRelayPolicy(std::shared_ptr<RelayPolicy> relay);
+  /// Enables the out-of-map check of received waypoints.
+  void SetMapGeometry(const GridGeometry& map);
+  const RelayPolicy& relay_policy() const { return *relay_; }
+  const GossipCounters& counters() const { return counters_; }
+  const GossipParams& params() const { return params_; }
+
+ private:
+  int robot_id_;
+  GossipParams params_;
+  PlanStore store_;
+  std::shared_ptr<RelayPolicy> relay_;
+  PlanLimits limits_;
+  int64_t sequence_ = 0;
+  GossipCounters counters_;
+  RelayContext ctx_;  // scratch
+  PeerPlan decoded_;  // scratch
+};
+
+}  // namespace dexplore

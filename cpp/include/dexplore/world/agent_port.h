@@ -1,0 +1,81 @@
+#pragma once
+/// @file agent_port.h
+/// How the world reaches one robot agent. The in-process simulator uses
+/// LocalAgentPort (a RobotAgent in this process); `dexplore swarm --lockstep`
+/// implements the port in Python over LCM, so the same world drives
+/// dexplored processes tick by tick.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dexplore/agent/robot_agent.h"
+
+namespace dexplore {
+
+/// A peer's broadcast as the radio delivered it to this robot.
+struct Delivery {
+  int transmitter = -1;
+  RadioKind kind = RadioKind::kPlan;
+  std::vector<uint8_t> bytes;
+};
+
+/// Everything a robot gets in one tick: what the radio delivered since the
+/// last tick (in delivery order), then its pose and its lidar scan.
+struct TickInput {
+  int64_t utime = 0;                                       ///< microseconds
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();      ///< metres
+  double heading_rad = 0.0;
+  Eigen::Vector2d scan_origin = Eigen::Vector2d::Zero();   ///< lidar origin, metres
+  double angle_increment = 0.0;                            ///< beam i at i x angle_increment, radians
+  double range_max = 0.0;                                  ///< metres
+  std::vector<float> ranges;                               ///< empty: no scan (outside the map)
+  std::vector<Delivery> inbox;
+};
+
+/// What a robot produced in one tick.
+struct TickOutput {
+  std::vector<RadioMessage> outbox;
+  AgentGoal goal;
+};
+
+/// Totals a robot reports for the episode's metrics.
+struct AgentReport {
+  int64_t decisions = 0;
+  int64_t plans_accepted = 0;          ///< peer plans stored as new
+  int64_t plans_accepted_relayed = 0;  ///< ... of which arrived through a relay
+  int64_t plans_rejected = 0;          ///< plan messages dropped (stale included)
+  std::map<std::string, double> diagnostics;  ///< the planner's
+};
+
+class AgentPort {
+ public:
+  virtual ~AgentPort() = default;
+  virtual TickOutput Tick(const TickInput& input) = 0;
+  /// The robot's belief after its last tick.
+  virtual const OccupancyGrid& belief() const = 0;
+  virtual AgentReport Report() const = 0;
+  /// The agent itself if it runs in this process, else null.
+  virtual RobotAgent* local() { return nullptr; }
+};
+
+/// An agent in this process.
+class LocalAgentPort final : public AgentPort {
+ public:
+  explicit LocalAgentPort(std::unique_ptr<RobotAgent> agent);
+  TickOutput Tick(const TickInput& input) override;
+  const OccupancyGrid& belief() const override { return agent_->belief(); }
+  AgentReport Report() const override;
+  RobotAgent* local() override { return agent_.get(); }
+
+ private:
+  std::unique_ptr<RobotAgent> agent_;
+};
+
+/// The report of an agent (shared by LocalAgentPort and dexplored's status).
+AgentReport ReportOf(const RobotAgent& agent);
+
+}  // namespace dexplore

@@ -1,0 +1,249 @@
+"""``dexplore swarm --lockstep``: the C++ world of ``dexplore run`` driving N
+dexplored processes over real LCM, tick by tick, with no loss.
+
+The Episode is the same C++ world as in ``dexplore run`` (truth, motion,
+lidar, radio, metrics); only its agents run elsewhere: each robot's
+:class:`LcmAgentPort` hands a tick's inputs to its daemon as LCM messages (the
+radio deliveries on ``DX<i>_RX<j>_<KIND>``, then ``DX<i>_POSE`` and
+``DX<i>_SCAN``) and waits until the daemon's status acknowledges the tick and
+everything the tick produced has arrived: its broadcasts (``DX<i>_TX_*``), its
+goal (``DX<i>_GOAL``) and its changed belief tiles (``DX<i>_BELIEF``, which
+the world measures knowledge on). A message that does not arrive is an error,
+never a silently different episode. Same config and seed, the same
+metrics.json as ``dexplore run`` (every field but wall-clock ones): that is the
+proof that the robot studied in simulation is the robot that runs onboard.
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Callable, Dict, List, Optional
+
+import numpy as np
+
+from .. import _core
+from ..episode import EpisodeResult, build_episode, collect
+from ..errors import DexploreError
+from ..io import write_atomic
+from ..msgs import goal_t, pose_t, scan_t, status_t
+from .binaries import daemon_env, find_dexplored
+from .launcher import SwarmConfig, _format, _Processes, daemon_settings
+
+KIND_NAMES = {_core.RadioKind.PLAN: "PLAN", _core.RadioKind.MAP: "MAP", _core.RadioKind.BEACON: "BEACON"}
+KINDS = {name: kind for kind, name in KIND_NAMES.items()}
+#: The order an agent emits its broadcasts in one tick (plans, beacon, map tiles).
+EMIT_ORDER = {"PLAN": 0, "BEACON": 1, "MAP": 2}
+
+
+class _Robot:
+    """What the world has heard from one daemon."""
+
+    def __init__(self, geometry):
+        self.status: Optional[status_t] = None
+        self.tx: List[tuple] = []  # (kind name, bytes) since the last tick
+        self.tx_total = 0
+        self.belief_patches = 0
+        self.goal: Optional[goal_t] = None
+        self.belief = _core.OccupancyGrid(np.zeros((geometry.height, geometry.width), np.uint8),
+                                          geometry.resolution, geometry.origin)
+        self.delivered = 0  # radio messages handed to the daemon so far
+
+
+class LcmHub:
+    """The world process's LCM handle and what it received, per robot."""
+
+    def __init__(self, lc, n: int, geometry, prefix: str = "DX"):
+        self.lc, self.prefix = lc, prefix
+        self.robots = [_Robot(geometry) for _ in range(n)]
+        lc.subscribe(f"{prefix}[0-9]+_TX_.*", self._on_tx)
+        lc.subscribe(f"{prefix}[0-9]+_GOAL", self._on_goal)
+        lc.subscribe(f"{prefix}[0-9]+_STATUS", self._on_status)
+        lc.subscribe(f"{prefix}[0-9]+_BELIEF", self._on_belief)
+
+    def _robot(self, channel: str, suffix_start: str) -> Optional[int]:
+        body = channel[len(self.prefix):]
+        rid = body.split("_", 1)[0]
+        if not rid.isdigit() or int(rid) >= len(self.robots):
+            return None
+        return int(rid)
+
+    def _on_tx(self, channel: str, data: bytes) -> None:
+        i = self._robot(channel, "_TX_")
+        kind = channel.rsplit("_TX_", 1)[-1]
+        if i is not None and kind in KINDS:
+            self.robots[i].tx.append((kind, data))
+            self.robots[i].tx_total += 1
+
+    def _on_goal(self, channel: str, data: bytes) -> None:
+        i = self._robot(channel, "_GOAL")
+        if i is not None:
+            self.robots[i].goal = goal_t.decode(data)
+
+    def _on_status(self, channel: str, data: bytes) -> None:
+        i = self._robot(channel, "_STATUS")
+        if i is not None:
+            self.robots[i].status = status_t.decode(data)
+
+    def _on_belief(self, channel: str, data: bytes) -> None:
+        i = self._robot(channel, "_BELIEF")
+        if i is not None:
+            _core.merge_map_patch(self.robots[i].belief, data)
+            self.robots[i].belief_patches += 1
+
+    def wait_for(self, condition: Callable[[], bool], timeout_s: float, what: Callable[[], str],
+                 alive: Callable[[], None]) -> None:
+        deadline = time.monotonic() + timeout_s
+        while not condition():
+            if time.monotonic() > deadline:
+                raise DexploreError(f"lockstep: {what()} within {timeout_s:g} s (a message was lost or a daemon "
+                                    "hangs; see the daemons' logs)")
+            self.lc.handle_timeout(20)
+            alive()
+
+
+class LcmAgentPort(_core.AgentPort):
+    """One dexplored process as an agent of the C++ Episode (see the module docstring)."""
+
+    def __init__(self, hub: LcmHub, robot_id: int, timeout_s: float, alive: Callable[[], None]):
+        super().__init__()
+        self.hub, self.id, self.timeout_s, self.alive = hub, robot_id, timeout_s, alive
+        self.robot = hub.robots[robot_id]
+        self.ticks = 0
+
+    def tick(self, inp) -> "_core.TickOutput":
+        hub, r, me, p = self.hub, self.robot, self.id, self.hub.prefix
+        r.tx = []
+        for d in inp.inbox:
+            hub.lc.publish(f"{p}{me}_RX{d.transmitter}_{KIND_NAMES[d.kind]}", d.data)
+        r.delivered += len(inp.inbox)
+        pose = pose_t()
+        pose.utime, pose.robot_id = inp.utime, me
+        pose.x, pose.y = float(inp.position[0]), float(inp.position[1])
+        pose.yaw = inp.heading_rad
+        hub.lc.publish(f"{p}{me}_POSE", pose.encode())
+        scan = scan_t()
+        scan.utime, scan.robot_id = inp.utime, me
+        scan.x, scan.y = float(inp.scan_origin[0]), float(inp.scan_origin[1])
+        scan.yaw, scan.angle_min, scan.angle_increment = 0.0, 0.0, inp.angle_increment
+        scan.range_min, scan.range_max = 0.0, inp.range_max
+        scan.ranges = list(inp.ranges)
+        scan.num_ranges = len(scan.ranges)
+        hub.lc.publish(f"{p}{me}_SCAN", scan.encode())
+        self.ticks += 1
+
+        def complete() -> bool:
+            s = r.status
+            if s is None or s.ticks < self.ticks:
+                return False
+            sent = s.plans_sent + s.plans_relayed + s.patches_sent + s.beacons_sent
+            goal_ok = s.goal_sequence == 0 or (r.goal is not None and r.goal.sequence == s.goal_sequence)
+            return r.tx_total >= sent and r.belief_patches >= s.belief_patches_sent and goal_ok
+
+        hub.wait_for(complete, self.timeout_s,
+                     lambda: f"robot {me} did not complete tick {self.ticks} (t = {inp.utime * 1e-6:.1f} s)",
+                     self.alive)
+        s = r.status
+        if s.ticks != self.ticks or s.radio_received != r.delivered:
+            raise DexploreError(f"lockstep: robot {me} saw {s.ticks} ticks and {s.radio_received} radio messages, "
+                                f"the world sent {self.ticks} and {r.delivered} (a message was lost)")
+        out = _core.TickOutput()
+        for kind, data in sorted(r.tx, key=lambda m: EMIT_ORDER[m[0]]):  # stable: the daemon's order per kind
+            out.add_message(KINDS[kind], data)
+        goal = _core.AgentGoal()
+        if r.goal is not None:
+            goal.sequence = int(r.goal.sequence)
+            goal.active = r.goal.state == goal_t.STATE_ACTIVE
+            goal.goal = np.array([r.goal.x, r.goal.y]) if goal.active else np.zeros(2)
+            goal.path = [np.array([x, y], dtype=float) for x, y in zip(r.goal.path_x, r.goal.path_y)]
+        out.goal = goal
+        return out
+
+    def belief(self):
+        return self.robot.belief
+
+    def report(self) -> "_core.AgentReport":
+        s = self.robot.status
+        rep = _core.AgentReport()
+        if s is not None:
+            rep.decisions = int(s.decisions)
+            rep.plans_accepted = int(s.plans_accepted)
+            rep.plans_accepted_relayed = int(s.plans_accepted_relayed)
+            rep.plans_rejected = int(s.plans_rejected)
+            rep.diagnostics = dict(zip(s.diagnostic_names, s.diagnostic_values))
+        return rep
+
+
+def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None]] = None) -> EpisodeResult:
+    """Run cfg in lockstep; write and return the result like ``dexplore run``."""
+    import lcm
+
+    cfg.validate()
+    if cfg.loss > 0 or cfg.delay_s > 0 or cfg.kills or cfg.pace > 0:
+        raise DexploreError("--lockstep runs the exact episode of `dexplore run`: it takes no --loss, --delay, "
+                            "--kill or --pace (drop them, or run without --lockstep)")
+    wall0 = time.perf_counter()
+    probe, world = build_episode(cfg.episode)  # validates the config; the starts and geometry of the run
+    params = probe.params
+    _, method_params = cfg.episode.lower(world.kind, world.defaults)
+    geometry = probe.belief_geometry
+    if np.any(probe.initial_belief.cells()):
+        raise DexploreError("--lockstep needs a map whose extent is a whole number of planning cells (the daemons "
+                            "start with an empty belief); set episode.planning_resolution_m to the map's resolution")
+    n = cfg.episode.robots
+    del probe
+
+    daemon = find_dexplored(cfg.daemon)
+    env = daemon_env()
+    keys = subprocess.run([str(daemon), "--list-keys"], capture_output=True, text=True, env=env, check=False)
+    if keys.returncode != 0:
+        raise DexploreError(f"{daemon} --list-keys failed: {keys.stderr.strip()}")
+    known_keys = keys.stdout.split()
+    out = Path(cfg.out_dir)
+    (out / "daemons").mkdir(parents=True, exist_ok=True)
+    try:
+        lc = lcm.LCM(cfg.lcm_url)
+    except RuntimeError as err:
+        raise DexploreError(f"cannot open LCM at {cfg.lcm_url} ({err}); run with --private-net or add a multicast "
+                            "route (ip route add 224.0.0.0/4 dev lo)") from None
+    hub = LcmHub(lc, n, geometry)
+    procs = _Processes()
+    try:
+        for i in range(n):
+            settings = daemon_settings(cfg, i, world.truth, params, method_params, known_keys)
+            settings["lockstep"] = True
+            conf = out / "daemons" / f"robot{i}.toml"
+            write_atomic(conf, "".join(f"{k} = {_format(v)}\n" for k, v in settings.items()))
+            argv = [str(daemon), "--config", str(conf)] + [a for item in cfg.daemon_sets for a in ("--set", item)]
+            procs.daemons.append(subprocess.Popen(argv, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                                  stderr=procs.open(out / "daemons" / f"robot{i}.log")))
+
+        def alive() -> None:
+            for i, p in enumerate(procs.daemons):
+                if p.poll() is not None:
+                    raise DexploreError(f"lockstep: daemon {i} exited with {p.returncode} (see "
+                                        f"{out / 'daemons' / f'robot{i}.log'})")
+
+        hub.wait_for(lambda: all(r.status is not None for r in hub.robots), 30.0,
+                     lambda: "the daemons did not announce themselves", alive)
+        for r in hub.robots:
+            r.status = None  # from now on a status acknowledges a tick
+        ports = [LcmAgentPort(hub, i, cfg.ack_timeout_s, alive) for i in range(n)]
+        episode, world = build_episode(cfg.episode, world, ports=ports)
+        core_s = 0.0
+        while not episode.done:
+            t0 = time.perf_counter()
+            episode.run_until(episode.time_s + 5.0)
+            core_s += time.perf_counter() - t0
+            if progress is not None:
+                progress(episode.time_s, episode.coverage_series[-1])
+        result = collect(cfg.episode, world, episode, time.perf_counter() - wall0, core_s)
+        codes = procs.stop_daemons()
+    finally:
+        procs.close()
+    result.metrics["swarm"] = {"lockstep": True, "lcm_url": cfg.lcm_url, "exit_codes": codes}
+    if any(code not in (0, None) for code in codes):
+        print(f"dexplore swarm: daemon exit codes {codes}", file=sys.stderr)
+    result.save(out, picture=cfg.picture)
+    return result

@@ -1,0 +1,122 @@
+#include "dexplore/agent/robot_agent.h"
+
+#include <gtest/gtest.h>
+
+#include "dexplore/planners/planner_factory.h"
+
+namespace dexplore {
+namespace {
+
+GridGeometry Geometry(int w = 40, int h = 20) {
+  GridGeometry g;
+  g.width = w;
+  g.height = h;
+  g.resolution = 0.5;
+  return g;
+}
+
+std::unique_ptr<RobotAgent> Agent(const std::string& method, int id = 0, int n = 3,
+                                  const MethodParams& params = MethodParams{}, AgentParams agent = AgentParams{}) {
+  RobotParams robot;
+  return std::make_unique<RobotAgent>(id, n, method, params, robot, agent, Geometry(),
+                                      MakePlanner(method, params, robot, id), 7);
+}
+
+TEST(RobotAgent, GossipFollowsTheMethod) {
+  EXPECT_EQ(Agent("mcts")->gossip(), nullptr);
+  EXPECT_EQ(Agent("frontier")->gossip(), nullptr);
+  struct Want {
+    const char* method;
+    StoreMode mode;
+    const char* relay;
+  };
+  for (const Want& w : {Want{"dmce", StoreMode::kBufferPerSource, "one-hop"},
+                        Want{"dmce-global", StoreMode::kBufferPerSource, "one-hop"},
+                        Want{"dmce+ppi", StoreMode::kLatestPerSource, "one-hop"},
+                        Want{"dmce+mh", StoreMode::kLatestPerSource, "flood-latest"},
+                        Want{"dmce+ppi+mh", StoreMode::kLatestPerSource, "flood-latest"}}) {
+    auto agent = Agent(w.method);
+    ASSERT_NE(agent->gossip(), nullptr) << w.method;
+    EXPECT_EQ(agent->gossip()->store().mode(), w.mode) << w.method;
+    EXPECT_EQ(agent->gossip()->relay_policy().name(), w.relay) << w.method;
+  }
+  MethodParams params;
+  params.gossip.relay_policy = "hop-limited";
+  EXPECT_EQ(Agent("dmce+mh", 0, 3, params)->gossip()->relay_policy().name(), "hop-limited");
+  params.gossip.relay_policy = "gossip-everything";
+  EXPECT_THROW(Agent("dmce+mh", 0, 3, params), std::invalid_argument);
+  params.gossip.relay_policy = "";
+  params.gossip.publish_period_s = 0.0;
+  EXPECT_THROW(Agent("dmce", 0, 3, params), std::invalid_argument);
+  EXPECT_THROW(Agent("no-such-method"), std::invalid_argument);
+}
+
+TEST(RobotAgent, RejectsBadParameters) {
+  AgentParams bad;
+  bad.stuck_timeout_s = 0.0;
+  EXPECT_THROW(Agent("frontier", 0, 3, MethodParams{}, bad), std::invalid_argument);
+  EXPECT_THROW(Agent("frontier", 3, 3), std::invalid_argument);  // id outside the team
+}
+
+/// Two agents wired directly: beacons make them neighbours, map tiles make
+/// their maps equal, and the goal output changes sequence with the path.
+TEST(RobotAgent, BeaconsMapsAndGoals) {
+  auto a = Agent("dmce+ppi", 0, 2), b = Agent("dmce+ppi", 1, 2);
+  // a knows a free corridor; b knows nothing.
+  std::vector<float> ranges(90, 6.0f);
+  RangeScan scan;
+  scan.origin = {2.25, 5.25};
+  scan.angle_increment = 2.0 * M_PI / 90;
+  scan.range_max = 8.0;
+  scan.ranges = ranges.data();
+  scan.num_ranges = ranges.size();
+  a->InsertScan(scan);
+  const auto exchange = [&](int64_t utime) {
+    a->Tick(utime, {2.25, 5.25}, 0.0);
+    b->Tick(utime, {3.25, 5.25}, 0.0);
+    for (const RadioMessage& m : a->TakeOutbox())
+      EXPECT_EQ(b->ReceiveRadio(0, m.kind, m.bytes.data(), m.bytes.size()), Reject::kNone);
+    for (const RadioMessage& m : b->TakeOutbox())
+      EXPECT_EQ(a->ReceiveRadio(1, m.kind, m.bytes.data(), m.bytes.size()), Reject::kNone);
+  };
+  exchange(0);
+  EXPECT_EQ(b->Neighbors(), std::vector<int>{0});
+  EXPECT_EQ(a->Neighbors(), std::vector<int>{1});
+  for (int64_t t = 1; t <= 12; ++t) exchange(t * 100000);
+  for (int i = 0; i < Geometry().size(); ++i)
+    ASSERT_EQ(a->belief().at(i), b->belief().at(i)) << "cell " << i;
+  EXPECT_GT(b->counters().patches_merged, 0);
+  EXPECT_GT(a->counters().decisions, 0);
+  // A forged beacon from an id outside the team is rejected and counted.
+  const std::vector<uint8_t> beacon = EncodePose(0, 5, {1.0, 1.0}, 0.0);
+  EXPECT_EQ(a->ReceiveRadio(5, RadioKind::kBeacon, beacon.data(), beacon.size()), Reject::kBadId);
+  EXPECT_EQ(a->counters().rejects[static_cast<size_t>(Reject::kBadId)], 1);
+  EXPECT_THROW(a->Tick(0, {2.25, 5.25}, 0.0), std::invalid_argument);  // the clock never goes back
+}
+
+TEST(RobotAgent, GoalOutputChangesWithThePath) {
+  auto a = Agent("frontier", 0, 1);
+  std::vector<float> ranges(90, 8.0f);  // no returns: free up to the range
+  RangeScan scan;
+  scan.origin = {2.25, 5.25};
+  scan.angle_increment = 2.0 * M_PI / 90;
+  scan.range_max = 8.0;
+  scan.ranges = ranges.data();
+  scan.num_ranges = ranges.size();
+  a->InsertScan(scan);
+  EXPECT_EQ(a->goal().sequence, 0);
+  a->Tick(0, {2.25, 5.25}, 0.0);
+  ASSERT_TRUE(a->goal().active);
+  EXPECT_EQ(a->goal().sequence, 1);
+  ASSERT_GE(a->goal().path.size(), 2u);
+  for (const Eigen::Vector2d& p : a->goal().path)  // float-exact, as goal_t carries them
+    EXPECT_EQ(p, p.cast<float>().cast<double>());
+  a->Tick(100000, {2.25, 5.25}, 0.0);  // nothing changed: the same goal output
+  EXPECT_EQ(a->goal().sequence, 1);
+  // The robot at the end of its path: reached, so it decides again and the output changes.
+  a->Tick(200000, a->goal().path.back(), 0.0);
+  EXPECT_GT(a->goal().sequence, 1);
+}
+
+}  // namespace
+}  // namespace dexplore
