@@ -1,0 +1,44 @@
+"""The robot studied in simulation is the robot that runs onboard: `dexplore
+swarm --lockstep` (one dexplored process per robot, real LCM in a private
+network namespace) writes the same metrics.json as `dexplore run`."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from test_swarm import swarm
+
+pytestmark = pytest.mark.multicast
+
+#: Fields that measure the machine, not the episode.
+WALL_CLOCK = {"wall_s", "python_share", "swarm"}
+
+
+def run(out, *args):
+    proc = subprocess.run([sys.executable, "-m", "dexplore.cli", "run", "--out", str(out), "--no-picture", *args],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    return json.loads((out / "metrics.json").read_text())
+
+
+@pytest.mark.parametrize("method", ["dmce+ppi+mh", "frontier"])
+def test_lockstep_swarm_equals_run(tmp_path, method):
+    args = ["--env", "forest", "--robots", "3", "--method", method, "--seed", "1", "--duration", "120"]
+    expected = run(tmp_path / "run", *args)
+    proc, got = swarm(tmp_path / "swarm", "--lockstep", "--no-picture", "--no-log", *args, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert got["swarm"]["lockstep"] is True
+    differ = {k: (expected.get(k), got.get(k)) for k in set(expected) | set(got)
+              if k not in WALL_CLOCK and expected.get(k) != got.get(k)}
+    assert not differ, f"lockstep swarm and run differ: {differ}"
+    # Not a trivially equal pair: the robots explored and (for DMCE) exchanged plans.
+    assert got["coverage_final"] > 0.4 and got["decisions"] > 10
+    if method.startswith("dmce"):
+        assert got["plan_messages"] > 0 and got["plans_relayed"] > 0
+
+
+def test_lockstep_refuses_the_realistic_options(tmp_path):
+    proc, got = swarm(tmp_path / "s", "--lockstep", "--loss", "0.1", "--robots", "2", "--duration", "5")
+    assert proc.returncode != 0 and got is None
+    assert "--lockstep" in proc.stderr and "--loss" in proc.stderr
