@@ -78,6 +78,29 @@ void BindWorld(py::module_& m) {
 
   BindAgentPorts(m);
 
+  py::class_<CoverageTracker>(m, "CoverageTracker",
+                              "exact team coverage and lifetime overlap on the truth's explorable cells")
+      .def(py::init([](const py::array_t<uint8_t, py::array::c_style | py::array::forcecast>& explorable,
+                       int num_robots) {
+             return CoverageTracker(std::vector<uint8_t>(explorable.data(), explorable.data() + explorable.size()),
+                                    num_robots);
+           }), py::arg("explorable"), py::arg("num_robots"), "explorable: (height, width) mask, row 0 = lowest y")
+      .def("mark", [](CoverageTracker& t, const py::array_t<int32_t, py::array::c_style | py::array::forcecast>& cells,
+                      int robot) {
+             if (robot < 0 || robot >= CoverageTracker::kMaxRobots) throw std::out_of_range("robot id out of range");
+             const auto n = static_cast<int64_t>(t.explorable().size());
+             for (py::ssize_t k = 0; k < cells.size(); ++k) {
+               const int32_t c = cells.data()[k];
+               if (c < 0 || c >= n) throw std::out_of_range("cell index outside the map");
+               t.Mark(c, robot);
+             }
+           }, py::arg("cells"), py::arg("robot"), "count cells (flat indices) robot's own sensor observed")
+      .def_property_readonly("coverage", &CoverageTracker::coverage, "covered fraction of the explorable cells")
+      .def_property_readonly("overlap", &CoverageTracker::overlap,
+                             "fraction of covered cells observed by two or more robots")
+      .def_property_readonly("covered_count", &CoverageTracker::covered_count, "cells covered")
+      .def_property_readonly("explorable_count", &CoverageTracker::explorable_count, "explorable cells");
+
   py::class_<Episode>(m, "Episode", "one deterministic multi-robot exploration episode")
       .def("step", &Episode::Step, "advance one time step")
       .def("run_until", &Episode::RunUntil, py::arg("t_s"), py::call_guard<py::gil_scoped_release>(),

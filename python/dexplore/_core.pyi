@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PlanGossip', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'merge_map_patch', 'method_names', 'method_shares_plans', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
+__all__: list[str] = ['AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PlanGossip', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'merge_map_patch', 'method_names', 'method_shares_plans', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
 class Cell:
     """
     Ternary cell state; merge is max()
@@ -793,6 +793,38 @@ class AgentPort:
     """
     def __init__(self) -> None:
         ...
+class CoverageTracker:
+    """
+    exact team coverage and lifetime overlap on the truth's explorable cells
+    """
+    def __init__(self, explorable: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], num_robots: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        explorable: (height, width) mask, row 0 = lowest y
+        """
+    def mark(self, cells: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], robot: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        count cells (flat indices) robot's own sensor observed
+        """
+    @property
+    def coverage(self) -> float:
+        """
+        covered fraction of the explorable cells
+        """
+    @property
+    def covered_count(self) -> int:
+        """
+        cells covered
+        """
+    @property
+    def explorable_count(self) -> int:
+        """
+        explorable cells
+        """
+    @property
+    def overlap(self) -> float:
+        """
+        fraction of covered cells observed by two or more robots
+        """
 class Episode:
     """
     one deterministic multi-robot exploration episode

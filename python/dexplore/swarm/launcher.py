@@ -377,6 +377,7 @@ def _collect(cfg: SwarmConfig, world_info, world: RadioWorld, wall_s: float, log
         starts=np.asarray([r.start for r in world.robots], dtype=float),
         plans=[np.asarray(r.last_plan, dtype=float).reshape(-1, 2) for r in world.robots],
         team_map=world.beliefs.max(axis=0),
+        belief_resolution_m=world.belief_resolution,
         explorable=np.asarray(world.explorable.reshape(world.height, world.width), dtype=np.uint8),
     )
 

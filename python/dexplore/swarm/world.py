@@ -93,12 +93,18 @@ class RadioWorld:
         self.robots = [RobotBody(i, np.array(s, dtype=float), np.array(s, dtype=float)) for i, s in enumerate(starts)]
         for r in self.robots:
             r.trajectory.append(tuple(r.position))
-        self.seen = np.zeros((n, truth.width * truth.height), dtype=bool)
-        self.covered = np.zeros(truth.width * truth.height, dtype=bool)
-        self.covered_count = 0
+        self.tracker = _core.CoverageTracker(explorable, n)  # the same counting as `dexplore run`
         self._footprints = [_core.OccupancyGrid(np.zeros((g.height, g.width), np.uint8), g.resolution, g.origin)
                             for _ in range(n)]
-        self.beliefs = np.zeros((n, g.height, g.width), dtype=np.uint8)
+        # The daemons map at the planning resolution: knowledge counts the explorable truth
+        # cells whose centre lies in a known cell of the map a robot broadcasts (as `dexplore run`).
+        bg = _core.belief_geometry(params, g)
+        self.belief_width, self.belief_height, self.belief_resolution = bg.width, bg.height, bg.resolution
+        self.beliefs = np.zeros((n, bg.height, bg.width), dtype=np.uint8)
+        ys, xs = np.divmod(np.flatnonzero(self.explorable), g.width)
+        bx = np.floor((self.origin[0] + (xs + 0.5) * g.resolution - bg.origin[0]) / bg.resolution).astype(int)
+        by = np.floor((self.origin[1] + (ys + 0.5) * g.resolution - bg.origin[1]) / bg.resolution).astype(int)
+        self._explorable_in_belief = by * bg.width + bx
         self.neighbors = np.zeros((n, n), dtype=bool)
         self.radio = RadioStats()
         self.time_s = 0.0
@@ -127,16 +133,14 @@ class RadioWorld:
     # -- metrics ---------------------------------------------------------------
     @property
     def coverage(self) -> float:
-        return self.covered_count / self.explorable_count if self.explorable_count else 0.0
+        return self.tracker.coverage
 
     def overlap(self) -> float:
-        counts = self.seen[:, self.explorable].sum(axis=0)
-        covered = int((counts >= 1).sum())
-        return float((counts >= 2).sum()) / covered if covered else 0.0
+        return self.tracker.overlap
 
     def knowledge(self) -> List[float]:
-        flat = self.beliefs.reshape(len(self.robots), -1)
-        return [float(((row != 0) & self.explorable).sum()) / self.explorable_count for row in flat]
+        flat = self.beliefs.reshape(len(self.robots), -1)[:, self._explorable_in_belief]
+        return [float((row != 0).sum()) / self.explorable_count for row in flat]
 
     def _sample(self) -> None:
         self.times.append(self.time_s)
@@ -150,13 +154,7 @@ class RadioWorld:
             if not r.alive:
                 continue
             _, observed = self.lidar.scan_observed(self.truth, r.position, self._footprints[r.id])
-            if len(observed):
-                self.seen[r.id, observed] = True
-                new = observed[self.explorable[observed] & ~self.covered[observed]]
-                if len(new):
-                    new = np.unique(new)
-                    self.covered[new] = True
-                    self.covered_count += len(new)
+            self.tracker.mark(observed, r.id)
 
     def publish_sensors(self, only: Optional[List[int]] = None) -> None:
         """Pose and scan of every live robot (or of `only`, as a repeat) at the current sim time.
@@ -236,34 +234,13 @@ class RadioWorld:
         return self.time_s + 1e-9 >= self.params.duration_s or self.coverage >= self.params.stop_coverage
 
     def _move(self, r: RobotBody, budget: float) -> None:
-        while budget > 1e-12 and r.path:
-            tx, ty = r.path[0]
-            ix = int(math.floor((tx - self.origin[0]) / self.resolution))
-            iy = int(math.floor((ty - self.origin[1]) / self.resolution))
-            if not (0 <= ix < self.width and 0 <= iy < self.height):
-                r.path.clear()
-                return
-            if self._truth_cells[iy, ix] == 2:
-                return  # blocked by an obstacle the daemon has not seen yet: it will replan
-            delta = np.array([tx, ty]) - r.position
-            dist = float(np.hypot(delta[0], delta[1]))
-            if dist > 1e-9:
-                r.heading = math.atan2(delta[1], delta[0])
-            if dist <= budget:
-                r.position = np.array([tx, ty])
-                budget -= dist
-                r.distance_m += dist
-                r.path.pop(0)
-            else:
-                r.position = r.position + delta * (budget / dist)
-                r.distance_m += budget
-                budget = 0.0
-
-    @property
-    def _truth_cells(self) -> np.ndarray:
-        if not hasattr(self, "_truth_cache"):
-            self._truth_cache = self.truth.cells()
-        return self._truth_cache
+        """The simulator's motion (C++ FollowPath): along the goal's path, stopping before truth obstacles."""
+        if not r.path:
+            return
+        position, heading, reached, moved = _core.follow_path(self.truth, r.path, 0, r.position, r.heading, budget)
+        r.position, r.heading = np.asarray(position, dtype=float), float(heading)
+        r.distance_m += moved
+        del r.path[:reached]
 
     # -- what the daemons send ---------------------------------------------------------
     def _parse_tx(self, channel: str) -> Tuple[int, str]:
@@ -320,7 +297,7 @@ class RadioWorld:
             self.radio.malformed += 1
             return
         w, h, x0, y0 = m.width, m.height, m.ix0, m.iy0
-        if w < 1 or h < 1 or x0 < 0 or y0 < 0 or x0 + w > self.width or y0 + h > self.height:
+        if w < 1 or h < 1 or x0 < 0 or y0 < 0 or x0 + w > self.belief_width or y0 + h > self.belief_height:
             self.radio.malformed += 1
             return
         raw = np.frombuffer(m.data, dtype=np.uint8)
