@@ -132,6 +132,43 @@ def _format(value: Any) -> str:
     return str(value)
 
 
+def open_lcm(url: str):
+    """An lcm.LCM on url, or a DexploreError that says how to get a multicast route."""
+    import lcm
+
+    try:
+        return lcm.LCM(url)
+    except RuntimeError as err:
+        raise DexploreError(
+            f"cannot open LCM at {url} ({err}); multicast needs a route: run with --private-net "
+            "(a private network namespace) or add one (ip route add 224.0.0.0/4 dev lo)") from None
+
+
+class DaemonLauncher:
+    """Starts one dexplored per robot with its config file and log under out_dir/daemons."""
+
+    def __init__(self, cfg: "SwarmConfig"):
+        self.cfg = cfg
+        self.daemon = find_dexplored(cfg.daemon)
+        self.env = daemon_env()
+        keys = subprocess.run([str(self.daemon), "--list-keys"], capture_output=True, text=True, env=self.env,
+                              check=False)
+        if keys.returncode != 0:
+            raise DexploreError(f"{self.daemon} --list-keys failed: {keys.stderr.strip()}")
+        self.known_keys: List[str] = keys.stdout.split()
+        self.out = Path(cfg.out_dir)
+        (self.out / "daemons").mkdir(parents=True, exist_ok=True)
+
+    def start(self, procs: "_Processes", robot: int, settings: Dict[str, Any]) -> None:
+        conf = self.out / "daemons" / f"robot{robot}.toml"
+        write_atomic(conf, "".join(f"{k} = {_format(v)}\n" for k, v in settings.items()))
+        argv = [str(self.daemon), "--config", str(conf)]
+        for item in self.cfg.daemon_sets:
+            argv += ["--set", item]
+        procs.daemons.append(subprocess.Popen(argv, env=self.env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                              stderr=procs.open(self.out / "daemons" / f"robot{robot}.log")))
+
+
 class _Processes:
     """The daemons and the logger, stopped in reverse order whatever happens."""
 
@@ -200,8 +237,6 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
 
     ``on_step(world)`` runs once per step after every daemon acknowledged the
     step's sensor tick, before motion (e.g. to inject messages with world.lc)."""
-    import lcm
-
     cfg.validate()
     wall0 = time.perf_counter()
     episode, world_info = build_episode(cfg.episode)
@@ -212,21 +247,9 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
     starts = np.asarray([episode.start(i) for i in range(n)], dtype=float)
     explorable = episode.explorable()
 
-    daemon = find_dexplored(cfg.daemon)
-    env = daemon_env()
-    keys = subprocess.run([str(daemon), "--list-keys"], capture_output=True, text=True, env=env, check=False)
-    if keys.returncode != 0:
-        raise DexploreError(f"{daemon} --list-keys failed: {keys.stderr.strip()}")
-    known_keys = keys.stdout.split()
-
-    out = Path(cfg.out_dir)
-    (out / "daemons").mkdir(parents=True, exist_ok=True)
-    try:
-        lc = lcm.LCM(cfg.lcm_url)
-    except RuntimeError as err:
-        raise DexploreError(
-            f"cannot open LCM at {cfg.lcm_url} ({err}); multicast needs a route: run with --private-net "
-            "(a private network namespace) or add one (ip route add 224.0.0.0/4 dev lo)") from None
+    daemons = DaemonLauncher(cfg)
+    out = daemons.out
+    lc = open_lcm(cfg.lcm_url)
     procs = _Processes()
     log_path = out / "swarm.lcmlog" if cfg.log else None
     try:
@@ -240,15 +263,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
         world = RadioWorld(lc, truth, starts, params, explorable, loss=cfg.loss, delay_s=cfg.delay_s,
                            seed=cfg.episode.seed)
         for i in range(n):
-            settings = daemon_settings(cfg, i, truth, params, method_params, known_keys)
-            conf = out / "daemons" / f"robot{i}.toml"
-            write_atomic(conf, "".join(f"{k} = {_format(v)}\n" for k, v in settings.items()))
-            argv = [str(daemon), "--config", str(conf)]
-            for item in cfg.daemon_sets:
-                argv += ["--set", item]
-            procs.daemons.append(subprocess.Popen(argv, env=env, stdin=subprocess.DEVNULL,
-                                                  stdout=subprocess.DEVNULL,
-                                                  stderr=procs.open(out / "daemons" / f"robot{i}.log")))
+            daemons.start(procs, i, daemon_settings(cfg, i, truth, params, method_params, daemons.known_keys))
         def poll() -> None:
             for i, p in enumerate(procs.daemons):
                 if world.robots[i].alive and p.poll() is not None:

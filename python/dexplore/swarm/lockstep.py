@@ -15,7 +15,6 @@ proof that the robot studied in simulation is the robot that runs onboard.
 """
 from __future__ import annotations
 
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -26,10 +25,8 @@ import numpy as np
 from .. import _core
 from ..episode import EpisodeResult, build_episode, collect
 from ..errors import DexploreError
-from ..io import write_atomic
 from ..msgs import goal_t, pose_t, scan_t, status_t
-from .binaries import daemon_env, find_dexplored
-from .launcher import SwarmConfig, _format, _Processes, daemon_settings
+from .launcher import DaemonLauncher, SwarmConfig, _Processes, daemon_settings, open_lcm
 
 KIND_NAMES = {_core.RadioKind.PLAN: "PLAN", _core.RadioKind.MAP: "MAP", _core.RadioKind.BEACON: "BEACON"}
 KINDS = {name: kind for kind, name in KIND_NAMES.items()}
@@ -177,8 +174,6 @@ class LcmAgentPort(_core.AgentPort):
 
 def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None]] = None) -> EpisodeResult:
     """Run cfg in lockstep; write and return the result like ``dexplore run``."""
-    import lcm
-
     cfg.validate()
     if cfg.loss > 0 or cfg.delay_s > 0 or cfg.kills or cfg.pace > 0:
         raise DexploreError("--lockstep runs the exact episode of `dexplore run`: it takes no --loss, --delay, "
@@ -194,30 +189,16 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
     n = cfg.episode.robots
     del probe
 
-    daemon = find_dexplored(cfg.daemon)
-    env = daemon_env()
-    keys = subprocess.run([str(daemon), "--list-keys"], capture_output=True, text=True, env=env, check=False)
-    if keys.returncode != 0:
-        raise DexploreError(f"{daemon} --list-keys failed: {keys.stderr.strip()}")
-    known_keys = keys.stdout.split()
-    out = Path(cfg.out_dir)
-    (out / "daemons").mkdir(parents=True, exist_ok=True)
-    try:
-        lc = lcm.LCM(cfg.lcm_url)
-    except RuntimeError as err:
-        raise DexploreError(f"cannot open LCM at {cfg.lcm_url} ({err}); run with --private-net or add a multicast "
-                            "route (ip route add 224.0.0.0/4 dev lo)") from None
+    daemons = DaemonLauncher(cfg)
+    out = daemons.out
+    lc = open_lcm(cfg.lcm_url)
     hub = LcmHub(lc, n, geometry)
     procs = _Processes()
     try:
         for i in range(n):
-            settings = daemon_settings(cfg, i, world.truth, params, method_params, known_keys)
+            settings = daemon_settings(cfg, i, world.truth, params, method_params, daemons.known_keys)
             settings["lockstep"] = True
-            conf = out / "daemons" / f"robot{i}.toml"
-            write_atomic(conf, "".join(f"{k} = {_format(v)}\n" for k, v in settings.items()))
-            argv = [str(daemon), "--config", str(conf)] + [a for item in cfg.daemon_sets for a in ("--set", item)]
-            procs.daemons.append(subprocess.Popen(argv, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                                  stderr=procs.open(out / "daemons" / f"robot{i}.log")))
+            daemons.start(procs, i, settings)
 
         def alive() -> None:
             for i, p in enumerate(procs.daemons):

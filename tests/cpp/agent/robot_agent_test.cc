@@ -22,6 +22,18 @@ std::unique_ptr<RobotAgent> Agent(const std::string& method, int id = 0, int n =
                                       MakePlanner(method, params, robot, id), 7);
 }
 
+/// A 90-beam scan from (2.25, 5.25) with every reading `range` (8 m = no return).
+RangeScan Scan(std::vector<float>* ranges, float range) {
+  ranges->assign(90, range);
+  RangeScan scan;
+  scan.origin = {2.25, 5.25};
+  scan.angle_increment = 2.0 * M_PI / 90;
+  scan.range_max = 8.0;
+  scan.ranges = ranges->data();
+  scan.num_ranges = ranges->size();
+  return scan;
+}
+
 TEST(RobotAgent, GossipFollowsTheMethod) {
   EXPECT_EQ(Agent("mcts")->gossip(), nullptr);
   EXPECT_EQ(Agent("frontier")->gossip(), nullptr);
@@ -62,15 +74,9 @@ TEST(RobotAgent, RejectsBadParameters) {
 /// their maps equal, and the goal output changes sequence with the path.
 TEST(RobotAgent, BeaconsMapsAndGoals) {
   auto a = Agent("dmce+ppi", 0, 2), b = Agent("dmce+ppi", 1, 2);
-  // a knows a free corridor; b knows nothing.
-  std::vector<float> ranges(90, 6.0f);
-  RangeScan scan;
-  scan.origin = {2.25, 5.25};
-  scan.angle_increment = 2.0 * M_PI / 90;
-  scan.range_max = 8.0;
-  scan.ranges = ranges.data();
-  scan.num_ranges = ranges.size();
-  a->InsertScan(scan);
+  // a knows a walled disc; b knows nothing.
+  std::vector<float> ranges;
+  a->InsertScan(Scan(&ranges, 6.0f));
   const auto exchange = [&](int64_t utime) {
     a->Tick(utime, {2.25, 5.25}, 0.0);
     b->Tick(utime, {3.25, 5.25}, 0.0);
@@ -96,14 +102,8 @@ TEST(RobotAgent, BeaconsMapsAndGoals) {
 
 TEST(RobotAgent, GoalOutputChangesWithThePath) {
   auto a = Agent("frontier", 0, 1);
-  std::vector<float> ranges(90, 8.0f);  // no returns: free up to the range
-  RangeScan scan;
-  scan.origin = {2.25, 5.25};
-  scan.angle_increment = 2.0 * M_PI / 90;
-  scan.range_max = 8.0;
-  scan.ranges = ranges.data();
-  scan.num_ranges = ranges.size();
-  a->InsertScan(scan);
+  std::vector<float> ranges;
+  a->InsertScan(Scan(&ranges, 8.0f));  // no returns: free up to the range
   EXPECT_EQ(a->goal().sequence, 0);
   a->Tick(0, {2.25, 5.25}, 0.0);
   ASSERT_TRUE(a->goal().active);
