@@ -4,7 +4,7 @@
 
 #include "bindings.h"
 #include "dexplore/sensing/lidar.h"
-#include "dexplore/world/radio.h"
+#include "dexplore/sensing/radio.h"
 
 namespace dexplore::bindings {
 

@@ -1,4 +1,4 @@
-#include "dexplore/gossip/gossip_params.h"
+#include "dexplore/common/gossip_params.h"
 
 #include <cmath>
 #include <stdexcept>

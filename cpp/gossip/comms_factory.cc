@@ -29,16 +29,16 @@ bool MethodSharesPlans(const std::string& method) {
   }
 }
 
-std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const MethodParams& params, int num_robots,
+std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const GossipParams& gossip, int num_robots,
                                       uint64_t seed) {
-  return MakeComms(method, params, num_robots, seed, CommsOptions{});
+  return MakeComms(method, gossip, num_robots, seed, CommsOptions{});
 }
 
-std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const MethodParams& params, int num_robots,
+std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const GossipParams& gossip, int num_robots,
                                       uint64_t /*seed*/, const CommsOptions& options) {
   if (!MethodSharesPlans(method)) return nullptr;
   const MethodComms traits = CommsOf(method);
-  const GossipParams& g = params.gossip;
+  const GossipParams& g = gossip;
   g.Validate();
   const bool latest = traits.latest_per_source;
   const bool multihop = traits.multihop;

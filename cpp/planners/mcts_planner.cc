@@ -6,7 +6,7 @@
 #include <string>
 
 #include "dexplore/navigation/frontiers.h"
-#include "dexplore/world/radio.h"
+#include "dexplore/sensing/radio.h"
 
 namespace dexplore {
 

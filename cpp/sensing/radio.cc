@@ -1,4 +1,4 @@
-#include "dexplore/world/radio.h"
+#include "dexplore/sensing/radio.h"
 
 namespace dexplore {
 

@@ -12,7 +12,7 @@ std::unique_ptr<Episode> MakeEpisode(OccupancyGrid truth, std::vector<Eigen::Vec
   const int n = static_cast<int>(starts.size());
   CommsOptions options;
   options.map = &truth.geometry();  // received waypoints outside the world are rejected
-  auto comms = MakeComms(method, method_params, n, seed, options);
+  auto comms = MakeComms(method, method_params.gossip, n, seed, options);
   const RobotParams robot = params.robot;
   EpisodeParams episode_params = params;
   if (CommsOf(method).global_maps) episode_params.share_maps_globally = true;

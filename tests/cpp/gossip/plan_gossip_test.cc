@@ -180,7 +180,7 @@ TEST(PlanGossip, SpoofedAndOutOfMapCopiesAreRejected) {
 }
 
 TEST(CommsFactory, MethodsAndTheirRules) {
-  MethodParams params;
+  GossipParams params;
   EXPECT_EQ(MakeComms("mcts", params, 3, 1), nullptr);
   EXPECT_EQ(MakeComms("frontier", params, 3, 1), nullptr);
   struct Want {
@@ -191,6 +191,7 @@ TEST(CommsFactory, MethodsAndTheirRules) {
   };
   for (const Want& w : {Want{"dmce", StoreMode::kBufferPerSource, false, "one-hop"},
                         Want{"dmce-global", StoreMode::kBufferPerSource, true, "one-hop"},
+                        Want{"dmce-global-plans", StoreMode::kBufferPerSource, true, "one-hop"},
                         Want{"dmce+ppi", StoreMode::kLatestPerSource, false, "one-hop"},
                         Want{"dmce+mh", StoreMode::kLatestPerSource, false, "flood-latest"},
                         Want{"dmce+ppi+mh", StoreMode::kLatestPerSource, false, "flood-latest"}}) {
@@ -201,17 +202,17 @@ TEST(CommsFactory, MethodsAndTheirRules) {
     EXPECT_EQ(g->global_delivery(), w.global) << w.method;
     EXPECT_EQ(g->relay_policy().name(), w.relay) << w.method;
   }
-  params.gossip.relay_policy = "hop-limited";
+  params.relay_policy = "hop-limited";
   auto comms = MakeComms("dmce+mh", params, 3, 1);
   EXPECT_EQ(dynamic_cast<PlanGossip&>(*comms).relay_policy().name(), "hop-limited");
   CommsOptions options;
   options.relay = std::make_shared<ByteBudgetRelay>(100.0);
   comms = MakeComms("dmce+mh", params, 3, 1, options);
   EXPECT_EQ(dynamic_cast<PlanGossip&>(*comms).relay_policy().name(), "byte-budget");
-  params.gossip.relay_policy = "gossip-everything";
+  params.relay_policy = "gossip-everything";
   EXPECT_THROW(MakeComms("dmce+mh", params, 3, 1), std::invalid_argument);
-  params.gossip.relay_policy = "";
-  params.gossip.publish_period_s = 0.0;
+  params.relay_policy = "";
+  params.publish_period_s = 0.0;
   EXPECT_THROW(MakeComms("dmce", params, 3, 1), std::invalid_argument);
 }
 

@@ -6,7 +6,7 @@
 
 #include "dexplore/planners/planner_factory.h"
 #include "dexplore/sensing/lidar.h"
-#include "dexplore/world/radio.h"
+#include "dexplore/sensing/radio.h"
 
 namespace dexplore {
 namespace {

@@ -1,14 +1,15 @@
 #pragma once
 /// @file comms.h
 /// How plans travel between robots inside the in-process world. A method that
-/// exchanges plans provides a CommsLayer (built in gossip/, see MakeComms);
-/// methods that share none have no comms layer.
+/// exchanges plans provides a CommsLayer (PlanGossip, built by MakeComms in
+/// comms_factory.h) which the world drives; methods that share none have no
+/// comms layer.
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
-#include "dexplore/planners/planner.h"
+#include "dexplore/common/peer_plan.h"
 
 namespace dexplore {
 

@@ -5,10 +5,10 @@
 #include <memory>
 #include <string>
 
+#include "dexplore/common/gossip_params.h"
+#include "dexplore/gossip/comms.h"
 #include "dexplore/gossip/relay_policy.h"
 #include "dexplore/map/occupancy_grid.h"
-#include "dexplore/planners/method_params.h"
-#include "dexplore/world/comms.h"
 
 namespace dexplore {
 
@@ -24,7 +24,7 @@ namespace dexplore {
 /// gossip.relay_policy, when non-empty, replaces the method's default policy.
 /// `seed` is unused: the exchange is deterministic. @throws std::invalid_argument
 /// on invalid gossip parameters.
-std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const MethodParams& params, int num_robots,
+std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const GossipParams& gossip, int num_robots,
                                       uint64_t seed);
 
 /// Extras for MakeComms.
@@ -34,7 +34,7 @@ struct CommsOptions {
   /// Replaces the relay policy (e.g. a Python dexplore.relay policy); null: from params.
   std::shared_ptr<RelayPolicy> relay;
 };
-std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const MethodParams& params, int num_robots,
+std::unique_ptr<CommsLayer> MakeComms(const std::string& method, const GossipParams& gossip, int num_robots,
                                       uint64_t seed, const CommsOptions& options);
 
 /// True iff `method` exchanges plans (MakeComms returns a layer).

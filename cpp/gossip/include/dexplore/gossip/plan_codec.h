@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "dexplore/common/peer_plan.h"
 #include "dexplore/map/occupancy_grid.h"
-#include "dexplore/planners/planner.h"
 
 namespace dexplore {
 

@@ -8,11 +8,11 @@
 #include <memory>
 #include <vector>
 
-#include "dexplore/gossip/gossip_params.h"
+#include "dexplore/common/gossip_params.h"
+#include "dexplore/gossip/comms.h"
 #include "dexplore/gossip/plan_codec.h"
 #include "dexplore/gossip/plan_store.h"
 #include "dexplore/gossip/relay_policy.h"
-#include "dexplore/world/comms.h"
 
 namespace dexplore {
 

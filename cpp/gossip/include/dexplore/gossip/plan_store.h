@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dexplore/planners/planner.h"
+#include "dexplore/common/peer_plan.h"
 
 namespace dexplore {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "dexplore/planners/planner.h"
+#include "dexplore/common/peer_plan.h"
 
 namespace dexplore {
 

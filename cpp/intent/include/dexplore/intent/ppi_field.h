@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "dexplore/common/peer_plan.h"
 #include "dexplore/map/occupancy_grid.h"
-#include "dexplore/planners/planner.h"
 
 namespace dexplore {
 

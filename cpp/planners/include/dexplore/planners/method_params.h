@@ -3,7 +3,7 @@
 /// Every method's parameters in one value, so a config can address them as
 /// "<group>.<field>" (e.g. "mcts.gamma"). Each group is declared with its method.
 
-#include "dexplore/gossip/gossip_params.h"
+#include "dexplore/common/gossip_params.h"
 #include "dexplore/intent/ppi_field.h"
 #include "dexplore/planners/frontier_planner.h"
 #include "dexplore/planners/mcts_planner.h"

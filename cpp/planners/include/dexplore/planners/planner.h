@@ -8,31 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "dexplore/common/peer_plan.h"
 #include "dexplore/common/rng.h"
+#include "dexplore/common/robot_params.h"
 #include "dexplore/map/occupancy_grid.h"
-#include "dexplore/sensing/lidar.h"
 
 namespace dexplore {
-
-/// A peer's plan as a receiving robot holds it (decoded from a plan_t).
-struct PeerPlan {
-  int source_id = -1;               ///< robot that generated the plan
-  int sender_id = -1;               ///< robot that transmitted this copy
-  int hop_count = 0;                ///< relays so far (0 = direct from the source)
-  int64_t sequence = 0;             ///< source's plan counter
-  double generation_time_s = 0.0;   ///< source's sim time at generation, seconds
-  double received_time_s = 0.0;     ///< receiver's sim time at reception, seconds
-  std::vector<Eigen::Vector2d> waypoints;  ///< metres, map frame; [0] = source position
-};
-
-/// Physical parameters of a robot, shared by every method.
-struct RobotParams {
-  double speed_mps = 1.0;          ///< cruise speed, m/s
-  double diameter_m = 1.0;         ///< robot diameter, metres
-  double inflation_factor = 0.75;  ///< obstacle inflation radius = factor x diameter
-  LidarParams lidar;               ///< onboard lidar
-  double inflation_radius_m() const { return inflation_factor * diameter_m; }
-};
 
 /// Everything a planner may read when it thinks or decides. Pointers are
 /// non-owning and valid for the duration of the call.

@@ -6,14 +6,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "dexplore/common/lidar_params.h"
 #include "dexplore/map/occupancy_grid.h"
 
 namespace dexplore {
-
-struct LidarParams {
-  int beams = 360;        ///< beams per revolution, evenly spaced, beam 0 along +x
-  double range_m = 8.0;   ///< maximum range, metres
-};
 
 /// A lidar for one grid geometry. Rays are precomputed once as lists of cell
 /// offsets from the sensor's cell (the sensor sits at its cell's centre), so a

@@ -26,4 +26,4 @@ bool SegmentClear(const GridGeometry& g, const Eigen::Vector2d& a, const Eigen::
 
 }  // namespace dexplore
 
-#include "dexplore/world/internal/segment_clear_inl.h"
+#include "dexplore/sensing/internal/segment_clear_inl.h"

@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "dexplore/gossip/comms.h"
 #include "dexplore/metrics/coverage_tracker.h"
 #include "dexplore/navigation/path_planner.h"
 #include "dexplore/planners/method_params.h"
 #include "dexplore/planners/planner.h"
 #include "dexplore/sensing/lidar.h"
-#include "dexplore/world/comms.h"
-#include "dexplore/world/radio.h"
+#include "dexplore/sensing/radio.h"
 
 namespace dexplore {
 

@@ -1,0 +1,4 @@
+# Explorable set, coverage and overlap.
+dexplore_add_library(metrics
+  SOURCES coverage_tracker.cc
+  DEPS dexplore::map)
