@@ -212,7 +212,6 @@ void BindGossip(py::module_& m) {
           if (dynamic_cast<const PlanGossip*>(episode.comms()) == nullptr) return py::none();
           return StatsDict(GossipOf(episode));
         }, py::arg("episode"), "plan-exchange totals of an episode (None if its method shares no plans)");
-  m.def("method_shares_plans", &MethodSharesPlans, py::arg("method"), "True iff the method exchanges plans");
 }
 
 }  // namespace dexplore::bindings

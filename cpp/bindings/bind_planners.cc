@@ -1,6 +1,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.h"
+#include "dexplore/common/method_traits.h"
 #include "dexplore/planners/method_params.h"
 #include "dexplore/planners/planner_factory.h"
 
@@ -18,6 +19,32 @@ void BindPlanners(py::module_& m) {
       .def_readwrite("frontier", &MethodParams::frontier, "frontier baseline");
 
   m.def("method_names", &MethodNames, "every method name accepted by make_episode");
+
+  // The method table (common/method_traits.h): what each method is made of.
+  py::enum_<PlannerKind>(m, "PlannerKind", "the planner a method runs")
+      .value("FRONTIER", PlannerKind::kFrontier)
+      .value("RRT", PlannerKind::kRrt)
+      .value("MMPF", PlannerKind::kMmpf)
+      .value("MCTS", PlannerKind::kMcts);
+  py::enum_<PeerPlanUse>(m, "PeerPlanUse", "how an MCTS planner replays peer plans")
+      .value("NONE", PeerPlanUse::kNone)
+      .value("SAMPLE_BUFFER", PeerPlanUse::kSampleBuffer)
+      .value("FRESHEST", PeerPlanUse::kFreshest);
+  py::class_<MethodTraits>(m, "MethodTraits", "what a method is made of (method_traits(name))")
+      .def_property_readonly("name", [](const MethodTraits& t) { return std::string(t.name); }, "method name")
+      .def_readonly("planner", &MethodTraits::planner, "the planner it runs")
+      .def_readonly("peer_plans", &MethodTraits::peer_plans, "MCTS: how peer plans are replayed")
+      .def_readonly("ppi", &MethodTraits::ppi, "MCTS: the PPI penalty is enabled")
+      .def_readonly("shares_plans", &MethodTraits::shares_plans, "publishes and receives plans")
+      .def_readonly("latest_per_source", &MethodTraits::latest_per_source,
+                    "stores the freshest plan per source (else the last gossip.buffer_per_peer per peer)")
+      .def_property_readonly("default_relay", [](const MethodTraits& t) { return std::string(t.default_relay); },
+                             "relay policy when gossip.relay_policy is empty (\"\" if it shares no plans)")
+      .def_readonly("global_plans", &MethodTraits::global_plans, "every publish reaches every robot")
+      .def_readonly("global_maps", &MethodTraits::global_maps, "every map merges with every other's")
+      .def("__repr__", [](const MethodTraits& t) { return "MethodTraits('" + std::string(t.name) + "')"; });
+  m.def("method_traits", [](const std::string& method) { return TraitsOf(method); }, py::arg("method"),
+        "the traits of a method; raises ValueError for an unknown one");
 
   // --- DMCE family: MctsParams, PpiParams, GossipParams (groups mcts, ppi, gossip) ---
   py::class_<MctsParams>(m, "MctsParams", "MCTS / DMCE planner (docs/design.md Appendix A)")

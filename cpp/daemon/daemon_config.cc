@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dexplore/planners/planner_factory.h"
+#include "dexplore/common/method_traits.h"
 
 namespace dexplore {
 
@@ -291,12 +291,7 @@ void DaemonConfig::Validate() const {
   Require(robot_id >= 0 && robot_id < num_robots,
           "robot_id must be in [0, num_robots), got " + std::to_string(robot_id) + " with num_robots " +
               std::to_string(num_robots));
-  const std::vector<std::string> methods = MethodNames();
-  if (std::find(methods.begin(), methods.end(), method) == methods.end()) {
-    std::string known;
-    for (const auto& m : methods) known += (known.empty() ? "" : ", ") + m;
-    throw std::invalid_argument("unknown method '" + method + "'; choose one of: " + known);
-  }
+  TraitsOf(method);  // @throws std::invalid_argument for an unknown method, listing the known ones
   Require(map.width >= 1 && map.height >= 1 && int64_t{map.width} * map.height <= 100000000,
           "map.width and map.height (cells) must be set, >= 1 and their product <= 1e8; pass the shared map "
           "grid, e.g. --set map.width=120 --set map.height=120");

@@ -56,15 +56,14 @@ RobotNode::RobotNode(const DaemonConfig& config, Transport* transport)
   channels_.prefix = config_.channel_prefix;
   log_ = [](const std::string& line) { std::cerr << line << std::endl; };
   planner_ = MakePlanner(config_.method, config_.method_params, config_.robot, config_.robot_id);
-  if (MethodSharesPlans(config_.method)) {
+  if (TraitsOf(config_.method).shares_plans) {
     const GossipParams& g = config_.method_params.gossip;
-    const MethodComms traits = CommsOf(config_.method);
+    const MethodTraits& traits = TraitsOf(config_.method);
     const bool latest = traits.latest_per_source;
-    const bool multihop = traits.multihop;
     store_ = std::make_unique<PlanStore>(config_.robot_id, config_.num_robots,
                                          latest ? StoreMode::kLatestPerSource : StoreMode::kBufferPerSource,
                                          g.buffer_per_peer, g.fresh_s);
-    relay_ = MakeRelayPolicy(!g.relay_policy.empty() ? g.relay_policy : multihop ? "flood-latest" : "one-hop",
+    relay_ = MakeRelayPolicy(!g.relay_policy.empty() ? g.relay_policy : std::string(traits.default_relay),
                              g.hop_limit, g.bytes_per_s);
     plan_limits_.num_robots = config_.num_robots;
     plan_limits_.max_waypoints = g.max_waypoints;

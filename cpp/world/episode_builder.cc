@@ -15,7 +15,7 @@ std::unique_ptr<Episode> MakeEpisode(OccupancyGrid truth, std::vector<Eigen::Vec
   auto comms = MakeComms(method, method_params.gossip, n, seed, options);
   const RobotParams robot = params.robot;
   EpisodeParams episode_params = params;
-  if (CommsOf(method).global_maps) episode_params.share_maps_globally = true;
+  if (TraitsOf(method).global_maps) episode_params.share_maps_globally = true;
   return std::make_unique<Episode>(
       std::move(truth), std::move(starts), episode_params,
       [method, method_params, robot](int id) { return MakePlanner(method, method_params, robot, id); },

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ByteBudgetRelay', 'Cell', 'DecisionRecord', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PlanGossip', 'PpiField', 'PpiParams', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'method_names', 'method_shares_plans', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
+__all__: list[str] = ['ByteBudgetRelay', 'Cell', 'DecisionRecord', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
 class Cell:
     """
     Ternary cell state; merge is max()
@@ -694,6 +694,160 @@ class MethodParams:
     @rrt.setter
     def rrt(self, arg0: RrtParams) -> None:
         ...
+class PlannerKind:
+    """
+    the planner a method runs
+    
+    Members:
+    
+      FRONTIER
+    
+      RRT
+    
+      MMPF
+    
+      MCTS
+    """
+    FRONTIER: typing.ClassVar[PlannerKind]
+    MCTS: typing.ClassVar[PlannerKind]
+    MMPF: typing.ClassVar[PlannerKind]
+    RRT: typing.ClassVar[PlannerKind]
+    __members__: typing.ClassVar[dict[str, PlannerKind]]
+    @typing.overload
+    def __eq__(self, other: PlannerKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: PlannerKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class PeerPlanUse:
+    """
+    how an MCTS planner replays peer plans
+    
+    Members:
+    
+      NONE
+    
+      SAMPLE_BUFFER
+    
+      FRESHEST
+    """
+    FRESHEST: typing.ClassVar[PeerPlanUse]
+    NONE: typing.ClassVar[PeerPlanUse]
+    SAMPLE_BUFFER: typing.ClassVar[PeerPlanUse]
+    __members__: typing.ClassVar[dict[str, PeerPlanUse]]
+    @typing.overload
+    def __eq__(self, other: PeerPlanUse) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: PeerPlanUse) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class MethodTraits:
+    """
+    what a method is made of (method_traits(name))
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def default_relay(self) -> str:
+        """
+        relay policy when gossip.relay_policy is empty ("" if it shares no plans)
+        """
+    @property
+    def global_maps(self) -> bool:
+        """
+        every map merges with every other's
+        """
+    @property
+    def global_plans(self) -> bool:
+        """
+        every publish reaches every robot
+        """
+    @property
+    def latest_per_source(self) -> bool:
+        """
+        stores the freshest plan per source (else the last gossip.buffer_per_peer per peer)
+        """
+    @property
+    def name(self) -> str:
+        """
+        method name
+        """
+    @property
+    def peer_plans(self) -> PeerPlanUse:
+        """
+        MCTS: how peer plans are replayed
+        """
+    @property
+    def planner(self) -> PlannerKind:
+        """
+        the planner it runs
+        """
+    @property
+    def ppi(self) -> bool:
+        """
+        MCTS: the PPI penalty is enabled
+        """
+    @property
+    def shares_plans(self) -> bool:
+        """
+        publishes and receives plans
+        """
 class MctsParams:
     """
     MCTS / DMCE planner (docs/design.md Appendix A)
@@ -1671,9 +1825,9 @@ def method_names() -> list[str]:
     """
     every method name accepted by make_episode
     """
-def method_shares_plans(method: str) -> bool:
+def method_traits(method: str) -> MethodTraits:
     """
-    True iff the method exchanges plans
+    the traits of a method; raises ValueError for an unknown one
     """
 def ppi_field(episode: Episode, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float32]:
     """

@@ -119,8 +119,11 @@ def parse_snapshot(spec: str, cfg: EpisodeConfig):
         raise DexploreError(f"--ppi-snapshot {spec}: time must be within [0, {cfg.duration_s:g}] s")
     if not 0 <= robot < cfg.robots:
         raise DexploreError(f"--ppi-snapshot {spec}: robot must be in [0, {cfg.robots - 1}]")
-    if "ppi" not in cfg.method:
-        raise DexploreError(f"--ppi-snapshot: method {cfg.method} has no PPI field; use dmce+ppi or dmce+ppi+mh")
+    from .. import _core
+
+    if not _core.method_traits(cfg.method).ppi:
+        with_ppi = [m for m in _core.method_names() if _core.method_traits(m).ppi]
+        raise DexploreError(f"--ppi-snapshot: method {cfg.method} has no PPI field; use {' or '.join(with_ppi)}")
     return t_s, robot
 
 

@@ -183,6 +183,7 @@ TEST(CommsFactory, MethodsAndTheirRules) {
   GossipParams params;
   EXPECT_EQ(MakeComms("mcts", params, 3, 1), nullptr);
   EXPECT_EQ(MakeComms("frontier", params, 3, 1), nullptr);
+  EXPECT_THROW(MakeComms("dmce+gossip", params, 3, 1), std::invalid_argument);
   struct Want {
     const char* method;
     StoreMode mode;

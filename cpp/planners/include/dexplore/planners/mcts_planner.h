@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "dexplore/common/method_traits.h"
 #include "dexplore/intent/ppi_field.h"
 #include "dexplore/navigation/path_planner.h"
 #include "dexplore/planners/mcts_tree.h"
@@ -58,13 +59,6 @@ struct MctsParams {
   bool replan_exhausted_goals = true;
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const;
-};
-
-/// How a planner uses the peer plans of PlannerContext::peer_plans.
-enum class PeerPlanUse {
-  kNone,          ///< mcts: ignore them
-  kSampleBuffer,  ///< dmce: each iteration, one plan per peer uniformly from its buffer
-  kFreshest,      ///< PPI/MH variants: each iteration, the freshest plan per source if fresh
 };
 
 /// Anytime MCTS over displacement actions. Each iteration: clear the

@@ -1,0 +1,52 @@
+#pragma once
+/// @file method_traits.h
+/// Every exploration method by name and what it is made of (docs/design.md
+/// section 2, "Methods"): the one table that maps method names to a planner,
+/// its use of peer plans, and how its plans and maps travel. The planner
+/// factory, the comms factory, the episode and the daemon read it; nothing
+/// else compares method names.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace dexplore {
+
+/// The planner a method runs (planners/planner_factory.h builds it).
+enum class PlannerKind {
+  kFrontier,  ///< nearest frontier by path (FrontierPlanner)
+  kRrt,       ///< RRT frontier detection (RrtPlanner)
+  kMmpf,      ///< multi-robot potential field (MmpfPlanner)
+  kMcts,      ///< MCTS / DMCE (MctsPlanner)
+};
+
+/// How a planner uses the peer plans of PlannerContext::peer_plans.
+enum class PeerPlanUse {
+  kNone,          ///< mcts: ignore them
+  kSampleBuffer,  ///< dmce: each iteration, one plan per peer uniformly from its buffer
+  kFreshest,      ///< PPI/MH variants: each iteration, the freshest plan per source if fresh
+};
+
+struct MethodTraits {
+  std::string_view name;
+  PlannerKind planner = PlannerKind::kFrontier;
+  PeerPlanUse peer_plans = PeerPlanUse::kNone;  ///< MCTS only: how peer plans are replayed
+  bool ppi = false;                ///< MCTS only: the PPI penalty is enabled (PpiParams::enabled)
+  bool shares_plans = false;       ///< publishes and receives plans (the method has a comms layer)
+  /// Store mode: keep the freshest plan per source, dropping plans older than
+  /// gossip.fresh_s (else DMCE's last gossip.buffer_per_peer plans per peer).
+  bool latest_per_source = false;
+  /// Relay policy when gossip.relay_policy is "" ("" for methods sharing no plans).
+  std::string_view default_relay;
+  bool global_plans = false;       ///< every publish reaches every robot, in range or not
+  bool global_maps = false;        ///< every robot's map merges with every other's, in range or not
+};
+
+/// The traits of `method`. @throws std::invalid_argument for an unknown
+/// method (the message lists the known ones).
+const MethodTraits& TraitsOf(const std::string& method);
+
+/// Every method name, sorted.
+std::vector<std::string> MethodNames();
+
+}  // namespace dexplore

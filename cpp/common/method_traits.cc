@@ -1,0 +1,43 @@
+#include "dexplore/common/method_traits.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace dexplore {
+
+namespace {
+using P = PlannerKind;
+using U = PeerPlanUse;
+
+// name, planner, peer plans, ppi, shares plans, latest per source, default relay, global plans, global maps
+constexpr MethodTraits kMethods[] = {
+    {"frontier", P::kFrontier, U::kNone, false, false, false, "", false, false},
+    {"rrt", P::kRrt, U::kNone, false, false, false, "", false, false},
+    {"mmpf", P::kMmpf, U::kNone, false, false, false, "", false, false},
+    {"mcts", P::kMcts, U::kNone, false, false, false, "", false, false},
+    {"dmce", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", false, false},
+    // DMCE's unrestricted reference: every publish reaches everyone, every map merges with every other's.
+    {"dmce-global", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, true},
+    {"dmce-global-plans", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, false},
+    {"dmce+ppi", P::kMcts, U::kFreshest, true, true, true, "one-hop", false, false},
+    {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "flood-latest", false, false},
+    {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "flood-latest", false, false},
+};
+}  // namespace
+
+std::vector<std::string> MethodNames() {
+  std::vector<std::string> names;
+  for (const MethodTraits& m : kMethods) names.emplace_back(m.name);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+const MethodTraits& TraitsOf(const std::string& method) {
+  for (const MethodTraits& m : kMethods)
+    if (m.name == method) return m;
+  std::string known;
+  for (const auto& name : MethodNames()) known += (known.empty() ? "" : ", ") + name;
+  throw std::invalid_argument("unknown method '" + method + "'; choose one of: " + known);
+}
+
+}  // namespace dexplore

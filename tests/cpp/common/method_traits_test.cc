@@ -1,0 +1,69 @@
+#include "dexplore/common/method_traits.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace dexplore {
+namespace {
+
+// The rules every method had before the table (planner registry + CommsOf), written out independently.
+TEST(MethodTraits, EveryMethodAndItsRules) {
+  using P = PlannerKind;
+  using U = PeerPlanUse;
+  struct Want {
+    const char* name;
+    P planner;
+    U peers;
+    bool ppi, shares, latest;
+    const char* relay;
+    bool global_plans, global_maps;
+  };
+  const Want want[] = {
+      {"dmce", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", false, false},
+      {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "flood-latest", false, false},
+      {"dmce+ppi", P::kMcts, U::kFreshest, true, true, true, "one-hop", false, false},
+      {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "flood-latest", false, false},
+      {"dmce-global", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, true},
+      {"dmce-global-plans", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, false},
+      {"frontier", P::kFrontier, U::kNone, false, false, false, "", false, false},
+      {"mcts", P::kMcts, U::kNone, false, false, false, "", false, false},
+      {"mmpf", P::kMmpf, U::kNone, false, false, false, "", false, false},
+      {"rrt", P::kRrt, U::kNone, false, false, false, "", false, false},
+  };
+  std::vector<std::string> names;
+  for (const Want& w : want) {
+    names.push_back(w.name);
+    const MethodTraits& t = TraitsOf(w.name);
+    EXPECT_EQ(t.name, w.name);
+    EXPECT_EQ(t.planner, w.planner) << w.name;
+    EXPECT_EQ(t.peer_plans, w.peers) << w.name;
+    EXPECT_EQ(t.ppi, w.ppi) << w.name;
+    EXPECT_EQ(t.shares_plans, w.shares) << w.name;
+    EXPECT_EQ(t.latest_per_source, w.latest) << w.name;
+    EXPECT_EQ(t.default_relay, w.relay) << w.name;
+    EXPECT_EQ(t.global_plans, w.global_plans) << w.name;
+    EXPECT_EQ(t.global_maps, w.global_maps) << w.name;
+    // A method replays peer plans iff it exchanges them.
+    EXPECT_EQ(t.shares_plans, t.peer_plans != PeerPlanUse::kNone) << w.name;
+  }
+  EXPECT_EQ(MethodNames(), names);  // every method, sorted
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+}
+
+TEST(MethodTraits, UnknownMethodListsTheKnownOnes) {
+  try {
+    TraitsOf("dmce+magic");
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "unknown method 'dmce+magic'; choose one of: dmce, dmce+mh, dmce+ppi, dmce+ppi+mh, dmce-global, "
+              "dmce-global-plans, frontier, mcts, mmpf, rrt");
+  }
+  EXPECT_THROW(TraitsOf(""), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dexplore
