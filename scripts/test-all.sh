@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Every test: set everything up, build the C++ core with its GoogleTest suites
+# Every test: check the C++ layering (every #include against the areas' declared
+# DEPS), set everything up, build the C++ core with its GoogleTest suites
 # (plain CMake, no Python) and run ctest, then run pytest on the installed package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+python3 .ci/check-layering  # first: it needs no build and fails fast
 scripts/setup.sh test
 site=$(.venv/bin/python -c 'import site; print(site.getsitepackages()[0])')
 jobs="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
