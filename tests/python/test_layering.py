@@ -91,3 +91,22 @@ def test_cyclic_deps_fail(tree: Path):
     p = run(tree)
     assert p.returncode == 1
     assert "cyclic DEPS" in p.stdout and "map -> world" in p.stdout
+
+
+def test_a_new_area_must_be_listed_and_then_may_be_used(tree: Path):
+    agent = tree / "cpp" / "agent"
+    (agent / "include" / "dexplore" / "agent").mkdir(parents=True)
+    header = agent / "include" / "dexplore" / "agent" / "agent.h"
+    header.write_text("#pragma once\n#include \"dexplore/planners/planner.h\"\n")
+    (agent / "CMakeLists.txt").write_text("dexplore_add_library(agent DEPS dexplore::planners dexplore::gossip)\n")
+    inject(tree / "cpp" / "world" / "episode_builder.cc", '#include "dexplore/agent/agent.h"')
+    p = run(tree)
+    assert p.returncode == 1
+    assert "cpp/agent/CMakeLists.txt is never built" in p.stdout
+    assert "area 'world' does not depend on 'agent'" in p.stdout
+    top = tree / "cpp" / "CMakeLists.txt"
+    top.write_text(top.read_text().replace("  planners\n", "  planners\n  agent\n", 1))
+    world = tree / "cpp" / "world" / "CMakeLists.txt"
+    world.write_text(world.read_text().replace("DEPS dexplore::planners", "DEPS dexplore::agent dexplore::planners"))
+    p = run(tree)
+    assert p.returncode == 0, p.stdout
