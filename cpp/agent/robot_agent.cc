@@ -77,14 +77,14 @@ RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, 
           "robot id " + std::to_string(robot_id) + " is outside the team [0, " + std::to_string(num_robots) + ")");
   Require(planner_ != nullptr, "RobotAgent: no planner");
   Require(belief_.geometry() == map_, "RobotAgent: the initial belief has another geometry than the map");
-  const MethodTraits traits = TraitsOf(method);
+  const MethodTraits& traits = TraitsOf(method);
   global_plans_ = traits.global_plans;
   future_tolerance_s_ = method_params.gossip.future_tolerance_s;
   if (traits.shares_plans) {
     const GossipParams& g = method_params.gossip;
     endpoint_ = std::make_unique<GossipEndpoint>(
         robot_id, num_robots, g, traits.latest_per_source ? StoreMode::kLatestPerSource : StoreMode::kBufferPerSource,
-        MakeRelayPolicy(!g.relay_policy.empty() ? g.relay_policy : traits.multihop ? "flood-latest" : "one-hop",
+        MakeRelayPolicy(!g.relay_policy.empty() ? g.relay_policy : std::string(traits.default_relay),
                         g.hop_limit, g.bytes_per_s),
         &map_);
   }

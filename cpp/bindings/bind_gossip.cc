@@ -224,13 +224,6 @@ void BindGossip(py::module_& m) {
           d["relay_policy"] = episode.agent(0).gossip()->relay_policy().name();
           return d;
         }, py::arg("episode"), "plan-exchange totals of an episode (None if its method shares no plans)");
-  m.def("method_shares_plans", [](const std::string& method) {
-          try {
-            return TraitsOf(method).shares_plans;
-          } catch (const std::invalid_argument&) {
-            return false;
-          }
-        }, py::arg("method"), "True iff the method exchanges plans");
 }
 
 }  // namespace dexplore::bindings

@@ -70,7 +70,7 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
           }(),
           static_cast<int>(starts.size())) {
   const int n = static_cast<int>(starts.size());
-  const MethodTraits traits = TraitsOf(method_);
+  const MethodTraits& traits = TraitsOf(method_);
   global_plans_ = traits.global_plans;
   global_maps_ = traits.global_maps;
   const GridGeometry& tg = truth_.geometry();

@@ -261,6 +261,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
                 stdout=procs.open(out / "daemons" / "lcm-logger.log"), stderr=subprocess.STDOUT)
         # The world subscribes before any daemon starts, so no announcement is missed.
         world = RadioWorld(lc, truth, starts, params, explorable, loss=cfg.loss, delay_s=cfg.delay_s,
+                           method=cfg.episode.method,
                            seed=cfg.episode.seed)
         for i in range(n):
             daemons.start(procs, i, daemon_settings(cfg, i, truth, params, method_params, daemons.known_keys))

@@ -7,7 +7,8 @@ until every live daemon has acknowledged the tick with its status, then moves
 the robots along the paths of their latest goals at their speed. Each robot
 transmits on its own channels (``DX<i>_TX_PLAN|MAP|BEACON``); the world forwards
 a transmission to robot j as ``DX<j>_RX<i>_<KIND>`` only if the two can talk
-(line of sight within radio range, the C++ ``can_talk``), dropping each copy
+(line of sight within radio range, the C++ ``can_talk``; plans and map tiles of
+methods with global delivery, e.g. dmce-global, reach everyone), dropping each copy
 with probability ``loss`` (seeded) and delaying it by ``delay_s`` of sim time.
 
 Coverage comes from the robots' own sensor footprints on the truth (the same
@@ -75,9 +76,13 @@ class RadioWorld:
     """
 
     def __init__(self, lc, truth, starts: np.ndarray, params, explorable: np.ndarray, loss: float = 0.0,
-                 delay_s: float = 0.0, seed: int = 1, prefix: str = "DX"):
+                 delay_s: float = 0.0, seed: int = 1, prefix: str = "DX", method: str = ""):
         self.lc = lc
         self.truth = truth
+        # The kinds the method delivers to everyone, in range or not (dmce-global's unrestricted radio).
+        traits = _core.method_traits(method) if method else None
+        self.global_kinds = {k for k, on in (("PLAN", traits and traits.global_plans),
+                                             ("MAP", traits and traits.global_maps)) if on}
         self.params = params
         self.prefix = prefix
         self.loss = float(loss)
@@ -269,7 +274,7 @@ class RadioWorld:
         elif kind == "MAP":
             self._record_patch(sender, data)
         for j, receiver in enumerate(self.robots):
-            if j == sender or not self.neighbors[sender, j]:
+            if j == sender or not (self.neighbors[sender, j] or kind in self.global_kinds):
                 continue
             self.radio.copies[kind] += 1
             self.radio.copy_bytes[kind] += len(data)

@@ -1,0 +1,90 @@
+#pragma once
+/// @file planner.h
+/// The interface every exploration method implements, and what it sees.
+
+#include <Eigen/Core>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dexplore/common/peer_plan.h"
+#include "dexplore/common/rng.h"
+#include "dexplore/common/robot_params.h"
+#include "dexplore/map/occupancy_grid.h"
+
+namespace dexplore {
+
+/// Everything a planner may read when it thinks or decides. Pointers are
+/// non-owning and valid for the duration of the call.
+struct PlannerContext {
+  int robot_id = 0;
+  int num_robots = 1;
+  double time_s = 0.0;                          ///< sim time, seconds
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< metres, map frame
+  double heading_rad = 0.0;                     ///< direction of last motion, rad
+  const OccupancyGrid* belief = nullptr;        ///< the robot's belief map
+  /// InflateObstacles(belief, inflation radius). Valid in Decide(); may be
+  /// null in Think() (recomputing it every step would dominate run time).
+  const std::vector<uint8_t>* inflated = nullptr;
+  const RobotParams* robot = nullptr;
+  /// Positions of teammates this robot can talk to right now (radio range).
+  const std::vector<Eigen::Vector2d>* neighbor_positions = nullptr;
+  /// Peer plans this robot holds (already filtered by the method's storage
+  /// rule: e.g. DMCE's last 10 per peer, or the freshest per source).
+  const std::vector<PeerPlan>* peer_plans = nullptr;
+  Rng* rng = nullptr;                           ///< the robot's own seeded stream
+};
+
+/// A decision: where to drive next and what the robot intends overall.
+struct Decision {
+  bool has_goal = false;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  ///< next waypoint, metres
+  /// The intended trajectory to share with peers, [0] = current position,
+  /// then the goal and any later waypoints. Empty for methods that share none.
+  std::vector<Eigen::Vector2d> plan;
+};
+
+/// One decision as the planner explains it (docs/planner-investigation.md).
+struct DecisionRecord {
+  double time_s = 0.0;            ///< sim time of the decision, seconds
+  std::string kind;               ///< "displacement", "frontier" (a tree action), "fallback", or "none" (no goal)
+  std::string reason;             ///< for fallbacks: "low_gain" or "no_branch"; else empty
+  double gain_m2 = 0.0;           ///< expected newly known area of the chosen plan, m^2 (tree actions)
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  ///< metres (unset for "none")
+  double goal_distance_m = 0.0;   ///< straight line from the robot to the goal, metres
+};
+
+/// An exploration method for one robot. The world calls Think() every step
+/// with the step's iteration budget, and Decide() when the robot needs a goal
+/// (none yet, goal reached, goal unreachable, or replan_period_s() elapsed).
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string name() const = 0;
+  /// Anytime work between decisions (e.g. MCTS iterations). Default: none.
+  virtual void Think(const PlannerContext& /*ctx*/, int /*iterations*/) {}
+  virtual Decision Decide(const PlannerContext& ctx) = 0;
+  /// The plan to publish now (may change between decisions). Default: none.
+  virtual std::vector<Eigen::Vector2d> CurrentPlan() const { return {}; }
+  /// The world found no path to the goal of the last decision; Decide() will
+  /// be called again on a later step. Default: nothing.
+  virtual void OnGoalUnreachable(const Eigen::Vector2d& /*goal*/) {}
+  /// True if the goal of the last decision is no longer worth reaching (e.g.
+  /// nothing unknown is left in sensor range of it): the world then asks for a
+  /// new decision before the robot gets there. Called every step while the
+  /// robot has a goal. Default: never.
+  virtual bool GoalExhausted(const PlannerContext& /*ctx*/) { return false; }
+  /// > 0: also decide again after this many seconds even if the goal is not
+  /// reached (e.g. potential fields at 1 Hz). 0: only when needed.
+  virtual double replan_period_s() const { return 0.0; }
+  /// Every decision so far with its reasons (empty for methods that keep none).
+  virtual const std::vector<DecisionRecord>& DecisionLog() const {
+    static const std::vector<DecisionRecord> kNone;
+    return kNone;
+  }
+  /// Method-specific diagnostics accumulated so far (name -> value).
+  virtual std::map<std::string, double> Diagnostics() const { return {}; }
+};
+
+}  // namespace dexplore

@@ -1,0 +1,29 @@
+#pragma once
+/// @file radio.h
+/// Line-of-sight radio between robots.
+
+#include <Eigen/Core>
+
+#include "dexplore/map/occupancy_grid.h"
+
+namespace dexplore {
+
+struct RadioParams {
+  double range_m = 15.0;  ///< maximum link distance, metres
+};
+
+/// True iff |a - b| <= range and the straight segment a-b crosses no occupied
+/// cell of `truth` (every cell the segment touches is checked, supercover).
+/// Points outside the grid cannot talk.
+bool CanTalk(const OccupancyGrid& truth, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+             const RadioParams& params);
+
+/// True iff the straight segment a-b crosses no cell for which `blocked` is
+/// true (supercover traversal, endpoints included). Shared by the radio and by
+/// planners that test straight-line feasibility.
+template <typename Blocked>
+bool SegmentClear(const GridGeometry& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b, Blocked blocked);
+
+}  // namespace dexplore
+
+#include "dexplore/sensing/internal/segment_clear_inl.h"

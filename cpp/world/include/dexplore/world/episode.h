@@ -1,0 +1,177 @@
+#pragma once
+/// @file episode.h
+/// One deterministic multi-robot exploration episode: a world of N kinematic
+/// robots, each driven by its robot agent (agent/robot_agent.h), stepping in
+/// fixed time steps; the episode accumulates the metrics of docs/design.md
+/// section 4.
+
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dexplore/agent/robot_agent.h"
+#include "dexplore/metrics/coverage_tracker.h"
+#include "dexplore/planners/method_params.h"
+#include "dexplore/sensing/lidar.h"
+#include "dexplore/world/agent_port.h"
+#include "dexplore/sensing/radio.h"
+
+namespace dexplore {
+
+struct EpisodeParams {
+  double dt_s = 0.1;                 ///< fixed time step, seconds
+  double duration_s = 450.0;         ///< time limit, seconds
+  double stop_coverage = 0.99;       ///< coverage saturation: stop once coverage >= this (1 = only when complete)
+  double sample_period_s = 1.0;      ///< time-series sampling period, seconds
+  double start_area_m = 5.0;         ///< side of the square start area, metres
+  double trajectory_period_s = 0.5;  ///< trajectory recording period, seconds
+  /// Resolution of the robots' belief maps (scan insertion, planning, paths),
+  /// metres; independent of the ground truth's. 0 = automatic: half the robot
+  /// diameter, at most 0.5 m (0.5 m for the default 1 m robot, 0.25 m for the
+  /// 0.5 m urban robot), never finer than the ground truth.
+  double planning_resolution_m = 0.0;
+  RadioParams radio;
+  RobotParams robot;
+  AgentParams agent;                 ///< every robot's decision loop and exchange
+  /// @throws std::invalid_argument naming the first out-of-range field.
+  void Validate() const;
+};
+
+/// The belief-map resolution an episode uses for a ground truth of
+/// `truth_resolution_m` (see EpisodeParams::planning_resolution_m).
+/// @throws std::invalid_argument if an explicit value is finer than the truth.
+double PlanningResolution(const EpisodeParams& params, double truth_resolution_m);
+
+/// The belief grid over the same extent as `truth` at `resolution_m`: same
+/// origin, cells rounded up so the whole truth is covered.
+GridGeometry BeliefGeometry(const GridGeometry& truth, double resolution_m);
+
+/// One robot's body as the world keeps it (its mind is the agent).
+struct RobotState {
+  int id = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< metres
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();     ///< metres
+  double heading_rad = 0.0;
+  AgentGoal goal;                      ///< the agent's latest goal output (what the body drives)
+  size_t path_next = 0;                ///< index of the next point of goal.path
+  double distance_m = 0.0;             ///< travelled so far
+  double idle_s = 0.0;                 ///< time spent without a goal (waiting for a decision), seconds
+  std::vector<Eigen::Vector2d> trajectory;  ///< sampled every trajectory_period_s
+  std::vector<Eigen::Vector2d> last_plan;   ///< latest own plan broadcast (for pictures)
+};
+
+/// The world: ground truth, the robots' bodies (motion, lidar), the radio
+/// that carries their broadcasts, and the metrics; it drives one agent per
+/// robot through an AgentPort, tick by tick:
+///   1. each agent gets what the radio delivered since the last tick, its
+///      pose and its scan, and ticks (robots in id order);
+///   2. the radio carries each broadcast to every robot in range now (or to
+///      all, for the method's global kinds), for delivery at the next tick;
+///   3. bodies drive along their agents' paths for dt; time advances; the
+///      lidar scans for the next tick and coverage is counted.
+class Episode {
+ public:
+  /// `truth` holds only free/occupied cells; `starts` are the robots' start
+  /// positions (metres, free cells). Robots are in-process agents of
+  /// `method` unless `ports` (one per robot) are given.
+  /// @throws std::invalid_argument on invalid params, no robots, more than
+  /// 64 robots, an unknown method, or a start outside the map or not on a free cell.
+  Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const EpisodeParams& params,
+          const std::string& method, const MethodParams& method_params, uint64_t seed,
+          std::vector<std::shared_ptr<AgentPort>> ports = {});
+  ~Episode();
+
+  /// Advances one time step.
+  void Step();
+  /// Steps until time >= t_s (or the episode is done).
+  void RunUntil(double t_s);
+  /// Time limit reached or coverage >= stop_coverage.
+  bool done() const;
+
+  double time_s() const { return time_s_; }
+  int num_robots() const { return static_cast<int>(bodies_.size()); }
+  const EpisodeParams& params() const { return params_; }
+  const std::string& method() const { return method_; }
+  /// Ground truth, at its own resolution (coverage and the explorable set live on it).
+  const OccupancyGrid& truth() const { return truth_; }
+  /// Geometry of every robot's belief map (the planning resolution).
+  const GridGeometry& belief_geometry() const { return belief_geometry_; }
+  /// The belief every agent starts with (cells beyond the truth's extent are walls).
+  const OccupancyGrid& initial_belief() const { return initial_belief_; }
+  const OccupancyGrid& belief(int robot) const { return Port(robot).belief(); }
+  /// Union of all beliefs (the team's map).
+  OccupancyGrid TeamMap() const;
+  const RobotState& robot(int id) const { return bodies_.at(static_cast<size_t>(id)); }
+  const CoverageTracker& coverage() const { return coverage_; }
+  /// The in-process agent of robot `id`. @throws std::logic_error if it runs elsewhere.
+  RobotAgent& agent(int id) const;
+  bool is_local(int id) const { return Port(id).local() != nullptr; }
+  const Planner& planner(int id) const { return agent(id).planner(); }
+  /// The peer plans robot `robot` holds now (empty if the method shares none).
+  const std::vector<PeerPlan>& PeerPlans(int robot) const { return agent(robot).PeerPlans(); }
+  /// Installs a relay policy in every in-process agent. @throws std::invalid_argument
+  /// if the method shares no plans.
+  void SetRelayPolicy(std::shared_ptr<RelayPolicy> relay);
+  /// Plan messages the radio carried (copies, one per receiver) and their bytes.
+  int64_t plan_copies() const { return plan_copies_; }
+  int64_t plan_copy_bytes() const { return plan_copy_bytes_; }
+
+  /// Sampled time series: times (s), coverage, and knowledge per robot.
+  const std::vector<double>& sample_times() const { return sample_times_; }
+  const std::vector<double>& coverage_series() const { return coverage_series_; }
+  const std::vector<std::vector<double>>& knowledge_series() const { return knowledge_series_; }
+
+  /// Scalar metrics of docs/design.md section 4 (t90_s / t95_s negative if not
+  /// reached), plus summed planner diagnostics.
+  std::map<std::string, double> Metrics() const;
+
+ private:
+  AgentPort& Port(int robot) const { return *ports_.at(static_cast<size_t>(robot)); }
+  void SenseAll();
+  void Route(int sender, std::vector<RadioMessage>* outbox);
+  void Move(int id);
+  void Sample();
+  double KnowledgeOf(int robot) const;
+
+  OccupancyGrid truth_;
+  EpisodeParams params_;
+  std::string method_;
+  bool global_plans_ = false, global_maps_ = false;
+  GridGeometry belief_geometry_;
+  OccupancyGrid initial_belief_;
+  Lidar lidar_;
+  CoverageTracker coverage_;
+  std::vector<RobotState> bodies_;
+  std::vector<std::shared_ptr<AgentPort>> ports_;
+  std::vector<TickInput> inputs_;        // per robot: the next tick's input (sensors and inbox)
+  /// Per belief cell: explorable truth cells whose centre lies in it (knowledge weights).
+  std::vector<uint32_t> knowledge_weights_;
+  OccupancyGrid lidar_scratch_;          // truth-sized grid the lidar writes into (only its observed cells count)
+  std::vector<double> ranges_;
+  std::vector<int32_t> observed_;
+  double time_s_ = 0.0;
+  int64_t step_ = 0;
+  double next_sample_s_ = 0.0;
+  double next_trajectory_s_ = 0.0;
+  int64_t plan_copies_ = 0, plan_copy_bytes_ = 0;
+  std::vector<double> sample_times_, coverage_series_;
+  std::vector<std::vector<double>> knowledge_series_;
+  // exact threshold crossings, interpolated between steps
+  double t90_s_ = -1.0, t95_s_ = -1.0;
+  double overlap_t95_ = -1.0;  // lifetime overlap of the cells observed by T95
+  double prev_coverage_ = 0.0;
+  std::vector<double> knowledge_at_t95_;
+};
+
+/// Start positions: `count` distinct free cell centres in the square start
+/// area (side `area_m`) around `centre`, at least one robot diameter apart and
+/// with no occupied cell within the robot radius, chosen with `rng`.
+/// @throws std::invalid_argument if the area holds fewer than `count` robots
+/// (the message says how many fit and how to fix it).
+std::vector<Eigen::Vector2d> SampleStarts(const OccupancyGrid& truth, const Eigen::Vector2d& centre, double area_m,
+                                          int count, double diameter_m, Rng& rng);
+
+}  // namespace dexplore
