@@ -1,9 +1,16 @@
 # One GoogleTest executable per library: tests/cpp/<area>/*_test.cc.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# Shared fixtures (tests/cpp/testing/*.h, header-only): every test executable
+# links this and includes e.g. "testing/grids.h".
+add_library(dexplore_test_fixtures INTERFACE)
+target_include_directories(dexplore_test_fixtures INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(dexplore_test_fixtures INTERFACE dexplore::map)
+
 file(GLOB _areas LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(area IN LISTS _areas)
-  if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${area}")
+  if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${area}" OR area STREQUAL "testing")
     continue()
   endif()
   file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cc")
@@ -21,7 +28,7 @@ foreach(area IN LISTS _areas)
   else()
     target_link_libraries(dexplore_${area}_test PRIVATE dexplore::all GTest::gtest_main)
   endif()
-  target_include_directories(dexplore_${area}_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(dexplore_${area}_test PRIVATE dexplore_test_fixtures)
   dexplore_set_flags(dexplore_${area}_test)
   gtest_discover_tests(dexplore_${area}_test DISCOVERY_TIMEOUT 60)
 endforeach()
