@@ -278,7 +278,10 @@ TEST(GridTraversal, BoundaryStartsAndDegenerateInputs) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(Walk({nan, 0.0}, {1.0, 0.0}, 5.0).empty());
   EXPECT_TRUE(Walk({0.0, 1e300}, {1.0, 0.0}, 5.0).empty());
-  EXPECT_TRUE(Walk(GridTraversal::Segment(Geometry(4, 4), {0.5, 0.5}, {nan, 0.5})).size() == 1u);
+  EXPECT_TRUE(Walk({0.5, 0.5}, {1.0, 0.0}, nan).empty());
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(Walk(GridTraversal::Segment(Geometry(4, 4), {0.5, 0.5}, {nan, 0.5})).empty());
+  EXPECT_TRUE(Walk(GridTraversal::Segment(Geometry(4, 4), {0.5, 0.5}, {0.5, inf})).empty());
 }
 
 }  // namespace

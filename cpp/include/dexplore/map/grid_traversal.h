@@ -66,8 +66,8 @@ class GridTraversal {
   /// A walk in cell coordinates: the ray is origin + t * direction for t in
   /// [0, max_t]; `direction` is in cells per unit of t (its length sets the
   /// unit of every distance the walk reports). A zero direction yields only
-  /// the start cell. An origin that is not finite or lies beyond 1e9 cells
-  /// yields nothing.
+  /// the start cell. An origin that is not finite or lies beyond 1e9 cells,
+  /// or a NaN max_t, yields nothing.
   GridTraversal(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, double max_t);
 
   /// The ray from `origin` (metres, map frame) at `angle` (radians, CCW from
@@ -75,7 +75,7 @@ class GridTraversal {
   static GridTraversal Ray(const GridGeometry& g, const Eigen::Vector2d& origin, double angle, double length);
 
   /// The segment a -> b (metres); distances in metres from a, up to |b - a|.
-  /// If a == b only a's cell is yielded.
+  /// If a == b only a's cell is yielded; a non-finite point yields nothing.
   static GridTraversal Segment(const GridGeometry& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
   /// Writes the next cell and returns true, or returns false once the walk
@@ -105,6 +105,7 @@ class GridTraversal {
 inline GridTraversal::GridTraversal(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, double max_t) {
   constexpr double kMaxCoordinate = 1e9;  // keeps every cell index an int
   if (!(std::abs(origin.x()) < kMaxCoordinate && std::abs(origin.y()) < kMaxCoordinate)) return;  // also NaN
+  if (std::isnan(max_t)) return;
   const double inf = std::numeric_limits<double>::infinity();
   x_ = static_cast<int>(std::floor(origin.x()));
   y_ = static_cast<int>(std::floor(origin.y()));
@@ -134,6 +135,7 @@ inline GridTraversal GridTraversal::Segment(const GridGeometry& g, const Eigen::
   const Eigen::Vector2d start = (a - g.origin) / g.resolution;
   const Eigen::Vector2d offset = b - a;
   const double length = offset.norm();
+  if (!std::isfinite(length)) return GridTraversal(start, Eigen::Vector2d::Zero(), std::nan(""));
   const Eigen::Vector2d direction =
       length > 0.0 ? Eigen::Vector2d(offset / (length * g.resolution)) : Eigen::Vector2d::Zero();
   return GridTraversal(start, direction, length);
