@@ -2,35 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <utility>
+
+#include "dexplore/map/grid_traversal.h"
 
 namespace dexplore {
 
 namespace {
-// Cells a ray from the centre of cell (0, 0) crosses within `reach` cell
-// lengths (Amanatides-Woo), the start cell first.
-std::vector<std::pair<int, int>> RayCells(double angle, double reach) {
-  std::vector<std::pair<int, int>> cells{{0, 0}};
-  const double dx = std::cos(angle), dy = std::sin(angle);
-  const int sx = dx > 1e-12 ? 1 : (dx < -1e-12 ? -1 : 0), sy = dy > 1e-12 ? 1 : (dy < -1e-12 ? -1 : 0);
-  const double inf = std::numeric_limits<double>::infinity();
-  const double tdx = sx != 0 ? 1.0 / std::abs(dx) : inf, tdy = sy != 0 ? 1.0 / std::abs(dy) : inf;
-  double tx = sx != 0 ? 0.5 * tdx : inf, ty = sy != 0 ? 0.5 * tdy : inf;
-  int x = 0, y = 0;
-  while (true) {
-    const double t = std::min(tx, ty);
-    if (t > reach) break;
-    if (tx < ty) {
-      x += sx;
-      tx += tdx;
-    } else {
-      y += sy;
-      ty += tdy;
-    }
-    cells.emplace_back(x, y);
-  }
+// Cells a beam from the centre of cell (0, 0) crosses within `reach` cell
+// lengths, the start cell first: the lidar's cells (GridTraversal), so a
+// rollout sees what the real sensor would, corners included.
+std::vector<TraversedCell> RayCells(double angle, double reach) {
+  std::vector<TraversedCell> cells;
+  GridTraversal walk({0.5, 0.5}, {std::cos(angle), std::sin(angle)}, reach);
+  for (TraversedCell cell; walk.Next(&cell);) cells.push_back(cell);
   return cells;
 }
 }  // namespace
@@ -46,22 +32,26 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
 
   struct Tmp {
     int dx, dy;
+    bool first_side;  // the first side cell of a corner in some beam
     std::vector<int> children;
   };
-  std::vector<Tmp> tmp{{0, 0, {}}};
+  std::vector<Tmp> tmp{{0, 0, false, {}}};
   for (int b = 0; b < beams; ++b) {
-    const auto cells = RayCells(2.0 * M_PI * b / beams, reach);
+    const std::vector<TraversedCell> cells = RayCells(2.0 * M_PI * b / beams, reach);
     ray_cells_ += static_cast<int>(cells.size());
     int cur = 0;
     for (size_t i = 1; i < cells.size(); ++i) {
+      const TraversedCell& cell = cells[i];
       int next = -1;
       for (int c : tmp[static_cast<size_t>(cur)].children)
-        if (tmp[static_cast<size_t>(c)].dx == cells[i].first && tmp[static_cast<size_t>(c)].dy == cells[i].second) next = c;
+        if (tmp[static_cast<size_t>(c)].dx == cell.x && tmp[static_cast<size_t>(c)].dy == cell.y) next = c;
       if (next < 0) {
         next = static_cast<int>(tmp.size());
-        tmp.push_back({cells[i].first, cells[i].second, {}});
+        tmp.push_back({cell.x, cell.y, false, {}});
         tmp[static_cast<size_t>(cur)].children.push_back(next);
       }
+      tmp[static_cast<size_t>(next)].first_side |=
+          cell.entry == CellEntry::kCornerSide && cells[i - 1].entry != CellEntry::kCornerSide;
       cur = next;
     }
   }
@@ -75,7 +65,7 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
     flat_of[static_cast<size_t>(t)] = nodes_.size();
     const Tmp& n = tmp[static_cast<size_t>(t)];
     nodes_.push_back({0, 0});
-    deltas_.push_back({static_cast<int16_t>(n.dx), static_cast<int16_t>(n.dy)});
+    deltas_.push_back({static_cast<int16_t>(n.dx), static_cast<int16_t>(n.dy), n.first_side});
     reach_ = std::max({reach_, std::abs(n.dx), std::abs(n.dy)});
     for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) todo.push_back(*it);
   }
@@ -142,7 +132,7 @@ int PredictedMap::Sense(const Eigen::Vector2d& position) {
       const TrieNode& node = nodes[i];
       const int x = cx + deltas[i].dx, y = cy + deltas[i].dy;
       if (x < 0 || y < 0 || x >= w || y >= h) {
-        i = node.skip;
+        i = deltas[i].first_side ? i + 1 : node.skip;
         continue;
       }
       Stamp& v = base[node.offset];
@@ -174,9 +164,10 @@ void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* 
   for (int32_t i = 0; i < count;) {
     const TrieNode& node = nodes_[static_cast<size_t>(i)];
     if (!interior) {
-      const int x = cx + deltas_[static_cast<size_t>(i)].dx, y = cy + deltas_[static_cast<size_t>(i)].dy;
+      const CellDelta& delta = deltas_[static_cast<size_t>(i)];
+      const int x = cx + delta.dx, y = cy + delta.dy;
       if (x < 0 || y < 0 || x >= w || y >= h) {
-        i = node.skip;
+        i = delta.first_side ? i + 1 : node.skip;
         continue;
       }
     }

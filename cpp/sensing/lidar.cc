@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "dexplore/map/grid_traversal.h"
 
 namespace dexplore {
 
 namespace {
-constexpr double kCornerEps = 1e-9;  // |tx - ty| below this (cells) is an exact corner
 constexpr int kMaxReachCells = 30000;
 
 // Sensor cell of a position; false if the position is not finite or outside the grid.
@@ -31,42 +31,20 @@ Lidar::Lidar(const LidarParams& params, const GridGeometry& geometry) : params_(
   if (reach > kMaxReachCells)
     throw std::invalid_argument("Lidar: range_m / resolution exceeds 30000 cells; use a coarser grid or a shorter range");
 
-  const double inf = std::numeric_limits<double>::infinity();
   ray_begin_.reserve(static_cast<size_t>(params.beams) + 1);
   ray_begin_.push_back(0);
-  auto push = [&](int dx, int dy, double t) {
-    ray_offset_.push_back(dy * geometry.width + dx);
-    ray_dx_.push_back(static_cast<int16_t>(dx));
-    ray_dy_.push_back(static_cast<int16_t>(dy));
-    ray_enter_m_.push_back(t * geometry.resolution);
-    reach_cells_ = std::max(reach_cells_, std::max(std::abs(dx), std::abs(dy)));
-  };
   for (int i = 0; i < params.beams; ++i) {
     const double angle = 2.0 * M_PI * i / params.beams;
-    const double c = std::cos(angle), s = std::sin(angle);
-    // Supercover walk from the cell centre (0.5, 0.5), t in cells along the beam.
-    const int sx = c > 0 ? 1 : (c < 0 ? -1 : 0), sy = s > 0 ? 1 : (s < 0 ? -1 : 0);
-    const double tdx = sx != 0 ? 1.0 / std::abs(c) : inf, tdy = sy != 0 ? 1.0 / std::abs(s) : inf;
-    double tx = 0.5 * tdx, ty = 0.5 * tdy;
-    int ix = 0, iy = 0;
-    while (true) {
-      const double t = std::min(tx, ty);
-      if (t > reach) break;
-      if (std::abs(tx - ty) < kCornerEps) {
-        push(ix + sx, iy, t);
-        push(ix, iy + sy, t);
-        ix += sx;
-        iy += sy;
-        tx += tdx;
-        ty += tdy;
-      } else if (tx < ty) {
-        ix += sx;
-        tx += tdx;
-      } else {
-        iy += sy;
-        ty += tdy;
-      }
-      push(ix, iy, t);
+    // In cells from the sensor cell's centre; corners by the GridTraversal rule.
+    GridTraversal walk({0.5, 0.5}, {std::cos(angle), std::sin(angle)}, reach);
+    TraversedCell cell;
+    walk.Next(&cell);  // the sensor cell: observed once per scan, not per beam
+    while (walk.Next(&cell)) {
+      ray_offset_.push_back(cell.y * geometry.width + cell.x);
+      ray_dx_.push_back(static_cast<int16_t>(cell.x));
+      ray_dy_.push_back(static_cast<int16_t>(cell.y));
+      ray_enter_m_.push_back(cell.enter * geometry.resolution);
+      reach_cells_ = std::max(reach_cells_, std::max(std::abs(cell.x), std::abs(cell.y)));
     }
     ray_begin_.push_back(static_cast<int32_t>(ray_offset_.size()));
   }
@@ -88,7 +66,8 @@ int64_t Lidar::Cast(const OccupancyGrid& truth, int cx, int cy, OccupancyGrid* b
     for (int k = ray_begin_[b]; k < end; ++k) {
       if (kChecked) {
         const int x = cx + rdx[k], y = cy + rdy[k];
-        if (x < 0 || y < 0 || x >= w || y >= h) continue;  // the ray's in-grid part is one interval
+        // Not break: at a corner on the border the second side cell may be inside.
+        if (x < 0 || y < 0 || x >= w || y >= h) continue;
       }
       const int off = offsets[k];
       if (kRecord) observed->push_back(base + off);

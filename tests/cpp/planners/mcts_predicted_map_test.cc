@@ -2,19 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+#include <vector>
+
 #include "dexplore/common/rng.h"
+#include "dexplore/sensing/lidar.h"
+#include "testing/grids.h"
 
 namespace dexplore {
 namespace {
 
-GridGeometry Geometry(int w = 80, int h = 60, double res = 0.5) {
-  GridGeometry g;
-  g.width = w;
-  g.height = h;
-  g.resolution = res;
-  g.origin = {-3.0, 2.0};
-  return g;
-}
+GridGeometry Geometry(int w = 80, int h = 60, double res = 0.5) { return fixtures::Geometry(w, h, res, {-3.0, 2.0}); }
 
 std::vector<int> KnownCells(const PredictedMap& m) {
   std::vector<int> out;
@@ -112,6 +111,114 @@ TEST(PredictedMap, ReachListsEqualSensing) {
     const int after = map.Sense(positions[0]);
     EXPECT_EQ(after, 0);
   }
+}
+
+// The truth's occupied cells as a belief: everything else unknown.
+OccupancyGrid OccupiedOnly(const OccupancyGrid& truth) {
+  OccupancyGrid belief(truth.geometry());
+  for (int i = 0; i < truth.size(); ++i)
+    if (truth.IsOccupied(i)) belief.Set(i, Cell::kOccupied);
+  return belief;
+}
+
+// Free cells a lidar scan of `truth` from `p` observes.
+std::set<int32_t> LidarFreeCells(const Lidar& lidar, const OccupancyGrid& truth, const Eigen::Vector2d& p) {
+  OccupancyGrid belief(truth.geometry());
+  std::vector<int32_t> observed;
+  lidar.Scan(truth, p, &belief, &observed);
+  std::set<int32_t> free;
+  for (const int32_t c : observed)
+    if (!truth.IsOccupied(c)) free.insert(c);
+  return free;
+}
+
+// The rollout sensor sees what the lidar sees. On a base belief holding only
+// the truth's occupied cells, the optimistic scan reaches exactly the free
+// cells the lidar observes on the truth (same beams, range and grid), corners
+// included. The occupied cells where beams stop are the one legitimate
+// difference: the lidar observes them, the prediction knows them already
+// from the base and does not report them, so only the free cells are compared.
+TEST(PredictedMap, SeesWhatTheLidarSeesThroughDiagonalGaps) {
+  std::vector<OccupancyGrid> truths;
+  // Diagonal walls whose cells touch only at corners, with corner-only gaps.
+  truths.push_back(fixtures::FromAscii({"..........#.",
+                                        ".#......#...",
+                                        "..#....#....",
+                                        "...#..#.....",
+                                        "....##......",
+                                        "............",
+                                        "...#.#.#....",
+                                        "....#.#.#...",
+                                        ".....#.#....",
+                                        "...........#"},
+                                       0.5));
+  // A checkerboard: every gap is diagonal.
+  std::vector<std::string> checker(14, std::string(16, '.'));
+  for (int r = 2; r < 12; ++r)
+    for (int x = 2; x < 14; ++x)
+      if ((r + x) % 2 == 0 && (r != 7 || x != 7)) checker[static_cast<size_t>(r)][static_cast<size_t>(x)] = '#';
+  truths.push_back(fixtures::FromAscii(checker, 0.25));
+  Rng rng(31);
+  truths.push_back(fixtures::RandomGrid(fixtures::Geometry(40, 30, 0.1, {1.0, -2.0}), 0.3, rng));
+  truths.push_back(fixtures::RandomGrid(fixtures::Geometry(30, 30, 0.5), 0.1, rng));
+
+  int compared = 0;
+  for (const OccupancyGrid& truth : truths) {
+    const GridGeometry& g = truth.geometry();
+    for (const int beams : {360, 90, 72, 8, 7}) {
+      for (const double range_m : {1.2, 8.0}) {
+        const Lidar lidar({beams, range_m}, g);
+        PredictedMap map(g, beams, range_m);
+        map.Reset(OccupiedOnly(truth));
+        // Random points, and on the small maps every cell (the border ones included).
+        std::vector<Eigen::Vector2d> positions;
+        for (int k = 0; k < 12; ++k)
+          positions.emplace_back(g.origin.x() + rng.Uniform(0.0, g.width * g.resolution),
+                                 g.origin.y() + rng.Uniform(0.0, g.height * g.resolution));
+        if (g.size() <= 300)
+          for (int i = 0; i < g.size(); ++i) positions.push_back(g.CellCenter(i));
+        for (const Eigen::Vector2d& p : positions) {
+          map.BeginReach();
+          std::vector<int32_t> reached;
+          map.Reach(p, &reached);
+          const std::set<int32_t> reached_set(reached.begin(), reached.end());
+          ASSERT_EQ(reached_set, LidarFreeCells(lidar, truth, p))
+              << "beams " << beams << " range " << range_m << " at " << p.transpose() << "\n"
+              << fixtures::ToAscii(truth);
+          map.BeginRollout();
+          EXPECT_EQ(map.Sense(p), static_cast<int>(reached.size()));
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 5 * 2 * (4 * 12 + 120 + 224));
+}
+
+// The case that used to differ: a beam exactly through a corner with one side
+// occupied. The lidar stops there; the rollout sensor used to step past the
+// other, free side and see the cells beyond.
+TEST(PredictedMap, BeamThroughACornerStopsAtAnOccupiedSide) {
+  const OccupancyGrid truth = fixtures::FromAscii({".....",
+                                                   ".....",
+                                                   ".#...",  // (1, 2): y side of the 45-degree beam's corner (2, 2)
+                                                   ".....",
+                                                   "....."});
+  const GridGeometry& g = truth.geometry();
+  const Eigen::Vector2d sensor = g.CellCenter(0, 0);
+  const Lidar lidar({8, 5.0}, g);  // beam 1 at exactly 45 degrees
+  OccupancyGrid seen(g);
+  lidar.Scan(truth, sensor, &seen);
+  EXPECT_EQ(seen.at(1, 2), Cell::kOccupied);
+  EXPECT_EQ(seen.at(2, 1), Cell::kFree);  // the other side
+  EXPECT_EQ(seen.at(2, 2), Cell::kUnknown);
+  PredictedMap map(g, 8, 5.0);
+  map.Reset(OccupiedOnly(truth));
+  map.BeginRollout();
+  map.Sense(sensor);
+  EXPECT_TRUE(map.IsKnown(g.Index(2, 1)));
+  EXPECT_FALSE(map.IsKnown(g.Index(2, 2)));
+  EXPECT_FALSE(map.IsKnown(g.Index(3, 3)));
 }
 
 TEST(PredictedMap, ResetReportsNewlyOccupiedCellsAndEpochsWrap) {

@@ -16,8 +16,12 @@ namespace dexplore {
 /// Optimistic simulated lidar on a predicted map. A beam passes free and
 /// unknown cells (unknown is assumed free), stops at the first cell known
 /// occupied in the belief, and marks every cell it reaches as known in the
-/// prediction. The beams of a scan share their common prefixes (a ray trie
-/// walked as one flat array), so a cell near the sensor is tested once.
+/// prediction. Its beams cross the cells the Lidar's beams cross (both walk
+/// GridTraversal from the sensor cell's centre): through an exact cell corner
+/// a beam stops at either side cell known occupied, so with the same beams,
+/// range and grid a rollout predicts what the lidar would observe. The beams
+/// of a scan share their common prefixes (a ray trie walked as one flat
+/// array), so a cell near the sensor is tested once.
 class PredictedMap {
  public:
   /// Rays for `beams` beams (beam 0 along +x) of `range_m` metres on the
@@ -88,6 +92,10 @@ class PredictedMap {
   };
   struct CellDelta {
     int16_t dx, dy;  // cell offset of a trie node, for bounds checks near the border
+    // Off the grid, a node's subtree is skipped (a beam that left the grid
+    // never comes back), except after the first side cell of a corner on the
+    // border: the second side may still be inside.
+    bool first_side;
   };
   void RestartEpochs();
 

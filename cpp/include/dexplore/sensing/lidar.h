@@ -19,7 +19,9 @@ struct LidarParams {
 /// offsets from the sensor's cell (the sensor sits at its cell's centre), so a
 /// scan is a walk over flat arrays with no allocation. A beam marks every cell
 /// it crosses free and stops at the first occupied cell, which it marks
-/// occupied; nothing beyond it is observed.
+/// occupied; nothing beyond it is observed. The cells are GridTraversal's
+/// (map/grid_traversal.h): a beam through an exact cell corner touches both
+/// side cells and stops at either one that is occupied.
 class Lidar {
  public:
   /// @throws std::invalid_argument if beams < 1, range_m <= 0, or the range
@@ -57,8 +59,8 @@ class Lidar {
   LidarParams params_;
   GridGeometry geometry_;
   // Rays exclude the sensor cell (observed once per scan). Cells of one ray
-  // are in traversal order; at an exact corner both side cells precede the
-  // diagonal one.
+  // are in GridTraversal order; at an exact corner both side cells (x side
+  // first) precede the diagonal one.
   std::vector<int32_t> ray_offset_;     // linear index offset from the sensor cell
   std::vector<int16_t> ray_dx_, ray_dy_;  // cell offsets, for bounds checks near the border
   std::vector<double> ray_enter_m_;     // distance at which the ray enters the cell, metres
