@@ -5,76 +5,35 @@
 #include <limits>
 #include <stdexcept>
 
+#include "dexplore/map/grid_traversal.h"
+
 namespace dexplore {
 
 SegmentResult CheckSegment(const OccupancyGrid& belief, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                            Eigen::Vector2d* first_unknown) {
-  // Exact cell traversal (Amanatides & Woo): fixed-step sampling would slip
-  // through the corner between two occupied cells into an obstacle's unknown
-  // inside. A segment through a cell corner visits both side cells.
+  // Exact cell traversal: fixed-step sampling would slip through the corner
+  // between two occupied cells into an obstacle's unknown inside.
   const GridGeometry& g = belief.geometry();
-  const double res = g.resolution;
   if (!g.Contains(a) || !g.Contains(b)) return SegmentResult::kBlocked;
-  const Eigen::Vector2d d = b - a;
-  const Eigen::Vector2i start = g.WorldToCell(a);
-  int x = start.x(), y = start.y();
-  const int step_x = d.x() > 0 ? 1 : -1, step_y = d.y() > 0 ? 1 : -1;
-  const double inf = std::numeric_limits<double>::infinity();
-  const auto first_crossing = [&](double p, double origin, double dp, int cell, int step) {
-    if (dp == 0.0) return inf;
-    const double boundary = origin + (step > 0 ? cell + 1 : cell) * res;
-    return (boundary - p) / dp;
-  };
-  double t_x = first_crossing(a.x(), g.origin.x(), d.x(), x, step_x);
-  double t_y = first_crossing(a.y(), g.origin.y(), d.y(), y, step_y);
-  const double dt_x = d.x() == 0.0 ? inf : res / std::abs(d.x());
-  const double dt_y = d.y() == 0.0 ? inf : res / std::abs(d.y());
-  const double nudge = 1e-6 * res / std::max(d.norm(), 1e-12);
-  const auto visit = [&](int cx, int cy, double t, SegmentResult* out) {
-    if (!g.InBounds(cx, cy)) {
-      *out = SegmentResult::kBlocked;
-      return true;
+  const double length = (b - a).norm();
+  const double nudge = 1e-6 * g.resolution;  // metres into the unknown cell
+  bool unknown = false;
+  GridTraversal walk = GridTraversal::Segment(g, a, b);
+  for (TraversedCell cell; walk.Next(&cell);) {
+    if (cell.entry == CellEntry::kStart) continue;  // the start cell is not checked
+    // An unknown corner side decides only once the other side is checked: an
+    // occupied side blocks the corner, whatever the order.
+    if (unknown && cell.entry != CellEntry::kCornerSide) break;
+    if (!g.InBounds(cell.x, cell.y)) return SegmentResult::kBlocked;
+    const Cell state = belief.at(cell.x, cell.y);
+    if (state == Cell::kOccupied) return SegmentResult::kBlocked;
+    if (state == Cell::kUnknown && !unknown) {
+      unknown = true;
+      if (first_unknown) *first_unknown = a + (b - a) * (std::min(length, cell.enter + nudge) / length);
+      if (cell.entry != CellEntry::kCornerSide) break;
     }
-    const Cell cell = belief.at(cx, cy);
-    if (cell == Cell::kOccupied) {
-      *out = SegmentResult::kBlocked;
-      return true;
-    }
-    if (cell == Cell::kUnknown) {
-      if (first_unknown) *first_unknown = a + d * std::min(1.0, t + nudge);
-      *out = SegmentResult::kUnknown;
-      return true;
-    }
-    return false;
-  };
-  SegmentResult result = SegmentResult::kFree;
-  while (true) {
-    const double t = std::min(t_x, t_y);
-    if (t > 1.0) break;
-    if (std::abs(t_x - t_y) <= 1e-12 * std::max(1.0, t)) {
-      // Through a corner: blocked if either side cell blocks; else unknown if either is unknown.
-      SegmentResult side_x = SegmentResult::kFree, side_y = SegmentResult::kFree;
-      visit(x + step_x, y, t, &side_x);
-      visit(x, y + step_y, t, &side_y);
-      if (side_x == SegmentResult::kBlocked || side_y == SegmentResult::kBlocked) return SegmentResult::kBlocked;
-      if (side_x == SegmentResult::kUnknown || side_y == SegmentResult::kUnknown) {
-        if (first_unknown) *first_unknown = a + d * std::min(1.0, t + nudge);
-        return SegmentResult::kUnknown;
-      }
-      x += step_x;
-      y += step_y;
-      t_x += dt_x;
-      t_y += dt_y;
-    } else if (t_x < t_y) {
-      x += step_x;
-      t_x += dt_x;
-    } else {
-      y += step_y;
-      t_y += dt_y;
-    }
-    if (visit(x, y, t, &result)) return result;
   }
-  return SegmentResult::kFree;
+  return unknown ? SegmentResult::kUnknown : SegmentResult::kFree;
 }
 
 RrtTree::RrtTree(const GridGeometry& geometry, double bucket_m) : geometry_(geometry), bucket_m_(bucket_m) {

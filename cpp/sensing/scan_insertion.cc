@@ -4,12 +4,14 @@
 #include <limits>
 #include <stdexcept>
 
+#include "dexplore/map/grid_traversal.h"
+
 namespace dexplore {
 
 namespace {
-constexpr double kCornerEps = 1e-9;  // |tx - ty| below this (cells) is an exact corner
-// A beam entering its hit cell this close to a corner (cells) may have entered
-// the neighbour instead (angle rounding in the sender): the hit cell is ambiguous.
+// A cell a beam crosses over less than this (cells along the beam) is a sliver
+// by a corner: under the sender's angle rounding the beam may have passed the
+// corner's other side instead, so the cell is not marked.
 constexpr double kNearCorner = 1e-4;
 
 struct Marker {
@@ -29,41 +31,27 @@ struct Marker {
 // One beam; distances are in cells along the beam.
 void Beam(const GridGeometry& g, double fx, double fy, double c, double s, bool hit, double stop, double slack,
           const Marker& mark) {
-  const double inf = std::numeric_limits<double>::infinity();
-  int ix = static_cast<int>(std::floor(fx)), iy = static_cast<int>(std::floor(fy));
-  const int sx = c > 0 ? 1 : (c < 0 ? -1 : 0), sy = s > 0 ? 1 : (s < 0 ? -1 : 0);
-  const double tdx = sx != 0 ? 1.0 / std::abs(c) : inf, tdy = sy != 0 ? 1.0 / std::abs(s) : inf;
-  double tx = sx > 0 ? (ix + 1 - fx) * tdx : (sx < 0 ? (fx - ix) * tdx : inf);
-  double ty = sy > 0 ? (iy + 1 - fy) * tdy : (sy < 0 ? (fy - iy) * tdy : inf);
-  double t_in = 0.0;
-  bool near_corner = false;  // entered the current cell close to a corner
-  while (true) {
-    const double t_out = std::min(tx, ty);
-    const int index = g.Index(ix, iy);
-    if (hit && (t_in >= stop - slack || t_out > stop + slack)) {
-      if (!(near_corner && t_in >= stop - slack)) mark(index, Cell::kOccupied);
+  // Hit beams end in the cell containing stop + slack at the latest.
+  GridTraversal walk({fx, fy}, {c, s}, hit ? stop + slack : stop);
+  for (TraversedCell cell; walk.Next(&cell);) {
+    const bool inside = g.InBounds(cell.x, cell.y);
+    if (cell.entry == CellEntry::kCornerSide) {
+      // Through an exact corner both side cells are free (the sender's beam
+      // would have stopped at either), unless the reading ends on the corner:
+      // which side it hit is unknown.
+      if (hit && std::abs(cell.enter - stop) <= slack) return;
+      if (inside) mark(g.Index(cell.x, cell.y), Cell::kFree);
+      continue;
+    }
+    if (!inside) return;  // the beam left the grid
+    const int index = g.Index(cell.x, cell.y);
+    const bool sliver = cell.entry != CellEntry::kStart && cell.exit - cell.enter < kNearCorner;
+    if (hit && (cell.enter >= stop - slack || cell.exit > stop + slack)) {
+      if (!(sliver && cell.enter >= stop - slack)) mark(index, Cell::kOccupied);
       return;
     }
-    if (!near_corner) mark(index, Cell::kFree);
-    if (!hit && t_out > stop) return;
-    near_corner = std::abs(tx - ty) < kNearCorner;
-    if (std::abs(tx - ty) < kCornerEps) {
-      if (hit && std::abs(t_out - stop) <= slack) return;  // ends on a corner: side unknown
-      if (g.InBounds(ix + sx, iy)) mark(g.Index(ix + sx, iy), Cell::kFree);
-      if (g.InBounds(ix, iy + sy)) mark(g.Index(ix, iy + sy), Cell::kFree);
-      ix += sx;
-      iy += sy;
-      tx += tdx;
-      ty += tdy;
-    } else if (tx < ty) {
-      ix += sx;
-      tx += tdx;
-    } else {
-      iy += sy;
-      ty += tdy;
-    }
-    if (!g.InBounds(ix, iy)) return;
-    t_in = t_out;
+    if (!sliver) mark(index, Cell::kFree);
+    if (!hit && cell.exit > stop) return;
   }
 }
 }  // namespace

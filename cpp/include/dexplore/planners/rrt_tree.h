@@ -20,9 +20,10 @@ enum class SegmentResult : uint8_t {
   kUnknown,  ///< an unknown cell before any occupied one
 };
 
-/// Walks every cell the segment a -> b (metres) crosses, in order (exact
-/// traversal; a segment through a cell corner also crosses both side cells,
-/// so it never slips between two occupied cells). The reference
+/// Walks every cell the segment a -> b (metres) crosses, in order
+/// (GridTraversal::Segment; a segment through a cell corner also touches both
+/// side cells, and either one occupied blocks it, even if the other is
+/// unknown, so it never slips between two occupied cells). The reference
 /// implementation samples every 0.2 x resolution, which at 0.5 m cells can
 /// skip a corner into an obstacle's unobservable inside. The start cell is
 /// not checked; an end outside the grid is kBlocked. On kUnknown,

@@ -36,13 +36,15 @@ struct ScanInsertStats {
 
 /// Inserts `scan` into `belief` with Observe() semantics (a known cell never
 /// returns to unknown, occupied is never cleared). Each beam walks the cells
-/// it crosses (supercover: at an exact grid corner both side cells count):
-/// cells before its reading become free; a reading r < range_max marks the
-/// cell the beam hits occupied: the cell it enters at r (the Lidar::Ranges
-/// convention), else the cell containing the end point. A reading that ends
-/// on or within 1e-4 cells of a grid corner marks nothing occupied, and a
-/// cell a beam enters that close to a corner is not marked (which side the
-/// beam passed is ambiguous under the sender's angle rounding).
+/// it crosses by GridTraversal (map/grid_traversal.h; through an exact grid
+/// corner it touches both side cells, which a lidar stops at): cells before
+/// its reading become free, the side cells of a corner passed included; a
+/// reading r < range_max marks the cell the beam hits occupied: the cell it
+/// enters at r (the Lidar::Ranges convention), else the cell containing the
+/// end point. A cell a beam crosses over less than 1e-4 cells (a sliver by a
+/// corner) is not marked, neither free nor as the hit, and a reading that
+/// ends on an exact corner marks nothing occupied: which side of the corner
+/// the beam passed is ambiguous under the sender's angle rounding.
 /// Readings >= range_max or +inf free the cells up to range_max. The walk
 /// stops where the beam leaves the grid; a sensor outside the grid observes
 /// nothing. If `changed` is given, the index of every changed cell is

@@ -19,8 +19,9 @@ bool CanTalk(const OccupancyGrid& truth, const Eigen::Vector2d& a, const Eigen::
              const RadioParams& params);
 
 /// True iff the straight segment a-b crosses no cell for which `blocked` is
-/// true (supercover traversal, endpoints included). Shared by the radio and by
-/// planners that test straight-line feasibility.
+/// true and stays on the grid (GridTraversal::Segment, endpoints included;
+/// through an exact corner either side cell blocks). Shared by the radio and
+/// by planners that test straight-line feasibility.
 template <typename Blocked>
 bool SegmentClear(const GridGeometry& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b, Blocked blocked);
 
