@@ -4,28 +4,19 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "dexplore/common/rng.h"
 #include "dexplore/sensing/lidar.h"
+#include "testing/grids.h"
 
 namespace dexplore {
 namespace {
 
-GridGeometry Geometry(int w, int h, double res) {
-  GridGeometry g;
-  g.width = w;
-  g.height = h;
-  g.resolution = res;
-  g.origin = Eigen::Vector2d(-3.0, 2.0);
-  return g;
-}
+GridGeometry Geometry(int w, int h, double res) { return fixtures::Geometry(w, h, res, {-3.0, 2.0}); }
 
-OccupancyGrid RandomTruth(Rng& rng, double density) {
-  OccupancyGrid truth(Geometry(60, 50, 0.5), Cell::kFree);
-  for (int i = 0; i < truth.size(); ++i)
-    if (rng.Uniform() < density) truth.Set(i, Cell::kOccupied);
-  return truth;
-}
+OccupancyGrid RandomTruth(Rng& rng, double density) { return fixtures::RandomGrid(Geometry(60, 50, 0.5), density, rng); }
 
 TEST(ScanInsertion, SingleBeamFreesUpToTheHitAndMarksTheHitCell) {
   OccupancyGrid belief(Geometry(20, 5, 1.0));
@@ -127,6 +118,57 @@ TEST(ScanInsertion, NeverContradictsTheTruthAndMatchesLidarScan) {
   EXPECT_GT(compared, 10000);
   EXPECT_GE(static_cast<double>(agreed), 0.999 * static_cast<double>(compared));
   EXPECT_LE(static_cast<double>(extra), 0.001 * static_cast<double>(compared));
+}
+
+// A beam at exactly 45 degrees passes a cell corner every cell: both side
+// cells and the diagonal cell after them are crossed (GridTraversal's rule).
+// A reading that ends on a corner marks nothing occupied: the sender's beam
+// may have stopped at either side cell or at the diagonal one.
+TEST(ScanInsertion, DiagonalBeamThroughCorners) {
+  const OccupancyGrid empty = fixtures::FromAscii(std::vector<std::string>(8, "........"));
+  const GridGeometry& g = empty.geometry();
+  RangeScan scan;
+  scan.origin = g.CellCenter(1, 1);
+  scan.yaw = M_PI / 4;
+  scan.range_max = 3.0;
+  scan.num_ranges = 1;
+  const float no_return = 3.0f;  // from (1.5, 1.5): corners at 0.71 and 2.12 m, the next at 3.54 m
+  scan.ranges = &no_return;
+  OccupancyGrid belief(g);
+  InsertScan(scan, &belief);
+  EXPECT_EQ(fixtures::ToAscii(belief),
+            "????????\n"
+            "????????\n"
+            "????????\n"
+            "????????\n"
+            "??..????\n"
+            "?...????\n"
+            "?..?????\n"
+            "????????\n");
+
+  // A hit exactly at the corner (4, 4): the cells before it are free, nothing is occupied.
+  scan.range_max = 8.0;
+  const float at_corner = static_cast<float>(2.5 * std::sqrt(2.0));
+  scan.ranges = &at_corner;
+  OccupancyGrid hit(g);
+  InsertScan(scan, &hit);
+  EXPECT_EQ(fixtures::ToAscii(hit),
+            "????????\n"
+            "????????\n"
+            "????????\n"
+            "????????\n"
+            "??..????\n"
+            "?...????\n"
+            "?..?????\n"
+            "????????\n");
+  // Past the corner: the diagonal cell (4, 4) is the hit.
+  const float past = static_cast<float>(2.5 * std::sqrt(2.0) + 0.3);
+  scan.ranges = &past;
+  OccupancyGrid beyond(g);
+  InsertScan(scan, &beyond);
+  EXPECT_EQ(beyond.at(4, 3), Cell::kFree);
+  EXPECT_EQ(beyond.at(3, 4), Cell::kFree);
+  EXPECT_EQ(beyond.at(4, 4), Cell::kOccupied);
 }
 
 TEST(ScanInsertion, ObservationsAreConservative) {
