@@ -10,24 +10,12 @@
 
 #include "dexplore/navigation/frontiers.h"
 #include "dexplore/planners/planner_factory.h"
+#include "testing/grids.h"
 
 namespace dexplore {
 namespace {
 
-// Rows top to bottom: '.' free, '#' occupied, '?' unknown.
-OccupancyGrid FromAscii(const std::vector<std::string>& rows, double resolution) {
-  GridGeometry g;
-  g.width = static_cast<int>(rows[0].size());
-  g.height = static_cast<int>(rows.size());
-  g.resolution = resolution;
-  OccupancyGrid grid(g);
-  for (int r = 0; r < g.height; ++r)
-    for (int x = 0; x < g.width; ++x) {
-      const char ch = rows[static_cast<size_t>(r)][static_cast<size_t>(x)];
-      grid.Set(g.Index(x, g.height - 1 - r), ch == '#' ? Cell::kOccupied : ch == '.' ? Cell::kFree : Cell::kUnknown);
-    }
-  return grid;
-}
+using fixtures::FromAscii;
 
 // The same metric world sampled at cell centres.
 OccupancyGrid FromMetric(double width_m, double height_m, double res,

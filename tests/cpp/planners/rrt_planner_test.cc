@@ -8,38 +8,18 @@
 
 #include "dexplore/planners/planner_factory.h"
 #include "dexplore/planners/rrt_tree.h"
+#include "testing/grids.h"
 
 namespace dexplore {
 namespace {
 
-// Rows top to bottom: '.' free, '#' occupied, '?' unknown.
-OccupancyGrid FromAscii(const std::vector<std::string>& rows, double resolution) {
-  GridGeometry g;
-  g.width = static_cast<int>(rows[0].size());
-  g.height = static_cast<int>(rows.size());
-  g.resolution = resolution;
-  OccupancyGrid grid(g);
-  for (int r = 0; r < g.height; ++r)
-    for (int x = 0; x < g.width; ++x) {
-      const char ch = rows[static_cast<size_t>(r)][static_cast<size_t>(x)];
-      const int y = g.height - 1 - r;
-      grid.Set(g.Index(x, y), ch == '#' ? Cell::kOccupied : ch == '.' ? Cell::kFree : Cell::kUnknown);
-    }
-  return grid;
-}
+using fixtures::FromAscii;
 
 // A 20 x 20 m box at 0.5 m: border walls, free for x < 10 m, unknown beyond.
 OccupancyGrid HalfKnownBox() {
-  GridGeometry g;
-  g.width = g.height = 40;
-  g.resolution = 0.5;
-  OccupancyGrid grid(g);
-  for (int y = 0; y < 40; ++y)
-    for (int x = 0; x < 40; ++x) {
-      const bool border = x == 0 || y == 0 || x == 39 || y == 39;
-      if (border) grid.Set(g.Index(x, y), Cell::kOccupied);
-      else if (x < 20) grid.Set(g.Index(x, y), Cell::kFree);
-    }
+  OccupancyGrid grid = fixtures::WalledBox(fixtures::Geometry(40, 40, 0.5), Cell::kUnknown);
+  for (int y = 1; y < 39; ++y)
+    for (int x = 1; x < 20; ++x) grid.Set(grid.geometry().Index(x, y), Cell::kFree);
   return grid;
 }
 
@@ -142,9 +122,7 @@ TEST(RrtTree, DetectsFrontierPointsOnlyAtTheUnknownBoundary) {
 }
 
 TEST(RrtTree, FindsNothingInAFullyKnownMap) {
-  OccupancyGrid grid = HalfKnownBox();
-  for (int i = 0; i < grid.size(); ++i)
-    if (!grid.IsKnown(i)) grid.Set(i, Cell::kFree);
+  const OccupancyGrid grid = fixtures::FillUnknown(HalfKnownBox(), Cell::kFree);
   RrtTree tree(grid.geometry());
   tree.Reset({5.0, 10.0});
   Rng rng(5);

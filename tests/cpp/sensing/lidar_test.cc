@@ -10,27 +10,14 @@
 #include <vector>
 
 #include "dexplore/common/rng.h"
+#include "testing/grids.h"
 
 namespace dexplore {
 namespace {
 
 constexpr double kTol = 1e-7;  // cells; ties within this are ambiguous in the reference
 
-GridGeometry Geometry(int w, int h, double res, Eigen::Vector2d origin = Eigen::Vector2d::Zero()) {
-  GridGeometry g;
-  g.width = w;
-  g.height = h;
-  g.resolution = res;
-  g.origin = origin;
-  return g;
-}
-
-OccupancyGrid RandomTruth(const GridGeometry& g, double p_occupied, Rng& rng) {
-  OccupancyGrid truth(g, Cell::kFree);
-  for (int i = 0; i < g.size(); ++i)
-    if (rng.Uniform() < p_occupied) truth.Set(i, Cell::kOccupied);
-  return truth;
-}
+using fixtures::Geometry;
 
 // Independent reference: every grid cell whose closed box meets beam b's
 // segment, by slab intersection, with its entry parameter (cells).
@@ -239,7 +226,7 @@ TEST(LidarTest, RandomGridsMatchReference) {
   for (int beams : {359, 360, 7}) {
     const Lidar lidar({beams, 2.0}, g);
     for (double p_occ : {0.02, 0.15, 0.4}) {
-      const OccupancyGrid truth = RandomTruth(g, p_occ, rng);
+      const OccupancyGrid truth = fixtures::RandomGrid(g, p_occ, rng);
       for (int trial = 0; trial < 12; ++trial) {
         // Half the positions within reach of a border (checked path).
         const bool near_border = trial % 2 == 0;
@@ -262,7 +249,7 @@ TEST(LidarTest, RandomGridsMatchReference) {
 TEST(LidarTest, BorderAndCornerCellsAreSafe) {
   Rng rng(11);
   const GridGeometry g = Geometry(30, 25, 0.1);
-  const OccupancyGrid truth = RandomTruth(g, 0.05, rng);
+  const OccupancyGrid truth = fixtures::RandomGrid(g, 0.05, rng);
   const Lidar lidar({360, 8.0}, g);  // reach far beyond the grid from everywhere
   for (int iy : {0, 1, g.height / 2, g.height - 2, g.height - 1}) {
     for (int ix : {0, 1, g.width / 2, g.width - 2, g.width - 1}) {
@@ -276,7 +263,7 @@ TEST(LidarTest, BorderAndCornerCellsAreSafe) {
 TEST(LidarTest, RangesMatchReferenceFirstHit) {
   Rng rng(3);
   const GridGeometry g = Geometry(80, 80, 0.1);
-  const OccupancyGrid truth = RandomTruth(g, 0.03, rng);
+  const OccupancyGrid truth = fixtures::RandomGrid(g, 0.03, rng);
   const Lidar lidar({90, 3.0}, g);
   std::vector<double> ranges;
   for (int trial = 0; trial < 20; ++trial) {
@@ -296,7 +283,7 @@ TEST(LidarTest, RangesMatchReferenceFirstHit) {
 TEST(LidarTest, ReturnsOnlyNewlyKnownCells) {
   Rng rng(5);
   const GridGeometry g = Geometry(100, 100, 0.1);
-  const OccupancyGrid truth = RandomTruth(g, 0.1, rng);
+  const OccupancyGrid truth = fixtures::RandomGrid(g, 0.1, rng);
   const Lidar lidar({180, 4.0}, g);
   OccupancyGrid belief(g);
   int64_t total = 0;

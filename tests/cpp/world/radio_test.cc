@@ -7,18 +7,12 @@
 #include <limits>
 
 #include "dexplore/common/rng.h"
+#include "testing/grids.h"
 
 namespace dexplore {
 namespace {
 
-GridGeometry Geometry(int w, int h, double res, Eigen::Vector2d origin = Eigen::Vector2d::Zero()) {
-  GridGeometry g;
-  g.width = w;
-  g.height = h;
-  g.resolution = res;
-  g.origin = origin;
-  return g;
-}
+using fixtures::Geometry;
 
 RadioParams Range(double m) {
   RadioParams p;
@@ -124,9 +118,7 @@ TEST(RadioTest, RandomGridsSymmetricAndMatchReference) {
   const RadioParams radio;
   int talking = 0, blocked = 0, compared = 0;
   for (double p_occ : {0.03, 0.1, 0.3}) {
-    OccupancyGrid truth(g, Cell::kFree);
-    for (int i = 0; i < g.size(); ++i)
-      if (rng.Uniform() < p_occ) truth.Set(i, Cell::kOccupied);
+    const OccupancyGrid truth = fixtures::RandomGrid(g, p_occ, rng);
     for (int k = 0; k < 600; ++k) {
       const Eigen::Vector2d a(g.origin.x() + rng.Uniform(0.0, 25.0), g.origin.y() + rng.Uniform(0.0, 20.0));
       const Eigen::Vector2d b(g.origin.x() + rng.Uniform(0.0, 25.0), g.origin.y() + rng.Uniform(0.0, 20.0));
