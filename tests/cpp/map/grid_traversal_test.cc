@@ -121,6 +121,25 @@ TEST(GridTraversal, LatticeSlopesPassCornersAtTheirPeriod) {
   EXPECT_EQ(cells[1].entry, CellEntry::kEdge);
 }
 
+// Corners far from the origin: running sums of the crossing distances drift
+// apart by more than the tolerance over thousands of cells; the walk must not.
+TEST(GridTraversal, LongLatticeRaysKeepEveryCorner) {
+  const int directions[][2] = {{2, 1}, {3, 1}, {3, 2}, {5, 3}, {1, 7}, {-4, 3}, {-1, -1}};
+  for (const auto& d : directions) {
+    const double period = std::hypot(d[0], d[1]);  // corner to corner
+    const double reach = 30000.0;
+    int sides = 0, diagonals = 0;
+    for (const TraversedCell& c : Walk({0.0, 0.0}, Eigen::Vector2d(d[0], d[1]) / period, reach)) {
+      sides += c.entry == CellEntry::kCornerSide;
+      diagonals += c.entry == CellEntry::kDiagonal;
+    }
+    const int corners = static_cast<int>(std::floor(reach / period));  // not counting the origin
+    const int origin = d[0] < 0 && d[1] < 0 ? 1 : 0;  // heading down-left from a corner: one at t = 0
+    EXPECT_EQ(diagonals, corners + origin) << d[0] << "," << d[1];
+    EXPECT_EQ(sides, 2 * (corners + origin)) << d[0] << "," << d[1];
+  }
+}
+
 TEST(GridTraversal, CornerToleranceIsOneBillionthOfACell) {
   const double s = std::sqrt(0.5);
   // Missing the corner (1, 1) by 1e-7 cells: one side cell only, not a corner.
@@ -196,7 +215,7 @@ TEST(GridTraversal, RandomRaysMatchTheSlabReference) {
       if (i > 0) {
         EXPECT_EQ(std::abs(cells[i].x - cells[i - 1].x) + std::abs(cells[i].y - cells[i - 1].y), 1);  // 4-connected
         EXPECT_GE(cells[i].enter, cells[i - 1].enter);                                             // monotone
-        EXPECT_DOUBLE_EQ(cells[i].enter, cells[i - 1].exit);
+        EXPECT_NEAR(cells[i].enter, cells[i - 1].exit, 1e-12 / scale);
       }
     }
   }

@@ -59,8 +59,9 @@ struct TraversedCell {
 class GridTraversal {
  public:
   /// Two boundary crossings closer than this, in cell lengths along the ray,
-  /// are one exact corner. It absorbs the rounding of the crossing distances
-  /// (a few 1e-12 cells at 30000 cells from the origin) and nothing more.
+  /// are one exact corner. Near a corner the crossings are recomputed from
+  /// their counts (one rounding, a few 1e-12 cells at 30000 cells from the
+  /// origin), so the tolerance absorbs rounding and nothing more.
   static constexpr double kCornerTolerance = 1e-9;
 
   /// A walk in cell coordinates: the ray is origin + t * direction for t in
@@ -85,30 +86,43 @@ class GridTraversal {
  private:
   enum class Phase : uint8_t { kStart, kWalk, kSecondSide, kDiagonal, kDone };
 
-  // Crossing k is at first + k * delta, not a running sum: the error stays one
-  // rounding however long the walk, so the corner test can be this tight.
-  void AdvanceX() { next_x_ = first_x_ + (crossed_x_ += 1.0) * delta_x_; }
-  void AdvanceY() { next_y_ = first_y_ + (crossed_y_ += 1.0) * delta_y_; }
+  // Crossings closer than this (cells) are recomputed exactly before the
+  // step is decided: running sums drift by less over 30000-cell walks.
+  static constexpr double kRecomputeBelow = 1e-5;
 
-  int x_ = 0, y_ = 0;            // the current cell (before a corner: the cell the corner is left from)
-  int step_x_ = 0, step_y_ = 0;  // -1, 0 or +1 per axis
-  double next_x_ = 0.0, next_y_ = 0.0;    // t of the next x / y boundary crossing
+  // `speed` = |direction|, when the caller knows it without a square root.
+  GridTraversal(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, double speed, double max_t);
+
+  bool NextSpecial(TraversedCell* cell);            // the start cell, corners and the end
+  bool StepAcrossEdge(TraversedCell* cell, double t);  // the common step
+
+  int x_ = 0, y_ = 0;              // the current cell (before a corner: the cell the corner is left from)
+  int start_x_ = 0, start_y_ = 0;  // the start cell
+  int step_x_ = 0, step_y_ = 0;    // -1, 0 or +1 per axis
+  double next_x_ = 0.0, next_y_ = 0.0;    // t of the next x / y boundary crossing (running sums)
   double first_x_ = 0.0, first_y_ = 0.0;  // t of the first x / y boundary crossing
   double delta_x_ = 0.0, delta_y_ = 0.0;  // t between two x / y boundary crossings
-  double crossed_x_ = 0.0, crossed_y_ = 0.0;  // boundaries crossed so far (whole numbers)
-  double end_t_ = 0.0;           // last t at which a cell may be entered
-  double corner_eps_ = 0.0;      // kCornerTolerance in units of t
-  double corner_t_ = 0.0;        // t of the corner being passed
+  double end_t_ = 0.0;             // last t at which a cell may be entered
+  double walk_end_t_ = -std::numeric_limits<double>::infinity();  // end_t_ while walking, else -infinity
+                                                                  // (sends Next() to NextSpecial())
+  double corner_eps_ = 0.0;        // kCornerTolerance in units of t
+  double recompute_eps_ = 0.0;     // kRecomputeBelow in units of t
+  double corner_t_ = 0.0;          // t of the corner being passed
   Phase phase_ = Phase::kDone;
 };
 
-inline GridTraversal::GridTraversal(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, double max_t) {
+inline GridTraversal::GridTraversal(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, double max_t)
+    : GridTraversal(origin, direction, direction.norm(), max_t) {}
+
+inline GridTraversal::GridTraversal(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, double speed,
+                                    double max_t) {
+  const double inf = std::numeric_limits<double>::infinity();
+  walk_end_t_ = -inf;
   constexpr double kMaxCoordinate = 1e9;  // keeps every cell index an int
   if (!(std::abs(origin.x()) < kMaxCoordinate && std::abs(origin.y()) < kMaxCoordinate)) return;  // also NaN
   if (std::isnan(max_t)) return;
-  const double inf = std::numeric_limits<double>::infinity();
-  x_ = static_cast<int>(std::floor(origin.x()));
-  y_ = static_cast<int>(std::floor(origin.y()));
+  x_ = start_x_ = static_cast<int>(std::floor(origin.x()));
+  y_ = start_y_ = static_cast<int>(std::floor(origin.y()));
   const double dx = direction.x(), dy = direction.y();
   step_x_ = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : 0);
   step_y_ = dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
@@ -118,8 +132,9 @@ inline GridTraversal::GridTraversal(const Eigen::Vector2d& origin, const Eigen::
   first_y_ = step_y_ > 0 ? (y_ + 1 - origin.y()) * delta_y_ : (step_y_ < 0 ? (origin.y() - y_) * delta_y_ : inf);
   next_x_ = first_x_;
   next_y_ = first_y_;
-  const double speed = std::hypot(dx, dy);  // cells per unit of t
-  corner_eps_ = speed > 0.0 ? kCornerTolerance / speed : 0.0;
+  const double units_per_cell = speed > 0.0 ? 1.0 / speed : 0.0;  // t per cell length along the ray
+  corner_eps_ = kCornerTolerance * units_per_cell;
+  recompute_eps_ = kRecomputeBelow * units_per_cell;
   end_t_ = max_t + corner_eps_;
   phase_ = Phase::kStart;
 }
@@ -128,25 +143,46 @@ inline GridTraversal GridTraversal::Ray(const GridGeometry& g, const Eigen::Vect
                                         double length) {
   const Eigen::Vector2d start = (origin - g.origin) / g.resolution;
   const Eigen::Vector2d direction = Eigen::Vector2d(std::cos(angle), std::sin(angle)) / g.resolution;
-  return GridTraversal(start, direction, length);
+  return GridTraversal(start, direction, 1.0 / g.resolution, length);
 }
 
 inline GridTraversal GridTraversal::Segment(const GridGeometry& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d start = (a - g.origin) / g.resolution;
   const Eigen::Vector2d offset = b - a;
   const double length = offset.norm();
-  if (!std::isfinite(length)) return GridTraversal(start, Eigen::Vector2d::Zero(), std::nan(""));
-  const Eigen::Vector2d direction =
-      length > 0.0 ? Eigen::Vector2d(offset / (length * g.resolution)) : Eigen::Vector2d::Zero();
-  return GridTraversal(start, direction, length);
+  if (!(length > 0.0 && length < std::numeric_limits<double>::infinity()))  // a == b, or not finite
+    return GridTraversal(start, Eigen::Vector2d::Zero(), 0.0, length == 0.0 ? 0.0 : std::nan(""));
+  return GridTraversal(start, offset / (length * g.resolution), 1.0 / g.resolution, length);
 }
 
 inline bool GridTraversal::Next(TraversedCell* cell) {
+  // The common case in as few instructions as the walk allows: walking, within
+  // the end, and nowhere near a corner.
+  const double t = std::min(next_x_, next_y_);
+  if (t <= walk_end_t_ && !(std::abs(next_x_ - next_y_) < recompute_eps_)) return StepAcrossEdge(cell, t);
+  return NextSpecial(cell);
+}
+
+inline bool GridTraversal::StepAcrossEdge(TraversedCell* cell, double t) {
+  if (next_x_ < next_y_) {
+    x_ += step_x_;
+    next_x_ += delta_x_;
+  } else {
+    y_ += step_y_;
+    next_y_ += delta_y_;
+  }
+  *cell = {x_, y_, t, std::min(next_x_, next_y_), CellEntry::kEdge};
+  return true;
+}
+
+inline bool GridTraversal::NextSpecial(TraversedCell* cell) {
+  const double inf = std::numeric_limits<double>::infinity();
   switch (phase_) {
     case Phase::kWalk:
       break;
     case Phase::kStart:
       phase_ = Phase::kWalk;
+      walk_end_t_ = end_t_;
       *cell = {x_, y_, 0.0, std::min(next_x_, next_y_), CellEntry::kStart};
       return true;
     case Phase::kSecondSide:
@@ -155,35 +191,34 @@ inline bool GridTraversal::Next(TraversedCell* cell) {
       return true;
     case Phase::kDiagonal:
       phase_ = Phase::kWalk;
+      walk_end_t_ = end_t_;
       x_ += step_x_;
       y_ += step_y_;
-      AdvanceX();
-      AdvanceY();
+      next_x_ += delta_x_;
+      next_y_ += delta_y_;
       *cell = {x_, y_, corner_t_, std::min(next_x_, next_y_), CellEntry::kDiagonal};
       return true;
     case Phase::kDone:
       return false;
   }
+  if (std::abs(next_x_ - next_y_) < recompute_eps_) {
+    // Near a corner: crossing k lies at first + k * delta; the running sums
+    // could have drifted across the tolerance on a long walk.
+    next_x_ = first_x_ + std::abs(x_ - start_x_) * delta_x_;
+    next_y_ = first_y_ + std::abs(y_ - start_y_) * delta_y_;
+  }
   const double t = std::min(next_x_, next_y_);
   if (!(t <= end_t_)) {  // also stops a walk with no crossing at all (t infinite)
     phase_ = Phase::kDone;
+    walk_end_t_ = -inf;
     return false;
   }
-  if (std::abs(next_x_ - next_y_) < corner_eps_) {
-    // Exactly through a corner: the x side now, the y side and the diagonal next.
-    corner_t_ = t;
-    phase_ = Phase::kSecondSide;
-    *cell = {x_ + step_x_, y_, t, t, CellEntry::kCornerSide};
-    return true;
-  }
-  if (next_x_ < next_y_) {
-    x_ += step_x_;
-    AdvanceX();
-  } else {
-    y_ += step_y_;
-    AdvanceY();
-  }
-  *cell = {x_, y_, t, std::min(next_x_, next_y_), CellEntry::kEdge};
+  if (!(std::abs(next_x_ - next_y_) < corner_eps_)) return StepAcrossEdge(cell, t);
+  // Exactly through a corner: the x side now, the y side and the diagonal next.
+  corner_t_ = t;
+  phase_ = Phase::kSecondSide;
+  walk_end_t_ = -inf;
+  *cell = {x_ + step_x_, y_, t, t, CellEntry::kCornerSide};
   return true;
 }
 
