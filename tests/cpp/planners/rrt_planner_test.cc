@@ -76,6 +76,12 @@ TEST(CheckSegment, NeverSlipsBetweenTwoOccupiedCorners) {
   EXPECT_EQ(CheckSegment(open, {0.25, 0.25}, {0.75, 0.75}, &hit), SegmentResult::kBlocked) << "one side occupied";
   EXPECT_EQ(CheckSegment(open, {0.25, 0.25}, {0.6, 0.9}, &hit), SegmentResult::kUnknown);
   EXPECT_EQ(open.geometry().WorldToCell(hit), Eigen::Vector2i(1, 1));
+  // The side met first is unknown, the other occupied: still blocked.
+  const OccupancyGrid unknown_first = FromAscii({"#.", ".?"}, 0.5);
+  EXPECT_EQ(CheckSegment(unknown_first, {0.25, 0.25}, {0.75, 0.75}), SegmentResult::kBlocked);
+  const OccupancyGrid both_unknown = FromAscii({"?.", ".?"}, 0.5);
+  EXPECT_EQ(CheckSegment(both_unknown, {0.25, 0.25}, {0.75, 0.75}, &hit), SegmentResult::kUnknown);
+  EXPECT_NEAR((hit - Eigen::Vector2d(0.5, 0.5)).norm(), 0.0, 1e-5) << "the corner, nudged along the segment";
 }
 
 TEST(RrtTree, NearestMatchesBruteForce) {

@@ -93,7 +93,7 @@ class GridTraversal {
   // `speed` = |direction|, when the caller knows it without a square root.
   GridTraversal(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, double speed, double max_t);
 
-  bool NextSpecial(TraversedCell* cell);            // the start cell, corners and the end
+  bool NextSpecial(TraversedCell* cell);               // the start cell, corners and the end
   bool StepAcrossEdge(TraversedCell* cell, double t);  // the common step
 
   int x_ = 0, y_ = 0;              // the current cell (before a corner: the cell the corner is left from)
@@ -103,8 +103,8 @@ class GridTraversal {
   double first_x_ = 0.0, first_y_ = 0.0;  // t of the first x / y boundary crossing
   double delta_x_ = 0.0, delta_y_ = 0.0;  // t between two x / y boundary crossings
   double end_t_ = 0.0;             // last t at which a cell may be entered
-  double walk_end_t_ = -std::numeric_limits<double>::infinity();  // end_t_ while walking, else -infinity
-                                                                  // (sends Next() to NextSpecial())
+  // end_t_ while walking, else -infinity, which sends Next() to NextSpecial().
+  double walk_end_t_ = -std::numeric_limits<double>::infinity();
   double corner_eps_ = 0.0;        // kCornerTolerance in units of t
   double recompute_eps_ = 0.0;     // kRecomputeBelow in units of t
   double corner_t_ = 0.0;          // t of the corner being passed
