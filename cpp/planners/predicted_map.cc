@@ -65,7 +65,8 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
     flat_of[static_cast<size_t>(t)] = nodes_.size();
     const Tmp& n = tmp[static_cast<size_t>(t)];
     nodes_.push_back({0, 0});
-    deltas_.push_back({static_cast<int16_t>(n.dx), static_cast<int16_t>(n.dy), n.first_side});
+    deltas_.push_back({static_cast<int16_t>(n.dx), static_cast<int16_t>(n.dy)});
+    first_side_.push_back(n.first_side ? 1 : 0);
     reach_ = std::max({reach_, std::abs(n.dx), std::abs(n.dy)});
     for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) todo.push_back(*it);
   }
@@ -108,42 +109,43 @@ int PredictedMap::Sense(const Eigen::Vector2d& position) {
   const double fy = (position.y() - geometry_.origin.y()) / geometry_.resolution;
   if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return 0;
   const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
+  const bool interior =
+      cx >= reach_ && cy >= reach_ && cx + reach_ < geometry_.width && cy + reach_ < geometry_.height;
+  return interior ? SenseFrom<false>(cx, cy) : SenseFrom<true>(cx, cy);
+}
+
+// One out-of-line function per case, so that each loop gets the registers to
+// itself: compiled as one function with the corner flags of the border case,
+// GCC spilled the base pointer and reloaded it for every node in both loops
+// (MCTS rollouts became ~8 % slower in instructions).
+template <bool kNearBorder>
+int PredictedMap::SenseFrom(int cx, int cy) {
   Stamp* const base = state_.data() + (static_cast<ptrdiff_t>(cy) * geometry_.width + cx);
   const Stamp epoch = epoch_;
-  const CellDelta* const deltas = deltas_.data();
   const TrieNode* const nodes = nodes_.data();
+  const CellDelta* const deltas = deltas_.data();
+  const uint8_t* const first_side = first_side_.data();
+  const unsigned w = static_cast<unsigned>(geometry_.width), h = static_cast<unsigned>(geometry_.height);
   const int32_t count = static_cast<int32_t>(nodes_.size());
   int gained = 0;
-  if (cx >= reach_ && cy >= reach_ && cx + reach_ < geometry_.width && cy + reach_ < geometry_.height) {
-    for (int32_t i = 0; i < count;) {
-      const TrieNode& node = nodes[i];
-      Stamp& v = base[node.offset];
-      if (v == kOccupied) {
-        i = node.skip;
+  for (int32_t i = 0; i < count;) {
+    const TrieNode& node = nodes[i];
+    if (kNearBorder) {
+      // Unsigned: a negative coordinate compares as huge, so one test per axis.
+      const unsigned x = static_cast<unsigned>(cx + deltas[i].dx), y = static_cast<unsigned>(cy + deltas[i].dy);
+      if (x >= w || y >= h) {
+        i = first_side[i] ? i + 1 : node.skip;
         continue;
       }
-      gained += v < epoch;
-      v = v < epoch ? epoch : v;
-      ++i;
     }
-  } else {
-    const int w = geometry_.width, h = geometry_.height;
-    for (int32_t i = 0; i < count;) {
-      const TrieNode& node = nodes[i];
-      const int x = cx + deltas[i].dx, y = cy + deltas[i].dy;
-      if (x < 0 || y < 0 || x >= w || y >= h) {
-        i = deltas[i].first_side ? i + 1 : node.skip;
-        continue;
-      }
-      Stamp& v = base[node.offset];
-      if (v == kOccupied) {
-        i = node.skip;
-        continue;
-      }
-      gained += v < epoch;
-      v = v < epoch ? epoch : v;
-      ++i;
+    Stamp& v = base[node.offset];
+    if (v == kOccupied) {
+      i = node.skip;
+      continue;
     }
+    gained += v < epoch;
+    v = v < epoch ? epoch : v;
+    ++i;
   }
   return gained;
 }
@@ -164,10 +166,9 @@ void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* 
   for (int32_t i = 0; i < count;) {
     const TrieNode& node = nodes_[static_cast<size_t>(i)];
     if (!interior) {
-      const CellDelta& delta = deltas_[static_cast<size_t>(i)];
-      const int x = cx + delta.dx, y = cy + delta.dy;
+      const int x = cx + deltas_[static_cast<size_t>(i)].dx, y = cy + deltas_[static_cast<size_t>(i)].dy;
       if (x < 0 || y < 0 || x >= w || y >= h) {
-        i = delta.first_side ? i + 1 : node.skip;
+        i = first_side_[static_cast<size_t>(i)] ? i + 1 : node.skip;
         continue;
       }
     }

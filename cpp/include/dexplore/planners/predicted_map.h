@@ -92,12 +92,11 @@ class PredictedMap {
   };
   struct CellDelta {
     int16_t dx, dy;  // cell offset of a trie node, for bounds checks near the border
-    // Off the grid, a node's subtree is skipped (a beam that left the grid
-    // never comes back), except after the first side cell of a corner on the
-    // border: the second side may still be inside.
-    bool first_side;
   };
   void RestartEpochs();
+  // Sense() from the sensor cell; out of line (see predicted_map.cc).
+  template <bool kNearBorder>
+  [[gnu::noinline]] int SenseFrom(int cx, int cy);
 
   GridGeometry geometry_;
   int beams_;
@@ -106,6 +105,11 @@ class PredictedMap {
   int ray_cells_ = 0;
   std::vector<TrieNode> nodes_;
   std::vector<CellDelta> deltas_;
+  // Per node: 1 if it is the first side cell of a corner in some beam. Off the
+  // grid a node's subtree is skipped (a beam that left the grid never comes
+  // back), except after such a cell: at a corner on the border the second
+  // side may still be inside. Read only off the grid, so kept apart.
+  std::vector<uint8_t> first_side_;
   std::vector<Stamp> state_;  // kOccupied / kFree from the base, else the epoch it was last seen in
   Stamp epoch_ = 1;
   std::vector<uint32_t> reach_stamp_;
