@@ -16,24 +16,28 @@ SegmentResult CheckSegment(const OccupancyGrid& belief, const Eigen::Vector2d& a
   const GridGeometry& g = belief.geometry();
   if (!g.Contains(a) || !g.Contains(b)) return SegmentResult::kBlocked;
   const double length = (b - a).norm();
-  const double nudge = 1e-6 * g.resolution;  // metres into the unknown cell
-  bool unknown = false;
+  const auto blocks = [&](const TraversedCell& c) {
+    return !g.InBounds(c.x, c.y) || belief.at(c.x, c.y) == Cell::kOccupied;
+  };
   GridTraversal walk = GridTraversal::Segment(g, a, b);
-  for (TraversedCell cell; walk.Next(&cell);) {
-    if (cell.entry == CellEntry::kStart) continue;  // the start cell is not checked
-    // An unknown corner side decides only once the other side is checked: an
-    // occupied side blocks the corner, whatever the order.
-    if (unknown && cell.entry != CellEntry::kCornerSide) break;
-    if (!g.InBounds(cell.x, cell.y)) return SegmentResult::kBlocked;
-    const Cell state = belief.at(cell.x, cell.y);
-    if (state == Cell::kOccupied) return SegmentResult::kBlocked;
-    if (state == Cell::kUnknown && !unknown) {
-      unknown = true;
-      if (first_unknown) *first_unknown = a + (b - a) * (std::min(length, cell.enter + nudge) / length);
-      if (cell.entry != CellEntry::kCornerSide) break;
+  TraversedCell cell;
+  walk.Next(&cell);  // the start cell is not checked
+  while (walk.Next(&cell)) {
+    if (blocks(cell)) return SegmentResult::kBlocked;
+    if (belief.at(cell.x, cell.y) == Cell::kFree) continue;
+    // Unknown. If it is the first side cell of a corner, an occupied second
+    // side still blocks the corner.
+    if (cell.entry == CellEntry::kCornerSide) {
+      TraversedCell other;
+      if (walk.Next(&other) && other.entry == CellEntry::kCornerSide && blocks(other)) return SegmentResult::kBlocked;
     }
+    if (first_unknown) {
+      const double nudge = 1e-6 * g.resolution;  // metres into the unknown cell
+      *first_unknown = a + (b - a) * (std::min(length, cell.enter + nudge) / length);
+    }
+    return SegmentResult::kUnknown;
   }
-  return unknown ? SegmentResult::kUnknown : SegmentResult::kFree;
+  return SegmentResult::kFree;
 }
 
 RrtTree::RrtTree(const GridGeometry& geometry, double bucket_m) : geometry_(geometry), bucket_m_(bucket_m) {

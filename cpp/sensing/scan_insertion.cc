@@ -31,7 +31,8 @@ struct Marker {
 // One beam; distances are in cells along the beam.
 void Beam(const GridGeometry& g, double fx, double fy, double c, double s, bool hit, double stop, double slack,
           const Marker& mark) {
-  // Hit beams end in the cell containing stop + slack at the latest.
+  // A hit beam ends in the cell containing stop + slack at the latest; a beam
+  // without a hit marks every cell it enters up to stop.
   GridTraversal walk({fx, fy}, {c, s}, hit ? stop + slack : stop);
   for (TraversedCell cell; walk.Next(&cell);) {
     const bool inside = g.InBounds(cell.x, cell.y);
@@ -51,7 +52,6 @@ void Beam(const GridGeometry& g, double fx, double fy, double c, double s, bool 
       return;
     }
     if (!sliver) mark(index, Cell::kFree);
-    if (!hit && cell.exit > stop) return;
   }
 }
 }  // namespace

@@ -156,10 +156,15 @@ inline GridTraversal GridTraversal::Segment(const GridGeometry& g, const Eigen::
 }
 
 inline bool GridTraversal::Next(TraversedCell* cell) {
-  // The common case in as few instructions as the walk allows: walking, within
-  // the end, and nowhere near a corner.
-  const double t = std::min(next_x_, next_y_);
-  if (t <= walk_end_t_ && !(std::abs(next_x_ - next_y_) < recompute_eps_)) return StepAcrossEdge(cell, t);
+  // The common case in as few instructions as the walk allows: nowhere near a
+  // corner, walking, and the nearer crossing within the end.
+  if (!(std::abs(next_x_ - next_y_) < recompute_eps_)) {
+    if (next_x_ < next_y_) {
+      if (next_x_ <= walk_end_t_) return StepAcrossEdge(cell, next_x_);
+    } else if (next_y_ <= walk_end_t_) {
+      return StepAcrossEdge(cell, next_y_);
+    }
+  }
   return NextSpecial(cell);
 }
 
