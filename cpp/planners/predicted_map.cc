@@ -123,29 +123,29 @@ int PredictedMap::SenseFrom(int cx, int cy) {
   Stamp* const base = state_.data() + (static_cast<ptrdiff_t>(cy) * geometry_.width + cx);
   const Stamp epoch = epoch_;
   const TrieNode* const nodes = nodes_.data();
+  const TrieNode* const end = nodes + nodes_.size();
   const CellDelta* const deltas = deltas_.data();
   const uint8_t* const first_side = first_side_.data();
   const unsigned w = static_cast<unsigned>(geometry_.width), h = static_cast<unsigned>(geometry_.height);
-  const int32_t count = static_cast<int32_t>(nodes_.size());
   int gained = 0;
-  for (int32_t i = 0; i < count;) {
-    const TrieNode& node = nodes[i];
+  for (const TrieNode* node = nodes; node < end;) {
     if (kNearBorder) {
+      const ptrdiff_t i = node - nodes;
       // Unsigned: a negative coordinate compares as huge, so one test per axis.
       const unsigned x = static_cast<unsigned>(cx + deltas[i].dx), y = static_cast<unsigned>(cy + deltas[i].dy);
       if (x >= w || y >= h) {
-        i = first_side[i] ? i + 1 : node.skip;
+        node = first_side[i] ? node + 1 : nodes + node->skip;
         continue;
       }
     }
-    Stamp& v = base[node.offset];
+    Stamp& v = base[node->offset];
     if (v == kOccupied) {
-      i = node.skip;
+      node = nodes + node->skip;
       continue;
     }
     gained += v < epoch;
     v = v < epoch ? epoch : v;
-    ++i;
+    ++node;
   }
   return gained;
 }
