@@ -16,8 +16,12 @@ namespace dexplore {
 /// Optimistic simulated lidar on a predicted map. A beam passes free and
 /// unknown cells (unknown is assumed free), stops at the first cell known
 /// occupied in the belief, and marks every cell it reaches as known in the
-/// prediction. The beams of a scan share their common prefixes (a ray trie
-/// walked as one flat array), so a cell near the sensor is tested once.
+/// prediction. Its beams cross the cells the Lidar's beams cross (both walk
+/// GridTraversal from the sensor cell's centre): through an exact cell corner
+/// a beam stops at either side cell known occupied, so with the same beams,
+/// range and grid a rollout predicts what the lidar would observe. The beams
+/// of a scan share their common prefixes (a ray trie walked as one flat
+/// array), so a cell near the sensor is tested once.
 class PredictedMap {
  public:
   /// Rays for `beams` beams (beam 0 along +x) of `range_m` metres on the
@@ -90,6 +94,9 @@ class PredictedMap {
     int16_t dx, dy;  // cell offset of a trie node, for bounds checks near the border
   };
   void RestartEpochs();
+  // Sense() from the sensor cell; out of line (see predicted_map.cc).
+  template <bool kNearBorder>
+  [[gnu::noinline]] int SenseFrom(int cx, int cy);
 
   GridGeometry geometry_;
   int beams_;
@@ -98,6 +105,11 @@ class PredictedMap {
   int ray_cells_ = 0;
   std::vector<TrieNode> nodes_;
   std::vector<CellDelta> deltas_;
+  // Per node: 1 if it is the first side cell of a corner in some beam. Off the
+  // grid a node's subtree is skipped (a beam that left the grid never comes
+  // back), except after such a cell: at a corner on the border the second
+  // side may still be inside. Read only off the grid, so kept apart.
+  std::vector<uint8_t> first_side_;
   std::vector<Stamp> state_;  // kOccupied / kFree from the base, else the epoch it was last seen in
   Stamp epoch_ = 1;
   std::vector<uint32_t> reach_stamp_;
