@@ -8,18 +8,12 @@
 #include <vector>
 
 #include "dexplore/common/rng.h"
+#include "testing/grids.h"
 
 namespace dexplore {
 namespace {
 
-GridGeometry Geometry(int w, int h, double res, Eigen::Vector2d origin = Eigen::Vector2d::Zero()) {
-  GridGeometry g;
-  g.width = w;
-  g.height = h;
-  g.resolution = res;
-  g.origin = origin;
-  return g;
-}
+using fixtures::Geometry;
 
 int64_t Recount(const OccupancyGrid& grid) {
   int64_t n = 0;

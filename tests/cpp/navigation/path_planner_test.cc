@@ -9,19 +9,16 @@
 
 #include "dexplore/common/rng.h"
 #include "dexplore/map/occupancy_grid.h"
+#include "testing/grids.h"
 
 namespace dexplore {
 namespace {
 
 constexpr double kSqrt2 = 1.41421356237309504880;
 
+// This suite's grids sit off the origin, so world/cell conversions are exercised.
 GridGeometry Geometry(int width, int height, double resolution, Eigen::Vector2d origin = {-3.0, 2.0}) {
-  GridGeometry g;
-  g.width = width;
-  g.height = height;
-  g.resolution = resolution;
-  g.origin = origin;
-  return g;
+  return fixtures::Geometry(width, height, resolution, origin);
 }
 
 // Random ternary map: p_occ occupied, p_unknown unknown, the rest free.
