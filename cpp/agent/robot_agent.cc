@@ -19,12 +19,6 @@ constexpr size_t kFollowWindow = 32;
 void Require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
-std::string Num(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-bool Positive(double v) { return v > 0.0 && std::isfinite(v); }
 
 /// Length of the rest of a path from `position` through path[next..], metres.
 double RemainingLength(const Eigen::Vector2d& position, const std::vector<Eigen::Vector2d>& path, size_t next) {
@@ -37,28 +31,6 @@ double RemainingLength(const Eigen::Vector2d& position, const std::vector<Eigen:
   return length;
 }
 }  // namespace
-
-void AgentParams::Validate() const {
-  Require(iterations_per_s >= 0, "agent.iterations_per_s must be >= 0, got " + std::to_string(iterations_per_s));
-  Require(iterations_per_decision >= 0,
-          "agent.iterations_per_decision must be >= 0, got " + std::to_string(iterations_per_decision));
-  Require(Positive(stuck_timeout_s), "agent.stuck_timeout_s must be positive (seconds), got " + Num(stuck_timeout_s));
-  Require(idle_retry_s >= 0.0 && std::isfinite(idle_retry_s),
-          "agent.idle_retry_s must be >= 0 (seconds), got " + Num(idle_retry_s));
-  Require(goal_tolerance_m >= 0.0 && std::isfinite(goal_tolerance_m),
-          "agent.goal_tolerance_m must be >= 0 (metres), got " + Num(goal_tolerance_m));
-  Require(Positive(map_share_period_s),
-          "agent.map_share_period_s must be positive (seconds), got " + Num(map_share_period_s));
-  Require(Positive(beacon_period_s), "agent.beacon_period_s must be positive (seconds), got " + Num(beacon_period_s));
-  Require(Positive(neighbor_timeout_s),
-          "agent.neighbor_timeout_s must be positive (seconds), got " + Num(neighbor_timeout_s));
-  Require(tile_cells >= 4 && tile_cells <= 200,
-          "agent.tile_cells must be in [4, 200] (a 200 x 200 tile is 10 kB, well under the 64 kB LCM limit), got " +
-              std::to_string(tile_cells));
-  Require(refresh_tiles >= 0, "agent.refresh_tiles must be >= 0, got " + std::to_string(refresh_tiles));
-  Require(max_path_points >= 1 && max_path_points <= 8000,
-          "agent.max_path_points must be in [1, 8000] (8 bytes each in goal_t), got " + std::to_string(max_path_points));
-}
 
 RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, const MethodParams& method_params,
                        const RobotParams& robot, const AgentParams& params, const GridGeometry& map,

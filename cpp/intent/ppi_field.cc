@@ -7,23 +7,6 @@
 
 namespace dexplore {
 
-namespace {
-void Require(bool ok, const std::string& message) {
-  if (!ok) throw std::invalid_argument(message);
-}
-bool Finite(double v) { return std::isfinite(v); }
-}  // namespace
-
-void PpiParams::Validate() const {
-  Require(Finite(lambda_ppi) && lambda_ppi >= 0.0, "ppi.lambda_ppi must be a finite number >= 0");
-  Require(Finite(sigma_m) && sigma_m > 0.0, "ppi.sigma_m must be positive (metres)");
-  Require(Finite(lambda_s) && lambda_s >= 0.0, "ppi.lambda_s must be >= 0 (1/segment)");
-  Require(Finite(spacing_m) && spacing_m > 0.0, "ppi.spacing_m must be positive (metres)");
-  Require(Finite(fresh_s) && fresh_s >= 0.0, "ppi.fresh_s must be >= 0 (seconds)");
-  Require(Finite(truncate_sigmas) && truncate_sigmas >= 1.0 && truncate_sigmas <= 10.0,
-          "ppi.truncate_sigmas must be in [1, 10]");
-}
-
 void PlanSupportPoints(const std::vector<Eigen::Vector2d>& waypoints, double spacing_m,
                        std::vector<PpiSupportPoint>* out) {
   if (waypoints.empty()) return;

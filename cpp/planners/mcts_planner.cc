@@ -20,33 +20,6 @@ double AngleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2.0
 const std::vector<uint8_t> kNoInflation;
 }  // namespace
 
-void MctsParams::Validate() const {
-  Require(Finite(gamma) && gamma > 0.0 && gamma <= 1.0, "mcts.gamma must be in (0, 1]");
-  Require(Finite(exploration_c) && exploration_c >= 0.0, "mcts.exploration_c must be >= 0");
-  Require(actions_per_node >= 1 && actions_per_node <= 64, "mcts.actions_per_node must be in [1, 64]");
-  Require(Finite(action_length_m) && action_length_m >= 0.0, "mcts.action_length_m must be >= 0 metres (0 = auto)");
-  Require(Finite(sibling_min_sep_deg) && sibling_min_sep_deg >= 0.0 && sibling_min_sep_deg < 180.0,
-          "mcts.sibling_min_sep_deg must be in [0, 180) degrees");
-  Require(Finite(max_turn_deg) && max_turn_deg > 0.0 && max_turn_deg <= 180.0, "mcts.max_turn_deg must be in (0, 180]");
-  Require(frontier_actions >= 0 && frontier_actions <= 64, "mcts.frontier_actions must be in [0, 64]");
-  Require(rollout_depth >= 0 && rollout_depth <= 100, "mcts.rollout_depth must be in [0, 100]");
-  Require(rollout_beams >= 1 && rollout_beams <= 100000, "mcts.rollout_beams must be in [1, 100000]");
-  Require(Finite(rollout_range_m) && rollout_range_m >= 0.0, "mcts.rollout_range_m must be >= 0 metres (0 = lidar range)");
-  Require(Finite(gain_discount) && gain_discount > 0.0 && gain_discount <= 1.0, "mcts.gain_discount must be in (0, 1]");
-  Require(Finite(action_overhead_s) && action_overhead_s >= 0.0, "mcts.action_overhead_s must be >= 0 seconds");
-  Require(min_root_visits >= 1 && min_root_visits <= 1000000, "mcts.min_root_visits must be in [1, 1e6]");
-  Require(Finite(value_area_m2) && value_area_m2 > 0.0, "mcts.value_area_m2 must be positive (m^2)");
-  Require(Finite(min_gain_m2), "mcts.min_gain_m2 must be finite (m^2)");
-  Require(max_plan_waypoints >= 2 && max_plan_waypoints <= 64, "mcts.max_plan_waypoints must be in [2, 64]");
-  Require(Finite(reuse_tolerance_m) && reuse_tolerance_m >= 0.0, "mcts.reuse_tolerance_m must be >= 0 metres");
-  Require(Finite(peer_fresh_s) && peer_fresh_s >= 0.0, "mcts.peer_fresh_s must be >= 0 seconds");
-  Require(sample_attempts >= 1 && sample_attempts <= 1000, "mcts.sample_attempts must be in [1, 1000]");
-  Require(Finite(fallback_min_distance_m) && fallback_min_distance_m >= 0.0,
-          "mcts.fallback_min_distance_m must be >= 0 metres");
-  Require(Finite(min_displacement_fraction) && min_displacement_fraction > 0.0 && min_displacement_fraction <= 1.0,
-          "mcts.min_displacement_fraction must be in (0, 1]");
-}
-
 MctsPlanner::MctsPlanner(const MctsParams& params, const PpiParams& ppi, PeerPlanUse peers, const RobotParams& robot,
                          int robot_id, std::string name)
     : params_(params), ppi_params_(ppi), peers_(peers), robot_(robot), robot_id_(robot_id), name_(std::move(name)),

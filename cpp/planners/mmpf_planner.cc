@@ -13,27 +13,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void Require(bool ok, const char* message) {
-  if (!ok) throw std::invalid_argument(message);
-}
-
-bool NonNegativeFinite(double v) { return v >= 0.0 && std::isfinite(v); }
-bool PositiveFinite(double v) { return v > 0.0 && std::isfinite(v); }
-
 }  // namespace
-
-void MmpfParams::Validate() const {
-  Require(NonNegativeFinite(cluster_radius_m), "mmpf.cluster_radius_m must be >= 0 metres");
-  Require(NonNegativeFinite(gain_k), "mmpf.gain_k must be >= 0");
-  Require(PositiveFinite(min_distance_m), "mmpf.min_distance_m must be > 0 metres");
-  Require(NonNegativeFinite(interference_radius_m), "mmpf.interference_radius_m must be >= 0 metres");
-  Require(NonNegativeFinite(revisit_penalty), "mmpf.revisit_penalty must be >= 0");
-  Require(PositiveFinite(revisit_radius_m), "mmpf.revisit_radius_m must be > 0 metres");
-  Require(NonNegativeFinite(revisit_window_s), "mmpf.revisit_window_s must be >= 0 seconds");
-  Require(PositiveFinite(descent_length_m), "mmpf.descent_length_m must be > 0 metres");
-  Require(NonNegativeFinite(replan_period_s), "mmpf.replan_period_s must be >= 0 seconds");
-  Require(NonNegativeFinite(goal_tolerance_m), "mmpf.goal_tolerance_m must be >= 0 metres");
-}
 
 std::vector<MmpfTarget> ClusterFrontierTargets(const OccupancyGrid& belief, const std::vector<int>& frontier_cells,
                                                double radius_m) {

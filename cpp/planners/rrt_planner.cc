@@ -15,10 +15,6 @@ namespace dexplore {
 
 namespace {
 
-void Require(bool ok, const char* message) {
-  if (!ok) throw std::invalid_argument(message);
-}
-
 bool PositiveFinite(double v) { return v > 0.0 && std::isfinite(v); }
 
 /// Points bucketed on a square lattice of side h, for radius-h queries.
@@ -49,24 +45,6 @@ class PointBuckets {
 };
 
 }  // namespace
-
-void RrtParams::Validate() const {
-  Require(PositiveFinite(local_eta_m), "rrt.local_eta_m must be > 0 metres");
-  Require(PositiveFinite(global_eta_m), "rrt.global_eta_m must be > 0 metres");
-  Require(decide_iterations >= 0, "rrt.decide_iterations must be >= 0");
-  Require(PositiveFinite(bucket_m), "rrt.bucket_m must be > 0 metres");
-  Require(PositiveFinite(bandwidth_m), "rrt.bandwidth_m must be > 0 metres");
-  Require(PositiveFinite(info_radius_m), "rrt.info_radius_m must be > 0 metres");
-  Require(info_multiplier >= 0.0 && std::isfinite(info_multiplier), "rrt.info_multiplier must be >= 0");
-  Require(hysteresis_radius_m >= 0.0 && std::isfinite(hysteresis_radius_m), "rrt.hysteresis_radius_m must be >= 0");
-  Require(hysteresis_gain >= 0.0 && std::isfinite(hysteresis_gain), "rrt.hysteresis_gain must be >= 0");
-  Require(PositiveFinite(drop_radius_m), "rrt.drop_radius_m must be > 0 metres");
-  Require(drop_gain_m2 >= 0.0 && std::isfinite(drop_gain_m2), "rrt.drop_gain_m2 must be >= 0 square metres");
-  Require(replan_period_s >= 0.0 && std::isfinite(replan_period_s), "rrt.replan_period_s must be >= 0 seconds");
-  Require(inflation_penalty >= 0.0 && std::isfinite(inflation_penalty), "rrt.inflation_penalty must be >= 0");
-  Require(goal_tolerance_m >= 0.0 && std::isfinite(goal_tolerance_m), "rrt.goal_tolerance_m must be >= 0 metres");
-  Require(max_raw_points >= 1, "rrt.max_raw_points must be >= 1");
-}
 
 std::vector<Eigen::Vector2d> MeanShift(const std::vector<Eigen::Vector2d>& points, double bandwidth_m) {
   if (!PositiveFinite(bandwidth_m)) throw std::invalid_argument("MeanShift: bandwidth_m must be > 0 metres");

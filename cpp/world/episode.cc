@@ -21,27 +21,13 @@ std::string Num(double v) {  // shortest readable form, e.g. "450" or "0.25", no
   out << v;
   return out.str();
 }
-bool Positive(double v) { return v > 0.0 && std::isfinite(v); }
 }  // namespace
 
 void EpisodeParams::Validate() const {
-  Require(Positive(dt_s) && dt_s <= 1.0, "dt_s must be in (0, 1] seconds, got " + Num(dt_s));
-  Require(Positive(duration_s), "duration must be positive (seconds), got " + Num(duration_s));
-  Require(stop_coverage > 0.0 && stop_coverage <= 1.0, "stop_coverage must be in (0, 1]");
-  Require(Positive(sample_period_s), "sample_period_s must be positive (seconds)");
-  Require(Positive(start_area_m), "start_area_m must be positive (metres)");
-  Require(Positive(trajectory_period_s), "trajectory_period_s must be positive (seconds)");
+  ValidateFields(*this, "episode");
   agent.Validate();
-  Require(std::isfinite(planning_resolution_m) && planning_resolution_m >= 0.0 &&
-              (planning_resolution_m == 0.0 || (planning_resolution_m >= 0.01 && planning_resolution_m <= 5.0)),
-          "episode.planning_resolution_m must be 0 (automatic) or in [0.01, 5] metres, got " +
-              Num(planning_resolution_m));
-  Require(Positive(radio.range_m), "radio range_m must be positive (metres)");
-  Require(Positive(robot.speed_mps), "robot speed_mps must be positive (m/s)");
-  Require(Positive(robot.diameter_m), "robot diameter_m must be positive (metres)");
-  Require(robot.inflation_factor >= 0.0, "robot inflation_factor must be >= 0");
-  Require(robot.lidar.beams >= 1 && robot.lidar.beams <= 100000, "lidar beams must be in [1, 100000]");
-  Require(Positive(robot.lidar.range_m), "lidar range_m must be positive (metres)");
+  ValidateFields(radio, "radio");
+  robot.Validate();
 }
 
 Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const EpisodeParams& params,

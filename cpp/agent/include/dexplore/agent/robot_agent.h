@@ -44,8 +44,34 @@ struct AgentParams {
   int tile_cells = 32;              ///< map tiles are tile_cells x tile_cells cells
   int refresh_tiles = 2;            ///< known tiles re-sent per share besides the changed ones (loss repair)
   int max_path_points = 2000;       ///< longest path handed to the controller (goal_t), points
+
+  /// The member list (common/param_list.h); config group "agent".
+  template <class V>
+  static void Fields(V&& v) {
+    v("iterations_per_s", &AgentParams::iterations_per_s, "count",
+      "planner iterations per second of the robot's clock", AtLeast(0));
+    v("iterations_per_decision", &AgentParams::iterations_per_decision, "count",
+      "extra planner iterations right before every decision", AtLeast(0));
+    v("stuck_timeout_s", &AgentParams::stuck_timeout_s, "seconds",
+      "no progress for this long forces a new decision", Positive());
+    v("idle_retry_s", &AgentParams::idle_retry_s, "seconds",
+      "a robot with no goal asks its planner again after this", AtLeast(0));
+    v("goal_tolerance_m", &AgentParams::goal_tolerance_m, "metres",
+      "the goal counts as reached this close to it or its path's end", AtLeast(0));
+    v("map_share_period_s", &AgentParams::map_share_period_s, "seconds",
+      "changed map tiles are broadcast this often", Positive());
+    v("beacon_period_s", &AgentParams::beacon_period_s, "seconds", "own pose broadcast period", Positive());
+    v("neighbor_timeout_s", &AgentParams::neighbor_timeout_s, "seconds",
+      "a peer not heard for this long is out of range", Positive());
+    v("tile_cells", &AgentParams::tile_cells, "cells", "map tiles are tile_cells x tile_cells cells",
+      InRange(4, 200).Because("a 200 x 200 tile is 10 kB, well under the 64 kB LCM limit"));
+    v("refresh_tiles", &AgentParams::refresh_tiles, "count",
+      "known tiles re-sent per share besides the changed ones", AtLeast(0));
+    v("max_path_points", &AgentParams::max_path_points, "points", "longest path handed to the controller",
+      InRange(1, 8000).Because("8 bytes each in goal_t"));
+  }
   /// @throws std::invalid_argument naming the first invalid field and the fix.
-  void Validate() const;
+  void Validate() const { ValidateFields(*this, "agent"); }
 };
 
 /// A message for the radio: broadcast to whoever is in range.

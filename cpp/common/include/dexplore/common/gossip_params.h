@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "dexplore/common/param_list.h"
+
 namespace dexplore {
 
 /// How plans are published, validated, stored and relayed.
@@ -19,8 +21,25 @@ struct GossipParams {
   int max_waypoints = 64;         ///< decoder: more waypoints than this is rejected
   int max_hop_count = 64;         ///< decoder: a larger hop count is rejected
   double future_tolerance_s = 1e-3;  ///< decoder: generation times later than now + this are rejected, seconds
+  /// The member list (common/param_list.h); config group "gossip".
+  template <class V>
+  static void Fields(V&& v) {
+    v("publish_period_s", &GossipParams::publish_period_s, "seconds", "plan publish period", Positive());
+    v("buffer_per_peer", &GossipParams::buffer_per_peer, "count", "dmce: plans kept per peer", InRange(1, 10000));
+    v("fresh_s", &GossipParams::fresh_s, "seconds", "ppi/mh stores drop plans older than this (T_c)", AtLeast(0));
+    v("relay_policy", &GossipParams::relay_policy, "",
+      "\"\" (method default), one-hop, flood-latest, hop-limited or byte-budget",
+      OneOf({"", "one-hop", "flood-latest", "hop-limited", "byte-budget"},
+            "\"\" (method default), one-hop, flood-latest, hop-limited or byte-budget"));
+    v("hop_limit", &GossipParams::hop_limit, "count", "hop-limited: at most this many relays", AtLeast(0));
+    v("bytes_per_s", &GossipParams::bytes_per_s, "bytes/s", "byte-budget: broadcast budget per robot", AtLeast(0));
+    v("max_waypoints", &GossipParams::max_waypoints, "count", "decoder rejects longer plans", InRange(1, 100000));
+    v("max_hop_count", &GossipParams::max_hop_count, "count", "decoder rejects larger hop counts", AtLeast(0));
+    v("future_tolerance_s", &GossipParams::future_tolerance_s, "seconds",
+      "decoder rejects generation times beyond now + this", AtLeast(0));
+  }
   /// @throws std::invalid_argument naming the first out-of-range field.
-  void Validate() const;
+  void Validate() const { ValidateFields(*this, "gossip"); }
 };
 
 }  // namespace dexplore

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dexplore/common/param_list.h"
 #include "dexplore/common/peer_plan.h"
 #include "dexplore/map/occupancy_grid.h"
 
@@ -22,8 +23,21 @@ struct PpiParams {
   double spacing_m = 0.10;      ///< interpolation spacing dp along each plan, metres
   double fresh_s = 5.0;         ///< plans older than this (T_c) are ignored, seconds
   double truncate_sigmas = 3.5; ///< rasterisation cut-off radius, in sigmas (error <= exp(-t^2/2))
+
+  /// The member list (common/param_list.h); config group "ppi". `enabled` is
+  /// not listed: the method sets it (bound on its own for Python).
+  template <class V>
+  static void Fields(V&& v) {
+    v("lambda_ppi", &PpiParams::lambda_ppi, "known fraction per unit exposure", "R = IG - lambda_ppi * C",
+      AtLeast(0));
+    v("sigma_m", &PpiParams::sigma_m, "metres", "Gaussian width sigma", Positive());
+    v("lambda_s", &PpiParams::lambda_s, "per segment", "future-step decay exp(-lambda_s k)", AtLeast(0));
+    v("spacing_m", &PpiParams::spacing_m, "metres", "interpolation spacing dp along plans", Positive());
+    v("fresh_s", &PpiParams::fresh_s, "seconds", "plans older than this (T_c) are ignored", AtLeast(0));
+    v("truncate_sigmas", &PpiParams::truncate_sigmas, "sigmas", "rasterisation cut-off radius", InRange(1, 10));
+  }
   /// @throws std::invalid_argument naming the first out-of-range field.
-  void Validate() const;
+  void Validate() const { ValidateFields(*this, "ppi"); }
 };
 
 /// One interpolated point of a plan: position and the index k of the segment

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "dexplore/common/param_list.h"
 #include "dexplore/navigation/path_planner.h"
 #include "dexplore/planners/planner.h"
 
@@ -12,6 +13,15 @@ namespace dexplore {
 struct FrontierParams {
   int min_cluster_cells = 2;   ///< ignore frontier clusters smaller than this
   double replan_period_s = 2.0;///< re-choose the goal this often (s) even if not reached
+
+  /// The member list (common/param_list.h); config group "frontier". No
+  /// limits are enforced here (the checks are Any(), as before).
+  template <class V>
+  static void Fields(V&& v) {
+    v("min_cluster_cells", &FrontierParams::min_cluster_cells, "cells", "ignore frontier clusters smaller than this",
+      Any());
+    v("replan_period_s", &FrontierParams::replan_period_s, "seconds", "re-choose the goal this often", Any());
+  }
 };
 
 /// Drives to the nearest frontier cell reachable through known-free space

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "dexplore/common/param_list.h"
 #include "dexplore/common/method_traits.h"
 #include "dexplore/intent/ppi_field.h"
 #include "dexplore/navigation/path_planner.h"
@@ -57,8 +58,56 @@ struct MctsParams {
   /// Decide again, before arriving, once nothing unknown is left in sensor
   /// range of the goal (false: DMCE's rule, drive on until the goal is reached).
   bool replan_exhausted_goals = true;
+
+  /// The member list (common/param_list.h); config group "mcts".
+  template <class V>
+  static void Fields(V&& v) {
+    using P = MctsParams;
+    v("gamma", &P::gamma, "unitless", "discount of the UCT statistics per visit", InRange(0, 1, "(]"));
+    v("exploration_c", &P::exploration_c, "unitless", "UCB exploration constant c", AtLeast(0));
+    v("actions_per_node", &P::actions_per_node, "count", "displacement actions sampled per node", InRange(1, 64));
+    v("action_length_m", &P::action_length_m, "metres",
+      "displacement length; 0 = 12 belief cells (6 m at 0.5 m, 3 m at 0.25 m)", AtLeast(0).Because("0 = auto"));
+    v("sibling_min_sep_deg", &P::sibling_min_sep_deg, "degrees", "minimum angle between sibling actions",
+      InRange(0, 180, "[)"));
+    v("max_turn_deg", &P::max_turn_deg, "degrees", "below the root, actions within +- this of the node's heading",
+      InRange(0, 180, "(]"));
+    v("frontier_actions", &P::frontier_actions, "count", "root actions to the nearest frontier-cluster centroids",
+      InRange(0, 64));
+    v("rollout_depth", &P::rollout_depth, "count", "random displacements after the new node", InRange(0, 100));
+    v("rollout_beams", &P::rollout_beams, "count", "beams of the simulated rollout sensor", InRange(1, 100000));
+    v("rollout_range_m", &P::rollout_range_m, "metres", "simulated sensor range; 0 = the robot's lidar range",
+      AtLeast(0).Because("0 = lidar range"));
+    v("gain_discount", &P::gain_discount, "unitless", "gain discounted by this^t (t in seconds)",
+      InRange(0, 1, "(]"));
+    v("action_overhead_s", &P::action_overhead_s, "seconds", "action duration = this + distance / speed",
+      AtLeast(0));
+    v("min_root_visits", &P::min_root_visits, "count", "a decision tops up iterations to this many root visits",
+      InRange(1, 1000000));
+    v("value_area_m2", &P::value_area_m2, "m^2",
+      "newly known area worth a value of 1 (values do not depend on map size or resolution)", Positive());
+    v("min_gain_m2", &P::min_gain_m2, "m^2",
+      "best plan's expected new area below this falls back to the nearest frontier", Finite());
+    v("max_plan_waypoints", &P::max_plan_waypoints, "count", "longest shared plan incl. start", InRange(2, 64));
+    v("reuse_tolerance_m", &P::reuse_tolerance_m, "metres",
+      "the tree is reused if the robot is this close to its root", AtLeast(0));
+    v("peer_fresh_s", &P::peer_fresh_s, "seconds",
+      "peer plans this young count as fresh (freshest-plan replay, diagnostics)", AtLeast(0));
+    v("sample_attempts", &P::sample_attempts, "count", "tries per random displacement", InRange(1, 1000));
+    v("fallback_min_distance_m", &P::fallback_min_distance_m, "metres",
+      "the fallback frontier is at least this far (path length)", AtLeast(0));
+    v("reachable_root_actions", &P::reachable_root_actions, "bool",
+      "root actions end on reachable known-free cells, durations by path length (false: DMCE's straight lines "
+      "through unknown space)",
+      Any());
+    v("min_displacement_fraction", &P::min_displacement_fraction, "unitless",
+      "a cut-short root displacement keeps at least this fraction of the action length", InRange(0, 1, "(]"));
+    v("replan_exhausted_goals", &P::replan_exhausted_goals, "bool",
+      "decide again once nothing unknown is left in sensor range of the goal (false: DMCE, drive on to the goal)",
+      Any());
+  }
   /// @throws std::invalid_argument naming the first out-of-range field.
-  void Validate() const;
+  void Validate() const { ValidateFields(*this, "mcts"); }
 };
 
 /// Anytime MCTS over displacement actions. Each iteration: clear the

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "dexplore/common/param_list.h"
 #include "dexplore/navigation/path_planner.h"
 #include "dexplore/planners/mmpf_wavefront.h"
 #include "dexplore/planners/planner.h"
@@ -40,8 +41,31 @@ struct MmpfParams {
   bool eight_connected_wavefront = false;  ///< wave-front over 8 instead of 4 neighbours
   double replan_period_s = 1.0;        ///< decide at this period, seconds (published: 1 Hz)
   double goal_tolerance_m = 0.75;      ///< a committed target this close counts as reached, metres
+
+  /// The member list (common/param_list.h); config group "mmpf".
+  template <class V>
+  static void Fields(V&& v) {
+    using P = MmpfParams;
+    v("cluster_radius_m", &P::cluster_radius_m, "metres", "frontier cells within this of a seed form one target",
+      AtLeast(0));
+    v("gain_k", &P::gain_k, "unitless", "K, attraction weight of -K gain / d", AtLeast(0));
+    v("min_distance_m", &P::min_distance_m, "metres", "wave-front distance d clamped to >= this", Positive());
+    v("interference_radius_m", &P::interference_radius_m, "metres",
+      "teammates within this add (r - d) to the potential", AtLeast(0));
+    v("revisit_penalty", &P::revisit_penalty, "potential units", "weight of one recent own position", AtLeast(0));
+    v("revisit_radius_m", &P::revisit_radius_m, "metres",
+      "a recent position penalises cells within this (linear fall-off)", Positive());
+    v("revisit_window_s", &P::revisit_window_s, "seconds", "own positions are remembered this long", AtLeast(0));
+    v("descent_length_m", &P::descent_length_m, "metres", "descend round(this / resolution) 4-neighbour steps",
+      Positive());
+    v("eight_connected_wavefront", &P::eight_connected_wavefront, "bool",
+      "wave-front over 8 instead of 4 neighbours", Any());
+    v("replan_period_s", &P::replan_period_s, "seconds", "decision period", AtLeast(0));
+    v("goal_tolerance_m", &P::goal_tolerance_m, "metres", "a committed target this close counts as reached",
+      AtLeast(0));
+  }
   /// @throws std::invalid_argument naming the first out-of-range field.
-  void Validate() const;
+  void Validate() const { ValidateFields(*this, "mmpf"); }
 };
 
 /// One attractive target: a cluster of frontier cells.

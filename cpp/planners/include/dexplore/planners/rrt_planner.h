@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "dexplore/common/param_list.h"
 #include "dexplore/navigation/path_planner.h"
 #include "dexplore/planners/planner.h"
 #include "dexplore/planners/rrt_tree.h"
@@ -41,8 +42,34 @@ struct RrtParams {
   double inflation_penalty = 4.0;    ///< path cost factor in the inflation band (PathOptions), >= 0
   double goal_tolerance_m = 0.75;    ///< a goal this close to the robot counts as reached, metres
   int max_raw_points = 4000;         ///< cap on detections kept between two filter runs
+
+  /// The member list (common/param_list.h); config group "rrt".
+  template <class V>
+  static void Fields(V&& v) {
+    using P = RrtParams;
+    v("local_eta_m", &P::local_eta_m, "metres", "local tree step eta", Positive());
+    v("global_eta_m", &P::global_eta_m, "metres", "global tree step eta", Positive());
+    v("decide_iterations", &P::decide_iterations, "count",
+      "extra iterations (local + global extension) per decision", AtLeast(0));
+    v("bucket_m", &P::bucket_m, "metres", "nearest-vertex bucket size of the trees", Positive());
+    v("bandwidth_m", &P::bandwidth_m, "metres", "mean-shift bandwidth of the point filter", Positive());
+    v("info_radius_m", &P::info_radius_m, "metres", "information gain = unknown area within this", Positive());
+    v("info_multiplier", &P::info_multiplier, "unitless", "revenue = gain [m^2] x this - path cost [m]",
+      AtLeast(0));
+    v("hysteresis_radius_m", &P::hysteresis_radius_m, "metres",
+      "points this close to the current goal get the hysteresis gain", AtLeast(0));
+    v("hysteresis_gain", &P::hysteresis_gain, "unitless", "gain multiplier near the current goal", AtLeast(0));
+    v("drop_radius_m", &P::drop_radius_m, "metres",
+      "a point is dropped when the unknown area within this falls below drop_gain_m2", Positive());
+    v("drop_gain_m2", &P::drop_gain_m2, "square metres", "see drop_radius_m", AtLeast(0));
+    v("replan_period_s", &P::replan_period_s, "seconds", "decide again at least this often", AtLeast(0));
+    v("inflation_penalty", &P::inflation_penalty, "unitless", "path cost factor inside the inflation band",
+      AtLeast(0));
+    v("goal_tolerance_m", &P::goal_tolerance_m, "metres", "a goal this close counts as reached", AtLeast(0));
+    v("max_raw_points", &P::max_raw_points, "count", "cap on detections between two filter runs", AtLeast(1));
+  }
   /// @throws std::invalid_argument naming the first out-of-range field.
-  void Validate() const;
+  void Validate() const { ValidateFields(*this, "rrt"); }
 };
 
 /// Flat-kernel mean-shift clustering (every point is a seed; converged modes

@@ -4,12 +4,19 @@
 
 #include <Eigen/Core>
 
+#include "dexplore/common/param_list.h"
 #include "dexplore/map/occupancy_grid.h"
 
 namespace dexplore {
 
 struct RadioParams {
   double range_m = 15.0;  ///< maximum link distance, metres
+
+  /// The member list (common/param_list.h); config group "radio".
+  template <class V>
+  static void Fields(V&& v) {
+    v("range_m", &RadioParams::range_m, "metres", "maximum link distance", Positive());
+  }
 };
 
 /// True iff |a - b| <= range and the straight segment a-b crosses no occupied

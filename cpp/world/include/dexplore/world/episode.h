@@ -36,6 +36,25 @@ struct EpisodeParams {
   RadioParams radio;
   RobotParams robot;
   AgentParams agent;                 ///< every robot's decision loop and exchange
+
+  /// The member list (common/param_list.h); config group "episode". The
+  /// nested radio, robot (with lidar) and agent are groups of their own.
+  template <class V>
+  static void Fields(V&& v) {
+    v("dt_s", &EpisodeParams::dt_s, "seconds", "fixed time step", InRange(0, 1, "(]"));
+    v("duration_s", &EpisodeParams::duration_s, "seconds", "time limit", Positive());
+    v("stop_coverage", &EpisodeParams::stop_coverage, "fraction", "stop once coverage >= this",
+      InRange(0, 1, "(]"));
+    v("sample_period_s", &EpisodeParams::sample_period_s, "seconds", "time-series sampling period", Positive());
+    v("start_area_m", &EpisodeParams::start_area_m, "metres", "side of the square start area", Positive());
+    v("trajectory_period_s", &EpisodeParams::trajectory_period_s, "seconds", "trajectory recording period",
+      Positive());
+    v("planning_resolution_m", &EpisodeParams::planning_resolution_m, "metres",
+      "belief-map resolution (planning, scan insertion); 0 = automatic (half the robot diameter, at most 0.5 m, "
+      "never finer than the map)",
+      Custom([](double r) { return r == 0.0 || (r >= 0.01 && r <= 5.0); }, "0 (automatic) or in [0.01, 5]"));
+  }
+  /// Every group: episode, agent, radio, robot, lidar.
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const;
 };
