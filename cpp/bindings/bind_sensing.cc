@@ -2,6 +2,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include "bind_fields.h"
 #include "bindings.h"
 #include "dexplore/sensing/lidar.h"
 #include "dexplore/sensing/radio.h"
@@ -9,12 +10,10 @@
 namespace dexplore::bindings {
 
 void BindSensing(py::module_& m) {
-  py::class_<LidarParams>(m, "LidarParams", "Planar 360-degree lidar: beam count and range (m)")
-      .def(py::init([](int beams, double range_m) { return LidarParams{beams, range_m}; }), py::arg("beams") = 360,
-           py::arg("range_m") = 8.0, "beams per revolution (beam 0 along +x) and maximum range, metres")
-      .def_readwrite("beams", &LidarParams::beams, "beams per revolution, evenly spaced, beam 0 along +x")
-      .def_readwrite("range_m", &LidarParams::range_m, "maximum range, metres")
-      .def("__repr__", [](const LidarParams& p) {
+  py::class_<LidarParams> lidar(m, "LidarParams", "Planar 360-degree lidar: beam count and range (m)");
+  lidar.def(py::init([](int beams, double range_m) { return LidarParams{beams, range_m}; }), py::arg("beams") = 360,
+            py::arg("range_m") = 8.0, "beams per revolution (beam 0 along +x) and maximum range, metres");
+  BindFields(lidar).def("__repr__", [](const LidarParams& p) {
         return "LidarParams(beams=" + std::to_string(p.beams) + ", range_m=" + std::to_string(p.range_m) + ")";
       });
 
@@ -52,10 +51,10 @@ void BindSensing(py::module_& m) {
           py::arg("truth"), py::arg("position"),
           "per-beam distance (m) from the sensor cell centre to the first occupied cell, range_m if none");
 
-  py::class_<RadioParams>(m, "RadioParams", "Line-of-sight radio: maximum link distance (m)")
-      .def(py::init([](double range_m) { return RadioParams{range_m}; }), py::arg("range_m") = 15.0,
-           "maximum link distance, metres")
-      .def_readwrite("range_m", &RadioParams::range_m, "maximum link distance, metres");
+  py::class_<RadioParams> radio(m, "RadioParams", "Line-of-sight radio: maximum link distance (m)");
+  radio.def(py::init([](double range_m) { return RadioParams{range_m}; }), py::arg("range_m") = 15.0,
+            "maximum link distance, metres");
+  BindFields(radio);
 
   m.def(
       "can_talk",

@@ -2,6 +2,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include "bind_fields.h"
 #include "bindings.h"
 #include "dexplore/world/episode.h"
 #include "dexplore/world/episode_builder.h"
@@ -30,47 +31,17 @@ void BindWorld(py::module_& m) {
       .def_readonly("goal", &DecisionRecord::goal, "goal, metres")
       .def_readonly("goal_distance_m", &DecisionRecord::goal_distance_m, "straight line from the robot, metres");
   // RadioParams and LidarParams are bound with their areas (bind_sensing.cc).
-  py::class_<RobotParams>(m, "RobotParams", "physical robot parameters shared by every method")
-      .def(py::init<>())
-      .def_readwrite("speed_mps", &RobotParams::speed_mps, "cruise speed, m/s")
-      .def_readwrite("diameter_m", &RobotParams::diameter_m, "robot diameter, metres")
-      .def_readwrite("inflation_factor", &RobotParams::inflation_factor,
-                     "obstacle inflation radius as a multiple of the diameter")
-      .def_readwrite("lidar", &RobotParams::lidar, "onboard lidar");
-  py::class_<AgentParams>(m, "AgentParams", "every robot's decision loop and exchange (the same in dexplored)")
-      .def(py::init<>())
-      .def_readwrite("iterations_per_s", &AgentParams::iterations_per_s,
-                     "planner iterations per second of the robot's clock")
-      .def_readwrite("iterations_per_decision", &AgentParams::iterations_per_decision,
-                     "extra planner iterations right before every decision")
-      .def_readwrite("stuck_timeout_s", &AgentParams::stuck_timeout_s,
-                     "no progress for this long forces a new decision, seconds")
-      .def_readwrite("idle_retry_s", &AgentParams::idle_retry_s,
-                     "a robot with no goal asks its planner again after this, seconds")
-      .def_readwrite("goal_tolerance_m", &AgentParams::goal_tolerance_m,
-                     "the goal counts as reached this close to it or its path's end, metres")
-      .def_readwrite("map_share_period_s", &AgentParams::map_share_period_s,
-                     "changed map tiles are broadcast this often, seconds")
-      .def_readwrite("beacon_period_s", &AgentParams::beacon_period_s, "own pose broadcast period, seconds")
-      .def_readwrite("neighbor_timeout_s", &AgentParams::neighbor_timeout_s,
-                     "a peer not heard for this long is out of range, seconds")
-      .def_readwrite("tile_cells", &AgentParams::tile_cells, "map tiles are tile_cells x tile_cells cells")
-      .def_readwrite("refresh_tiles", &AgentParams::refresh_tiles,
-                     "known tiles re-sent per share besides the changed ones")
-      .def_readwrite("max_path_points", &AgentParams::max_path_points, "longest path handed to the controller, points")
-      .def("validate", &AgentParams::Validate, "raise ValueError naming the first out-of-range field");
-  py::class_<EpisodeParams>(m, "EpisodeParams", "episode loop parameters")
-      .def(py::init<>())
-      .def_readwrite("dt_s", &EpisodeParams::dt_s, "fixed time step, seconds")
-      .def_readwrite("duration_s", &EpisodeParams::duration_s, "time limit, seconds")
-      .def_readwrite("stop_coverage", &EpisodeParams::stop_coverage, "stop once coverage >= this (fraction)")
-      .def_readwrite("sample_period_s", &EpisodeParams::sample_period_s, "time-series sampling period, seconds")
-      .def_readwrite("start_area_m", &EpisodeParams::start_area_m, "side of the square start area, metres")
-      .def_readwrite("trajectory_period_s", &EpisodeParams::trajectory_period_s,
-                     "trajectory recording period, seconds")
-      .def_readwrite("planning_resolution_m", &EpisodeParams::planning_resolution_m,
-                     "belief-map resolution (planning, scan insertion), metres; 0 = automatic (half the robot "
-                     "diameter, at most 0.5 m, never finer than the map)")
+  py::class_<RobotParams> robot(m, "RobotParams", "physical robot parameters shared by every method");
+  robot.def(py::init<>());
+  BindFields(robot)
+      .def_readwrite("lidar", &RobotParams::lidar, "onboard lidar")
+      .def("validate", &RobotParams::Validate, "raise ValueError naming the first out-of-range field");
+  py::class_<AgentParams> agent(m, "AgentParams", "every robot's decision loop and exchange (the same in dexplored)");
+  agent.def(py::init<>());
+  BindFields(agent).def("validate", &AgentParams::Validate, "raise ValueError naming the first out-of-range field");
+  py::class_<EpisodeParams> episode(m, "EpisodeParams", "episode loop parameters");
+  episode.def(py::init<>());
+  BindFields(episode)
       .def_readwrite("radio", &EpisodeParams::radio, "radio model")
       .def_readwrite("robot", &EpisodeParams::robot, "robot model")
       .def_readwrite("agent", &EpisodeParams::agent, "every robot's decision loop and exchange (AgentParams)")

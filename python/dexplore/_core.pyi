@@ -191,6 +191,11 @@ class LidarParams:
     """
     Planar 360-degree lidar: beam count and range (m)
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self, beams: typing.SupportsInt | typing.SupportsIndex = 360, range_m: typing.SupportsFloat | typing.SupportsIndex = 8.0) -> None:
         """
         beams per revolution (beam 0 along +x) and maximum range, metres
@@ -200,7 +205,7 @@ class LidarParams:
     @property
     def beams(self) -> int:
         """
-        beams per revolution, evenly spaced, beam 0 along +x
+        beams per revolution, evenly spaced, beam 0 along +x, count; must be in [1, 100000]
         """
     @beams.setter
     def beams(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -208,7 +213,7 @@ class LidarParams:
     @property
     def range_m(self) -> float:
         """
-        maximum range, metres
+        maximum range, metres; must be positive
         """
     @range_m.setter
     def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -242,6 +247,11 @@ class RadioParams:
     """
     Line-of-sight radio: maximum link distance (m)
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self, range_m: typing.SupportsFloat | typing.SupportsIndex = 15.0) -> None:
         """
         maximum link distance, metres
@@ -249,7 +259,7 @@ class RadioParams:
     @property
     def range_m(self) -> float:
         """
-        maximum link distance, metres
+        maximum link distance, metres; must be positive
         """
     @range_m.setter
     def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -353,12 +363,21 @@ class RobotParams:
     """
     physical robot parameters shared by every method
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self) -> None:
         ...
+    def validate(self) -> None:
+        """
+        raise ValueError naming the first out-of-range field
+        """
     @property
     def diameter_m(self) -> float:
         """
-        robot diameter, metres
+        robot diameter, metres; must be positive
         """
     @diameter_m.setter
     def diameter_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -366,7 +385,7 @@ class RobotParams:
     @property
     def inflation_factor(self) -> float:
         """
-        obstacle inflation radius as a multiple of the diameter
+        obstacle inflation radius as a multiple of the diameter; must be >= 0
         """
     @inflation_factor.setter
     def inflation_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -382,7 +401,7 @@ class RobotParams:
     @property
     def speed_mps(self) -> float:
         """
-        cruise speed, m/s
+        cruise speed, m/s; must be positive
         """
     @speed_mps.setter
     def speed_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -391,6 +410,11 @@ class AgentParams:
     """
     every robot's decision loop and exchange (the same in dexplored)
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -400,7 +424,7 @@ class AgentParams:
     @property
     def beacon_period_s(self) -> float:
         """
-        own pose broadcast period, seconds
+        own pose broadcast period, seconds; must be positive
         """
     @beacon_period_s.setter
     def beacon_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -408,7 +432,7 @@ class AgentParams:
     @property
     def goal_tolerance_m(self) -> float:
         """
-        the goal counts as reached this close to it or its path's end, metres
+        the goal counts as reached this close to it or its path's end, metres; must be >= 0
         """
     @goal_tolerance_m.setter
     def goal_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -416,7 +440,7 @@ class AgentParams:
     @property
     def idle_retry_s(self) -> float:
         """
-        a robot with no goal asks its planner again after this, seconds
+        a robot with no goal asks its planner again after this, seconds; must be >= 0
         """
     @idle_retry_s.setter
     def idle_retry_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -424,7 +448,7 @@ class AgentParams:
     @property
     def iterations_per_decision(self) -> int:
         """
-        extra planner iterations right before every decision
+        extra planner iterations right before every decision, count; must be >= 0
         """
     @iterations_per_decision.setter
     def iterations_per_decision(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -432,7 +456,7 @@ class AgentParams:
     @property
     def iterations_per_s(self) -> int:
         """
-        planner iterations per second of the robot's clock
+        planner iterations per second of the robot's clock, count; must be >= 0
         """
     @iterations_per_s.setter
     def iterations_per_s(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -440,7 +464,7 @@ class AgentParams:
     @property
     def map_share_period_s(self) -> float:
         """
-        changed map tiles are broadcast this often, seconds
+        changed map tiles are broadcast this often, seconds; must be positive
         """
     @map_share_period_s.setter
     def map_share_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -448,7 +472,7 @@ class AgentParams:
     @property
     def max_path_points(self) -> int:
         """
-        longest path handed to the controller, points
+        longest path handed to the controller, points; must be in [1, 8000]
         """
     @max_path_points.setter
     def max_path_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -456,7 +480,7 @@ class AgentParams:
     @property
     def neighbor_timeout_s(self) -> float:
         """
-        a peer not heard for this long is out of range, seconds
+        a peer not heard for this long is out of range, seconds; must be positive
         """
     @neighbor_timeout_s.setter
     def neighbor_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -464,7 +488,7 @@ class AgentParams:
     @property
     def refresh_tiles(self) -> int:
         """
-        known tiles re-sent per share besides the changed ones
+        known tiles re-sent per share besides the changed ones, count; must be >= 0
         """
     @refresh_tiles.setter
     def refresh_tiles(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -472,7 +496,7 @@ class AgentParams:
     @property
     def stuck_timeout_s(self) -> float:
         """
-        no progress for this long forces a new decision, seconds
+        no progress for this long forces a new decision, seconds; must be positive
         """
     @stuck_timeout_s.setter
     def stuck_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -480,7 +504,7 @@ class AgentParams:
     @property
     def tile_cells(self) -> int:
         """
-        map tiles are tile_cells x tile_cells cells
+        map tiles are tile_cells x tile_cells cells, cells; must be in [4, 200]
         """
     @tile_cells.setter
     def tile_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -489,6 +513,11 @@ class EpisodeParams:
     """
     episode loop parameters
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -506,7 +535,7 @@ class EpisodeParams:
     @property
     def dt_s(self) -> float:
         """
-        fixed time step, seconds
+        fixed time step, seconds; must be in (0, 1]
         """
     @dt_s.setter
     def dt_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -514,7 +543,7 @@ class EpisodeParams:
     @property
     def duration_s(self) -> float:
         """
-        time limit, seconds
+        time limit, seconds; must be positive
         """
     @duration_s.setter
     def duration_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -522,7 +551,7 @@ class EpisodeParams:
     @property
     def planning_resolution_m(self) -> float:
         """
-        belief-map resolution (planning, scan insertion), metres; 0 = automatic (half the robot diameter, at most 0.5 m, never finer than the map)
+        belief-map resolution (planning, scan insertion); 0 = automatic (half the robot diameter, at most 0.5 m, never finer than the map), metres; must be 0 (automatic) or in [0.01, 5]
         """
     @planning_resolution_m.setter
     def planning_resolution_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -546,7 +575,7 @@ class EpisodeParams:
     @property
     def sample_period_s(self) -> float:
         """
-        time-series sampling period, seconds
+        time-series sampling period, seconds; must be positive
         """
     @sample_period_s.setter
     def sample_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -554,7 +583,7 @@ class EpisodeParams:
     @property
     def start_area_m(self) -> float:
         """
-        side of the square start area, metres
+        side of the square start area, metres; must be positive
         """
     @start_area_m.setter
     def start_area_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -562,7 +591,7 @@ class EpisodeParams:
     @property
     def stop_coverage(self) -> float:
         """
-        stop once coverage >= this (fraction)
+        stop once coverage >= this, fraction; must be in (0, 1]
         """
     @stop_coverage.setter
     def stop_coverage(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -570,7 +599,7 @@ class EpisodeParams:
     @property
     def trajectory_period_s(self) -> float:
         """
-        trajectory recording period, seconds
+        trajectory recording period, seconds; must be positive
         """
     @trajectory_period_s.setter
     def trajectory_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -948,12 +977,17 @@ class FrontierParams:
     """
     greedy nearest-frontier baseline
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self) -> None:
         ...
     @property
     def min_cluster_cells(self) -> int:
         """
-        ignore frontier clusters smaller than this (cells)
+        ignore frontier clusters smaller than this, cells
         """
     @min_cluster_cells.setter
     def min_cluster_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1178,6 +1212,11 @@ class MctsParams:
     """
     MCTS / DMCE planner (docs/design.md Appendix A)
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -1187,7 +1226,7 @@ class MctsParams:
     @property
     def action_length_m(self) -> float:
         """
-        displacement length, metres; 0 = 12 belief cells (6 m at 0.5 m, 3 m at 0.25 m)
+        displacement length; 0 = 12 belief cells (6 m at 0.5 m, 3 m at 0.25 m), metres; must be >= 0
         """
     @action_length_m.setter
     def action_length_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1195,7 +1234,7 @@ class MctsParams:
     @property
     def action_overhead_s(self) -> float:
         """
-        action duration = this + distance / speed, seconds
+        action duration = this + distance / speed, seconds; must be >= 0
         """
     @action_overhead_s.setter
     def action_overhead_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1203,7 +1242,7 @@ class MctsParams:
     @property
     def actions_per_node(self) -> int:
         """
-        displacement actions sampled per node, count
+        displacement actions sampled per node, count; must be in [1, 64]
         """
     @actions_per_node.setter
     def actions_per_node(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1211,7 +1250,7 @@ class MctsParams:
     @property
     def exploration_c(self) -> float:
         """
-        UCB exploration constant c, unitless
+        UCB exploration constant c, unitless; must be >= 0
         """
     @exploration_c.setter
     def exploration_c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1219,7 +1258,7 @@ class MctsParams:
     @property
     def fallback_min_distance_m(self) -> float:
         """
-        the fallback frontier is at least this far (path length), metres
+        the fallback frontier is at least this far (path length), metres; must be >= 0
         """
     @fallback_min_distance_m.setter
     def fallback_min_distance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1227,7 +1266,7 @@ class MctsParams:
     @property
     def frontier_actions(self) -> int:
         """
-        root actions to the nearest frontier-cluster centroids, count
+        root actions to the nearest frontier-cluster centroids, count; must be in [0, 64]
         """
     @frontier_actions.setter
     def frontier_actions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1235,7 +1274,7 @@ class MctsParams:
     @property
     def gain_discount(self) -> float:
         """
-        gain discounted by this^t (t in seconds), unitless
+        gain discounted by this^t (t in seconds), unitless; must be in (0, 1]
         """
     @gain_discount.setter
     def gain_discount(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1243,7 +1282,7 @@ class MctsParams:
     @property
     def gamma(self) -> float:
         """
-        discount of the UCT statistics per visit, unitless (0, 1]
+        discount of the UCT statistics per visit, unitless; must be in (0, 1]
         """
     @gamma.setter
     def gamma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1251,7 +1290,7 @@ class MctsParams:
     @property
     def max_plan_waypoints(self) -> int:
         """
-        longest shared plan incl. start, count
+        longest shared plan incl. start, count; must be in [2, 64]
         """
     @max_plan_waypoints.setter
     def max_plan_waypoints(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1259,7 +1298,7 @@ class MctsParams:
     @property
     def max_turn_deg(self) -> float:
         """
-        below the root, actions within +- this of the node's heading, degrees
+        below the root, actions within +- this of the node's heading, degrees; must be in (0, 180]
         """
     @max_turn_deg.setter
     def max_turn_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1267,7 +1306,7 @@ class MctsParams:
     @property
     def min_displacement_fraction(self) -> float:
         """
-        a cut-short root displacement keeps at least this fraction of the action length, unitless
+        a cut-short root displacement keeps at least this fraction of the action length, unitless; must be in (0, 1]
         """
     @min_displacement_fraction.setter
     def min_displacement_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1275,7 +1314,7 @@ class MctsParams:
     @property
     def min_gain_m2(self) -> float:
         """
-        best plan's expected new area below this falls back to the nearest frontier, m^2
+        best plan's expected new area below this falls back to the nearest frontier, m^2; must be finite
         """
     @min_gain_m2.setter
     def min_gain_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1283,7 +1322,7 @@ class MctsParams:
     @property
     def min_root_visits(self) -> int:
         """
-        a decision tops up iterations to this many root visits, count
+        a decision tops up iterations to this many root visits, count; must be in [1, 1000000]
         """
     @min_root_visits.setter
     def min_root_visits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1291,7 +1330,7 @@ class MctsParams:
     @property
     def peer_fresh_s(self) -> float:
         """
-        peer plans this young count as fresh (freshest-plan replay, diagnostics), seconds
+        peer plans this young count as fresh (freshest-plan replay, diagnostics), seconds; must be >= 0
         """
     @peer_fresh_s.setter
     def peer_fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1315,7 +1354,7 @@ class MctsParams:
     @property
     def reuse_tolerance_m(self) -> float:
         """
-        the tree is reused if the robot is this close to its root, metres
+        the tree is reused if the robot is this close to its root, metres; must be >= 0
         """
     @reuse_tolerance_m.setter
     def reuse_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1323,7 +1362,7 @@ class MctsParams:
     @property
     def rollout_beams(self) -> int:
         """
-        beams of the simulated rollout sensor, count
+        beams of the simulated rollout sensor, count; must be in [1, 100000]
         """
     @rollout_beams.setter
     def rollout_beams(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1331,7 +1370,7 @@ class MctsParams:
     @property
     def rollout_depth(self) -> int:
         """
-        random displacements after the new node, count
+        random displacements after the new node, count; must be in [0, 100]
         """
     @rollout_depth.setter
     def rollout_depth(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1339,7 +1378,7 @@ class MctsParams:
     @property
     def rollout_range_m(self) -> float:
         """
-        simulated sensor range, metres; 0 = the robot's lidar range
+        simulated sensor range; 0 = the robot's lidar range, metres; must be >= 0
         """
     @rollout_range_m.setter
     def rollout_range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1347,7 +1386,7 @@ class MctsParams:
     @property
     def sample_attempts(self) -> int:
         """
-        tries per random displacement, count
+        tries per random displacement, count; must be in [1, 1000]
         """
     @sample_attempts.setter
     def sample_attempts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1355,7 +1394,7 @@ class MctsParams:
     @property
     def sibling_min_sep_deg(self) -> float:
         """
-        minimum angle between sibling actions, degrees
+        minimum angle between sibling actions, degrees; must be in [0, 180)
         """
     @sibling_min_sep_deg.setter
     def sibling_min_sep_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1363,7 +1402,7 @@ class MctsParams:
     @property
     def value_area_m2(self) -> float:
         """
-        newly known area worth a value of 1 (values do not depend on map size or resolution), m^2
+        newly known area worth a value of 1 (values do not depend on map size or resolution), m^2; must be positive
         """
     @value_area_m2.setter
     def value_area_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1372,6 +1411,11 @@ class PpiParams:
     """
     Probabilistic Peer Intent field and penalty (docs/design.md section 2)
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -1389,7 +1433,7 @@ class PpiParams:
     @property
     def fresh_s(self) -> float:
         """
-        plans older than this (T_c) are ignored, seconds
+        plans older than this (T_c) are ignored, seconds; must be >= 0
         """
     @fresh_s.setter
     def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1397,7 +1441,7 @@ class PpiParams:
     @property
     def lambda_ppi(self) -> float:
         """
-        R = IG - lambda_ppi * C, known fraction per unit exposure
+        R = IG - lambda_ppi * C, known fraction per unit exposure; must be >= 0
         """
     @lambda_ppi.setter
     def lambda_ppi(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1405,7 +1449,7 @@ class PpiParams:
     @property
     def lambda_s(self) -> float:
         """
-        future-step decay exp(-lambda_s k), per segment
+        future-step decay exp(-lambda_s k), per segment; must be >= 0
         """
     @lambda_s.setter
     def lambda_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1413,7 +1457,7 @@ class PpiParams:
     @property
     def sigma_m(self) -> float:
         """
-        Gaussian width sigma, metres
+        Gaussian width sigma, metres; must be positive
         """
     @sigma_m.setter
     def sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1421,7 +1465,7 @@ class PpiParams:
     @property
     def spacing_m(self) -> float:
         """
-        interpolation spacing dp along plans, metres
+        interpolation spacing dp along plans, metres; must be positive
         """
     @spacing_m.setter
     def spacing_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1429,7 +1473,7 @@ class PpiParams:
     @property
     def truncate_sigmas(self) -> float:
         """
-        rasterisation cut-off radius, sigmas
+        rasterisation cut-off radius, sigmas; must be in [1, 10]
         """
     @truncate_sigmas.setter
     def truncate_sigmas(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1438,6 +1482,11 @@ class GossipParams:
     """
     plan exchange of the DMCE methods
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -1447,7 +1496,7 @@ class GossipParams:
     @property
     def buffer_per_peer(self) -> int:
         """
-        dmce: plans kept per peer, count
+        dmce: plans kept per peer, count; must be in [1, 10000]
         """
     @buffer_per_peer.setter
     def buffer_per_peer(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1455,7 +1504,7 @@ class GossipParams:
     @property
     def bytes_per_s(self) -> float:
         """
-        byte-budget: broadcast budget per robot, bytes/s
+        byte-budget: broadcast budget per robot, bytes/s; must be >= 0
         """
     @bytes_per_s.setter
     def bytes_per_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1463,7 +1512,7 @@ class GossipParams:
     @property
     def fresh_s(self) -> float:
         """
-        ppi/mh stores drop plans older than this (T_c), seconds
+        ppi/mh stores drop plans older than this (T_c), seconds; must be >= 0
         """
     @fresh_s.setter
     def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1471,7 +1520,7 @@ class GossipParams:
     @property
     def future_tolerance_s(self) -> float:
         """
-        decoder rejects generation times beyond now + this, seconds
+        decoder rejects generation times beyond now + this, seconds; must be >= 0
         """
     @future_tolerance_s.setter
     def future_tolerance_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1479,7 +1528,7 @@ class GossipParams:
     @property
     def hop_limit(self) -> int:
         """
-        hop-limited: at most this many relays, count
+        hop-limited: at most this many relays, count; must be >= 0
         """
     @hop_limit.setter
     def hop_limit(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1487,7 +1536,7 @@ class GossipParams:
     @property
     def max_hop_count(self) -> int:
         """
-        decoder rejects larger hop counts, count
+        decoder rejects larger hop counts, count; must be >= 0
         """
     @max_hop_count.setter
     def max_hop_count(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1495,7 +1544,7 @@ class GossipParams:
     @property
     def max_waypoints(self) -> int:
         """
-        decoder rejects longer plans, count
+        decoder rejects longer plans, count; must be in [1, 100000]
         """
     @max_waypoints.setter
     def max_waypoints(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1503,7 +1552,7 @@ class GossipParams:
     @property
     def publish_period_s(self) -> float:
         """
-        plan publish period, seconds
+        plan publish period, seconds; must be positive
         """
     @publish_period_s.setter
     def publish_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1511,7 +1560,7 @@ class GossipParams:
     @property
     def relay_policy(self) -> str:
         """
-        "" (method default), one-hop, flood-latest, hop-limited or byte-budget
+        "" (method default), one-hop, flood-latest, hop-limited or byte-budget; must be one of "" (method default), one-hop, flood-latest, hop-limited or byte-budget
         """
     @relay_policy.setter
     def relay_policy(self, arg0: str) -> None:
@@ -1859,6 +1908,11 @@ class RrtParams:
     """
     RRT frontier exploration (Umari & Mukhopadhyay 2017)
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -1868,7 +1922,7 @@ class RrtParams:
     @property
     def bandwidth_m(self) -> float:
         """
-        mean-shift bandwidth of the point filter, metres
+        mean-shift bandwidth of the point filter, metres; must be positive
         """
     @bandwidth_m.setter
     def bandwidth_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1876,7 +1930,7 @@ class RrtParams:
     @property
     def bucket_m(self) -> float:
         """
-        nearest-vertex bucket size of the trees, metres
+        nearest-vertex bucket size of the trees, metres; must be positive
         """
     @bucket_m.setter
     def bucket_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1884,7 +1938,7 @@ class RrtParams:
     @property
     def decide_iterations(self) -> int:
         """
-        extra iterations (local + global extension) per decision, count
+        extra iterations (local + global extension) per decision, count; must be >= 0
         """
     @decide_iterations.setter
     def decide_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1892,7 +1946,7 @@ class RrtParams:
     @property
     def drop_gain_m2(self) -> float:
         """
-        see drop_radius_m, square metres
+        see drop_radius_m, square metres; must be >= 0
         """
     @drop_gain_m2.setter
     def drop_gain_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1900,7 +1954,7 @@ class RrtParams:
     @property
     def drop_radius_m(self) -> float:
         """
-        a point is dropped when the unknown area within this falls below drop_gain_m2, metres
+        a point is dropped when the unknown area within this falls below drop_gain_m2, metres; must be positive
         """
     @drop_radius_m.setter
     def drop_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1908,7 +1962,7 @@ class RrtParams:
     @property
     def global_eta_m(self) -> float:
         """
-        global tree step eta, metres
+        global tree step eta, metres; must be positive
         """
     @global_eta_m.setter
     def global_eta_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1916,7 +1970,7 @@ class RrtParams:
     @property
     def goal_tolerance_m(self) -> float:
         """
-        a goal this close counts as reached, metres
+        a goal this close counts as reached, metres; must be >= 0
         """
     @goal_tolerance_m.setter
     def goal_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1924,7 +1978,7 @@ class RrtParams:
     @property
     def hysteresis_gain(self) -> float:
         """
-        gain multiplier near the current goal, unitless
+        gain multiplier near the current goal, unitless; must be >= 0
         """
     @hysteresis_gain.setter
     def hysteresis_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1932,7 +1986,7 @@ class RrtParams:
     @property
     def hysteresis_radius_m(self) -> float:
         """
-        points this close to the current goal get the hysteresis gain, metres
+        points this close to the current goal get the hysteresis gain, metres; must be >= 0
         """
     @hysteresis_radius_m.setter
     def hysteresis_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1940,7 +1994,7 @@ class RrtParams:
     @property
     def inflation_penalty(self) -> float:
         """
-        path cost factor inside the inflation band, unitless (>= 0)
+        path cost factor inside the inflation band, unitless; must be >= 0
         """
     @inflation_penalty.setter
     def inflation_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1948,7 +2002,7 @@ class RrtParams:
     @property
     def info_multiplier(self) -> float:
         """
-        revenue = gain [m^2] x this - path cost [m], unitless
+        revenue = gain [m^2] x this - path cost [m], unitless; must be >= 0
         """
     @info_multiplier.setter
     def info_multiplier(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1956,7 +2010,7 @@ class RrtParams:
     @property
     def info_radius_m(self) -> float:
         """
-        information gain = unknown area within this, metres
+        information gain = unknown area within this, metres; must be positive
         """
     @info_radius_m.setter
     def info_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1964,7 +2018,7 @@ class RrtParams:
     @property
     def local_eta_m(self) -> float:
         """
-        local tree step eta, metres
+        local tree step eta, metres; must be positive
         """
     @local_eta_m.setter
     def local_eta_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1972,7 +2026,7 @@ class RrtParams:
     @property
     def max_raw_points(self) -> int:
         """
-        cap on detections between two filter runs, count
+        cap on detections between two filter runs, count; must be >= 1
         """
     @max_raw_points.setter
     def max_raw_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1980,7 +2034,7 @@ class RrtParams:
     @property
     def replan_period_s(self) -> float:
         """
-        decide again at least this often, seconds
+        decide again at least this often, seconds; must be >= 0
         """
     @replan_period_s.setter
     def replan_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1989,6 +2043,11 @@ class MmpfParams:
     """
     multi-robot multi-target potential field (SMMR-Explore), metric units
     """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -1998,7 +2057,7 @@ class MmpfParams:
     @property
     def cluster_radius_m(self) -> float:
         """
-        frontier cells within this of a seed form one target, metres
+        frontier cells within this of a seed form one target, metres; must be >= 0
         """
     @cluster_radius_m.setter
     def cluster_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -2006,7 +2065,7 @@ class MmpfParams:
     @property
     def descent_length_m(self) -> float:
         """
-        descend round(this / resolution) 4-neighbour steps, metres
+        descend round(this / resolution) 4-neighbour steps, metres; must be positive
         """
     @descent_length_m.setter
     def descent_length_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -2022,7 +2081,7 @@ class MmpfParams:
     @property
     def gain_k(self) -> float:
         """
-        K, attraction weight of -K gain / d, unitless
+        K, attraction weight of -K gain / d, unitless; must be >= 0
         """
     @gain_k.setter
     def gain_k(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -2030,7 +2089,7 @@ class MmpfParams:
     @property
     def goal_tolerance_m(self) -> float:
         """
-        a committed target this close counts as reached, metres
+        a committed target this close counts as reached, metres; must be >= 0
         """
     @goal_tolerance_m.setter
     def goal_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -2038,7 +2097,7 @@ class MmpfParams:
     @property
     def interference_radius_m(self) -> float:
         """
-        teammates within this add (r - d) to the potential, metres
+        teammates within this add (r - d) to the potential, metres; must be >= 0
         """
     @interference_radius_m.setter
     def interference_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -2046,7 +2105,7 @@ class MmpfParams:
     @property
     def min_distance_m(self) -> float:
         """
-        wave-front distance d clamped to >= this, metres
+        wave-front distance d clamped to >= this, metres; must be positive
         """
     @min_distance_m.setter
     def min_distance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -2054,7 +2113,7 @@ class MmpfParams:
     @property
     def replan_period_s(self) -> float:
         """
-        decision period, seconds
+        decision period, seconds; must be >= 0
         """
     @replan_period_s.setter
     def replan_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -2062,7 +2121,7 @@ class MmpfParams:
     @property
     def revisit_penalty(self) -> float:
         """
-        weight of one recent own position, potential units
+        weight of one recent own position, potential units; must be >= 0
         """
     @revisit_penalty.setter
     def revisit_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -2070,7 +2129,7 @@ class MmpfParams:
     @property
     def revisit_radius_m(self) -> float:
         """
-        a recent position penalises cells within this (linear fall-off), metres
+        a recent position penalises cells within this (linear fall-off), metres; must be positive
         """
     @revisit_radius_m.setter
     def revisit_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -2078,7 +2137,7 @@ class MmpfParams:
     @property
     def revisit_window_s(self) -> float:
         """
-        own positions are remembered this long, seconds
+        own positions are remembered this long, seconds; must be >= 0
         """
     @revisit_window_s.setter
     def revisit_window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
