@@ -8,6 +8,8 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include "dexplore/common/method_traits.h"
 
@@ -18,123 +20,79 @@ namespace {
 enum class Kind { kInt, kU64, kDouble, kBool, kString };
 
 struct Field {
-  const char* key;
+  std::string key;
   Kind kind;
-  void* (*ref)(DaemonConfig&);
+  std::function<void*(DaemonConfig&)> ref;
 };
 
-#define DX_FIELD(key, kind, member) \
-  Field { key, Kind::kind, [](DaemonConfig& c) -> void* { return &c.member; } }
+template <class T>
+constexpr Kind KindOf() {
+  if constexpr (std::is_same_v<T, int>) return Kind::kInt;
+  else if constexpr (std::is_same_v<T, uint64_t>) return Kind::kU64;
+  else if constexpr (std::is_same_v<T, double>) return Kind::kDouble;
+  else if constexpr (std::is_same_v<T, bool>) return Kind::kBool;
+  else {
+    static_assert(std::is_same_v<T, std::string>, "a config key is an int, uint64, double, bool or string");
+    return Kind::kString;
+  }
+}
 
+/// One explicit daemon key (not part of a parameter struct).
+template <class T>
+void Own(std::vector<Field>* fields, const char* key, T& (*get)(DaemonConfig&)) {
+  fields->push_back({key, KindOf<T>(), [get](DaemonConfig& c) -> void* { return &get(c); }});
+}
+
+/// Every field of a parameter struct's member list (common/param_list.h), as "<group>.<name>".
+template <class S>
+void Group(std::vector<Field>* fields, const std::string& group, S& (*get)(DaemonConfig&)) {
+  S::Fields([&](const char* name, auto member, const char*, const char*, const Check&) {
+    using T = std::remove_reference_t<decltype(std::declval<S&>().*member)>;
+    fields->push_back({group + "." + name, KindOf<T>(), [get, member](DaemonConfig& c) -> void* {
+                         return &(get(c).*member);
+                       }});
+  });
+}
+
+// The daemon's own keys, then the parameter groups (their keys come from the structs' member lists).
 const std::vector<Field>& Fields() {
-  static const std::vector<Field> fields = {
-      DX_FIELD("robot_id", kInt, robot_id),
-      DX_FIELD("num_robots", kInt, num_robots),
-      DX_FIELD("method", kString, method),
-      DX_FIELD("seed", kU64, seed),
-      DX_FIELD("map.width", kInt, map.width),
-      DX_FIELD("map.height", kInt, map.height),
-      DX_FIELD("map.resolution", kDouble, map.resolution),
-      DX_FIELD("map.origin_x", kDouble, map.origin.x()),
-      DX_FIELD("map.origin_y", kDouble, map.origin.y()),
-      DX_FIELD("robot.speed_mps", kDouble, robot.speed_mps),
-      DX_FIELD("robot.diameter_m", kDouble, robot.diameter_m),
-      DX_FIELD("robot.inflation_factor", kDouble, robot.inflation_factor),
-      DX_FIELD("lidar.beams", kInt, robot.lidar.beams),
-      DX_FIELD("lidar.range_m", kDouble, robot.lidar.range_m),
-      DX_FIELD("status_period_s", kDouble, status_period_s),
-      DX_FIELD("goal_repeat_s", kDouble, goal_repeat_s),
-      DX_FIELD("max_message_bytes", kInt, max_message_bytes),
-      DX_FIELD("max_clock_jump_s", kDouble, max_clock_jump_s),
-      DX_FIELD("lcm_url", kString, lcm_url),
-      DX_FIELD("channel_prefix", kString, channel_prefix),
-      DX_FIELD("radio", kString, radio),
-      DX_FIELD("input", kString, input),
-      DX_FIELD("verbose", kInt, verbose),
-      DX_FIELD("lockstep", kBool, lockstep),
-      // the agent's loop and exchange: the same [agent] keys as a `dexplore run` config
-      DX_FIELD("agent.iterations_per_s", kInt, agent.iterations_per_s),
-      DX_FIELD("agent.iterations_per_decision", kInt, agent.iterations_per_decision),
-      DX_FIELD("agent.stuck_timeout_s", kDouble, agent.stuck_timeout_s),
-      DX_FIELD("agent.idle_retry_s", kDouble, agent.idle_retry_s),
-      DX_FIELD("agent.goal_tolerance_m", kDouble, agent.goal_tolerance_m),
-      DX_FIELD("agent.map_share_period_s", kDouble, agent.map_share_period_s),
-      DX_FIELD("agent.beacon_period_s", kDouble, agent.beacon_period_s),
-      DX_FIELD("agent.neighbor_timeout_s", kDouble, agent.neighbor_timeout_s),
-      DX_FIELD("agent.tile_cells", kInt, agent.tile_cells),
-      DX_FIELD("agent.refresh_tiles", kInt, agent.refresh_tiles),
-      DX_FIELD("agent.max_path_points", kInt, agent.max_path_points),
-      // method parameters
-      DX_FIELD("frontier.min_cluster_cells", kInt, method_params.frontier.min_cluster_cells),
-      DX_FIELD("frontier.replan_period_s", kDouble, method_params.frontier.replan_period_s),
-      DX_FIELD("mcts.gamma", kDouble, method_params.mcts.gamma),
-      DX_FIELD("mcts.exploration_c", kDouble, method_params.mcts.exploration_c),
-      DX_FIELD("mcts.actions_per_node", kInt, method_params.mcts.actions_per_node),
-      DX_FIELD("mcts.action_length_m", kDouble, method_params.mcts.action_length_m),
-      DX_FIELD("mcts.sibling_min_sep_deg", kDouble, method_params.mcts.sibling_min_sep_deg),
-      DX_FIELD("mcts.max_turn_deg", kDouble, method_params.mcts.max_turn_deg),
-      DX_FIELD("mcts.frontier_actions", kInt, method_params.mcts.frontier_actions),
-      DX_FIELD("mcts.rollout_depth", kInt, method_params.mcts.rollout_depth),
-      DX_FIELD("mcts.rollout_beams", kInt, method_params.mcts.rollout_beams),
-      DX_FIELD("mcts.rollout_range_m", kDouble, method_params.mcts.rollout_range_m),
-      DX_FIELD("mcts.gain_discount", kDouble, method_params.mcts.gain_discount),
-      DX_FIELD("mcts.action_overhead_s", kDouble, method_params.mcts.action_overhead_s),
-      DX_FIELD("mcts.min_root_visits", kInt, method_params.mcts.min_root_visits),
-      DX_FIELD("mcts.value_area_m2", kDouble, method_params.mcts.value_area_m2),
-      DX_FIELD("mcts.min_gain_m2", kDouble, method_params.mcts.min_gain_m2),
-      DX_FIELD("mcts.max_plan_waypoints", kInt, method_params.mcts.max_plan_waypoints),
-      DX_FIELD("mcts.reuse_tolerance_m", kDouble, method_params.mcts.reuse_tolerance_m),
-      DX_FIELD("mcts.peer_fresh_s", kDouble, method_params.mcts.peer_fresh_s),
-      DX_FIELD("mcts.sample_attempts", kInt, method_params.mcts.sample_attempts),
-      DX_FIELD("mcts.fallback_min_distance_m", kDouble, method_params.mcts.fallback_min_distance_m),
-      DX_FIELD("mcts.reachable_root_actions", kBool, method_params.mcts.reachable_root_actions),
-      DX_FIELD("mcts.min_displacement_fraction", kDouble, method_params.mcts.min_displacement_fraction),
-      DX_FIELD("mcts.replan_exhausted_goals", kBool, method_params.mcts.replan_exhausted_goals),
-      DX_FIELD("ppi.lambda_ppi", kDouble, method_params.ppi.lambda_ppi),
-      DX_FIELD("ppi.sigma_m", kDouble, method_params.ppi.sigma_m),
-      DX_FIELD("ppi.lambda_s", kDouble, method_params.ppi.lambda_s),
-      DX_FIELD("ppi.spacing_m", kDouble, method_params.ppi.spacing_m),
-      DX_FIELD("ppi.fresh_s", kDouble, method_params.ppi.fresh_s),
-      DX_FIELD("ppi.truncate_sigmas", kDouble, method_params.ppi.truncate_sigmas),
-      DX_FIELD("gossip.publish_period_s", kDouble, method_params.gossip.publish_period_s),
-      DX_FIELD("gossip.buffer_per_peer", kInt, method_params.gossip.buffer_per_peer),
-      DX_FIELD("gossip.fresh_s", kDouble, method_params.gossip.fresh_s),
-      DX_FIELD("gossip.relay_policy", kString, method_params.gossip.relay_policy),
-      DX_FIELD("gossip.hop_limit", kInt, method_params.gossip.hop_limit),
-      DX_FIELD("gossip.bytes_per_s", kDouble, method_params.gossip.bytes_per_s),
-      DX_FIELD("gossip.max_waypoints", kInt, method_params.gossip.max_waypoints),
-      DX_FIELD("gossip.max_hop_count", kInt, method_params.gossip.max_hop_count),
-      DX_FIELD("gossip.future_tolerance_s", kDouble, method_params.gossip.future_tolerance_s),
-      DX_FIELD("rrt.local_eta_m", kDouble, method_params.rrt.local_eta_m),
-      DX_FIELD("rrt.global_eta_m", kDouble, method_params.rrt.global_eta_m),
-      DX_FIELD("rrt.decide_iterations", kInt, method_params.rrt.decide_iterations),
-      DX_FIELD("rrt.bucket_m", kDouble, method_params.rrt.bucket_m),
-      DX_FIELD("rrt.bandwidth_m", kDouble, method_params.rrt.bandwidth_m),
-      DX_FIELD("rrt.info_radius_m", kDouble, method_params.rrt.info_radius_m),
-      DX_FIELD("rrt.info_multiplier", kDouble, method_params.rrt.info_multiplier),
-      DX_FIELD("rrt.hysteresis_radius_m", kDouble, method_params.rrt.hysteresis_radius_m),
-      DX_FIELD("rrt.hysteresis_gain", kDouble, method_params.rrt.hysteresis_gain),
-      DX_FIELD("rrt.drop_radius_m", kDouble, method_params.rrt.drop_radius_m),
-      DX_FIELD("rrt.drop_gain_m2", kDouble, method_params.rrt.drop_gain_m2),
-      DX_FIELD("rrt.replan_period_s", kDouble, method_params.rrt.replan_period_s),
-      DX_FIELD("rrt.inflation_penalty", kDouble, method_params.rrt.inflation_penalty),
-      DX_FIELD("rrt.goal_tolerance_m", kDouble, method_params.rrt.goal_tolerance_m),
-      DX_FIELD("rrt.max_raw_points", kInt, method_params.rrt.max_raw_points),
-      DX_FIELD("mmpf.cluster_radius_m", kDouble, method_params.mmpf.cluster_radius_m),
-      DX_FIELD("mmpf.gain_k", kDouble, method_params.mmpf.gain_k),
-      DX_FIELD("mmpf.min_distance_m", kDouble, method_params.mmpf.min_distance_m),
-      DX_FIELD("mmpf.interference_radius_m", kDouble, method_params.mmpf.interference_radius_m),
-      DX_FIELD("mmpf.revisit_penalty", kDouble, method_params.mmpf.revisit_penalty),
-      DX_FIELD("mmpf.revisit_radius_m", kDouble, method_params.mmpf.revisit_radius_m),
-      DX_FIELD("mmpf.revisit_window_s", kDouble, method_params.mmpf.revisit_window_s),
-      DX_FIELD("mmpf.descent_length_m", kDouble, method_params.mmpf.descent_length_m),
-      DX_FIELD("mmpf.eight_connected_wavefront", kBool, method_params.mmpf.eight_connected_wavefront),
-      DX_FIELD("mmpf.replan_period_s", kDouble, method_params.mmpf.replan_period_s),
-      DX_FIELD("mmpf.goal_tolerance_m", kDouble, method_params.mmpf.goal_tolerance_m),
-  };
+  static const std::vector<Field> fields = [] {
+    std::vector<Field> f;
+    using C = DaemonConfig&;
+    Own<int>(&f, "robot_id", [](C c) -> int& { return c.robot_id; });
+    Own<int>(&f, "num_robots", [](C c) -> int& { return c.num_robots; });
+    Own<std::string>(&f, "method", [](C c) -> std::string& { return c.method; });
+    Own<uint64_t>(&f, "seed", [](C c) -> uint64_t& { return c.seed; });
+    Own<int>(&f, "map.width", [](C c) -> int& { return c.map.width; });
+    Own<int>(&f, "map.height", [](C c) -> int& { return c.map.height; });
+    Own<double>(&f, "map.resolution", [](C c) -> double& { return c.map.resolution; });
+    Own<double>(&f, "map.origin_x", [](C c) -> double& { return c.map.origin.x(); });
+    Own<double>(&f, "map.origin_y", [](C c) -> double& { return c.map.origin.y(); });
+    Group<RobotParams>(&f, "robot", [](C c) -> RobotParams& { return c.robot; });
+    Group<LidarParams>(&f, "lidar", [](C c) -> LidarParams& { return c.robot.lidar; });
+    Own<double>(&f, "status_period_s", [](C c) -> double& { return c.status_period_s; });
+    Own<double>(&f, "goal_repeat_s", [](C c) -> double& { return c.goal_repeat_s; });
+    Own<int>(&f, "max_message_bytes", [](C c) -> int& { return c.max_message_bytes; });
+    Own<double>(&f, "max_clock_jump_s", [](C c) -> double& { return c.max_clock_jump_s; });
+    Own<std::string>(&f, "lcm_url", [](C c) -> std::string& { return c.lcm_url; });
+    Own<std::string>(&f, "channel_prefix", [](C c) -> std::string& { return c.channel_prefix; });
+    Own<std::string>(&f, "radio", [](C c) -> std::string& { return c.radio; });
+    Own<std::string>(&f, "input", [](C c) -> std::string& { return c.input; });
+    Own<int>(&f, "verbose", [](C c) -> int& { return c.verbose; });
+    Own<bool>(&f, "lockstep", [](C c) -> bool& { return c.lockstep; });
+    // the agent's loop and exchange: the same [agent] keys as a `dexplore run` config
+    Group<AgentParams>(&f, "agent", [](C c) -> AgentParams& { return c.agent; });
+    // method parameters
+    Group<FrontierParams>(&f, "frontier", [](C c) -> FrontierParams& { return c.method_params.frontier; });
+    Group<MctsParams>(&f, "mcts", [](C c) -> MctsParams& { return c.method_params.mcts; });
+    Group<PpiParams>(&f, "ppi", [](C c) -> PpiParams& { return c.method_params.ppi; });
+    Group<GossipParams>(&f, "gossip", [](C c) -> GossipParams& { return c.method_params.gossip; });
+    Group<RrtParams>(&f, "rrt", [](C c) -> RrtParams& { return c.method_params.rrt; });
+    Group<MmpfParams>(&f, "mmpf", [](C c) -> MmpfParams& { return c.method_params.mmpf; });
+    return f;
+  }();
   return fields;
 }
-#undef DX_FIELD
 
 const Field* Find(const std::string& key) {
   for (const Field& f : Fields())
@@ -294,11 +252,7 @@ void DaemonConfig::Validate() const {
           "grid, e.g. --set map.width=120 --set map.height=120");
   Require(Positive(map.resolution), "map.resolution must be a positive number of metres");
   Require(std::isfinite(map.origin.x()) && std::isfinite(map.origin.y()), "map.origin_x/y must be finite metres");
-  Require(Positive(robot.speed_mps), "robot.speed_mps must be positive (m/s)");
-  Require(Positive(robot.diameter_m), "robot.diameter_m must be positive (metres)");
-  Require(robot.inflation_factor >= 0.0, "robot.inflation_factor must be >= 0");
-  Require(robot.lidar.beams >= 1 && robot.lidar.beams <= 100000, "lidar.beams must be in [1, 100000]");
-  Require(Positive(robot.lidar.range_m), "lidar.range_m must be positive (metres)");
+  robot.Validate();  // robot.*, lidar.*
   agent.Validate();
   Require(status_period_s >= 0.0, "status_period_s must be >= 0 (seconds; 0 = every tick)");
   Require(Positive(goal_repeat_s), "goal_repeat_s must be positive (seconds)");
