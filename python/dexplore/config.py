@@ -11,7 +11,9 @@ to one onto the C++ parameter structs::
     [<method group>]          MethodParams.<group>, e.g. [frontier], [mcts], [ppi]
 
 Every key is checked against the C++ struct, so a typo fails before anything
-runs, naming the key and the known ones.
+runs, naming the key and the known ones. The groups' fields are the C++
+structs' member lists (``Fields()``, cpp/common/include/dexplore/common/param_list.h)
+as bound: ``param_fields()`` lists them, ``dexplore run --list-params`` prints them.
 """
 from __future__ import annotations
 
@@ -19,7 +21,7 @@ import dataclasses
 import json
 import math
 from pathlib import Path
-from typing import Any, Dict, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 from . import _core
 from .errors import DexploreError
@@ -69,6 +71,24 @@ def method_groups() -> Tuple[str, ...]:
 
 def known_groups() -> Tuple[str, ...]:
     return EPISODE_GROUPS + method_groups()
+
+
+def param_fields() -> List[Dict[str, Any]]:
+    """Every parameter of every group, from the C++ structs' member lists (``param_fields()``).
+
+    One dict per field, in group order: group, name, default, unit, check (the
+    accepted values, "" if any) and doc. This is what ``--set group.name=value``
+    and the config's ``[group]`` tables accept."""
+    episode, method = _core.EpisodeParams(), _core.MethodParams()
+    objects = {"episode": episode, "agent": episode.agent, "robot": episode.robot, "lidar": episode.robot.lidar,
+               "radio": episode.radio}
+    out = []
+    for group in known_groups():
+        obj = objects[group] if group in objects else getattr(method, group)
+        for f in type(obj).param_fields():
+            out.append({"group": group, "name": f["name"], "default": getattr(obj, f["name"]), "unit": f["unit"],
+                        "check": f["check"], "doc": f["doc"]})
+    return out
 
 
 @dataclasses.dataclass

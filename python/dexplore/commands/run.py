@@ -6,7 +6,7 @@ import json
 import sys
 
 from . import HelpFormatter
-from ..config import EpisodeConfig, parse_start, parse_value
+from ..config import EpisodeConfig, param_fields, parse_start, parse_value
 from ..errors import DexploreError
 
 
@@ -40,6 +40,9 @@ def register(sub) -> None:
                    help="also export the team's final map as DIR/team_map.bt (OctoMap, for octovis)")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.add_argument("--list-methods", action="store_true", help="print the method names and exit")
+    p.add_argument("--list-params", action="store_true",
+                   help="print every GROUP.KEY for --set and [group] tables, with default, unit, accepted "
+                        "values and meaning, and exit")
     p.set_defaults(func=main)
 
 
@@ -67,6 +70,12 @@ def main(args) -> int:
 
     if args.list_methods:
         print("\n".join(_core.method_names()))
+        return 0
+    if args.list_params:
+        for f in param_fields():
+            unit = f" [{f['unit']}]" if f["unit"] else ""
+            check = f"; must be {f['check']}" if f["check"] else ""
+            print(f"{f['group']}.{f['name']} = {f['default']!r}{unit}  {f['doc']}{check}")
         return 0
     cfg = config_from_args(args)
 

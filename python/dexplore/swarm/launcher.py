@@ -26,10 +26,6 @@ from .world import RadioWorld
 #: Loopback multicast with ttl=0: nothing leaves the host (or the private namespace).
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 
-#: The agent's parameters (every robot's loop and exchange): the daemon takes them as agent.<name>.
-AGENT_KEYS = ("iterations_per_s", "iterations_per_decision", "stuck_timeout_s", "idle_retry_s", "goal_tolerance_m",
-              "map_share_period_s", "beacon_period_s", "neighbor_timeout_s", "tile_cells", "refresh_tiles",
-              "max_path_points")
 
 
 @dataclasses.dataclass
@@ -93,14 +89,14 @@ def daemon_settings(cfg: SwarmConfig, robot_id: int, truth, episode_params, meth
         "robot_id": robot_id, "num_robots": ep.robots, "method": ep.method, "seed": ep.seed,
         "map.width": g.width, "map.height": g.height, "map.resolution": g.resolution,
         "map.origin_x": float(g.origin[0]), "map.origin_y": float(g.origin[1]),
-        "robot.speed_mps": episode_params.robot.speed_mps, "robot.diameter_m": episode_params.robot.diameter_m,
-        "robot.inflation_factor": episode_params.robot.inflation_factor,
-        "lidar.beams": episode_params.robot.lidar.beams, "lidar.range_m": episode_params.robot.lidar.range_m,
         "lcm_url": cfg.lcm_url, "radio": "world", "input": "scan", "status_period_s": 0.0,
         "verbose": cfg.verbose,
     }
-    for name in AGENT_KEYS:
-        s[f"agent.{name}"] = getattr(episode_params.agent, name)
+    # The robot's body, lidar and loop: every field of their member lists (the daemon's robot.*, lidar.*, agent.*).
+    for group, obj in (("robot", episode_params.robot), ("lidar", episode_params.robot.lidar),
+                       ("agent", episode_params.agent)):
+        for field in type(obj).param_fields():
+            s[f"{group}.{field['name']}"] = getattr(obj, field["name"])
     for key in known_keys:
         group, _, field = key.partition(".")
         if not field or group in ("map", "robot", "lidar", "episode"):
