@@ -72,6 +72,18 @@ void BindWorld(py::module_& m) {
       .def_property_readonly("covered_count", &CoverageTracker::covered_count, "cells covered")
       .def_property_readonly("explorable_count", &CoverageTracker::explorable_count, "explorable cells");
 
+  py::class_<ThresholdCrossing>(m, "ThresholdCrossing",
+                                "the first time a coverage series reaches a threshold, interpolated within the step")
+      .def(py::init<double>(), py::arg("threshold"), "threshold: fraction in (0, 1]")
+      .def("update", &ThresholdCrossing::Update, py::arg("before"), py::arg("after"), py::arg("time_s"),
+           py::arg("dt_s"), "coverage went from before to after over the step ending at time_s (s) of length dt_s; "
+           "True the first time the threshold is reached")
+      .def_property_readonly("threshold", &ThresholdCrossing::threshold, "fraction")
+      .def_property_readonly("reached", &ThresholdCrossing::reached, "reached yet")
+      .def_property_readonly("time_s", [](const ThresholdCrossing& c) -> py::object {
+             return c.reached() ? py::cast(c.time_s()) : py::none();
+           }, "the crossing instant, seconds, or None");
+
   py::class_<Episode>(m, "Episode", "one deterministic multi-robot exploration episode")
       .def("step", &Episode::Step, "advance one time step")
       .def("run_until", &Episode::RunUntil, py::arg("t_s"), py::call_guard<py::gil_scoped_release>(),

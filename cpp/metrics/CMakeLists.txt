@@ -1,4 +1,4 @@
-# Explorable set, coverage and overlap.
+# Explorable set, coverage and overlap, threshold crossing times.
 dexplore_add_library(metrics
-  SOURCES coverage_tracker.cc
+  SOURCES coverage_tracker.cc threshold_crossing.cc
   DEPS dexplore::map)

@@ -224,16 +224,8 @@ void Episode::Step() {
   SenseAll();
 
   const double cov = coverage_.coverage();
-  const auto crossing = [&](double threshold, double* t) {
-    if (*t < 0.0 && cov >= threshold) {
-      const double f = cov > prev_coverage_ ? (threshold - prev_coverage_) / (cov - prev_coverage_) : 1.0;
-      *t = time_s_ - params_.dt_s + std::clamp(f, 0.0, 1.0) * params_.dt_s;
-      return true;
-    }
-    return false;
-  };
-  crossing(0.90, &t90_s_);
-  if (crossing(0.95, &t95_s_)) {
+  t90_.Update(prev_coverage_, cov, time_s_, params_.dt_s);
+  if (t95_.Update(prev_coverage_, cov, time_s_, params_.dt_s)) {
     overlap_t95_ = coverage_.overlap();
     knowledge_at_t95_.clear();
     for (int i = 0; i < n; ++i) knowledge_at_t95_.push_back(KnowledgeOf(i));
@@ -263,15 +255,15 @@ OccupancyGrid Episode::TeamMap() const {
 std::map<std::string, double> Episode::Metrics() const {
   std::map<std::string, double> m;
   m["sim_s"] = time_s_;
-  m["t90_s"] = t90_s_;
-  m["t95_s"] = t95_s_;
+  m["t90_s"] = t90_.time_s();
+  m["t95_s"] = t95_.time_s();
   m["coverage_final"] = coverage_.coverage();
   m["overlap"] = coverage_.overlap();
   // Overlap among the cells observed by T95, and the time from T95 to the end
   // (both negative if T95 was not reached): lifetime overlap keeps growing in
   // the tail, while robots look for the last few cells.
   m["overlap_t95"] = overlap_t95_;
-  m["tail_s"] = t95_s_ >= 0.0 ? time_s_ - t95_s_ : -1.0;
+  m["tail_s"] = t95_.reached() ? time_s_ - t95_.time_s() : -1.0;
   m["explorable_cells"] = static_cast<double>(coverage_.explorable_count());
   std::vector<double> knowledge = knowledge_at_t95_;
   if (knowledge.empty())

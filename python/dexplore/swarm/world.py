@@ -119,8 +119,8 @@ class RadioWorld:
         self.times: List[float] = []
         self.coverage_series: List[float] = []
         self.knowledge_series: List[List[float]] = []
-        self.t90_s: Optional[float] = None
-        self.t95_s: Optional[float] = None
+        self.t90 = _core.ThresholdCrossing(0.90)  # the same interpolation as `dexplore run`
+        self.t95 = _core.ThresholdCrossing(0.95)
         self.knowledge_at_t95: Optional[List[float]] = None
         self.overlap_t95: Optional[float] = None
         self._prev_coverage = 0.0
@@ -136,6 +136,14 @@ class RadioWorld:
         self._sample()
 
     # -- metrics ---------------------------------------------------------------
+    @property
+    def t90_s(self) -> Optional[float]:
+        return self.t90.time_s
+
+    @property
+    def t95_s(self) -> Optional[float]:
+        return self.t95.time_s
+
     @property
     def coverage(self) -> float:
         return self.tracker.coverage
@@ -219,13 +227,10 @@ class RadioWorld:
         self.time_s = self.step_index * dt
         self._sense_all()
         cov = self.coverage
-        for threshold, attr in ((0.90, "t90_s"), (0.95, "t95_s")):
-            if getattr(self, attr) is None and cov >= threshold:
-                f = (threshold - self._prev_coverage) / (cov - self._prev_coverage) if cov > self._prev_coverage else 1.0
-                setattr(self, attr, self.time_s - dt + min(max(f, 0.0), 1.0) * dt)
-                if attr == "t95_s":
-                    self.knowledge_at_t95 = self.knowledge()
-                    self.overlap_t95 = self.overlap()
+        self.t90.update(self._prev_coverage, cov, self.time_s, dt)
+        if self.t95.update(self._prev_coverage, cov, self.time_s, dt):
+            self.knowledge_at_t95 = self.knowledge()
+            self.overlap_t95 = self.overlap()
         self._prev_coverage = cov
         if self.time_s + 1e-9 >= self._next_trajectory:
             for r in self.robots:

@@ -14,6 +14,7 @@
 
 #include "dexplore/agent/robot_agent.h"
 #include "dexplore/metrics/coverage_tracker.h"
+#include "dexplore/metrics/threshold_crossing.h"
 #include "dexplore/planners/method_params.h"
 #include "dexplore/sensing/lidar.h"
 #include "dexplore/world/agent_port.h"
@@ -179,7 +180,7 @@ class Episode {
   std::vector<double> sample_times_, coverage_series_;
   std::vector<std::vector<double>> knowledge_series_;
   // exact threshold crossings, interpolated between steps
-  double t90_s_ = -1.0, t95_s_ = -1.0;
+  ThresholdCrossing t90_{0.90}, t95_{0.95};
   double overlap_t95_ = -1.0;  // lifetime overlap of the cells observed by T95
   double prev_coverage_ = 0.0;
   std::vector<double> knowledge_at_t95_;
