@@ -13,11 +13,17 @@ namespace dexplore::bindings {
 namespace {
 class PyAgentPort : public AgentPort, public py::trampoline_self_life_support {
  public:
-  TickOutput Tick(const TickInput& input) override {
+  void Send(const TickInput& input) override {
     py::gil_scoped_acquire gil;
-    py::function f = py::get_override(static_cast<const AgentPort*>(this), "tick");
-    if (!f) throw std::runtime_error("agent port: an AgentPort subclass must implement tick(input)");
-    return f(py::cast(&input, py::return_value_policy::reference)).cast<TickOutput>();
+    py::function f = py::get_override(static_cast<const AgentPort*>(this), "send");
+    if (!f) throw std::runtime_error("agent port: an AgentPort subclass must implement send(input)");
+    f(py::cast(&input, py::return_value_policy::reference));
+  }
+  TickOutput Collect() override {
+    py::gil_scoped_acquire gil;
+    py::function f = py::get_override(static_cast<const AgentPort*>(this), "collect");
+    if (!f) throw std::runtime_error("agent port: an AgentPort subclass must implement collect()");
+    return f().cast<TickOutput>();
   }
   const OccupancyGrid& belief() const override {
     py::gil_scoped_acquire gil;
@@ -84,8 +90,9 @@ void BindAgentPorts(py::module_& m) {
       .def_readwrite("plans_rejected", &AgentReport::plans_rejected)
       .def_readwrite("diagnostics", &AgentReport::diagnostics, "planner diagnostics, name -> value");
   py::class_<AgentPort, PyAgentPort, py::smart_holder>(
-      m, "AgentPort", "how the world reaches one robot: subclass it and implement tick(input) -> TickOutput, "
-                      "belief() -> OccupancyGrid and report() -> AgentReport")
+      m, "AgentPort", "how the world reaches one robot: subclass it and implement send(input) (hand the tick "
+                      "to the robot), collect() -> TickOutput (wait for what it produced), belief() -> "
+                      "OccupancyGrid and report() -> AgentReport; every robot gets send() before any collect()")
       .def(py::init<>());
   m.def("merge_map_patch", [](OccupancyGrid& grid, const py::bytes& data) {
           const std::string s = data;

@@ -11,7 +11,7 @@ LocalAgentPort::LocalAgentPort(std::unique_ptr<RobotAgent> agent) : agent_(std::
   if (!agent_) throw std::invalid_argument("LocalAgentPort: no agent");
 }
 
-TickOutput LocalAgentPort::Tick(const TickInput& input) {
+void LocalAgentPort::Send(const TickInput& input) {
   for (const Delivery& d : input.inbox) agent_->ReceiveRadio(d.transmitter, d.kind, d.bytes.data(), d.bytes.size());
   if (!input.ranges.empty()) {
     RangeScan scan;
@@ -23,9 +23,13 @@ TickOutput LocalAgentPort::Tick(const TickInput& input) {
     agent_->InsertScan(scan);
   }
   agent_->Tick(input.utime, input.position, input.heading_rad);
-  TickOutput out;
-  out.outbox = agent_->TakeOutbox();
-  out.goal = agent_->goal();
+  output_.outbox = agent_->TakeOutbox();
+  output_.goal = agent_->goal();
+}
+
+TickOutput LocalAgentPort::Collect() {
+  TickOutput out = std::move(output_);
+  output_ = TickOutput{};
   return out;
 }
 

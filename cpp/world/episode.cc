@@ -195,9 +195,11 @@ void Episode::Step() {
   const int n = num_robots();
   std::vector<std::vector<RadioMessage>> outboxes(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
-    TickInput& in = inputs_[static_cast<size_t>(i)];
-    TickOutput out = Port(i).Tick(in);
-    in.inbox.clear();
+    Port(i).Send(inputs_[static_cast<size_t>(i)]);
+    inputs_[static_cast<size_t>(i)].inbox.clear();
+  }
+  for (int i = 0; i < n; ++i) {
+    TickOutput out = Port(i).Collect();
     RobotState& r = bodies_[static_cast<size_t>(i)];
     if (out.goal.sequence != r.goal.sequence) {
       r.goal = std::move(out.goal);

@@ -818,7 +818,7 @@ class AgentReport:
         ...
 class AgentPort:
     """
-    how the world reaches one robot: subclass it and implement tick(input) -> TickOutput, belief() -> OccupancyGrid and report() -> AgentReport
+    how the world reaches one robot: subclass it and implement send(input) (hand the tick to the robot), collect() -> TickOutput (wait for what it produced), belief() -> OccupancyGrid and report() -> AgentReport; every robot gets send() before any collect()
     """
     def __init__(self) -> None:
         ...

@@ -109,7 +109,7 @@ class LcmAgentPort(_core.AgentPort):
         self.robot = hub.robots[robot_id]
         self.ticks = 0
 
-    def tick(self, inp) -> "_core.TickOutput":
+    def send(self, inp) -> None:
         hub, r, me, p = self.hub, self.robot, self.id, self.hub.prefix
         r.tx = []
         for d in inp.inbox:
@@ -129,6 +129,17 @@ class LcmAgentPort(_core.AgentPort):
         scan.num_ranges = len(scan.ranges)
         hub.lc.publish(f"{p}{me}_SCAN", scan.encode())
         self.ticks += 1
+        self.sent_utime = inp.utime
+        # Wait here, not in collect(): with every daemon planning at once, bursts of multicast
+        # traffic overflowed a socket buffer (a lost message after ~1,100 ticks); one robot at
+        # a time has never lost one.
+        self._output = self._wait()
+
+    def collect(self) -> "_core.TickOutput":
+        return self._output
+
+    def _wait(self) -> "_core.TickOutput":
+        r, me = self.robot, self.id
 
         def complete() -> bool:
             s = r.status
@@ -138,9 +149,9 @@ class LcmAgentPort(_core.AgentPort):
             goal_ok = s.goal_sequence == 0 or (r.goal is not None and r.goal.sequence == s.goal_sequence)
             return r.tx_total >= sent and r.belief_patches >= s.belief_patches_sent and goal_ok
 
-        hub.wait_for(complete, self.timeout_s,
-                     lambda: f"robot {me} did not complete tick {self.ticks} (t = {inp.utime * 1e-6:.1f} s)",
-                     self.alive)
+        self.hub.wait_for(complete, self.timeout_s,
+                          lambda: f"robot {me} did not complete tick {self.ticks} (t = {self.sent_utime * 1e-6:.1f} s)",
+                          self.alive)
         s = r.status
         if s.ticks != self.ticks or s.radio_received != r.delivered:
             raise DexploreError(f"lockstep: robot {me} saw {s.ticks} ticks and {s.radio_received} radio messages, "

@@ -51,10 +51,15 @@ struct AgentReport {
   std::map<std::string, double> diagnostics;  ///< the planner's
 };
 
+/// One tick is two calls, so that agents in other processes can plan at the
+/// same time: the world sends every robot its input, then collects every
+/// robot's output (robots in id order both times).
 class AgentPort {
  public:
   virtual ~AgentPort() = default;
-  virtual TickOutput Tick(const TickInput& input) = 0;
+  virtual void Send(const TickInput& input) = 0;
+  /// What the robot produced from the last Send().
+  virtual TickOutput Collect() = 0;
   /// The robot's belief after its last tick.
   virtual const OccupancyGrid& belief() const = 0;
   virtual AgentReport Report() const = 0;
@@ -66,13 +71,15 @@ class AgentPort {
 class LocalAgentPort final : public AgentPort {
  public:
   explicit LocalAgentPort(std::unique_ptr<RobotAgent> agent);
-  TickOutput Tick(const TickInput& input) override;
+  void Send(const TickInput& input) override;  // runs the tick
+  TickOutput Collect() override;
   const OccupancyGrid& belief() const override { return agent_->belief(); }
   AgentReport Report() const override;
   RobotAgent* local() override { return agent_.get(); }
 
  private:
   std::unique_ptr<RobotAgent> agent_;
+  TickOutput output_;
 };
 
 /// The report of an agent (shared by LocalAgentPort and dexplored's status).
