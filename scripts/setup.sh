@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what dexplore needs on a fresh Debian (bookworm) machine, then builds
 # and installs the package into ./.venv. Idempotent; safe to re-run.
-#   Debian: compilers, CMake, Eigen, OctoMap, GoogleTest, GLib (liblcm needs it).
+#   Debian: compilers, CMake, Eigen, OctoMap, GoogleTest, libzip, GLib (liblcm needs it).
 #   PyPI (into .venv): the package and its deps (lcm, numpy, matplotlib, ...);
 #   pass extras as arguments, e.g. `scripts/setup.sh test`.
 set -euo pipefail
@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 
 sudo_cmd=""
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
-packages="build-essential cmake pkg-config libeigen3-dev liboctomap-dev libgtest-dev libglib2.0-0 iproute2 util-linux"
+packages="build-essential cmake pkg-config libeigen3-dev liboctomap-dev libgtest-dev libzip-dev libglib2.0-0 iproute2 util-linux"
 python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || packages="$packages python3-venv"  # Debian splits ensurepip out
 python3 -c 'import os, sysconfig, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' \
   || packages="$packages python3-dev"

@@ -275,6 +275,11 @@ bool RobotAgent::PlanPath(const Eigen::Vector2d& goal) {
   options.unknown_passable = true;
   std::vector<Eigen::Vector2d> path;
   if (!paths_.Plan(belief_, inflated_, position_, goal, options, &path)) return false;
+  UsePath(std::move(path));
+  return true;
+}
+
+void RobotAgent::UsePath(std::vector<Eigen::Vector2d> path) {
   // The controller gets float coordinates (goal_t) and at most max_path_points:
   // the agent follows exactly what it hands out.
   if (path.size() > static_cast<size_t>(params_.max_path_points)) path.resize(static_cast<size_t>(params_.max_path_points));
@@ -282,12 +287,11 @@ bool RobotAgent::PlanPath(const Eigen::Vector2d& goal) {
   path_ = std::move(path);
   path_next_ = 0;
   path_changed_ = true;
-  return true;
 }
 
 void RobotAgent::DecideIfNeeded() {
   const double period = planner_->replan_period_s();
-  const bool due = !has_goal_ || (period > 0.0 && time_s_ - last_decision_s_ >= period - 1e-9) ||
+  const bool due = deferred_ || !has_goal_ || (period > 0.0 && time_s_ - last_decision_s_ >= period - 1e-9) ||
                    time_s_ - last_progress_s_ >= params_.stuck_timeout_s || planner_->GoalExhausted(Context());
   if (!due || time_s_ < next_decision_allowed_s_) return;
   EnsureInflated();
@@ -298,11 +302,14 @@ void RobotAgent::DecideIfNeeded() {
     counters_.iterations += params_.iterations_per_decision;
   }
   const Decision decision = planner_->Decide(ctx);
+  deferred_ = decision.deferred;
+  if (deferred_) return;  // keeps the current goal; asks again next tick
   ++counters_.decisions;
   last_decision_s_ = time_s_;
   last_progress_s_ = time_s_;
   if (!decision.plan.empty()) last_plan_ = decision.plan;
-  if (decision.has_goal && PlanPath(decision.goal)) {
+  const bool routed = decision.has_goal && (decision.path.empty() ? PlanPath(decision.goal) : (UsePath(decision.path), true));
+  if (routed) {
     has_goal_ = true;
     goal_.goal = decision.goal;
     best_remaining_m_ = RemainingLength(position_, path_, 0);

@@ -24,7 +24,8 @@ void BindPlanners(py::module_& m) {
       .value("FRONTIER", PlannerKind::kFrontier)
       .value("RRT", PlannerKind::kRrt)
       .value("MMPF", PlannerKind::kMmpf)
-      .value("MCTS", PlannerKind::kMcts);
+      .value("MCTS", PlannerKind::kMcts)
+      .value("MARVEL", PlannerKind::kMarvel);
   py::enum_<PeerPlanUse>(m, "PeerPlanUse", "how an MCTS planner replays peer plans")
       .value("NONE", PeerPlanUse::kNone)
       .value("SAMPLE_BUFFER", PeerPlanUse::kSampleBuffer)

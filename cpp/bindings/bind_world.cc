@@ -70,7 +70,11 @@ void BindWorld(py::module_& m) {
       .def_property_readonly("overlap", &CoverageTracker::overlap,
                              "fraction of covered cells observed by two or more robots")
       .def_property_readonly("covered_count", &CoverageTracker::covered_count, "cells covered")
-      .def_property_readonly("explorable_count", &CoverageTracker::explorable_count, "explorable cells");
+      .def_property_readonly("explorable_count", &CoverageTracker::explorable_count, "explorable cells")
+      .def("first_count", &CoverageTracker::first_count, py::arg("robot"),
+           "explorable cells the robot observed before any other robot")
+      .def("late_count", &CoverageTracker::late_count, py::arg("robot"),
+           "explorable cells the robot observed after another robot had (its overlap)");
 
   py::class_<ThresholdCrossing>(m, "ThresholdCrossing",
                                 "the first time a coverage series reaches a threshold, interpolated within the step")
@@ -144,6 +148,8 @@ void BindWorld(py::module_& m) {
            "the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared")
       .def_property_readonly("sample_times", &Episode::sample_times, "time-series sample times, seconds")
       .def_property_readonly("coverage_series", &Episode::coverage_series, "coverage at each sample")
+      .def_property_readonly("coverage_tracker", &Episode::coverage, py::return_value_policy::reference_internal,
+                             "the live CoverageTracker (coverage, overlap, per-robot first/late counts)")
       .def_property_readonly("method", &Episode::method, "the exploration method")
       .def_property_readonly("knowledge_series", &Episode::knowledge_series,
                              "per robot, knowledge at each sample")

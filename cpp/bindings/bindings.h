@@ -14,4 +14,5 @@ void BindIntent(py::module_& m);
 void BindBench(py::module_& m);
 void BindWorlds(py::module_& m);
 void BindBaselines(py::module_& m);
+void BindMarvel(py::module_& m);
 }  // namespace dexplore::bindings

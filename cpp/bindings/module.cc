@@ -16,4 +16,5 @@ PYBIND11_MODULE(_core, m) {
   dexplore::bindings::BindBench(m);
   dexplore::bindings::BindWorlds(m);
   dexplore::bindings::BindBaselines(m);
+  dexplore::bindings::BindMarvel(m);
 }

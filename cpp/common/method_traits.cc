@@ -14,6 +14,8 @@ constexpr MethodTraits kMethods[] = {
     {"frontier", P::kFrontier, U::kNone, false, false, false, "", false, false},
     {"rrt", P::kRrt, U::kNone, false, false, false, "", false, false},
     {"mmpf", P::kMmpf, U::kNone, false, false, false, "", false, false},
+    // The learned baseline: shares its intent ([position, chosen node]) one hop, freshest per source.
+    {"marvel", P::kMarvel, U::kNone, false, true, true, "one-hop", false, false},
     {"mcts", P::kMcts, U::kNone, false, false, false, "", false, false},
     {"dmce", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", false, false},
     // DMCE's unrestricted reference: every publish reaches everyone, every map merges with every other's.

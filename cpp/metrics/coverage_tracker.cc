@@ -1,5 +1,6 @@
 #include "dexplore/metrics/coverage_tracker.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -39,7 +40,8 @@ std::vector<uint8_t> ExplorableSet(const OccupancyGrid& truth, const std::vector
 }
 
 CoverageTracker::CoverageTracker(std::vector<uint8_t> explorable, int num_robots)
-    : explorable_(std::move(explorable)), masks_(explorable_.size(), 0) {
+    : explorable_(std::move(explorable)), masks_(explorable_.size(), 0),
+      first_(static_cast<size_t>(std::max(num_robots, 0)), 0), late_(static_cast<size_t>(std::max(num_robots, 0)), 0) {
   if (num_robots < 1 || num_robots > kMaxRobots)
     throw std::invalid_argument("team size must be in [1, 64], got " + std::to_string(num_robots));
   for (uint8_t e : explorable_) explorable_count_ += e != 0;

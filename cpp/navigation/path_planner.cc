@@ -81,6 +81,8 @@ int32_t PathPlanner::Begin(const OccupancyGrid& belief, const std::vector<uint8_
                                 " entries, expected one per cell (" + std::to_string(n) + ") or none");
   if (!(options.inflation_penalty >= 0.0) || !std::isfinite(options.inflation_penalty))
     throw std::invalid_argument("PathPlanner: inflation_penalty must be a finite number >= 0");
+  if (!(options.max_cost_m > 0.0))
+    throw std::invalid_argument("PathPlanner: max_cost_m must be > 0 metres (infinity: no limit)");
   const int32_t s = CellIndexOf(belief.geometry(), start);
   if (s < 0)
     throw std::invalid_argument("PathPlanner: start (" + std::to_string(start.x()) + ", " +
@@ -141,6 +143,7 @@ bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>
     // Stale duplicate: the entry is rebuilt with the same operations as at push time.
     if (e != Pack(gu + hu, static_cast<float>(hu), u)) continue;
     if (u == goal) return true;
+    if (goal < 0 && gu > options.max_cost_m) return false;  // every cell within max_cost_m is final
     bool open_axis[4];  // E, W, N, S enterable, for the corner rule
     for (int k = 0; k < 8; ++k) {
       const int nx = ix + kDx[k];
@@ -180,6 +183,7 @@ bool PathPlanner::Plan(const OccupancyGrid& belief, const std::vector<uint8_t>& 
   if (t == s) return true;
   const uint8_t c = belief.cells()[t];
   if (c != kFreeValue && !(options.unknown_passable && c == kUnknownValue)) return false;
+  field_start_ = -1;
   if (!Search(belief, inflated, s, t, options)) return false;
   for (int32_t v = t; v != s; v = parent_[v]) path->push_back(belief.geometry().CellCenter(v));
   std::reverse(path->begin(), path->end());
@@ -192,11 +196,25 @@ void PathPlanner::DistanceField(const OccupancyGrid& belief, const std::vector<u
   if (dist == nullptr) throw std::invalid_argument("PathPlanner::DistanceField: dist must not be null");
   const int32_t s = Begin(belief, inflated, start, options);
   Search(belief, inflated, s, -1, options);
+  field_start_ = s;
+  field_max_cost_m_ = options.max_cost_m;
   const int n = belief.size();
   dist->assign(static_cast<size_t>(n), kUnreachable);
   float* out = dist->data();
   for (int i = 0; i < n; ++i)
-    if (stamp_[i] == epoch_) out[i] = static_cast<float>(g_[i]);
+    if (stamp_[i] == epoch_ && g_[i] <= options.max_cost_m) out[i] = static_cast<float>(g_[i]);
+}
+
+bool PathPlanner::PathInField(const GridGeometry& geometry, const Eigen::Vector2d& goal,
+                              std::vector<Eigen::Vector2d>* path) const {
+  if (path == nullptr) throw std::invalid_argument("PathPlanner::PathInField: path must not be null");
+  if (field_start_ < 0 || geometry.size() != static_cast<int>(stamp_.size())) return false;
+  const int32_t t = CellIndexOf(geometry, goal);
+  if (t < 0 || stamp_[static_cast<size_t>(t)] != epoch_ || g_[static_cast<size_t>(t)] > field_max_cost_m_) return false;
+  path->clear();
+  for (int32_t v = t; v != field_start_; v = parent_[static_cast<size_t>(v)]) path->push_back(geometry.CellCenter(v));
+  std::reverse(path->begin(), path->end());
+  return true;
 }
 
 }  // namespace dexplore

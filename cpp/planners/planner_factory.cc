@@ -1,5 +1,7 @@
 #include "dexplore/planners/planner_factory.h"
 
+#include "dexplore/planners/marvel_planner.h"
+
 #include <stdexcept>
 
 namespace dexplore {
@@ -14,6 +16,8 @@ std::unique_ptr<Planner> MakePlanner(const std::string& method, const MethodPara
       return std::make_unique<RrtPlanner>(params.rrt, robot);
     case PlannerKind::kMmpf:
       return std::make_unique<MmpfPlanner>(params.mmpf, robot);
+    case PlannerKind::kMarvel:
+      return std::make_unique<MarvelPlanner>(params.marvel, robot);
     case PlannerKind::kMcts: {
       // The DMCE family: one planner, differing in peer-plan use and the PPI penalty.
       PpiParams ppi = params.ppi;

@@ -15,6 +15,8 @@ def run_benchmarks(seconds: float = 2.0, only: Optional[Set[str]] = None) -> Dic
         figures.update(_core.bench_mcts(seconds))
     if only is None or "episode" in only:
         figures.update(bench_episode())
+    if (only is None and _rl_installed()) or (only is not None and "rl" in only):
+        figures.update(bench_rl())
     if only is not None and "daemon" in only:  # opt-in: a real 5-robot swarm in a private network namespace
         figures.update(bench_daemon())
     return figures
@@ -32,6 +34,55 @@ def bench_daemon() -> Dict[str, float]:
     r = json.loads(proc.stdout)
     return {f"daemon_{k}": r[k] for k in ("plan_ms_mean", "plan_ms_p50", "plan_ms_p95", "plan_ms_max", "rss_mb_max",
                                          "decisions", "sim_s", "wall_s")}
+
+
+def _rl_installed() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("pettingzoo") is not None and importlib.util.find_spec("gymnasium") is not None
+
+
+def bench_rl(env: str = "forest", robots: int = 5, seed: int = 1) -> Dict[str, float]:
+    """Agent decisions per second of the RL environment (dexplore.rl), one process pinned to one core.
+
+    One full 450 s episode; every waiting agent takes the highest-utility node
+    (a fixed, cheap choice, so the figure is the environment's own cost). Runs
+    in a subprocess so the pinning and BLAS's thread count do not leak."""
+    import json
+    import subprocess
+    import sys
+
+    code = (
+        "import os, json, sys; os.sched_setaffinity(0, {min(os.sched_getaffinity(0))});"
+        "from dexplore.bench import _rl_throughput; print(json.dumps(_rl_throughput(*sys.argv[1:])))"
+    )
+    env_vars = dict(__import__("os").environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    proc = subprocess.run([sys.executable, "-c", code, env, str(robots), str(seed)], capture_output=True, text=True,
+                          env=env_vars)
+    if proc.returncode != 0:
+        raise RuntimeError(f"rl benchmark failed: {proc.stderr.strip().splitlines()[-1:]}")
+    return json.loads(proc.stdout)
+
+
+def _rl_throughput(env: str, robots: str, seed: str) -> Dict[str, float]:
+    import numpy as np
+
+    from .rl.env import MarvelParallelEnv
+
+    par = MarvelParallelEnv(env=env, robots=int(robots), duration_s=450.0)
+    t0 = time.perf_counter()
+    obs, _ = par.reset(seed=int(seed))
+    steps = 0
+    while par.agents:
+        actions = {}
+        for agent in par.agents:
+            o = obs[agent]
+            actions[agent] = int(np.argmax(np.where(o["action_mask"] > 0, o["features"][:, -1], -1.0)))
+        obs, *_ = par.step(actions)
+        steps += 1
+    wall = time.perf_counter() - t0
+    return {"rl_env": env, "rl_robots": int(robots), "rl_decisions": par.decisions, "rl_env_steps": steps,  # type: ignore[dict-item]
+            "rl_sim_s": par.episode.time_s, "rl_wall_s": wall, "rl_decisions_per_s": par.decisions / wall}
 
 
 def bench_episode(method: Optional[str] = None) -> Dict[str, float]:

@@ -238,6 +238,14 @@ class EpisodeConfig:
             root, path = targets[group]
             for name, value in values.items():
                 _assign(root, path, group, name, value)
+        if not method.marvel.weights:  # "" = the policy shipped with the package, where there is one
+            from .rl.policy import shipped_policy_path
+
+            shipped = shipped_policy_path()
+            if shipped.is_file():
+                marvel = method.marvel
+                marvel.weights = str(shipped)
+                method.marvel = marvel
         try:
             episode.validate()
         except ValueError as err:

@@ -79,15 +79,26 @@ class EpisodeResult:
         return out
 
 
-def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: Optional[list] = None):
+def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: Optional[list] = None,
+                  policy: bool = True):
     """The C++ Episode for a config (and its World). Validates everything first.
 
     ``ports`` (one _core.AgentPort per robot) run the robots' agents elsewhere
-    (``dexplore swarm --lockstep``); by default they run in this process."""
+    (``dexplore swarm --lockstep``); by default they run in this process.
+    ``policy=False``: marvel robots load no policy (the RL environment steers them)."""
     config.validate()
     if world is None:
         world = make_world(config.env, seed=config.seed, resolution_m=config.resolution_m)
     episode_params, method_params = config.lower(world.kind, world.defaults)
+    if _core.method_traits(config.method).planner == _core.PlannerKind.MARVEL:
+        marvel = method_params.marvel
+        if not policy:
+            marvel.weights = ""
+        else:
+            from .rl.policy import load_policy
+
+            load_policy(marvel.weights or None)  # a clear one-line error before the episode starts
+        method_params.marvel = marvel
     centre = config.start if config.start is not None else world.default_start
     if not world.truth.geometry.contains(np.asarray(centre, dtype=float)):
         raise DexploreError(f"start {centre[0]:g},{centre[1]:g} lies outside the map; pick a point inside it")

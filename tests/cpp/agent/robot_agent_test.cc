@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dexplore/planners/marvel_planner.h"
 #include "dexplore/planners/planner_factory.h"
 
 namespace dexplore {
@@ -116,6 +117,29 @@ TEST(RobotAgent, GoalOutputChangesWithThePath) {
   // The robot at the end of its path: reached, so it decides again and the output changes.
   a->Tick(200000, a->goal().path.back(), 0.0);
   EXPECT_GT(a->goal().sequence, 1);
+}
+
+TEST(RobotAgent, ADeferredDecisionKeepsTheGoalAndAsksAgainNextTick) {
+  auto a = Agent("marvel", 0, 1);  // no weights: the planner only works under external control
+  auto& planner = dynamic_cast<MarvelPlanner&>(a->mutable_planner());
+  planner.SetExternal(true);
+  std::vector<float> ranges;
+  a->InsertScan(Scan(&ranges, 8.0f));
+  a->Tick(0, {2.25, 5.25}, 0.0);
+  ASSERT_TRUE(planner.awaiting());
+  EXPECT_FALSE(a->goal().active);
+  EXPECT_EQ(a->counters().decisions, 0) << "a deferral is not a decision";
+  a->Tick(100000, {2.25, 5.25}, 0.0);  // no action yet: still waiting, not idling for idle_retry_s
+  ASSERT_TRUE(planner.awaiting());
+  planner.SetAction(0);
+  a->Tick(200000, {2.25, 5.25}, 0.0);  // the next tick takes the action
+  ASSERT_TRUE(a->goal().active);
+  EXPECT_EQ(a->goal().goal, planner.graph().positions[0]);
+  EXPECT_EQ(a->counters().decisions, 1);
+  // The replan period comes due while driving: the agent keeps its goal while the planner waits.
+  a->Tick(1300000, {2.25, 5.25}, 0.0);
+  ASSERT_TRUE(planner.awaiting());
+  EXPECT_TRUE(a->goal().active);
 }
 
 }  // namespace

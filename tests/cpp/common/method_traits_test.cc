@@ -29,6 +29,7 @@ TEST(MethodTraits, EveryMethodAndItsRules) {
       {"dmce-global", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, true},
       {"dmce-global-plans", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, false},
       {"frontier", P::kFrontier, U::kNone, false, false, false, "", false, false},
+      {"marvel", P::kMarvel, U::kNone, false, true, true, "one-hop", false, false},
       {"mcts", P::kMcts, U::kNone, false, false, false, "", false, false},
       {"mmpf", P::kMmpf, U::kNone, false, false, false, "", false, false},
       {"rrt", P::kRrt, U::kNone, false, false, false, "", false, false},
@@ -46,8 +47,8 @@ TEST(MethodTraits, EveryMethodAndItsRules) {
     EXPECT_EQ(t.default_relay, w.relay) << w.name;
     EXPECT_EQ(t.global_plans, w.global_plans) << w.name;
     EXPECT_EQ(t.global_maps, w.global_maps) << w.name;
-    // A method replays peer plans iff it exchanges them.
-    EXPECT_EQ(t.shares_plans, t.peer_plans != PeerPlanUse::kNone) << w.name;
+    // An MCTS method replays peer plans iff it exchanges them (marvel reads them as node features).
+    if (t.planner == PlannerKind::kMcts) EXPECT_EQ(t.shares_plans, t.peer_plans != PeerPlanUse::kNone) << w.name;
   }
   EXPECT_EQ(MethodNames(), names);  // every method, sorted
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
@@ -60,7 +61,7 @@ TEST(MethodTraits, UnknownMethodListsTheKnownOnes) {
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()),
               "unknown method 'dmce+magic'; choose one of: dmce, dmce+mh, dmce+ppi, dmce+ppi+mh, dmce-global, "
-              "dmce-global-plans, frontier, mcts, mmpf, rrt");
+              "dmce-global-plans, frontier, marvel, mcts, mmpf, rrt");
   }
   EXPECT_THROW(TraitsOf(""), std::invalid_argument);
 }

@@ -50,6 +50,14 @@ TEST(CoverageTracker, CoverageAndOverlapCountDistinctRobots) {
   tracker.Mark(g.Index(0, 0), 1);  // a wall: not explorable
   EXPECT_DOUBLE_EQ(tracker.coverage(), 2.0 / 6.0);
   EXPECT_DOUBLE_EQ(tracker.overlap(), 1.0 / 2.0);
+  // Per robot: who saw an explorable cell first, and who saw it after another.
+  EXPECT_EQ(tracker.first_count(0), 1);
+  EXPECT_EQ(tracker.first_count(1), 0);
+  EXPECT_EQ(tracker.first_count(2), 1);
+  EXPECT_EQ(tracker.late_count(0), 0);
+  EXPECT_EQ(tracker.late_count(1), 1);
+  EXPECT_EQ(tracker.late_count(2), 1);
+  EXPECT_EQ(tracker.first_count(0) + tracker.first_count(1) + tracker.first_count(2), tracker.covered_count());
 }
 
 TEST(CoverageTracker, RandomMarksKeepInvariants) {

@@ -328,5 +328,37 @@ TEST(PathPlannerTest, InvalidInputThrows) {
   EXPECT_THROW(planner.Plan(grid, {}, {0.2, 0.2}, {1.5, 1.5}, PathOptions{}, nullptr), std::invalid_argument);
 }
 
+TEST(PathPlannerTest, BoundedFieldAndItsPathsMatchTheFullField) {
+  Rng rng(11);
+  const OccupancyGrid grid = RandomGrid(rng, 40, 30, 0.15, 0.0);
+  const Eigen::Vector2d start = grid.geometry().CellCenter(grid.geometry().Index(20, 15));
+  PathPlanner full, bounded;
+  PathOptions options;
+  std::vector<float> d_full, d_bounded;
+  full.DistanceField(grid, {}, start, options, &d_full);
+  options.max_cost_m = 5.0;
+  bounded.DistanceField(grid, {}, start, options, &d_bounded);
+  int within = 0;
+  for (int i = 0; i < grid.size(); ++i) {
+    if (d_full[i] <= 5.0f) {
+      ++within;
+      EXPECT_FLOAT_EQ(d_bounded[i], d_full[i]) << "cell " << i;
+      std::vector<Eigen::Vector2d> path;
+      ASSERT_TRUE(bounded.PathInField(grid.geometry(), grid.geometry().CellCenter(i), &path) || d_full[i] == 0.0f);
+      if (!path.empty()) EXPECT_LT((path.back() - grid.geometry().CellCenter(i)).norm(), 1e-9);
+    } else {
+      EXPECT_EQ(d_bounded[i], PathPlanner::kUnreachable) << "cell " << i;
+    }
+  }
+  EXPECT_GT(within, 10);
+  std::vector<Eigen::Vector2d> path;
+  std::vector<Eigen::Vector2d> plan;
+  ASSERT_TRUE(bounded.Plan(grid, {}, start, start + Eigen::Vector2d(1.0, 0.0), PathOptions{}, &plan) || true);
+  EXPECT_FALSE(bounded.PathInField(grid.geometry(), start + Eigen::Vector2d(1.0, 0.0), &path))
+      << "a Plan() in between invalidates the field";
+  options.max_cost_m = 0.0;
+  EXPECT_THROW(bounded.DistanceField(grid, {}, start, options, &d_bounded), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace dexplore

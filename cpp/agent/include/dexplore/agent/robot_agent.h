@@ -149,6 +149,8 @@ class RobotAgent {
   double time_s() const { return time_s_; }
   const OccupancyGrid& belief() const { return belief_; }
   const Planner& planner() const { return *planner_; }
+  /// The planner, for a harness that steers it (the RL environment's external control).
+  Planner& mutable_planner() { return *planner_; }
   const Eigen::Vector2d& position() const { return position_; }
   double heading_rad() const { return heading_; }
   /// The planner's latest non-empty Decision::plan (for pictures).
@@ -164,6 +166,7 @@ class RobotAgent {
   void FollowPath();
   void DecideIfNeeded();
   bool PlanPath(const Eigen::Vector2d& goal);
+  void UsePath(std::vector<Eigen::Vector2d> path);  // rounds and truncates it, then follows it
   void SetGoal(bool active);
   void PublishPlans();
   void PublishBeacon();
@@ -215,6 +218,7 @@ class RobotAgent {
   double last_progress_s_ = 0.0;
   double best_remaining_m_ = 0.0;
   double next_decision_allowed_s_ = -1e300;
+  bool deferred_ = false;  // the planner deferred its decision: ask again next tick
   std::vector<Eigen::Vector2d> last_plan_;
 
   // peers

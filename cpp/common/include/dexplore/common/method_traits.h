@@ -18,6 +18,7 @@ enum class PlannerKind {
   kRrt,       ///< RRT frontier detection (RrtPlanner)
   kMmpf,      ///< multi-robot potential field (MmpfPlanner)
   kMcts,      ///< MCTS / DMCE (MctsPlanner)
+  kMarvel,    ///< learned viewpoint policy (MarvelPlanner)
 };
 
 /// How a planner uses the peer plans of PlannerContext::peer_plans.

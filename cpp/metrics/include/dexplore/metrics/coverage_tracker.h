@@ -28,8 +28,13 @@ class CoverageTracker {
     if (now == old) return;
     masks_[index] = now;
     if (!explorable_[index]) return;
-    if (old == 0) ++covered_;
-    else if ((old & (old - 1)) == 0) ++overlapped_;  // had exactly one observer
+    if (old == 0) {
+      ++covered_;
+      ++first_[static_cast<size_t>(robot)];
+    } else {
+      if ((old & (old - 1)) == 0) ++overlapped_;  // had exactly one observer
+      ++late_[static_cast<size_t>(robot)];
+    }
   }
 
   int64_t explorable_count() const { return explorable_count_; }
@@ -40,6 +45,10 @@ class CoverageTracker {
   double overlap() const { return covered_ ? double(overlapped_) / double(covered_) : 0.0; }
   const std::vector<uint8_t>& explorable() const { return explorable_; }
   const std::vector<uint64_t>& masks() const { return masks_; }
+  /// Explorable cells `robot` observed first (before any other robot).
+  int64_t first_count(int robot) const { return first_.at(static_cast<size_t>(robot)); }
+  /// Explorable cells `robot` observed after another robot had (its overlap).
+  int64_t late_count(int robot) const { return late_.at(static_cast<size_t>(robot)); }
 
  private:
   std::vector<uint8_t> explorable_;
@@ -47,6 +56,7 @@ class CoverageTracker {
   int64_t explorable_count_ = 0;
   int64_t covered_ = 0;
   int64_t overlapped_ = 0;
+  std::vector<int64_t> first_, late_;  // per robot
 };
 
 /// Knowledge of one belief map: known fraction of the explorable set.

@@ -19,6 +19,9 @@ struct PathOptions {
   /// inflated cell costs (1 + inflation_penalty) x its length. Inflated cells
   /// stay traversable so a robot never gets trapped by inflation alone.
   double inflation_penalty = 4.0;
+  /// DistanceField only: stop once every cell within this path length is
+  /// final; cells farther away are reported unreachable. Infinity: no limit.
+  double max_cost_m = std::numeric_limits<double>::infinity();
 };
 
 /// Reusable search state for one grid geometry (no allocation per query after
@@ -49,6 +52,11 @@ class PathPlanner {
   void DistanceField(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
                      const Eigen::Vector2d& start, const PathOptions& options, std::vector<float>* dist);
 
+  /// After DistanceField(): the shortest path of that field from its start to
+  /// the cell of `goal` (cell centres after the start's cell, as Plan() gives).
+  /// Returns false if the cell was not reached or no field was computed.
+  bool PathInField(const GridGeometry& geometry, const Eigen::Vector2d& goal, std::vector<Eigen::Vector2d>* path) const;
+
   static constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
  private:
@@ -65,6 +73,8 @@ class PathPlanner {
   std::vector<int32_t> parent_;  ///< predecessor cell; valid iff stamp_ == epoch_
   std::vector<uint32_t> stamp_;  ///< epoch in which g_/parent_ were written
   uint32_t epoch_ = 0;
+  int32_t field_start_ = -1;     ///< start cell of the last DistanceField (-1: none since the last Plan)
+  double field_max_cost_m_ = 0.0;  ///< its max_cost_m
   /// Binary min-heap of packed entries: bits of the key f = g + h (metres,
   /// >= 0, so its bit pattern orders like the value), then of h (tie-break:
   /// nearer the goal first), then the cell index (deterministic ties).

@@ -6,6 +6,7 @@
 #include "dexplore/common/gossip_params.h"
 #include "dexplore/intent/ppi_field.h"
 #include "dexplore/planners/frontier_planner.h"
+#include "dexplore/planners/marvel_params.h"
 #include "dexplore/planners/mcts_planner.h"
 #include "dexplore/planners/mmpf_planner.h"
 #include "dexplore/planners/rrt_planner.h"
@@ -18,6 +19,7 @@ struct MethodParams {
   MmpfParams mmpf;
   MctsParams mcts;      ///< MCTS / DMCE planner (every DMCE method)
   PpiParams ppi;        ///< PPI penalty (enabled by the +ppi methods; ppi.enabled is set by the method)
+  MarvelParams marvel;  ///< learned baseline (policy file, candidate graph)
   GossipParams gossip;  ///< plan exchange of the DMCE methods
 };
 

@@ -43,12 +43,20 @@ struct Decision {
   /// The intended trajectory to share with peers, [0] = current position,
   /// then the goal and any later waypoints. Empty for methods that share none.
   std::vector<Eigen::Vector2d> plan;
+  /// No decision yet: keep the current goal and ask again at the next tick
+  /// (a planner under external control waiting for its action, e.g. the RL
+  /// environment's MarvelPlanner).
+  bool deferred = false;
+  /// Optional: the path to `goal` (cell centres after the robot's cell, as
+  /// PathPlanner::Plan gives) when the planner already has one; empty: the
+  /// agent plans it. Replans after a blockage are the agent's either way.
+  std::vector<Eigen::Vector2d> path;
 };
 
 /// One decision as the planner explains it (docs/planner-investigation.md).
 struct DecisionRecord {
   double time_s = 0.0;            ///< sim time of the decision, seconds
-  std::string kind;               ///< "displacement", "frontier" (a tree action), "fallback", or "none" (no goal)
+  std::string kind;               ///< "displacement", "frontier" (a tree action), "fallback", "viewpoint" (marvel), or "none" (no goal)
   std::string reason;             ///< for fallbacks: "low_gain" or "no_branch"; else empty
   double gain_m2 = 0.0;           ///< expected newly known area of the chosen plan, m^2 (tree actions)
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();  ///< metres (unset for "none")
