@@ -13,3 +13,9 @@ dexplore_set_flags(dexplored)
 set(DEXPLORE_DAEMON_INSTALL_DIR "dexplore/bin" CACHE STRING "install directory of dexplored")
 set_target_properties(dexplored PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib")
 install(TARGETS dexplored RUNTIME DESTINATION "${DEXPLORE_DAEMON_INSTALL_DIR}")
+# A plain CMake install (onboard, no Python) also installs the shipped marvel
+# policy where dexplored looks for it (../share/dexplore/ beside bin/); the
+# Python package carries it in dexplore/rl/ already.
+if(NOT SKBUILD AND EXISTS "${PROJECT_SOURCE_DIR}/python/dexplore/rl/marvel_policy.npz")
+  install(FILES "${PROJECT_SOURCE_DIR}/python/dexplore/rl/marvel_policy.npz" DESTINATION share/dexplore)
+endif()

@@ -89,6 +89,7 @@ const std::vector<Field>& Fields() {
     Group<GossipParams>(&f, "gossip", [](C c) -> GossipParams& { return c.method_params.gossip; });
     Group<RrtParams>(&f, "rrt", [](C c) -> RrtParams& { return c.method_params.rrt; });
     Group<MmpfParams>(&f, "mmpf", [](C c) -> MmpfParams& { return c.method_params.mmpf; });
+    Group<MarvelParams>(&f, "marvel", [](C c) -> MarvelParams& { return c.method_params.marvel; });
     return f;
   }();
   return fields;
@@ -147,7 +148,7 @@ void DaemonConfig::Set(const std::string& key_in, const std::string& value_in) {
   if (f == nullptr) {
     throw std::invalid_argument("unknown config key '" + key +
                                 "'; keys are robot_id, num_robots, method, seed, map.*, robot.*, lidar.*, the "
-                                "loop/exchange/transport keys and method groups frontier.*, mcts.*, ppi.*, "
+                                "loop/exchange/transport keys and method groups frontier.*, marvel.*, mcts.*, ppi.*, "
                                 "gossip.*, rrt.*, mmpf.* (see dexplored --print-config)");
   }
   void* p = f->ref(*this);
@@ -264,6 +265,7 @@ void DaemonConfig::Validate() const {
   Require(radio == "world" || radio == "direct", "radio must be 'world' (radio simulator) or 'direct' (real radios)");
   Require(input == "scan" || input == "map", "input must be 'scan' (pose + scan_t) or 'map' (pose + map_patch_t)");
   method_params.gossip.Validate();
+  method_params.marvel.Validate();
 }
 
 }  // namespace dexplore

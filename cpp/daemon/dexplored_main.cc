@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
 #include <stdexcept>
@@ -18,6 +19,22 @@ namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
+
+// The policy file of `--method marvel` when marvel.weights is empty: the one
+// installed beside this executable (the Python package's dexplore/rl/, or a
+// CMake install's share/dexplore/).
+std::string ShippedPolicy() {
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    for (const char* relative : {"../rl/marvel_policy.npz", "../share/dexplore/marvel_policy.npz"}) {
+      const std::filesystem::path candidate = exe.parent_path() / relative;
+      if (std::filesystem::is_regular_file(candidate, error)) return candidate.lexically_normal().string();
+    }
+  }
+  throw std::invalid_argument("marvel.weights is empty and no shipped policy lies beside dexplored "
+                              "(../rl/ or ../share/dexplore/marvel_policy.npz); pass --set marvel.weights=FILE");
+}
 
 class LcmTransport final : public dexplore::Transport {
  public:
@@ -117,6 +134,9 @@ int main(int argc, char** argv) {
       else config.Set(key, val);
     }
     config.Validate();
+    if (dexplore::TraitsOf(config.method).planner == dexplore::PlannerKind::kMarvel &&
+        config.method_params.marvel.weights.empty())
+      config.method_params.marvel.weights = ShippedPolicy();
   } catch (const std::exception& e) {
     std::cerr << "dexplored: error: " << e.what() << std::endl;
     return 2;

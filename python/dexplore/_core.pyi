@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'world_kinds']
+__all__: list[str] = ['AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
 class Cell:
     """
     Ternary cell state; merge is max()
@@ -830,6 +830,14 @@ class CoverageTracker:
         """
         explorable: (height, width) mask, row 0 = lowest y
         """
+    def first_count(self, robot: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        explorable cells the robot observed before any other robot
+        """
+    def late_count(self, robot: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        explorable cells the robot observed after another robot had (its overlap)
+        """
     def mark(self, cells: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], robot: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
         count cells (flat indices) robot's own sensor observed
@@ -956,6 +964,11 @@ class Episode:
         coverage at each sample
         """
     @property
+    def coverage_tracker(self) -> CoverageTracker:
+        """
+        the live CoverageTracker (coverage, overlap, per-robot first/late counts)
+        """
+    @property
     def done(self) -> bool:
         """
         time limit or coverage saturation reached
@@ -1050,6 +1063,14 @@ class MethodParams:
     def gossip(self, arg0: GossipParams) -> None:
         ...
     @property
+    def marvel(self) -> MarvelParams:
+        """
+        learned baseline (MarvelParams)
+        """
+    @marvel.setter
+    def marvel(self, arg0: MarvelParams) -> None:
+        ...
+    @property
     def mcts(self) -> MctsParams:
         """
         MCTS / DMCE planner (MctsParams)
@@ -1094,8 +1115,11 @@ class PlannerKind:
       MMPF
     
       MCTS
+    
+      MARVEL
     """
     FRONTIER: typing.ClassVar[PlannerKind]
+    MARVEL: typing.ClassVar[PlannerKind]
     MCTS: typing.ClassVar[PlannerKind]
     MMPF: typing.ClassVar[PlannerKind]
     RRT: typing.ClassVar[PlannerKind]
@@ -2169,6 +2193,141 @@ class MmpfParams:
     @revisit_window_s.setter
     def revisit_window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class MarvelParams:
+    """
+    learned baseline: policy file and candidate-viewpoint graph
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raises ValueError naming the first out-of-range field
+        """
+    @property
+    def gain_beams(self) -> int:
+        """
+        beams of the scan that counts a node's unknown area, count; must be in [8, 3600]
+        """
+    @gain_beams.setter
+    def gain_beams(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def local_radius_m(self) -> float:
+        """
+        viewpoints are searched within this path length first (the whole map if no frontier is that close), metres; must be positive
+        """
+    @local_radius_m.setter
+    def local_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_nodes(self) -> int:
+        """
+        padded size K of the candidate graph, count; must be in [2, 256]
+        """
+    @max_nodes.setter
+    def max_nodes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_cluster_cells(self) -> int:
+        """
+        frontier clusters smaller than this give no viewpoint, cells; must be >= 1
+        """
+    @min_cluster_cells.setter
+    def min_cluster_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def node_spacing_m(self) -> float:
+        """
+        minimum spacing of frontier viewpoints, metres; must be positive
+        """
+    @node_spacing_m.setter
+    def node_spacing_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def replan_period_s(self) -> float:
+        """
+        decide again this often, seconds; must be positive
+        """
+    @replan_period_s.setter
+    def replan_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ring_nodes(self) -> int:
+        """
+        local nodes on a circle around the robot, count; must be in [0, 64]
+        """
+    @ring_nodes.setter
+    def ring_nodes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ring_radius_m(self) -> float:
+        """
+        radius of the local circle, metres; must be positive
+        """
+    @ring_radius_m.setter
+    def ring_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def weights(self) -> str:
+        """
+        policy file (.npz); empty = the shipped policy, path
+        """
+    @weights.setter
+    def weights(self, arg0: str) -> None:
+        ...
+class MarvelPolicy:
+    """
+    the MARVEL-style attention policy, Eigen inference of a .npz
+    """
+    @staticmethod
+    def load(path: str) -> MarvelPolicy:
+        """
+        load a policy file; raises ValueError naming the problem and the fix
+        """
+    def logits(self, features: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], mask: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8]) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        node logits (-inf where mask is 0)
+        """
+    @property
+    def hidden(self) -> int:
+        """
+        hidden width of the network
+        """
+    @property
+    def path(self) -> str:
+        """
+        the file it was loaded from
+        """
+class MarvelPlanner:
+    """
+    a robot's marvel planner inside an Episode (external control)
+    """
+    def graph(self) -> dict:
+        """
+        the latest candidate graph: features (K, F), mask (K,), positions, gain_m2, path_m, num_nodes
+        """
+    def set_action(self, node: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        choose node `node` of the awaiting graph; raises if nothing awaits or the node is out of range
+        """
+    @property
+    def awaiting(self) -> bool:
+        """
+        a graph waits for an action
+        """
+    @property
+    def external(self) -> bool:
+        """
+        True: every decision waits for set_action (the RL environment)
+        """
+    @external.setter
+    def external(self, arg1: bool) -> None:
+        ...
 def belief_geometry(params: EpisodeParams, truth: GridGeometry) -> GridGeometry:
     """
     the geometry of every robot's belief for a truth geometry
@@ -2241,6 +2400,10 @@ def make_relay_policy(name: str, hop_limit: typing.SupportsInt | typing.Supports
     """
     a built-in relay policy by name (hop_limit: relays; bytes_per_s: bytes per second)
     """
+def marvel_planner(episode: Episode, robot: typing.SupportsInt | typing.SupportsIndex) -> MarvelPlanner:
+    """
+    the MarvelPlanner of robot `robot` of a marvel episode
+    """
 def merge_map_patch(grid: OccupancyGrid, data: bytes) -> int:
     """
     merge an encoded map_patch_t into grid; returns cells newly known
@@ -2278,3 +2441,4 @@ def world_kinds() -> list[str]:
     names accepted by generate_world
     """
 __version__: str = '0.1.0'
+viewpoint_feature_names: list = ['gain', 'path_distance', 'frontier', 'teammate_distance', 'peer_plan_distance', 'own_trajectory', 'current_goal', 'heading_alignment', 'utility']

@@ -125,15 +125,15 @@ class MarvelParallelEnv(ParallelEnv):
         cell_m2 = float(world.truth.geometry.resolution) ** 2
         lidar_range = ep.params.robot.lidar.range_m
         self._disk_cells = np.pi * lidar_range * lidar_range / cell_m2
-        self._first = np.zeros(cfg.robots)
-        self._late = np.zeros(cfg.robots)
-        self._time = ep.time_s
-        self._covered = tracker.covered_count
         empty = {"features": np.zeros((self.max_nodes, len(FEATURE_NAMES)), np.float32),
                  "action_mask": np.zeros(self.max_nodes, np.int8), "needs_action": 0}
         self._obs = {a: dict(empty) for a in self.possible_agents}
         self.agents = list(self.possible_agents)
         self._waiting = self._advance()
+        # Rewards count from here: what the first ticks observed belongs to no action.
+        self._first = np.array([tracker.first_count(i) for i in range(cfg.robots)], dtype=float)
+        self._late = np.array([tracker.late_count(i) for i in range(cfg.robots)], dtype=float)
+        self._time = ep.time_s
         observations = self._observations()
         return observations, self._infos()
 

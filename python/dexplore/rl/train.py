@@ -62,7 +62,7 @@ class TrainConfig:
     clip: float = 0.2
     epochs: int = 4
     minibatch: int = 512
-    entropy_coef: float = 0.01
+    entropy_coef: float = 0.005
     value_coef: float = 0.5
     max_grad_norm: float = 0.5
     seed: int = 0
@@ -168,10 +168,10 @@ class Trainer:
             raise DexploreError(f"nothing to resume: {self.checkpoint} does not exist; drop --resume to start")
         self.out.mkdir(parents=True, exist_ok=True)
         torch.set_num_threads(1)
+        torch.manual_seed(cfg.seed)  # before the model: its initial weights come from this stream
         self.model = MarvelNet(len(FEATURE_NAMES), cfg.hidden)
         self.optim = torch.optim.Adam(self.model.parameters(), lr=cfg.lr)
         self.rng = np.random.default_rng(cfg.seed)
-        torch.manual_seed(cfg.seed)
         self.iteration, self.steps, self.wall_s = 0, 0, 0.0
         self.curve: List[Dict[str, Any]] = []
         if resume:
@@ -310,10 +310,10 @@ class Trainer:
                 loss.backward()
                 torch.nn.utils.clip_grad_norm_(self.model.parameters(), cfg.max_grad_norm)
                 self.optim.step()
-                totals["policy_loss"] += float(policy_loss)
-                totals["value_loss"] += float(value_loss)
-                totals["entropy"] += float(entropy)
-                totals["approx_kl"] += float((old_logp[idx] - logp).mean())
+                totals["policy_loss"] += float(policy_loss.detach())
+                totals["value_loss"] += float(value_loss.detach())
+                totals["entropy"] += float(entropy.detach())
+                totals["approx_kl"] += float((old_logp[idx] - logp).detach().mean())
                 batches += 1
         return {k: v / max(batches, 1) for k, v in totals.items()}
 

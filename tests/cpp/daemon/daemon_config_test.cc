@@ -51,6 +51,7 @@ TEST(DaemonConfig, EveryListedFieldIsAKeyThatSetsItsMember) {
   ExpectGroupKeys<GossipParams>("gossip", [](C c) -> GossipParams& { return c.method_params.gossip; }, &listed);
   ExpectGroupKeys<RrtParams>("rrt", [](C c) -> RrtParams& { return c.method_params.rrt; }, &listed);
   ExpectGroupKeys<MmpfParams>("mmpf", [](C c) -> MmpfParams& { return c.method_params.mmpf; }, &listed);
+  ExpectGroupKeys<MarvelParams>("marvel", [](C c) -> MarvelParams& { return c.method_params.marvel; }, &listed);
   // Every dotted key other than map.* is one of the listed fields.
   for (const std::string& key : DaemonConfig::Keys()) {
     if (key.find('.') == std::string::npos || key.rfind("map.", 0) == 0) continue;
