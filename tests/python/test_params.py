@@ -27,6 +27,7 @@ GROUPS = {
     "gossip": _core.GossipParams,
     "rrt": _core.RrtParams,
     "mmpf": _core.MmpfParams,
+    "marvel": _core.MarvelParams,
 }
 #: Groups that belong to the world, not to a robot: dexplored has no keys for them.
 WORLD_ONLY = ("episode", "radio")
@@ -66,7 +67,7 @@ def _bad_value(check: str, default):
 
 
 def test_every_group_of_the_config_has_a_member_list():
-    assert set(method_groups()) == {"frontier", "mcts", "ppi", "gossip", "rrt", "mmpf"}
+    assert set(method_groups()) == {"frontier", "mcts", "ppi", "gossip", "rrt", "mmpf", "marvel"}
     assert set(GROUPS) == set(("episode", "agent", "robot", "lidar", "radio")) | set(method_groups())
     for group, cls in GROUPS.items():
         assert cls.param_fields(), group

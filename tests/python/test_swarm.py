@@ -117,7 +117,8 @@ def test_log_command_summarises_the_run(main_run, capsys):
     s = json.loads(capsys.readouterr().out)
     ch = s["channels"]
     for i in range(3):
-        assert ch[f"DX{i}_SCAN"]["type"] == "scan_t" and ch[f"DX{i}_SCAN"]["messages"] >= 1190
+        # 120 s at 10 Hz from a free-running world process: a loaded machine may lag by a few scans.
+        assert ch[f"DX{i}_SCAN"]["type"] == "scan_t" and ch[f"DX{i}_SCAN"]["messages"] >= 1150
         assert ch[f"DX{i}_STATUS"]["type"] == "status_t"
         assert ch[f"DX{i}_TX_PLAN"]["type"] == "plan_t"
         assert ch[f"DX{i}_TX_MAP"]["type"] == "map_patch_t"

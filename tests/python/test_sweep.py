@@ -24,7 +24,7 @@ CONFIGS = REPO / "configs"
 SMOKE = CONFIGS / "smoke.toml"
 
 #: Trials each shipped config expands to (ppi_sensitivity: the (1, 1) point is shared by both variants).
-EXPECTED_TRIALS = {"smoke": 12, "main": 400, "team_size": 360, "communication": 80, "ppi_sensitivity": 100,
+EXPECTED_TRIALS = {"smoke": 12, "main": 440, "team_size": 360, "communication": 80, "ppi_sensitivity": 100,
                    "ablation": 160,
                    "diagnostics": 20}
 
@@ -77,7 +77,7 @@ def test_every_shipped_config_is_tested():
 
 def test_main_config_is_the_standard_study():
     spec = load_sweep(CONFIGS / "main.toml")
-    assert spec.methods == ["mcts", "frontier", "rrt", "mmpf", "dmce", "dmce-global", "dmce-global-plans", "dmce+ppi",
+    assert spec.methods == ["mcts", "frontier", "rrt", "mmpf", "marvel", "dmce", "dmce-global", "dmce-global-plans", "dmce+ppi",
                             "dmce+mh", "dmce+ppi+mh"]
     assert spec.grid["env"] == ["open", "forest", "urban", "tunnel"]
     assert spec.grid["seed"] == list(range(1, 11))
