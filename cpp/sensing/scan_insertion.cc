@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "dexplore/map/grid_traversal.h"
 
@@ -54,6 +55,31 @@ void Beam(const GridGeometry& g, double fx, double fy, double c, double s, bool 
     if (!sliver) mark(index, Cell::kFree);
   }
 }
+// Beam directions of the last scan layout seen by this thread: a simulated
+// lidar (and a robot's fixed-yaw scans) repeats the same angles every scan, and
+// the sines and cosines were a sixth of an episode's time. Recomputed from the
+// same expressions whenever the layout changes, so results are unchanged.
+struct BeamDirections {
+  double yaw = std::numeric_limits<double>::quiet_NaN();
+  double angle_min = 0.0, angle_increment = 0.0;
+  std::vector<double> c, s;
+  void Update(const RangeScan& scan) {
+    if (yaw == scan.yaw && angle_min == scan.angle_min && angle_increment == scan.angle_increment &&
+        c.size() == scan.num_ranges)
+      return;
+    yaw = scan.yaw;
+    angle_min = scan.angle_min;
+    angle_increment = scan.angle_increment;
+    c.resize(scan.num_ranges);
+    s.resize(scan.num_ranges);
+    for (size_t i = 0; i < scan.num_ranges; ++i) {
+      const double angle = scan.yaw + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+      c[i] = std::cos(angle);
+      s[i] = std::sin(angle);
+    }
+  }
+};
+thread_local BeamDirections tl_directions;
 }  // namespace
 
 ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::vector<int32_t>* changed) {
@@ -73,6 +99,8 @@ ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::ve
   }
   const Marker mark{belief, changed, &stats};
   const double max_cells = scan.range_max / g.resolution;
+  BeamDirections& dir = tl_directions;
+  dir.Update(scan);
   for (size_t i = 0; i < scan.num_ranges; ++i) {
     const double r = scan.ranges[i];
     if (std::isnan(r) || r < scan.range_min || r < 0.0) {
@@ -80,12 +108,11 @@ ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::ve
       continue;
     }
     ++stats.beams_used;
-    const double angle = scan.yaw + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const bool hit = r < scan.range_max;
     const double stop = hit ? r / g.resolution : max_cells;
     // Readings are float: allow a few ulps of the reading plus a tiny fraction of a cell.
     const double slack = 1e-4 + 4.0 * std::numeric_limits<float>::epsilon() * stop;
-    Beam(g, fx, fy, std::cos(angle), std::sin(angle), hit, stop, slack, mark);
+    Beam(g, fx, fy, dir.c[i], dir.s[i], hit, stop, slack, mark);
   }
   return stats;
 }
