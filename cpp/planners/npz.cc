@@ -10,7 +10,7 @@ namespace dexplore {
 
 int64_t NpyArray::size() const {
   int64_t n = 1;
-  for (int64_t d : shape) n *= d;
+  for (int64_t d : shape) n *= d;  // ReadNpz bounds every shape, so this cannot overflow
   return n;
 }
 
@@ -63,6 +63,7 @@ NpyArray ParseNpy(const std::string& path, const std::string& name, const std::v
   const std::string descr = HeaderValue(header, "descr");
   if (HeaderValue(header, "fortran_order") != "False") Fail(path, where + " is in Fortran order");
   NpyArray array;
+  const size_t payload = bytes.size() - offset - header_len;
   std::string shape = HeaderValue(header, "shape");
   size_t pos = 0;
   while (pos < shape.size()) {
@@ -76,6 +77,8 @@ NpyArray ParseNpy(const std::string& path, const std::string& name, const std::v
         Fail(path, where + " has an unreadable shape (" + shape + ")");
       }
       if (array.shape.back() < 0) Fail(path, where + " has a negative dimension");
+      // Every dimension is bounded by the payload (a zero dimension aside), so the product cannot overflow.
+      if (array.shape.back() > static_cast<int64_t>(payload)) Fail(path, where + " has a shape larger than its data");
     }
     if (comma == std::string::npos) break;
     pos = comma + 1;
@@ -84,10 +87,15 @@ NpyArray ParseNpy(const std::string& path, const std::string& name, const std::v
   if (descr == "<f4" || descr == "<i4") item_size = 4;
   else if (descr == "<f8" || descr == "<i8") item_size = 8;
   else Fail(path, where + " has dtype '" + descr + "' (float32/64 or int32/64 little-endian supported)");
-  const int64_t n = array.size();
+  // The element count, checked against the payload one dimension at a time (no overflow).
+  int64_t n = 1;
+  for (int64_t d : array.shape) {
+    if (d != 0 && n > static_cast<int64_t>(payload) / d) Fail(path, where + " has a shape larger than its data");
+    n *= d;
+  }
   const uint8_t* data = bytes.data() + offset + header_len;
-  if (static_cast<int64_t>(bytes.size() - offset - header_len) != n * static_cast<int64_t>(item_size))
-    Fail(path, where + " holds " + std::to_string(bytes.size() - offset - header_len) + " data bytes, its shape needs " +
+  if (static_cast<int64_t>(payload) != n * static_cast<int64_t>(item_size))
+    Fail(path, where + " holds " + std::to_string(payload) + " data bytes, its shape needs " +
                    std::to_string(n * static_cast<int64_t>(item_size)));
   array.data.resize(static_cast<size_t>(n));
   for (int64_t i = 0; i < n; ++i) {
@@ -113,6 +121,9 @@ NpyArray ParseNpy(const std::string& path, const std::string& name, const std::v
   return array;
 }
 
+constexpr zip_int64_t kMaxNpzMembers = 256;
+constexpr zip_uint64_t kMaxNpzBytes = zip_uint64_t{64} << 20;  // a policy is tens of kB
+
 struct ZipCloser {
   void operator()(zip_t* z) const { zip_discard(z); }
 };
@@ -132,12 +143,20 @@ std::map<std::string, NpyArray> ReadNpz(const std::string& path) {
   }
   std::map<std::string, NpyArray> arrays;
   const zip_int64_t entries = zip_get_num_entries(archive.get(), 0);
+  if (entries > kMaxNpzMembers) Fail(path, "has " + std::to_string(entries) + " members (at most " +
+                                               std::to_string(kMaxNpzMembers) + ")");
+  zip_uint64_t total = 0;
   for (zip_int64_t i = 0; i < entries; ++i) {
     zip_stat_t st;
-    if (zip_stat_index(archive.get(), static_cast<zip_uint64_t>(i), 0, &st) != 0) Fail(path, "has an unreadable entry");
+    if (zip_stat_index(archive.get(), static_cast<zip_uint64_t>(i), 0, &st) != 0 || !(st.valid & ZIP_STAT_NAME) ||
+        !(st.valid & ZIP_STAT_SIZE) || st.name == nullptr)
+      Fail(path, "has an unreadable entry");
     std::string name = st.name;
     if (name.size() < 4 || name.substr(name.size() - 4) != ".npy") continue;
-    if (st.size > (zip_uint64_t{1} << 30)) Fail(path, "member '" + name + "' is larger than 1 GiB");
+    // A small archive can inflate to a huge one: bound what is unpacked before allocating it.
+    total += st.size;
+    if (st.size > kMaxNpzBytes || total > kMaxNpzBytes)
+      Fail(path, "unpacks to more than " + std::to_string(kMaxNpzBytes >> 20) + " MiB");
     std::vector<uint8_t> bytes(static_cast<size_t>(st.size));
     zip_file_t* file = zip_fopen_index(archive.get(), static_cast<zip_uint64_t>(i), 0);
     if (file == nullptr) Fail(path, "member '" + name + "' cannot be read");

@@ -190,6 +190,10 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
     # Every planner counter, summed over robots (method-specific, e.g. rrt_*, mmpf_*).
     metrics["planner_counters"] = {k[len("diag_"):]: v for k, v in sorted(raw.items()) if k.startswith("diag_")}
     metrics["world_source"] = world.source
+    if _core.method_traits(config.method).planner == _core.PlannerKind.MARVEL:
+        from .rl.policy import effective_policy_path, policy_digest
+
+        metrics["marvel_policy"] = policy_digest(effective_policy_path(config))
     metrics["config"] = config.to_dict()
     metrics["version"] = _core.__version__
     times = np.asarray(episode.sample_times, dtype=float)

@@ -32,3 +32,8 @@ foreach(area IN LISTS _areas)
   dexplore_set_flags(dexplore_${area}_test)
   gtest_discover_tests(dexplore_${area}_test DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The planners' tests write hostile .npz files with libzip directly.
+if(TARGET dexplore_planners_test)
+  target_link_libraries(dexplore_planners_test PRIVATE dexplore_deps::libzip)
+endif()

@@ -85,6 +85,21 @@ def test_rewards_add_up_to_the_team_information_gain():
     assert total > 1.0
 
 
+def test_the_overlap_penalty_is_the_area_seen_after_another_robot():
+    env = MarvelParallelEnv(**SMALL, reward=RewardParams(gain_weight=0.0, time_cost_per_s=0.0, overlap_weight=1.0))
+    obs, _ = env.reset(seed=3)
+    tracker = env.episode.coverage_tracker
+    start = sum(tracker.late_count(i) for i in range(2))
+    total = 0.0
+    while env.agents:
+        obs, rewards, *_ = env.step(utility_actions(obs))
+        total += sum(rewards.values())
+    disk_cells = np.pi * env.episode.params.robot.lidar.range_m ** 2 / env.world.truth.geometry.resolution ** 2
+    late = sum(tracker.late_count(i) for i in range(2)) - start
+    assert late > 0, "two robots in one open world see some cells twice"
+    assert total == pytest.approx(-late / disk_cells, rel=1e-9)
+
+
 def test_bad_reward_constants_are_rejected():
     with pytest.raises(DexploreError, match="own_share"):
         RewardParams(own_share=1.5)
@@ -229,9 +244,27 @@ def test_a_tiny_training_run_improves_reward(tmp_path):
                 lr=2e-3, seed=1)
     Trainer(tmp_path / "t", cfg, progress=False).run()
     rows = _curve(tmp_path / "t" / "learning_curve.csv")
-    first = np.mean([float(r["decision_reward"]) for r in rows[:3]])
-    last = np.mean([float(r["decision_reward"]) for r in rows[-3:]])
-    assert last > first * 1.1, (first, last)
+    first = np.mean([float(r["episode_return"]) for r in rows[:3]])
+    last = np.mean([float(r["episode_return"]) for r in rows[-3:]])
+    assert last - first > 0.25 * abs(first) + 0.1, (first, last)
+
+
+def test_resume_refuses_other_settings(tmp_path):
+    Trainer(tmp_path, _tiny(steps=300), progress=False).run()
+    with pytest.raises(DexploreError, match="hidden"):
+        Trainer(tmp_path, _tiny(steps=600, hidden=16), resume=True, progress=False)
+    Trainer(tmp_path, _tiny(steps=600), resume=True, progress=False).run()  # only the step count changed
+    assert len(_curve(tmp_path / "learning_curve.csv")) == 2
+
+
+def test_results_name_their_policy(tmp_path):
+    from dexplore.study.spec import trial_id
+
+    other = export_npz(MarvelNet(hidden=8), tmp_path / "other.npz")
+    a = EpisodeConfig(method="marvel")
+    b = EpisodeConfig(method="marvel", params={"marvel": {"weights": str(other)}})
+    assert trial_id(a) != trial_id(b), "another policy file is another trial"
+    assert trial_id(EpisodeConfig(method="frontier")) == trial_id(EpisodeConfig(method="frontier"))
 
 
 def test_train_cli_needs_an_empty_out_or_resume(tmp_path):

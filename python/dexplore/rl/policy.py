@@ -22,6 +22,22 @@ def shipped_policy_path() -> Path:
     return Path(__file__).resolve().parent / SHIPPED_NAME
 
 
+def effective_policy_path(config) -> Path:
+    """The policy file an EpisodeConfig's marvel robots load (its marvel.weights, else the shipped one)."""
+    weights = (config.params.get("marvel") or {}).get("weights") or ""
+    return Path(weights) if weights else shipped_policy_path()
+
+
+def policy_digest(path: "str | Path") -> str:
+    """16 hex digits of the SHA-256 of a policy file ("missing" if it does not exist): results name their policy."""
+    import hashlib
+
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+    except OSError:
+        return "missing"
+
+
 def load_policy(path: "str | Path | None" = None) -> "_core.MarvelPolicy":
     """The policy at ``path`` (default: the shipped one) for Eigen inference.
 

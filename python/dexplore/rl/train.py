@@ -4,8 +4,10 @@ Rollouts run in MarvelParallelEnv with the current policy exported to a .npz
 and scored by the C++ (Eigen) inference, exactly what `--method marvel` runs;
 PyTorch only computes values and gradients on the collected batch. Each
 agent's decisions form its own semi-Markov trajectory: the reward of a
-decision is what the agent earned until its next decision, discounted by
-gamma_per_s ** (elapsed seconds). Curriculum: open worlds with small teams
+decision is what the agent earned until its next decision (summed), and the
+next decision's value is discounted by gamma_per_s ** (elapsed seconds). An
+episode's end, the time limit included, is terminal (value 0): the
+observation has no clock, so a truncation bootstrap would guess anyway. Curriculum: open worlds with small teams
 first, then forest, urban and tunnel, with team sizes up to 5, on random
 world seeds >= 1000 (evaluation uses seeds 1-10, never seen in training).
 
@@ -80,6 +82,11 @@ class TrainConfig:
         for name in ("gamma_per_s", "gae_lambda"):
             if not 0 < getattr(self, name) <= 1:
                 raise DexploreError(f"train {name} must be in (0, 1], got {getattr(self, name)!r}")
+
+
+def _jsonable(value):
+    """A config value as JSON sees it (tuples and lists alike)."""
+    return json.loads(json.dumps(value))
 
 
 def stage_of(progress: float, cfg: TrainConfig):
@@ -195,8 +202,18 @@ class Trainer:
             state = torch.load(self.checkpoint, weights_only=False)
         except Exception as err:  # noqa: BLE001 - any unreadable checkpoint gets the same advice
             raise DexploreError(f"{self.checkpoint} is unreadable ({err}); remove it to start over") from None
-        self.model.load_state_dict(state["model"])
-        self.optim.load_state_dict(state["optim"])
+        saved = dict(state.get("config", {}))
+        mine = dataclasses.asdict(self.cfg)
+        differ = sorted(k for k in mine if k != "steps" and _jsonable(saved.get(k)) != _jsonable(mine[k]))
+        if differ:
+            raise DexploreError(f"{self.checkpoint} was trained with other settings ({', '.join(differ)}); resume "
+                                "with its train_config.json (only --steps may change) or start a new --out")
+        try:
+            self.model.load_state_dict(state["model"])
+            self.optim.load_state_dict(state["optim"])
+        except (RuntimeError, KeyError, ValueError) as err:
+            raise DexploreError(f"{self.checkpoint} does not fit this network ({err}); remove it to start over") \
+                from None
         self.iteration, self.steps, self.wall_s = state["iteration"], state["steps"], state["wall_s"]
         self.rng.bit_generator.state = state["rng"]
         torch.set_rng_state(state["torch_rng"])
@@ -288,7 +305,7 @@ class Trainer:
 
     def _update(self, x, m, a, old_logp, adv, ret) -> Dict[str, float]:
         cfg = self.cfg
-        adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+        adv = (adv - adv.mean()) / (adv.std(unbiased=False) + 1e-8)  # finite for a one-sample batch
         n = len(a)
         totals = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "approx_kl": 0.0}
         batches = 0

@@ -413,8 +413,17 @@ def canonical_config(cfg: EpisodeConfig) -> Dict[str, Any]:
 
 
 def trial_id(cfg: EpisodeConfig) -> str:
-    """16 hex digits of the SHA-256 of the canonical config (stable across runs and machines)."""
-    text = json.dumps(canonical_config(cfg), sort_keys=True, separators=(",", ":"))
+    """16 hex digits of the SHA-256 of the canonical config (stable across runs and machines).
+
+    A learned method's id also covers its policy file's content: a new policy
+    is a new trial, never a stale result."""
+    canonical = canonical_config(cfg)
+    if cfg.method in _core.method_names() and \
+            _core.method_traits(cfg.method).planner == _core.PlannerKind.MARVEL:
+        from ..rl.policy import effective_policy_path, policy_digest
+
+        canonical["marvel_policy"] = policy_digest(effective_policy_path(cfg))
+    text = json.dumps(canonical, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 
 

@@ -137,9 +137,18 @@ TEST(RobotAgent, ADeferredDecisionKeepsTheGoalAndAsksAgainNextTick) {
   EXPECT_EQ(a->goal().goal, planner.graph().positions[0]);
   EXPECT_EQ(a->counters().decisions, 1);
   // The replan period comes due while driving: the agent keeps its goal while the planner waits.
-  a->Tick(1300000, {2.25, 5.25}, 0.0);
+  const AgentGoal before = a->goal();
+  a->Tick(1300000, {2.5, 5.25}, 0.0);
   ASSERT_TRUE(planner.awaiting());
   EXPECT_TRUE(a->goal().active);
+  EXPECT_EQ(a->goal().sequence, before.sequence) << "waiting changes nothing the controller sees";
+  // The robot moved on before the action arrived: it drives to the chosen node all the same.
+  const Eigen::Vector2d chosen = planner.graph().positions[0];
+  planner.SetAction(0);
+  a->Tick(1400000, {2.75, 5.25}, 0.0);
+  ASSERT_TRUE(a->goal().active);
+  EXPECT_EQ(a->goal().goal, chosen);
+  EXPECT_EQ(a->counters().decisions, 2);
 }
 
 }  // namespace

@@ -353,7 +353,7 @@ TEST(PathPlannerTest, BoundedFieldAndItsPathsMatchTheFullField) {
   EXPECT_GT(within, 10);
   std::vector<Eigen::Vector2d> path;
   std::vector<Eigen::Vector2d> plan;
-  ASSERT_TRUE(bounded.Plan(grid, {}, start, start + Eigen::Vector2d(1.0, 0.0), PathOptions{}, &plan) || true);
+  bounded.Plan(grid, {}, start, start + Eigen::Vector2d(1.0, 0.0), PathOptions{}, &plan);  // found or not
   EXPECT_FALSE(bounded.PathInField(grid.geometry(), start + Eigen::Vector2d(1.0, 0.0), &path))
       << "a Plan() in between invalidates the field";
   options.max_cost_m = 0.0;

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <zip.h>
+
 #include "dexplore/planners/npz.h"
 #include "dexplore/planners/planner_factory.h"
 #include "testing/grids.h"
@@ -116,6 +118,41 @@ TEST(Npz, MissingAndCorruptFilesNameTheProblem) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("not a .npz"), std::string::npos) << e.what();
   }
+  std::remove(path.c_str());
+}
+
+// A .npz whose one member is a hand-made .npy: any header, `payload_bytes` zero bytes of data.
+void WriteRawNpy(const std::string& path, const std::string& header_dict, size_t payload_bytes) {
+  std::string header = header_dict;
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string npy = std::string("\x93NUMPY\x01\x00", 8);
+  npy += static_cast<char>(header.size() & 0xFF);
+  npy += static_cast<char>(header.size() >> 8);
+  npy += header;
+  npy += std::string(payload_bytes, '\0');
+  const std::string raw = path + ".npy";
+  std::ofstream(raw, std::ios::binary) << npy;
+  // The zip: a one-member archive written by libzip from that file.
+  int error = 0;
+  zip_t* z = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
+  ASSERT_NE(z, nullptr);
+  zip_source_t* src = zip_source_file(z, raw.c_str(), 0, -1);
+  ASSERT_NE(src, nullptr);
+  ASSERT_GE(zip_file_add(z, "enc1_w.npy", src, ZIP_FL_OVERWRITE), 0);
+  ASSERT_EQ(zip_close(z), 0);
+  std::remove(raw.c_str());
+}
+
+TEST(Npz, HostileShapesAreErrorsNotCrashes) {
+  const std::string path = TempPath("dexplore_npz_hostile.npz");
+  for (const char* shape : {"(4294967296, 2147483648)", "(9223372036854775807, 9223372036854775807)", "(3, 3)",
+                            "(-1,)"}) {
+    WriteRawNpy(path, std::string("{'descr': '<f4', 'fortran_order': False, 'shape': ") + shape + ", }", 8);
+    EXPECT_THROW(ReadNpz(path), std::invalid_argument) << shape;
+  }
+  WriteRawNpy(path, "{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }", 8);
+  EXPECT_EQ(ReadNpz(path).at("enc1_w").data.size(), 2u);
   std::remove(path.c_str());
 }
 
@@ -237,7 +274,7 @@ TEST(MarvelPlanner, ExternalControlDefersUntilAnActionThenDrivesThere) {
   EXPECT_THROW(planner.SetAction(0), std::logic_error);
 }
 
-TEST(MarvelPlanner, WithAPolicyFileDecidesAtOnceAndDeterministically) {
+TEST(MarvelPlanner, WithAPolicyFileDecidesAtOnceAndTwoPlannersAgree) {
   const std::string path = TempPath("dexplore_policy_planner.npz");
   WriteNpz(path, RandomPolicy(16, 9));
   Fixture fx;

@@ -21,7 +21,8 @@ struct NpyArray {
 
 /// Every array of the .npz at `path`, by name (without ".npy").
 /// @throws std::invalid_argument naming the file and the problem (missing,
-/// not a zip, a member that is not a supported .npy) and the fix.
+/// not a zip, a member that is not a supported .npy, a shape that does not
+/// match its data, more than 256 members or 64 MiB unpacked) and the fix.
 std::map<std::string, NpyArray> ReadNpz(const std::string& path);
 
 /// Writes `arrays` as float32 into an uncompressed .npz at `path` (replaced).
