@@ -1,11 +1,15 @@
 #include "dexplore/planners/marvel_planner.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace dexplore {
 
-MarvelPlanner::MarvelPlanner(const MarvelParams& params, const RobotParams& robot, bool external)
+MarvelPlanner::MarvelPlanner(const MarvelParams& params, const RobotParams& robot, int robot_id, bool external)
     : params_(params), robot_(robot), external_(external), builder_(params, robot.lidar.range_m) {
+  const double spread = 0.6180339887498949 * std::max(robot_id, 0);
+  replan_period_s_ = params.replan_period_s * (1.0 + 0.1 * (spread - std::floor(spread)));
   if (!params.weights.empty()) policy_ = MarvelPolicy::Load(params.weights);
 }
 
@@ -41,6 +45,7 @@ Decision MarvelPlanner::Decide(const PlannerContext& ctx) {
   history.own_trajectory = &trajectory_;
   history.has_goal = has_goal_;
   history.goal = goal_;
+  history.goal_path_m = goal_path_m_;
   builder_.Build(ctx, history, &graph_);
   trajectory_.push_back(ctx.position);
   nodes_sum_ += graph_.num_nodes;
@@ -67,6 +72,7 @@ Decision MarvelPlanner::Drive(const PlannerContext& ctx, int node) {
   const Eigen::Vector2d goal = graph_.positions.at(static_cast<size_t>(node));
   has_goal_ = true;
   goal_ = goal;
+  goal_path_m_ = graph_.path_m[static_cast<size_t>(node)];
   plan_ = {ctx.position, goal};
   DecisionRecord record;
   record.time_s = ctx.time_s;

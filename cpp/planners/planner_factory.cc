@@ -17,7 +17,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& method, const MethodPara
     case PlannerKind::kMmpf:
       return std::make_unique<MmpfPlanner>(params.mmpf, robot);
     case PlannerKind::kMarvel:
-      return std::make_unique<MarvelPlanner>(params.marvel, robot);
+      return std::make_unique<MarvelPlanner>(params.marvel, robot, robot_id);
     case PlannerKind::kMcts: {
       // The DMCE family: one planner, differing in peer-plan use and the PPI penalty.
       PpiParams ppi = params.ppi;

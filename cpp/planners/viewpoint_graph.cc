@@ -35,8 +35,18 @@ ViewpointGraphBuilder::ViewpointGraphBuilder(const MarvelParams& params, double 
   if (!(sensor_range_m > 0.0)) throw std::invalid_argument("ViewpointGraphBuilder: the sensor range must be > 0 m");
 }
 
+bool ViewpointGraphBuilder::TakeIfGainful(const GridGeometry& g, int cell) {
+  predicted_->BeginRollout();
+  const double gain_m2 = predicted_->Sense(g.CellCenter(cell)) * g.resolution * g.resolution;
+  if (!(gain_m2 > 0.0)) return false;
+  chosen_cells_.push_back(cell);
+  chosen_gain_m2_.push_back(gain_m2);
+  return true;
+}
+
 void ViewpointGraphBuilder::SelectFrontierViewpoints(const PlannerContext& ctx,
-                                                     const std::vector<FrontierCluster>& clusters, double max_cost_m) {
+                                                     const std::vector<FrontierCluster>& clusters, double max_cost_m,
+                                                     const ViewpointHistory& history) {
   const OccupancyGrid& belief = *ctx.belief;
   const GridGeometry& g = belief.geometry();
   PathOptions options;
@@ -51,8 +61,11 @@ void ViewpointGraphBuilder::SelectFrontierViewpoints(const PlannerContext& ctx,
 
   // Frontier viewpoints: first the nearest cell of every cluster, nearest
   // clusters first; then more frontier cells by path length, spaced apart.
+  // A viewpoint must see something unknown: one that sees nothing is never
+  // worth a decision (and a policy choosing between such nodes oscillates).
   const int budget = params_.max_nodes - params_.ring_nodes;
   chosen_cells_.clear();
+  chosen_gain_m2_.clear();
   const double spacing2 = params_.node_spacing_m * params_.node_spacing_m;
   const auto far_enough = [&](int cell) {
     const Eigen::Vector2d p = g.CellCenter(cell);
@@ -70,7 +83,7 @@ void ViewpointGraphBuilder::SelectFrontierViewpoints(const PlannerContext& ctx,
   std::sort(ranked.begin(), ranked.end());
   for (const auto& [d, c] : ranked) {
     if (static_cast<int>(chosen_cells_.size()) >= budget) break;
-    if (far_enough(c)) chosen_cells_.push_back(c);
+    if (far_enough(c)) TakeIfGainful(g, c);
   }
   if (static_cast<int>(chosen_cells_.size()) < budget) {
     ranked.clear();
@@ -80,7 +93,23 @@ void ViewpointGraphBuilder::SelectFrontierViewpoints(const PlannerContext& ctx,
     std::sort(ranked.begin(), ranked.end());
     for (const auto& [d, c] : ranked) {
       if (static_cast<int>(chosen_cells_.size()) >= budget) break;
-      if (far_enough(c)) chosen_cells_.push_back(c);
+      if (far_enough(c)) TakeIfGainful(g, c);
+    }
+  }
+  // The current goal stays a choice while it still sees something: without
+  // it, a goal beyond the local radius drops out of the next graph and the
+  // robot flips between a near and a far viewpoint every decision.
+  if (history.has_goal) {
+    const Eigen::Vector2i gc = g.WorldToCell(history.goal);
+    if (g.InBounds(gc.x(), gc.y())) {
+      const int c = g.Index(gc.x(), gc.y());
+      if (reachable(c) && far_enough(c)) {
+        if (static_cast<int>(chosen_cells_.size()) >= budget && !chosen_cells_.empty()) {
+          chosen_cells_.pop_back();
+          chosen_gain_m2_.pop_back();
+        }
+        TakeIfGainful(g, c);
+      }
     }
   }
 }
@@ -98,13 +127,17 @@ void ViewpointGraphBuilder::Build(const PlannerContext& ctx, const ViewpointHist
   is_frontier_.assign(static_cast<size_t>(g.size()), 0);
   for (int c : open) is_frontier_[static_cast<size_t>(c)] = 1;
   // A local graph first; the whole map only if no frontier is that close.
-  SelectFrontierViewpoints(ctx, clusters, params_.local_radius_m);
-  if (chosen_cells_.empty()) SelectFrontierViewpoints(ctx, clusters, std::numeric_limits<double>::infinity());
+  // (reaching at least as far as the current goal was when it was chosen).
+  const double local = history.has_goal ? std::max(params_.local_radius_m, history.goal_path_m + params_.node_spacing_m)
+                                        : params_.local_radius_m;
+  SelectFrontierViewpoints(ctx, clusters, local, history);
+  if (chosen_cells_.empty())
+    SelectFrontierViewpoints(ctx, clusters, std::numeric_limits<double>::infinity(), history);
   const auto reachable = [&](int c) {
     const float d = dist_[static_cast<size_t>(c)];
     return d < PathPlanner::kUnreachable && d >= kMinNodeDistance_m;
   };
-  // Local nodes on a circle (half the radius where the circle is not reachable).
+  // Local nodes on a circle (half the radius where the circle is not reachable or sees nothing new).
   for (int k = 0; k < params_.ring_nodes; ++k) {
     const double angle = 2.0 * M_PI * k / params_.ring_nodes;
     const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
@@ -113,8 +146,7 @@ void ViewpointGraphBuilder::Build(const PlannerContext& ctx, const ViewpointHist
       if (!g.InBounds(cell.x(), cell.y())) continue;
       const int c = g.Index(cell.x(), cell.y());
       if (!reachable(c) || std::find(chosen_cells_.begin(), chosen_cells_.end(), c) != chosen_cells_.end()) continue;
-      chosen_cells_.push_back(c);
-      break;
+      if (TakeIfGainful(g, c)) break;
     }
   }
 
@@ -131,7 +163,6 @@ void ViewpointGraphBuilder::Build(const PlannerContext& ctx, const ViewpointHist
   }
   const int n = static_cast<int>(chosen_cells_.size());
   const double disk_m2 = M_PI * sensor_range_m_ * sensor_range_m_;
-  const double cell_m2 = g.resolution * g.resolution;
   out->max_nodes = params_.max_nodes;
   out->num_nodes = n;
   out->positions.resize(static_cast<size_t>(n));
@@ -142,8 +173,7 @@ void ViewpointGraphBuilder::Build(const PlannerContext& ctx, const ViewpointHist
   for (int k = 0; k < n; ++k) {
     const int c = chosen_cells_[static_cast<size_t>(k)];
     const Eigen::Vector2d p = g.CellCenter(c);
-    predicted_->BeginRollout();
-    const double gain_m2 = predicted_->Sense(p) * cell_m2;
+    const double gain_m2 = chosen_gain_m2_[static_cast<size_t>(k)];
     const double path_m = dist_[static_cast<size_t>(c)];
     const double gain = std::min(1.0, gain_m2 / disk_m2);
     const Eigen::Vector2d d = p - ctx.position;

@@ -44,9 +44,9 @@ from .policy import FEATURE_NAMES, load_policy
 #: World kinds and team sizes by stage; a stage starts at this fraction of the steps.
 CURRICULUM = (
     (0.00, ("open",), (1, 3)),
-    (0.15, ("open", "forest"), (2, 4)),
-    (0.35, ("forest", "urban", "tunnel"), (2, 5)),
-    (0.60, ("open", "forest", "urban", "tunnel"), (3, 5)),
+    (0.10, ("open", "forest"), (2, 4)),
+    (0.25, ("forest", "urban", "tunnel"), (2, 5)),
+    (0.55, ("open", "forest", "urban", "tunnel"), (3, 5)),
 )
 CURVE_FIELDS = ("iteration", "steps", "wall_s", "stage", "episodes", "episode_return", "decision_reward",
                 "coverage", "t95_reached", "policy_loss", "value_loss", "entropy", "approx_kl")

@@ -224,6 +224,7 @@ TEST(ViewpointGraph, NodesAreReachableFrontierViewpointsAndRingNodesWithBoundedF
       const Eigen::Vector2d p = graph.positions[static_cast<size_t>(k)];
       EXPECT_LE(p.x(), 12.5) << "node in unknown space";
       EXPECT_GE(graph.path_m[static_cast<size_t>(k)], 1.0);
+      EXPECT_GT(graph.gain_m2[static_cast<size_t>(k)], 0.0) << "every node sees something unknown";
       if (graph.feature(k, 2) > 0.5f) {
         ++frontier;
         EXPECT_GT(graph.gain_m2[static_cast<size_t>(k)], 0.0) << "a frontier viewpoint sees unknown space";
@@ -255,7 +256,7 @@ TEST(ViewpointGraph, TeammatesNearANodeLowerItsTeammateDistance) {
 TEST(MarvelPlanner, ExternalControlDefersUntilAnActionThenDrivesThere) {
   Fixture fx;
   MarvelParams params;  // no weights: external control only
-  MarvelPlanner planner(params, fx.robot, /*external=*/true);
+  MarvelPlanner planner(params, fx.robot, 0, /*external=*/true);
   PlannerContext ctx = fx.Context({4.0, 10.0});
   const Decision wait = planner.Decide(ctx);
   EXPECT_TRUE(wait.deferred);

@@ -21,11 +21,13 @@ class MarvelPlanner final : public Planner {
  public:
   /// Loads the policy unless `external` (then SetAction drives every decision).
   /// @throws std::invalid_argument for bad parameters or policy file.
-  MarvelPlanner(const MarvelParams& params, const RobotParams& robot, bool external = false);
+  /// Robot `robot_id` re-decides every replan_period_s x (1 + 0.1 frac(0.618 robot_id)): teammates'
+  /// decisions drift apart, so each decides seeing the others' latest intents.
+  MarvelPlanner(const MarvelParams& params, const RobotParams& robot, int robot_id = 0, bool external = false);
   std::string name() const override { return "marvel"; }
   Decision Decide(const PlannerContext& ctx) override;
   std::vector<Eigen::Vector2d> CurrentPlan() const override { return plan_; }
-  double replan_period_s() const override { return params_.replan_period_s; }
+  double replan_period_s() const override { return replan_period_s_; }
   const std::vector<DecisionRecord>& DecisionLog() const override { return log_; }
   std::map<std::string, double> Diagnostics() const override;
 
@@ -56,6 +58,8 @@ class MarvelPlanner final : public Planner {
   std::vector<Eigen::Vector2d> trajectory_;  // decision points
   bool has_goal_ = false;
   Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
+  double goal_path_m_ = 0.0;
+  double replan_period_s_ = 1.0;
   std::vector<Eigen::Vector2d> plan_;
   std::vector<DecisionRecord> log_;
   double nodes_sum_ = 0.0;

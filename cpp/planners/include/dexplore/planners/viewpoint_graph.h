@@ -44,6 +44,7 @@ struct ViewpointHistory {
   const std::vector<Eigen::Vector2d>* own_trajectory = nullptr;  ///< the robot's past decision points
   bool has_goal = false;                                         ///< a current goal (for the "current_goal" feature)
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  double goal_path_m = 0.0;  ///< path length to the goal when it was chosen (the search reaches at least that far)
 };
 
 class ViewpointGraphBuilder {
@@ -63,7 +64,9 @@ class ViewpointGraphBuilder {
  private:
   /// The distance field within `max_cost_m` and the frontier viewpoints in it (chosen_cells_).
   void SelectFrontierViewpoints(const PlannerContext& ctx, const std::vector<FrontierCluster>& clusters,
-                                double max_cost_m);
+                                double max_cost_m, const ViewpointHistory& history);
+  /// Appends `cell` (and its gain) to the chosen nodes iff an optimistic scan there sees unknown space.
+  bool TakeIfGainful(const GridGeometry& g, int cell);
 
   MarvelParams params_;
   double sensor_range_m_;
@@ -71,6 +74,7 @@ class ViewpointGraphBuilder {
   std::vector<float> dist_;
   std::unique_ptr<PredictedMap> predicted_;
   std::vector<int> chosen_cells_;
+  std::vector<double> chosen_gain_m2_;  // parallel to chosen_cells_
   std::vector<uint8_t> is_frontier_;
 };
 
