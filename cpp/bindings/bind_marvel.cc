@@ -82,6 +82,23 @@ void BindMarvel(py::module_& m) {
            "the latest candidate graph: features (K, F), mask (K,), positions, gain_m2, path_m, num_nodes")
       .def("set_action", &MarvelPlanner::SetAction, py::arg("node"),
            "choose node `node` of the awaiting graph; raises if nothing awaits or the node is out of range");
+  // The RL environment's inner loop in C++ (a Python loop over ticks was a tenth of its time).
+  m.def("marvel_step_until_waiting", [](Episode& episode) {
+          std::vector<MarvelPlanner*> planners;
+          for (int i = 0; i < episode.num_robots(); ++i) planners.push_back(&PlannerOf(episode, i));
+          std::vector<int> waiting;
+          {
+            py::gil_scoped_release release;
+            while (!episode.done() && waiting.empty()) {
+              episode.Step();
+              for (int i = 0; i < episode.num_robots(); ++i)
+                if (planners[static_cast<size_t>(i)]->awaiting()) waiting.push_back(i);
+            }
+          }
+          return waiting;
+        }, py::arg("episode"),
+        "step a marvel episode until some robot's planner waits for an action (or the episode is done); "
+        "returns the waiting robots");
   m.def("marvel_planner", &PlannerOf, py::arg("episode"), py::arg("robot"), py::return_value_policy::reference,
         py::keep_alive<0, 1>(), "the MarvelPlanner of robot `robot` of a marvel episode");
 }

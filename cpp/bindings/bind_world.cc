@@ -74,7 +74,15 @@ void BindWorld(py::module_& m) {
       .def("first_count", &CoverageTracker::first_count, py::arg("robot"),
            "explorable cells the robot observed before any other robot")
       .def("late_count", &CoverageTracker::late_count, py::arg("robot"),
-           "explorable cells the robot observed after another robot had (its overlap)");
+           "explorable cells the robot observed after another robot had (its overlap)")
+      .def("first_late_counts", [](const CoverageTracker& t, int num_robots) {
+             py::array_t<int64_t> out({2, num_robots});
+             for (int i = 0; i < num_robots; ++i) {
+               out.mutable_at(0, i) = t.first_count(i);
+               out.mutable_at(1, i) = t.late_count(i);
+             }
+             return out;
+           }, py::arg("num_robots"), "(2, num_robots) array: first_count and late_count of robots 0..num_robots-1");
 
   py::class_<ThresholdCrossing>(m, "ThresholdCrossing",
                                 "the first time a coverage series reaches a threshold, interpolated within the step")

@@ -75,9 +75,10 @@ def _rl_throughput(env: str, robots: str, seed: str) -> Dict[str, float]:
     steps = 0
     while par.agents:
         actions = {}
-        for agent in par.agents:
+        for agent in par.agents:  # only a waiting agent's action is used
             o = obs[agent]
-            actions[agent] = int(np.argmax(np.where(o["action_mask"] > 0, o["features"][:, -1], -1.0)))
+            actions[agent] = int(np.argmax(np.where(o["action_mask"] > 0, o["features"][:, -1], -1.0))) \
+                if o["needs_action"] else 0
         obs, *_ = par.step(actions)
         steps += 1
     wall = time.perf_counter() - t0

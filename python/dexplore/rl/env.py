@@ -131,8 +131,7 @@ class MarvelParallelEnv(ParallelEnv):
         self.agents = list(self.possible_agents)
         self._waiting = self._advance()
         # Rewards count from here: what the first ticks observed belongs to no action.
-        self._first = np.array([tracker.first_count(i) for i in range(cfg.robots)], dtype=float)
-        self._late = np.array([tracker.late_count(i) for i in range(cfg.robots)], dtype=float)
+        self._first, self._late = tracker.first_late_counts(cfg.robots).astype(float)
         self._time = ep.time_s
         observations = self._observations()
         return observations, self._infos()
@@ -162,13 +161,7 @@ class MarvelParallelEnv(ParallelEnv):
 
     def _advance(self) -> List[int]:
         """Steps the simulator until a robot waits for its action or the episode ends."""
-        ep, planners = self._episode, self._planners
-        while not ep.done:
-            ep.step()
-            waiting = [i for i, p in enumerate(planners) if p.awaiting]
-            if waiting:
-                return waiting
-        return []
+        return list(_core.marvel_step_until_waiting(self._episode))
 
     def _observations(self) -> Dict[str, Dict[str, Any]]:
         waiting = set(self._waiting)
@@ -187,8 +180,7 @@ class MarvelParallelEnv(ParallelEnv):
         ep, p = self._episode, self.reward_params
         tracker = ep.coverage_tracker
         n = len(self.possible_agents)
-        first = np.array([tracker.first_count(i) for i in range(n)], dtype=float)
-        late = np.array([tracker.late_count(i) for i in range(n)], dtype=float)
+        first, late = tracker.first_late_counts(n).astype(float)
         d_first, d_late = (first - self._first) / self._disk_cells, (late - self._late) / self._disk_cells
         team_new = d_first.sum()
         dt = ep.time_s - self._time
