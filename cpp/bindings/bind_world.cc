@@ -4,6 +4,9 @@
 
 #include "bind_fields.h"
 #include "bindings.h"
+#include "dexplore/agent/robot_agent.h"
+#include "dexplore/gossip/gossip_endpoint.h"
+#include "dexplore/sensing/radio.h"
 #include "dexplore/world/episode.h"
 #include "dexplore/world/episode_builder.h"
 #include "dexplore/world/motion.h"
@@ -127,6 +130,36 @@ void BindWorld(py::module_& m) {
            }, "bitmask of robots whose own sensor observed each cell, (height, width) uint64")
       .def("position", [](const Episode& e, int id) { return e.robot(id).position; }, py::arg("robot"),
            "current position, metres")
+      .def("heading", [](const Episode& e, int id) { return e.robot(id).heading_rad; }, py::arg("robot"),
+           "current heading, radians (counter-clockwise from +x)")
+      .def("radio_links", [](const Episode& e) {
+             // The pairs the radio connects now: the same range and line-of-sight test Route uses.
+             std::vector<std::pair<int, int>> links;
+             for (int i = 0; i < e.num_robots(); ++i)
+               for (int j = i + 1; j < e.num_robots(); ++j)
+                 if (CanTalk(e.truth(), e.robot(i).position, e.robot(j).position, e.params().radio))
+                   links.emplace_back(i, j);
+             return links;
+           }, "robot pairs (i, j), i < j, within radio range and line of sight now")
+      .def("robot_counters", [](const Episode& e, int id) {
+             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             py::dict d;
+             if (!e.is_local(id)) return d;  // its agent counts in its own process
+             const AgentCounters& c = e.agent(id).counters();
+             d["decisions"] = c.decisions;
+             d["patches_sent"] = c.patches_sent;
+             d["patches_merged"] = c.patches_merged;
+             d["cells_from_peers"] = c.cells_from_peers;
+             d["radio_received"] = c.radio_received;
+             if (const GossipCounters* g = e.agent(id).gossip_counters()) {
+               d["plans_sent"] = g->own_sent;
+               d["plans_relayed"] = g->relayed_sent;
+               d["plans_accepted"] = g->accepted_new;
+               d["plans_accepted_relayed"] = g->accepted_relayed;
+             }
+             return d;
+           }, py::arg("robot"), "the robot's agent counters (decisions, map patches, plans sent / relayed / "
+           "accepted), cumulative; empty for a robot in another process")
       .def("start", [](const Episode& e, int id) { return e.robot(id).start; }, py::arg("robot"),
            "start position, metres")
       .def("trajectory", [](const Episode& e, int id) { return PointsArray(e.robot(id).trajectory); },

@@ -6,7 +6,7 @@ import dataclasses
 import json
 import time
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence, Tuple
 
 import numpy as np
 
@@ -26,6 +26,19 @@ METRIC_KEYS = (
 #: Start positions are drawn from this stream of the seed, the same for every
 #: method, so runs are seed-matched (same world, same starts).
 _START_STREAM = 0x5747
+
+
+class EpisodeObserver(Protocol):
+    """Something that watches an episode as it runs (dexplore.viz: recordings, live views, animations)."""
+
+    period_s: float
+    """Simulated seconds between observations."""
+
+    def begin(self, episode, config: EpisodeConfig, world: World) -> None: ...
+
+    def observe(self, episode) -> None: ...
+
+    def end(self, episode) -> None: ...
 
 
 @dataclasses.dataclass
@@ -120,13 +133,15 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: O
 def run_episode(config: EpisodeConfig, world: Optional[World] = None,
                 progress: Optional[Callable[[float, float], None]] = None,
                 snapshot_at: Optional[Dict[str, Tuple[float, Callable[[Any], Any]]]] = None,
-                chunk_s: float = 10.0) -> EpisodeResult:
+                chunk_s: float = 10.0, observers: Sequence["EpisodeObserver"] = ()) -> EpisodeResult:
     """Run an episode to its end and return its result.
 
     ``progress(sim_time_s, coverage)`` is called every ``chunk_s`` simulated
     seconds. ``snapshot_at`` maps names to (time_s, callable): the callable gets
     the live C++ episode once sim time reaches time_s (or at the end, if the
     episode stops earlier); its return value lands in ``result.snapshots[name]``.
+    ``observers`` (recordings, live views, animations) see the live episode at
+    the start, every ``period_s`` simulated seconds, and at the end.
     """
     wall0 = time.perf_counter()
     episode, world = build_episode(config, world)
@@ -134,8 +149,13 @@ def run_episode(config: EpisodeConfig, world: Optional[World] = None,
                      key=lambda item: (item[0], item[1]))
     snapshots: Dict[str, Any] = {}
     core_s = 0.0
+    for obs in observers:
+        obs.begin(episode, config, world)
+    next_observe = [0.0 for _ in observers]
+    next_progress = chunk_s
     while not episode.done:
-        target = episode.time_s + chunk_s
+        target = min([next_progress] + [t for t in next_observe])
+        target = max(target, episode.time_s + episode.params.dt_s)
         if pending and pending[0][0] < target:
             target = max(pending[0][0], episode.time_s + episode.params.dt_s)
         t0 = time.perf_counter()
@@ -144,10 +164,18 @@ def run_episode(config: EpisodeConfig, world: Optional[World] = None,
         while pending and episode.time_s + 1e-9 >= pending[0][0]:
             _, key, fn = pending.pop(0)
             snapshots[key] = fn(episode)
-        if progress is not None:
-            progress(episode.time_s, episode.coverage_series[-1])
+        for k, obs in enumerate(observers):
+            if episode.time_s + 1e-9 >= next_observe[k]:
+                obs.observe(episode)
+                next_observe[k] = episode.time_s + obs.period_s
+        if episode.time_s + 1e-9 >= next_progress or episode.done:
+            if progress is not None:
+                progress(episode.time_s, episode.coverage_series[-1])
+            next_progress = episode.time_s + chunk_s
     for _, key, fn in pending:  # the episode stopped before these times
         snapshots[key] = fn(episode)
+    for obs in observers:
+        obs.end(episode)
     result = collect(config, world, episode, time.perf_counter() - wall0, core_s)
     result.snapshots = snapshots
     return result

@@ -1,4 +1,4 @@
-"""dexplore log: summarise an LCM log of a dexplore run."""
+"""dexplore log: summarise an LCM log (or an MCAP recording) of a dexplore run, or convert a log to MCAP."""
 from __future__ import annotations
 
 
@@ -14,12 +14,35 @@ def register(sub) -> None:
                     "each daemon's last status (decisions, planning time, memory, rejected input).",
         formatter_class=HelpFormatter,
     )
-    p.add_argument("logfile", metavar="LOGFILE", help="LCM log file")
+    p.add_argument("logfile", metavar="LOGFILE", help="LCM log file (or a .mcap recording: its channels and counts)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--mcap", metavar="OUT.mcap",
+                   help="convert the LCM log into a Foxglove recording with the same channels as dexplore run "
+                        "--record (maps from the broadcast tiles, poses, plans, radio links, events, decisions)")
     p.set_defaults(func=main)
 
 
 def main(args) -> int:
+    import dataclasses
+    import json
+    import sys
+
+    if args.mcap:
+        from ..viz.from_lcmlog import convert
+
+        path, frames, scene = convert(args.logfile, args.mcap)
+        if scene.damaged_at is not None:
+            print(f"warning: {args.logfile} is damaged at byte {scene.damaged_at}; converted what comes before it",
+                  file=sys.stderr)
+        skipped = f", {scene.skipped} undecodable messages skipped" if scene.skipped else ""
+        print(f"wrote {path} ({frames} frames{skipped})", file=sys.stderr)
+        return 0
+    if args.logfile.endswith(".mcap"):
+        from ..viz.inspect_mcap import summarize as summarize_mcap
+
+        rec = summarize_mcap(args.logfile)
+        print(json.dumps(dataclasses.asdict(rec), indent=2, sort_keys=True) if args.json else rec.format())
+        return 0
     from ..lcmlog import dumps, summarize
 
     summary = summarize(args.logfile)

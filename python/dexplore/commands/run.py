@@ -38,6 +38,18 @@ def register(sub) -> None:
                         "at sim time T seconds, over its belief map (repeatable; PPI methods only)")
     p.add_argument("--octomap", action="store_true",
                    help="also export the team's final map as DIR/team_map.bt (OctoMap, for octovis)")
+    p.add_argument("--record", metavar="FILE.mcap",
+                   help="also record the episode for Foxglove: maps, poses, trajectories, plans, radio links, "
+                        "events, decisions and metrics (layout: docs/foxglove/)")
+    p.add_argument("--record-ppi", type=int, metavar="ROBOT",
+                   help="with --record or --live: also the PPI field robot ROBOT plans with (PPI methods)")
+    p.add_argument("--live", action="store_true",
+                   help="serve the episode to Foxglove while it runs (WebSocket, ws://127.0.0.1:PORT)")
+    p.add_argument("--port", type=int, default=8765, help="--live: port (0 picks a free one)")
+    p.add_argument("--pace", type=float, default=1.0, metavar="X",
+                   help="--live: run at X times real time (0: as fast as possible)")
+    p.add_argument("--animate", metavar="FILE.gif|FILE.mp4",
+                   help="also write an animation of the team map, trajectories and plans (mp4 needs ffmpeg)")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.add_argument("--list-methods", action="store_true", help="print the method names and exit")
     p.add_argument("--list-params", action="store_true",
@@ -88,9 +100,14 @@ def main(args) -> int:
     for spec in args.ppi_snapshot:
         t_s, robot = parse_snapshot(spec, cfg)
         snapshots[f"{t_s:g}:{robot}"] = (t_s, functools.partial(capture_ppi, robot=robot))
-    result = run_episode(cfg, progress=progress, snapshot_at=snapshots)
+    observers = viewers_from_args(args)
+    result = run_episode(cfg, progress=progress, snapshot_at=snapshots, observers=observers)
     if not args.quiet:
         print(file=sys.stderr)
+    for obs in observers:
+        written = getattr(obs, "written", None) or getattr(obs, "path", None)
+        if written is not None:
+            print(f"wrote {written}", file=sys.stderr)
     out = result.save(args.out, picture=not args.no_picture)
     if args.octomap:
         from .. import _core
@@ -114,6 +131,29 @@ def main(args) -> int:
           + (f", {out / 'decisions.csv'}" if result.decisions else "")
           + ("" if args.no_picture else f", {out / 'episode.png'}"), file=sys.stderr)
     return 0
+
+
+def viewers_from_args(args) -> list:
+    """The episode observers --record, --live and --animate ask for (checked before the episode runs)."""
+    observers = []
+    if args.record_ppi is not None and not (args.record or args.live):
+        raise DexploreError("--record-ppi needs --record FILE.mcap or --live")
+    if args.record:
+        from ..viz.record import EpisodeRecorder
+
+        observers.append(EpisodeRecorder(args.record, ppi_robot=args.record_ppi))
+    if args.live:
+        from ..viz.live import LiveServer
+
+        server = LiveServer(port=args.port, pace=args.pace, ppi_robot=args.record_ppi)
+        observers.append(server)
+        if not args.quiet:
+            print(f"live: Foxglove -> Open connection -> ws://127.0.0.1:{args.port}", file=sys.stderr)
+    if args.animate:
+        from ..viz.animate import EpisodeAnimator
+
+        observers.append(EpisodeAnimator(args.animate))
+    return observers
 
 
 def parse_snapshot(spec: str, cfg: EpisodeConfig):
