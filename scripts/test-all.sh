@@ -13,4 +13,5 @@ cmake --build build/cpp -j "$jobs"
 ctest --test-dir build/cpp --output-on-failure -j "$jobs"
 # pytest runs against the installed package, from a neutral directory. The installed
 # package ships dexplored: its swarm tests must run, not skip (they use unshare -n).
-DEXPLORE_REQUIRE_DAEMON=1 .venv/bin/python -m pytest -c "$PWD/pyproject.toml" --rootdir "$PWD" "$PWD/tests/python" "$@"
+# Likewise lcm-spy on a virtual screen (setup installed Java, Xvfb and xdotool).
+DEXPLORE_REQUIRE_DAEMON=1 DEXPLORE_REQUIRE_GUI=1 PYTHON="$PWD/.venv/bin/python" .venv/bin/python -m pytest -c "$PWD/pyproject.toml" --rootdir "$PWD" "$PWD/tests/python" "$@"

@@ -917,6 +917,10 @@ class Episode:
         """
         current goal (m) or None
         """
+    def heading(self, robot: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        current heading, radians (counter-clockwise from +x)
+        """
     def last_plan(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
         """
         latest shared plan (n, 2), metres; empty if the method shares none
@@ -936,6 +940,14 @@ class Episode:
     def position(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
         """
         current position, metres
+        """
+    def radio_links(self) -> list[tuple[int, int]]:
+        """
+        robot pairs (i, j), i < j, within radio range and line of sight now
+        """
+    def robot_counters(self, robot: typing.SupportsInt | typing.SupportsIndex) -> dict:
+        """
+        the robot's agent counters (decisions, map patches, plans sent / relayed / accepted), cumulative; empty for a robot in another process
         """
     def run_until(self, t_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """

@@ -17,6 +17,8 @@ def run_benchmarks(seconds: float = 2.0, only: Optional[Set[str]] = None) -> Dic
         figures.update(bench_episode())
     if (only is None and _rl_installed()) or (only is not None and "rl" in only):
         figures.update(bench_rl())
+    if (only is None and _viz_installed()) or (only is not None and "record" in only):
+        figures.update(bench_record())
     if only is not None and "daemon" in only:  # opt-in: a real 5-robot swarm in a private network namespace
         figures.update(bench_daemon())
     return figures
@@ -103,4 +105,45 @@ def bench_episode(method: Optional[str] = None) -> Dict[str, float]:
         "episode_wall_s": wall,
         "episode_realtime_factor": result.metrics["sim_s"] / wall,
         "episode_python_share": result.metrics["python_share"],
+    }
+
+
+def _viz_installed() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("foxglove") is not None
+
+
+def bench_record(repeats: int = 5) -> Dict[str, float]:
+    """What ``--record`` costs: the 5-robot forest episode (dmce+ppi+mh, seed 1) run to its 450 s limit
+    (stop_coverage = 1), with and without an MCAP recording, interleaved ``repeats`` times; the
+    fastest of each (this machine's noise only ever adds time). Also the file's size."""
+    import os
+    import tempfile
+
+    from .config import EpisodeConfig
+    from .episode import run_episode
+    from .viz.record import EpisodeRecorder
+
+    cfg = EpisodeConfig(env="forest", robots=5, seed=1)
+    cfg.set("episode.stop_coverage", 1.0)
+    plain, recorded = [], []
+    size = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "bench.mcap")
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            result = run_episode(cfg)
+            plain.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            run_episode(cfg, observers=[EpisodeRecorder(path)])
+            recorded.append(time.perf_counter() - t0)
+            size = os.path.getsize(path)
+    sim = result.metrics["sim_s"]
+    return {
+        "record_sim_s": sim,
+        "record_plain_wall_s": min(plain),
+        "record_wall_s": min(recorded),
+        "record_overhead": min(recorded) / min(plain) - 1.0,
+        "record_mcap_mb": size / 1e6,
     }

@@ -247,3 +247,44 @@ def test_daemon_settings_are_all_accepted_by_dexplored(tmp_path):
     cfg.episode.params["mcts"]["no_such_key"] = 1
     with pytest.raises(DexploreError):
         cfg.episode.validate()
+
+
+def test_a_swarm_log_converts_to_the_recording_layout(main_run, tmp_path):
+    """dexplore log --mcap on the real swarm log: the simulator's channels, the daemons' maps and decisions."""
+    pytest.importorskip("foxglove")
+    from dexplore.viz import foxglove_out as fo
+    from dexplore.viz.inspect_mcap import decoded, summarize
+
+    out, _, m = main_run
+    proc = subprocess.run([sys.executable, "-m", "dexplore.cli", "log", "--mcap", str(tmp_path / "swarm.mcap"),
+                           str(out / "swarm.lcmlog")], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    rec = summarize(tmp_path / "swarm.mcap")
+    assert rec.complete
+    topics = set(rec.channels)
+    same_as_sim = {fo.TOPIC_TEAM_MAP, fo.TOPIC_TF, fo.TOPIC_ROBOTS, fo.TOPIC_TRAJECTORIES, fo.TOPIC_PLANS,
+                   fo.TOPIC_RADIO, fo.TOPIC_EVENTS, fo.TOPIC_DECISIONS, fo.TOPIC_DECISION_RECORDS, fo.TOPIC_METRICS,
+                   *[fo.belief_topic(i) for i in range(3)], *[fo.held_plans_topic(i) for i in range(3)]}
+    assert same_as_sim <= topics and fo.TOPIC_TRUTH not in topics  # a log has no ground truth
+    assert rec.channels[fo.TOPIC_TF].messages == pytest.approx(120 / 0.5, abs=3)
+    for topic, c in rec.channels.items():
+        assert c.monotonic, topic
+    # Each daemon's last status matches what the recording shows last.
+    finals = {}
+    for robot, _, s in statuses(out / "swarm.lcmlog"):
+        finals[robot] = s
+    *_, (_, metrics) = decoded(tmp_path / "swarm.mcap", fo.TOPIC_METRICS)
+    for robot, s in finals.items():
+        assert metrics[f"knowledge_r{robot}"] == pytest.approx(s.known_fraction)
+    # Decisions: one per decision the daemons counted after their first status.
+    decisions = [d for _, d in decoded(tmp_path / "swarm.mcap", fo.TOPIC_DECISION_RECORDS)]
+    total = sum(s.decisions for s in finals.values())
+    assert total - 3 * 2 <= len(decisions) <= total
+    assert {d["kind"] for d in decisions} & {"frontier", "displacement", "fallback"}
+    # The maps are the tiles the daemons broadcast: a whole grid of the daemons' geometry that grew.
+    grids = [g for _, g in decoded(tmp_path / "swarm.mcap", fo.TOPIC_TEAM_MAP)]
+    first, final = (np.frombuffer(g.data, dtype=np.uint8) for g in (grids[0], grids[-1]))
+    assert grids[-1].column_count * grids[-1].column_count == final.size  # the forest map is square
+    assert np.count_nonzero(final != 50) > np.count_nonzero(first != 50)
+    # The team map is the union of the beliefs: it knows at least what the best-informed daemon knows.
+    assert np.count_nonzero(final != 50) / final.size >= max(s.known_fraction for s in finals.values()) - 0.01

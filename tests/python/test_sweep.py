@@ -331,3 +331,23 @@ def test_dry_run_lists_trials(tmp_path):
     lines = p.stdout.splitlines()
     assert len(lines) == 12 and all("method=frontier" in line for line in lines)
     assert not (tmp_path / "o").exists()
+
+
+def test_sweep_record_leaves_a_recording_per_trial_and_the_same_metrics(tmp_path):
+    pytest.importorskip("foxglove")
+    from dexplore.viz.inspect_mcap import summarize
+
+    cfg = tmp_path / "rec.toml"
+    cfg.write_text('[base]\nenv = "open"\nrobots = 2\nduration_s = 10\n[grid]\nmethod = ["frontier", "dmce"]\n')
+    plain = run_cli("sweep", str(cfg), "--out", str(tmp_path / "plain"), "--workers", "2", "--quiet")
+    recorded = run_cli("sweep", str(cfg), "--out", str(tmp_path / "rec"), "--workers", "2", "--quiet", "--record")
+    assert plain.returncode == 0 and recorded.returncode == 0, recorded.stderr
+    ids = finished_ids(tmp_path / "rec")
+    assert ids == finished_ids(tmp_path / "plain") and len(ids) == 2
+    for tid in ids:
+        rec = summarize(tmp_path / "rec" / "trials" / tid / "episode.mcap")
+        assert rec.complete and rec.channels["/tf"].messages >= 19
+        assert not (tmp_path / "plain" / "trials" / tid / "episode.mcap").exists()
+        a = json.loads((tmp_path / "plain" / "trials" / tid / "metrics.json").read_text())
+        b = json.loads((tmp_path / "rec" / "trials" / tid / "metrics.json").read_text())
+        assert comparable_metrics(a) == comparable_metrics(b)

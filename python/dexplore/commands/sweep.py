@@ -25,6 +25,9 @@ def register(sub) -> None:
                    help="how long to wait for the Dask scheduler, seconds [30]")
     p.add_argument("--dry-run", action="store_true", help="validate and list the trials (id, fields), run nothing")
     p.add_argument("--report", action="store_true", help="run `dexplore report DIR` when the sweep is done")
+    p.add_argument("--record", action="store_true",
+                   help="also record each trial that runs for Foxglove: DIR/trials/<id>/episode.mcap "
+                        "(needs the viz extra; about 1-2 MB per trial)")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     p.set_defaults(func=main)
 
@@ -43,6 +46,7 @@ def main(args) -> int:
         return 0
     out = args.out or f"runs/sweeps/{spec.name}"
     outcome = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet,
+                        record=args.record,
                         trials=trials, connect_timeout_s=args.connect_timeout)
     if args.report:
         from ..report import write_report

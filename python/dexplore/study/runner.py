@@ -23,24 +23,34 @@ from ..episode import run_episode
 from ..errors import DexploreError
 from .results import Trial, write_manifest, write_results
 from .spec import SweepSpec, load_sweep
-from .store import METRICS_FILE, TIMESERIES_FILE, SweepDir, SweepLock
+from .store import METRICS_FILE, RECORDING_FILE, TIMESERIES_FILE, SweepDir, SweepLock
 
 
 # ---------------------------------------------------------------------------
 # Running one trial (on a pool process or a Dask worker)
 # ---------------------------------------------------------------------------
-def execute_trial(trial_id: str, config: Dict[str, Any]) -> Dict[str, Any]:
-    """Run one trial; return its files' contents (the caller writes them). Never raises."""
+def execute_trial(trial_id: str, config: Dict[str, Any], record: bool = False) -> Dict[str, Any]:
+    """Run one trial; return its files' contents (the caller writes them). Never raises.
+
+    ``record``: also a Foxglove recording, returned as ``files[RECORDING_FILE]`` (bytes)."""
     try:
         cfg = EpisodeConfig.from_dict(copy.deepcopy(config), source=f"trial {trial_id}")
-        result = run_episode(cfg)
+        files: Dict[str, bytes] = {}
         with tempfile.TemporaryDirectory(prefix="dexplore-trial-") as tmp:
+            observers = []
+            if record:
+                from ..viz.record import EpisodeRecorder
+
+                observers.append(EpisodeRecorder(Path(tmp) / RECORDING_FILE))
+            result = run_episode(cfg, observers=observers)
             result.save(tmp, picture=False)
             metrics = json.loads((Path(tmp) / METRICS_FILE).read_text(encoding="utf-8"))
             timeseries = (Path(tmp) / TIMESERIES_FILE).read_text(encoding="utf-8")
+            if record:
+                files[RECORDING_FILE] = (Path(tmp) / RECORDING_FILE).read_bytes()
         metrics["trial_id"] = trial_id
         return {"id": trial_id, "metrics": json.dumps(metrics, indent=2, sort_keys=True) + "\n",
-                "timeseries": timeseries, "wall_s": float(metrics.get("wall_s", 0.0))}
+                "timeseries": timeseries, "files": files, "wall_s": float(metrics.get("wall_s", 0.0))}
     except BaseException as err:  # noqa: BLE001 - reported per trial, the sweep goes on
         if isinstance(err, KeyboardInterrupt):
             raise
@@ -158,7 +168,8 @@ def default_workers() -> int:
 def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Optional[int] = None,
               scheduler: Optional[str] = None, executor=None, progress: bool = True, stream=None,
               trials: Optional[List[Trial]] = None, connect_timeout_s: float = 30.0,
-              on_result: Optional[Callable[[str, Dict[str, Any]], None]] = None) -> SweepOutcome:
+              on_result: Optional[Callable[[str, Dict[str, Any]], None]] = None,
+              record: bool = False) -> SweepOutcome:
     """Run every unfinished trial of a sweep; write DIR/trials/<id>/, DIR/sweep.json and DIR/results.csv.
 
     ``workers``: local processes (default: the usable cores). ``scheduler``: a Dask
@@ -167,7 +178,8 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
     them, so no shared filesystem is needed). ``executor``: any
     concurrent.futures.Executor to use instead. Safe to interrupt at any point:
     re-running resumes. ``on_result(trial_id, metrics)`` is called after each
-    trial is written.
+    trial is written. ``record``: each trial run now also leaves a Foxglove
+    recording, DIR/trials/<id>/episode.mcap (trials already finished are kept as they are).
     """
     import concurrent.futures as cf
 
@@ -218,7 +230,11 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
                 executor = own = cf.ProcessPoolExecutor(max_workers=n_workers, mp_context=mp.get_context("spawn"))
             last_table = time.monotonic()
             try:
-                futures = {executor.submit(execute_trial, t.id, t.config): t for t in pending}
+                if record:
+                    from ..viz import require
+
+                    require("foxglove", "--record")  # here, not once per trial on the workers
+                futures = {executor.submit(execute_trial, t.id, t.config, record): t for t in pending}
                 for fut in cf.as_completed(futures):
                     t = futures[fut]
                     try:
@@ -231,7 +247,7 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
                         sdir.write_error(t.id, f"{json.dumps(t.config)}\n{res.get('traceback', res['error'])}")
                         bar.update(ok=False)
                         continue
-                    sdir.write_trial(t.id, res["metrics"], res["timeseries"])
+                    sdir.write_trial(t.id, res["metrics"], res["timeseries"], res.get("files"))
                     done[t.id] = json.loads(res["metrics"])
                     ran.append(t.id)
                     if on_result is not None:

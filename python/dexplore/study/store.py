@@ -18,6 +18,7 @@ from ..io import fsync_dir, write_atomic
 #: Per-trial files.
 METRICS_FILE = "metrics.json"
 TIMESERIES_FILE = "timeseries.csv"
+RECORDING_FILE = "episode.mcap"
 
 
 class SweepDir:
@@ -50,17 +51,23 @@ class SweepDir:
             if tid_dir.is_dir() and not tid_dir.name.startswith(".") and self.finished(tid_dir.name) is None:
                 shutil.rmtree(tid_dir, ignore_errors=True)  # not ours (hand-edited); redo it
 
-    def write_trial(self, tid: str, metrics_text: str, timeseries_text: str) -> bool:
-        """Publish a trial's files atomically (rename of a complete directory). False if it already exists."""
+    def write_trial(self, tid: str, metrics_text: str, timeseries_text: str,
+                    files: Optional[Dict[str, bytes]] = None) -> bool:
+        """Publish a trial's files atomically (rename of a complete directory). False if it already exists.
+        ``files``: more files (name -> bytes), e.g. the trial's recording."""
         final = self.trial_dir(tid)
         if final.exists():
             return False
         tmp = self.trials / f".tmp-{tid}-{uuid.uuid4().hex[:8]}"
         tmp.mkdir()
         try:
-            for name, text in ((TIMESERIES_FILE, timeseries_text), (METRICS_FILE, metrics_text)):
-                with open(tmp / name, "w", encoding="utf-8") as f:
-                    f.write(text)
+            contents = [(name, data) for name, data in sorted((files or {}).items())]
+            contents += [(TIMESERIES_FILE, timeseries_text.encode("utf-8")), (METRICS_FILE, metrics_text.encode("utf-8"))]
+            for name, data in contents:
+                if "/" in name or name.startswith("."):
+                    raise ValueError(f"trial file name {name!r} must be a plain name")
+                with open(tmp / name, "wb") as f:
+                    f.write(data)
                     f.flush()
                     os.fsync(f.fileno())
             os.rename(tmp, final)

@@ -10,3 +10,17 @@ simulated one.
 - ``record``, ``live``, ``animate``: the three outputs ``dexplore run`` offers;
 - ``layout``: the Foxglove layout shipped in docs/foxglove/.
 """
+from __future__ import annotations
+
+import importlib
+
+from ..errors import DexploreError
+
+
+def require(module: str, what: str):
+    """Import an optional dependency of the viz extra, or say how to install it."""
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise DexploreError(f"{what} needs the Python package {module.split('.')[0]}: "
+                            f"pip install 'dexplore[viz]' (or scripts/setup.sh viz)") from None

@@ -10,7 +10,7 @@ robots' clock for LCM logs.
 | ``/world/truth`` | foxglove.Grid (``occupancy`` uint8) | once (simulations) |
 | ``/tf`` | foxglove.FrameTransforms | every frame (2 Hz) |
 | ``/robots`` | foxglove.SceneUpdate | every frame |
-| ``/map/team``, ``/map/robot<i>`` | foxglove.Grid | full frames (1 Hz) |
+| ``/map/team``, ``/map/robot<i>`` | foxglove.Grid | full frames (1 Hz) when the map changed |
 | ``/ppi/robot<i>`` | foxglove.Grid (``ppi`` float32) | full frames, ``--record-ppi`` |
 | ``/trajectories``, ``/radio/links``, ``/plans``, ``/robot<i>/peer_plans`` | foxglove.SceneUpdate | full frames |
 | ``/events``, ``/decisions`` | foxglove.Log | full frames, stamped when they happened |
@@ -75,7 +75,7 @@ _METRICS_SCHEMA = {"type": "object", "additionalProperties": {"type": "number"}}
 
 
 #: A trajectory message carries at most about this many points (the whole path, thinned).
-MAX_TRAJECTORY_POINTS = 256
+MAX_TRAJECTORY_POINTS = 128
 
 
 def decimate(points: np.ndarray, limit: int = MAX_TRAJECTORY_POINTS) -> np.ndarray:
@@ -105,10 +105,11 @@ class FoxglovePublisher:
     """Creates the channels in ``context`` and logs frames to whatever sinks it has (MCAP file, live server)."""
 
     def __init__(self, header: SceneHeader, context=None):
-        import foxglove
-        from foxglove import channels as ch
+        from . import require
 
-        self._fm = __import__("foxglove.messages", fromlist=["messages"])
+        foxglove = require("foxglove", "recording and live view")
+        ch = require("foxglove.channels", "recording and live view")
+        self._fm = require("foxglove.messages", "recording and live view")
         self.header = header
         kw = {"context": context} if context is not None else {}
         n = header.robots
@@ -132,6 +133,12 @@ class FoxglovePublisher:
                                         schema=json_schema(SCHEMA_METRICS, _METRICS_SCHEMA), **kw)
         self.ppi: Dict[int, object] = {}
         self._kw = kw
+        fm = self._fm
+        self._identity = fm.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
+        self._white = fm.Color(r=1.0, g=1.0, b=1.0, a=1.0)
+        self._body_size = fm.Vector3(x=0.4, y=0.4, z=0.3)
+        self._colors = {}
+        self._last_grid: Dict[str, bytes] = {}
 
     # -- messages ------------------------------------------------------------------------
     def _stamp(self, t_s: float):
@@ -160,8 +167,11 @@ class FoxglovePublisher:
         return self._fm.Point3(x=float(x), y=float(y), z=z)
 
     def _color(self, robot: int, alpha: float = 1.0):
-        r, g, b = robot_color(robot)
-        return self._fm.Color(r=r, g=g, b=b, a=alpha)
+        color = self._colors.get((robot, alpha))
+        if color is None:
+            r, g, b = robot_color(robot)
+            color = self._colors[(robot, alpha)] = self._fm.Color(r=r, g=g, b=b, a=alpha)
+        return color
 
     def _line(self, points: np.ndarray, color, thickness: float, z: float, kind=None):
         fm = self._fm
@@ -197,7 +207,7 @@ class FoxglovePublisher:
                               translation=fm.Vector3(x=x, y=y, z=0.0),
                               rotation=fm.Quaternion(x=0.0, y=0.0, z=float(np.sin(yaw / 2)), w=float(np.cos(yaw / 2))))
             for i, (x, y, yaw) in sorted(frame.poses.items())]), log_time=ns)
-        self.robots.log(fm.SceneUpdate(entities=[self._robot_entity(t, i, pose)
+        self.robots.log(fm.SceneUpdate(entities=[self._robot_entity(stamp, i, pose)
                                                  for i, pose in sorted(frame.poses.items())]), log_time=ns)
         if not frame.full:
             return
@@ -219,7 +229,7 @@ class FoxglovePublisher:
         for e in frame.events:
             self.events.log(fm.Log(timestamp=stamp, level=fm.LogLevel.Info, message=e.text,
                                    name=f"robot{e.robot}/{e.kind}"), log_time=ns)
-        for d in frame.decisions:
+        for d in sorted(frame.decisions, key=lambda d: (d.time_s, d.robot)):  # log times must not go back
             dt = to_ns(d.time_s)
             level = fm.LogLevel.Warning if d.reason else fm.LogLevel.Info
             text = (f"robot {d.robot}: {d.kind}, gain {d.gain_m2:.1f} m2, goal ({d.goal[0]:.1f}, {d.goal[1]:.1f})"
@@ -238,9 +248,9 @@ class FoxglovePublisher:
                 for i, traj in sorted(frame.trajectories.items()) if len(traj) >= 2]), log_time=ns)
         geometry = self.header.map_geometry
         if frame.team_map is not None:
-            self.team_map.log(self.occupancy_grid(t, geometry, frame.team_map), log_time=ns)
+            self._log_map(self.team_map, TOPIC_TEAM_MAP, t, geometry, frame.team_map)
         for i, cells in sorted(frame.beliefs.items()):
-            self.beliefs[i].log(self.occupancy_grid(t, geometry, cells), log_time=ns)
+            self._log_map(self.beliefs[i], belief_topic(i), t, geometry, cells)
         if frame.ppi is not None:
             robot, field = frame.ppi
             channel = self.ppi.get(robot)
@@ -252,20 +262,25 @@ class FoxglovePublisher:
             channel.log(self._grid(t, geometry, field.tobytes(), "ppi", fm.PackedElementFieldNumericType.Float32, 4),
                         log_time=ns)
 
-    def _robot_entity(self, t_s: float, robot: int, pose):
+    def _log_map(self, channel, topic: str, t_s: float, geometry: MapGeometry, cells: np.ndarray) -> None:
+        """A map only when it changed: a Grid stands until the next one, so repeats add nothing."""
+        data = np.ascontiguousarray(cells, dtype=np.uint8).tobytes()
+        if self._last_grid.get(topic) == data:
+            return
+        self._last_grid[topic] = data
+        channel.log(self.occupancy_grid(t_s, geometry, cells), log_time=to_ns(t_s))
+
+    def _robot_entity(self, stamp, robot: int, pose):
         fm = self._fm
         x, y, yaw = pose
-        d = 0.4
-        heading = np.array([[x, y], [x + 0.6 * np.cos(yaw), y + 0.6 * np.sin(yaw)]])
+        heading = ((x, y), (x + 0.6 * np.cos(yaw), y + 0.6 * np.sin(yaw)))
+        color = self._color(robot)
         return fm.SceneEntity(
-            timestamp=self._stamp(t_s), frame_id=MAP_FRAME, id=f"robot{robot}",
-            metadata=self._kv(robot=robot, x=f"{x:.2f}", y=f"{y:.2f}", yaw=f"{yaw:.3f}"),
+            timestamp=stamp, frame_id=MAP_FRAME, id=f"robot{robot}",
             cylinders=[fm.CylinderPrimitive(pose=fm.Pose(position=fm.Vector3(x=x, y=y, z=0.15),
-                                                         orientation=fm.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)),
-                                            size=fm.Vector3(x=d, y=d, z=0.3), bottom_scale=1.0, top_scale=1.0,
-                                            color=self._color(robot))],
-            lines=[self._line(heading, self._color(robot), 3.0, 0.32)],
-            texts=[fm.TextPrimitive(pose=fm.Pose(position=fm.Vector3(x=x, y=y, z=0.8),
-                                                 orientation=fm.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)),
-                                    billboard=True, font_size=14.0, scale_invariant=True,
-                                    color=fm.Color(r=1.0, g=1.0, b=1.0, a=1.0), text=f"r{robot}")])
+                                                         orientation=self._identity),
+                                            size=self._body_size, bottom_scale=1.0, top_scale=1.0, color=color)],
+            lines=[self._line(heading, color, 3.0, 0.32)],
+            texts=[fm.TextPrimitive(pose=fm.Pose(position=fm.Vector3(x=x, y=y, z=0.8), orientation=self._identity),
+                                    billboard=True, font_size=14.0, scale_invariant=True, color=self._white,
+                                    text=f"r{robot}")])

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import struct
 from pathlib import Path
 from typing import Dict, Iterator, List, Optional, Tuple
 
@@ -61,21 +62,19 @@ def iter_messages(path: "str | Path", topics: Optional[List[str]] = None) -> Ite
                     ch = channels.get(record.channel_id)
                     if ch is not None and (topics is None or ch.topic in topics):
                         yield schemas.get(ch.schema_id), ch, record
-        except (McapError, EOFError, ValueError, Exception) as err:  # a truncated tail ends the stream
-            if not _is_truncation(err):
-                raise DexploreError(f"cannot read {path} as MCAP: {err}") from None
-
-
-def _is_truncation(err: Exception) -> bool:
-    from mcap.exceptions import EndOfFile
-
-    return isinstance(err, (EndOfFile, EOFError)) or "end of file" in str(err).lower() or "truncat" in str(err).lower()
+        except (McapError, EOFError, ValueError, struct.error):
+            # The end of what is readable: a file cut off mid-write ends in a chunk whose
+            # length was never filled in, or in half a record. Everything before it counts.
+            return
 
 
 def summarize(path: "str | Path") -> McapSummary:
     p = Path(path)
     if not p.is_file():
         raise DexploreError(f"recording not found: {p}")
+    from . import require
+
+    require("mcap", "reading MCAP recordings")
     from mcap.records import Footer, Metadata
     from mcap.stream_reader import StreamReader
 

@@ -37,10 +37,10 @@ class LiveServer:
         self._next_truth = 0.0
 
     def begin(self, episode, config, world) -> None:
-        import foxglove
-
+        from . import require
         from .from_episode import EpisodeSampler, episode_header
 
+        foxglove = require("foxglove", "--live")
         self._sampler = EpisodeSampler(episode, self.ppi_robot)
         context = foxglove.Context()
         header = episode_header(episode, config, world)

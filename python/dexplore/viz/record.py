@@ -39,14 +39,16 @@ class McapRecording:
     """An open MCAP file with the dexplore channel layout. Use as a context manager."""
 
     def __init__(self, path: "str | Path", header: SceneHeader, flag: str = "--record"):
-        import foxglove
+        from . import require
+
+        foxglove = require("foxglove", f"{flag}")
         from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
         self.path = check_writable(path, flag)
         self.partial = self.path.with_name(self.path.name + ".part")
         self._context = foxglove.Context()
         options = MCAPWriteOptions(compression=MCAPCompression.Zstd, chunk_size=CHUNK_BYTES, profile="",
-                                   compression_threads=0)
+                                   compression_threads=1)  # compress beside the simulation, not in its way
         try:
             self._writer = foxglove.open_mcap(str(self.partial), allow_overwrite=True, context=self._context,
                                               writer_options=options)
