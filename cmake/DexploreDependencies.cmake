@@ -1,5 +1,5 @@
 # Third-party dependencies, wrapped once as imported targets.
-# Eigen, OctoMap, GoogleTest, libzip: Debian packages. LCM: the PyPI wheel (lcm==1.5.3),
+# Eigen, OctoMap, GoogleTest, libzip, OpenSSL: Debian packages. LCM: the PyPI wheel (lcm==1.5.3),
 # found through CMAKE_PREFIX_PATH (scikit-build-core adds site-packages; for a
 # plain build pass -DCMAKE_PREFIX_PATH=$(python3 -c 'import site; print(site.getsitepackages()[0])')).
 
@@ -18,6 +18,9 @@ if(NOT TARGET lcm-gen OR NOT TARGET lcm-coretypes)
   message(FATAL_ERROR "lcm's CMake config did not define lcm-gen / lcm-coretypes; "
                       "install lcm==1.5.3 from PyPI and pass its site-packages on CMAKE_PREFIX_PATH")
 endif()
+
+# OpenSSL's libcrypto (Debian libssl-dev): HMAC-SHA256 of authenticated gossip.
+find_package(OpenSSL 1.1 REQUIRED COMPONENTS Crypto)
 
 # libzip (Debian libzip-dev): reads and writes the .npz policy files of the
 # learned baseline. Through pkg-config: Debian's libzip CMake config also

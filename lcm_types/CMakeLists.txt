@@ -7,6 +7,7 @@ set(DEXPLORE_LCM_TYPES
   plan_t
   pose_t
   scan_t
+  signed_t
   status_t
 )
 

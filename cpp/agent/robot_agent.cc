@@ -60,6 +60,17 @@ RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, 
                         g.hop_limit, g.bytes_per_s),
         &map_);
   }
+  if (method_params.gossip.authenticate) {
+    const GossipParams& g = method_params.gossip;
+    KeyRing keys;
+    try {
+      keys = g.key_file.empty() ? KeyRing::ForSimulation() : KeyRing::Load(g.key_file);
+    } catch (const std::runtime_error& err) {
+      throw std::invalid_argument(err.what());
+    }
+    auth_ = std::make_unique<Authenticator>(robot_id, num_robots, std::move(keys),
+                                            AuthParams{g.auth_window_s, g.auth_future_s});
+  }
   const int t = params_.tile_cells;
   tiles_x_ = (map_.width + t - 1) / t;
   tiles_y_ = (map_.height + t - 1) / t;
@@ -82,6 +93,10 @@ Reject RobotAgent::ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* 
   ++counters_.radio_received;
   if (transmitter < 0 || transmitter >= num_robots_ || transmitter == robot_id_) return Rejected(kind, Reject::kBadId);
   const double now = time_s_;
+  if (auth_) {  // only what is authentic and new gets further (and so only that is ever relayed)
+    const Reject r = auth_->Open(transmitter, kind, data, size, now, &data, &size);
+    if (r != Reject::kNone) return Rejected(kind, r);
+  }
   switch (kind) {
     case RadioKind::kPlan: {
       if (!endpoint_) return Reject::kNone;  // this method ignores plans
@@ -336,6 +351,12 @@ void RobotAgent::SetGoal(bool active) {
 std::vector<RadioMessage> RobotAgent::TakeOutbox() {
   std::vector<RadioMessage> out;
   out.swap(outbox_);
+  if (auth_) {
+    for (RadioMessage& m : out) {
+      auth_->Seal(m.kind, utime_, m.bytes, &sealed_);
+      m.bytes.swap(sealed_);
+    }
+  }
   return out;
 }
 

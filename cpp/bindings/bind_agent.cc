@@ -88,6 +88,9 @@ void BindAgentPorts(py::module_& m) {
       .def_readwrite("plans_accepted", &AgentReport::plans_accepted)
       .def_readwrite("plans_accepted_relayed", &AgentReport::plans_accepted_relayed)
       .def_readwrite("plans_rejected", &AgentReport::plans_rejected)
+      .def_readwrite("auth_unauthenticated", &AgentReport::auth_unauthenticated)
+      .def_readwrite("auth_wrong_key", &AgentReport::auth_wrong_key)
+      .def_readwrite("auth_replayed", &AgentReport::auth_replayed)
       .def_readwrite("diagnostics", &AgentReport::diagnostics, "planner diagnostics, name -> value");
   py::class_<AgentPort, PyAgentPort, py::smart_holder>(
       m, "AgentPort", "how the world reaches one robot: subclass it and implement send(input) (hand the tick "

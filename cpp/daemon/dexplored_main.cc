@@ -44,6 +44,9 @@ class LcmTransport final : public dexplore::Transport {
     if (lcm_->publish(channel, data, static_cast<unsigned int>(size)) != 0)
       std::cerr << "dexplored: publishing on " << channel << " failed" << std::endl;
   }
+  /// LCM's udpm provider reads its multicast socket in this process: the
+  /// kernel's drop counter of our UDP sockets is what never reached us.
+  int64_t KernelDrops() const override { return dexplore::UdpDropsOfThisProcess(); }
 
  private:
   lcm::LCM* lcm_;
@@ -70,6 +73,8 @@ options:
   --num-robots N       team size                                 (key num_robots)
   --method NAME        exploration method, see --list-methods    (key method)
   --lcm-url URL        LCM provider, e.g. udpm://239.255.76.67:7667?ttl=1 (key lcm_url)
+  --key FILE           authenticate radio messages with this team key file (dexplore keygen;
+                       mode 0600); keys gossip.authenticate = true, gossip.key_file = FILE
   --verbose            log decisions (twice: more)
   --print-config       print the effective configuration and exit
   --list-keys          print every configuration key and exit
@@ -114,6 +119,9 @@ int main(int argc, char** argv) {
         sets.emplace_back("method", value());
       } else if (arg == "--lcm-url") {
         sets.emplace_back("lcm_url", value());
+      } else if (arg == "--key") {
+        sets.emplace_back("gossip.key_file", value());
+        sets.emplace_back("gossip.authenticate", "true");
       } else if (arg == "--verbose" || arg == "-v") {
         sets.emplace_back("verbose", "__inc__");
       } else if (arg == "--print-config") {

@@ -1,6 +1,7 @@
 #include "dexplore/daemon/robot_node.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <dexplore_msgs/goal_t.hpp>
@@ -51,6 +52,11 @@ RobotNode::RobotNode(const DaemonConfig& config, Transport* transport)
   agent_ = std::make_unique<RobotAgent>(
       config_.robot_id, config_.num_robots, config_.method, config_.method_params, config_.robot, config_.agent,
       config_.map, MakePlanner(config_.method, config_.method_params, config_.robot, config_.robot_id), config_.seed);
+  if (Authenticator* auth = agent_->authenticator()) {
+    // Sequences continue from the wall clock, so a restarted daemon's messages are still new to its peers.
+    const auto now = std::chrono::system_clock::now().time_since_epoch();
+    auth->set_next_sequence(std::chrono::duration_cast<std::chrono::microseconds>(now).count());
+  }
 }
 
 RobotNode::~RobotNode() = default;
@@ -346,6 +352,10 @@ std::vector<uint8_t> RobotNode::EncodeStatus(int8_t state) const {
   msg.radio_received = c.radio_received;
   msg.plans_rejected = g.rejects.total();
   msg.belief_patches_sent = counters_.belief_patches_sent;
+  msg.kernel_drops = transport_->KernelDrops();
+  const Authenticator* auth = agent_->authenticator();
+  msg.authenticate = auth != nullptr ? 1 : 0;
+  msg.key_id = auth != nullptr ? auth->keys().current().id : -1;
   msg.num_diagnostics = static_cast<int32_t>(diagnostics.size());
   for (const auto& [name, value] : diagnostics) {
     msg.diagnostic_names.push_back(name);

@@ -14,6 +14,7 @@ static_assert(kNumRejects == dexplore_msgs::status_t::REJECT_COUNT, "Reject must
 static_assert(static_cast<int>(Reject::kBadGeometry) == dexplore_msgs::status_t::REJECT_BAD_GEOMETRY, "");
 static_assert(static_cast<int>(Reject::kStale) == dexplore_msgs::status_t::REJECT_STALE, "");
 static_assert(static_cast<int>(Reject::kOversized) == dexplore_msgs::status_t::REJECT_OVERSIZED, "");
+static_assert(static_cast<int>(Reject::kReplayed) == dexplore_msgs::status_t::REJECT_REPLAYED, "");
 
 const char* RadioKindName(RadioKind kind) {
   switch (kind) {
@@ -73,6 +74,9 @@ const char* RejectName(Reject reason) {
     case Reject::kStale: return "stale";
     case Reject::kOversized: return "oversized";
     case Reject::kBadGeometry: return "bad_geometry";
+    case Reject::kUnauthenticated: return "unauthenticated";
+    case Reject::kWrongKey: return "wrong_key";
+    case Reject::kReplayed: return "replayed";
   }
   return "unknown";
 }

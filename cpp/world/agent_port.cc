@@ -43,6 +43,10 @@ AgentReport ReportOf(const RobotAgent& agent) {
     r.plans_accepted_relayed = g->accepted_relayed;
     r.plans_rejected = g->rejects.total();
   }
+  const auto& rejects = agent.counters().rejects;
+  r.auth_unauthenticated = rejects[static_cast<size_t>(Reject::kUnauthenticated)];
+  r.auth_wrong_key = rejects[static_cast<size_t>(Reject::kWrongKey)];
+  r.auth_replayed = rejects[static_cast<size_t>(Reject::kReplayed)];
   r.diagnostics = agent.planner().Diagnostics();
   return r;
 }

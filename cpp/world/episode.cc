@@ -288,10 +288,14 @@ std::map<std::string, double> Episode::Metrics() const {
   // Share of robot-time spent waiting for a goal (the rest is travel): how much deciding costs.
   m["idle_fraction"] = time_s_ > 0 ? idle / (time_s_ * num_robots()) : 0.0;
   int64_t decisions = 0, accepted = 0, relayed = 0, rejected = 0;
+  int64_t unauthenticated = 0, wrong_key = 0, replayed = 0;
   std::map<std::string, double> diagnostics;
   for (int i = 0; i < num_robots(); ++i) {
     const AgentReport report = Port(i).Report();
     decisions += report.decisions;
+    unauthenticated += report.auth_unauthenticated;
+    wrong_key += report.auth_wrong_key;
+    replayed += report.auth_replayed;
     accepted += report.plans_accepted;
     relayed += report.plans_accepted_relayed;
     rejected += report.plans_rejected;
@@ -305,6 +309,9 @@ std::map<std::string, double> Episode::Metrics() const {
   m["plans_relayed"] = static_cast<double>(relayed);
   m["plans_rejected"] = static_cast<double>(rejected);
   m["relay_fraction"] = accepted > 0 ? double(relayed) / double(accepted) : 0.0;
+  m["auth_unauthenticated"] = static_cast<double>(unauthenticated);
+  m["auth_wrong_key"] = static_cast<double>(wrong_key);
+  m["auth_replayed"] = static_cast<double>(replayed);
   for (const auto& [key, value] : diagnostics) m["diag_" + key] = value;
   return m;
 }

@@ -13,7 +13,7 @@ from typing import List, Optional
 from .errors import DexploreError
 
 #: Subcommand modules under dexplore.commands, in --help order.
-COMMANDS = ("run", "bench", "sweep", "report", "swarm", "log", "train")
+COMMANDS = ("run", "bench", "sweep", "report", "swarm", "log", "keygen", "train")
 
 
 def build_parser() -> argparse.ArgumentParser:

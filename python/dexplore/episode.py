@@ -213,6 +213,11 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         "plans_accepted": int(raw["plans_accepted"]),
         "plans_relayed": int(raw["plans_relayed"]),
         "plans_rejected": int(raw["plans_rejected"]),
+        # Authenticated gossip (gossip.authenticate): radio messages rejected as not sealed,
+        # sealed with a wrong key, or replayed; zero when authentication is off.
+        "auth_unauthenticated": int(raw["auth_unauthenticated"]),
+        "auth_wrong_key": int(raw["auth_wrong_key"]),
+        "auth_replayed": int(raw["auth_replayed"]),
     }
     metrics.update(planner_diagnostics(raw))
     # Every planner counter, summed over robots (method-specific, e.g. rrt_*, mmpf_*).

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Optional
 
 from . import msgs
+from .auth import unseal
 from .errors import DexploreError
 
 _RX = re.compile(r"^([A-Za-z]+)(\d+)_RX(\d+)_(PLAN|MAP|BEACON)$")
@@ -108,11 +109,17 @@ def summarize(path: "str | Path") -> LogSummary:
             first = event.timestamp if first is None else first
             last = event.timestamp
             cls = types.get(bytes(data[:8]))
+            sealed = cls is msgs.signed_t
+            if sealed:  # an authenticated team: the inner message counts (the tag is not checked here)
+                opened = unseal(bytes(data))
+                data = opened[1] if opened is not None else b""
+                cls = types.get(bytes(data[:8])) if opened is not None else None
             stats = out.channels.get(event.channel)
             if stats is None:
-                stats = out.channels[event.channel] = ChannelStats(cls.__name__ if cls else "?")
+                name = cls.__name__ if cls else "?"
+                stats = out.channels[event.channel] = ChannelStats(f"signed {name}" if sealed else name)
             stats.messages += 1
-            stats.bytes += len(data)
+            stats.bytes += len(event.data)
             if cls is None:
                 out.undecodable += 1
                 continue

@@ -50,6 +50,9 @@ def register(sub) -> None:
                    help="--live: run at X times real time (0: as fast as possible)")
     p.add_argument("--animate", metavar="FILE.gif|FILE.mp4",
                    help="also write an animation of the team map, trajectories and plans (mp4 needs ffmpeg)")
+    p.add_argument("--key", metavar="FILE",
+                   help="authenticate the robots' radio messages with this team key file (dexplore keygen); "
+                        "the same as --set gossip.authenticate=true --set gossip.key_file=FILE")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.add_argument("--list-methods", action="store_true", help="print the method names and exit")
     p.add_argument("--list-params", action="store_true",
@@ -72,6 +75,14 @@ def config_from_args(args) -> EpisodeConfig:
             raise DexploreError(f"--set {item}: expected GROUP.KEY=VALUE")
         key, value = item.split("=", 1)
         cfg.set(key.strip(), parse_value(value))
+    if getattr(args, "key", None):
+        from pathlib import Path
+
+        from ..auth import load_keys
+
+        load_keys(args.key)  # mode and format, with the daemon's messages
+        cfg.set("gossip.authenticate", True)
+        cfg.set("gossip.key_file", str(Path(args.key).resolve()))
     cfg.validate()
     return cfg
 

@@ -48,6 +48,12 @@ def register(sub) -> None:
     p.add_argument("--lockstep", action="store_true",
                    help="parity mode: the C++ world of `dexplore run` steps the daemons tick by tick with no loss; "
                         "metrics.json equals `dexplore run`'s for the same config and seed (wall-clock fields aside)")
+    p.add_argument("--key", metavar="FILE",
+                   help="authenticate every radio message with this team key file (dexplore keygen FILE)")
+    p.add_argument("--rogue", type=int, default=0, metavar="K",
+                   help="with --key: also start K rogue nodes without the key that forge plans and map tiles, "
+                        "replay captured messages and seal with an old key; metrics.json counts what they sent "
+                        "and what the daemons rejected (swarm.rogues)")
     p.add_argument("--no-log", action="store_true", help="do not record swarm.lcmlog")
     p.add_argument("--daemon", metavar="PATH", help="dexplored binary [the installed one, or $DEXPLORED]")
     p.add_argument("--daemon-set", action="append", default=[], metavar="KEY=VALUE",
@@ -98,6 +104,8 @@ def main(args) -> int:
         daemon_sets=list(args.daemon_set),
         picture=not args.no_picture,
         verbose=1 if args.verbose else 0,
+        key_file=args.key,
+        rogues=args.rogue,
     )
     for item in cfg.daemon_sets:
         if "=" not in item:
@@ -112,8 +120,11 @@ def main(args) -> int:
         m = run_lockstep(cfg, progress=progress).metrics
         if not args.quiet:
             print(file=sys.stderr)
-        print(json.dumps({k: m[k] for k in ("method", "env", "robots", "seed", "coverage_final", "t90_s", "t95_s",
-                                            "overlap", "knowledge_mean", "payload_kBps", "sim_s", "wall_s")}))
+        summary = {k: m[k] for k in ("method", "env", "robots", "seed", "coverage_final", "t90_s", "t95_s",
+                                     "overlap", "knowledge_mean", "payload_kBps", "sim_s", "wall_s")}
+        if "rogues" in m["swarm"]:
+            summary["rogues"] = m["swarm"]["rogues"]
+        print(json.dumps(summary))
         print(f"wrote {Path(args.out) / 'metrics.json'}", file=sys.stderr)
         return 0
     result = run_swarm(cfg, progress=progress)
@@ -124,6 +135,8 @@ def main(args) -> int:
                                  "knowledge_mean", "payload_kBps", "relay_fraction", "sim_s", "wall_s")}
     summary["plans_relayed_out_of_range"] = m["swarm"]["plans_relayed_out_of_range"]
     summary["max_hop_count"] = m["swarm"]["max_hop_count"]
+    if "rogues" in m["swarm"]:
+        summary["rogues"] = m["swarm"]["rogues"]
     print(json.dumps(summary))
     out = Path(args.out)
     print(f"wrote {out / 'metrics.json'}, {out / 'timeseries.csv'}"

@@ -53,8 +53,23 @@ class SwarmConfig:
     """Extra KEY=VALUE settings for every daemon (dexplored --set)."""
     picture: bool = True
     verbose: int = 0
+    key_file: Optional[str] = None
+    """Team key file: every daemon authenticates its radio messages with it (gossip.authenticate)."""
+    rogues: int = 0
+    """Extra processes without the key that forge, replay and re-seal messages with an old key."""
 
     def validate(self) -> None:
+        if self.key_file is not None:
+            from ..auth import load_keys
+
+            load_keys(self.key_file)  # the daemons' checks, before any process starts
+            self.episode.set("gossip.authenticate", True)
+            self.episode.set("gossip.key_file", str(Path(self.key_file).resolve()))
+        if self.rogues < 0:
+            raise DexploreError(f"--rogue must be >= 0, got {self.rogues}")
+        if self.rogues > 0 and self.key_file is None:
+            raise DexploreError("--rogue needs --key FILE: rogue nodes test an authenticated team "
+                                "(create a key with dexplore keygen FILE)")
         self.episode.validate()
         if not 0.0 <= self.loss < 1.0:
             raise DexploreError(f"--loss must be in [0, 1), got {self.loss}")
@@ -166,12 +181,55 @@ class DaemonLauncher:
 
 
 class _Processes:
-    """The daemons and the logger, stopped in reverse order whatever happens."""
+    """The daemons, the rogues and the logger, stopped in reverse order whatever happens."""
 
     def __init__(self):
         self.daemons: List[subprocess.Popen] = []
+        self.rogues: List[Tuple[subprocess.Popen, Path]] = []
         self.logger: Optional[subprocess.Popen] = None
         self._files = []
+
+    def start_rogues(self, cfg: "SwarmConfig", out: Path) -> None:
+        """cfg.rogues rogue nodes (dexplore.swarm.rogue), each with an old, rotated-out key of its own."""
+        if cfg.rogues == 0:
+            return
+        from ..auth import KEY_BYTES, TeamKey, load_keys
+
+        ring = load_keys(cfg.key_file)
+        ids = {k.id for k in ring}
+        old_id = min(ids) - 1 if min(ids) > 0 else max(ids) + 1000
+        kinds = "PLAN,MAP" if _core.method_traits(cfg.episode.method).shares_plans else "MAP"
+        for k in range(cfg.rogues):
+            old_key = out / "daemons" / f"rogue{k}.oldkey"
+            fd = os.open(old_key, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+            with os.fdopen(fd, "w") as f:
+                f.write(f"key {old_id} {os.urandom(KEY_BYTES).hex()}\n")
+            report = out / "daemons" / f"rogue{k}.json"
+            report.unlink(missing_ok=True)
+            argv = [sys.executable, "-m", "dexplore.swarm.rogue", "--lcm-url", cfg.lcm_url,
+                    "--robots", str(cfg.episode.robots), "--kinds", kinds, "--old-key", str(old_key),
+                    "--current-key-id", str(ring[0].id), "--seed", str(cfg.episode.seed * 100 + k),
+                    "--report", str(report)]
+            self.rogues.append((subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                                 stderr=self.open(out / "daemons" / f"rogue{k}.log")), report))
+
+    def stop_rogues(self) -> Dict[str, int]:
+        """Stop the rogues; what they sent, summed by kind."""
+        sent: Dict[str, int] = {}
+        for p, _ in self.rogues:
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+        for p, report in self.rogues:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+            if not report.exists():
+                raise DexploreError(f"rogue node exited with {p.returncode} and no report ({report})")
+            for kind, n in json.loads(report.read_text())["sent"].items():
+                sent[kind] = sent.get(kind, 0) + int(n)
+        return sent
 
     def open(self, path: Path):
         f = open(path, "w")
@@ -204,6 +262,10 @@ class _Processes:
             return self.logger.wait()
 
     def close(self) -> None:
+        for p, _ in self.rogues:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
         for p in self.daemons:
             if p.poll() is None:
                 p.kill()
@@ -276,6 +338,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
             time.sleep(0.3)
             if procs.logger.poll() is not None:
                 raise DexploreError(f"lcm-logger exited early; see {out / 'daemons' / 'lcm-logger.log'}")
+        procs.start_rogues(cfg, out)
         kills = sorted(cfg.kills, key=lambda k: k[1])
         next_progress = 0.0
         sim_wall0 = time.monotonic()
@@ -314,7 +377,8 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
             if progress is not None and world.time_s + 1e-9 >= next_progress:
                 progress(world.time_s, world.coverage)
                 next_progress = world.time_s + 5.0
-        world.drain(0.1)
+        rogue_sent = procs.stop_rogues()
+        world.drain(0.3 if procs.rogues else 0.1)  # the daemons handle what the rogues sent last
         codes = procs.stop_daemons()
         world.drain(0.3)  # the daemons' last statuses and tiles
         procs.stop_logger()
@@ -326,8 +390,21 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
             print(f"dexplore swarm: daemon {i} exited with {code}", file=sys.stderr)
     wall_s = time.perf_counter() - wall0
     result = _collect(cfg, world_info, world, wall_s, log_path, codes)
+    if cfg.rogues:
+        result.metrics["swarm"]["rogues"] = rogue_report(cfg, rogue_sent, [r.status for r in world.robots])
     result.save(out, picture=cfg.picture)
     return SwarmResult(result, log_path, codes, [r.status for r in world.robots])
+
+
+def rogue_report(cfg: "SwarmConfig", sent: Dict[str, int], statuses: List[Any]) -> Dict[str, Any]:
+    """What the rogues sent by kind, next to what the daemons rejected for that reason."""
+    from ..msgs import status_t
+
+    index = {"unauthenticated": status_t.REJECT_UNAUTHENTICATED, "wrong_key": status_t.REJECT_WRONG_KEY,
+             "replayed": status_t.REJECT_REPLAYED}
+    rejected = {kind: sum(int(s.rejects[i]) for s in statuses if s is not None and len(s.rejects) > i)
+                for kind, i in index.items()}
+    return {"processes": cfg.rogues, "sent": sent, "rejected": rejected}
 
 
 def _collect(cfg: SwarmConfig, world_info, world: RadioWorld, wall_s: float, log_path: Optional[Path],

@@ -26,7 +26,7 @@ from .. import _core
 from ..episode import EpisodeResult, build_episode, collect
 from ..errors import DexploreError
 from ..msgs import goal_t, pose_t, scan_t, status_t
-from .launcher import DaemonLauncher, SwarmConfig, _Processes, daemon_settings, open_lcm
+from .launcher import DaemonLauncher, SwarmConfig, _Processes, daemon_settings, open_lcm, rogue_report
 
 KIND_NAMES = {_core.RadioKind.PLAN: "PLAN", _core.RadioKind.MAP: "MAP", _core.RadioKind.BEACON: "BEACON"}
 KINDS = {name: kind for kind, name in KIND_NAMES.items()}
@@ -100,6 +100,12 @@ class LcmHub:
             alive()
 
 
+def _drain(hub: "LcmHub", seconds: float) -> None:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        hub.lc.handle_timeout(20)
+
+
 class LcmAgentPort(_core.AgentPort):
     """One dexplored process as an agent of the C++ Episode (see the module docstring)."""
 
@@ -153,9 +159,13 @@ class LcmAgentPort(_core.AgentPort):
                           lambda: f"robot {me} did not complete tick {self.ticks} (t = {self.sent_utime * 1e-6:.1f} s)",
                           self.alive)
         s = r.status
-        if s.ticks != self.ticks or s.radio_received != r.delivered:
-            raise DexploreError(f"lockstep: robot {me} saw {s.ticks} ticks and {s.radio_received} radio messages, "
-                                f"the world sent {self.ticks} and {r.delivered} (a message was lost)")
+        # Messages that failed authentication came from someone else than the world (rogue nodes,
+        # dexplore swarm --rogue); every message the world delivers is authentic.
+        foreign = sum(int(s.rejects[i]) for i in (status_t.REJECT_UNAUTHENTICATED, status_t.REJECT_WRONG_KEY,
+                                                    status_t.REJECT_REPLAYED) if i < len(s.rejects))
+        if s.ticks != self.ticks or s.radio_received - foreign != r.delivered:
+            raise DexploreError(f"lockstep: robot {me} saw {s.ticks} ticks and {s.radio_received - foreign} radio "
+                                f"messages, the world sent {self.ticks} and {r.delivered} (a message was lost)")
         out = _core.TickOutput()
         for kind, data in sorted(r.tx, key=lambda m: EMIT_ORDER[m[0]]):  # stable: the daemon's order per kind
             out.add_message(KINDS[kind], data)
@@ -179,6 +189,10 @@ class LcmAgentPort(_core.AgentPort):
             rep.plans_accepted = int(s.plans_accepted)
             rep.plans_accepted_relayed = int(s.plans_accepted_relayed)
             rep.plans_rejected = int(s.plans_rejected)
+            if len(s.rejects) > status_t.REJECT_REPLAYED:
+                rep.auth_unauthenticated = int(s.rejects[status_t.REJECT_UNAUTHENTICATED])
+                rep.auth_wrong_key = int(s.rejects[status_t.REJECT_WRONG_KEY])
+                rep.auth_replayed = int(s.rejects[status_t.REJECT_REPLAYED])
             rep.diagnostics = dict(zip(s.diagnostic_names, s.diagnostic_values))
         return rep
 
@@ -221,6 +235,7 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
                      lambda: "the daemons did not announce themselves", alive)
         for r in hub.robots:
             r.status = None  # from now on a status acknowledges a tick
+        procs.start_rogues(cfg, out)
         ports = [LcmAgentPort(hub, i, cfg.ack_timeout_s, alive) for i in range(n)]
         episode, world = build_episode(cfg.episode, world, ports=ports)
         core_s = 0.0
@@ -231,10 +246,14 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
             if progress is not None:
                 progress(episode.time_s, episode.coverage_series[-1])
         result = collect(cfg.episode, world, episode, time.perf_counter() - wall0, core_s)
+        rogue_sent = procs.stop_rogues()
         codes = procs.stop_daemons()
+        _drain(hub, 0.3)  # the daemons' last statuses: every message they handled is counted there
     finally:
         procs.close()
     result.metrics["swarm"] = {"lockstep": True, "lcm_url": cfg.lcm_url, "exit_codes": codes}
+    if cfg.rogues:
+        result.metrics["swarm"]["rogues"] = rogue_report(cfg, rogue_sent, [r.status for r in hub.robots])
     if any(code not in (0, None) for code in codes):
         print(f"dexplore swarm: daemon exit codes {codes}", file=sys.stderr)
     result.save(out, picture=cfg.picture)

@@ -27,7 +27,10 @@ from typing import Callable, Dict, List, Optional, Tuple
 import numpy as np
 
 from .. import _core
-from ..msgs import goal_t, map_patch_t, plan_t, pose_t, scan_t, status_t
+from ..auth import unseal
+from ..msgs import goal_t, map_patch_t, plan_t, pose_t, scan_t, signed_t, status_t
+
+SIGNED_FINGERPRINT = signed_t._get_packed_fingerprint()
 
 KINDS = ("PLAN", "MAP", "BEACON")
 
@@ -267,17 +270,23 @@ class RadioWorld:
         if kind not in KINDS or not 0 <= sender < len(self.robots) or not self.robots[sender].alive:
             return
         self.radio.transmissions[kind] += 1
+        # An authenticated team seals what it sends: the radio carries the sealed bytes as they are;
+        # what it observes (plans, tiles for the knowledge metric) it reads from inside the seal.
+        inner = data
+        if data[:8] == SIGNED_FINGERPRINT:
+            opened = unseal(data)
+            inner = opened[1] if opened is not None else b""
         plan = None
         if kind == "PLAN":
             try:
-                plan = plan_t.decode(data)
+                plan = plan_t.decode(inner)
             except ValueError:
                 self.radio.malformed += 1
             else:
                 if plan.hop_count == 0:
                     self.robots[sender].last_plan = list(zip(plan.x, plan.y))
         elif kind == "MAP":
-            self._record_patch(sender, data)
+            self._record_patch(sender, inner)
         for j, receiver in enumerate(self.robots):
             if j == sender or not (self.neighbors[sender, j] or kind in self.global_kinds):
                 continue

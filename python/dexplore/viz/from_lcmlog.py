@@ -21,6 +21,7 @@ from typing import Dict, Iterator, List, Optional, Tuple
 import numpy as np
 
 from .. import _core, msgs
+from ..auth import unseal
 from ..errors import DexploreError
 from ..lcmlog import message_types
 from .scene import Decision, Event, MapGeometry, PlanView, SceneFrame, SceneHeader
@@ -79,11 +80,19 @@ class LcmLogScene:
     def _events(self) -> Iterator[Tuple[str, object]]:
         try:
             for event in self._log:
-                cls = self.types.get(bytes(event.data[:8]))
+                data = bytes(event.data)
+                cls = self.types.get(data[:8])
+                if cls is msgs.signed_t:  # an authenticated team: show the inner message (tags are not checked)
+                    opened = unseal(data)
+                    if opened is None:
+                        self.skipped += 1
+                        continue
+                    data = opened[1]
+                    cls = self.types.get(data[:8])
                 if cls is None:  # another program's channel (e.g. LCM_SELF_TEST)
                     continue
                 try:
-                    yield event.channel, cls.decode(event.data)
+                    yield event.channel, cls.decode(data)
                 except (ValueError, Exception):  # lcm raises ValueError; hostile bytes may raise others
                     self.skipped += 1
             if self._log.tell() < self._log.size():  # lcm stops at the first damaged event
@@ -154,7 +163,7 @@ class LcmLogScene:
             self._robot(transmitter)
             self.links[(min(receiver, transmitter), max(receiver, transmitter))] = t
             if kind == "PLAN" and isinstance(msg, msgs.plan_t):
-                self.plan_rx_bytes += len(msg.encode())
+                self.plan_rx_bytes += len(msg.encode())  # the plan itself (tags of a sealed team not counted)
                 self._heard(receiver, msg, t)
             elif kind == "MAP" and isinstance(msg, msgs.map_patch_t):
                 key = (receiver, transmitter)

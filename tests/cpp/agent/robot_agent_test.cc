@@ -101,6 +101,45 @@ TEST(RobotAgent, BeaconsMapsAndGoals) {
   EXPECT_THROW(a->Tick(0, {2.25, 5.25}, 0.0), std::invalid_argument);  // the clock never goes back
 }
 
+TEST(RobotAgent, AuthenticatedTeamsTalkAndRejectWhatIsNotAuthentic) {
+  MethodParams sealed;
+  sealed.gossip.authenticate = true;
+  auto a = Agent("dmce+mh", 0, 2, sealed), b = Agent("dmce+mh", 1, 2, sealed);
+  auto plain = Agent("dmce+mh", 0, 2);  // no key: a rogue transmitting as robot 0
+  std::vector<float> ranges;
+  a->InsertScan(Scan(&ranges, 6.0f));
+  std::vector<RadioMessage> captured;
+  for (int64_t t = 0; t <= 12; ++t) {
+    a->Tick(t * 100000, {2.25, 5.25}, 0.0);
+    b->Tick(t * 100000, {3.25, 5.25}, 0.0);
+    for (RadioMessage& m : a->TakeOutbox()) {
+      ASSERT_GT(m.bytes.size(), kSealOverhead);
+      EXPECT_EQ(b->ReceiveRadio(0, m.kind, m.bytes.data(), m.bytes.size()), Reject::kNone);
+      captured.push_back(std::move(m));
+    }
+    for (const RadioMessage& m : b->TakeOutbox())
+      EXPECT_EQ(a->ReceiveRadio(1, m.kind, m.bytes.data(), m.bytes.size()), Reject::kNone);
+  }
+  EXPECT_GT(b->counters().patches_merged, 0);
+  EXPECT_GT(b->gossip()->counters().accepted_new, 0);
+  // Replays of what b already accepted, and unsealed messages, change nothing and are counted apart.
+  const auto before = b->belief().known_count();
+  for (const RadioMessage& m : captured)
+    EXPECT_EQ(b->ReceiveRadio(0, m.kind, m.bytes.data(), m.bytes.size()), Reject::kReplayed);
+  plain->Tick(0, {2.25, 5.25}, 0.0);
+  const std::vector<RadioMessage> rogue = plain->TakeOutbox();
+  ASSERT_FALSE(rogue.empty());
+  for (const RadioMessage& m : rogue)
+    EXPECT_EQ(b->ReceiveRadio(0, m.kind, m.bytes.data(), m.bytes.size()), Reject::kUnauthenticated);
+  EXPECT_EQ(b->belief().known_count(), before);
+  const auto& rejects = b->counters().rejects;
+  EXPECT_EQ(rejects[static_cast<size_t>(Reject::kReplayed)], static_cast<int64_t>(captured.size()));
+  EXPECT_EQ(rejects[static_cast<size_t>(Reject::kUnauthenticated)], static_cast<int64_t>(rogue.size()));
+  // A key file that does not exist is a clear error.
+  sealed.gossip.key_file = "/nonexistent/team.key";
+  EXPECT_THROW(Agent("dmce+mh", 0, 2, sealed), std::invalid_argument);
+}
+
 TEST(RobotAgent, GoalOutputChangesWithThePath) {
   auto a = Agent("frontier", 0, 1);
   std::vector<float> ranges;

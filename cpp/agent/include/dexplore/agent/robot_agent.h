@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dexplore/common/rng.h"
+#include "dexplore/gossip/auth.h"
 #include "dexplore/gossip/gossip_endpoint.h"
 #include "dexplore/gossip/messages.h"
 #include "dexplore/navigation/path_planner.h"
@@ -157,6 +158,9 @@ class RobotAgent {
   const std::vector<Eigen::Vector2d>& last_plan() const { return last_plan_; }
   /// Peer plans held now (empty if the method shares none).
   const std::vector<PeerPlan>& PeerPlans();
+  /// The sealer / opener of radio messages, or nullptr (gossip.authenticate off).
+  Authenticator* authenticator() { return auth_.get(); }
+  const Authenticator* authenticator() const { return auth_.get(); }
   GossipEndpoint* gossip() { return endpoint_.get(); }
   const GossipEndpoint* gossip() const { return endpoint_.get(); }
   /// Peers heard within neighbor_timeout_s, in id order.
@@ -187,6 +191,8 @@ class RobotAgent {
   Rng rng_;
   PathPlanner paths_;
   std::unique_ptr<GossipEndpoint> endpoint_;
+  std::unique_ptr<Authenticator> auth_;
+  std::vector<uint8_t> sealed_;
   double future_tolerance_s_ = 1e-3;
 
   // mapping

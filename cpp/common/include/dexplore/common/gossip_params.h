@@ -21,6 +21,15 @@ struct GossipParams {
   int max_waypoints = 64;         ///< decoder: more waypoints than this is rejected
   int max_hop_count = 64;         ///< decoder: a larger hop count is rejected
   double future_tolerance_s = 1e-3;  ///< decoder: generation times later than now + this are rejected, seconds
+  /// Seal every robot-to-robot message (plans, map tiles, beacons) with an
+  /// HMAC-SHA256 of the team key and reject what is not authentic or is
+  /// replayed (gossip/auth.h). Tags count in the payload.
+  bool authenticate = false;
+  /// The team key file (dexplore keygen); "" with authenticate: the fixed,
+  /// public simulation key (measures the cost, keeps no secret).
+  std::string key_file;
+  double auth_window_s = 2.0;  ///< authenticated messages sent longer ago than this are rejected, seconds
+  double auth_future_s = 0.5;  ///< ... and sent later than now + this (clock skew between robots), seconds
   /// The member list (common/param_list.h); config group "gossip".
   template <class V>
   static void Fields(V&& v) {
@@ -37,6 +46,14 @@ struct GossipParams {
     v("max_hop_count", &GossipParams::max_hop_count, "count", "decoder rejects larger hop counts", AtLeast(0));
     v("future_tolerance_s", &GossipParams::future_tolerance_s, "seconds",
       "decoder rejects generation times beyond now + this", AtLeast(0));
+    v("authenticate", &GossipParams::authenticate, "bool",
+      "seal robot-to-robot messages with HMAC-SHA256 of the team key; reject forged and replayed ones", Any());
+    v("key_file", &GossipParams::key_file, "", "team key file (dexplore keygen); \"\": the public simulation key",
+      Any());
+    v("auth_window_s", &GossipParams::auth_window_s, "seconds", "authenticate: reject messages sent longer ago",
+      Positive());
+    v("auth_future_s", &GossipParams::auth_future_s, "seconds",
+      "authenticate: reject messages sent later than now + this (clock skew)", AtLeast(0));
   }
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const { ValidateFields(*this, "gossip"); }

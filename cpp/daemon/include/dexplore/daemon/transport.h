@@ -21,7 +21,17 @@ class Transport {
   void Publish(const std::string& channel, const std::vector<uint8_t>& data) {
     Publish(channel, data.data(), data.size());
   }
+  /// Messages the operating system dropped before this process could read
+  /// them (a full socket receive buffer), or -1 if the transport cannot tell.
+  virtual int64_t KernelDrops() const { return -1; }
 };
+
+/// The `drops` column of /proc/net/udp (or udp6) text, summed over the
+/// sockets whose inode is in `inodes`; -1 if none of them is listed.
+int64_t UdpDropsOf(const std::string& proc_net_udp, const std::vector<uint64_t>& inodes);
+/// Kernel drops of every UDP socket this process has open (/proc/self/fd,
+/// /proc/net/udp and udp6); -1 where /proc does not tell (not Linux).
+int64_t UdpDropsOfThisProcess();
 
 /// An in-memory message bus for tests: Publish() queues, Deliver() hands
 /// queued messages in FIFO order to every subscriber whose regex matches the

@@ -36,8 +36,11 @@ enum class Reject : int8_t {
   kStale,          ///< too old (plans), or own sensor time going backwards
   kOversized,      ///< above the daemon's message size limit
   kBadGeometry,    ///< map patch of another grid
+  kUnauthenticated,  ///< authentication on, and the message is not sealed (auth.h)
+  kWrongKey,         ///< sealed with an unknown key, or a tag that does not match
+  kReplayed,         ///< authentic, but seen before or sent outside the time window
 };
-constexpr int kNumRejects = 10;
+constexpr int kNumRejects = 13;
 
 /// Short name, e.g. "malformed", "bad_geometry".
 const char* RejectName(Reject reason);

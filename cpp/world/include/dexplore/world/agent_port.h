@@ -48,6 +48,9 @@ struct AgentReport {
   int64_t plans_accepted = 0;          ///< peer plans stored as new
   int64_t plans_accepted_relayed = 0;  ///< ... of which arrived through a relay
   int64_t plans_rejected = 0;          ///< plan messages dropped (stale included)
+  int64_t auth_unauthenticated = 0;    ///< radio messages not sealed (authentication on)
+  int64_t auth_wrong_key = 0;          ///< sealed with an unknown key or a tag that does not match
+  int64_t auth_replayed = 0;           ///< authentic but seen before, or outside the time window
   std::map<std::string, double> diagnostics;  ///< the planner's
 };
 

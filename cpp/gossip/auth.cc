@@ -1,0 +1,212 @@
+#include "dexplore/gossip/auth.h"
+
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
+#include <openssl/hmac.h>
+#include <openssl/sha.h>
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstring>
+#include <dexplore_msgs/signed_t.hpp>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace dexplore {
+
+static_assert(static_cast<int>(RadioKind::kPlan) == dexplore_msgs::signed_t::KIND_PLAN, "");
+static_assert(static_cast<int>(RadioKind::kMap) == dexplore_msgs::signed_t::KIND_MAP, "");
+static_assert(static_cast<int>(RadioKind::kBeacon) == dexplore_msgs::signed_t::KIND_BEACON, "");
+
+namespace {
+
+void PutBE(uint64_t v, int bytes, std::vector<uint8_t>* out) {
+  for (int i = bytes - 1; i >= 0; --i) out->push_back(static_cast<uint8_t>(v >> (8 * i)));
+}
+
+uint64_t GetBE(const uint8_t* p, int bytes) {
+  uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i) v = (v << 8) | p[i];
+  return v;
+}
+
+int HexDigit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+}  // namespace
+
+std::array<uint8_t, kTagBytes> HmacSha256(const std::array<uint8_t, kKeyBytes>& key, const uint8_t* data,
+                                          size_t size) {
+  std::array<uint8_t, kTagBytes> tag{};
+  unsigned int len = 0;
+  if (HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()), data, size, tag.data(), &len) == nullptr ||
+      len != kTagBytes)
+    throw std::runtime_error("HMAC-SHA256 failed (OpenSSL)");
+  return tag;
+}
+
+// -- keys -------------------------------------------------------------------------------------
+
+KeyRing::KeyRing(TeamKey current, std::optional<TeamKey> previous)
+    : current_(current), previous_(previous) {
+  if (previous_ && previous_->id == current_.id)
+    throw std::invalid_argument("the previous key must have another id than the current one");
+}
+
+const TeamKey* KeyRing::Find(int32_t id) const {
+  if (id == current_.id) return &current_;
+  if (previous_ && id == previous_->id) return &*previous_;
+  return nullptr;
+}
+
+KeyRing KeyRing::ForSimulation() {
+  TeamKey key;
+  key.id = 1;
+  static const char kLabel[] = "dexplore simulation team key (public: measures the cost, keeps no secret)";
+  SHA256(reinterpret_cast<const unsigned char*>(kLabel), sizeof(kLabel) - 1, key.bytes.data());
+  return KeyRing(key);
+}
+
+KeyRing KeyRing::Load(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw std::runtime_error("key file " + path + " not found; create one with `dexplore keygen " + path + "`");
+  if ((st.st_mode & 077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+    throw std::runtime_error("key file " + path + " is readable or writable by group or others (mode " + mode +
+                             "); a team key must stay secret: chmod 600 " + path);
+  }
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read key file " + path);
+  std::vector<TeamKey> keys;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream words(line);
+    std::string word, id_text, hex, extra;
+    if (!(words >> word)) continue;
+    const std::string where = "key file " + path + " line " + std::to_string(number) + ": ";
+    if (word != "key" || !(words >> id_text >> hex) || (words >> extra))
+      throw std::runtime_error(where + "expected `key ID HEX` (64 hex digits); regenerate with dexplore keygen");
+    TeamKey key;
+    try {
+      size_t used = 0;
+      const long id = std::stol(id_text, &used);
+      if (used != id_text.size() || id < 0 || id > 2147483647L) throw std::invalid_argument("id");
+      key.id = static_cast<int32_t>(id);
+    } catch (const std::exception&) {
+      throw std::runtime_error(where + "key id must be an integer in 0..2147483647, got '" + id_text + "'");
+    }
+    if (hex.size() != 2 * kKeyBytes)
+      throw std::runtime_error(where + "a key is 64 hex digits (32 bytes), got " + std::to_string(hex.size()));
+    for (size_t i = 0; i < kKeyBytes; ++i) {
+      const int hi = HexDigit(hex[2 * i]), lo = HexDigit(hex[2 * i + 1]);
+      if (hi < 0 || lo < 0) throw std::runtime_error(where + "the key has a character that is not a hex digit");
+      key.bytes[i] = static_cast<uint8_t>(hi * 16 + lo);
+    }
+    for (const TeamKey& k : keys)
+      if (k.id == key.id) throw std::runtime_error(where + "key id " + id_text + " appears twice");
+    keys.push_back(key);
+  }
+  if (keys.empty()) throw std::runtime_error("key file " + path + " holds no key; create one with dexplore keygen");
+  if (keys.size() > 2)
+    throw std::runtime_error("key file " + path + " holds " + std::to_string(keys.size()) +
+                             " keys; at most two (the current and the previous one)");
+  return keys.size() == 2 ? KeyRing(keys[0], keys[1]) : KeyRing(keys[0]);
+}
+
+// -- replay ------------------------------------------------------------------------------------
+
+ReplayGuard::ReplayGuard(int num_robots) : windows_(static_cast<size_t>(std::max(num_robots, 0))) {}
+
+bool ReplayGuard::Fresh(int sender, int64_t sequence) const {
+  if (sender < 0 || static_cast<size_t>(sender) >= windows_.size()) return false;
+  const Window& w = windows_[static_cast<size_t>(sender)];
+  if (!w.any || sequence > w.highest) return true;
+  const int64_t behind = w.highest - sequence;
+  if (behind >= kWindow) return false;
+  return ((w.seen >> behind) & 1u) == 0;
+}
+
+void ReplayGuard::Accept(int sender, int64_t sequence) {
+  Window& w = windows_.at(static_cast<size_t>(sender));
+  if (!w.any) {
+    w = Window{true, sequence, 1};
+  } else if (sequence > w.highest) {
+    const int64_t shift = sequence - w.highest;
+    w.seen = shift >= kWindow ? 1 : (w.seen << shift) | 1u;
+    w.highest = sequence;
+  } else {
+    w.seen |= uint64_t{1} << (w.highest - sequence);
+  }
+}
+
+// -- sealing -----------------------------------------------------------------------------------
+
+Authenticator::Authenticator(int robot_id, int num_robots, KeyRing keys, AuthParams params, int64_t first_sequence)
+    : robot_id_(robot_id), num_robots_(num_robots), keys_(std::move(keys)), params_(params),
+      next_sequence_(first_sequence), guard_(num_robots) {
+  if (robot_id < 0 || robot_id >= num_robots) throw std::invalid_argument("Authenticator: robot id outside the team");
+  if (!(params.window_s > 0) || !(params.future_s >= 0))
+    throw std::invalid_argument("Authenticator: window_s must be > 0 and future_s >= 0");
+}
+
+void Authenticator::Seal(RadioKind kind, int64_t utime, const std::vector<uint8_t>& payload,
+                         std::vector<uint8_t>* out) {
+  out->clear();
+  out->reserve(payload.size() + kSealOverhead);
+  PutBE(static_cast<uint64_t>(dexplore_msgs::signed_t::getHash()), 8, out);
+  PutBE(static_cast<uint64_t>(utime), 8, out);
+  PutBE(static_cast<uint32_t>(robot_id_), 4, out);
+  out->push_back(static_cast<uint8_t>(kind));
+  PutBE(static_cast<uint32_t>(keys_.current().id), 4, out);
+  PutBE(static_cast<uint64_t>(next_sequence_++), 8, out);
+  PutBE(static_cast<uint32_t>(payload.size()), 4, out);
+  out->insert(out->end(), payload.begin(), payload.end());
+  const auto tag = HmacSha256(keys_.current().bytes, out->data(), out->size());
+  out->insert(out->end(), tag.begin(), tag.end());
+}
+
+Reject Authenticator::Open(int transmitter, RadioKind kind, const uint8_t* data, size_t size, double now_s,
+                           const uint8_t** payload, size_t* payload_size) noexcept {
+  if (!FingerprintIs(data, size, dexplore_msgs::signed_t::getHash())) return Reject::kUnauthenticated;
+  if (size < kSealOverhead) return Reject::kMalformed;
+  const uint8_t* p = data + 8;
+  const int64_t utime = static_cast<int64_t>(GetBE(p, 8));
+  const int32_t sender = static_cast<int32_t>(GetBE(p + 8, 4));
+  const int8_t msg_kind = static_cast<int8_t>(p[12]);
+  const int32_t key_id = static_cast<int32_t>(GetBE(p + 13, 4));
+  const int64_t sequence = static_cast<int64_t>(GetBE(p + 17, 8));
+  const int32_t num_bytes = static_cast<int32_t>(GetBE(p + 25, 4));
+  if (num_bytes < 0 || static_cast<size_t>(num_bytes) != size - kSealOverhead) return Reject::kMalformed;
+  if (sender != transmitter || sender < 0 || sender >= num_robots_) return Reject::kBadId;
+  if (msg_kind != static_cast<int8_t>(kind)) return Reject::kMalformed;
+  const TeamKey* key = keys_.Find(key_id);
+  if (key == nullptr) return Reject::kWrongKey;
+  std::array<uint8_t, kTagBytes> tag{};
+  try {
+    tag = HmacSha256(key->bytes, data, size - kTagBytes);
+  } catch (...) {
+    return Reject::kWrongKey;
+  }
+  if (CRYPTO_memcmp(tag.data(), data + size - kTagBytes, kTagBytes) != 0) return Reject::kWrongKey;
+  // Authentic from here on: the time window and the sequence say whether it is new.
+  const double sent_s = static_cast<double>(utime) * 1e-6;
+  if (!(sent_s >= now_s - params_.window_s) || !(sent_s <= now_s + params_.future_s)) return Reject::kReplayed;
+  if (!guard_.Fresh(sender, sequence)) return Reject::kReplayed;
+  guard_.Accept(sender, sequence);
+  *payload = data + 37;
+  *payload_size = static_cast<size_t>(num_bytes);
+  return Reject::kNone;
+}
+
+}  // namespace dexplore

@@ -1,0 +1,166 @@
+"""A rogue node for ``dexplore swarm --rogue K``: a process on the team's network
+without the team key that tries to steer the team. It listens to what the
+robots transmit and the radio delivers, and transmits, as if it were a real robot i, to robot j
+(``<P><j>_RX<i>_*``):
+
+- ``unauthenticated``: well-formed plan_t and map_patch_t for real source ids,
+  fresh time stamps, unsealed (a plan through walls, a tile of obstacles);
+- ``replayed``: exact copies of authentic messages it captured, to the robot
+  that already received them, later;
+- ``wrong_key``: captured plans and tiles re-sealed with an old, rotated-out
+  key (and with a guessed key under the current key id).
+
+It counts what it sends by kind; on SIGTERM it writes them as JSON to --report.
+Each kind must come back as the same count of the daemons' rejects
+(status_t REJECT_UNAUTHENTICATED / _WRONG_KEY / _REPLAYED)."""
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+import random
+import re
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import Deque, Dict, List, Optional, Tuple
+
+from ..auth import TeamKey, load_keys, seal, unseal
+from ..msgs import map_patch_t, plan_t, signed_t
+
+CATEGORIES = ("unauthenticated", "wrong_key", "replayed")
+_RX = re.compile(r"^([A-Za-z_]*?)(\d+)_RX(\d+)_(PLAN|MAP|BEACON)$")
+SIGNED = signed_t._get_packed_fingerprint()
+
+
+class Rogue:
+    def __init__(self, lc, robots: int, kinds: List[str], old_key: TeamKey, current_id: int, seed: int,
+                 replay_delay_s: float = 0.05):
+        self.lc = lc
+        self.robots = robots
+        self.kinds = kinds
+        self.old_key = old_key
+        self.guessed = TeamKey(current_id, random.Random(seed ^ 0x5EED).randbytes(32))
+        self.rng = random.Random(seed)
+        self.replay_delay_s = replay_delay_s
+        self.sent: Dict[str, int] = collections.Counter()
+        self.captured: Deque[Tuple[float, str, bytes]] = collections.deque(maxlen=2000)
+        self.inner: Dict[str, bytes] = {}
+        self.utime = 0
+        self.prefix = "DX"
+        self.sequence = 1 << 62  # far ahead of any real transmitter: only the tag can stop these
+        # Only the robots transmit on TX channels: what appears there is authentic. What the
+        # radio then delivers of it (RX) is worth replaying; other rogues' messages are not.
+        self.authentic: "collections.OrderedDict[bytes, None]" = collections.OrderedDict()
+        lc.subscribe(r".*_TX_(PLAN|MAP|BEACON)", self._on_tx)
+        lc.subscribe(r".*_RX[0-9]+_(PLAN|MAP|BEACON)", self._on_rx)
+
+    def _on_tx(self, channel: str, data: bytes) -> None:
+        if data[:8] == SIGNED:
+            self.authentic[data] = None
+            while len(self.authentic) > 5000:
+                self.authentic.popitem(last=False)
+
+    def _on_rx(self, channel: str, data: bytes) -> None:
+        m = _RX.match(channel)
+        if m is None or data[:8] != SIGNED or data not in self.authentic:
+            return
+        opened = unseal(data)
+        if opened is None:
+            return
+        fields, payload = opened
+        self.prefix = m.group(1)
+        self.utime = max(self.utime, fields["utime"])
+        self.inner[m.group(4)] = payload
+        self.captured.append((time.monotonic(), channel, data))
+
+    def _pair(self) -> Tuple[int, int]:
+        j = self.rng.randrange(self.robots)
+        i = self.rng.choice([r for r in range(self.robots) if r != j])
+        return i, j
+
+    def _forged(self, kind: str, i: int) -> Optional[bytes]:
+        """A well-formed, unsealed message claiming to be robot i's."""
+        payload = self.inner.get(kind)
+        if payload is None:
+            return None
+        if kind == "PLAN":
+            p = plan_t.decode(payload)
+            p.utime, p.source_id, p.sender_id, p.hop_count = self.utime, i, i, 0
+            p.sequence = self.sequence
+            p.x = [x + self.rng.uniform(-20, 20) for x in p.x]  # herd the team somewhere else
+            return p.encode()
+        if kind == "MAP":
+            t = map_patch_t.decode(payload)
+            t.utime, t.robot_id, t.sequence = self.utime, i, self.sequence
+            t.data = bytes([0xAA]) * len(t.data)  # every cell occupied
+            return t.encode()
+        return None
+
+    def step(self) -> None:
+        if not self.inner:
+            return
+        i, j = self._pair()
+        kinds = [k for k in self.kinds if k in self.inner]
+        if not kinds:
+            return
+        kind = self.rng.choice(kinds)
+        channel = f"{self.prefix}{j}_RX{i}_{kind}"
+        forged = self._forged(kind, i)
+        if forged is not None:
+            self.lc.publish(channel, forged)
+            self.sent["unauthenticated"] += 1
+        self.sequence += 1
+        payload = self.inner[kind]
+        for key in (self.old_key, self.guessed):
+            self.lc.publish(channel, seal(key, i, kind, self.sequence, self.utime, payload))
+            self.sent["wrong_key"] += 1
+            self.sequence += 1
+        # A replay goes to the robot that received the original, after it did.
+        now = time.monotonic()
+        if self.captured and now - self.captured[0][0] >= self.replay_delay_s:
+            _, rx_channel, data = self.captured.popleft()
+            self.lc.publish(rx_channel, data)
+            self.sent["replayed"] += 1
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    import lcm
+
+    p = argparse.ArgumentParser(prog="python -m dexplore.swarm.rogue", description=__doc__.split("\n\n")[0])
+    p.add_argument("--lcm-url", required=True)
+    p.add_argument("--robots", type=int, required=True)
+    p.add_argument("--kinds", default="PLAN,MAP", help="channel kinds to attack (the method's)")
+    p.add_argument("--old-key", required=True, help="key file holding the rotated-out key")
+    p.add_argument("--current-key-id", type=int, required=True, help="the team's current key id (a guess is sealed under it)")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--period", type=float, default=0.01, help="wall seconds between attacks")
+    p.add_argument("--report", required=True, help="JSON file written on exit")
+    args = p.parse_args(argv)
+    lc = lcm.LCM(args.lcm_url)
+    rogue = Rogue(lc, args.robots, args.kinds.split(","), load_keys(args.old_key)[0], args.current_key_id, args.seed)
+    stop = {"now": False}
+    signal.signal(signal.SIGTERM, lambda *_: stop.update(now=True))
+    signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
+    next_step = time.monotonic()
+    errors = 0
+    while not stop["now"]:
+        try:
+            lc.handle_timeout(max(1, int((next_step - time.monotonic()) * 1000)))
+            errors = 0
+        except OSError:  # a signal interrupted the wait; its handler runs right after this
+            errors += 1
+            if errors > 100:
+                raise
+            continue
+        if time.monotonic() >= next_step:
+            rogue.step()
+            next_step = time.monotonic() + args.period
+    Path(args.report).write_text(json.dumps({"sent": {c: rogue.sent.get(c, 0) for c in CATEGORIES},
+                                             "captured": len(rogue.captured)}))
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
