@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what dexplore needs on a fresh Debian (bookworm) machine, then builds
 # and installs the package into ./.venv. Idempotent; safe to re-run.
-#   Debian: compilers, CMake, Eigen, OctoMap, GoogleTest, libzip, GLib (liblcm needs it);
+#   Debian: compilers, CMake, Eigen, OctoMap, GoogleTest, libzip, OpenSSL, GLib (liblcm needs it);
 #   with the test extra also Java, Xvfb, xdotool and ffmpeg (tools the tests drive).
 #   PyPI (into .venv): the package and its deps (lcm, numpy, matplotlib, ...);
 #   pass extras as arguments, e.g. `scripts/setup.sh test`.
@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 
 sudo_cmd=""
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
-packages="build-essential cmake pkg-config libeigen3-dev liboctomap-dev libgtest-dev libzip-dev libglib2.0-0 iproute2 util-linux"
+packages="build-essential cmake pkg-config libeigen3-dev liboctomap-dev libgtest-dev libzip-dev libssl-dev libglib2.0-0 iproute2 util-linux"
 python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || packages="$packages python3-venv"  # Debian splits ensurepip out
 case " $* " in
   # The tests drive real tools: lcm-spy (Java with AWT; javac for the type jar) on a virtual

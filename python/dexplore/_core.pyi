@@ -785,6 +785,24 @@ class AgentReport:
     def __init__(self) -> None:
         ...
     @property
+    def auth_replayed(self) -> int:
+        ...
+    @auth_replayed.setter
+    def auth_replayed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def auth_unauthenticated(self) -> int:
+        ...
+    @auth_unauthenticated.setter
+    def auth_unauthenticated(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def auth_wrong_key(self) -> int:
+        ...
+    @auth_wrong_key.setter
+    def auth_wrong_key(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def decisions(self) -> int:
         ...
     @decisions.setter
@@ -1561,6 +1579,30 @@ class GossipParams:
         raises ValueError naming the first out-of-range field
         """
     @property
+    def auth_future_s(self) -> float:
+        """
+        authenticate: reject messages sent later than now + this (clock skew), seconds; must be >= 0
+        """
+    @auth_future_s.setter
+    def auth_future_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def auth_window_s(self) -> float:
+        """
+        authenticate: reject messages sent longer ago, seconds; must be positive
+        """
+    @auth_window_s.setter
+    def auth_window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def authenticate(self) -> bool:
+        """
+        seal robot-to-robot messages with HMAC-SHA256 of the team key; reject forged and replayed ones, bool
+        """
+    @authenticate.setter
+    def authenticate(self, arg0: bool) -> None:
+        ...
+    @property
     def buffer_per_peer(self) -> int:
         """
         dmce: plans kept per peer, count; must be in [1, 10000]
@@ -1599,6 +1641,14 @@ class GossipParams:
         """
     @hop_limit.setter
     def hop_limit(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def key_file(self) -> str:
+        """
+        team key file (dexplore keygen); "": the public simulation key
+        """
+    @key_file.setter
+    def key_file(self, arg0: str) -> None:
         ...
     @property
     def max_hop_count(self) -> int:

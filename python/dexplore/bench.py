@@ -21,6 +21,8 @@ def run_benchmarks(seconds: float = 2.0, only: Optional[Set[str]] = None) -> Dic
         figures.update(bench_record())
     if only is not None and "daemon" in only:  # opt-in: a real 5-robot swarm in a private network namespace
         figures.update(bench_daemon())
+    if only is not None and "fuzz" in only:  # opt-in: a million hostile messages against a live daemon
+        figures.update(bench_fuzz())
     return figures
 
 
@@ -36,6 +38,33 @@ def bench_daemon() -> Dict[str, float]:
     r = json.loads(proc.stdout)
     return {f"daemon_{k}": r[k] for k in ("plan_ms_mean", "plan_ms_p50", "plan_ms_p95", "plan_ms_max", "rss_mb_max",
                                          "decisions", "sim_s", "wall_s")}
+
+
+def bench_fuzz(per_step: int = 400, duration_s: float = 265.0) -> Dict[str, float]:
+    """A live dexplored under 10^6 hostile messages (dexplore.swarm.fuzz: 400 per 0.1 s step over 250 s of
+    a 2-robot swarm, in a private network namespace): how many it handled per second, what it counted,
+    what the kernel dropped, its memory and the decisions it made meanwhile."""
+    import json
+    import subprocess
+    import sys
+    import tempfile
+
+    from .swarm import run_in_private_net
+
+    with tempfile.TemporaryDirectory() as tmp:
+        proc = run_in_private_net([sys.executable, "-m", "dexplore.swarm.fuzz", tmp, "--duration", str(duration_s),
+                                   "--per-step", str(per_step)], capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"fuzz benchmark failed: {proc.stderr.strip().splitlines()[-1:]}")
+    r = json.loads(proc.stdout.strip().splitlines()[-1])
+    sent = r["sent_total"]
+    return {
+        "fuzz_sent": sent, "fuzz_rejected": r["rejected_total"], "fuzz_kernel_drops": r["kernel_drops"],
+        "fuzz_accounted_fraction": r["accounted_total"] / sent if sent else 0.0,
+        "fuzz_handled_per_s": r["handled_per_s"], "fuzz_inject_wall_s": r["inject_wall_s"],
+        "fuzz_rss_mb": r["rss_kb"] / 1024.0,
+        "fuzz_decisions_meanwhile": r["decisions_final"] - r["decisions_at_start"],
+    }
 
 
 def _rl_installed() -> bool:
@@ -99,13 +128,30 @@ def bench_episode(method: Optional[str] = None) -> Dict[str, float]:
     t0 = time.perf_counter()
     result = run_episode(cfg)
     wall = time.perf_counter() - t0
-    return {
+    figures = {
         "episode_method": cfg.method,  # type: ignore[dict-item]
         "episode_sim_s": result.metrics["sim_s"],
         "episode_wall_s": wall,
         "episode_realtime_factor": result.metrics["sim_s"] / wall,
         "episode_python_share": result.metrics["python_share"],
     }
+    # The same episode with authenticated gossip (every message sealed and opened), in the same run:
+    # the fastest of three each way, since this machine's noise only ever adds time.
+    sealed = EpisodeConfig(env="forest", robots=5, seed=1, method=cfg.method)
+    sealed.set("gossip.authenticate", True)
+    plain_walls, sealed_walls = [wall], []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        auth = run_episode(sealed)
+        sealed_walls.append(time.perf_counter() - t0)
+        if len(plain_walls) < 3:
+            t0 = time.perf_counter()
+            run_episode(cfg)
+            plain_walls.append(time.perf_counter() - t0)
+    figures["episode_auth_realtime_factor"] = auth.metrics["sim_s"] / min(sealed_walls)
+    figures["episode_auth_rt_ratio"] = figures["episode_auth_realtime_factor"] / (result.metrics["sim_s"] / min(plain_walls))
+    figures["episode_auth_payload_ratio"] = auth.metrics["payload_kBps"] / result.metrics["payload_kBps"]
+    return figures
 
 
 def _viz_installed() -> bool:

@@ -60,9 +60,9 @@ class LogSummary:
 
     def format(self) -> str:
         lines = [f"{self.path}: {self.events} messages, {self.bytes / 1e6:.2f} MB over {self.duration_s:.1f} s"]
-        lines.append(f"  {'channel':<28} {'type':<12} {'messages':>9} {'bytes':>11} {'mean B':>8}")
+        lines.append(f"  {'channel':<28} {'type':<20} {'messages':>9} {'bytes':>11} {'mean B':>8}")
         for name, c in sorted(self.channels.items()):
-            lines.append(f"  {name:<28} {c.type:<12} {c.messages:>9} {c.bytes:>11} {c.bytes / max(c.messages, 1):>8.0f}")
+            lines.append(f"  {name:<28} {c.type:<20} {c.messages:>9} {c.bytes:>11} {c.bytes / max(c.messages, 1):>8.0f}")
         by_type: Dict[str, List[int]] = collections.defaultdict(lambda: [0, 0])
         for c in self.channels.values():
             by_type[c.type][0] += c.messages

@@ -24,17 +24,20 @@ def test_daemon_rejects_and_counts_every_hostile_message_and_keeps_planning(tmp_
             raise
         pytest.skip(f"dexplored is not built here: {err}")
     proc = run_in_private_net([sys.executable, "-m", "dexplore.swarm.fuzz", str(tmp_path), "--duration", "40",
-                               "--per-step", "5"], capture_output=True, text=True, timeout=240)
+                               "--per-step", "30"], capture_output=True, text=True, timeout=240)
     assert proc.returncode == 0, proc.stderr[-3000:]
     r = json.loads(proc.stdout.strip().splitlines()[-1])
     # Many messages of every kind reached every subscribed input ...
-    assert r["sent_total"] > 1000
+    assert r["sent_total"] >= 10_000
     assert set(r["sent"]) == set(INPUTS)
     kinds = {case.split("/")[1] for case in r["by_case"]}
     assert {"random", "truncated", "wrong_fingerprint", "oversized", "future", "nan", "out_of_map"} <= kinds
-    # ... and every one was rejected and counted in the daemon's status, per input.
-    assert r["rejected_total"] == r["sent_total"]
-    assert r["rejected_by_input"] == r["sent"]
+    # ... and every one is accounted for: rejected and counted in the daemon's status, or dropped by the
+    # kernel before the daemon could read it (its socket's drop counter, in status_t.kernel_drops).
+    assert r["kernel_drops"] >= 0  # known on Linux
+    assert r["rejected_total"] + r["kernel_drops"] == r["sent_total"] == r["accounted_total"]
+    if r["kernel_drops"] == 0:
+        assert r["rejected_by_input"] == r["sent"]
     names = ["malformed", "bad_count", "non_finite", "out_of_map", "bad_hop_count", "bad_id", "from_future",
              "stale", "oversized", "bad_geometry"]
     counts = dict(zip(names, r["rejects"]))

@@ -288,3 +288,65 @@ def test_a_swarm_log_converts_to_the_recording_layout(main_run, tmp_path):
     assert np.count_nonzero(final != 50) > np.count_nonzero(first != 50)
     # The team map is the union of the beliefs: it knows at least what the best-informed daemon knows.
     assert np.count_nonzero(final != 50) / final.size >= max(s.known_fraction for s in finals.values()) - 0.01
+
+
+def _team_key(tmp_path):
+    from dexplore.auth import write_key_file
+
+    path = tmp_path / "team.key"
+    write_key_file(path)
+    write_key_file(path, rotate=True)  # a current and a previous key, as after a rotation
+    return path
+
+
+def test_rogue_nodes_cannot_steer_an_authenticated_team(tmp_path):
+    """--rogue 2 in lockstep: every forged, replayed or old-key message is rejected and counted by reason,
+    and the episode equals the same run without rogues."""
+    from dexplore.study.results import comparable_metrics
+
+    key = _team_key(tmp_path)
+    common = ("--lockstep", "--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "60",
+              "--key", str(key))
+    proc, clean = swarm(tmp_path / "clean", *common)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    proc, attacked = swarm(tmp_path / "attacked", *common, "--rogue", "2")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    rogues = attacked["swarm"]["rogues"]
+    assert rogues["processes"] == 2
+    for kind in ("unauthenticated", "wrong_key", "replayed"):
+        assert rogues["sent"][kind] > 20, rogues
+        assert rogues["rejected"][kind] == rogues["sent"][kind], rogues  # 0 accepted, none unaccounted
+    assert attacked["auth_unauthenticated"] == rogues["sent"]["unauthenticated"]
+    a, b = comparable_metrics(clean), comparable_metrics(attacked)
+    for k in ("auth_unauthenticated", "auth_wrong_key", "auth_replayed", "swarm"):  # the counts of the attack
+        a.pop(k, None), b.pop(k, None)
+    assert a == b
+    assert a["decisions"] > 10 and a["coverage_final"] > 0.3
+    assert clean["auth_unauthenticated"] == clean["auth_wrong_key"] == clean["auth_replayed"] == 0
+
+
+def test_an_authenticated_swarm_seals_what_it_sends(tmp_path):
+    """The daemons' seals verify with the team key in Python (the same HMAC), and a rogue in a free-running
+    swarm is rejected message for message too."""
+    import lcm
+
+    from dexplore.auth import load_keys, verify
+
+    key = _team_key(tmp_path)
+    proc, m = swarm(tmp_path / "run", "--robots", "3", "--env", "forest", "--duration", "30", "--key", str(key),
+                    "--rogue", "1")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    rogues = m["swarm"]["rogues"]
+    assert rogues["rejected"] == rogues["sent"] and sum(rogues["sent"].values()) > 50
+    keys = load_keys(key)
+    tx = 0
+    log = lcm.EventLog(str(tmp_path / "run" / "swarm.lcmlog"), "r")
+    for event in log:
+        if "_TX_" in event.channel:
+            assert verify(keys, bytes(event.data)), event.channel
+            tx += 1
+    log.close()
+    assert tx > 100
+    summary = subprocess.run([sys.executable, "-m", "dexplore.cli", "log", str(tmp_path / "run" / "swarm.lcmlog")],
+                             capture_output=True, text=True, timeout=60)
+    assert "signed plan_t" in summary.stdout and "signed map_patch_t" in summary.stdout

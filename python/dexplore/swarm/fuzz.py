@@ -14,6 +14,7 @@ import math
 import random
 import struct
 import sys
+import time
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Tuple
 
@@ -171,9 +172,11 @@ class HostileInput:
 
 def fuzz_swarm(out_dir: "str | Path", duration_s: float = 40.0, per_step: int = 4, start_s: float = 3.0,
                method: str = "dmce+ppi+mh", seed: int = 3, daemon: Optional[str] = None,
-               lcm_url: Optional[str] = None) -> Dict[str, object]:
+               lcm_url: Optional[str] = None, stop_margin_s: float = 2.0) -> Dict[str, object]:
     """A 2-robot swarm run whose robot 0 receives `per_step` hostile messages every step
-    from `start_s` on. Returns what was sent and what robot 0 reported."""
+    from `start_s` until `stop_margin_s` before the end (so it has handled them all when it
+    stops). Returns what was sent and what robot 0 reported: every message is either
+    rejected and counted, or dropped by the kernel (its socket's drop counter)."""
     episode = EpisodeConfig(env="forest", robots=2, method=method, seed=1, duration_s=duration_s)
     cfg = SwarmConfig(episode=episode, out_dir=Path(out_dir), log=False, picture=False, daemon=daemon)
     if lcm_url:
@@ -183,21 +186,33 @@ def fuzz_swarm(out_dir: "str | Path", duration_s: float = 40.0, per_step: int = 
     def on_step(world: RadioWorld) -> None:
         if "hostile" not in state:
             state["hostile"] = HostileInput(world, target=0, peer=1, seed=seed)
-        if world.time_s + 1e-9 < start_s:
+        if world.time_s + 1e-9 < start_s or world.time_s + 1e-9 >= duration_s - stop_margin_s:
+            if "decisions_at_start" in state and "wall_end" not in state:
+                state["wall_end"] = time.perf_counter()
             return
         if "decisions_at_start" not in state:
             s = world.robots[0].status
             state["decisions_at_start"] = int(s.decisions) if s is not None else 0
+            state["wall_start"] = time.perf_counter()
         state["hostile"].inject(per_step)
 
     result = run_swarm(cfg, on_step=on_step)
     hostile: HostileInput = state["hostile"]
     final = result.statuses[0]
+    sent_total = sum(hostile.sent.values())
+    rejected_total = int(sum(final.rejects))
+    wall = state.get("wall_end", time.perf_counter()) - state.get("wall_start", time.perf_counter())
+    drops = int(final.kernel_drops)
     return {
         "sent": dict(hostile.sent),
-        "sent_total": sum(hostile.sent.values()),
+        "sent_total": sent_total,
+        "kernel_drops": drops,
+        "accounted_total": rejected_total + max(drops, 0),
+        "inject_wall_s": wall,
+        "handled_per_s": rejected_total / wall if wall > 0 else 0.0,
+        "rss_kb": int(final.rss_kb),
         "by_case": dict(sorted(hostile.by_case.items())),
-        "rejected_total": int(sum(final.rejects)),
+        "rejected_total": rejected_total,
         "rejects": [int(v) for v in final.rejects],
         "rejected_by_input": {k: int(final.rejects_by_input[i]) for k, i in INPUTS.items()},
         "decisions_at_start": state.get("decisions_at_start", 0),
