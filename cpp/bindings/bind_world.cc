@@ -147,6 +147,8 @@ void BindWorld(py::module_& m) {
              if (!e.is_local(id)) return d;  // its agent counts in its own process
              const AgentCounters& c = e.agent(id).counters();
              d["decisions"] = c.decisions;
+             d["replans"] = c.replans;
+             d["iterations"] = c.iterations;
              d["patches_sent"] = c.patches_sent;
              d["patches_merged"] = c.patches_merged;
              d["cells_from_peers"] = c.cells_from_peers;

@@ -69,28 +69,53 @@ double EvaluatePpi(const std::vector<PeerPlan>& plans, int self_id, double now_s
 
 PpiField::PpiField(const PpiParams& params) : params_(params) { params_.Validate(); }
 
-namespace {
 // The support points of segment k sit at arc lengths s_j = j dp, j < count, with
 // the same weight, so the strongest of them at x is the one nearest to x's
 // projection onto the segment: one evaluation per cell and segment instead of
 // one per cell and support point, with the same result.
-struct Segment {
-  Eigen::Vector2d a, u;  // start and unit direction (u = 0 for a single point)
-  double dp;
-  int count;             // support points on it
-  double weight;         // exp(-lambda_s k)
-};
-}  // namespace
-
 int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& plans, int self_id, double now_s) {
   geometry_ = geometry;
-  values_.assign(static_cast<size_t>(geometry.size()), 0.0f);
+  segments_.clear();
   const std::vector<const PeerPlan*> fresh = FreshestPeerPlans(plans, self_id, now_s, params_.fresh_s);
   plans_used_ = static_cast<int>(fresh.size());
+  tiles_x_ = (geometry.width + kTileCells - 1) / kTileCells;
+  tiles_y_ = (geometry.height + kTileCells - 1) / kTileCells;
+  const size_t tiles = static_cast<size_t>(tiles_x_) * static_cast<size_t>(tiles_y_);
+  if (tile_segments_.size() != tiles) tile_segments_.assign(tiles, {});
+  for (auto& list : tile_segments_) list.clear();
+  if (values_.size() != static_cast<size_t>(geometry.size()) || tile_built_.size() != tiles) {
+    values_.assign(static_cast<size_t>(geometry.size()), 0.0f);
+    tile_built_.assign(tiles, 0);
+    epoch_ = 0;
+  }
+  if (++epoch_ == 0) {  // wrapped: forget every tile
+    std::fill(tile_built_.begin(), tile_built_.end(), 0u);
+    epoch_ = 1;
+  }
+  tiles_filled_ = 0;
   if (fresh.empty()) return 0;
 
   const double dp = params_.spacing_m;
-  std::vector<Segment> segments;
+  const double res = geometry.resolution;
+  const double radius = params_.truncate_sigmas * params_.sigma_m;
+  const auto add = [&](Segment seg) {
+    if (!std::isfinite(seg.a.x()) || !std::isfinite(seg.a.y())) return;
+    const Eigen::Vector2d b = seg.a + seg.u * (seg.dp * (seg.count - 1));
+    const Eigen::Vector2d lo = seg.a.cwiseMin(b) - Eigen::Vector2d::Constant(radius);
+    const Eigen::Vector2d hi = seg.a.cwiseMax(b) + Eigen::Vector2d::Constant(radius);
+    const double fx0 = (lo.x() - geometry.origin.x()) / res, fx1 = (hi.x() - geometry.origin.x()) / res;
+    const double fy0 = (lo.y() - geometry.origin.y()) / res, fy1 = (hi.y() - geometry.origin.y()) / res;
+    if (fx1 < 0.0 || fy1 < 0.0 || fx0 >= geometry.width || fy0 >= geometry.height) return;
+    seg.x0 = std::max(0, static_cast<int>(std::floor(fx0)));
+    seg.x1 = std::min(geometry.width - 1, static_cast<int>(fx1));
+    seg.y0 = std::max(0, static_cast<int>(std::floor(fy0)));
+    seg.y1 = std::min(geometry.height - 1, static_cast<int>(fy1));
+    const int32_t id = static_cast<int32_t>(segments_.size());
+    segments_.push_back(seg);
+    for (int ty = seg.y0 / kTileCells; ty <= seg.y1 / kTileCells; ++ty)
+      for (int tx = seg.x0 / kTileCells; tx <= seg.x1 / kTileCells; ++tx)
+        tile_segments_[static_cast<size_t>(ty * tiles_x_ + tx)].push_back(id);
+  };
   for (const PeerPlan* plan : fresh) {
     const auto& w = plan->waypoints;
     const int n = static_cast<int>(w.size());
@@ -98,32 +123,36 @@ int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& p
       const Eigen::Vector2d d = w[static_cast<size_t>(k) + 1] - w[static_cast<size_t>(k)];
       const double length = d.norm();
       const int count = length > 0.0 ? static_cast<int>(std::ceil(length / dp - 1e-9)) : 1;
-      segments.push_back({w[static_cast<size_t>(k)], length > 0.0 ? Eigen::Vector2d(d / length) : Eigen::Vector2d::Zero(),
-                          dp, count, std::exp(-params_.lambda_s * k)});
+      add({w[static_cast<size_t>(k)], length > 0.0 ? Eigen::Vector2d(d / length) : Eigen::Vector2d::Zero(), dp, count,
+           std::exp(-params_.lambda_s * k), 0, 0, 0, 0});
     }
     // The final waypoint closes the last segment (a lone waypoint: segment 0).
-    segments.push_back({w.back(), Eigen::Vector2d::Zero(), dp, 1, std::exp(-params_.lambda_s * std::max(n - 2, 0))});
+    add({w.back(), Eigen::Vector2d::Zero(), dp, 1, std::exp(-params_.lambda_s * std::max(n - 2, 0)), 0, 0, 0, 0});
   }
+  return plans_used_;
+}
 
-  const double res = geometry.resolution;
+void PpiField::FillTile(int tile) const {
+  const GridGeometry& g = geometry_;
+  const int tx = tile % tiles_x_, ty = tile / tiles_x_;
+  const int cx0 = tx * kTileCells, cx1 = std::min(g.width, cx0 + kTileCells) - 1;
+  const int cy0 = ty * kTileCells, cy1 = std::min(g.height, cy0 + kTileCells) - 1;
+  for (int y = cy0; y <= cy1; ++y)
+    std::fill_n(values_.data() + static_cast<size_t>(y) * static_cast<size_t>(g.width) + static_cast<size_t>(cx0),
+                cx1 - cx0 + 1, 0.0f);
+  const double res = g.resolution;
   const double radius = params_.truncate_sigmas * params_.sigma_m;
   const double r2 = radius * radius;
   const double inv2s2 = 1.0 / (2.0 * params_.sigma_m * params_.sigma_m);
-  for (const Segment& seg : segments) {
-    if (!std::isfinite(seg.a.x()) || !std::isfinite(seg.a.y())) continue;
-    const Eigen::Vector2d b = seg.a + seg.u * (seg.dp * (seg.count - 1));
-    const Eigen::Vector2d lo = seg.a.cwiseMin(b) - Eigen::Vector2d::Constant(radius);
-    const Eigen::Vector2d hi = seg.a.cwiseMax(b) + Eigen::Vector2d::Constant(radius);
-    const double fx0 = (lo.x() - geometry.origin.x()) / res, fx1 = (hi.x() - geometry.origin.x()) / res;
-    const double fy0 = (lo.y() - geometry.origin.y()) / res, fy1 = (hi.y() - geometry.origin.y()) / res;
-    if (fx1 < 0.0 || fy1 < 0.0 || fx0 >= geometry.width || fy0 >= geometry.height) continue;
-    const int x0 = std::max(0, static_cast<int>(std::floor(fx0))), x1 = std::min(geometry.width - 1, static_cast<int>(fx1));
-    const int y0 = std::max(0, static_cast<int>(std::floor(fy0))), y1 = std::min(geometry.height - 1, static_cast<int>(fy1));
+  for (const int32_t id : tile_segments_[static_cast<size_t>(tile)]) {
+    const Segment& seg = segments_[static_cast<size_t>(id)];
+    const int x0 = std::max(seg.x0, cx0), x1 = std::min(seg.x1, cx1);
+    const int y0 = std::max(seg.y0, cy0), y1 = std::min(seg.y1, cy1);
     for (int y = y0; y <= y1; ++y) {
-      float* row = values_.data() + static_cast<size_t>(y) * static_cast<size_t>(geometry.width);
-      const double py = geometry.origin.y() + (y + 0.5) * res - seg.a.y();
+      float* row = values_.data() + static_cast<size_t>(y) * static_cast<size_t>(g.width);
+      const double py = g.origin.y() + (y + 0.5) * res - seg.a.y();
       for (int x = x0; x <= x1; ++x) {
-        const double px = geometry.origin.x() + (x + 0.5) * res - seg.a.x();
+        const double px = g.origin.x() + (x + 0.5) * res - seg.a.x();
         const double t = px * seg.u.x() + py * seg.u.y();
         const double j = std::clamp(std::round(t / seg.dp), 0.0, static_cast<double>(seg.count - 1));
         const double qx = px - seg.u.x() * j * seg.dp, qy = py - seg.u.y() * j * seg.dp;
@@ -134,7 +163,18 @@ int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& p
       }
     }
   }
-  return plans_used_;
+  tile_built_[static_cast<size_t>(tile)] = epoch_;
+  ++tiles_filled_;
+}
+
+const std::vector<float>& PpiField::values() const {
+  if (plans_used_ == 0) {
+    std::fill(values_.begin(), values_.end(), 0.0f);
+    return values_;
+  }
+  for (int t = 0; t < tiles_x_ * tiles_y_; ++t)
+    if (tile_built_[static_cast<size_t>(t)] != epoch_) FillTile(t);
+  return values_;
 }
 
 double Exposure(const PpiField& field, const std::vector<Eigen::Vector2d>& positions) {

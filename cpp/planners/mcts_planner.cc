@@ -81,6 +81,32 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
     }
   }
 
+  // With one plan per peer (the freshest), every rollout replays the same plans: mark what
+  // they see for all rollouts at once, lazily, tile by tile (EnsureUnion).
+  if (peers_ == PeerPlanUse::kFreshest) {
+    union_replays_.clear();
+    for (const auto& group : peer_groups_) {
+      if (group.empty()) continue;
+      Replay& replay = replays_[static_cast<size_t>(group.back())];
+      if (!replay.valid) {  // (re)computed on demand, waypoint by waypoint
+        const size_t n = replay.waypoints.size();
+        replay.waypoint_cells.assign(n, {});
+        replay.waypoint_done.assign(n, 0);
+        replay.waypoint_marked.assign(n, 0);
+        replay.valid = true;
+      }
+      union_replays_.push_back(group.back());
+    }
+    union_tiles_x_ = (g.width + kUnionTileCells - 1) / kUnionTileCells;
+    const size_t tiles = static_cast<size_t>(union_tiles_x_) * ((g.height + kUnionTileCells - 1) / kUnionTileCells);
+    if (union_tile_stamp_.size() != tiles) union_tile_stamp_.assign(tiles, 0);
+    if (++union_epoch_ == 0) {  // wrapped: forget every mark (and every tile)
+      std::fill(union_tile_stamp_.begin(), union_tile_stamp_.end(), 0u);
+      for (Replay& r : replays_) std::fill(r.waypoint_marked.begin(), r.waypoint_marked.end(), 0u);
+      union_epoch_ = 1;
+    }
+  }
+
   if (ppi_params_.enabled) {
     const auto fresh = FreshestPeerPlans(plans, robot_id_, ctx.time_s, ppi_params_.fresh_s);
     std::vector<std::pair<int, int64_t>> signature;
@@ -296,35 +322,92 @@ void MctsPlanner::NewRoot(const Eigen::Vector2d& position, double heading) {
   AddFrontierActions(root_.get());
 }
 
+void MctsPlanner::EnsureUnion(int x0, int y0, int x1, int y1) {
+  const GridGeometry& g = predicted_->geometry();
+  x0 = std::max(x0, 0), y0 = std::max(y0, 0);
+  x1 = std::min(x1, g.width - 1), y1 = std::min(y1, g.height - 1);
+  for (int ty = y0 / kUnionTileCells; ty <= y1 / kUnionTileCells; ++ty)
+    for (int tx = x0 / kUnionTileCells; tx <= x1 / kUnionTileCells; ++tx) {
+      const int tile = ty * union_tiles_x_ + tx;
+      if (union_tile_stamp_[static_cast<size_t>(tile)] != union_epoch_) ApplyUnionTile(tile);
+    }
+}
+
+void MctsPlanner::EnsureUnionAround(const Eigen::Vector2d& position) {
+  if (peers_ != PeerPlanUse::kFreshest || union_replays_.empty()) return;
+  const GridGeometry& g = predicted_->geometry();
+  const double r = predicted_->range_m() + g.resolution;
+  const double fx = (position.x() - g.origin.x()) / g.resolution, fy = (position.y() - g.origin.y()) / g.resolution;
+  const double rc = r / g.resolution;
+  if (!(std::isfinite(fx) && std::isfinite(fy))) return;
+  EnsureUnion(static_cast<int>(std::floor(fx - rc)), static_cast<int>(std::floor(fy - rc)),
+              static_cast<int>(std::floor(fx + rc)), static_cast<int>(std::floor(fy + rc)));
+}
+
+void MctsPlanner::ApplyUnionTile(int tile) {
+  // Every cell a waypoint's scan reaches lies within range_m of it: the waypoints that can
+  // mark a cell of this tile are within that distance of the tile (plus a cell of slack).
+  const GridGeometry& g = predicted_->geometry();
+  const double res = g.resolution;
+  const int tx = tile % union_tiles_x_, ty = tile / union_tiles_x_;
+  const Eigen::Vector2d lo = g.origin + Eigen::Vector2d(tx * kUnionTileCells * res, ty * kUnionTileCells * res);
+  const Eigen::Vector2d hi = lo + Eigen::Vector2d::Constant(kUnionTileCells * res);
+  const double reach = predicted_->range_m() + 2.0 * res;
+  for (const int index : union_replays_) {
+    Replay& r = replays_[static_cast<size_t>(index)];
+    if (r.hi.x() < lo.x() || r.hi.y() < lo.y() || r.lo.x() > hi.x() || r.lo.y() > hi.y()) continue;
+    for (size_t k = 0; k < r.waypoints.size(); ++k) {
+      if (r.waypoint_marked[k] == union_epoch_) continue;
+      const Eigen::Vector2d& w = r.waypoints[k];
+      const double dx = std::max({lo.x() - w.x(), 0.0, w.x() - hi.x()});
+      const double dy = std::max({lo.y() - w.y(), 0.0, w.y() - hi.y()});
+      if (dx * dx + dy * dy > reach * reach) continue;
+      if (!r.waypoint_done[k]) {
+        predicted_->BeginReach();
+        predicted_->Reach(w, &r.waypoint_cells[k]);
+        r.waypoint_done[k] = 1;
+      }
+      predicted_->MarkKnownForRollouts(r.waypoint_cells[k]);
+      r.waypoint_marked[k] = union_epoch_;
+    }
+  }
+  union_tile_stamp_[static_cast<size_t>(tile)] = union_epoch_;
+}
+
 void MctsPlanner::Accumulate(const Eigen::Vector2d& position, double duration_s) {
   t_s_ += duration_s;
+  EnsureUnionAround(position);
   const int gained = predicted_->Sense(position);
   if (gained > 0) ig_ += std::pow(params_.gain_discount, t_s_) * gained * cell_value_;
   if (ppi_params_.enabled) exposure_ += ppi_.At(position);
 }
 
+void MctsPlanner::ComputeReplay(Replay* replay) {
+  replay->cells.clear();
+  predicted_->BeginReach();
+  for (const Eigen::Vector2d& w : replay->waypoints) predicted_->Reach(w, &replay->cells);
+  replay->valid = true;
+}
+
 void MctsPlanner::ReplayPeers(bool sample) {
+  if (peers_ == PeerPlanUse::kFreshest) return;  // already in the prediction's base (Sync)
   for (const auto& group : peer_groups_) {
     if (group.empty()) continue;
     const int pick = sample && group.size() > 1 && peers_ == PeerPlanUse::kSampleBuffer
                          ? group[static_cast<size_t>(rng_->UniformInt(group.size()))]
                          : group.back();
     Replay& replay = replays_[static_cast<size_t>(pick)];
-    if (!replay.valid) {
-      replay.cells.clear();
-      predicted_->BeginReach();
-      for (const Eigen::Vector2d& w : replay.waypoints) predicted_->Reach(w, &replay.cells);
-      replay.valid = true;
-    }
+    if (!replay.valid) ComputeReplay(&replay);
     predicted_->MarkKnown(replay.cells);
   }
 }
 
-bool MctsPlanner::ClaimedByPeers(int cell) const {
+bool MctsPlanner::ClaimedByPeers(int cell) {
   // A frontier cell is claimed when every unknown neighbour of it will be seen
   // by a peer's plan (known in the prediction after the replays).
   const GridGeometry& g = belief_->geometry();
   const int x = cell % g.width, y = cell / g.width;
+  if (peers_ == PeerPlanUse::kFreshest && !union_replays_.empty()) EnsureUnion(x - 1, y - 1, x + 1, y + 1);
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) {
       if (!g.InBounds(x + dx, y + dy)) continue;
@@ -525,9 +608,12 @@ bool MctsPlanner::GoalExhausted(const PlannerContext& ctx) {
       !(ctx.belief->geometry() == predicted_->geometry()))
     return false;
   if ((goal_ - ctx.position).norm() < 1e-6) return false;
-  // The predicted map's base is the belief of the last Think/Decide (at most a step old).
-  predicted_->BeginRollout();
-  if (predicted_->Sense(goal_) > 0) return false;
+  // The predicted map's base is the belief of the last Think/Decide (at most a step old);
+  // Reach answers for that belief alone (the peers' plans do not exhaust a goal).
+  predicted_->BeginReach();
+  reach_scratch_.clear();
+  predicted_->Reach(goal_, &reach_scratch_);
+  if (!reach_scratch_.empty()) return false;
   ++exhausted_;
   has_goal_ = false;
   return true;

@@ -100,7 +100,7 @@ void PredictedMap::Reset(const OccupancyGrid& belief) {
 
 void PredictedMap::RestartEpochs() {
   for (Stamp& v : state_)
-    if (v < kFree) v = 0;
+    if (v < kPeer) v = 0;
   epoch_ = 1;
 }
 

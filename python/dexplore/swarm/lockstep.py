@@ -253,7 +253,10 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
         procs.close()
     result.metrics["swarm"] = {"lockstep": True, "lcm_url": cfg.lcm_url, "exit_codes": codes}
     if cfg.rogues:
-        result.metrics["swarm"]["rogues"] = rogue_report(cfg, rogue_sent, [r.status for r in hub.robots])
+        report = rogue_report(cfg, rogue_sent, [r.status for r in hub.robots])
+        result.metrics["swarm"]["rogues"] = report
+        for kind, n in report["rejected"].items():  # the daemons' final counts, after the last rogue message
+            result.metrics[f"auth_{kind}"] = n
     if any(code not in (0, None) for code in codes):
         print(f"dexplore swarm: daemon exit codes {codes}", file=sys.stderr)
     result.save(out, picture=cfg.picture)

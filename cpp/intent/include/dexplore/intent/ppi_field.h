@@ -69,6 +69,10 @@ double EvaluatePpi(const std::vector<PeerPlan>& plans, int self_id, double now_s
 /// P rasterised at the cell centres of a grid, for O(1) lookups in rollouts.
 /// The Gaussian is truncated at truncate_sigmas * sigma, so a raster value is
 /// never above the exact one and at most exp(-truncate_sigmas^2 / 2) below.
+/// The raster is filled lazily, one tile of kTileCells x kTileCells cells at
+/// its first lookup after a Build: rollouts look near their robot only, so
+/// with many peers a Build costs O(segments) and a tile O(its segments),
+/// instead of the whole map; every value equals the eager raster's.
 class PpiField {
  public:
   /// @throws std::invalid_argument if params are invalid.
@@ -78,28 +82,55 @@ class PpiField {
   /// FreshestPeerPlans). Returns the number of plans used.
   int Build(const GridGeometry& geometry, const std::vector<PeerPlan>& plans, int self_id, double now_s);
 
+  static constexpr int kTileCells = 16;
+
   /// P at the cell containing `p` (metres); 0 outside the grid or if empty.
   float At(const Eigen::Vector2d& p) const {
     if (plans_used_ == 0) return 0.0f;
     const double fx = (p.x() - geometry_.origin.x()) / geometry_.resolution;
     const double fy = (p.y() - geometry_.origin.y()) / geometry_.resolution;
     if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return 0.0f;
-    return values_[static_cast<size_t>(static_cast<int>(fy) * geometry_.width + static_cast<int>(fx))];
+    return Cell(static_cast<int>(fx), static_cast<int>(fy));
   }
   /// P at a cell index of the geometry (0 if empty).
-  float AtIndex(int index) const { return plans_used_ ? values_[static_cast<size_t>(index)] : 0.0f; }
+  float AtIndex(int index) const {
+    return plans_used_ ? Cell(index % geometry_.width, index / geometry_.width) : 0.0f;
+  }
 
   const PpiParams& params() const { return params_; }
   const GridGeometry& geometry() const { return geometry_; }
-  /// One value per cell (row-major from the lower-left cell), empty before Build.
-  const std::vector<float>& values() const { return values_; }
+  /// One value per cell (row-major from the lower-left cell), empty before Build; fills every tile.
+  const std::vector<float>& values() const;
   int plans_used() const { return plans_used_; }
+  /// Tiles filled since the last Build (for benchmarks and tests).
+  int tiles_filled() const { return tiles_filled_; }
 
  private:
+  struct Segment {
+    Eigen::Vector2d a, u;  // start and unit direction (u = 0 for a single point)
+    double dp;
+    int count;             // support points on it
+    double weight;         // exp(-lambda_s k)
+    int x0, x1, y0, y1;    // cells within the cut-off radius (inclusive)
+  };
+  float Cell(int x, int y) const {
+    const int tile = (y / kTileCells) * tiles_x_ + x / kTileCells;
+    if (tile_built_[static_cast<size_t>(tile)] != epoch_) FillTile(tile);
+    return values_[static_cast<size_t>(y) * static_cast<size_t>(geometry_.width) + static_cast<size_t>(x)];
+  }
+  void FillTile(int tile) const;
+
   PpiParams params_;
   GridGeometry geometry_;
-  std::vector<float> values_;
   int plans_used_ = 0;
+  std::vector<Segment> segments_;
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<std::vector<int32_t>> tile_segments_;  // per tile: the segments that reach into it, in order
+  // The lazily filled raster (logically const: every value is determined by the last Build).
+  mutable std::vector<float> values_;
+  mutable std::vector<uint32_t> tile_built_;  // == epoch_: the tile holds this Build's values
+  mutable int tiles_filled_ = 0;
+  uint32_t epoch_ = 0;
 };
 
 /// Exposure C = sum of P over trajectory positions (metres).

@@ -169,7 +169,7 @@ class MctsPlanner final : public Planner {
   void Iterate();
   /// Replays one plan per peer into the predicted map (sampled from its buffer, or its newest).
   void ReplayPeers(bool sample);
-  bool ClaimedByPeers(int cell) const;
+  bool ClaimedByPeers(int cell);
   void Accumulate(const Eigen::Vector2d& position, double duration_s);
   void UpdateCurrentPlan(const Eigen::Vector2d& position);
   Decision Fallback(const PlannerContext& ctx);
@@ -197,8 +197,26 @@ class MctsPlanner final : public Planner {
     Eigen::Vector2d lo, hi;  // bounding box of the scans, metres
     bool valid = false;
     std::vector<int32_t> cells;
+    // kFreshest: per waypoint, the cells its scan reaches (computed when a rollout first
+    // looks near it) and the Sync in which they were last marked for rollouts.
+    std::vector<std::vector<int32_t>> waypoint_cells;
+    std::vector<uint8_t> waypoint_done;
+    std::vector<uint32_t> waypoint_marked;
   };
   int ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous);
+  void ComputeReplay(Replay* replay);
+  std::vector<int32_t> reach_scratch_;
+  // kFreshest: the freshest plans' replays are the same in every rollout, so what they see is
+  // marked for all rollouts at once, tile by tile, where rollouts first look (exactly the cells
+  // the per-rollout replay marked there). A tile is done when its stamp equals union_epoch_.
+  static constexpr int kUnionTileCells = 16;
+  void EnsureUnion(int x0, int y0, int x1, int y1);  // cells, inclusive, clipped to the grid
+  void EnsureUnionAround(const Eigen::Vector2d& position);
+  void ApplyUnionTile(int tile);
+  std::vector<int> union_replays_;  // indices into replays_: each source's freshest plan
+  std::vector<uint32_t> union_tile_stamp_;
+  uint32_t union_epoch_ = 0;
+  int union_tiles_x_ = 0;
   std::vector<Replay> replays_;
   std::vector<std::vector<int>> peer_groups_;  // per source: indices into replays_ to sample from
   int fresh_peers_ = 0;

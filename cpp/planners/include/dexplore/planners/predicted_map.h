@@ -35,7 +35,7 @@ class PredictedMap {
 
   /// Clears the overlay (the prediction equals the base again). O(1).
   void BeginRollout() {
-    if (++epoch_ >= kFree) RestartEpochs();
+    if (++epoch_ >= kPeer) RestartEpochs();
   }
 
   /// Optimistic scan from `position` (metres) into the overlay. Returns the
@@ -61,6 +61,14 @@ class PredictedMap {
     const Stamp epoch = epoch_;
     for (const int32_t c : cells) s[c] = s[c] < epoch ? epoch : s[c];
   }
+  /// Marks cells known for every rollout until the next Reset(): a set every
+  /// rollout would mark anyway (the replays of the peers' freshest plans), so
+  /// rollouts start with it in O(1). Reach() still treats them as unknown in
+  /// the base (it answers for the belief alone).
+  void MarkKnownForRollouts(const std::vector<int32_t>& cells) {
+    Stamp* s = state_.data();
+    for (const int32_t c : cells) s[c] = s[c] < kPeer ? kPeer : s[c];
+  }
   /// Cells that became occupied in the last Reset() (a cached Reach() list
   /// stays exact unless one of them lies within its scans' range).
   const std::vector<int32_t>& newly_occupied() const { return newly_occupied_; }
@@ -68,7 +76,7 @@ class PredictedMap {
   /// True iff cell `index` is known in the prediction (base or overlay).
   bool IsKnown(int index) const {
     const Stamp v = state_[static_cast<size_t>(index)];
-    return v >= kFree || v == epoch_;
+    return v >= kPeer || v == epoch_;
   }
   /// True iff cell `index` is occupied in the base belief.
   bool IsOccupied(int index) const { return state_[static_cast<size_t>(index)] == kOccupied; }
@@ -86,6 +94,7 @@ class PredictedMap {
   using Stamp = uint16_t;
   static constexpr Stamp kOccupied = 0xFFFF;
   static constexpr Stamp kFree = 0xFFFE;
+  static constexpr Stamp kPeer = 0xFFFD;  // unknown in the base, known in every rollout (MarkKnownForRollouts)
   struct TrieNode {
     int32_t offset;  // linear index offset from the sensor cell
     int32_t skip;    // index of the first node after this node's subtree
@@ -110,7 +119,7 @@ class PredictedMap {
   // back), except after such a cell: at a corner on the border the second
   // side may still be inside. Read only off the grid, so kept apart.
   std::vector<uint8_t> first_side_;
-  std::vector<Stamp> state_;  // kOccupied / kFree from the base, else the epoch it was last seen in
+  std::vector<Stamp> state_;  // kOccupied / kFree from the base, kPeer, else the epoch it was last seen in
   Stamp epoch_ = 1;
   std::vector<uint32_t> reach_stamp_;
   uint32_t reach_epoch_ = 0;
