@@ -124,10 +124,14 @@ void BindWorld(py::module_& m) {
            }, "explorable set as a (height, width) uint8 array, row 0 = lowest y")
       .def("observers", [](const Episode& e) {
              const auto& masks = e.coverage().masks();
-             py::array_t<uint64_t> out({e.truth().height(), e.truth().width()});
+             const int words = e.coverage().words_per_cell();
+             py::array_t<uint64_t> out = words == 1
+                 ? py::array_t<uint64_t>({e.truth().height(), e.truth().width()})
+                 : py::array_t<uint64_t>({e.truth().height(), e.truth().width(), words});
              std::copy(masks.begin(), masks.end(), out.mutable_data());
              return out;
-           }, "bitmask of robots whose own sensor observed each cell, (height, width) uint64")
+           }, "bitmask of robots whose own sensor observed each cell: (height, width) uint64 up to 64 robots, "
+              "(height, width, 2) above (bit r % 64 of word r // 64 = robot r)")
       .def("position", [](const Episode& e, int id) { return e.robot(id).position; }, py::arg("robot"),
            "current position, metres")
       .def("heading", [](const Episode& e, int id) { return e.robot(id).heading_rad; }, py::arg("robot"),
@@ -220,6 +224,11 @@ void BindWorld(py::module_& m) {
         }, py::arg("truth"), py::arg("path"), py::arg("next"), py::arg("position"), py::arg("heading"),
         py::arg("budget_m"), "the simulated robots' motion: (position, heading, next, moved_m) after driving "
         "path[next..] for at most budget_m metres");
+  m.def("episode_threads", &EpisodeThreads,
+        "threads episodes tick their robots on (DEXPLORE_THREADS, else the cores, at most 8); the episode is the "
+        "same for any count");
+  m.def("set_episode_threads", &SetEpisodeThreads, py::arg("threads"),
+        "set the threads episodes tick their robots on (0 = automatic); sweep workers use 1");
   m.def("sample_starts", [](const OccupancyGrid& truth, const Eigen::Vector2d& centre, double area_m, int count,
                             double diameter_m, uint64_t seed) {
           Rng rng(seed);

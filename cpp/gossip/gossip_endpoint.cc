@@ -1,5 +1,6 @@
 #include "dexplore/gossip/gossip_endpoint.h"
 
+#include <cstring>
 #include <dexplore_msgs/plan_t.hpp>
 #include <stdexcept>
 #include <string>
@@ -65,12 +66,55 @@ void GossipEndpoint::Publish(double time_s, const std::vector<Eigen::Vector2d>& 
   }
 }
 
+namespace {
+// plan_t's layout: fingerprint, utime (8 each), source_id, sender_id, hop_count (4 each), ...
+constexpr size_t kSourceAt = 16, kSenderAt = 20, kHopAt = 24, kHopEnd = 28;
+int32_t ReadI32(const uint8_t* p) {
+  return static_cast<int32_t>((uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]});
+}
+}  // namespace
+
+bool GossipEndpoint::DecodeKnownCopy(int transmitter, const uint8_t* data, size_t size, double time_s) {
+  if (size < kHopEnd) return false;
+  const int32_t source = ReadI32(data + kSourceAt);
+  if (source < 0 || static_cast<size_t>(source) >= last_raw_.size()) return false;
+  const std::vector<uint8_t>& raw = last_raw_[static_cast<size_t>(source)];
+  if (raw.size() != size || std::memcmp(raw.data(), data, kSenderAt) != 0 ||
+      std::memcmp(raw.data() + kHopEnd, data + kHopEnd, size - kHopEnd) != 0)
+    return false;
+  // The rest decoded before (and the clock only moved on): only the header fields differ,
+  // so check them as DecodePlan does, or leave the verdict to it.
+  const int32_t sender = ReadI32(data + kSenderAt), hop = ReadI32(data + kHopAt);
+  if (sender < 0 || sender >= limits_.num_robots || (transmitter >= 0 && sender != transmitter)) return false;
+  if (hop < 0 || hop > limits_.max_hop_count || (hop == 0 && sender != source)) return false;
+  decoded_ = last_decoded_[static_cast<size_t>(source)];
+  decoded_.sender_id = sender;
+  decoded_.hop_count = hop;
+  decoded_.received_time_s = time_s;
+  return true;
+}
+
 PlanReject GossipEndpoint::Receive(int transmitter, const uint8_t* data, size_t size, double time_s) {
   ++counters_.received;
   // A wrong type is "malformed" whatever its bytes would mean as a plan header.
-  PlanReject verdict = FingerprintIs(data, size, dexplore_msgs::plan_t::getHash())
-                           ? DecodePlan(data, size, limits_, time_s, &decoded_, transmitter)
-                           : PlanReject::kMalformed;
+  PlanReject verdict = PlanReject::kMalformed;
+  if (FingerprintIs(data, size, dexplore_msgs::plan_t::getHash())) {
+    if (DecodeKnownCopy(transmitter, data, size, time_s)) {
+      verdict = PlanReject::kNone;
+    } else {
+      verdict = DecodePlan(data, size, limits_, time_s, &decoded_, transmitter);
+      if (verdict == PlanReject::kNone) {
+        const size_t s = static_cast<size_t>(decoded_.source_id);
+        if (last_raw_.size() <= s) {
+          last_raw_.resize(s + 1);
+          last_decoded_.resize(s + 1);
+        }
+        last_raw_[s].assign(data, data + size);
+        std::fill(last_raw_[s].begin() + kSenderAt, last_raw_[s].begin() + kHopEnd, uint8_t{0});
+        last_decoded_[s] = decoded_;
+      }
+    }
+  }
   if (verdict == PlanReject::kNone) {
     switch (store_.Offer(decoded_, time_s)) {
       case OfferResult::kNew:

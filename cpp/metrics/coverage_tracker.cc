@@ -40,10 +40,12 @@ std::vector<uint8_t> ExplorableSet(const OccupancyGrid& truth, const std::vector
 }
 
 CoverageTracker::CoverageTracker(std::vector<uint8_t> explorable, int num_robots)
-    : explorable_(std::move(explorable)), masks_(explorable_.size(), 0),
+    : explorable_(std::move(explorable)), words_(std::max(1, (num_robots + 63) / 64)),
+      masks_(explorable_.size() * static_cast<size_t>(words_), 0),
       first_(static_cast<size_t>(std::max(num_robots, 0)), 0), late_(static_cast<size_t>(std::max(num_robots, 0)), 0) {
   if (num_robots < 1 || num_robots > kMaxRobots)
-    throw std::invalid_argument("team size must be in [1, 64], got " + std::to_string(num_robots));
+    throw std::invalid_argument("team size must be in [1, " + std::to_string(kMaxRobots) + "], got " +
+                                std::to_string(num_robots));
   for (uint8_t e : explorable_) explorable_count_ += e != 0;
   if (explorable_count_ == 0)
     throw std::invalid_argument("the explorable set is empty: the start area touches no free cell");

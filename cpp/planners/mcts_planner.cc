@@ -1,6 +1,7 @@
 #include "dexplore/planners/mcts_planner.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,8 @@ bool Finite(double v) { return std::isfinite(v); }
 constexpr double kDeg = M_PI / 180.0;
 double AngleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)); }
 const std::vector<uint8_t> kNoInflation;
+/// The fallback's first search radius, metres (see Fallback).
+constexpr double kFallbackFirstRadiusM = 20.0;
 }  // namespace
 
 MctsPlanner::MctsPlanner(const MctsParams& params, const PpiParams& ppi, PeerPlanUse peers, const RobotParams& robot,
@@ -571,20 +574,28 @@ Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
     return d;
   }
   const std::vector<uint8_t>& inflated = ctx.inflated != nullptr ? *ctx.inflated : kNoInflation;
-  paths_.DistanceField(*belief_, inflated, ctx.position, PathOptions{}, &dist_);
   const GridGeometry& g = belief_->geometry();
   // The nearest frontier no peer's plan is about to cover (coordination also
   // when the tree finds nothing); the nearest of all if peers cover them all.
   predicted_->BeginRollout();
   ReplayPeers(false);
   int best = -1, best_claimed = -1, nearest = -1;
-  for (int c : frontier) {
-    const float dist = dist_[static_cast<size_t>(c)];
-    if (!std::isfinite(dist) || Blacklisted(g.CellCenter(c))) continue;
-    if (nearest < 0 || dist < dist_[static_cast<size_t>(nearest)]) nearest = c;
-    if (dist < params_.fallback_min_distance_m) continue;
-    int& slot = ClaimedByPeers(c) ? best_claimed : best;
-    if (slot < 0 || dist < dist_[static_cast<size_t>(slot)]) slot = c;
+  // First within a radius: a bounded search's distances inside it are exact, so an
+  // unclaimed frontier found there is the one the whole map would give; else the whole map.
+  for (const double bound : {kFallbackFirstRadiusM, std::numeric_limits<double>::infinity()}) {
+    PathOptions options;
+    options.max_cost_m = bound;
+    paths_.DistanceField(*belief_, inflated, ctx.position, options, &dist_);
+    best = best_claimed = nearest = -1;
+    for (int c : frontier) {
+      const float dist = dist_[static_cast<size_t>(c)];
+      if (!std::isfinite(dist) || Blacklisted(g.CellCenter(c))) continue;
+      if (nearest < 0 || dist < dist_[static_cast<size_t>(nearest)]) nearest = c;
+      if (dist < params_.fallback_min_distance_m) continue;
+      int& slot = ClaimedByPeers(c) ? best_claimed : best;
+      if (slot < 0 || dist < dist_[static_cast<size_t>(slot)]) slot = c;
+    }
+    if (best >= 0) break;
   }
   if (best < 0) best = best_claimed;
   if (best < 0) best = nearest;

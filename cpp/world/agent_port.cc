@@ -12,7 +12,7 @@ LocalAgentPort::LocalAgentPort(std::unique_ptr<RobotAgent> agent) : agent_(std::
 }
 
 void LocalAgentPort::Send(const TickInput& input) {
-  for (const Delivery& d : input.inbox) agent_->ReceiveRadio(d.transmitter, d.kind, d.bytes.data(), d.bytes.size());
+  for (const Delivery& d : input.inbox) agent_->ReceiveRadio(d.transmitter, d.kind, d.bytes->data(), d.bytes->size());
   if (!input.ranges.empty()) {
     RangeScan scan;
     scan.origin = input.scan_origin;

@@ -41,7 +41,7 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
           [&] {
             Require(!starts.empty(), "an episode needs at least one robot");
             Require(starts.size() <= static_cast<size_t>(CoverageTracker::kMaxRobots),
-                    "at most 64 robots are supported, got " + std::to_string(starts.size()));
+                    "at most " + std::to_string(CoverageTracker::kMaxRobots) + " robots are supported, got " + std::to_string(starts.size()));
             std::vector<int> cells;
             for (size_t i = 0; i < starts.size(); ++i) {
               const Eigen::Vector2i c = truth_.geometry().WorldToCell(starts[i]);
@@ -90,6 +90,8 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
                                                    "), got " + std::to_string(ports.size()));
   for (const auto& p : ports) Require(p != nullptr, "an agent port is null");
   ports_ = std::move(ports);
+  for (const auto& p : ports_)
+    if (p->local() == nullptr) parallel_ok_ = false;  // agents elsewhere keep their own order (lockstep)
   inputs_.assign(static_cast<size_t>(n), TickInput{});
   knowledge_series_.assign(static_cast<size_t>(n), {});
   for (int i = 0; i < n; ++i) {
@@ -118,6 +120,7 @@ void Episode::SetRelayPolicy(std::shared_ptr<RelayPolicy> relay) {
     throw std::invalid_argument("method " + method_ + " exchanges no plans: it has no relay policy");
   for (int i = 0; i < num_robots(); ++i)
     if (GossipEndpoint* g = agent(i).gossip()) g->SetRelayPolicy(relay);
+  if (!relay->stateless()) parallel_ok_ = false;  // one instance with state serves every robot
 }
 
 void Episode::SenseAll() {
@@ -162,13 +165,16 @@ void Episode::Route(int sender, std::vector<RadioMessage>* outbox) {
         j != sender && CanTalk(truth_, from, bodies_[static_cast<size_t>(j)].position, params_.radio);
   for (RadioMessage& m : *outbox) {
     const bool global = (m.kind == RadioKind::kPlan && global_plans_) || (m.kind == RadioKind::kMap && global_maps_);
+    const int64_t size = static_cast<int64_t>(m.bytes.size());
+    std::shared_ptr<const std::vector<uint8_t>> bytes;  // one copy for every receiver
     for (int j = 0; j < n; ++j) {
       if (j == sender || !(global || in_range[static_cast<size_t>(j)])) continue;
       if (m.kind == RadioKind::kPlan) {
         ++plan_copies_;
-        plan_copy_bytes_ += static_cast<int64_t>(m.bytes.size());
+        plan_copy_bytes_ += size;
       }
-      inputs_[static_cast<size_t>(j)].inbox.push_back({sender, m.kind, m.bytes});
+      if (!bytes) bytes = std::make_shared<const std::vector<uint8_t>>(std::move(m.bytes));
+      inputs_[static_cast<size_t>(j)].inbox.push_back({sender, m.kind, bytes});
     }
   }
 }
@@ -194,9 +200,16 @@ void Episode::Step() {
   if (done()) return;
   const int n = num_robots();
   std::vector<std::vector<RadioMessage>> outboxes(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
+  const auto send = [this](int i) {
     Port(i).Send(inputs_[static_cast<size_t>(i)]);
     inputs_[static_cast<size_t>(i)].inbox.clear();
+  };
+  const int threads = parallel_ok_ ? std::min(EpisodeThreads(), n) : 1;
+  if (threads > 1) {
+    if (!pool_ || pool_->threads() != threads) pool_ = std::make_unique<TickPool>(threads);
+    pool_->Run(n, send);
+  } else {
+    for (int i = 0; i < n; ++i) send(i);
   }
   for (int i = 0; i < n; ++i) {
     TickOutput out = Port(i).Collect();
@@ -305,6 +318,8 @@ std::map<std::string, double> Episode::Metrics() const {
   m["plan_messages"] = static_cast<double>(plan_copies_);
   m["plan_bytes"] = static_cast<double>(plan_copy_bytes_);
   m["payload_kBps"] = time_s_ > 0 ? static_cast<double>(plan_copy_bytes_) / 1000.0 / time_s_ : 0.0;
+  // A radio budget is per robot: the plan copies the radio carried, per robot of the team.
+  m["payload_kBps_per_robot"] = m["payload_kBps"] / num_robots();
   m["plans_accepted"] = static_cast<double>(accepted);
   m["plans_relayed"] = static_cast<double>(relayed);
   m["plans_rejected"] = static_cast<double>(rejected);

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
+__all__: list[str] = ['AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
 class Cell:
     """
     Ternary cell state; merge is max()
@@ -949,7 +949,7 @@ class Episode:
         """
     def observers(self) -> numpy.typing.NDArray[numpy.uint64]:
         """
-        bitmask of robots whose own sensor observed each cell, (height, width) uint64
+        bitmask of robots whose own sensor observed each cell: (height, width) uint64 up to 64 robots, (height, width, 2) above (bit r % 64 of word r // 64 = robot r)
         """
     def peer_plans(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[...]:
         """
@@ -2434,6 +2434,10 @@ def encoded_plan_size(num_waypoints: typing.SupportsInt | typing.SupportsIndex) 
     """
     LCM-encoded size of a plan_t with that many waypoints, bytes (40 + 8 n)
     """
+def episode_threads() -> int:
+    """
+    threads episodes tick their robots on (DEXPLORE_THREADS, else the cores, at most 8); the episode is the same for any count
+    """
 def evaluate_ppi(plans: collections.abc.Sequence[PeerPlan], self_id: typing.SupportsInt | typing.SupportsIndex, now_s: typing.SupportsFloat | typing.SupportsIndex, params: PpiParams, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> float:
     """
     exact P(x) at a point x (m) from the fresh peer plans at now_s (s)
@@ -2501,6 +2505,10 @@ def relay_policy_names() -> list[str]:
 def sample_starts(truth: OccupancyGrid, centre: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], area_m: typing.SupportsFloat | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex, diameter_m: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
     """
     seeded start positions (m) in a square start area around centre (m)
+    """
+def set_episode_threads(threads: typing.SupportsInt | typing.SupportsIndex) -> None:
+    """
+    set the threads episodes tick their robots on (0 = automatic); sweep workers use 1
     """
 def set_relay_policy(episode: Episode, relay: RelayPolicy) -> None:
     """

@@ -17,6 +17,8 @@ def run_benchmarks(seconds: float = 2.0, only: Optional[Set[str]] = None) -> Dic
         figures.update(bench_episode())
     if (only is None and _rl_installed()) or (only is not None and "rl" in only):
         figures.update(bench_rl())
+    if only is None or "teams" in only:
+        figures.update(bench_teams())
     if (only is None and _viz_installed()) or (only is not None and "record" in only):
         figures.update(bench_record())
     if only is not None and "daemon" in only:  # opt-in: a real 5-robot swarm in a private network namespace
@@ -151,6 +153,28 @@ def bench_episode(method: Optional[str] = None) -> Dict[str, float]:
     figures["episode_auth_realtime_factor"] = auth.metrics["sim_s"] / min(sealed_walls)
     figures["episode_auth_rt_ratio"] = figures["episode_auth_realtime_factor"] / (result.metrics["sim_s"] / min(plain_walls))
     figures["episode_auth_payload_ratio"] = auth.metrics["payload_kBps"] / result.metrics["payload_kBps"]
+    return figures
+
+
+def bench_teams(sizes=(50, 100)) -> Dict[str, float]:
+    """Large teams: simulated seconds per wall second of the open-world dmce+ppi+mh episode (seed 1, default
+    budget and start area) with 50 and 100 robots, on the episode threads (dexplore._core.episode_threads),
+    and this process's peak resident memory after each."""
+    import resource
+
+    from .config import EpisodeConfig
+    from .episode import run_episode
+
+    figures: Dict[str, float] = {"teams_threads": _core.episode_threads()}
+    for n in sizes:
+        cfg = EpisodeConfig(env="open", robots=n, method="dmce+ppi+mh", seed=1)
+        t0 = time.perf_counter()
+        result = run_episode(cfg)
+        wall = time.perf_counter() - t0
+        figures[f"episode{n}_sim_s"] = result.metrics["sim_s"]
+        figures[f"episode{n}_realtime_factor"] = result.metrics["sim_s"] / wall
+        figures[f"episode{n}_payload_kBps_per_robot"] = result.metrics["payload_kBps_per_robot"]
+        figures[f"episode{n}_peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return figures
 
 

@@ -26,6 +26,9 @@ from typing import Any, Dict, List, Optional, Tuple
 from . import _core
 from .errors import DexploreError
 
+#: Largest team an episode simulates (CoverageTracker::kMaxRobots).
+MAX_ROBOTS = 128
+
 try:  # Python >= 3.11
     import tomllib
 except ModuleNotFoundError:  # pragma: no cover
@@ -189,8 +192,8 @@ class EpisodeConfig:
         """Raise DexploreError naming the first problem."""
         if isinstance(self.robots, bool) or not isinstance(self.robots, int) or self.robots < 1:
             raise DexploreError(f"robots must be a positive integer, got {self.robots!r}")
-        if self.robots > 64:
-            raise DexploreError(f"robots must be at most 64, got {self.robots}")
+        if self.robots > MAX_ROBOTS:
+            raise DexploreError(f"robots must be at most {MAX_ROBOTS}, got {self.robots}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise DexploreError(f"seed must be a non-negative integer, got {self.seed!r}")
         if not _is_number(self.duration_s) or not self.duration_s > 0 or not math.isfinite(self.duration_s):

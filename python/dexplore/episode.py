@@ -4,6 +4,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import math
 import time
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence, Tuple
@@ -20,7 +21,8 @@ from .worlds import World, make_world
 METRIC_KEYS = (
     "method", "env", "robots", "seed", "duration_s", "t90_s", "t95_s", "coverage_final", "overlap", "overlap_t95",
     "tail_s",
-    "knowledge_mean", "knowledge_worst", "knowledge_gap", "payload_kBps", "relay_fraction", "wall_s", "sim_s",
+    "knowledge_mean", "knowledge_worst", "knowledge_gap", "payload_kBps", "payload_kBps_per_robot", "relay_fraction",
+    "wall_s", "sim_s",
 )
 
 #: Start positions are drawn from this stream of the seed, the same for every
@@ -115,6 +117,9 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: O
     centre = config.start if config.start is not None else world.default_start
     if not world.truth.geometry.contains(np.asarray(centre, dtype=float)):
         raise DexploreError(f"start {centre[0]:g},{centre[1]:g} lies outside the map; pick a point inside it")
+    if "start_area_m" not in config.params.get("episode", {}):
+        episode_params.start_area_m = start_area_for(config.robots, episode_params.robot.diameter_m,
+                                                     episode_params.start_area_m)
     try:
         starts = _core.sample_starts(world.truth, np.asarray(centre, dtype=float), episode_params.start_area_m,
                                      config.robots, episode_params.robot.diameter_m,
@@ -128,6 +133,13 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: O
 
         install_relay_policy(episode, config.relay_policy)
     return episode, world
+
+
+def start_area_for(robots: int, diameter_m: float, default_m: float) -> float:
+    """The default start area's side, metres: the world's default, or, for larger teams, a square
+    with (2 x diameter)^2 per robot (random placement at least a diameter apart needs about
+    that much), whichever is larger. episode.start_area_m, when set, is used as it is."""
+    return max(default_m, 2.0 * diameter_m * math.sqrt(robots))
 
 
 def run_episode(config: EpisodeConfig, world: Optional[World] = None,
@@ -200,6 +212,7 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         "knowledge_worst": raw["knowledge_worst"],
         "knowledge_gap": raw["knowledge_gap"],
         "payload_kBps": raw["payload_kBps"],
+        "payload_kBps_per_robot": raw["payload_kBps_per_robot"],
         "relay_fraction": raw["relay_fraction"],
         "sim_s": raw["sim_s"],
         "wall_s": wall_s,

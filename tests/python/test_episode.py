@@ -65,8 +65,10 @@ def test_robots_stay_on_free_cells():
 
 
 def test_too_many_robots_is_a_clear_error():
+    cfg = small(robots=60, duration_s=1.0)
+    cfg.set("episode.start_area_m", 5.0)  # the default area grows with the team; an explicit one does not
     with pytest.raises(DexploreError, match="holds only"):
-        dexplore.run_episode(small(robots=60, duration_s=1.0))
+        dexplore.run_episode(cfg)
 
 
 def test_start_outside_map_is_a_clear_error():
@@ -82,3 +84,38 @@ def test_save_writes_three_files(tmp_path):
     header = (tmp_path / "timeseries.csv").read_text().splitlines()[0]
     assert header == "time_s,coverage,knowledge_r0,knowledge_r1,knowledge_r2"
     assert (tmp_path / "episode.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_fifty_robots_are_deterministic_on_any_thread_count():
+    """Large teams: the default start area holds them, and the robots' ticks on one or two threads give the
+    same episode (the agents of a step are independent)."""
+    from dexplore import _core
+    from dexplore.study.results import comparable_metrics
+
+    cfg = dexplore.EpisodeConfig(env="open", robots=50, method="dmce+ppi+mh", seed=1, duration_s=6.0)
+    results = []
+    try:
+        for threads in (1, 2, 2):
+            _core.set_episode_threads(threads)
+            results.append(comparable_metrics(dexplore.run_episode(cfg).metrics))
+    finally:
+        _core.set_episode_threads(0)
+    assert results[0] == results[1] == results[2]
+    m = results[0]
+    assert m["robots"] == 50 and m["decisions"] >= 50 and m["payload_kBps_per_robot"] > 0
+    assert m["payload_kBps_per_robot"] == pytest.approx(m["payload_kBps"] / 50)
+
+
+def test_team_size_limits_and_the_start_area():
+    from dexplore.episode import start_area_for
+
+    assert start_area_for(5, 1.0, 5.0) == 5.0  # small teams keep the world's default
+    assert start_area_for(100, 1.0, 5.0) == pytest.approx(20.0)
+    ok = dexplore.EpisodeConfig(env="open", robots=128, duration_s=0.2, method="frontier")
+    assert dexplore.run_episode(ok).metrics["robots"] == 128
+    with pytest.raises(DexploreError, match="at most 128"):
+        dexplore.EpisodeConfig(env="open", robots=129).validate()
+    cramped = dexplore.EpisodeConfig(env="open", robots=50, duration_s=1.0)
+    cramped.set("episode.start_area_m", 5.0)  # an explicit area is used as it is
+    with pytest.raises(DexploreError, match="holds only"):
+        dexplore.run_episode(cramped)

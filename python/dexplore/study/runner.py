@@ -34,6 +34,9 @@ def execute_trial(trial_id: str, config: Dict[str, Any], record: bool = False) -
 
     ``record``: also a Foxglove recording, returned as ``files[RECORDING_FILE]`` (bytes)."""
     try:
+        from .. import _core
+
+        _core.set_episode_threads(1)  # the sweep's processes already fill the cores
         cfg = EpisodeConfig.from_dict(copy.deepcopy(config), source=f"trial {trial_id}")
         files: Dict[str, bytes] = {}
         with tempfile.TemporaryDirectory(prefix="dexplore-trial-") as tmp:

@@ -429,6 +429,7 @@ def _collect(cfg: SwarmConfig, world_info, world: RadioWorld, wall_s: float, log
         "knowledge_mean": float(np.mean(knowledge)), "knowledge_worst": float(np.min(knowledge)),
         "knowledge_gap": float(np.max(knowledge) - np.min(knowledge)),
         "payload_kBps": radio.copy_bytes["PLAN"] / 1000.0 / sim_s if sim_s > 0 else 0.0,
+        "payload_kBps_per_robot": radio.copy_bytes["PLAN"] / 1000.0 / sim_s / len(world.robots) if sim_s > 0 else 0.0,
         "relay_fraction": accepted_relayed / accepted if accepted else 0.0,
         "sim_s": sim_s, "wall_s": wall_s,
         "explorable_cells": world.explorable_count,
@@ -437,6 +438,11 @@ def _collect(cfg: SwarmConfig, world_info, world: RadioWorld, wall_s: float, log
         "plan_messages": radio.copies["PLAN"], "plan_bytes": radio.copy_bytes["PLAN"],
         "plans_accepted": accepted, "plans_relayed": accepted_relayed, "plans_rejected": rejected,
     }
+    from ..msgs import status_t
+
+    for kind, index in (("unauthenticated", status_t.REJECT_UNAUTHENTICATED), ("wrong_key", status_t.REJECT_WRONG_KEY),
+                        ("replayed", status_t.REJECT_REPLAYED)):
+        metrics[f"auth_{kind}"] = sum(int(s.rejects[index]) for s in statuses if s is not None and len(s.rejects) > index)
     metrics.update(planner_diagnostics({"diag_iterations": float(iterations), "decisions": float(decisions)}))
     walls = [s.plan_wall_us_mean for s in statuses if s is not None and s.decisions > 0]
     metrics["swarm"] = {

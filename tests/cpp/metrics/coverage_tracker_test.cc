@@ -86,8 +86,29 @@ TEST(CoverageTracker, RandomMarksKeepInvariants) {
 TEST(CoverageTracker, RejectsBadTeamSizes) {
   std::vector<uint8_t> mask(4, 1);
   EXPECT_THROW(CoverageTracker(mask, 0), std::invalid_argument);
-  EXPECT_THROW(CoverageTracker(mask, 65), std::invalid_argument);
+  EXPECT_THROW(CoverageTracker(mask, 129), std::invalid_argument);
   EXPECT_THROW(CoverageTracker(std::vector<uint8_t>(4, 0), 2), std::invalid_argument);
+}
+
+TEST(CoverageTracker, TeamsAbove64RobotsCountLikeSmallOnes) {
+  // Robots 3 and 100 share cell 0, robots 64 and 127 each have a cell, robot 127 overlaps robot 3 on cell 2.
+  CoverageTracker t(std::vector<uint8_t>(4, 1), 128);
+  EXPECT_EQ(t.words_per_cell(), 2);
+  t.Mark(0, 3);
+  t.Mark(0, 100);
+  t.Mark(0, 100);  // again: nothing new
+  t.Mark(1, 64);
+  t.Mark(2, 127);
+  t.Mark(2, 3);
+  t.Mark(2, 64);  // a third observer: still one overlapped cell
+  EXPECT_EQ(t.covered_count(), 3);
+  EXPECT_DOUBLE_EQ(t.overlap(), 2.0 / 3.0);
+  EXPECT_EQ(t.first_count(3), 1);
+  EXPECT_EQ(t.late_count(100), 1);
+  EXPECT_EQ(t.first_count(127), 1);
+  EXPECT_EQ(t.late_count(3), 1);
+  EXPECT_EQ(t.late_count(64), 1);
+  EXPECT_EQ(t.first_count(64), 1);
 }
 
 TEST(FirstCrossing, InterpolatesAndReportsNotReached) {

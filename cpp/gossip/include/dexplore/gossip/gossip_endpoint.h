@@ -70,6 +70,12 @@ class GossipEndpoint {
   GossipCounters counters_;
   RelayContext ctx_;  // scratch
   PeerPlan decoded_;  // scratch
+  // Per source: the last plan message that decoded, with sender and hop count zeroed, and
+  // its decoding. A relayed copy of it (the same bytes but for those two fields) needs only
+  // its header checked: MH delivers each plan once per relaying neighbour.
+  std::vector<std::vector<uint8_t>> last_raw_;
+  std::vector<PeerPlan> last_decoded_;
+  bool DecodeKnownCopy(int transmitter, const uint8_t* data, size_t size, double time_s);
 };
 
 }  // namespace dexplore

@@ -40,6 +40,9 @@ class RelayPolicy {
   virtual ~RelayPolicy() = default;
   virtual std::string name() const = 0;
   virtual RelayChoice Select(const RelayContext& ctx) = 0;
+  /// True if one instance may serve several robots' Select() at the same
+  /// time (no state of its own). The simulator ticks robots in parallel only then.
+  virtual bool stateless() const { return false; }
 };
 
 /// One-hop: the own plan only (DMCE, DMCE+PPI).
@@ -47,6 +50,7 @@ class OneHopRelay final : public RelayPolicy {
  public:
   std::string name() const override { return "one-hop"; }
   RelayChoice Select(const RelayContext& ctx) override;
+  bool stateless() const override { return true; }
 };
 
 /// Flood-latest (the paper's MH): the own plan and every stored plan.
@@ -54,6 +58,7 @@ class FloodLatestRelay final : public RelayPolicy {
  public:
   std::string name() const override { return "flood-latest"; }
   RelayChoice Select(const RelayContext& ctx) override;
+  bool stateless() const override { return true; }
 };
 
 /// Hop-limited(k): the own plan and the stored plans with hop_count < k, so
@@ -64,6 +69,7 @@ class HopLimitedRelay final : public RelayPolicy {
   explicit HopLimitedRelay(int hop_limit);
   std::string name() const override { return "hop-limited"; }
   RelayChoice Select(const RelayContext& ctx) override;
+  bool stateless() const override { return true; }
   int hop_limit() const { return hop_limit_; }
 
  private:

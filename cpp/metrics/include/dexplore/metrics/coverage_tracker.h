@@ -14,28 +14,35 @@ namespace dexplore {
 /// are not included. Returns one entry per cell, 1 = explorable.
 std::vector<uint8_t> ExplorableSet(const OccupancyGrid& truth, const std::vector<int>& starts);
 
-/// Which robots' own sensors have observed each explorable cell (up to 64 robots).
+/// Which robots' own sensors have observed each explorable cell (up to
+/// kMaxRobots robots: one 64-bit word per 64 robots and cell).
 class CoverageTracker {
  public:
-  static constexpr int kMaxRobots = 64;
-  /// @throws std::invalid_argument if num_robots is not in [1, 64] or the mask is empty.
+  static constexpr int kMaxRobots = 128;
+  /// @throws std::invalid_argument if num_robots is not in [1, kMaxRobots] or the mask is empty.
   CoverageTracker(std::vector<uint8_t> explorable, int num_robots);
 
   /// Records that `robot`'s sensor observed cell `index`.
   void Mark(int index, int robot) {
-    const uint64_t old = masks_[index];
-    const uint64_t now = old | (uint64_t{1} << robot);
-    if (now == old) return;
-    masks_[index] = now;
-    if (!explorable_[index]) return;
-    if (old == 0) {
+    uint64_t* m = masks_.data() + static_cast<size_t>(index) * static_cast<size_t>(words_);
+    const int w = robot >> 6;
+    const uint64_t bit = uint64_t{1} << (robot & 63);
+    if (m[w] & bit) return;
+    int observers = 0;  // before this one: 0, 1, or 2 for more
+    for (int k = 0; k < words_ && observers < 2; ++k)
+      if (m[k] != 0) observers += (m[k] & (m[k] - 1)) == 0 ? 1 : 2;
+    m[w] |= bit;
+    if (!explorable_[static_cast<size_t>(index)]) return;
+    if (observers == 0) {
       ++covered_;
       ++first_[static_cast<size_t>(robot)];
     } else {
-      if ((old & (old - 1)) == 0) ++overlapped_;  // had exactly one observer
+      if (observers == 1) ++overlapped_;  // had exactly one observer
       ++late_[static_cast<size_t>(robot)];
     }
   }
+  /// 64-bit words per cell in masks() (1 up to 64 robots, 2 up to 128).
+  int words_per_cell() const { return words_; }
 
   int64_t explorable_count() const { return explorable_count_; }
   int64_t covered_count() const { return covered_; }
@@ -52,7 +59,8 @@ class CoverageTracker {
 
  private:
   std::vector<uint8_t> explorable_;
-  std::vector<uint64_t> masks_;
+  int words_ = 1;
+  std::vector<uint64_t> masks_;  // words_ per cell: bit r % 64 of word r / 64 = robot r observed it
   int64_t explorable_count_ = 0;
   int64_t covered_ = 0;
   int64_t overlapped_ = 0;

@@ -20,7 +20,8 @@ namespace dexplore {
 struct Delivery {
   int transmitter = -1;
   RadioKind kind = RadioKind::kPlan;
-  std::vector<uint8_t> bytes;
+  /// Shared by every receiver of the same broadcast (never modified).
+  std::shared_ptr<const std::vector<uint8_t>> bytes;
 };
 
 /// Everything a robot gets in one tick: what the radio delivered since the

@@ -18,6 +18,7 @@
 #include "dexplore/planners/method_params.h"
 #include "dexplore/sensing/lidar.h"
 #include "dexplore/world/agent_port.h"
+#include "dexplore/world/tick_pool.h"
 #include "dexplore/sensing/radio.h"
 
 namespace dexplore {
@@ -166,6 +167,8 @@ class Episode {
   CoverageTracker coverage_;
   std::vector<RobotState> bodies_;
   std::vector<std::shared_ptr<AgentPort>> ports_;
+  std::unique_ptr<TickPool> pool_;   // robots' ticks in parallel (EpisodeThreads())
+  bool parallel_ok_ = true;          // every agent in-process, no shared relay policy with state
   std::vector<TickInput> inputs_;        // per robot: the next tick's input (sensors and inbox)
   /// Per belief cell: explorable truth cells whose centre lies in it (knowledge weights).
   std::vector<uint32_t> knowledge_weights_;
