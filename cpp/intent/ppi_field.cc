@@ -83,16 +83,16 @@ int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& p
   const size_t tiles = static_cast<size_t>(tiles_x_) * static_cast<size_t>(tiles_y_);
   if (tile_segments_.size() != tiles) tile_segments_.assign(tiles, {});
   for (auto& list : tile_segments_) list.clear();
-  if (values_.size() != static_cast<size_t>(geometry.size()) || tile_built_.size() != tiles) {
+  if (values_.size() != static_cast<size_t>(geometry.size())) {
     values_.assign(static_cast<size_t>(geometry.size()), 0.0f);
-    tile_built_.assign(tiles, 0);
+    cell_built_.assign(static_cast<size_t>(geometry.size()), 0);
     epoch_ = 0;
   }
-  if (++epoch_ == 0) {  // wrapped: forget every tile
-    std::fill(tile_built_.begin(), tile_built_.end(), 0u);
+  if (++epoch_ == 0) {  // wrapped: forget every cell
+    std::fill(cell_built_.begin(), cell_built_.end(), 0u);
     epoch_ = 1;
   }
-  tiles_filled_ = 0;
+  cells_filled_ = 0;
   if (fresh.empty()) return 0;
 
   const double dp = params_.spacing_m;
@@ -132,39 +132,31 @@ int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& p
   return plans_used_;
 }
 
-void PpiField::FillTile(int tile) const {
+void PpiField::FillCell(int x, int y) const {
   const GridGeometry& g = geometry_;
-  const int tx = tile % tiles_x_, ty = tile / tiles_x_;
-  const int cx0 = tx * kTileCells, cx1 = std::min(g.width, cx0 + kTileCells) - 1;
-  const int cy0 = ty * kTileCells, cy1 = std::min(g.height, cy0 + kTileCells) - 1;
-  for (int y = cy0; y <= cy1; ++y)
-    std::fill_n(values_.data() + static_cast<size_t>(y) * static_cast<size_t>(g.width) + static_cast<size_t>(cx0),
-                cx1 - cx0 + 1, 0.0f);
   const double res = g.resolution;
   const double radius = params_.truncate_sigmas * params_.sigma_m;
   const double r2 = radius * radius;
   const double inv2s2 = 1.0 / (2.0 * params_.sigma_m * params_.sigma_m);
+  const int tile = (y / kTileCells) * tiles_x_ + x / kTileCells;
+  float best = 0.0f;
   for (const int32_t id : tile_segments_[static_cast<size_t>(tile)]) {
     const Segment& seg = segments_[static_cast<size_t>(id)];
-    const int x0 = std::max(seg.x0, cx0), x1 = std::min(seg.x1, cx1);
-    const int y0 = std::max(seg.y0, cy0), y1 = std::min(seg.y1, cy1);
-    for (int y = y0; y <= y1; ++y) {
-      float* row = values_.data() + static_cast<size_t>(y) * static_cast<size_t>(g.width);
-      const double py = g.origin.y() + (y + 0.5) * res - seg.a.y();
-      for (int x = x0; x <= x1; ++x) {
-        const double px = g.origin.x() + (x + 0.5) * res - seg.a.x();
-        const double t = px * seg.u.x() + py * seg.u.y();
-        const double j = std::clamp(std::round(t / seg.dp), 0.0, static_cast<double>(seg.count - 1));
-        const double qx = px - seg.u.x() * j * seg.dp, qy = py - seg.u.y() * j * seg.dp;
-        const double d2 = qx * qx + qy * qy;
-        if (d2 > r2) continue;
-        const float v = static_cast<float>(seg.weight * std::exp(-d2 * inv2s2));
-        if (v > row[x]) row[x] = v;
-      }
-    }
+    if (x < seg.x0 || x > seg.x1 || y < seg.y0 || y > seg.y1) continue;
+    const double py = g.origin.y() + (y + 0.5) * res - seg.a.y();
+    const double px = g.origin.x() + (x + 0.5) * res - seg.a.x();
+    const double t = px * seg.u.x() + py * seg.u.y();
+    const double j = std::clamp(std::round(t / seg.dp), 0.0, static_cast<double>(seg.count - 1));
+    const double qx = px - seg.u.x() * j * seg.dp, qy = py - seg.u.y() * j * seg.dp;
+    const double d2 = qx * qx + qy * qy;
+    if (d2 > r2) continue;
+    const float v = static_cast<float>(seg.weight * std::exp(-d2 * inv2s2));
+    if (v > best) best = v;
   }
-  tile_built_[static_cast<size_t>(tile)] = epoch_;
-  ++tiles_filled_;
+  const size_t i = static_cast<size_t>(y) * static_cast<size_t>(g.width) + static_cast<size_t>(x);
+  values_[i] = best;
+  cell_built_[i] = epoch_;
+  ++cells_filled_;
 }
 
 const std::vector<float>& PpiField::values() const {
@@ -172,8 +164,8 @@ const std::vector<float>& PpiField::values() const {
     std::fill(values_.begin(), values_.end(), 0.0f);
     return values_;
   }
-  for (int t = 0; t < tiles_x_ * tiles_y_; ++t)
-    if (tile_built_[static_cast<size_t>(t)] != epoch_) FillTile(t);
+  for (int y = 0; y < geometry_.height; ++y)
+    for (int x = 0; x < geometry_.width; ++x) Cell(x, y);
   return values_;
 }
 

@@ -44,6 +44,8 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
     action_length_ = params_.action_length_m > 0.0 ? params_.action_length_m : 12.0 * g.resolution;
     root_.reset();
     replays_.clear();
+    reach_cache_.clear();
+    obstacle_tile_time_.clear();
     ppi_built_ = false;
   }
   predicted_->Reset(*belief_);
@@ -91,13 +93,8 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
     for (const auto& group : peer_groups_) {
       if (group.empty()) continue;
       Replay& replay = replays_[static_cast<size_t>(group.back())];
-      if (!replay.valid) {  // (re)computed on demand, waypoint by waypoint
-        const size_t n = replay.waypoints.size();
-        replay.waypoint_cells.assign(n, {});
-        replay.waypoint_done.assign(n, 0);
-        replay.waypoint_marked.assign(n, 0);
-        replay.valid = true;
-      }
+      if (replay.waypoint_marked.size() != replay.waypoints.size()) replay.waypoint_marked.assign(replay.waypoints.size(), 0);
+      replay.valid = true;
       union_replays_.push_back(group.back());
     }
     union_tiles_x_ = (g.width + kUnionTileCells - 1) / kUnionTileCells;
@@ -106,8 +103,19 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
     if (++union_epoch_ == 0) {  // wrapped: forget every mark (and every tile)
       std::fill(union_tile_stamp_.begin(), union_tile_stamp_.end(), 0u);
       for (Replay& r : replays_) std::fill(r.waypoint_marked.begin(), r.waypoint_marked.end(), 0u);
+      for (auto& [cell, entry] : reach_cache_) entry.marked = 0;
       union_epoch_ = 1;
     }
+    // A new obstacle can shadow what a cached scan reached: note where obstacles appeared.
+    if (obstacle_tile_time_.size() != tiles) obstacle_tile_time_.assign(tiles, 0);
+    const std::vector<int32_t>& blocked = predicted_->newly_occupied();
+    if (!blocked.empty()) {
+      ++obstacle_clock_;
+      for (const int32_t c : blocked)
+        obstacle_tile_time_[static_cast<size_t>((c / g.width) / kUnionTileCells * union_tiles_x_ +
+                                                (c % g.width) / kUnionTileCells)] = obstacle_clock_;
+    }
+    if (reach_cache_.size() > kReachCacheEntries) reach_cache_.clear();  // bounded memory; recomputed on demand
   }
 
   if (ppi_params_.enabled) {
@@ -365,16 +373,37 @@ void MctsPlanner::ApplyUnionTile(int tile) {
       const double dx = std::max({lo.x() - w.x(), 0.0, w.x() - hi.x()});
       const double dy = std::max({lo.y() - w.y(), 0.0, w.y() - hi.y()});
       if (dx * dx + dy * dy > reach * reach) continue;
-      if (!r.waypoint_done[k]) {
-        predicted_->BeginReach();
-        predicted_->Reach(w, &r.waypoint_cells[k]);
-        r.waypoint_done[k] = 1;
-      }
-      predicted_->MarkKnownForRollouts(r.waypoint_cells[k]);
       r.waypoint_marked[k] = union_epoch_;
+      const double fx = (w.x() - g.origin.x()) / res, fy = (w.y() - g.origin.y()) / res;
+      if (!(fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height)) continue;  // Reach sees nothing from there
+      const int32_t sensor = static_cast<int32_t>(fy) * g.width + static_cast<int32_t>(fx);
+      auto [it, added] = reach_cache_.try_emplace(sensor);
+      ReachEntry& entry = it->second;
+      if (added || !ReachEntryFresh(sensor, entry)) {
+        entry.cells.clear();
+        predicted_->BeginReach();
+        predicted_->Reach(w, &entry.cells);
+        entry.computed_at = obstacle_clock_;
+      }
+      if (entry.marked != union_epoch_) {
+        predicted_->MarkKnownForRollouts(entry.cells);
+        entry.marked = union_epoch_;
+      }
     }
   }
   union_tile_stamp_[static_cast<size_t>(tile)] = union_epoch_;
+}
+
+bool MctsPlanner::ReachEntryFresh(int32_t sensor, const ReachEntry& entry) const {
+  const GridGeometry& g = predicted_->geometry();
+  const int r = static_cast<int>(std::ceil(predicted_->range_m() / g.resolution)) + 2;
+  const int sx = sensor % g.width, sy = sensor / g.width;
+  const int tx0 = std::max(0, sx - r) / kUnionTileCells, tx1 = std::min(g.width - 1, sx + r) / kUnionTileCells;
+  const int ty0 = std::max(0, sy - r) / kUnionTileCells, ty1 = std::min(g.height - 1, sy + r) / kUnionTileCells;
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0; tx <= tx1; ++tx)
+      if (obstacle_tile_time_[static_cast<size_t>(ty * union_tiles_x_ + tx)] > entry.computed_at) return false;
+  return true;
 }
 
 void MctsPlanner::Accumulate(const Eigen::Vector2d& position, double duration_s) {

@@ -69,10 +69,11 @@ double EvaluatePpi(const std::vector<PeerPlan>& plans, int self_id, double now_s
 /// P rasterised at the cell centres of a grid, for O(1) lookups in rollouts.
 /// The Gaussian is truncated at truncate_sigmas * sigma, so a raster value is
 /// never above the exact one and at most exp(-truncate_sigmas^2 / 2) below.
-/// The raster is filled lazily, one tile of kTileCells x kTileCells cells at
-/// its first lookup after a Build: rollouts look near their robot only, so
-/// with many peers a Build costs O(segments) and a tile O(its segments),
-/// instead of the whole map; every value equals the eager raster's.
+/// The raster is filled lazily, cell by cell at its first lookup after a
+/// Build, from the segments listed for its tile of kTileCells x kTileCells
+/// cells: rollouts look at a few cells near their robot, so with many peers
+/// a Build costs O(segments) and a lookup O(segments near it), instead of
+/// the whole map; every value equals the eager raster's.
 class PpiField {
  public:
   /// @throws std::invalid_argument if params are invalid.
@@ -102,8 +103,8 @@ class PpiField {
   /// One value per cell (row-major from the lower-left cell), empty before Build; fills every tile.
   const std::vector<float>& values() const;
   int plans_used() const { return plans_used_; }
-  /// Tiles filled since the last Build (for benchmarks and tests).
-  int tiles_filled() const { return tiles_filled_; }
+  /// Cells computed since the last Build (for benchmarks and tests).
+  int cells_filled() const { return cells_filled_; }
 
  private:
   struct Segment {
@@ -114,11 +115,11 @@ class PpiField {
     int x0, x1, y0, y1;    // cells within the cut-off radius (inclusive)
   };
   float Cell(int x, int y) const {
-    const int tile = (y / kTileCells) * tiles_x_ + x / kTileCells;
-    if (tile_built_[static_cast<size_t>(tile)] != epoch_) FillTile(tile);
-    return values_[static_cast<size_t>(y) * static_cast<size_t>(geometry_.width) + static_cast<size_t>(x)];
+    const size_t i = static_cast<size_t>(y) * static_cast<size_t>(geometry_.width) + static_cast<size_t>(x);
+    if (cell_built_[i] != epoch_) FillCell(x, y);
+    return values_[i];
   }
-  void FillTile(int tile) const;
+  void FillCell(int x, int y) const;
 
   PpiParams params_;
   GridGeometry geometry_;
@@ -128,8 +129,8 @@ class PpiField {
   std::vector<std::vector<int32_t>> tile_segments_;  // per tile: the segments that reach into it, in order
   // The lazily filled raster (logically const: every value is determined by the last Build).
   mutable std::vector<float> values_;
-  mutable std::vector<uint32_t> tile_built_;  // == epoch_: the tile holds this Build's values
-  mutable int tiles_filled_ = 0;
+  mutable std::vector<uint32_t> cell_built_;  // == epoch_: the cell holds this Build's value
+  mutable int cells_filled_ = 0;
   uint32_t epoch_ = 0;
 };
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <unordered_map>
 #include <vector>
 
 #include "dexplore/common/param_list.h"
@@ -197,12 +198,23 @@ class MctsPlanner final : public Planner {
     Eigen::Vector2d lo, hi;  // bounding box of the scans, metres
     bool valid = false;
     std::vector<int32_t> cells;
-    // kFreshest: per waypoint, the cells its scan reaches (computed when a rollout first
-    // looks near it) and the Sync in which they were last marked for rollouts.
-    std::vector<std::vector<int32_t>> waypoint_cells;
-    std::vector<uint8_t> waypoint_done;
+    // kFreshest: per waypoint, the Sync in which its scan was last marked for rollouts.
     std::vector<uint32_t> waypoint_marked;
   };
+  // kFreshest: what a scan from a sensor cell reaches (Reach depends on the cell only), shared
+  // by every plan through that cell; dropped when an obstacle appears within its range.
+  struct ReachEntry {
+    std::vector<int32_t> cells;
+    uint64_t computed_at = 0;  // obstacle_clock_ when Reach ran
+    uint32_t marked = 0;       // the Sync in which it was last marked for rollouts
+  };
+  std::unordered_map<int32_t, ReachEntry> reach_cache_;
+  static constexpr size_t kReachCacheEntries = 4096;
+  // Per union tile: obstacle_clock_ when an obstacle last appeared in it (a cached scan is
+  // stale if any tile within its range has a later one).
+  std::vector<uint64_t> obstacle_tile_time_;
+  uint64_t obstacle_clock_ = 0;
+  bool ReachEntryFresh(int32_t sensor, const ReachEntry& entry) const;
   int ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous);
   void ComputeReplay(Replay* replay);
   std::vector<int32_t> reach_scratch_;
