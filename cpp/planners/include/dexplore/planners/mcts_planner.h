@@ -209,7 +209,7 @@ class MctsPlanner final : public Planner {
     uint32_t marked = 0;       // the Sync in which it was last marked for rollouts
   };
   std::unordered_map<int32_t, ReachEntry> reach_cache_;
-  static constexpr size_t kReachCacheEntries = 4096;
+  static constexpr size_t kReachCacheEntries = 1024;  // about 3 MB per robot at 8 m, 0.5 m
   // Per union tile: obstacle_clock_ when an obstacle last appeared in it (a cached scan is
   // stale if any tile within its range has a later one).
   std::vector<uint64_t> obstacle_tile_time_;
