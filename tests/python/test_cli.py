@@ -40,7 +40,7 @@ def test_run_with_config_and_overrides(tmp_path):
         (["--env", "mars"], "unknown world 'mars'"),
         (["--env", "/no/such/map.yaml"], "map file not found"),
         (["--duration", "0"], "duration"),
-        (["--robots", "70"], "robots"),
+        (["--robots", "129"], "at most 128"),
         (["--robots", "40", "--set", "episode.start_area_m=2"], "holds only"),
         (["--set", "mcts"], "expected GROUP.KEY=VALUE"),
         (["--set", "robot.wheels=3"], "unknown parameter 'robot.wheels'"),
