@@ -189,3 +189,18 @@ def test_report_cli_errors(tmp_path):
     p = subprocess.run([sys.executable, "-m", "dexplore.cli", "report", str(tmp_path / "nope")],
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "not a directory" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_scale_figure_plots_every_policy_against_team_size(tmp_path):
+    rows = []
+    for n in (5, 12, 25):
+        for policy in ("flood-latest", "hop-limited:2"):
+            for seed in (1, 2):
+                rows.append(row("dmce+mh", "open", seed, robots=n, relay_policy=policy, t95_s=100.0 + n,
+                                payload_kBps=0.5 * n * n, payload_kBps_per_robot=0.5 * n, relay_fraction=0.3))
+        rows.append(row("dmce", "open", 1, robots=n, t95_s=120.0, payload_kBps=0.2 * n, payload_kBps_per_robot=0.2))
+    files = figures.figure_scale(rows, tmp_path, ["png"])
+    assert [f.name for f in files] == ["scale_open.png"]
+    with Image.open(files[0]) as im:
+        assert im.size[0] > 1000
+    assert figures.figure_scale([r for r in rows if r["robots"] == 5], tmp_path / "one", ["png"]) == []

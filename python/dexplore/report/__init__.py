@@ -13,7 +13,7 @@ from typing import Dict, List, Optional, Sequence
 from ..errors import DexploreError
 from ..io import write_atomic
 from ..study.results import load_trials, read_results, write_results
-from .figures import FIGURES, figure_communication, figure_coverage, figure_knowledge, figure_sweeps
+from .figures import FIGURES, figure_communication, figure_coverage, figure_knowledge, figure_scale, figure_sweeps
 from .grouping import safe_name
 from .tables import TABLES, Table, make_tables
 
@@ -74,6 +74,8 @@ def write_report(sweep_dir: "str | Path", out: "str | Path | None" = None, table
         figs += figure_communication(rows, fig_dir, formats)
     if "sweeps" in figures:
         figs += figure_sweeps(rows, fig_dir, formats)
+    if "scale" in figures:
+        figs += figure_scale(rows, fig_dir, formats)
     md = [f"# {name}", "", f"{len(rows)} trials from `{results_path.name}`.", ""]
     for table in made.values():
         md += [table.to_markdown()]

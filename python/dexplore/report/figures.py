@@ -5,7 +5,9 @@ one panel per world; ``knowledge_r<N>``: per-robot knowledge at T95 (or at the
 end when T95 is not reached), robots ranked, one point per rank (mean ± std over
 seeds); ``communication_r<N>``: payload and relay fraction per world for the
 methods that send plans; ``sweep_<param>``: every swept numeric parameter as
-lines with error bars (T90, T95, coverage, overlap).
+lines with error bars (T90, T95, coverage, overlap); ``scale_<env>``: against
+the team size, per method and relay policy, payload per robot, relay
+fraction, T95, overlap and mean knowledge (sweeps over several team sizes).
 """
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ import numpy as np
 from .grouping import Layout, distinct_values, group_rows, layout, override_columns, safe_name, sort_worlds, value_label
 
 #: Figure kinds.
-FIGURES = ("coverage", "knowledge", "communication", "sweeps")
+FIGURES = ("coverage", "knowledge", "communication", "sweeps", "scale")
 
 
 def _timeseries(trials_dir: Optional[Path], tid: Any) -> Optional[Tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -296,4 +298,51 @@ def figure_sweeps(rows, out: Path, formats) -> List[Path]:
                      + " (mean ± std over seeds; T90/T95 only where reached in every run)", fontsize=10)
         stem = f"sweep_{key}" if keys_seen.count(key) == 1 else f"sweep_{variant}_{key}"
         files += _save(fig, out, safe_name(stem), formats)
+    return files
+
+
+SCALE_METRICS = (
+    ("payload_kBps_per_robot", "plan payload per robot [kB/s]", 1.0, False, True),
+    ("relay_fraction", "relay fraction [%]", 100.0, False, False),
+    ("t95_s", "T95 [s]", 1.0, True, False),
+    ("overlap", "overlap [%]", 100.0, False, False),
+    ("knowledge_mean", "mean knowledge at T95 [%]", 100.0, False, False),
+)
+
+
+def figure_scale(rows, out: Path, formats) -> List[Path]:
+    """Per world: each metric of SCALE_METRICS against the number of robots, one line per method and
+    relay policy (mean ± std over seeds; T95 only where every seed reached it). Payload on a log axis."""
+    files: List[Path] = []
+    sizes = distinct_values(rows, "robots")
+    if len(sizes) < 2:
+        return files
+    line_keys = ["method"] + (["relay_policy"] if len(distinct_values(rows, "relay_policy")) > 1 else [])
+    for env in sort_worlds(distinct_values(rows, "env")):
+        erows = [r for r in rows if r.get("env") == env]
+        lines = group_rows(erows, line_keys)
+        colors = dict(zip(lines, distinct_colors(len(lines))))
+        fig, axes = _panels(len(SCALE_METRICS))
+        for ax, (metric, ylabel, scale, threshold, log) in zip(axes, SCALE_METRICS):
+            for lkey, lrows in lines.items():
+                xs = sorted(distinct_values(lrows, "robots"))
+                means, stds = [], []
+                for n in xs:
+                    vals = [r.get(metric) for r in lrows if r.get("robots") == n]
+                    got = [float(v) * scale for v in vals if _is_number(v)]
+                    ok = got and not (threshold and len(got) < len(vals))
+                    means.append(float(np.mean(got)) if ok else np.nan)
+                    stds.append(float(np.std(got, ddof=1)) if ok and len(got) > 1 else 0.0)
+                label = ", ".join(value_label(k, v) if k == "method" else str(v or "default")
+                                  for k, v in zip(line_keys, lkey))
+                ax.errorbar(xs, means, yerr=stds, marker="o", ms=4, capsize=3, color=colors[lkey], label=label)
+            ax.set_xlabel("robots")
+            ax.set_ylabel(ylabel)
+            if log:
+                ax.set_yscale("log")
+            ax.grid(alpha=0.3)
+        axes[0].legend(fontsize=6)
+        fig.suptitle(f"{env}: team size against payload, relays, T95, overlap, knowledge (mean ± std over seeds)",
+                     fontsize=10)
+        files += _save(fig, out, safe_name(f"scale_{env}"), formats)
     return files
