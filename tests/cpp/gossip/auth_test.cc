@@ -120,7 +120,9 @@ TEST(ReplayGuard, AcceptsReorderingWithinTheWindowOnce) {
 
 class KeyFile : public ::testing::Test {
  protected:
-  std::string path = ::testing::TempDir() + "dexplore_key_test.key";
+  // One file per test: ctest runs the tests of this fixture in parallel.
+  std::string path = ::testing::TempDir() + "dexplore_key_" +
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".key";
   void Write(const std::string& text, mode_t mode = 0600) {
     std::ofstream(path) << text;
     ::chmod(path.c_str(), mode);
