@@ -128,12 +128,16 @@ KeyRing KeyRing::Load(const std::string& path) {
 
 ReplayGuard::ReplayGuard(int num_robots) : windows_(static_cast<size_t>(std::max(num_robots, 0))) {}
 
+// Differences in unsigned arithmetic: any two int64 sequences (even extreme ones a key holder
+// could send) give a defined distance.
+static uint64_t Distance(int64_t hi, int64_t lo) { return static_cast<uint64_t>(hi) - static_cast<uint64_t>(lo); }
+
 bool ReplayGuard::Fresh(int sender, int64_t sequence) const {
   if (sender < 0 || static_cast<size_t>(sender) >= windows_.size()) return false;
   const Window& w = windows_[static_cast<size_t>(sender)];
   if (!w.any || sequence > w.highest) return true;
-  const int64_t behind = w.highest - sequence;
-  if (behind >= kWindow) return false;
+  const uint64_t behind = Distance(w.highest, sequence);
+  if (behind >= static_cast<uint64_t>(kWindow)) return false;
   return ((w.seen >> behind) & 1u) == 0;
 }
 
@@ -142,11 +146,12 @@ void ReplayGuard::Accept(int sender, int64_t sequence) {
   if (!w.any) {
     w = Window{true, sequence, 1};
   } else if (sequence > w.highest) {
-    const int64_t shift = sequence - w.highest;
-    w.seen = shift >= kWindow ? 1 : (w.seen << shift) | 1u;
+    const uint64_t shift = Distance(sequence, w.highest);
+    w.seen = shift >= static_cast<uint64_t>(kWindow) ? 1 : (w.seen << shift) | 1u;
     w.highest = sequence;
   } else {
-    w.seen |= uint64_t{1} << (w.highest - sequence);
+    const uint64_t behind = Distance(w.highest, sequence);
+    if (behind < static_cast<uint64_t>(kWindow)) w.seen |= uint64_t{1} << behind;
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "dexplore/gossip/plan_codec.h"
 
@@ -116,6 +117,12 @@ TEST(ReplayGuard, AcceptsReorderingWithinTheWindowOnce) {
   EXPECT_FALSE(g.Fresh(0, 200 - ReplayGuard::kWindow));  // too far behind to tell: rejected
   EXPECT_TRUE(g.Fresh(0, 200 - ReplayGuard::kWindow + 1));
   EXPECT_FALSE(g.Fresh(5, 1));  // not in the team
+  // Extreme sequences (a key holder can send any) never overflow.
+  g.Accept(1, std::numeric_limits<int64_t>::min());
+  EXPECT_TRUE(g.Fresh(1, std::numeric_limits<int64_t>::max()));
+  g.Accept(1, std::numeric_limits<int64_t>::max());
+  EXPECT_FALSE(g.Fresh(1, std::numeric_limits<int64_t>::min()));
+  EXPECT_FALSE(g.Fresh(1, std::numeric_limits<int64_t>::max()));
 }
 
 class KeyFile : public ::testing::Test {
