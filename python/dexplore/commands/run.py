@@ -156,10 +156,8 @@ def viewers_from_args(args) -> list:
     if args.live:
         from ..viz.live import LiveServer
 
-        server = LiveServer(port=args.port, pace=args.pace, ppi_robot=args.record_ppi)
-        observers.append(server)
-        if not args.quiet:
-            print(f"live: Foxglove -> Open connection -> ws://127.0.0.1:{args.port}", file=sys.stderr)
+        observers.append(LiveServer(port=args.port, pace=args.pace, ppi_robot=args.record_ppi,
+                                    announce=not args.quiet))  # it prints its address once it listens
     if args.animate:
         from ..viz.animate import EpisodeAnimator
 

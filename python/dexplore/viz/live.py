@@ -5,6 +5,7 @@ from docs/foxglove/. The episode is paced at ``pace`` x real time (sim seconds
 per wall second), so a viewer can follow it; pace 0 runs flat out."""
 from __future__ import annotations
 
+import sys
 import time
 from typing import Optional
 
@@ -20,7 +21,8 @@ class LiveServer:
     """An episode observer that serves the dexplore channels on a Foxglove WebSocket server."""
 
     def __init__(self, port: int = 8765, host: str = "127.0.0.1", pace: float = 1.0, period_s: float = 0.2,
-                 full_period_s: float = 1.0, ppi_robot: Optional[int] = None, linger_s: float = 0.0):
+                 full_period_s: float = 1.0, ppi_robot: Optional[int] = None, linger_s: float = 0.0,
+                 announce: bool = True):
         if not 0 <= port <= 65535:
             raise DexploreError(f"--port {port}: must be in 0..65535 (0 picks a free port)")
         if pace < 0:
@@ -29,6 +31,7 @@ class LiveServer:
         self.period_s, self.full_period_s = period_s, full_period_s
         self.ppi_robot = ppi_robot
         self.linger_s = linger_s
+        self.announce = announce
         self.server = None
         self._sampler = None
         self._publisher = None
@@ -50,6 +53,8 @@ class LiveServer:
         except Exception as err:  # e.g. the port is taken
             raise DexploreError(f"--live: cannot serve on {self.host}:{self.port}: {err}; try another --port") from None
         self._publisher = FoxglovePublisher(header, context)
+        if self.announce:
+            print(f"live: Foxglove -> Open connection -> {self.url}", file=sys.stderr, flush=True)
         self._wall0 = time.perf_counter()
 
     @property
