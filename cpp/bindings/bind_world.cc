@@ -61,7 +61,9 @@ void BindWorld(py::module_& m) {
            }), py::arg("explorable"), py::arg("num_robots"), "explorable: (height, width) mask, row 0 = lowest y")
       .def("mark", [](CoverageTracker& t, const py::array_t<int32_t, py::array::c_style | py::array::forcecast>& cells,
                       int robot) {
-             if (robot < 0 || robot >= CoverageTracker::kMaxRobots) throw std::out_of_range("robot id out of range");
+             if (robot < 0 || robot >= t.num_robots())
+               throw std::out_of_range("robot id " + std::to_string(robot) + " outside the team [0, " +
+                                       std::to_string(t.num_robots()) + ")");
              const auto n = static_cast<int64_t>(t.explorable().size());
              for (py::ssize_t k = 0; k < cells.size(); ++k) {
                const int32_t c = cells.data()[k];

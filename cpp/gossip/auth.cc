@@ -6,6 +6,8 @@
 #include <openssl/sha.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <dexplore_msgs/signed_t.hpp>
@@ -74,8 +76,14 @@ KeyRing KeyRing::ForSimulation() {
 
 KeyRing KeyRing::Load(const std::string& path) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw std::runtime_error("key file " + path + " not found; create one with `dexplore keygen " + path + "`");
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT)
+      throw std::runtime_error("key file " + path + " not found; create one with `dexplore keygen " + path + "`");
+    throw std::runtime_error("key file " + path + ": cannot read it (" + std::strerror(errno) +
+                             "); check the path and its permissions");
+  }
+  if (!S_ISREG(st.st_mode))
+    throw std::runtime_error("key file " + path + " is not a regular file; give the file dexplore keygen wrote");
   if ((st.st_mode & 077) != 0) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
@@ -99,9 +107,11 @@ KeyRing KeyRing::Load(const std::string& path) {
       throw std::runtime_error(where + "expected `key ID HEX` (64 hex digits); regenerate with dexplore keygen");
     TeamKey key;
     try {
-      size_t used = 0;
-      const long id = std::stol(id_text, &used);
-      if (used != id_text.size() || id < 0 || id > 2147483647L) throw std::invalid_argument("id");
+      if (id_text.empty() || id_text.size() > 10 ||
+          !std::all_of(id_text.begin(), id_text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        throw std::invalid_argument("id");
+      const long long id = std::stoll(id_text);
+      if (id > 2147483647LL) throw std::invalid_argument("id");
       key.id = static_cast<int32_t>(id);
     } catch (const std::exception&) {
       throw std::runtime_error(where + "key id must be an integer in 0..2147483647, got '" + id_text + "'");
@@ -179,6 +189,15 @@ void Authenticator::Seal(RadioKind kind, int64_t utime, const std::vector<uint8_
   out->insert(out->end(), payload.begin(), payload.end());
   const auto tag = HmacSha256(keys_.current().bytes, out->data(), out->size());
   out->insert(out->end(), tag.begin(), tag.end());
+}
+
+bool SealedPayload(const uint8_t* data, size_t size, const uint8_t** payload, size_t* payload_size) noexcept {
+  if (!FingerprintIs(data, size, dexplore_msgs::signed_t::getHash()) || size < kSealOverhead) return false;
+  const int32_t num_bytes = static_cast<int32_t>(GetBE(data + 8 + 25, 4));
+  if (num_bytes < 0 || static_cast<size_t>(num_bytes) != size - kSealOverhead) return false;
+  *payload = data + 37;
+  *payload_size = static_cast<size_t>(num_bytes);
+  return true;
 }
 
 Reject Authenticator::Open(int transmitter, RadioKind kind, const uint8_t* data, size_t size, double now_s,

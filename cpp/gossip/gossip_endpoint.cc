@@ -87,7 +87,9 @@ bool GossipEndpoint::DecodeKnownCopy(int transmitter, const uint8_t* data, size_
   const int32_t sender = ReadI32(data + kSenderAt), hop = ReadI32(data + kHopAt);
   if (sender < 0 || sender >= limits_.num_robots || (transmitter >= 0 && sender != transmitter)) return false;
   if (hop < 0 || hop > limits_.max_hop_count || (hop == 0 && sender != source)) return false;
-  decoded_ = last_decoded_[static_cast<size_t>(source)];
+  const PeerPlan& known = last_decoded_[static_cast<size_t>(source)];
+  if (!(known.generation_time_s <= time_s + limits_.future_tolerance_s)) return false;  // the clock went back
+  decoded_ = known;
   decoded_.sender_id = sender;
   decoded_.hop_count = hop;
   decoded_.received_time_s = time_s;

@@ -115,7 +115,6 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
         obstacle_tile_time_[static_cast<size_t>((c / g.width) / kUnionTileCells * union_tiles_x_ +
                                                 (c % g.width) / kUnionTileCells)] = obstacle_clock_;
     }
-    if (reach_cache_.size() > kReachCacheEntries) reach_cache_.clear();  // bounded memory; recomputed on demand
   }
 
   if (ppi_params_.enabled) {
@@ -377,6 +376,8 @@ void MctsPlanner::ApplyUnionTile(int tile) {
       const double fx = (w.x() - g.origin.x()) / res, fy = (w.y() - g.origin.y()) / res;
       if (!(fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height)) continue;  // Reach sees nothing from there
       const int32_t sensor = static_cast<int32_t>(fy) * g.width + static_cast<int32_t>(fx);
+      if (reach_cache_.size() >= kReachCacheEntries && reach_cache_.find(sensor) == reach_cache_.end())
+        reach_cache_.clear();  // bounded memory; scans are recomputed on demand
       auto [it, added] = reach_cache_.try_emplace(sensor);
       ReachEntry& entry = it->second;
       if (added || !ReachEntryFresh(sensor, entry)) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dexplore/common/method_traits.h"
+#include "dexplore/gossip/auth.h"
 #include "dexplore/planners/planner_factory.h"
 #include "dexplore/world/motion.h"
 
@@ -120,7 +121,7 @@ void Episode::SetRelayPolicy(std::shared_ptr<RelayPolicy> relay) {
     throw std::invalid_argument("method " + method_ + " exchanges no plans: it has no relay policy");
   for (int i = 0; i < num_robots(); ++i)
     if (GossipEndpoint* g = agent(i).gossip()) g->SetRelayPolicy(relay);
-  if (!relay->stateless()) parallel_ok_ = false;  // one instance with state serves every robot
+  if (relay && !relay->stateless()) parallel_ok_ = false;  // one instance with state serves every robot
 }
 
 void Episode::SenseAll() {
@@ -227,8 +228,11 @@ void Episode::Step() {
       PlanLimits limits;
       limits.num_robots = n;
       limits.max_waypoints = 1 << 20;
-      // The own plan (hop 0) is what pictures show as the robot's plan.
-      if (DecodePlan(m.bytes.data(), m.bytes.size(), limits, 1e300, &own) == PlanReject::kNone && own.hop_count == 0)
+      // The own plan (hop 0) is what pictures show as the robot's plan (inside its seal, if sealed).
+      const uint8_t* data = m.bytes.data();
+      size_t size = m.bytes.size();
+      SealedPayload(m.bytes.data(), m.bytes.size(), &data, &size);
+      if (DecodePlan(data, size, limits, 1e300, &own) == PlanReject::kNone && own.hop_count == 0)
         bodies_[static_cast<size_t>(i)].last_plan = own.waypoints;
     }
     Route(i, &outboxes[static_cast<size_t>(i)]);

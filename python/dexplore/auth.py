@@ -13,6 +13,7 @@ import dataclasses
 import hashlib
 import hmac
 import os
+import re
 import secrets
 import stat
 import struct
@@ -23,6 +24,7 @@ from .errors import DexploreError
 
 KEY_BYTES = 32
 TAG_BYTES = 32
+MAX_KEY_ID = 2**31 - 1
 #: signed_t KIND_ constants by radio channel kind.
 KINDS = {"PLAN": 0, "MAP": 1, "BEACON": 2}
 
@@ -42,12 +44,10 @@ def _parse(text: str, path: str) -> List[TeamKey]:
         where = f"key file {path} line {number}"
         if len(words) != 3 or words[0] != "key":
             raise DexploreError(f"{where}: expected `key ID HEX` (64 hex digits); regenerate with dexplore keygen")
-        try:
-            key_id = int(words[1])
-            if not 0 <= key_id <= 2**31 - 1:
-                raise ValueError
-        except ValueError:
-            raise DexploreError(f"{where}: key id must be an integer in 0..2147483647, got '{words[1]}'") from None
+        # ASCII digits only, as the daemon reads them (int() would also take "1_0" or other scripts' digits).
+        if not re.fullmatch(r"[0-9]{1,10}", words[1]) or int(words[1]) > MAX_KEY_ID:
+            raise DexploreError(f"{where}: key id must be an integer in 0..{MAX_KEY_ID}, got '{words[1]}'")
+        key_id = int(words[1])
         if len(words[2]) != 2 * KEY_BYTES:
             raise DexploreError(f"{where}: a key is 64 hex digits (32 bytes), got {len(words[2])}")
         try:
@@ -69,12 +69,20 @@ def load_keys(path: "str | Path") -> List[TeamKey]:
     p = Path(path)
     try:
         mode = p.stat().st_mode
-    except OSError:
+    except FileNotFoundError:
         raise DexploreError(f"key file {p} not found; create one with `dexplore keygen {p}`") from None
+    except OSError as err:
+        raise DexploreError(f"key file {p}: cannot read it ({err.strerror}); check the path and its permissions") from None
+    if not stat.S_ISREG(mode):
+        raise DexploreError(f"key file {p} is not a regular file; give the file dexplore keygen wrote")
     if mode & 0o077:
         raise DexploreError(f"key file {p} is readable or writable by group or others (mode "
                             f"{stat.S_IMODE(mode):04o}); a team key must stay secret: chmod 600 {p}")
-    return _parse(p.read_text(), str(p))
+    try:
+        text = p.read_text(encoding="ascii")
+    except (OSError, UnicodeError) as err:
+        raise DexploreError(f"key file {p}: cannot read it as a key file ({err}); regenerate it with dexplore keygen") from None
+    return _parse(text, str(p))
 
 
 def write_key_file(path: "str | Path", rotate: bool = False) -> List[TeamKey]:
@@ -82,9 +90,14 @@ def write_key_file(path: "str | Path", rotate: bool = False) -> List[TeamKey]:
 
     Written 0600 beside the target and renamed over it, so a crash leaves the old file whole."""
     p = Path(path)
+    if not p.parent.is_dir():
+        raise DexploreError(f"{p}: directory {p.parent} does not exist; create it first")
     if rotate:
         old = load_keys(p)
-        keys = [TeamKey(max(k.id for k in old) + 1, secrets.token_bytes(KEY_BYTES)), old[0]]
+        newest = max(k.id for k in old)
+        if newest >= MAX_KEY_ID:
+            raise DexploreError(f"{p}: key id {newest} is the largest there is; start a new file with dexplore keygen")
+        keys = [TeamKey(newest + 1, secrets.token_bytes(KEY_BYTES)), old[0]]
     else:
         if p.exists():
             raise DexploreError(f"{p} exists; rotate its key with `dexplore keygen --rotate {p}`, or remove it first")

@@ -92,3 +92,51 @@ def test_the_simulation_key_works_without_a_file():
     cfg.set("gossip.authenticate", True)
     m = run_episode(cfg).metrics
     assert m["plans_accepted"] > 0 and m["auth_wrong_key"] == 0
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda p: p.mkdir(), "not a regular file"),
+    (lambda p: (p.write_bytes(b"key 1 \xff\xfe\n"), os.chmod(p, 0o600)), "cannot read it as a key file"),
+    (lambda p: (p.write_text("key 1_0 " + "ab" * 32 + "\n"), os.chmod(p, 0o600)), "key id"),
+])
+def test_odd_key_files_are_one_line_errors(tmp_path, make, message):
+    path = tmp_path / "team.key"
+    make(path)
+    with pytest.raises(DexploreError, match=message):
+        load_keys(path)
+
+
+def test_keygen_edge_cases(tmp_path):
+    with pytest.raises(DexploreError, match="does not exist"):
+        write_key_file(tmp_path / "missing" / "team.key")
+    path = tmp_path / "team.key"
+    path.write_text(f"key 2147483647 {'ab' * 32}\n")
+    os.chmod(path, 0o600)
+    with pytest.raises(DexploreError, match="largest"):
+        write_key_file(path, rotate=True)
+
+
+def test_a_swarm_delay_beyond_the_auth_window_is_refused(tmp_path):
+    from dexplore.swarm import SwarmConfig
+
+    key = tmp_path / "team.key"
+    write_key_file(key)
+    cfg = SwarmConfig(episode=EpisodeConfig(robots=2), out_dir=tmp_path, key_file=str(key), delay_s=2.5)
+    with pytest.raises(DexploreError, match="authentication window"):
+        cfg.validate()
+
+
+def test_pictures_show_the_plans_of_an_authenticated_team():
+    cfg = EpisodeConfig(env="open", robots=2, duration_s=10, seed=1, method="dmce+ppi+mh")
+    cfg.set("gossip.authenticate", True)
+    assert all(len(p) > 0 for p in run_episode(cfg).plans)
+
+
+def test_coverage_tracker_refuses_robots_outside_the_team():
+    import numpy as np
+
+    from dexplore import _core
+
+    t = _core.CoverageTracker(np.ones((2, 2), dtype=np.uint8), 4)
+    with pytest.raises(IndexError, match="outside the team"):
+        t.mark(np.array([3], dtype=np.int32), 100)

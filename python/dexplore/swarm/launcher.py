@@ -65,6 +65,12 @@ class SwarmConfig:
             load_keys(self.key_file)  # the daemons' checks, before any process starts
             self.episode.set("gossip.authenticate", True)
             self.episode.set("gossip.key_file", str(Path(self.key_file).resolve()))
+        if self.key_file is not None:
+            window = float(self.episode.params.get("gossip", {}).get("auth_window_s", 2.0))
+            if self.delay_s >= window:
+                raise DexploreError(f"--delay {self.delay_s:g} s is not below the authentication window "
+                                    f"({window:g} s): every message would arrive too old and be rejected; "
+                                    f"raise it with --set gossip.auth_window_s=SECONDS or shorten --delay")
         if self.rogues < 0:
             raise DexploreError(f"--rogue must be >= 0, got {self.rogues}")
         if self.rogues > 0 and self.key_file is None:

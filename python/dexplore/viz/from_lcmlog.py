@@ -34,6 +34,8 @@ LINK_TIMEOUT_S = 2.5
 MAX_ROBOTS = 128
 #: A message this far ahead of the log's clock is a corrupt stamp, unless JUMP_CONFIRMATIONS in a row agree.
 MAX_GAP_S = 60.0
+#: Cells of all the grids a conversion holds (every robot's belief and the team map).
+MAX_TOTAL_CELLS = 1 << 28
 JUMP_CONFIRMATIONS = 20
 
 
@@ -58,10 +60,7 @@ class LcmLogScene:
         self.path = Path(path)
         if not self.path.is_file():
             raise DexploreError(f"log file not found: {self.path}")
-        try:
-            self._log = lcm.EventLog(str(self.path), "r")
-        except (IOError, OSError, ValueError) as err:
-            raise DexploreError(f"cannot read {self.path} as an LCM log: {err}") from None
+        self._open()  # fails here, with a clear message, if it is not a log at all
         self.period_s, self.full_period_s = period_s, full_period_s
         self.types = message_types()
         self.robots: Dict[int, _Robot] = {}
@@ -77,7 +76,16 @@ class LcmLogScene:
         """Byte offset where the log stops being readable (None: read to the end)."""
 
     # -- reading ---------------------------------------------------------------------------
+    def _open(self):
+        import lcm
+
+        try:
+            return lcm.EventLog(str(self.path), "r")
+        except (IOError, OSError, ValueError) as err:
+            raise DexploreError(f"cannot read {self.path} as an LCM log: {err}") from None
+
     def _events(self) -> Iterator[Tuple[str, object]]:
+        self._log = self._open()
         try:
             for event in self._log:
                 data = bytes(event.data)
@@ -107,16 +115,56 @@ class LcmLogScene:
             raise DexploreError(f"{self.path}: robot id {rid} out of range 0..{MAX_ROBOTS - 1}")
         return self.robots.setdefault(rid, _Robot())
 
-    def scan(self) -> Tuple[SceneHeader, List[SceneFrame]]:
-        """Everything: the header (robots, map geometry) and the frames in time order."""
-        frames: List[SceneFrame] = []
+    def survey(self) -> SceneHeader:
+        """A first, light pass: which robots and which map grid the log has (the recording's layout)."""
+        robots = set()
+        geometry: Optional[MapGeometry] = None
+        count = 0
+        log = self._open()
+        try:
+            for event in log:
+                count += 1
+                for pattern in (_OWN, _RX):
+                    m = pattern.match(event.channel)
+                    if m:
+                        robots.update(int(x) for x in m.groups()[1:3] if x is not None and x.isdigit())
+                if geometry is None and event.channel.endswith(("_TX_MAP", "_BELIEF")):
+                    data = bytes(event.data)
+                    opened = unseal(data) if data[:8] == msgs.signed_t._get_packed_fingerprint() else None
+                    inner = opened[1] if opened is not None else data
+                    try:
+                        t = msgs.map_patch_t.decode(inner)
+                    except Exception:  # noqa: BLE001 - any undecodable tile is just not the one
+                        continue
+                    g = MapGeometry(int(t.map_width), int(t.map_height), float(t.resolution),
+                                    (float(t.map_origin_x), float(t.map_origin_y)))
+                    if 0 < g.width <= 20000 and 0 < g.height <= 20000 and g.resolution_m > 0:
+                        geometry = g
+        except (IOError, OSError) as err:
+            raise DexploreError(f"cannot read {self.path} as an LCM log: {err}") from None
+        finally:
+            log.close()
+        if count == 0 and self.path.stat().st_size > 0:
+            raise DexploreError(f"cannot read {self.path} as an LCM log: no events found (is it an lcm-logger file?)")
+        robots = {r for r in robots if 0 <= r < MAX_ROBOTS}
+        if not robots:
+            raise DexploreError(f"{self.path}: no dexplore robot channels (<PREFIX><i>_POSE, _TX_PLAN, ...) in the log")
+        if geometry is None:
+            raise DexploreError(f"{self.path}: no map tiles in the log (no <PREFIX><i>_TX_MAP); nothing to show as a map")
+        if geometry.width * geometry.height * (max(robots) + 2) > MAX_TOTAL_CELLS:
+            raise DexploreError(f"{self.path}: a {geometry.width} x {geometry.height} map for {max(robots) + 1} robots is "
+                                f"too large to convert (more than {MAX_TOTAL_CELLS} cells in all)")
+        return SceneHeader(robots=max(robots) + 1, map_geometry=geometry,
+                           title=f"{self.path.name}: {len(robots)} robots",
+                           metadata={"source": str(self.path), "robots": str(len(robots))})
+
+    def frames(self) -> Iterator[SceneFrame]:
+        """The frames in time order, one pass over the log, each as soon as it is due (nothing kept)."""
         next_frame: Optional[float] = None
         next_full = 0.0
         now = 0.0
-        count = 0
         beyond = 0  # consecutive messages far ahead of the clock
         for channel, msg in self._events():
-            count += 1
             t = getattr(msg, "utime", 0) / 1e6
             if t < 0:
                 self.skipped += 1
@@ -139,20 +187,16 @@ class LcmLogScene:
                 full = next_frame + 1e-9 >= next_full
                 if full:
                     next_full = next_frame + self.full_period_s
-                frames.append(self._frame(next_frame, full))
+                yield self._frame(next_frame, full)
                 next_frame += self.period_s
             self._apply(channel, msg, t)
-        if count == 0 and self.path.stat().st_size > 0:
-            raise DexploreError(f"cannot read {self.path} as an LCM log: no events found (is it an lcm-logger file?)")
-        if not self.robots:
-            raise DexploreError(f"{self.path}: no dexplore robot channels (<PREFIX><i>_POSE, _TX_PLAN, ...) in the log")
-        frames.append(self._frame(now, True))
-        if self.geometry is None:
-            raise DexploreError(f"{self.path}: no map tiles in the log (no <PREFIX><i>_TX_MAP); nothing to show as a map")
-        header = SceneHeader(robots=max(self.robots) + 1, map_geometry=self.geometry,
-                             title=f"{self.path.name}: {len(self.robots)} robots",
-                             metadata={"source": str(self.path), "robots": str(len(self.robots))})
-        return header, frames
+        if self.robots:
+            yield self._frame(now, True)
+
+    def scan(self) -> Tuple[SceneHeader, List[SceneFrame]]:
+        """The header and every frame in memory (short logs, animations); convert() streams instead."""
+        header = self.survey()
+        return header, list(self.frames())
 
     # -- state updates ---------------------------------------------------------------------
     def _apply(self, channel: str, msg, t: float) -> None:
@@ -295,5 +339,18 @@ def convert(log_path: "str | Path", out_path: "str | Path") -> Tuple[Path, int, 
 
     check_writable(out_path, "--mcap")
     scene = LcmLogScene(log_path)
-    header, frames = scene.scan()
-    return write_frames(out_path, header, frames, "--mcap"), len(frames), scene
+    header = scene.survey()
+    counted = _Counted(scene.frames())
+    return write_frames(out_path, header, counted, "--mcap"), counted.n, scene
+
+
+class _Counted:
+    """An iterator that counts what passes."""
+
+    def __init__(self, it):
+        self.it, self.n = it, 0
+
+    def __iter__(self):
+        for x in self.it:
+            self.n += 1
+            yield x

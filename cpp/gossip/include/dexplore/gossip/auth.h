@@ -110,6 +110,10 @@ class Authenticator {
   ReplayGuard guard_;
 };
 
+/// If `data` is a well-formed signed_t, points `payload` / `payload_size` at its inner message and
+/// returns true, without checking the tag (for observers: the simulator's pictures, logs).
+bool SealedPayload(const uint8_t* data, size_t size, const uint8_t** payload, size_t* payload_size) noexcept;
+
 /// HMAC-SHA256 of `data` with `key` (OpenSSL), for tests and tools.
 std::array<uint8_t, kTagBytes> HmacSha256(const std::array<uint8_t, kKeyBytes>& key, const uint8_t* data, size_t size);
 

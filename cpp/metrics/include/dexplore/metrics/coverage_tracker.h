@@ -41,6 +41,7 @@ class CoverageTracker {
       ++late_[static_cast<size_t>(robot)];
     }
   }
+  int num_robots() const { return static_cast<int>(first_.size()); }
   /// 64-bit words per cell in masks() (1 up to 64 robots, 2 up to 128).
   int words_per_cell() const { return words_; }
 
