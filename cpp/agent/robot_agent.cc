@@ -222,11 +222,14 @@ void RobotAgent::Tick(int64_t utime, const Eigen::Vector2d& position, double hea
   if (has_goal_) FollowPath();
   // Cap the grant so a long gap in sensor time (a stalled robot) cannot stall the loop.
   iteration_carry_ += params_.iterations_per_s * std::min(dt, 1.0);
-  const int iterations = static_cast<int>(std::floor(iteration_carry_ + 1e-9));
-  iteration_carry_ -= iterations;
-  if (iterations > 0) {
-    planner_->Think(Context(), iterations);
-    counters_.iterations += iterations;
+  if (time_s_ + 1e-9 >= next_think_s_) {
+    const int iterations = static_cast<int>(std::floor(iteration_carry_ + 1e-9));
+    if (iterations > 0) {
+      iteration_carry_ -= iterations;
+      next_think_s_ = time_s_ + params_.think_period_s;
+      planner_->Think(Context(), iterations);
+      counters_.iterations += iterations;
+    }
   }
   DecideIfNeeded();
   // A new goal output whenever the path changed or the robot stops (here, or

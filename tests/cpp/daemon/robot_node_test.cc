@@ -218,15 +218,25 @@ TEST(RobotNode, OneRobotMapsDecidesAndDrives) {
 }
 
 TEST(RobotNode, PlanningBudgetIsCountedInIterations) {
-  MiniWorld world(1, "dmce+ppi+mh", {{3.0, 3.0}});
-  world.config(0).agent.iterations_per_s = 50;
-  world.config(0).agent.iterations_per_decision = 30;
-  world.Start();
-  world.Run(10.0);
-  const AgentCounters& c = world.nodes_[0]->agent().counters();
-  // 50 per second of sensor time over 99 tick intervals (0.1 s each), plus 30 per decision.
-  EXPECT_EQ(c.iterations, 50 * 99 / 10 + 30 * c.decisions);
-  EXPECT_GT(c.decisions, 0);
+  for (const double think_period_s : {0.0, 0.5}) {
+    MiniWorld world(1, "dmce+ppi+mh", {{3.0, 3.0}});
+    world.config(0).agent.iterations_per_s = 50;
+    world.config(0).agent.iterations_per_decision = 30;
+    world.config(0).agent.think_period_s = think_period_s;
+    world.Start();
+    world.Run(10.0);
+    const AgentCounters& c = world.nodes_[0]->agent().counters();
+    EXPECT_GT(c.decisions, 0);
+    // 50 per second of sensor time over 99 tick intervals (0.1 s each), plus 30 per decision;
+    // in batches, all but what was granted since the last batch.
+    const int64_t granted = 50 * 99 / 10 + 30 * c.decisions;
+    if (think_period_s == 0.0) {
+      EXPECT_EQ(c.iterations, granted);
+    } else {
+      EXPECT_LE(c.iterations, granted);
+      EXPECT_GE(c.iterations, granted - 50 * think_period_s);
+    }
+  }
 }
 
 TEST(RobotNode, RelaysCarryPlansBeyondRadioRangeUnderMultiHop) {
