@@ -80,6 +80,21 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
     nodes_[f].skip = static_cast<int32_t>(f + static_cast<size_t>(subtree[t]));
     nodes_[f].offset = deltas_[f].dy * geometry_.width + deltas_[f].dx;
   }
+  // Row runs of the distinct cells (a cell several beams cross is listed once).
+  std::vector<std::pair<int, int>> cells;  // (dy, dx)
+  cells.reserve(deltas_.size());
+  for (const CellDelta& d : deltas_) cells.emplace_back(d.dy, d.dx);
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  for (size_t i = 0; i < cells.size();) {
+    size_t j = i + 1;
+    while (j < cells.size() && cells[j].first == cells[i].first && cells[j].second == cells[j - 1].second + 1) ++j;
+    runs_.push_back({cells[i].first * geometry_.width + cells[i].second, static_cast<int32_t>(j - i)});
+    i = j;
+  }
+  obstacle_tiles_x_ = (geometry_.width + kObstacleTile - 1) / kObstacleTile;
+  obstacle_count_.assign(
+      static_cast<size_t>(obstacle_tiles_x_) * static_cast<size_t>((geometry_.height + kObstacleTile - 1) / kObstacleTile), 0u);
   state_.assign(static_cast<size_t>(geometry_.size()), 0u);
   base_.assign(static_cast<size_t>(geometry_.size()), 0u);  // all unknown, as state_ says
   peer_refs_.assign(static_cast<size_t>(geometry_.size()), 0u);
@@ -110,7 +125,16 @@ void PredictedMap::Reset(const OccupancyGrid& belief) {
 
 void PredictedMap::TakeBaseCell(size_t i, uint8_t value) {
   const Stamp v = value == 0 ? (peer_refs_[i] != 0 ? kPeer : Stamp{0}) : (value == 1 ? kFree : kOccupied);
-  if (v == kOccupied && state_[i] != kOccupied) newly_occupied_.push_back(static_cast<int32_t>(i));
+  if ((v == kOccupied) != (state_[i] == kOccupied)) {
+    const int x = static_cast<int>(i % static_cast<size_t>(geometry_.width)), y = static_cast<int>(i / static_cast<size_t>(geometry_.width));
+    uint16_t& count = obstacle_count_[static_cast<size_t>((y / kObstacleTile) * obstacle_tiles_x_ + x / kObstacleTile)];
+    if (v == kOccupied) {
+      newly_occupied_.push_back(static_cast<int32_t>(i));
+      ++count;
+    } else {
+      --count;
+    }
+  }
   state_[i] = v;
   base_[i] = value;
 }
@@ -128,7 +152,34 @@ int PredictedMap::Sense(const Eigen::Vector2d& position) {
   const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
   const bool interior =
       cx >= reach_ && cy >= reach_ && cx + reach_ < geometry_.width && cy + reach_ < geometry_.height;
-  return interior ? SenseFrom<false>(cx, cy) : SenseFrom<true>(cx, cy);
+  if (!interior) return SenseFrom<true>(cx, cy);
+  return FootprintClear(cx, cy) ? SenseClear(cx, cy) : SenseFrom<false>(cx, cy);
+}
+
+bool PredictedMap::FootprintClear(int cx, int cy) const {
+  const int tx0 = (cx - reach_) / kObstacleTile, tx1 = (cx + reach_) / kObstacleTile;
+  const int ty0 = (cy - reach_) / kObstacleTile, ty1 = (cy + reach_) / kObstacleTile;
+  for (int ty = ty0; ty <= ty1; ++ty) {
+    const uint16_t* row = obstacle_count_.data() + static_cast<ptrdiff_t>(ty) * obstacle_tiles_x_;
+    for (int tx = tx0; tx <= tx1; ++tx)
+      if (row[tx] != 0) return false;
+  }
+  return true;
+}
+
+int PredictedMap::SenseClear(int cx, int cy) {
+  Stamp* const base = state_.data() + (static_cast<ptrdiff_t>(cy) * geometry_.width + cx);
+  const Stamp epoch = epoch_;
+  int gained = 0;
+  for (const RowRun& run : runs_) {
+    Stamp* const cells = base + run.offset;
+    for (int32_t k = 0; k < run.length; ++k) {  // branch-free, so it vectorises
+      const Stamp v = cells[k];
+      gained += v < epoch;
+      cells[k] = v < epoch ? epoch : v;
+    }
+  }
+  return gained;
 }
 
 // One out-of-line function per case, so that each loop gets the registers to
@@ -185,17 +236,40 @@ void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* 
   int cx, cy;
   bool interior;
   if (!SensorCell(position, &cx, &cy, &interior)) return;
-  if (interior)
-    ReachFrom<false, false>(cx, cy, cells);
-  else
+  if (!interior)
     ReachFrom<true, false>(cx, cy, cells);
+  else if (FootprintClear(cx, cy))
+    ReachClear<false>(cx, cy, cells);
+  else
+    ReachFrom<false, false>(cx, cy, cells);
 }
 
 bool PredictedMap::ReachesUnknown(const Eigen::Vector2d& position) const {
   int cx, cy;
   bool interior;
   if (!SensorCell(position, &cx, &cy, &interior)) return false;
-  return interior ? ReachFrom<false, true>(cx, cy, nullptr) : ReachFrom<true, true>(cx, cy, nullptr);
+  if (!interior) return ReachFrom<true, true>(cx, cy, nullptr);
+  return FootprintClear(cx, cy) ? ReachClear<true>(cx, cy, nullptr) : ReachFrom<false, true>(cx, cy, nullptr);
+}
+
+template <bool kFirstOnly>
+bool PredictedMap::ReachClear(int cx, int cy, std::vector<int32_t>* cells) const {
+  const int32_t center = cy * geometry_.width + cx;
+  const Stamp* const state = state_.data();
+  uint32_t* const stamp = reach_stamp_.data();
+  const uint32_t reach_epoch = reach_epoch_;
+  for (const RowRun& run : runs_) {
+    const int32_t first = center + run.offset;
+    for (int32_t c = first; c < first + run.length; ++c) {
+      if (state[c] >= kFree) continue;
+      if (kFirstOnly) return true;
+      if (stamp[c] != reach_epoch) {
+        stamp[c] = reach_epoch;
+        cells->push_back(c);
+      }
+    }
+  }
+  return false;
 }
 
 // The walk of SenseFrom (same skips at occupied cells and off the grid), reading only.

@@ -251,6 +251,64 @@ TEST(PredictedMap, BeamThroughACornerStopsAtAnOccupiedSide) {
   EXPECT_FALSE(map.IsKnown(g.Index(3, 3)));
 }
 
+// Far from obstacles a scan takes a faster path (row runs instead of the ray trie). It
+// must still see exactly what the lidar sees: on sparse obstacles, with footprints clear
+// and not, as obstacles appear and vanish between Resets, and with part of the prediction
+// already known (the base's free cells, an earlier scan of the same rollout).
+TEST(PredictedMap, ScansFarFromObstaclesSeeWhatTheLidarSees) {
+  const GridGeometry g = Geometry(120, 100, 0.5);
+  Rng rng(41);
+  int clear_checked = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    OccupancyGrid truth(g, Cell::kFree);
+    for (int k = 0; k < 6; ++k) truth.Set(static_cast<int>(rng.UniformInt(g.size())), Cell::kOccupied);
+    for (const int beams : {90, 37}) {
+      const Lidar lidar({beams, 8.0}, g);
+      PredictedMap map(g, beams, 8.0);
+      // Obstacles seen earlier and gone now must not keep the slow path, nor leave stale state.
+      OccupancyGrid earlier = OccupiedOnly(truth);
+      for (int k = 0; k < 8; ++k) earlier.Set(static_cast<int>(rng.UniformInt(g.size())), Cell::kOccupied);
+      map.Reset(earlier);
+      map.Reset(OccupiedOnly(truth));
+      for (int k = 0; k < 40; ++k) {
+        const Eigen::Vector2d p(g.origin.x() + rng.Uniform(0.0, g.width * g.resolution),
+                                g.origin.y() + rng.Uniform(0.0, g.height * g.resolution));
+        map.BeginReach();
+        std::vector<int32_t> reached;
+        map.Reach(p, &reached);
+        const std::set<int32_t> lidar_free = LidarFreeCells(lidar, truth, p);
+        ASSERT_EQ(std::set<int32_t>(reached.begin(), reached.end()), lidar_free) << "beams " << beams << " at "
+                                                                                  << p.transpose();
+        ASSERT_EQ(reached.size(), lidar_free.size());  // each cell once
+        EXPECT_EQ(map.ReachesUnknown(p), !reached.empty());
+        map.BeginRollout();
+        EXPECT_EQ(map.Sense(p), static_cast<int>(reached.size()));
+        EXPECT_EQ(map.Sense(p), 0);
+        bool clear = true;
+        for (int i = 0; i < g.size() && clear; ++i)
+          clear = !(truth.IsOccupied(i) && (g.CellCenter(i) - p).norm() < 12.0);
+        clear_checked += clear;
+      }
+      // Part of the area known: the gain counts only what the scan adds.
+      OccupancyGrid partly = OccupiedOnly(truth);
+      for (int i = 0; i < g.size(); i += 3)
+        if (!truth.IsOccupied(i)) partly.Set(i, Cell::kFree);
+      map.Reset(partly);
+      const Eigen::Vector2d a = g.CellCenter(60, 50), b = g.CellCenter(66, 52);
+      map.BeginRollout();
+      const int first = map.Sense(a), second = map.Sense(b);
+      std::set<int32_t> expected_a, expected_b;
+      for (const int32_t c : LidarFreeCells(lidar, truth, a))
+        if (!partly.IsKnown(c)) expected_a.insert(c);
+      for (const int32_t c : LidarFreeCells(lidar, truth, b))
+        if (!partly.IsKnown(c) && !expected_a.count(c)) expected_b.insert(c);
+      EXPECT_EQ(first, static_cast<int>(expected_a.size()));
+      EXPECT_EQ(second, static_cast<int>(expected_b.size()));
+    }
+  }
+  EXPECT_GT(clear_checked, 100);  // the fast path was exercised
+}
+
 TEST(PredictedMap, ResetReportsNewlyOccupiedCellsAndEpochsWrap) {
   const GridGeometry g = Geometry(20, 20);
   OccupancyGrid belief(g);

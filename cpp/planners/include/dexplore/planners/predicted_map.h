@@ -118,11 +118,25 @@ class PredictedMap {
   struct CellDelta {
     int16_t dx, dy;  // cell offset of a trie node, for bounds checks near the border
   };
+  // The trie's distinct cells as runs along rows: with no obstacle near the sensor no beam
+  // is blocked, and a scan visits exactly these cells (SenseClear, ReachClear).
+  struct RowRun {
+    int32_t offset;  // linear index offset of the run's first cell from the sensor cell
+    int32_t length;
+  };
+  // Occupancy is counted per kObstacleTile x kObstacleTile cells to find clear footprints.
+  static constexpr int kObstacleTile = 8;
   void RestartEpochs();
   void TakeBaseCell(size_t i, uint8_t value);
   // Sense() from the sensor cell; out of line (see predicted_map.cc).
   template <bool kNearBorder>
   [[gnu::noinline]] int SenseFrom(int cx, int cy);
+  // No cell of the base is occupied in the tiles around the interior sensor cell (cx, cy).
+  bool FootprintClear(int cx, int cy) const;
+  // Sense() and Reach() from an interior sensor cell with a clear footprint, run by run.
+  int SenseClear(int cx, int cy);
+  template <bool kFirstOnly>
+  bool ReachClear(int cx, int cy, std::vector<int32_t>* cells) const;
   // Reach() from the sensor cell, `kFirstOnly`: stop at the first base-unknown
   // cell (ReachesUnknown) and report nothing; returns whether one was found.
   template <bool kNearBorder, bool kFirstOnly>
@@ -143,6 +157,9 @@ class PredictedMap {
   // back), except after such a cell: at a corner on the border the second
   // side may still be inside. Read only off the grid, so kept apart.
   std::vector<uint8_t> first_side_;
+  std::vector<RowRun> runs_;
+  int obstacle_tiles_x_ = 0;
+  std::vector<uint16_t> obstacle_count_;  // per obstacle tile: cells occupied in the base
   std::vector<Stamp> state_;  // kOccupied / kFree from the base, kPeer, else the epoch it was last seen in
   std::vector<uint8_t> base_;       // the belief's cells at the last Reset (to find what changed)
   std::vector<uint16_t> peer_refs_;  // per cell: added peer scans that hold it (AddPeerScan)
