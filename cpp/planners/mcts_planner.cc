@@ -52,6 +52,7 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
     ppi_built_ = false;
   }
   predicted_->Reset(*belief_);
+  frontier_cells_ready_ = clusters_ready_ = false;
   cell_value_ = g.resolution * g.resolution / params_.value_area_m2;
 
   for (auto& group : peer_groups_) group.clear();
@@ -240,7 +241,7 @@ void MctsPlanner::AddFrontierActions(MctsNode* root) {
   const GridGeometry& g = belief_->geometry();
   const bool reachable = params_.reachable_root_actions;
   if (reachable && root_dist_owner_ != root) RootDistances(root, kNoInflation);
-  const std::vector<FrontierCluster> clusters = ClusterFrontiers(*belief_, FindFrontierCells(*belief_));
+  const std::vector<FrontierCluster>& clusters = Clusters();
   std::vector<std::pair<double, Eigen::Vector2d>> targets;
   for (const FrontierCluster& c : clusters) {
     if (reachable) {
@@ -284,6 +285,18 @@ void MctsPlanner::AddFrontierActions(MctsNode* root) {
     const double duration = reachable ? params_.action_overhead_s + targets[i].first / robot_.speed_mps : 0.0;
     root->untried.push_back({targets[i].second, true, duration});
   }
+}
+
+const std::vector<int>& MctsPlanner::FrontierCells() {
+  if (!frontier_cells_ready_) frontier_cells_ = FindFrontierCells(*belief_);
+  frontier_cells_ready_ = true;
+  return frontier_cells_;
+}
+
+const std::vector<FrontierCluster>& MctsPlanner::Clusters() {
+  if (!clusters_ready_) clusters_ = ClusterFrontiers(*belief_, FrontierCells());
+  clusters_ready_ = true;
+  return clusters_;
 }
 
 void MctsPlanner::RefreshRoot(const PlannerContext& ctx) {
@@ -512,7 +525,7 @@ Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
   if (stood_on_.size() != static_cast<size_t>(geometry.size())) stood_on_.assign(static_cast<size_t>(geometry.size()), 0);
   const Eigen::Vector2i here = geometry.WorldToCell(ctx.position);
   if (geometry.InBounds(here.x(), here.y())) stood_on_[static_cast<size_t>(geometry.Index(here.x(), here.y()))] = 1;
-  std::vector<int> frontier = OpenFrontierCells(*belief_, FindFrontierCells(*belief_));
+  std::vector<int> frontier = OpenFrontierCells(*belief_, FrontierCells());
   frontier.erase(std::remove_if(frontier.begin(), frontier.end(),
                                 [&](int c) { return stood_on_[static_cast<size_t>(c)] != 0; }),
                  frontier.end());

@@ -14,6 +14,7 @@
 #include "dexplore/common/param_list.h"
 #include "dexplore/common/method_traits.h"
 #include "dexplore/intent/ppi_field.h"
+#include "dexplore/navigation/frontiers.h"
 #include "dexplore/navigation/path_planner.h"
 #include "dexplore/planners/mcts_tree.h"
 #include "dexplore/planners/planner.h"
@@ -227,6 +228,13 @@ class MctsPlanner final : public Planner {
   std::vector<int32_t> frontier_rank_;  // NearestFallbackFrontier's scratch
   std::vector<float> root_dist_;              // path length from the root through known free space, metres
   const MctsNode* root_dist_owner_ = nullptr;  // the root root_dist_ was computed for
+  // The belief's frontier cells and clusters, computed at most once between two Syncs (a
+  // fallback decision asks for them three times, and the belief cannot change in between).
+  const std::vector<int>& FrontierCells();
+  const std::vector<FrontierCluster>& Clusters();
+  std::vector<int> frontier_cells_;
+  std::vector<FrontierCluster> clusters_;
+  bool frontier_cells_ready_ = false, clusters_ready_ = false;
 
   // per-iteration accumulators
   double t_s_ = 0.0, ig_ = 0.0, exposure_ = 0.0;
