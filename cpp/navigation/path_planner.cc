@@ -173,6 +173,7 @@ bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>
   return false;
 }
 
+template <bool kParents>
 void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
                               const PathOptions& options) {
   const GridGeometry& geo = belief.geometry();
@@ -204,6 +205,7 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
     if (stamp[v] == epoch) {
       if (ng > g[v]) return;
       if (ng == g[v]) {  // a tie: Search() keeps the parent it popped first, of lower (cost, index)
+        if (!kParents) return;
         const int32_t p = parent[v];
         if (p >= 0 && (g[p] < gu || (g[p] == gu && p < u))) return;
         parent[v] = u;
@@ -212,7 +214,7 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
     }
     stamp[v] = epoch;
     g[v] = ng;
-    parent[v] = u;
+    if (kParents) parent[v] = u;
     const int q = (k >= 4 ? 1 : 0) + (in_band ? 2 : 0);
     fifo_cost_[q].push_back(ng);
     fifo_cell_[q].push_back(v);
@@ -223,7 +225,7 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
     fifo_cell_[q].clear();
   }
   g[start] = 0.0;
-  parent[start] = -1;
+  if (kParents) parent[start] = -1;
   stamp[start] = epoch;
   fifo_cost_[0].push_back(0.0);
   fifo_cell_[0].push_back(start);
@@ -298,8 +300,11 @@ void PathPlanner::DistanceField(const OccupancyGrid& belief, const std::vector<u
                                 std::vector<float>* dist) {
   if (dist == nullptr) throw std::invalid_argument("PathPlanner::DistanceField: dist must not be null");
   const int32_t s = Begin(belief, inflated, start, options);
-  SearchField(belief, inflated, s, options);
-  field_start_ = s;
+  if (options.keep_paths)
+    SearchField<true>(belief, inflated, s, options);
+  else
+    SearchField<false>(belief, inflated, s, options);
+  field_start_ = options.keep_paths ? s : -1;
   field_max_cost_m_ = options.max_cost_m;
   const int n = belief.size();
   dist->assign(static_cast<size_t>(n), kUnreachable);

@@ -178,6 +178,7 @@ bool MctsPlanner::SampleDisplacement(const Eigen::Vector2d& from, double heading
 void MctsPlanner::RootDistances(const MctsNode* root, const std::vector<uint8_t>& inflated) {
   PathOptions options;
   options.unknown_passable = false;
+  options.keep_paths = false;  // distances only
   paths_.DistanceField(*belief_, inflated, root->position, options, &root_dist_);
   root_dist_owner_ = root;
 }

@@ -361,6 +361,35 @@ TEST(PathPlannerTest, BoundedFieldAndItsPathsMatchTheFullField) {
   EXPECT_THROW(bounded.DistanceField(grid, {}, start, options, &d_bounded), std::invalid_argument);
 }
 
+// Without paths (keep_paths = false) the field is the same bit for bit, with and
+// without inflation, unknown passable or not; PathInField then has nothing to trace.
+TEST(PathPlannerTest, FieldWithoutPathsHasTheSameDistances) {
+  Rng rng(23);
+  for (int trial = 0; trial < 8; ++trial) {
+    const OccupancyGrid grid = RandomGrid(rng, 50, 40, 0.2, 0.3);
+    std::vector<uint8_t> inflated(static_cast<size_t>(grid.size()), 0);
+    if (trial % 2 == 1)
+      for (auto& v : inflated) v = rng.Uniform() < 0.2 ? 1 : 0;
+    const Eigen::Vector2d start = grid.geometry().CellCenter(static_cast<int>(rng.UniformInt(grid.size())));
+    PathOptions options;
+    options.unknown_passable = trial % 4 < 2;
+    PathPlanner with, without;
+    std::vector<float> d_with, d_without;
+    with.DistanceField(grid, inflated, start, options, &d_with);
+    options.keep_paths = false;
+    without.DistanceField(grid, inflated, start, options, &d_without);
+    ASSERT_EQ(d_with.size(), d_without.size());
+    int reached = 0;
+    for (size_t i = 0; i < d_with.size(); ++i) {
+      ASSERT_EQ(d_with[i], d_without[i]) << "trial " << trial << " cell " << i;  // bit for bit (both may be inf)
+      reached += std::isfinite(d_with[i]) ? 1 : 0;
+    }
+    EXPECT_GT(reached, 1);
+    std::vector<Eigen::Vector2d> path;
+    EXPECT_FALSE(without.PathInField(grid.geometry(), start + Eigen::Vector2d(1.0, 0.0), &path));
+  }
+}
+
 TEST(PathPlannerTest, SettleInOrderReportsTheFieldInOrderAndStopsExactly) {
   PathPlanner settler, field;
   std::vector<float> dist;

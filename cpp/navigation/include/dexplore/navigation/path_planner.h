@@ -23,6 +23,10 @@ struct PathOptions {
   /// DistanceField only: stop once every cell within this path length is
   /// final; cells farther away are reported unreachable. Infinity: no limit.
   double max_cost_m = std::numeric_limits<double>::infinity();
+  /// DistanceField only: keep each cell's predecessor so that PathInField can
+  /// trace paths. false: the same distances, faster (less memory traffic), and
+  /// PathInField answers false.
+  bool keep_paths = true;
 };
 
 /// Reusable search state for one grid geometry (no allocation per query after
@@ -99,6 +103,8 @@ class PathPlanner {
   /// FIFO queues replace the heap (Dijkstra with one queue per edge length).
   /// Equal costs from two cells keep the parent Search() would: the one of
   /// lower (cost, index), the first it pops.
+  /// kParents false: parents are neither written nor read (the costs are the same).
+  template <bool kParents>
   void SearchField(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
                    const PathOptions& options);
 
