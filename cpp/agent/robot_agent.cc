@@ -226,7 +226,7 @@ void RobotAgent::Tick(int64_t utime, const Eigen::Vector2d& position, double hea
     const int iterations = static_cast<int>(std::floor(iteration_carry_ + 1e-9));
     if (iterations > 0) {
       iteration_carry_ -= iterations;
-      next_think_s_ = time_s_ + params_.think_period_s;
+      next_think_s_ = time_s_ + planner_->think_period_s();
       planner_->Think(Context(), iterations);
       counters_.iterations += iterations;
     }

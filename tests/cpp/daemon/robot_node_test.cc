@@ -222,7 +222,7 @@ TEST(RobotNode, PlanningBudgetIsCountedInIterations) {
     MiniWorld world(1, "dmce+ppi+mh", {{3.0, 3.0}});
     world.config(0).agent.iterations_per_s = 50;
     world.config(0).agent.iterations_per_decision = 30;
-    world.config(0).agent.think_period_s = think_period_s;
+    world.config(0).method_params.mcts.think_period_s = think_period_s;
     world.Start();
     world.Run(10.0);
     const AgentCounters& c = world.nodes_[0]->agent().counters();

@@ -32,12 +32,9 @@ namespace dexplore {
 /// The decision loop and the exchange, identical in every harness.
 struct AgentParams {
   /// Planner budget: Think() iterations per second of the robot's clock,
-  /// granted at every tick (counted in iterations, never in wall time).
+  /// granted at every tick and spent every planner think_period_s() (counted in
+  /// iterations, never in wall time).
   int iterations_per_s = 100;
-  /// The planner thinks this often, with the iterations granted since it last
-  /// did (0 = at every tick). Each Think() first syncs the planner with the
-  /// belief and the peers' plans, so fewer, larger batches cost less.
-  double think_period_s = 0.5;
   /// Extra Think() iterations right before every Decide() (0 = none).
   int iterations_per_decision = 0;
   double stuck_timeout_s = 10.0;  ///< no progress (remaining path shorter than ever) for this long: decide again, s
@@ -55,8 +52,6 @@ struct AgentParams {
   static void Fields(V&& v) {
     v("iterations_per_s", &AgentParams::iterations_per_s, "count",
       "planner iterations per second of the robot's clock", AtLeast(0));
-    v("think_period_s", &AgentParams::think_period_s, "seconds",
-      "the planner thinks this often with the iterations granted since (0 = every tick)", InRange(0, 10));
     v("iterations_per_decision", &AgentParams::iterations_per_decision, "count",
       "extra planner iterations right before every decision", AtLeast(0));
     v("stuck_timeout_s", &AgentParams::stuck_timeout_s, "seconds",

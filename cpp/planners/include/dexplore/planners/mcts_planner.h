@@ -40,6 +40,9 @@ struct MctsParams {
   double gain_discount = 0.9;       ///< information gain discounted by this^t (t = seconds from now)
   double action_overhead_s = 1.0;   ///< action duration = this + distance / speed, seconds
   int min_root_visits = 48;         ///< Decide() tops up iterations until the root has this many visits
+  /// Think in batches this often, seconds (0 = every step). Each Think() first
+  /// syncs with the belief and the peers' plans, so fewer, larger batches cost less.
+  double think_period_s = 0.5;
   /// Newly known area worth a value of 1, m^2. Values and gains are in these
   /// units whatever the map's size or resolution (DMCE normalises by its
   /// whole map, 100 x 100 m in its open and tunnel scenarios).
@@ -85,6 +88,8 @@ struct MctsParams {
       InRange(0, 1, "(]"));
     v("action_overhead_s", &P::action_overhead_s, "seconds", "action duration = this + distance / speed",
       AtLeast(0));
+    v("think_period_s", &P::think_period_s, "seconds",
+      "think in batches this often, with the iterations granted since (0 = every step)", InRange(0, 10));
     v("min_root_visits", &P::min_root_visits, "count", "a decision tops up iterations to this many root visits",
       InRange(1, 1000000));
     v("value_area_m2", &P::value_area_m2, "m^2",
@@ -135,6 +140,7 @@ class MctsPlanner final : public Planner {
 
   std::string name() const override { return name_; }
   void Think(const PlannerContext& ctx, int iterations) override;
+  double think_period_s() const override { return params_.think_period_s; }
   Decision Decide(const PlannerContext& ctx) override;
   std::vector<Eigen::Vector2d> CurrentPlan() const override { return current_plan_; }
   /// Blacklists `goal` (1 m around it; the last 32 reports are kept). Gives up

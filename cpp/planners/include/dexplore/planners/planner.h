@@ -64,7 +64,7 @@ struct DecisionRecord {
 };
 
 /// An exploration method for one robot. The world calls Think() every step
-/// with the step's iteration budget, and Decide() when the robot needs a goal
+/// (or every think_period_s()) with the iterations granted since, and Decide() when the robot needs a goal
 /// (none yet, goal reached, goal unreachable, or replan_period_s() elapsed).
 class Planner {
  public:
@@ -72,6 +72,9 @@ class Planner {
   virtual std::string name() const = 0;
   /// Anytime work between decisions (e.g. MCTS iterations). Default: none.
   virtual void Think(const PlannerContext& /*ctx*/, int /*iterations*/) {}
+  /// Think() this often, seconds of the robot's clock, with the iterations granted
+  /// since the last call (the same budget in larger batches). Default 0: every step.
+  virtual double think_period_s() const { return 0.0; }
   virtual Decision Decide(const PlannerContext& ctx) = 0;
   /// The plan to publish now (may change between decisions). Default: none.
   virtual std::vector<Eigen::Vector2d> CurrentPlan() const { return {}; }
