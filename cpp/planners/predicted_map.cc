@@ -80,6 +80,18 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
     nodes_[f].skip = static_cast<int32_t>(f + static_cast<size_t>(subtree[t]));
     nodes_[f].offset = deltas_[f].dy * geometry_.width + deltas_[f].dx;
   }
+  // Subtree boxes bottom-up: in pre-order a node's children come after it.
+  boxes_.resize(nodes_.size());
+  for (size_t f = nodes_.size(); f-- > 0;) {
+    SubtreeBox b{deltas_[f].dx, deltas_[f].dx, deltas_[f].dy, deltas_[f].dy};
+    for (size_t c = f + 1; c < static_cast<size_t>(nodes_[f].skip); c = static_cast<size_t>(nodes_[c].skip)) {
+      b.x0 = std::min(b.x0, boxes_[c].x0);
+      b.x1 = std::max(b.x1, boxes_[c].x1);
+      b.y0 = std::min(b.y0, boxes_[c].y0);
+      b.y1 = std::max(b.y1, boxes_[c].y1);
+    }
+    boxes_[f] = b;
+  }
   // Row runs of the distinct cells (a cell several beams cross is listed once).
   std::vector<std::pair<int, int>> cells;  // (dy, dx)
   cells.reserve(deltas_.size());
@@ -196,14 +208,20 @@ int PredictedMap::SenseFrom(int cx, int cy) {
   const uint8_t* const first_side = first_side_.data();
   const unsigned w = static_cast<unsigned>(geometry_.width), h = static_cast<unsigned>(geometry_.height);
   int gained = 0;
+  const TrieNode* inside_end = nodes;  // near the border: nodes before this lie inside the grid
   for (const TrieNode* node = nodes; node < end;) {
-    if (kNearBorder) {
+    if (kNearBorder && node >= inside_end) {
       const ptrdiff_t i = node - nodes;
-      // Unsigned: a negative coordinate compares as huge, so one test per axis.
-      const unsigned x = static_cast<unsigned>(cx + deltas[i].dx), y = static_cast<unsigned>(cy + deltas[i].dy);
-      if (x >= w || y >= h) {
-        node = first_side[i] ? node + 1 : nodes + node->skip;
-        continue;
+      const SubtreeBox& b = boxes_[static_cast<size_t>(i)];
+      if (cx + b.x0 >= 0 && cy + b.y0 >= 0 && cx + b.x1 < static_cast<int>(w) && cy + b.y1 < static_cast<int>(h)) {
+        inside_end = nodes + node->skip;  // the whole subtree: no checks until its end
+      } else {
+        // Unsigned: a negative coordinate compares as huge, so one test per axis.
+        const unsigned x = static_cast<unsigned>(cx + deltas[i].dx), y = static_cast<unsigned>(cy + deltas[i].dy);
+        if (x >= w || y >= h) {
+          node = first_side[i] ? node + 1 : nodes + node->skip;
+          continue;
+        }
       }
     }
     Stamp& v = base[node->offset];
@@ -284,13 +302,19 @@ bool PredictedMap::ReachFrom(int cx, int cy, std::vector<int32_t>* cells) const 
   const CellDelta* const deltas = deltas_.data();
   const uint8_t* const first_side = first_side_.data();
   const unsigned w = static_cast<unsigned>(geometry_.width), h = static_cast<unsigned>(geometry_.height);
+  const TrieNode* inside_end = nodes;  // as in SenseFrom
   for (const TrieNode* node = nodes; node < end;) {
-    if (kNearBorder) {
+    if (kNearBorder && node >= inside_end) {
       const ptrdiff_t i = node - nodes;
-      const unsigned x = static_cast<unsigned>(cx + deltas[i].dx), y = static_cast<unsigned>(cy + deltas[i].dy);
-      if (x >= w || y >= h) {
-        node = first_side[i] ? node + 1 : nodes + node->skip;
-        continue;
+      const SubtreeBox& b = boxes_[static_cast<size_t>(i)];
+      if (cx + b.x0 >= 0 && cy + b.y0 >= 0 && cx + b.x1 < static_cast<int>(w) && cy + b.y1 < static_cast<int>(h)) {
+        inside_end = nodes + node->skip;
+      } else {
+        const unsigned x = static_cast<unsigned>(cx + deltas[i].dx), y = static_cast<unsigned>(cy + deltas[i].dy);
+        if (x >= w || y >= h) {
+          node = first_side[i] ? node + 1 : nodes + node->skip;
+          continue;
+        }
       }
     }
     const int32_t c = center + node->offset;

@@ -234,7 +234,7 @@ TEST(RobotNode, PlanningBudgetIsCountedInIterations) {
       EXPECT_EQ(c.iterations, granted);
     } else {
       EXPECT_LE(c.iterations, granted);
-      EXPECT_GE(c.iterations, granted - 50 * think_period_s);
+      EXPECT_GE(static_cast<double>(c.iterations), static_cast<double>(granted) - 50.0 * think_period_s);
     }
   }
 }

@@ -118,6 +118,11 @@ class PredictedMap {
   struct CellDelta {
     int16_t dx, dy;  // cell offset of a trie node, for bounds checks near the border
   };
+  // The cell offsets a node's subtree spans (itself included): near the border, a subtree
+  // that lies inside the grid is walked without bounds checks.
+  struct SubtreeBox {
+    int16_t x0, x1, y0, y1;
+  };
   // The trie's distinct cells as runs along rows: with no obstacle near the sensor no beam
   // is blocked, and a scan visits exactly these cells (SenseClear, ReachClear).
   struct RowRun {
@@ -157,6 +162,7 @@ class PredictedMap {
   // back), except after such a cell: at a corner on the border the second
   // side may still be inside. Read only off the grid, so kept apart.
   std::vector<uint8_t> first_side_;
+  std::vector<SubtreeBox> boxes_;  // per node
   std::vector<RowRun> runs_;
   int obstacle_tiles_x_ = 0;
   std::vector<uint16_t> obstacle_count_;  // per obstacle tile: cells occupied in the base
