@@ -1,6 +1,8 @@
 #include "dexplore/sensing/scan_insertion.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -80,6 +82,28 @@ struct BeamDirections {
   }
 };
 thread_local BeamDirections tl_directions;
+
+// True iff every cell of the grid within `reach` cells (Chebyshev) of cell (cx, cy) is known.
+// Eight cells at a time: a word has a zero byte (an unknown cell) iff the classic bit trick fires.
+bool FootprintKnown(const OccupancyGrid& belief, int cx, int cy, int reach) {
+  const GridGeometry& g = belief.geometry();
+  const int x0 = std::max(cx - reach, 0), x1 = std::min(cx + reach, g.width - 1);
+  const int y0 = std::max(cy - reach, 0), y1 = std::min(cy + reach, g.height - 1);
+  const uint8_t* cells = belief.cells().data();
+  constexpr uint64_t kLow = 0x0101010101010101ULL, kHigh = 0x8080808080808080ULL;
+  for (int y = y0; y <= y1; ++y) {
+    const uint8_t* p = cells + static_cast<size_t>(y) * static_cast<size_t>(g.width) + x0;
+    const uint8_t* end = p + (x1 - x0 + 1);
+    for (; p + 8 <= end; p += 8) {
+      uint64_t w;
+      std::memcpy(&w, p, 8);
+      if ((w - kLow) & ~w & kHigh) return false;
+    }
+    for (; p < end; ++p)
+      if (*p == 0) return false;
+  }
+  return true;
+}
 }  // namespace
 
 ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::vector<int32_t>* changed) {
@@ -101,6 +125,11 @@ ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::ve
   const double max_cells = scan.range_max / g.resolution;
   BeamDirections& dir = tl_directions;
   dir.Update(scan);
+  // Observe() only raises a cell (unknown < free < occupied). Where every cell a beam
+  // can enter is known already, marking free changes nothing: only the cells hit
+  // beams end on can change, so beams without a hit are counted but not walked.
+  const int reach = static_cast<int>(std::ceil(max_cells)) + 2;
+  const bool known = FootprintKnown(*belief, static_cast<int>(fx), static_cast<int>(fy), reach);
   for (size_t i = 0; i < scan.num_ranges; ++i) {
     const double r = scan.ranges[i];
     if (std::isnan(r) || r < scan.range_min || r < 0.0) {
@@ -109,6 +138,7 @@ ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::ve
     }
     ++stats.beams_used;
     const bool hit = r < scan.range_max;
+    if (known && !hit) continue;
     const double stop = hit ? r / g.resolution : max_cells;
     // Readings are float: allow a few ulps of the reading plus a tiny fraction of a cell.
     const double slack = 1e-4 + 4.0 * std::numeric_limits<float>::epsilon() * stop;

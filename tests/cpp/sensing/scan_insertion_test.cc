@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -118,6 +119,69 @@ TEST(ScanInsertion, NeverContradictsTheTruthAndMatchesLidarScan) {
   EXPECT_GT(compared, 10000);
   EXPECT_GE(static_cast<double>(agreed), 0.999 * static_cast<double>(compared));
   EXPECT_LE(static_cast<double>(extra), 0.001 * static_cast<double>(compared));
+}
+
+// Observe() is a join (unknown < free < occupied), so inserting into a belief
+// equals that belief joined cell by cell with the same scan inserted into an
+// empty map. Beliefs known all around the sensor (where beams without a return
+// are not walked), partly known and unknown; readings that hit, miss and are invalid.
+TEST(ScanInsertion, IntoAKnownBeliefIsTheJoinWithTheScanAlone) {
+  Rng rng(7);
+  int known_around = 0;
+  for (int trial = 0; trial < 90; ++trial) {
+    const OccupancyGrid truth = RandomTruth(rng, trial % 3 == 0 ? 0.01 : 0.08);
+    const GridGeometry& g = truth.geometry();
+    int cell;
+    do cell = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(truth.size())));
+    while (truth.IsOccupied(cell));
+    // Off the cell centre, as a robot's scan.
+    const Eigen::Vector2d origin = g.CellCenter(cell) + Eigen::Vector2d(rng.Uniform(-0.2, 0.2), rng.Uniform(-0.2, 0.2));
+    const Lidar lidar(LidarParams{360, 8.0}, g);
+    std::vector<double> ranges;
+    lidar.Ranges(truth, origin, &ranges);
+    std::vector<float> rf(ranges.begin(), ranges.end());
+    for (float& r : rf)
+      if (rng.Uniform() < 0.02) r = std::numeric_limits<float>::quiet_NaN();
+    RangeScan scan;
+    scan.origin = origin;
+    scan.range_max = 8.0;
+    scan.ranges = rf.data();
+    scan.num_ranges = rf.size();
+    // The prior belief: every cell known (free or occupied at random, not the
+    // truth), two thirds of them, none, or all but those beyond 12 cells (6 m,
+    // short of the 8 m range) from the sensor.
+    OccupancyGrid prior(g);
+    const int kind = trial % 4;
+    const double known_share = kind == 0 || kind == 3 ? 1.0 : (kind == 1 ? 0.67 : 0.0);
+    const Eigen::Vector2i c = g.WorldToCell(origin);
+    for (int i = 0; i < prior.size(); ++i) {
+      const int dx = i % g.width - c.x(), dy = i / g.width - c.y();
+      if (kind == 3 && std::max(std::abs(dx), std::abs(dy)) > 12) continue;
+      if (rng.Uniform() < known_share) prior.Observe(i, rng.Uniform() < 0.1 ? Cell::kOccupied : Cell::kFree);
+    }
+    known_around += kind == 0;
+    OccupancyGrid alone(g), inserted = prior;
+    const ScanInsertStats alone_stats = InsertScan(scan, &alone);
+    std::vector<int32_t> changed;
+    const ScanInsertStats stats = InsertScan(scan, &inserted, &changed);
+    EXPECT_EQ(stats.beams_used, alone_stats.beams_used);
+    EXPECT_EQ(stats.beams_skipped, alone_stats.beams_skipped);
+    std::vector<int32_t> differ;
+    int64_t newly = 0;
+    for (int i = 0; i < g.size(); ++i) {
+      const Cell expected = std::max(prior.at(i), alone.at(i));
+      ASSERT_EQ(inserted.at(i), expected) << "trial " << trial << " cell " << i;
+      if (inserted.at(i) != prior.at(i)) differ.push_back(i);
+      newly += !prior.IsKnown(i) && inserted.IsKnown(i);
+    }
+    // A cell may change twice (unknown, free, occupied): `changed` lists each change.
+    EXPECT_EQ(stats.changed, static_cast<int64_t>(changed.size()));
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    EXPECT_EQ(changed, differ);
+    EXPECT_EQ(stats.newly_known, newly);
+  }
+  EXPECT_GT(known_around, 20);
 }
 
 // A beam at exactly 45 degrees passes a cell corner every cell: both side
