@@ -40,6 +40,10 @@ void BindNavigation(py::module_& m) {
       .def_readwrite("unknown_passable", &PathOptions::unknown_passable, "unknown cells are traversable")
       .def_readwrite("inflation_penalty", &PathOptions::inflation_penalty,
                      "a step into an inflated cell costs (1 + inflation_penalty) x its length (unitless)")
+      .def_readwrite("max_cost_m", &PathOptions::max_cost_m,
+                     "distance_field only: cells farther than this path length (m) are reported unreachable")
+      .def_readwrite("keep_paths", &PathOptions::keep_paths,
+                     "distance_field only: keep predecessors (False: the same distances, faster)")
       .def("__repr__", [](const PathOptions& o) {
         return "PathOptions(unknown_passable=" + std::string(o.unknown_passable ? "True" : "False") +
                ", inflation_penalty=" + std::to_string(o.inflation_penalty) + ")";

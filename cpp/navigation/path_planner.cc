@@ -173,7 +173,6 @@ bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>
   return false;
 }
 
-template <bool kParents>
 void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
                               const PathOptions& options) {
   const GridGeometry& geo = belief.geometry();
@@ -205,7 +204,6 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
     if (stamp[v] == epoch) {
       if (ng > g[v]) return;
       if (ng == g[v]) {  // a tie: Search() keeps the parent it popped first, of lower (cost, index)
-        if (!kParents) return;
         const int32_t p = parent[v];
         if (p >= 0 && (g[p] < gu || (g[p] == gu && p < u))) return;
         parent[v] = u;
@@ -214,7 +212,7 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
     }
     stamp[v] = epoch;
     g[v] = ng;
-    if (kParents) parent[v] = u;
+    parent[v] = u;
     const int q = (k >= 4 ? 1 : 0) + (in_band ? 2 : 0);
     fifo_cost_[q].push_back(ng);
     fifo_cell_[q].push_back(v);
@@ -225,7 +223,7 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
     fifo_cell_[q].clear();
   }
   g[start] = 0.0;
-  if (kParents) parent[start] = -1;
+  parent[start] = -1;
   stamp[start] = epoch;
   fifo_cost_[0].push_back(0.0);
   fifo_cell_[0].push_back(start);
@@ -277,6 +275,108 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
   }
 }
 
+void PathPlanner::FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
+                                    const PathOptions& options, std::vector<float>* dist) {
+  const GridGeometry& geo = belief.geometry();
+  const int w = geo.width, h = geo.height;
+  const int pw = w + 2;  // padded row length
+  const size_t padded = static_cast<size_t>(pw) * static_cast<size_t>(h + 2);
+  padded_class_.assign(padded, 0);
+  padded_cost_.assign(padded, std::numeric_limits<double>::infinity());
+  const uint8_t* cells = belief.cells().data();
+  const uint8_t* infl = inflated.empty() ? nullptr : inflated.data();
+  const uint8_t unknown_class = options.unknown_passable ? 1 : 0;
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* row = cells + static_cast<size_t>(y) * w;
+    const uint8_t* band = infl != nullptr ? infl + static_cast<size_t>(y) * w : nullptr;
+    uint8_t* out = padded_class_.data() + static_cast<size_t>(y + 1) * pw + 1;
+    for (int x = 0; x < w; ++x) {
+      const uint8_t c = row[x];
+      const uint8_t open = c == kFreeValue ? 1 : (c == kUnknownValue ? unknown_class : 0);
+      out[x] = static_cast<uint8_t>(open << (band != nullptr && band[x] != 0 ? 1 : 0));
+    }
+  }
+  // The step costs of Search() and SearchField() (the same products), by queue:
+  // orthogonal, diagonal, then the same into the inflation band.
+  const double res = geo.resolution;
+  const double inflated_factor = 1.0 + options.inflation_penalty;
+  const double step_cost[4] = {res, kSqrt2 * res, res * inflated_factor, kSqrt2 * res * inflated_factor};
+  const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
+  // For diagonal k (4..7): the orthogonal steps it passes between (the corner rule).
+  static constexpr int kSideX[8] = {0, 0, 0, 0, 0, 1, 0, 1};
+  static constexpr int kSideY[8] = {0, 0, 0, 0, 2, 2, 3, 3};
+  const uint8_t* cls = padded_class_.data();
+  double* g = padded_cost_.data();
+  // Four FIFO queues in the vectors' storage, grown by doubling: local pointers and
+  // counts stay in registers (push_back reloaded them after every store).
+  double* qcost[4];
+  int32_t* qcell[4];
+  size_t head[4] = {0, 0, 0, 0}, tail[4] = {0, 0, 0, 0}, cap[4];
+  for (int q = 0; q < 4; ++q) {
+    if (fifo_cost_[q].size() < 1024) {
+      fifo_cost_[q].resize(1024);
+      fifo_cell_[q].resize(1024);
+    }
+    qcost[q] = fifo_cost_[q].data();
+    qcell[q] = fifo_cell_[q].data();
+    cap[q] = fifo_cost_[q].size();
+  }
+  auto push = [&](int q, double cost, int32_t cell) {
+    if (tail[q] == cap[q]) {
+      cap[q] *= 2;
+      fifo_cost_[q].resize(cap[q]);
+      fifo_cell_[q].resize(cap[q]);
+      qcost[q] = fifo_cost_[q].data();
+      qcell[q] = fifo_cell_[q].data();
+    }
+    qcost[q][tail[q]] = cost;
+    qcell[q][tail[q]++] = cell;
+  };
+  auto relax = [&](int32_t v, double gu, int diagonal) {
+    const int q = diagonal + 2 * (cls[v] >> 1);
+    const double ng = gu + step_cost[q];
+    if (!(ng < g[v])) return;
+    g[v] = ng;
+    push(q, ng, v);
+  };
+  const int32_t ps = (start / w + 1) * pw + start % w + 1;
+  g[ps] = 0.0;
+  push(0, 0.0, ps);
+  const double max_cost = options.max_cost_m;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (;;) {
+    // The cheapest front, without branches (which queue wins is unpredictable).
+    double front[4];
+    for (int q = 0; q < 4; ++q) front[q] = head[q] < tail[q] ? qcost[q][head[q]] : kInf;
+    const int a = front[1] < front[0] ? 1 : 0;
+    const int b = front[3] < front[2] ? 3 : 2;
+    const int best = front[b] < front[a] ? b : a;
+    const double best_cost = front[best];
+    if (best_cost == kInf) break;
+    const int32_t u = qcell[best][head[best]++];
+    const double gu = g[u];
+    if (best_cost != gu) continue;  // stale: a cheaper entry for u came later
+    if (gu > max_cost) break;       // every cell within max_cost_m is final
+    bool open[4];
+    for (int k = 0; k < 4; ++k) {
+      const int32_t v = u + off[k];
+      open[k] = cls[v] != 0;
+      if (open[k]) relax(v, gu, 0);
+    }
+    for (int k = 4; k < 8; ++k) {
+      const int32_t v = u + off[k];
+      if (open[kSideX[k]] && open[kSideY[k]] && cls[v] != 0) relax(v, gu, 1);
+    }
+  }
+  dist->resize(static_cast<size_t>(belief.size()));
+  float* out = dist->data();
+  for (int y = 0; y < h; ++y) {
+    const double* row = g + static_cast<size_t>(y + 1) * pw + 1;
+    float* o = out + static_cast<size_t>(y) * w;
+    for (int x = 0; x < w; ++x) o[x] = row[x] <= max_cost ? static_cast<float>(row[x]) : kUnreachable;
+  }
+}
+
 bool PathPlanner::Plan(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
                        const Eigen::Vector2d& start, const Eigen::Vector2d& goal, const PathOptions& options,
                        std::vector<Eigen::Vector2d>* path) {
@@ -300,12 +400,14 @@ void PathPlanner::DistanceField(const OccupancyGrid& belief, const std::vector<u
                                 std::vector<float>* dist) {
   if (dist == nullptr) throw std::invalid_argument("PathPlanner::DistanceField: dist must not be null");
   const int32_t s = Begin(belief, inflated, start, options);
-  if (options.keep_paths)
-    SearchField<true>(belief, inflated, s, options);
-  else
-    SearchField<false>(belief, inflated, s, options);
-  field_start_ = options.keep_paths ? s : -1;
   field_max_cost_m_ = options.max_cost_m;
+  if (!options.keep_paths) {
+    field_start_ = -1;
+    FieldWithoutPaths(belief, inflated, s, options, dist);
+    return;
+  }
+  SearchField(belief, inflated, s, options);
+  field_start_ = s;
   const int n = belief.size();
   dist->assign(static_cast<size_t>(n), kUnreachable);
   float* out = dist->data();

@@ -346,7 +346,9 @@ TEST(PathPlannerTest, BoundedFieldAndItsPathsMatchTheFullField) {
       EXPECT_FLOAT_EQ(d_bounded[i], d_full[i]) << "cell " << i;
       std::vector<Eigen::Vector2d> path;
       ASSERT_TRUE(bounded.PathInField(grid.geometry(), grid.geometry().CellCenter(i), &path) || d_full[i] == 0.0f);
-      if (!path.empty()) EXPECT_LT((path.back() - grid.geometry().CellCenter(i)).norm(), 1e-9);
+      if (!path.empty()) {
+        EXPECT_LT((path.back() - grid.geometry().CellCenter(i)).norm(), 1e-9);
+      }
     } else {
       EXPECT_EQ(d_bounded[i], PathPlanner::kUnreachable) << "cell " << i;
     }
@@ -365,15 +367,17 @@ TEST(PathPlannerTest, BoundedFieldAndItsPathsMatchTheFullField) {
 // without inflation, unknown passable or not; PathInField then has nothing to trace.
 TEST(PathPlannerTest, FieldWithoutPathsHasTheSameDistances) {
   Rng rng(23);
-  for (int trial = 0; trial < 8; ++trial) {
-    const OccupancyGrid grid = RandomGrid(rng, 50, 40, 0.2, 0.3);
+  PathPlanner without;  // reused: its padded grid and queues carry over between fields
+  for (int trial = 0; trial < 12; ++trial) {
+    const OccupancyGrid grid = RandomGrid(rng, 50, 40, trial < 8 ? 0.2 : 0.02, 0.3);
     std::vector<uint8_t> inflated(static_cast<size_t>(grid.size()), 0);
     if (trial % 2 == 1)
       for (auto& v : inflated) v = rng.Uniform() < 0.2 ? 1 : 0;
     const Eigen::Vector2d start = grid.geometry().CellCenter(static_cast<int>(rng.UniformInt(grid.size())));
     PathOptions options;
     options.unknown_passable = trial % 4 < 2;
-    PathPlanner with, without;
+    if (trial == 11) options.max_cost_m = 6.0;
+    PathPlanner with;
     std::vector<float> d_with, d_without;
     with.DistanceField(grid, inflated, start, options, &d_with);
     options.keep_paths = false;

@@ -218,7 +218,9 @@ TEST(ViewpointGraph, NodesAreReachableFrontierViewpointsAndRingNodesWithBoundedF
       EXPECT_TRUE(std::isfinite(v));
       EXPECT_GE(v, -1.0f);
       EXPECT_LE(v, 3.0f);
-      if (k >= graph.num_nodes) EXPECT_EQ(v, 0.0f);
+      if (k >= graph.num_nodes) {
+        EXPECT_EQ(v, 0.0f);
+      }
     }
     if (k < graph.num_nodes) {
       const Eigen::Vector2d p = graph.positions[static_cast<size_t>(k)];

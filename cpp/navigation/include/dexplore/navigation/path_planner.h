@@ -103,10 +103,16 @@ class PathPlanner {
   /// FIFO queues replace the heap (Dijkstra with one queue per edge length).
   /// Equal costs from two cells keep the parent Search() would: the one of
   /// lower (cost, index), the first it pops.
-  /// kParents false: parents are neither written nor read (the costs are the same).
-  template <bool kParents>
   void SearchField(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
                    const PathOptions& options);
+  /// DistanceField() without paths: SearchField()'s search without parents (the same costs bit
+  /// for bit: each cell's cost is the least sum `its neighbour's cost + step`, the
+  /// same additions in any correct Dijkstra order) on a padded copy of the grid.
+  /// Each cell's step class (blocked, plain, inflated) is looked up once per call
+  /// and the one-cell border of blocked cells needs no bounds checks, divisions or
+  /// epoch stamps. Writes `dist` directly.
+  void FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
+                         const PathOptions& options, std::vector<float>* dist);
 
   std::vector<double> g_;        ///< best cost found, metres; valid iff stamp_ == epoch_
   std::vector<int32_t> parent_;  ///< predecessor cell; valid iff stamp_ == epoch_
@@ -123,6 +129,10 @@ class PathPlanner {
   /// store-forwarding stall per push).
   std::vector<double> fifo_cost_[4];
   std::vector<int32_t> fifo_cell_[4];
+  /// FieldWithoutPaths's padded grid, (width + 2) x (height + 2): each cell's step
+  /// class (0 blocked, 1 plain, 2 inflated) and best cost (infinity: not reached).
+  std::vector<uint8_t> padded_class_;
+  std::vector<double> padded_cost_;
 };
 
 }  // namespace dexplore
