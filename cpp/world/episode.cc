@@ -181,10 +181,12 @@ void Episode::SenseAll() {
 double Episode::KnowledgeOf(int robot) const {
   const int64_t total = coverage_.explorable_count();
   if (total <= 0) return 0.0;
-  const OccupancyGrid& b = belief(robot);
-  int64_t known = 0;
-  for (int i = 0; i < belief_geometry_.size(); ++i)
-    if (b.IsKnown(i)) known += knowledge_weights_[static_cast<size_t>(i)];
+  // Sampled for every robot every step: a branch-free loop over the raw cells vectorises.
+  const uint8_t* cells = belief(robot).cells().data();
+  const uint32_t* weights = knowledge_weights_.data();
+  const size_t n = knowledge_weights_.size();
+  uint64_t known = 0;
+  for (size_t i = 0; i < n; ++i) known += cells[i] != 0 ? weights[i] : 0u;
   return static_cast<double>(known) / static_cast<double>(total);
 }
 
