@@ -58,6 +58,7 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
   }
   // Pre-order flattening; `skip` jumps over a subtree (a blocked beam prefix).
   nodes_.reserve(tmp.size());
+  std::vector<std::pair<int, int>> deltas;  // (dx, dy) per node
   std::vector<int> todo{0};
   std::vector<size_t> flat_of(tmp.size());
   while (!todo.empty()) {
@@ -66,11 +67,15 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
     flat_of[static_cast<size_t>(t)] = nodes_.size();
     const Tmp& n = tmp[static_cast<size_t>(t)];
     nodes_.push_back({0, 0});
-    deltas_.push_back({static_cast<int16_t>(n.dx), static_cast<int16_t>(n.dy)});
+    deltas.push_back({n.dx, n.dy});
     first_side_.push_back(n.first_side ? 1 : 0);
     reach_ = std::max({reach_, std::abs(n.dx), std::abs(n.dy)});
     for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) todo.push_back(*it);
   }
+  // The state is padded by a margin no beam crosses, so a scan never leaves the array.
+  pad_ = reach_ + 1;
+  padded_width_ = geometry_.width + 2 * pad_;
+  const size_t padded_size = static_cast<size_t>(padded_width_) * static_cast<size_t>(geometry_.height + 2 * pad_);
   // Subtree sizes bottom-up: in pre-order a node's subtree is contiguous.
   std::vector<int> subtree(tmp.size(), 1);
   for (size_t t = tmp.size(); t-- > 0;)
@@ -78,39 +83,29 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
   for (size_t t = 0; t < tmp.size(); ++t) {
     const size_t f = flat_of[t];
     nodes_[f].skip = static_cast<int32_t>(f + static_cast<size_t>(subtree[t]));
-    nodes_[f].offset = deltas_[f].dy * geometry_.width + deltas_[f].dx;
-  }
-  // Subtree boxes bottom-up: in pre-order a node's children come after it.
-  boxes_.resize(nodes_.size());
-  for (size_t f = nodes_.size(); f-- > 0;) {
-    SubtreeBox b{deltas_[f].dx, deltas_[f].dx, deltas_[f].dy, deltas_[f].dy};
-    for (size_t c = f + 1; c < static_cast<size_t>(nodes_[f].skip); c = static_cast<size_t>(nodes_[c].skip)) {
-      b.x0 = std::min(b.x0, boxes_[c].x0);
-      b.x1 = std::max(b.x1, boxes_[c].x1);
-      b.y0 = std::min(b.y0, boxes_[c].y0);
-      b.y1 = std::max(b.y1, boxes_[c].y1);
-    }
-    boxes_[f] = b;
+    nodes_[f].offset = deltas[f].second * padded_width_ + deltas[f].first;
   }
   // Row runs of the distinct cells (a cell several beams cross is listed once).
   std::vector<std::pair<int, int>> cells;  // (dy, dx)
-  cells.reserve(deltas_.size());
-  for (const CellDelta& d : deltas_) cells.emplace_back(d.dy, d.dx);
+  cells.reserve(deltas.size());
+  for (const auto& d : deltas) cells.emplace_back(d.second, d.first);
   std::sort(cells.begin(), cells.end());
   cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
   for (size_t i = 0; i < cells.size();) {
     size_t j = i + 1;
     while (j < cells.size() && cells[j].first == cells[i].first && cells[j].second == cells[j - 1].second + 1) ++j;
-    runs_.push_back({cells[i].first * geometry_.width + cells[i].second, static_cast<int32_t>(j - i)});
+    runs_.push_back({cells[i].first * padded_width_ + cells[i].second, static_cast<int32_t>(j - i)});
     i = j;
   }
   obstacle_tiles_x_ = (geometry_.width + kObstacleTile - 1) / kObstacleTile;
   obstacle_count_.assign(
       static_cast<size_t>(obstacle_tiles_x_) * static_cast<size_t>((geometry_.height + kObstacleTile - 1) / kObstacleTile), 0u);
-  state_.assign(static_cast<size_t>(geometry_.size()), 0u);
+  state_.assign(padded_size, kOutside);
+  for (int y = 0; y < geometry_.height; ++y)
+    std::fill_n(state_.begin() + IdOf(y * geometry_.width), geometry_.width, Stamp{0});
   base_.assign(static_cast<size_t>(geometry_.size()), 0u);  // all unknown, as state_ says
-  peer_refs_.assign(static_cast<size_t>(geometry_.size()), 0u);
-  reach_stamp_.assign(static_cast<size_t>(geometry_.size()), 0u);
+  peer_refs_.assign(padded_size, 0u);
+  reach_stamp_.assign(padded_size, 0u);
 }
 
 void PredictedMap::Reset(const OccupancyGrid& belief) {
@@ -136,8 +131,9 @@ void PredictedMap::Reset(const OccupancyGrid& belief) {
 }
 
 void PredictedMap::TakeBaseCell(size_t i, uint8_t value) {
-  const Stamp v = value == 0 ? (peer_refs_[i] != 0 ? kPeer : Stamp{0}) : (value == 1 ? kFree : kOccupied);
-  if ((v == kOccupied) != (state_[i] == kOccupied)) {
+  const size_t id = static_cast<size_t>(IdOf(static_cast<int>(i)));
+  const Stamp v = value == 0 ? (peer_refs_[id] != 0 ? kPeer : Stamp{0}) : (value == 1 ? kFree : kOccupied);
+  if ((v == kOccupied) != (state_[id] == kOccupied)) {
     const int x = static_cast<int>(i % static_cast<size_t>(geometry_.width)), y = static_cast<int>(i / static_cast<size_t>(geometry_.width));
     uint16_t& count = obstacle_count_[static_cast<size_t>((y / kObstacleTile) * obstacle_tiles_x_ + x / kObstacleTile)];
     if (v == kOccupied) {
@@ -147,7 +143,7 @@ void PredictedMap::TakeBaseCell(size_t i, uint8_t value) {
       --count;
     }
   }
-  state_[i] = v;
+  state_[id] = v;
   base_[i] = value;
 }
 
@@ -164,8 +160,7 @@ int PredictedMap::Sense(const Eigen::Vector2d& position) {
   const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
   const bool interior =
       cx >= reach_ && cy >= reach_ && cx + reach_ < geometry_.width && cy + reach_ < geometry_.height;
-  if (!interior) return SenseFrom<true>(cx, cy);
-  return FootprintClear(cx, cy) ? SenseClear(cx, cy) : SenseFrom<false>(cx, cy);
+  return interior && FootprintClear(cx, cy) ? SenseClear(cx, cy) : SenseFrom(cx, cy);
 }
 
 bool PredictedMap::FootprintClear(int cx, int cy) const {
@@ -180,7 +175,7 @@ bool PredictedMap::FootprintClear(int cx, int cy) const {
 }
 
 int PredictedMap::SenseClear(int cx, int cy) {
-  Stamp* const base = state_.data() + (static_cast<ptrdiff_t>(cy) * geometry_.width + cx);
+  Stamp* const base = state_.data() + IdOf(cy * geometry_.width + cx);
   const Stamp epoch = epoch_;
   int gained = 0;
   for (const RowRun& run : runs_) {
@@ -194,39 +189,20 @@ int PredictedMap::SenseClear(int cx, int cy) {
   return gained;
 }
 
-// One out-of-line function per case, so that each loop gets the registers to
-// itself: compiled as one function with the corner flags of the border case,
-// GCC spilled the base pointer and reloaded it for every node in both loops
-// (MCTS rollouts became ~8 % slower in instructions).
-template <bool kNearBorder>
+// A beam stops at a cell known occupied (its subtree is skipped). Off the grid
+// (the padding) it stops too, except after the first side cell of a corner: at a
+// corner on the border the second side may still be inside.
 int PredictedMap::SenseFrom(int cx, int cy) {
-  Stamp* const base = state_.data() + (static_cast<ptrdiff_t>(cy) * geometry_.width + cx);
+  Stamp* const base = state_.data() + IdOf(cy * geometry_.width + cx);
   const Stamp epoch = epoch_;
   const TrieNode* const nodes = nodes_.data();
   const TrieNode* const end = nodes + nodes_.size();
-  const CellDelta* const deltas = deltas_.data();
   const uint8_t* const first_side = first_side_.data();
-  const unsigned w = static_cast<unsigned>(geometry_.width), h = static_cast<unsigned>(geometry_.height);
   int gained = 0;
-  const TrieNode* inside_end = nodes;  // near the border: nodes before this lie inside the grid
   for (const TrieNode* node = nodes; node < end;) {
-    if (kNearBorder && node >= inside_end) {
-      const ptrdiff_t i = node - nodes;
-      const SubtreeBox& b = boxes_[static_cast<size_t>(i)];
-      if (cx + b.x0 >= 0 && cy + b.y0 >= 0 && cx + b.x1 < static_cast<int>(w) && cy + b.y1 < static_cast<int>(h)) {
-        inside_end = nodes + node->skip;  // the whole subtree: no checks until its end
-      } else {
-        // Unsigned: a negative coordinate compares as huge, so one test per axis.
-        const unsigned x = static_cast<unsigned>(cx + deltas[i].dx), y = static_cast<unsigned>(cy + deltas[i].dy);
-        if (x >= w || y >= h) {
-          node = first_side[i] ? node + 1 : nodes + node->skip;
-          continue;
-        }
-      }
-    }
     Stamp& v = base[node->offset];
-    if (v == kOccupied) {
-      node = nodes + node->skip;
+    if (v >= kOccupied) {
+      node = v == kOutside && first_side[node - nodes] ? node + 1 : nodes + node->skip;
       continue;
     }
     gained += v < epoch;
@@ -254,25 +230,22 @@ void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* 
   int cx, cy;
   bool interior;
   if (!SensorCell(position, &cx, &cy, &interior)) return;
-  if (!interior)
-    ReachFrom<true, false>(cx, cy, cells);
-  else if (FootprintClear(cx, cy))
+  if (interior && FootprintClear(cx, cy))
     ReachClear<false>(cx, cy, cells);
   else
-    ReachFrom<false, false>(cx, cy, cells);
+    ReachFrom<false>(cx, cy, cells);
 }
 
 bool PredictedMap::ReachesUnknown(const Eigen::Vector2d& position) const {
   int cx, cy;
   bool interior;
   if (!SensorCell(position, &cx, &cy, &interior)) return false;
-  if (!interior) return ReachFrom<true, true>(cx, cy, nullptr);
-  return FootprintClear(cx, cy) ? ReachClear<true>(cx, cy, nullptr) : ReachFrom<false, true>(cx, cy, nullptr);
+  return interior && FootprintClear(cx, cy) ? ReachClear<true>(cx, cy, nullptr) : ReachFrom<true>(cx, cy, nullptr);
 }
 
 template <bool kFirstOnly>
 bool PredictedMap::ReachClear(int cx, int cy, std::vector<int32_t>* cells) const {
-  const int32_t center = cy * geometry_.width + cx;
+  const int32_t center = IdOf(cy * geometry_.width + cx);
   const Stamp* const state = state_.data();
   uint32_t* const stamp = reach_stamp_.data();
   const uint32_t reach_epoch = reach_epoch_;
@@ -291,36 +264,20 @@ bool PredictedMap::ReachClear(int cx, int cy, std::vector<int32_t>* cells) const
 }
 
 // The walk of SenseFrom (same skips at occupied cells and off the grid), reading only.
-template <bool kNearBorder, bool kFirstOnly>
+template <bool kFirstOnly>
 bool PredictedMap::ReachFrom(int cx, int cy, std::vector<int32_t>* cells) const {
-  const int32_t center = cy * geometry_.width + cx;
+  const int32_t center = IdOf(cy * geometry_.width + cx);
   const Stamp* const state = state_.data();
   uint32_t* const stamp = reach_stamp_.data();
   const uint32_t reach_epoch = reach_epoch_;
   const TrieNode* const nodes = nodes_.data();
   const TrieNode* const end = nodes + nodes_.size();
-  const CellDelta* const deltas = deltas_.data();
   const uint8_t* const first_side = first_side_.data();
-  const unsigned w = static_cast<unsigned>(geometry_.width), h = static_cast<unsigned>(geometry_.height);
-  const TrieNode* inside_end = nodes;  // as in SenseFrom
   for (const TrieNode* node = nodes; node < end;) {
-    if (kNearBorder && node >= inside_end) {
-      const ptrdiff_t i = node - nodes;
-      const SubtreeBox& b = boxes_[static_cast<size_t>(i)];
-      if (cx + b.x0 >= 0 && cy + b.y0 >= 0 && cx + b.x1 < static_cast<int>(w) && cy + b.y1 < static_cast<int>(h)) {
-        inside_end = nodes + node->skip;
-      } else {
-        const unsigned x = static_cast<unsigned>(cx + deltas[i].dx), y = static_cast<unsigned>(cy + deltas[i].dy);
-        if (x >= w || y >= h) {
-          node = first_side[i] ? node + 1 : nodes + node->skip;
-          continue;
-        }
-      }
-    }
     const int32_t c = center + node->offset;
     const Stamp v = state[c];
-    if (v == kOccupied) {
-      node = nodes + node->skip;
+    if (v >= kOccupied) {
+      node = v == kOutside && first_side[node - nodes] ? node + 1 : nodes + node->skip;
       continue;
     }
     if (v < kFree) {

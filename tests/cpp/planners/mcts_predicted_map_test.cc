@@ -143,6 +143,17 @@ TEST(PredictedMap, ReachesUnknownIffReachReportsCells) {
   EXPECT_GT(no, 0);
 }
 
+// Reach() reports cell ids; their grid indices.
+std::set<int32_t> GridIndices(const PredictedMap& map, const std::vector<int32_t>& ids) {
+  std::set<int32_t> out;
+  for (const int32_t id : ids) {
+    const int index = map.GridIndexOf(id);
+    EXPECT_EQ(map.IdOf(index), id);
+    out.insert(index);
+  }
+  return out;
+}
+
 // The truth's occupied cells as a belief: everything else unknown.
 OccupancyGrid OccupiedOnly(const OccupancyGrid& truth) {
   OccupancyGrid belief(truth.geometry());
@@ -211,7 +222,7 @@ TEST(PredictedMap, SeesWhatTheLidarSeesThroughDiagonalGaps) {
           map.BeginReach();
           std::vector<int32_t> reached;
           map.Reach(p, &reached);
-          const std::set<int32_t> reached_set(reached.begin(), reached.end());
+          const std::set<int32_t> reached_set = GridIndices(map, reached);
           ASSERT_EQ(reached_set, LidarFreeCells(lidar, truth, p))
               << "beams " << beams << " range " << range_m << " at " << p.transpose() << "\n"
               << fixtures::ToAscii(truth);
@@ -277,7 +288,7 @@ TEST(PredictedMap, ScansFarFromObstaclesSeeWhatTheLidarSees) {
         std::vector<int32_t> reached;
         map.Reach(p, &reached);
         const std::set<int32_t> lidar_free = LidarFreeCells(lidar, truth, p);
-        ASSERT_EQ(std::set<int32_t>(reached.begin(), reached.end()), lidar_free) << "beams " << beams << " at "
+        ASSERT_EQ(GridIndices(map, reached), lidar_free) << "beams " << beams << " at "
                                                                                   << p.transpose();
         ASSERT_EQ(reached.size(), lidar_free.size());  // each cell once
         EXPECT_EQ(map.ReachesUnknown(p), !reached.empty());

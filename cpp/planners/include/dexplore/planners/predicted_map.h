@@ -56,12 +56,13 @@ class PredictedMap {
   /// reach that is unknown in the base, not yet reported since BeginReach().
   /// MarkKnown() of the collected cells then equals Sense() at each position
   /// (marks never block beams), so a replayed plan can be cached as a list.
+  /// Cells are this map's cell ids (see IdOf), for MarkKnown and AddPeerScan.
   void Reach(const Eigen::Vector2d& position, std::vector<int32_t>* cells);
   /// True iff Reach() from `position` after a BeginReach() would report a cell:
   /// some cell an optimistic scan reaches is unknown in the base. Stops at the
   /// first such cell; leaves the Reach() collection alone.
   bool ReachesUnknown(const Eigen::Vector2d& position) const;
-  /// Marks cells known in the overlay (cells known in the base are left alone).
+  /// Marks cells (ids from Reach) known in the overlay (cells known in the base are left alone).
   void MarkKnown(const std::vector<int32_t>& cells) {
     Stamp* s = state_.data();
     const Stamp epoch = epoch_;
@@ -85,17 +86,29 @@ class PredictedMap {
     for (const int32_t c : cells)
       if (--refs[c] == 0 && s[c] == kPeer) s[c] = 0;
   }
-  /// Cells that became occupied in the last Reset() (a cached Reach() list
-  /// stays exact unless one of them lies within its scans' range).
+  /// Cells (grid indices) that became occupied in the last Reset() (a cached
+  /// Reach() list stays exact unless one of them lies within its scans' range).
   const std::vector<int32_t>& newly_occupied() const { return newly_occupied_; }
 
   /// True iff cell `index` is known in the prediction (base or overlay).
   bool IsKnown(int index) const {
-    const Stamp v = state_[static_cast<size_t>(index)];
+    const Stamp v = state_[static_cast<size_t>(IdOf(index))];
     return v >= kPeer || v == epoch_;
   }
   /// True iff cell `index` is occupied in the base belief.
-  bool IsOccupied(int index) const { return state_[static_cast<size_t>(index)] == kOccupied; }
+  bool IsOccupied(int index) const { return state_[static_cast<size_t>(IdOf(index))] == kOccupied; }
+  /// The id (Reach, MarkKnown) of the cell with grid index `index`: the state is
+  /// stored with a margin around the grid that scans never cross, so that a scan
+  /// near the border needs no bounds checks.
+  int32_t IdOf(int index) const {
+    const int y = index / geometry_.width;
+    return index + y * 2 * pad_ + pad_ * padded_width_ + pad_;
+  }
+  /// The grid index of a cell id (the inverse of IdOf).
+  int GridIndexOf(int32_t id) const {
+    const int y = id / padded_width_ - pad_, x = id % padded_width_ - pad_;
+    return y * geometry_.width + x;
+  }
 
   const GridGeometry& geometry() const { return geometry_; }
   int beams() const { return beams_; }
@@ -106,35 +119,27 @@ class PredictedMap {
   int ray_cells() const { return ray_cells_; }
 
  private:
-  // 16-bit stamps keep the state of a 200 x 200 map in L2 (epochs restart every 65533 rollouts).
+  // 16-bit stamps keep the state of a 200 x 200 map in L2 (epochs restart every 65532 rollouts).
   using Stamp = uint16_t;
-  static constexpr Stamp kOccupied = 0xFFFF;
-  static constexpr Stamp kFree = 0xFFFE;
-  static constexpr Stamp kPeer = 0xFFFD;  // unknown in the base, known in every rollout (AddPeerScan)
+  static constexpr Stamp kOutside = 0xFFFF;  // the margin around the grid
+  static constexpr Stamp kOccupied = 0xFFFE;
+  static constexpr Stamp kFree = 0xFFFD;
+  static constexpr Stamp kPeer = 0xFFFC;  // unknown in the base, known in every rollout (AddPeerScan)
   struct TrieNode {
     int32_t offset;  // linear index offset from the sensor cell
     int32_t skip;    // index of the first node after this node's subtree
   };
-  struct CellDelta {
-    int16_t dx, dy;  // cell offset of a trie node, for bounds checks near the border
-  };
-  // The cell offsets a node's subtree spans (itself included): near the border, a subtree
-  // that lies inside the grid is walked without bounds checks.
-  struct SubtreeBox {
-    int16_t x0, x1, y0, y1;
-  };
   // The trie's distinct cells as runs along rows: with no obstacle near the sensor no beam
   // is blocked, and a scan visits exactly these cells (SenseClear, ReachClear).
   struct RowRun {
-    int32_t offset;  // linear index offset of the run's first cell from the sensor cell
+    int32_t offset;  // id offset of the run's first cell from the sensor cell
     int32_t length;
   };
   // Occupancy is counted per kObstacleTile x kObstacleTile cells to find clear footprints.
   static constexpr int kObstacleTile = 8;
   void RestartEpochs();
   void TakeBaseCell(size_t i, uint8_t value);
-  // Sense() from the sensor cell; out of line (see predicted_map.cc).
-  template <bool kNearBorder>
+  // Sense() from the sensor cell (the ray trie); out of line, so the loop gets the registers.
   [[gnu::noinline]] int SenseFrom(int cx, int cy);
   // No cell of the base is occupied in the tiles around the interior sensor cell (cx, cy).
   bool FootprintClear(int cx, int cy) const;
@@ -144,7 +149,7 @@ class PredictedMap {
   bool ReachClear(int cx, int cy, std::vector<int32_t>* cells) const;
   // Reach() from the sensor cell, `kFirstOnly`: stop at the first base-unknown
   // cell (ReachesUnknown) and report nothing; returns whether one was found.
-  template <bool kNearBorder, bool kFirstOnly>
+  template <bool kFirstOnly>
   bool ReachFrom(int cx, int cy, std::vector<int32_t>* cells) const;
   // The sensor cell of `position`, false if it lies outside the grid; `interior`: the
   // whole trie stays inside the grid from it.
@@ -155,20 +160,21 @@ class PredictedMap {
   double range_m_;
   int reach_ = 0;
   int ray_cells_ = 0;
+  int pad_ = 0;           // margin around the grid in the state, cells (> reach_)
+  int padded_width_ = 0;  // row length of the state
   std::vector<TrieNode> nodes_;
-  std::vector<CellDelta> deltas_;
   // Per node: 1 if it is the first side cell of a corner in some beam. Off the
   // grid a node's subtree is skipped (a beam that left the grid never comes
   // back), except after such a cell: at a corner on the border the second
   // side may still be inside. Read only off the grid, so kept apart.
   std::vector<uint8_t> first_side_;
-  std::vector<SubtreeBox> boxes_;  // per node
   std::vector<RowRun> runs_;
   int obstacle_tiles_x_ = 0;
   std::vector<uint16_t> obstacle_count_;  // per obstacle tile: cells occupied in the base
-  std::vector<Stamp> state_;  // kOccupied / kFree from the base, kPeer, else the epoch it was last seen in
+  // Per id (padded grid): kOutside, kOccupied / kFree from the base, kPeer, else the epoch it was last seen in.
+  std::vector<Stamp> state_;
   std::vector<uint8_t> base_;       // the belief's cells at the last Reset (to find what changed)
-  std::vector<uint16_t> peer_refs_;  // per cell: added peer scans that hold it (AddPeerScan)
+  std::vector<uint16_t> peer_refs_;  // per id: added peer scans that hold it (AddPeerScan)
   Stamp epoch_ = 1;
   mutable std::vector<uint32_t> reach_stamp_;  // written by ReachFrom (only when collecting)
   uint32_t reach_epoch_ = 0;
