@@ -158,14 +158,14 @@ int PredictedMap::Sense(const Eigen::Vector2d& position) {
   const double fy = (position.y() - geometry_.origin.y()) / geometry_.resolution;
   if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return 0;
   const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
-  const bool interior =
-      cx >= reach_ && cy >= reach_ && cx + reach_ < geometry_.width && cy + reach_ < geometry_.height;
-  return interior && FootprintClear(cx, cy) ? SenseClear(cx, cy) : SenseFrom(cx, cy);
+  return FootprintClear(cx, cy) ? SenseClear(cx, cy) : SenseFrom(cx, cy);
 }
 
 bool PredictedMap::FootprintClear(int cx, int cy) const {
-  const int tx0 = (cx - reach_) / kObstacleTile, tx1 = (cx + reach_) / kObstacleTile;
-  const int ty0 = (cy - reach_) / kObstacleTile, ty1 = (cy + reach_) / kObstacleTile;
+  // Tiles of the grid only: beyond it lies the margin, which stops beams as the
+  // grid's edge does (a straight beam that left the grid never comes back).
+  const int tx0 = std::max(cx - reach_, 0) / kObstacleTile, tx1 = std::min(cx + reach_, geometry_.width - 1) / kObstacleTile;
+  const int ty0 = std::max(cy - reach_, 0) / kObstacleTile, ty1 = std::min(cy + reach_, geometry_.height - 1) / kObstacleTile;
   for (int ty = ty0; ty <= ty1; ++ty) {
     const uint16_t* row = obstacle_count_.data() + static_cast<ptrdiff_t>(ty) * obstacle_tiles_x_;
     for (int tx = tx0; tx <= tx1; ++tx)
@@ -216,21 +216,19 @@ int PredictedMap::SenseFrom(int cx, int cy) {
 
 namespace dexplore {
 
-bool PredictedMap::SensorCell(const Eigen::Vector2d& position, int* cx, int* cy, bool* interior) const {
+bool PredictedMap::SensorCell(const Eigen::Vector2d& position, int* cx, int* cy) const {
   const double fx = (position.x() - geometry_.origin.x()) / geometry_.resolution;
   const double fy = (position.y() - geometry_.origin.y()) / geometry_.resolution;
   if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return false;
   *cx = static_cast<int>(fx);
   *cy = static_cast<int>(fy);
-  *interior = *cx >= reach_ && *cy >= reach_ && *cx + reach_ < geometry_.width && *cy + reach_ < geometry_.height;
   return true;
 }
 
 void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* cells) {
   int cx, cy;
-  bool interior;
-  if (!SensorCell(position, &cx, &cy, &interior)) return;
-  if (interior && FootprintClear(cx, cy))
+  if (!SensorCell(position, &cx, &cy)) return;
+  if (FootprintClear(cx, cy))
     ReachClear<false>(cx, cy, cells);
   else
     ReachFrom<false>(cx, cy, cells);
@@ -238,9 +236,8 @@ void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* 
 
 bool PredictedMap::ReachesUnknown(const Eigen::Vector2d& position) const {
   int cx, cy;
-  bool interior;
-  if (!SensorCell(position, &cx, &cy, &interior)) return false;
-  return interior && FootprintClear(cx, cy) ? ReachClear<true>(cx, cy, nullptr) : ReachFrom<true>(cx, cy, nullptr);
+  if (!SensorCell(position, &cx, &cy)) return false;
+  return FootprintClear(cx, cy) ? ReachClear<true>(cx, cy, nullptr) : ReachFrom<true>(cx, cy, nullptr);
 }
 
 template <bool kFirstOnly>

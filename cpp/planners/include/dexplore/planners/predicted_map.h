@@ -141,9 +141,9 @@ class PredictedMap {
   void TakeBaseCell(size_t i, uint8_t value);
   // Sense() from the sensor cell (the ray trie); out of line, so the loop gets the registers.
   [[gnu::noinline]] int SenseFrom(int cx, int cy);
-  // No cell of the base is occupied in the tiles around the interior sensor cell (cx, cy).
+  // No cell of the base is occupied in the grid's tiles around the sensor cell (cx, cy).
   bool FootprintClear(int cx, int cy) const;
-  // Sense() and Reach() from an interior sensor cell with a clear footprint, run by run.
+  // Sense() and Reach() from a sensor cell with a clear footprint, run by run.
   int SenseClear(int cx, int cy);
   template <bool kFirstOnly>
   bool ReachClear(int cx, int cy, std::vector<int32_t>* cells) const;
@@ -151,9 +151,8 @@ class PredictedMap {
   // cell (ReachesUnknown) and report nothing; returns whether one was found.
   template <bool kFirstOnly>
   bool ReachFrom(int cx, int cy, std::vector<int32_t>* cells) const;
-  // The sensor cell of `position`, false if it lies outside the grid; `interior`: the
-  // whole trie stays inside the grid from it.
-  bool SensorCell(const Eigen::Vector2d& position, int* cx, int* cy, bool* interior) const;
+  // The sensor cell of `position`, false if it lies outside the grid.
+  bool SensorCell(const Eigen::Vector2d& position, int* cx, int* cy) const;
 
   GridGeometry geometry_;
   int beams_;
