@@ -146,9 +146,12 @@ void PeerScanUnion::MarkTile(PredictedMap* map, int tile) {
     Scan& scan = scans_[static_cast<size_t>(slot_[static_cast<size_t>(s)])];
     if (scan.marked) continue;
     if (!Fresh(scan)) {
-      scan.cells.clear();
+      // Into scratch, then one allocation of the right size (growing each scan's own
+      // list by doubling was most of the planner's allocations).
+      reached_.clear();
       map->BeginReach();
-      map->Reach(map->geometry().CellCenter(s), &scan.cells);
+      map->Reach(map->geometry().CellCenter(s), &reached_);
+      scan.cells.assign(reached_.begin(), reached_.end());
       scan.computed_at = obstacle_clock_;
       scan.computed = true;
     }

@@ -69,6 +69,7 @@ class PeerScanUnion {
   std::vector<uint64_t> obstacle_tile_time_;
   uint64_t obstacle_clock_ = 0;
   std::vector<int32_t> next_;
+  std::vector<int32_t> reached_;  // MarkTile's scratch for one scan
 };
 
 }  // namespace dexplore
