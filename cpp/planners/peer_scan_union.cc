@@ -7,6 +7,8 @@ namespace dexplore {
 
 void PeerScanUnion::Forget() {
   active_.clear();
+  tile_sensor_begin_.clear();
+  tile_sensors_.clear();
   slot_.clear();
   scans_.clear();
   free_slots_.clear();
@@ -110,6 +112,16 @@ void PeerScanUnion::Update(PredictedMap* map, const std::vector<int32_t>& wanted
   }
   active_.swap(next_);
   if (idle_ > kMaxIdleScans) DropIdle();
+  // The active sensors by tile (counting sort, so each tile's list stays sorted).
+  const size_t tiles = tile_done_.size();
+  tile_sensor_begin_.assign(tiles + 1, 0);
+  for (const int32_t sensor : active_)
+    ++tile_sensor_begin_[static_cast<size_t>(Tile(sensor % width_, sensor / width_)) + 1];
+  for (size_t t = 0; t < tiles; ++t) tile_sensor_begin_[t + 1] += tile_sensor_begin_[t];
+  tile_sensors_.resize(active_.size());
+  fill_.assign(tile_sensor_begin_.begin(), tile_sensor_begin_.end() - 1);
+  for (const int32_t sensor : active_)
+    tile_sensors_[static_cast<size_t>(fill_[static_cast<size_t>(Tile(sensor % width_, sensor / width_))]++)] = sensor;
 }
 
 void PeerScanUnion::DropIdle() {  // bounded memory: idle scans are recomputed when they return
@@ -139,26 +151,37 @@ void PeerScanUnion::MarkTile(PredictedMap* map, int tile) {
   const int tx = tile % tiles_x_, ty = tile / tiles_x_;
   const int lo_x = tx * kTileCells, lo_y = ty * kTileCells;
   const int hi_x = std::min(lo_x + kTileCells, width_) - 1, hi_y = std::min(lo_y + kTileCells, height_) - 1;
-  for (const int32_t s : active_) {
-    const int sx = s % width_, sy = s / width_;
-    if (sx < lo_x - reach_cells_ || sx > hi_x + reach_cells_ || sy < lo_y - reach_cells_ || sy > hi_y + reach_cells_)
-      continue;
-    Scan& scan = scans_[static_cast<size_t>(slot_[static_cast<size_t>(s)])];
-    if (scan.marked) continue;
-    if (!Fresh(scan)) {
-      // Into scratch, then one allocation of the right size (growing each scan's own
-      // list by doubling was most of the planner's allocations).
-      reached_.clear();
-      map->BeginReach();
-      map->Reach(map->geometry().CellCenter(s), &reached_);
-      scan.cells.assign(reached_.begin(), reached_.end());
-      scan.computed_at = obstacle_clock_;
-      scan.computed = true;
+  // Sensors within reach of the tile lie in the tiles within reach of it (any order
+  // will do: each scan is marked once, and marks are counted per cell).
+  const int tx0 = std::max(lo_x - reach_cells_, 0) / kTileCells, tx1 = std::min(hi_x + reach_cells_, width_ - 1) / kTileCells;
+  const int ty0 = std::max(lo_y - reach_cells_, 0) / kTileCells, ty1 = std::min(hi_y + reach_cells_, height_ - 1) / kTileCells;
+  for (int nty = ty0; nty <= ty1; ++nty)
+    for (int ntx = tx0; ntx <= tx1; ++ntx) {
+      const size_t nt = static_cast<size_t>(nty * tiles_x_ + ntx);
+      for (int32_t k = tile_sensor_begin_[nt]; k < tile_sensor_begin_[nt + 1]; ++k)
+        MarkIfNear(map, tile_sensors_[static_cast<size_t>(k)], lo_x, lo_y, hi_x, hi_y);
     }
-    map->AddPeerScan(scan.cells);
-    scan.marked = true;
-  }
   tile_done_[static_cast<size_t>(tile)] = 1;
+}
+
+void PeerScanUnion::MarkIfNear(PredictedMap* map, int32_t s, int lo_x, int lo_y, int hi_x, int hi_y) {
+  const int sx = s % width_, sy = s / width_;
+  if (sx < lo_x - reach_cells_ || sx > hi_x + reach_cells_ || sy < lo_y - reach_cells_ || sy > hi_y + reach_cells_)
+    return;
+  Scan& scan = scans_[static_cast<size_t>(slot_[static_cast<size_t>(s)])];
+  if (scan.marked) return;
+  if (!Fresh(scan)) {
+    // Into scratch, then one allocation of the right size (growing each scan's own
+    // list by doubling was most of the planner's allocations).
+    reached_.clear();
+    map->BeginReach();
+    map->Reach(map->geometry().CellCenter(s), &reached_);
+    scan.cells.assign(reached_.begin(), reached_.end());
+    scan.computed_at = obstacle_clock_;
+    scan.computed = true;
+  }
+  map->AddPeerScan(scan.cells);
+  scan.marked = true;
 }
 
 }  // namespace dexplore

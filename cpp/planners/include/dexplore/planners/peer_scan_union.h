@@ -51,6 +51,8 @@ class PeerScanUnion {
   int Tile(int x, int y) const { return (y / kTileCells) * tiles_x_ + x / kTileCells; }
   void InvalidateTilesNear(int32_t sensor);
   void MarkTile(PredictedMap* map, int tile);
+  // Marks sensor `s`'s scan if it is within reach of the cell box (inclusive).
+  void MarkIfNear(PredictedMap* map, int32_t s, int lo_x, int lo_y, int hi_x, int hi_y);
   void Unmark(PredictedMap* map, Scan* scan);
   bool Fresh(const Scan& scan) const;
   Scan& SlotFor(int32_t sensor);
@@ -70,6 +72,8 @@ class PeerScanUnion {
   uint64_t obstacle_clock_ = 0;
   std::vector<int32_t> next_;
   std::vector<int32_t> reached_;  // MarkTile's scratch for one scan
+  // The active sensors by tile: tile t's are tile_sensors_[tile_sensor_begin_[t] .. [t + 1]).
+  std::vector<int32_t> tile_sensor_begin_, tile_sensors_, fill_;
 };
 
 }  // namespace dexplore
