@@ -283,6 +283,22 @@ class PathOptions:
     def inflation_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def keep_paths(self) -> bool:
+        """
+        distance_field only: keep predecessors (False: the same distances, faster)
+        """
+    @keep_paths.setter
+    def keep_paths(self, arg0: bool) -> None:
+        ...
+    @property
+    def max_cost_m(self) -> float:
+        """
+        distance_field only: cells farther than this path length (m) are reported unreachable
+        """
+    @max_cost_m.setter
+    def max_cost_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def unknown_passable(self) -> bool:
         """
         unknown cells are traversable
@@ -1483,6 +1499,14 @@ class MctsParams:
         """
     @sibling_min_sep_deg.setter
     def sibling_min_sep_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def think_period_s(self) -> float:
+        """
+        think in batches this often, with the iterations granted since (0 = every step), seconds; must be in [0, 10]
+        """
+    @think_period_s.setter
+    def think_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def value_area_m2(self) -> float:

@@ -105,3 +105,25 @@ def test_forest_five_robots_reach_ninety_percent_within_450_s(method):
         t90 = result.metrics["t90_s"]
         assert result.metrics["coverage_final"] >= 0.9, f"{method} seed {seed}: {result.metrics['coverage_final']}"
         assert t90 is not None and t90 <= 450.0
+
+
+def test_distance_field_options_keep_paths_and_max_cost():
+    """PathOptions.keep_paths=False gives the same distances; max_cost_m bounds them (Python bindings)."""
+    config = dexplore.EpisodeConfig(env="forest", robots=1, method="frontier", seed=3)
+    _, world = dexplore.build_episode(config)
+    truth = world.truth
+    inflated = truth.inflate(0.3)
+    start = np.array(world.default_start, dtype=float)
+    planner = _core.PathPlanner()
+    with_paths = planner.distance_field(truth, inflated, start, _core.PathOptions(unknown_passable=False))
+    options = _core.PathOptions(unknown_passable=False)
+    options.keep_paths = False
+    without = planner.distance_field(truth, inflated, start, options)
+    assert np.array_equal(with_paths, without)
+    assert np.isfinite(without).sum() > 1000
+    options.max_cost_m = 10.0
+    bounded = planner.distance_field(truth, inflated, start, options)
+    inside = with_paths <= 10.0
+    assert inside.sum() > 10
+    assert np.array_equal(bounded[inside], with_paths[inside])
+    assert np.isinf(bounded[~inside]).all()
