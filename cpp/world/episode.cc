@@ -167,6 +167,11 @@ void Episode::SenseAll() {
         std::vector<int32_t>& observed = observed_[static_cast<size_t>(i)];
         observed.clear();
         lidar_.Observe(truth_, r.position, &observed, &in.ranges);
+        // Only cells this robot has not observed yet need the (serial, ordered) marking
+        // below; masks are only read while the scans run.
+        observed.erase(std::remove_if(observed.begin(), observed.end(),
+                                      [&](int32_t c) { return coverage_.Marked(c, i); }),
+                       observed.end());
         in.scan_origin = tg.CellCenter(c.x(), c.y());
         in.angle_increment = 2.0 * M_PI / params_.robot.lidar.beams;
         in.range_max = static_cast<float>(params_.robot.lidar.range_m);  // scan_t carries it as float

@@ -22,6 +22,11 @@ class CoverageTracker {
   /// @throws std::invalid_argument if num_robots is not in [1, kMaxRobots] or the mask is empty.
   CoverageTracker(std::vector<uint8_t> explorable, int num_robots);
 
+  /// True iff `robot`'s sensor has observed cell `index` (Mark would change nothing).
+  bool Marked(int index, int robot) const {
+    return (masks_[static_cast<size_t>(index) * static_cast<size_t>(words_) + static_cast<size_t>(robot >> 6)] >>
+            (robot & 63)) & 1u;
+  }
   /// Records that `robot`'s sensor observed cell `index`.
   void Mark(int index, int robot) {
     uint64_t* m = masks_.data() + static_cast<size_t>(index) * static_cast<size_t>(words_);

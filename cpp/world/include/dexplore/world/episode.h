@@ -177,7 +177,7 @@ class Episode {
   std::vector<TickInput> inputs_;        // per robot: the next tick's input (sensors and inbox)
   /// Per belief cell: explorable truth cells whose centre lies in it (knowledge weights).
   std::vector<uint32_t> knowledge_weights_;
-  std::vector<std::vector<int32_t>> observed_;  // per robot: the truth cells its last scan observed
+  std::vector<std::vector<int32_t>> observed_;  // per robot: the truth cells its last scan observed first
   std::vector<int32_t> scan_cell_;       // truth cell each robot's current scan (inputs_[i].ranges) is from; -1: none
   std::vector<uint8_t> rescanned_;       // per robot: scanned anew this step (its observed_ counts for coverage)
   std::vector<uint8_t> can_talk_;        // n x n, row = sender: in radio range now (rows of this step's senders)
