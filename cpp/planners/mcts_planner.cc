@@ -389,7 +389,10 @@ void MctsPlanner::Iterate() {
 
   t_s_ = ig_ = exposure_ = 0.0;
   MctsNode* node = root_.get();
-  bool failed = false;
+  // The nodes the descent passes, scanned once it is known to end in an expansion: a
+  // descent that dead-ends is backed up as -1 whatever it would have seen (candidates
+  // depend on the belief alone, never on this rollout's scans).
+  descent_.clear();
   while (true) {
     EnsureCandidates(node);
     if (!node->untried.empty()) {
@@ -398,21 +401,18 @@ void MctsPlanner::Iterate() {
       const Eigen::Vector2d d = action.end - node->position;
       const double duration = action.duration_s > 0.0 ? action.duration_s : Duration(node->position, action.end);
       node = node->AddChild(action, std::atan2(d.y(), d.x()), duration);
-      Accumulate(node->position, node->duration_s);
+      descent_.push_back(node);
       break;
     }
     if (node->children.empty()) {
-      failed = true;
-      break;
+      ++failed_;
+      Backup(node, -1.0, 0.0, params_.gamma);
+      return;
     }
     node = SelectUcb(*node, params_.exploration_c);
-    Accumulate(node->position, node->duration_s);
+    descent_.push_back(node);
   }
-  if (failed) {
-    ++failed_;
-    Backup(node, -1.0, 0.0, params_.gamma);
-    return;
-  }
+  for (const MctsNode* n : descent_) Accumulate(n->position, n->duration_s);
   Eigen::Vector2d position = node->position, end;
   double heading = node->heading_rad, angle = 0.0;
   for (int step = 0; step < params_.rollout_depth; ++step) {

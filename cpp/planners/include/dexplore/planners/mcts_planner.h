@@ -244,6 +244,7 @@ class MctsPlanner final : public Planner {
 
   // per-iteration accumulators
   double t_s_ = 0.0, ig_ = 0.0, exposure_ = 0.0;
+  std::vector<const MctsNode*> descent_;  // scratch: the nodes one iteration's descent passes
   double cell_value_ = 0.0;  // value of one newly known cell (res^2 / value_area_m2)
 
   int64_t iterations_ = 0, failed_ = 0, decisions_ = 0, fallbacks_ = 0;
