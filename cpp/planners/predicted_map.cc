@@ -100,6 +100,9 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
   obstacle_tiles_x_ = (geometry_.width + kObstacleTile - 1) / kObstacleTile;
   obstacle_count_.assign(
       static_cast<size_t>(obstacle_tiles_x_) * static_cast<size_t>((geometry_.height + kObstacleTile - 1) / kObstacleTile), 0u);
+  unknown_count_.assign(obstacle_count_.size(), 0u);  // all unknown, as base_ below says
+  for (int y = 0; y < geometry_.height; ++y)
+    for (int x = 0; x < geometry_.width; ++x) ++unknown_count_[static_cast<size_t>((y / kObstacleTile) * obstacle_tiles_x_ + x / kObstacleTile)];
   state_.assign(padded_size, kOutside);
   for (int y = 0; y < geometry_.height; ++y)
     std::fill_n(state_.begin() + IdOf(y * geometry_.width), geometry_.width, Stamp{0});
@@ -133,9 +136,11 @@ void PredictedMap::Reset(const OccupancyGrid& belief) {
 void PredictedMap::TakeBaseCell(size_t i, uint8_t value) {
   const size_t id = static_cast<size_t>(IdOf(static_cast<int>(i)));
   const Stamp v = value == 0 ? (peer_refs_[id] != 0 ? kPeer : Stamp{0}) : (value == 1 ? kFree : kOccupied);
+  const int x = static_cast<int>(i % static_cast<size_t>(geometry_.width)), y = static_cast<int>(i / static_cast<size_t>(geometry_.width));
+  const size_t tile = static_cast<size_t>((y / kObstacleTile) * obstacle_tiles_x_ + x / kObstacleTile);
+  if ((value == 0) != (base_[i] == 0)) value == 0 ? ++unknown_count_[tile] : --unknown_count_[tile];
   if ((v == kOccupied) != (state_[id] == kOccupied)) {
-    const int x = static_cast<int>(i % static_cast<size_t>(geometry_.width)), y = static_cast<int>(i / static_cast<size_t>(geometry_.width));
-    uint16_t& count = obstacle_count_[static_cast<size_t>((y / kObstacleTile) * obstacle_tiles_x_ + x / kObstacleTile)];
+    uint16_t& count = obstacle_count_[tile];
     if (v == kOccupied) {
       newly_occupied_.push_back(static_cast<int32_t>(i));
       ++count;
@@ -158,16 +163,17 @@ int PredictedMap::Sense(const Eigen::Vector2d& position) {
   const double fy = (position.y() - geometry_.origin.y()) / geometry_.resolution;
   if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return 0;
   const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
+  if (FootprintKnown(cx, cy)) return 0;  // every cell it could see is free or occupied in the base
   return FootprintClear(cx, cy) ? SenseClear(cx, cy) : SenseFrom(cx, cy);
 }
 
-bool PredictedMap::FootprintClear(int cx, int cy) const {
+bool PredictedMap::FootprintNone(const std::vector<uint16_t>& count, int cx, int cy) const {
   // Tiles of the grid only: beyond it lies the margin, which stops beams as the
   // grid's edge does (a straight beam that left the grid never comes back).
   const int tx0 = std::max(cx - reach_, 0) / kObstacleTile, tx1 = std::min(cx + reach_, geometry_.width - 1) / kObstacleTile;
   const int ty0 = std::max(cy - reach_, 0) / kObstacleTile, ty1 = std::min(cy + reach_, geometry_.height - 1) / kObstacleTile;
   for (int ty = ty0; ty <= ty1; ++ty) {
-    const uint16_t* row = obstacle_count_.data() + static_cast<ptrdiff_t>(ty) * obstacle_tiles_x_;
+    const uint16_t* row = count.data() + static_cast<ptrdiff_t>(ty) * obstacle_tiles_x_;
     for (int tx = tx0; tx <= tx1; ++tx)
       if (row[tx] != 0) return false;
   }
@@ -227,7 +233,7 @@ bool PredictedMap::SensorCell(const Eigen::Vector2d& position, int* cx, int* cy)
 
 void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* cells) {
   int cx, cy;
-  if (!SensorCell(position, &cx, &cy)) return;
+  if (!SensorCell(position, &cx, &cy) || FootprintKnown(cx, cy)) return;  // it reports base-unknown cells only
   if (FootprintClear(cx, cy))
     ReachClear<false>(cx, cy, cells);
   else
@@ -236,7 +242,7 @@ void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* 
 
 bool PredictedMap::ReachesUnknown(const Eigen::Vector2d& position) const {
   int cx, cy;
-  if (!SensorCell(position, &cx, &cy)) return false;
+  if (!SensorCell(position, &cx, &cy) || FootprintKnown(cx, cy)) return false;
   return FootprintClear(cx, cy) ? ReachClear<true>(cx, cy, nullptr) : ReachFrom<true>(cx, cy, nullptr);
 }
 

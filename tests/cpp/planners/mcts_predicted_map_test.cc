@@ -320,6 +320,45 @@ TEST(PredictedMap, ScansFarFromObstaclesSeeWhatTheLidarSees) {
   EXPECT_GT(clear_checked, 100);  // the fast path was exercised
 }
 
+// Where every cell a scan could see is known in the base, it gains and reaches nothing (a
+// shortcut by per-tile counts of unknown cells). Against the lidar across Resets that make
+// a region known, move it, and leave part of it unknown again.
+TEST(PredictedMap, ScansInKnownSpaceGainOnlyWhatIsUnknownAcrossResets) {
+  const GridGeometry g = Geometry(120, 100, 0.5);
+  Rng rng(43);
+  OccupancyGrid truth(g, Cell::kFree);
+  for (int k = 0; k < 10; ++k) truth.Set(static_cast<int>(rng.UniformInt(g.size())), Cell::kOccupied);
+  const Lidar lidar({90, 8.0}, g);
+  PredictedMap map(g, 90, 8.0);
+  int nothing_to_see = 0, something_to_see = 0;
+  // Known: a band of columns [x0, x1) that moves, grows and shrinks between Resets.
+  for (const auto& [x0, x1] : std::vector<std::pair<int, int>>{{0, 70}, {20, 120}, {0, 120}, {50, 90}, {10, 60}}) {
+    OccupancyGrid belief = OccupiedOnly(truth);
+    for (int i = 0; i < g.size(); ++i) {
+      const int x = i % g.width;
+      if (x >= x0 && x < x1 && !truth.IsOccupied(i)) belief.Set(i, Cell::kFree);
+    }
+    map.Reset(belief);
+    for (int k = 0; k < 40; ++k) {
+      const Eigen::Vector2d p = g.CellCenter(x0 + static_cast<int>(rng.UniformInt(x1 - x0)),
+                                             static_cast<int>(rng.UniformInt(g.height)));
+      std::set<int32_t> expected;
+      for (const int32_t c : LidarFreeCells(lidar, truth, p))
+        if (!belief.IsKnown(c)) expected.insert(c);
+      (expected.empty() ? nothing_to_see : something_to_see) += 1;
+      map.BeginReach();
+      std::vector<int32_t> reached;
+      map.Reach(p, &reached);
+      ASSERT_EQ(GridIndices(map, reached), expected) << "band " << x0 << ".." << x1 << " at " << p.transpose();
+      EXPECT_EQ(map.ReachesUnknown(p), !expected.empty());
+      map.BeginRollout();
+      EXPECT_EQ(map.Sense(p), static_cast<int>(expected.size()));
+    }
+  }
+  EXPECT_GT(nothing_to_see, 20);  // the shortcut was taken
+  EXPECT_GT(something_to_see, 20);
+}
+
 TEST(PredictedMap, ResetReportsNewlyOccupiedCellsAndEpochsWrap) {
   const GridGeometry g = Geometry(20, 20);
   OccupancyGrid belief(g);

@@ -142,7 +142,10 @@ class PredictedMap {
   // Sense() from the sensor cell (the ray trie); out of line, so the loop gets the registers.
   [[gnu::noinline]] int SenseFrom(int cx, int cy);
   // No cell of the base is occupied in the grid's tiles around the sensor cell (cx, cy).
-  bool FootprintClear(int cx, int cy) const;
+  bool FootprintClear(int cx, int cy) const { return FootprintNone(obstacle_count_, cx, cy); }
+  // No cell of the base is unknown there: a scan from (cx, cy) gains and reaches nothing.
+  bool FootprintKnown(int cx, int cy) const { return FootprintNone(unknown_count_, cx, cy); }
+  bool FootprintNone(const std::vector<uint16_t>& count, int cx, int cy) const;
   // Sense() and Reach() from a sensor cell with a clear footprint, run by run.
   int SenseClear(int cx, int cy);
   template <bool kFirstOnly>
@@ -170,6 +173,7 @@ class PredictedMap {
   std::vector<RowRun> runs_;
   int obstacle_tiles_x_ = 0;
   std::vector<uint16_t> obstacle_count_;  // per obstacle tile: cells occupied in the base
+  std::vector<uint16_t> unknown_count_;   // per obstacle tile: cells unknown in the base
   // Per id (padded grid): kOutside, kOccupied / kFree from the base, kPeer, else the epoch it was last seen in.
   std::vector<Stamp> state_;
   std::vector<uint8_t> base_;       // the belief's cells at the last Reset (to find what changed)
