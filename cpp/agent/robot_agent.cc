@@ -161,11 +161,14 @@ void RobotAgent::Heard(int peer) {
   last = time_s_;
 }
 
+bool RobotAgent::IsNeighbor(int j) const {
+  return j != robot_id_ && time_s_ - last_heard_s_[static_cast<size_t>(j)] <= params_.neighbor_timeout_s;
+}
+
 std::vector<int> RobotAgent::Neighbors() const {
   std::vector<int> out;
   for (int j = 0; j < num_robots_; ++j)
-    if (j != robot_id_ && time_s_ - last_heard_s_[static_cast<size_t>(j)] <= params_.neighbor_timeout_s)
-      out.push_back(j);
+    if (IsNeighbor(j)) out.push_back(j);
   return out;
 }
 
@@ -197,7 +200,8 @@ PlannerContext RobotAgent::Context() {
   ctx.belief = &belief_;
   ctx.robot = &robot_;
   neighbor_positions_.clear();
-  for (int j : Neighbors()) neighbor_positions_.push_back(peer_position_[static_cast<size_t>(j)]);
+  for (int j = 0; j < num_robots_; ++j)  // Neighbors(), without building the list every tick
+    if (IsNeighbor(j)) neighbor_positions_.push_back(peer_position_[static_cast<size_t>(j)]);
   ctx.neighbor_positions = &neighbor_positions_;
   ctx.peer_plans = &PeerPlans();
   ctx.rng = &rng_;
@@ -395,7 +399,8 @@ void RobotAgent::PublishPlans() {
     for (int j = 0; j < num_robots_; ++j)
       if (j != robot_id_) recipients_.push_back(j);
   } else {
-    recipients_ = Neighbors();
+    for (int j = 0; j < num_robots_; ++j)  // Neighbors(), into the list's kept storage
+      if (IsNeighbor(j)) recipients_.push_back(j);
   }
   plan_bytes_.clear();
   endpoint_->Publish(time_s_, planner_->CurrentPlan(), recipients_, &plan_bytes_);

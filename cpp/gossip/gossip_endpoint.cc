@@ -72,8 +72,7 @@ void GossipEndpoint::Publish(double time_s, const std::vector<Eigen::Vector2d>& 
 }
 
 namespace {
-// plan_t's layout: fingerprint, utime (8 each), source_id, sender_id, hop_count (4 each), ...
-constexpr size_t kSourceAt = 16, kSenderAt = 20, kHopAt = 24, kHopEnd = 28;
+using plan_layout::kHopAt, plan_layout::kHopEnd, plan_layout::kSenderAt, plan_layout::kSourceAt;
 int32_t ReadI32(const uint8_t* p) {
   return static_cast<int32_t>((uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]});
 }

@@ -130,4 +130,11 @@ PeerPlan RelayCopy(const PeerPlan& plan, int relayer) {
   return copy;
 }
 
+bool PeekPlanHop(const uint8_t* data, size_t size, int32_t* hop) noexcept {
+  if (data == nullptr || size < plan_layout::kHopEnd) return false;
+  const uint8_t* p = data + plan_layout::kHopAt;
+  *hop = static_cast<int32_t>((uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]});
+  return true;
+}
+
 }  // namespace dexplore

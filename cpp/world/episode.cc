@@ -244,6 +244,8 @@ void Episode::OwnPlanOf(int robot, const std::vector<RadioMessage>& outbox) {
     const uint8_t* data = m.bytes.data();
     size_t size = m.bytes.size();
     SealedPayload(m.bytes.data(), m.bytes.size(), &data, &size);
+    int32_t hop = -1;  // relays (hop >= 1) are most of a large team's outbox: not decoded
+    if (!PeekPlanHop(data, size, &hop) || hop != 0) continue;
     if (DecodePlan(data, size, limits, 1e300, &own) == PlanReject::kNone && own.hop_count == 0)
       bodies_[static_cast<size_t>(robot)].last_plan = own.waypoints;
   }

@@ -178,6 +178,7 @@ class RobotAgent {
   const GossipEndpoint* gossip() const { return endpoint_.get(); }
   /// Peers heard within neighbor_timeout_s, in id order.
   std::vector<int> Neighbors() const;
+  bool IsNeighbor(int j) const;  // heard within agent.neighbor_timeout_s
 
  private:
   void FollowPath();

@@ -68,6 +68,16 @@ std::vector<uint8_t> EncodePlan(const PeerPlan& plan);
 PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits, double now_s, PeerPlan* out,
                       int transmitter = -1) noexcept;
 
+/// Byte offsets in an encoded plan_t: fingerprint and utime (8 each), then the
+/// int32 source_id, sender_id and hop_count (big-endian), then the rest.
+namespace plan_layout {
+constexpr size_t kSourceAt = 16, kSenderAt = 20, kHopAt = 24, kHopEnd = 28;
+}  // namespace plan_layout
+
+/// The hop_count of an encoded plan_t, read in place without decoding or
+/// validating anything; false if `size` is too short to hold it.
+bool PeekPlanHop(const uint8_t* data, size_t size, int32_t* hop) noexcept;
+
 /// The copy a robot relays: same source, sequence, generation time and
 /// waypoints; sender = `relayer`, hop_count + 1.
 PeerPlan RelayCopy(const PeerPlan& plan, int relayer);
