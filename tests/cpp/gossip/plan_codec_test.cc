@@ -133,6 +133,30 @@ TEST(PlanCodec, RelayCopyKeepsSourceAndTime) {
   EXPECT_EQ(r.waypoints, p.waypoints);
 }
 
+// The in-place reads agree with what lcm decodes (the offsets are plan_t's layout).
+TEST(PlanCodec, PeekedHopAndHeaderOffsetsMatchTheDecodedMessage) {
+  for (const int hops : {0, 1, 7, 123456}) {
+    const std::vector<uint8_t> bytes = EncodePlan(Sample(3, 1, hops));
+    int32_t hop = -1;
+    ASSERT_TRUE(PeekPlanHop(bytes.data(), bytes.size(), &hop));
+    dexplore_msgs::plan_t msg;
+    ASSERT_GT(msg.decode(bytes.data(), 0, static_cast<int>(bytes.size())), 0);
+    EXPECT_EQ(hop, msg.hop_count);
+    EXPECT_EQ(hop, hops);
+    uint8_t edited[plan_layout::kHopEnd];
+    std::memcpy(edited, bytes.data(), sizeof edited);
+    edited[plan_layout::kSourceAt + 3] ^= 1;  // the low bytes of source_id and sender_id
+    edited[plan_layout::kSenderAt + 3] ^= 2;
+    EXPECT_TRUE(PeekPlanHop(edited, sizeof edited, &hop));  // header only is enough
+    EXPECT_EQ(hop, hops);
+  }
+  int32_t hop = 99;
+  const std::vector<uint8_t> bytes = EncodePlan(Sample());
+  EXPECT_FALSE(PeekPlanHop(bytes.data(), plan_layout::kHopEnd - 1, &hop));
+  EXPECT_FALSE(PeekPlanHop(nullptr, 0, &hop));
+  EXPECT_EQ(hop, 99);
+}
+
 TEST(PlanCodec, RejectsEachKindOfBadMessage) {
   auto m = Msg();
   EXPECT_EQ(Decode(Raw(m)), PlanReject::kNone);
