@@ -275,8 +275,26 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
   }
 }
 
+namespace {
+// FieldWithoutPaths's working arrays: the padded grid, (width + 2) x (height + 2), with
+// each cell's step class (0 blocked, 1 plain, 2 inflated) and best cost (infinity: not
+// reached), and the queues. Nothing survives a call, so the planners on one thread share
+// them: a large team's fields then start from cache, not from each robot's own copy.
+struct FieldScratch {
+  std::vector<uint8_t> padded_class;
+  std::vector<double> padded_cost;
+  std::vector<double> fifo_cost[4];
+  std::vector<int32_t> fifo_cell[4];
+};
+}  // namespace
+
 void PathPlanner::FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
                                     const PathOptions& options, std::vector<float>* dist) {
+  static thread_local FieldScratch scratch;
+  std::vector<uint8_t>& padded_class_ = scratch.padded_class;
+  std::vector<double>& padded_cost_ = scratch.padded_cost;
+  std::vector<double>* const fifo_cost_ = scratch.fifo_cost;
+  std::vector<int32_t>* const fifo_cell_ = scratch.fifo_cell;
   const GridGeometry& geo = belief.geometry();
   const int w = geo.width, h = geo.height;
   const int pw = w + 2;  // padded row length

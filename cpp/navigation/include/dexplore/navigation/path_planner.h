@@ -129,10 +129,6 @@ class PathPlanner {
   /// store-forwarding stall per push).
   std::vector<double> fifo_cost_[4];
   std::vector<int32_t> fifo_cell_[4];
-  /// FieldWithoutPaths's padded grid, (width + 2) x (height + 2): each cell's step
-  /// class (0 blocked, 1 plain, 2 inflated) and best cost (infinity: not reached).
-  std::vector<uint8_t> padded_class_;
-  std::vector<double> padded_cost_;
 };
 
 }  // namespace dexplore
