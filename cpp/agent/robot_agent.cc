@@ -58,7 +58,7 @@ RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, 
     endpoint_ = std::make_unique<GossipEndpoint>(
         robot_id, num_robots, g, traits.latest_per_source ? StoreMode::kLatestPerSource : StoreMode::kBufferPerSource,
         MakeRelayPolicy(!g.relay_policy.empty() ? g.relay_policy : std::string(traits.default_relay),
-                        g.hop_limit, g.bytes_per_s),
+                        g.hop_limit, g.bytes_per_s, g.relayers),
         &map_);
   }
   if (method_params.gossip.authenticate) {

@@ -161,10 +161,19 @@ void BindGossip(py::module_& m) {
       m, "ByteBudgetRelay", "token bucket of bytes_per_s per robot: own plan first, then the freshest stored plans")
       .def(py::init<double>(), py::arg("bytes_per_s"))
       .def_property_readonly("bytes_per_s", &ByteBudgetRelay::bytes_per_s, "broadcast budget, bytes per second");
-  m.def("make_relay_policy", [](const std::string& name, int hop_limit, double bytes_per_s) {
-          return std::shared_ptr<RelayPolicy>(MakeRelayPolicy(name, hop_limit, bytes_per_s));
-        }, py::arg("name"), py::arg("hop_limit") = 2, py::arg("bytes_per_s") = 2000.0,
-        "a built-in relay policy by name (hop_limit: relays; bytes_per_s: bytes per second)");
+  py::class_<AdaptiveGossipRelay, RelayPolicy, py::smart_holder>(
+      m, "AdaptiveGossipRelay",
+      "own plan, and each stored plan with probability min(1, relayers / neighbours) (a hash of robot, source and "
+      "sequence): dense clusters relay each plan about `relayers` times, sparse chains flood")
+      .def(py::init<double>(), py::arg("relayers"))
+      .def_property_readonly("relayers", &AdaptiveGossipRelay::relayers, "expected relays per neighbourhood, count")
+      .def_static("draw", &AdaptiveGossipRelay::Draw, py::arg("robot"), py::arg("source"), py::arg("sequence"),
+                  "the draw in [0, 1) for `robot` relaying `sequence` of `source` (relayed if < the probability)");
+  m.def("make_relay_policy", [](const std::string& name, int hop_limit, double bytes_per_s, double relayers) {
+          return std::shared_ptr<RelayPolicy>(MakeRelayPolicy(name, hop_limit, bytes_per_s, relayers));
+        }, py::arg("name"), py::arg("hop_limit") = 2, py::arg("bytes_per_s") = 2000.0, py::arg("relayers") = 12.0,
+        "a built-in relay policy by name (hop_limit: relays; bytes_per_s: bytes per second; relayers: expected "
+        "relays per neighbourhood)");
   m.def("relay_policy_names", &RelayPolicyNames, "names accepted by make_relay_policy");
 
   py::enum_<StoreMode>(m, "StoreMode", "storage rule of received plans")

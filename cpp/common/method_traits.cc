@@ -22,8 +22,8 @@ constexpr MethodTraits kMethods[] = {
     {"dmce-global", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, true},
     {"dmce-global-plans", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, false},
     {"dmce+ppi", P::kMcts, U::kFreshest, true, true, true, "one-hop", false, false},
-    {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "flood-latest", false, false},
-    {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "flood-latest", false, false},
+    {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "adaptive-gossip", false, false},
+    {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "adaptive-gossip", false, false},
 };
 }  // namespace
 

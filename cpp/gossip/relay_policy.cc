@@ -29,6 +29,33 @@ RelayChoice HopLimitedRelay::Select(const RelayContext& ctx) {
   return choice;
 }
 
+AdaptiveGossipRelay::AdaptiveGossipRelay(double relayers) : relayers_(relayers) {
+  if (!(relayers > 0.0) || !std::isfinite(relayers))
+    throw std::invalid_argument("adaptive-gossip relay: relayers must be a finite number > 0");
+}
+
+double AdaptiveGossipRelay::Draw(int robot, int source, int64_t sequence) {
+  // splitmix64 of the three ids: well mixed, the same on every platform.
+  uint64_t z = static_cast<uint64_t>(static_cast<uint32_t>(robot)) * 0x9E3779B97F4A7C15ull ^
+               static_cast<uint64_t>(static_cast<uint32_t>(source)) * 0xC2B2AE3D27D4EB4Full ^
+               static_cast<uint64_t>(sequence) * 0x165667B19E3779F9ull;
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+RelayChoice AdaptiveGossipRelay::Select(const RelayContext& ctx) {
+  RelayChoice choice{ctx.has_own_plan, {}};
+  const double p = std::min(1.0, relayers_ / static_cast<double>(std::max<size_t>(ctx.neighbors.size(), 1)));
+  for (size_t i = 0; i < ctx.stored.size(); ++i) {
+    const PeerPlan& plan = ctx.stored[i];
+    if (p >= 1.0 || Draw(ctx.robot_id, plan.source_id, plan.sequence) < p) choice.relay.push_back(static_cast<int>(i));
+  }
+  return choice;
+}
+
 ByteBudgetRelay::ByteBudgetRelay(double bytes_per_s) : bytes_per_s_(bytes_per_s) {
   if (!(bytes_per_s >= 0.0) || !std::isfinite(bytes_per_s))
     throw std::invalid_argument("byte-budget relay: bytes_per_s must be a finite number >= 0");
@@ -64,9 +91,13 @@ RelayChoice ByteBudgetRelay::Select(const RelayContext& ctx) {
   return choice;
 }
 
-std::vector<std::string> RelayPolicyNames() { return {"byte-budget", "flood-latest", "hop-limited", "one-hop"}; }
+std::vector<std::string> RelayPolicyNames() {
+  return {"adaptive-gossip", "byte-budget", "flood-latest", "hop-limited", "one-hop"};
+}
 
-std::unique_ptr<RelayPolicy> MakeRelayPolicy(const std::string& name, int hop_limit, double bytes_per_s) {
+std::unique_ptr<RelayPolicy> MakeRelayPolicy(const std::string& name, int hop_limit, double bytes_per_s,
+                                             double relayers) {
+  if (name == "adaptive-gossip") return std::make_unique<AdaptiveGossipRelay>(relayers);
   if (name == "one-hop") return std::make_unique<OneHopRelay>();
   if (name == "flood-latest") return std::make_unique<FloodLatestRelay>();
   if (name == "hop-limited") return std::make_unique<HopLimitedRelay>(hop_limit);

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
+__all__: list[str] = ['AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
 class Cell:
     """
     Ternary cell state; merge is max()
@@ -1701,10 +1701,18 @@ class GossipParams:
     @property
     def relay_policy(self) -> str:
         """
-        "" (method default), one-hop, flood-latest, hop-limited or byte-budget; must be one of "" (method default), one-hop, flood-latest, hop-limited or byte-budget
+        "" (method default), one-hop, flood-latest, hop-limited, byte-budget or adaptive-gossip; must be one of "" (method default), one-hop, flood-latest, hop-limited, byte-budget or adaptive-gossip
         """
     @relay_policy.setter
     def relay_policy(self, arg0: str) -> None:
+        ...
+    @property
+    def relayers(self) -> float:
+        """
+        adaptive-gossip: expected relays of a plan per neighbourhood (each robot relays with p = relayers / neighbours), count; must be positive
+        """
+    @relayers.setter
+    def relayers(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class PeerPlan:
     """
@@ -1901,6 +1909,22 @@ class ByteBudgetRelay(RelayPolicy):
     def bytes_per_s(self) -> float:
         """
         broadcast budget, bytes per second
+        """
+class AdaptiveGossipRelay(RelayPolicy):
+    """
+    own plan, and each stored plan with probability min(1, relayers / neighbours) (a hash of robot, source and sequence): dense clusters relay each plan about `relayers` times, sparse chains flood
+    """
+    @staticmethod
+    def draw(robot: typing.SupportsInt | typing.SupportsIndex, source: typing.SupportsInt | typing.SupportsIndex, sequence: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        the draw in [0, 1) for `robot` relaying `sequence` of `source` (relayed if < the probability)
+        """
+    def __init__(self, relayers: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def relayers(self) -> float:
+        """
+        expected relays per neighbourhood, count
         """
 class StoreMode:
     """
@@ -2490,9 +2514,9 @@ def make_episode(truth: OccupancyGrid, starts: collections.abc.Sequence[typing.A
     """
     an Episode for a method by name; ports (one per robot, AgentPort) run the agents elsewhere (default: in this process)
     """
-def make_relay_policy(name: str, hop_limit: typing.SupportsInt | typing.SupportsIndex = 2, bytes_per_s: typing.SupportsFloat | typing.SupportsIndex = 2000.0) -> RelayPolicy:
+def make_relay_policy(name: str, hop_limit: typing.SupportsInt | typing.SupportsIndex = 2, bytes_per_s: typing.SupportsFloat | typing.SupportsIndex = 2000.0, relayers: typing.SupportsFloat | typing.SupportsIndex = 12.0) -> RelayPolicy:
     """
-    a built-in relay policy by name (hop_limit: relays; bytes_per_s: bytes per second)
+    a built-in relay policy by name (hop_limit: relays; bytes_per_s: bytes per second; relayers: expected relays per neighbourhood)
     """
 def marvel_planner(episode: Episode, robot: typing.SupportsInt | typing.SupportsIndex) -> MarvelPlanner:
     """

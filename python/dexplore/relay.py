@@ -7,9 +7,14 @@ only under the PPI/MH storage rule). Forwarded copies keep the source id and
 generation time; the hop count grows by one per relay.
 
 Built-ins (C++): ``one-hop`` (own plan only; dmce, dmce+ppi), ``flood-latest``
-(own + every stored plan; the paper's MH, the default of the +mh methods),
-``hop-limited`` (plans that have made fewer than k relays) and ``byte-budget``
-(a token bucket of bytes per second per robot). Write your own in Python::
+(own + every stored plan; the paper's MH),
+``hop-limited`` (plans that have made fewer than k relays), ``byte-budget``
+(a token bucket of bytes per second per robot) and ``adaptive-gossip`` (each
+stored plan with probability min(1, relayers / neighbours), a deterministic
+hash draw: dense clusters relay each plan about ``relayers`` times per
+neighbourhood, sparse chains flood; the default of the +mh methods, with
+``gossip.relayers = 12``, which is flood-latest wherever no robot hears more
+than 12 others). Write your own in Python::
 
     from dexplore import relay
 
@@ -47,10 +52,11 @@ OneHopRelay = _core.OneHopRelay
 FloodLatestRelay = _core.FloodLatestRelay
 HopLimitedRelay = _core.HopLimitedRelay
 ByteBudgetRelay = _core.ByteBudgetRelay
+AdaptiveGossipRelay = _core.AdaptiveGossipRelay
 encoded_plan_size = _core.encoded_plan_size
 
 BUILTIN_NAMES = tuple(_core.relay_policy_names())
-"""Names of the C++ built-ins, for strings like ``"hop-limited:3"`` or ``"byte-budget:1500"``."""
+"""Names of the C++ built-ins, for strings like ``"hop-limited:3"``, ``"byte-budget:1500"`` or ``"adaptive-gossip:8"``."""
 
 
 class RelayPolicy(_core.RelayPolicy):
@@ -109,15 +115,22 @@ def byte_budget(bytes_per_s: float) -> ByteBudgetRelay:
     return _checked(lambda: ByteBudgetRelay(float(bytes_per_s)))
 
 
-def as_relay_policy(spec: Any, hop_limit: Optional[int] = None, bytes_per_s: Optional[float] = None):
+def adaptive_gossip(relayers: float) -> AdaptiveGossipRelay:
+    """Each stored plan with probability min(1, ``relayers`` / neighbours): about ``relayers`` relays per
+    neighbourhood in a dense cluster, flooding where robots have at most ``relayers`` neighbours."""
+    return _checked(lambda: AdaptiveGossipRelay(float(relayers)))
+
+
+def as_relay_policy(spec: Any, hop_limit: Optional[int] = None, bytes_per_s: Optional[float] = None,
+                    relayers: Optional[float] = None):
     """A relay policy object from a spec.
 
     ``spec`` is a built-in name (``"one-hop"``, ``"flood-latest"``, ``"hop-limited"``,
-    ``"byte-budget"``, optionally with its argument: ``"hop-limited:3"``,
-    ``"byte-budget:1500"``), a relay policy object (C++ built-in or a
-    :class:`RelayPolicy` subclass instance), or a function ``f(ctx)``.
-    ``hop_limit`` (relays) and ``bytes_per_s`` are the defaults for bare names
-    (else those of GossipParams).
+    ``"byte-budget"``, ``"adaptive-gossip"``, optionally with its argument:
+    ``"hop-limited:3"``, ``"byte-budget:1500"``, ``"adaptive-gossip:8"``), a relay
+    policy object (C++ built-in or a :class:`RelayPolicy` subclass instance), or a
+    function ``f(ctx)``. ``hop_limit`` (relays), ``bytes_per_s`` and ``relayers`` are
+    the defaults for bare names (else those of GossipParams).
     """
     if isinstance(spec, _core.RelayPolicy):
         return spec
@@ -129,18 +142,21 @@ def as_relay_policy(spec: Any, hop_limit: Optional[int] = None, bytes_per_s: Opt
                                 "(or pass a dexplore.relay.RelayPolicy object)")
         k = defaults.hop_limit if hop_limit is None else hop_limit
         budget = defaults.bytes_per_s if bytes_per_s is None else bytes_per_s
+        copies = defaults.relayers if relayers is None else relayers
         if arg:
             try:
                 if name == "hop-limited":
                     k = int(arg)
                 elif name == "byte-budget":
                     budget = float(arg)
+                elif name == "adaptive-gossip":
+                    copies = float(arg)
                 else:
                     raise ValueError
             except ValueError:
-                raise DexploreError(f"relay policy '{spec}': bad argument '{arg}'; use e.g. hop-limited:2 "
-                                    "or byte-budget:1500 (bytes/s)") from None
-        return _checked(lambda: _core.make_relay_policy(name, int(k), float(budget)))
+                raise DexploreError(f"relay policy '{spec}': bad argument '{arg}'; use e.g. hop-limited:2, "
+                                    "byte-budget:1500 (bytes/s) or adaptive-gossip:8 (relayers)") from None
+        return _checked(lambda: _core.make_relay_policy(name, int(k), float(budget), float(copies)))
     if callable(spec):
         return FunctionRelay(spec)
     raise DexploreError(f"relay_policy must be a name, a dexplore.relay.RelayPolicy or a function, "
@@ -154,12 +170,12 @@ def validate_relay_policy(spec: Any) -> None:
 
 
 def install_relay_policy(episode, spec: Any, hop_limit: Optional[int] = None,
-                         bytes_per_s: Optional[float] = None):
+                         bytes_per_s: Optional[float] = None, relayers: Optional[float] = None):
     """Install a relay policy in a live DMCE episode (``dexplore.build_episode``); returns the policy.
 
     Raises DexploreError if the episode's method exchanges no plans (mcts, baselines).
     """
-    policy = as_relay_policy(spec, hop_limit=hop_limit, bytes_per_s=bytes_per_s)
+    policy = as_relay_policy(spec, hop_limit=hop_limit, bytes_per_s=bytes_per_s, relayers=relayers)
     _checked(lambda: _core.set_relay_policy(episode, policy))
     return policy
 
@@ -177,7 +193,8 @@ def _checked(make: Callable[[], Any]):
 
 
 __all__: List[str] = [
-    "BUILTIN_NAMES", "ByteBudgetRelay", "FloodLatestRelay", "FunctionRelay", "HopLimitedRelay", "OneHopRelay",
-    "PeerPlan", "RelayChoice", "RelayContext", "RelayPolicy", "as_relay_policy", "byte_budget", "comms_stats",
-    "encoded_plan_size", "flood_latest", "hop_limited", "install_relay_policy", "one_hop", "validate_relay_policy",
+    "AdaptiveGossipRelay", "BUILTIN_NAMES", "ByteBudgetRelay", "FloodLatestRelay", "FunctionRelay", "HopLimitedRelay",
+    "OneHopRelay", "PeerPlan", "RelayChoice", "RelayContext", "RelayPolicy", "adaptive_gossip", "as_relay_policy",
+    "byte_budget", "comms_stats", "encoded_plan_size", "flood_latest", "hop_limited", "install_relay_policy",
+    "one_hop", "validate_relay_policy",
 ]

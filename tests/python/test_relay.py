@@ -158,3 +158,35 @@ def test_installed_into_an_episode_through_the_config():
     with pytest.raises(DexploreError, match="exchanges no plans"):
         dexplore.build_episode(dexplore.EpisodeConfig(env="forest", robots=3, method="mcts", seed=1,
                                                       duration_s=5.0, relay_policy="flood-latest"))
+
+
+def test_adaptive_gossip_by_name_and_as_the_mh_default():
+    assert "adaptive-gossip" in relay.BUILTIN_NAMES
+    assert relay.as_relay_policy("adaptive-gossip:8").relayers == 8.0
+    assert relay.as_relay_policy("adaptive-gossip").relayers == _core.GossipParams().relayers == 12.0
+    assert relay.as_relay_policy("adaptive-gossip", relayers=3).relayers == 3.0
+    assert relay.adaptive_gossip(5).relayers == 5.0
+    for bad in ("adaptive-gossip:x", "adaptive-gossip:0", "adaptive-gossip:-2"):
+        with pytest.raises(DexploreError):
+            relay.as_relay_policy(bad)
+    for method in ("dmce+mh", "dmce+ppi+mh"):
+        assert _core.method_traits(method).default_relay == "adaptive-gossip"
+    draws = [relay.AdaptiveGossipRelay.draw(r, s, q) for r in range(5) for s in range(5) for q in range(1, 9)]
+    assert all(0.0 <= u < 1.0 for u in draws) and len(set(draws)) == len(draws)
+
+
+def _episode_metrics(robots, spec, seed=1, duration_s=30.0):
+    cfg = dexplore.EpisodeConfig(env="open", robots=robots, method="dmce+ppi+mh", seed=seed, duration_s=duration_s,
+                                 relay_policy=spec)
+    m = dexplore.run_episode(cfg).metrics
+    return {k: m[k] for k in ("t95_s", "coverage_final", "overlap", "plan_messages", "plan_bytes", "plans_relayed",
+                              "knowledge_mean")}
+
+
+def test_adaptive_gossip_is_flood_latest_while_no_robot_hears_more_than_relayers():
+    # 6 robots: at most 5 neighbours each, fewer than 12 relayers: the same episode bit for bit.
+    assert _episode_metrics(6, None) == _episode_metrics(6, "flood-latest")
+    assert _episode_metrics(6, "adaptive-gossip:5") == _episode_metrics(6, "flood-latest")
+    # With fewer relayers than neighbours, a clustered team sends fewer relays and still relays.
+    sparse, flood = _episode_metrics(6, "adaptive-gossip:2"), _episode_metrics(6, "flood-latest")
+    assert 0 < sparse["plans_relayed"] and sparse["plan_bytes"] < flood["plan_bytes"]

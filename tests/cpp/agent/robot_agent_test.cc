@@ -100,8 +100,8 @@ TEST(RobotAgent, GossipFollowsTheMethod) {
   for (const Want& w : {Want{"dmce", StoreMode::kBufferPerSource, "one-hop"},
                         Want{"dmce-global", StoreMode::kBufferPerSource, "one-hop"},
                         Want{"dmce+ppi", StoreMode::kLatestPerSource, "one-hop"},
-                        Want{"dmce+mh", StoreMode::kLatestPerSource, "flood-latest"},
-                        Want{"dmce+ppi+mh", StoreMode::kLatestPerSource, "flood-latest"}}) {
+                        Want{"dmce+mh", StoreMode::kLatestPerSource, "adaptive-gossip"},
+                        Want{"dmce+ppi+mh", StoreMode::kLatestPerSource, "adaptive-gossip"}}) {
     auto agent = Agent(w.method);
     ASSERT_NE(agent->gossip(), nullptr) << w.method;
     EXPECT_EQ(agent->gossip()->store().mode(), w.mode) << w.method;

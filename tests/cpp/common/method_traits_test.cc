@@ -23,9 +23,9 @@ TEST(MethodTraits, EveryMethodAndItsRules) {
   };
   const Want want[] = {
       {"dmce", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", false, false},
-      {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "flood-latest", false, false},
+      {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "adaptive-gossip", false, false},
       {"dmce+ppi", P::kMcts, U::kFreshest, true, true, true, "one-hop", false, false},
-      {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "flood-latest", false, false},
+      {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "adaptive-gossip", false, false},
       {"dmce-global", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, true},
       {"dmce-global-plans", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, false},
       {"frontier", P::kFrontier, U::kNone, false, false, false, "", false, false},

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
 
 namespace dexplore {
 namespace {
@@ -133,6 +137,97 @@ TEST(PlanGossip, ByteBudgetCapsWhatEachRobotBroadcasts) {
   auto flood = Make(StoreMode::kLatestPerSource, std::make_shared<FloodLatestRelay>(), 5);
   Steps(*flood, Line(5), SomePlans(5), 20.0);
   EXPECT_LT(g->stats().bytes_sent, flood->stats().bytes_sent);
+}
+
+// Everyone hears everyone: a dense cluster of n robots.
+Neighbors Full(int n) {
+  Neighbors nb(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i != j) nb[static_cast<size_t>(i)].push_back(j);
+  return nb;
+}
+
+TEST(PlanGossip, AdaptiveGossipFloodsWhereRobotsHaveFewNeighbours) {
+  // On a line every robot has at most two neighbours, fewer than the four relayers: it floods.
+  auto gossip = Make(StoreMode::kLatestPerSource, std::make_shared<AdaptiveGossipRelay>(4.0), 6);
+  auto flood = Make(StoreMode::kLatestPerSource, std::make_shared<FloodLatestRelay>(), 6);
+  Steps(*gossip, Line(6), SomePlans(6), 5.0);
+  Steps(*flood, Line(6), SomePlans(6), 5.0);
+  EXPECT_EQ(gossip->stats().messages_sent, flood->stats().messages_sent);
+  EXPECT_EQ(gossip->stats().bytes_sent, flood->stats().bytes_sent);
+  EXPECT_EQ(gossip->stats().accepted_relayed, flood->stats().accepted_relayed);
+  EXPECT_EQ(gossip->relay_policy().name(), "adaptive-gossip");
+}
+
+TEST(PlanGossip, AdaptiveGossipRelaysEachPlanAboutRelayersTimesInACluster) {
+  const int n = 40;
+  const double relayers = 4.0;
+  auto gossip = Make(StoreMode::kLatestPerSource, std::make_shared<AdaptiveGossipRelay>(relayers), n);
+  auto flood = Make(StoreMode::kLatestPerSource, std::make_shared<FloodLatestRelay>(), n);
+  const double end = Steps(*gossip, Full(n), SomePlans(n), 20.0);
+  Steps(*flood, Full(n), SomePlans(n), 20.0);
+  // Per publish after the first, each of the n plans held is relayed by each robot with
+  // p = 4 / 39: about 4 relays of each plan, each heard by 39 robots.
+  const double publishes = 39.0, heard_by = n - 1.0;
+  const double relays = static_cast<double>(gossip->stats().messages_sent) / heard_by - n * (publishes + 1.0);
+  const double per_plan = relays / (publishes * n);
+  EXPECT_GT(per_plan, 0.8 * relayers);
+  EXPECT_LT(per_plan, 1.2 * relayers);
+  EXPECT_LT(gossip->stats().bytes_sent * 5, flood->stats().bytes_sent);
+  // Everyone heard every source directly: nothing is lost.
+  for (int r = 0; r < n; ++r) EXPECT_EQ(gossip->PlansFor(r, end).size(), static_cast<size_t>(n - 1));
+}
+
+TEST(PlanGossip, AdaptiveGossipCarriesPlansAcrossABridge) {
+  // Two clusters of 10 joined by robot 20, which hears all 20 others: it relays each plan
+  // with p = 4 / 20, so a plan crosses in a few publishes, drawn afresh for each sequence.
+  Neighbors nb(21);
+  for (int side = 0; side < 2; ++side)
+    for (int i = 0; i < 10; ++i) {
+      for (int j = 0; j < 10; ++j)
+        if (i != j) nb[static_cast<size_t>(10 * side + i)].push_back(10 * side + j);
+      nb[static_cast<size_t>(10 * side + i)].push_back(20);
+      nb[20].push_back(10 * side + i);
+    }
+  for (auto& l : nb) std::sort(l.begin(), l.end());
+  auto g = Make(StoreMode::kLatestPerSource, std::make_shared<AdaptiveGossipRelay>(4.0), 21);
+  const Plans plans = SomePlans(21);
+  std::vector<int> crossed(10 * 10, 0);  // (robot in the second cluster, source in the first)
+  for (int step = 0; step < 100; ++step) {  // 10 s
+    const double t = 0.1 * step;
+    g->Exchange(t, nb, plans);
+    for (int r = 10; r < 20; ++r)
+      for (int source = 0; source < 10; ++source)
+        if (const PeerPlan* p = From(*g, r, source, t)) {
+          EXPECT_EQ(p->hop_count, 1);  // through the bridge, which heard the source itself
+          crossed[static_cast<size_t>(10 * (r - 10) + source)] = 1;
+        }
+  }
+  for (int k = 0; k < 100; ++k) EXPECT_TRUE(crossed[static_cast<size_t>(k)]) << "pair " << k;
+  EXPECT_GT(g->stats().accepted_relayed, 0);
+}
+
+TEST(RelayPolicy, AdaptiveGossipDrawsAreDeterministicAndUniform) {
+  EXPECT_EQ(AdaptiveGossipRelay::Draw(3, 7, 11), AdaptiveGossipRelay::Draw(3, 7, 11));
+  double sum = 0.0;
+  int below = 0, count = 0;
+  for (int robot = 0; robot < 20; ++robot)
+    for (int source = 0; source < 20; ++source)
+      for (int64_t seq = 1; seq <= 25; ++seq) {
+        const double u = AdaptiveGossipRelay::Draw(robot, source, seq);
+        ASSERT_GE(u, 0.0);
+        ASSERT_LT(u, 1.0);
+        sum += u;
+        below += u < 0.1;
+        ++count;
+      }
+  EXPECT_NEAR(sum / count, 0.5, 0.02);
+  EXPECT_NEAR(static_cast<double>(below) / count, 0.1, 0.015);
+  EXPECT_NE(AdaptiveGossipRelay::Draw(3, 7, 11), AdaptiveGossipRelay::Draw(7, 3, 11));
+  EXPECT_THROW(AdaptiveGossipRelay(0.0), std::invalid_argument);
+  EXPECT_THROW(AdaptiveGossipRelay(std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_EQ(MakeRelayPolicy("adaptive-gossip", 2, 2000.0, 6.0)->name(), "adaptive-gossip");
 }
 
 TEST(PlanGossip, GlobalDeliveryIgnoresRange) {

@@ -13,11 +13,15 @@ struct GossipParams {
   double publish_period_s = 0.5;  ///< every robot publishes its plan this often (2 Hz), seconds
   int buffer_per_peer = 10;       ///< DMCE: plans kept per peer (last N received, no expiry)
   double fresh_s = 5.0;           ///< PPI/MH stores: plans older than this (T_c) are dropped, seconds
-  /// Relay policy: "" = the method's default (one-hop; flood-latest for the
-  /// +mh methods), or "one-hop", "flood-latest", "hop-limited", "byte-budget".
+  /// Relay policy: "" = the method's default (one-hop; adaptive-gossip for the
+  /// +mh methods), or "one-hop", "flood-latest", "hop-limited", "byte-budget",
+  /// "adaptive-gossip".
   std::string relay_policy;
   int hop_limit = 2;              ///< hop-limited: relay plans that have made fewer than this many hops
   double bytes_per_s = 2000.0;    ///< byte-budget: bytes each robot may broadcast per second
+  /// adaptive-gossip: expected relays of a plan per neighbourhood. 12: the same as
+  /// flood-latest wherever no robot hears more than 12 others (every team of up to 13).
+  double relayers = 12.0;
   int max_waypoints = 64;         ///< decoder: more waypoints than this is rejected
   int max_hop_count = 64;         ///< decoder: a larger hop count is rejected
   double future_tolerance_s = 1e-3;  ///< decoder: generation times later than now + this are rejected, seconds
@@ -37,11 +41,14 @@ struct GossipParams {
     v("buffer_per_peer", &GossipParams::buffer_per_peer, "count", "dmce: plans kept per peer", InRange(1, 10000));
     v("fresh_s", &GossipParams::fresh_s, "seconds", "ppi/mh stores drop plans older than this (T_c)", AtLeast(0));
     v("relay_policy", &GossipParams::relay_policy, "",
-      "\"\" (method default), one-hop, flood-latest, hop-limited or byte-budget",
-      OneOf({"", "one-hop", "flood-latest", "hop-limited", "byte-budget"},
-            "\"\" (method default), one-hop, flood-latest, hop-limited or byte-budget"));
+      "\"\" (method default), one-hop, flood-latest, hop-limited, byte-budget or adaptive-gossip",
+      OneOf({"", "one-hop", "flood-latest", "hop-limited", "byte-budget", "adaptive-gossip"},
+            "\"\" (method default), one-hop, flood-latest, hop-limited, byte-budget or adaptive-gossip"));
     v("hop_limit", &GossipParams::hop_limit, "count", "hop-limited: at most this many relays", AtLeast(0));
     v("bytes_per_s", &GossipParams::bytes_per_s, "bytes/s", "byte-budget: broadcast budget per robot", AtLeast(0));
+    v("relayers", &GossipParams::relayers, "count",
+      "adaptive-gossip: expected relays of a plan per neighbourhood (each robot relays with p = relayers / neighbours)",
+      Positive());
     v("max_waypoints", &GossipParams::max_waypoints, "count", "decoder rejects longer plans", InRange(1, 100000));
     v("max_hop_count", &GossipParams::max_hop_count, "count", "decoder rejects larger hop counts", AtLeast(0));
     v("future_tolerance_s", &GossipParams::future_tolerance_s, "seconds",

@@ -3,6 +3,7 @@
 /// Which plans a robot forwards to its radio neighbours at each publish.
 /// Pluggable: C++ built-ins below, or a Python subclass (dexplore.relay).
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -76,6 +77,29 @@ class HopLimitedRelay final : public RelayPolicy {
   int hop_limit_;
 };
 
+/// Adaptive gossip: the own plan, and each stored plan with probability
+/// min(1, relayers / neighbours). A dense cluster then relays each plan about
+/// `relayers` times per neighbourhood instead of once per robot (flooding's
+/// copies grow as N^2 per robot there); a sparse chain, where a robot has at
+/// most `relayers` neighbours, floods. The draw is a hash of (robot, source,
+/// sequence): deterministic, the policy stateless, and each new plan of a
+/// source is drawn afresh, so a plan one robot did not relay goes on through
+/// another, or in the next publish.
+class AdaptiveGossipRelay final : public RelayPolicy {
+ public:
+  /// @throws std::invalid_argument unless relayers is finite and > 0.
+  explicit AdaptiveGossipRelay(double relayers);
+  std::string name() const override { return "adaptive-gossip"; }
+  RelayChoice Select(const RelayContext& ctx) override;
+  bool stateless() const override { return true; }
+  double relayers() const { return relayers_; }
+  /// The draw in [0, 1) for `robot` relaying `sequence` of `source`.
+  static double Draw(int robot, int source, int64_t sequence);
+
+ private:
+  double relayers_;
+};
+
 /// Byte budget: each robot may broadcast `bytes_per_s` on average (a token
 /// bucket refilled at that rate, holding at most two publishes' worth). The
 /// own plan goes first, then stored plans, newest generation time first (ties:
@@ -95,10 +119,10 @@ class ByteBudgetRelay final : public RelayPolicy {
 };
 
 /// A built-in by name: "one-hop", "flood-latest", "hop-limited" (hop_limit),
-/// "byte-budget" (bytes_per_s). @throws std::invalid_argument for an unknown
+/// "byte-budget" (bytes_per_s), "adaptive-gossip" (relayers). @throws std::invalid_argument for an unknown
 /// name (the message lists the known ones).
 std::unique_ptr<RelayPolicy> MakeRelayPolicy(const std::string& name, int hop_limit = 2,
-                                             double bytes_per_s = 2000.0);
+                                             double bytes_per_s = 2000.0, double relayers = 12.0);
 
 /// Names accepted by MakeRelayPolicy.
 std::vector<std::string> RelayPolicyNames();
