@@ -120,6 +120,19 @@ def test_team_sizes_and_parameters_become_columns():
     assert len(lines) == 4 and lines[0].startswith("| forest | 5 | A | 0.5 |") and "| 8 | A | 0.5 |" in lines[2]
 
 
+def test_swept_relay_policies_get_rows_of_their_own():
+    rows = [row("dmce+mh", "open", s, relay_policy=p, t95_s=t + s, payload_kBps=kb)
+            for s in (1, 2) for p, t, kb in (("flood-latest", 60.0, 9.0), ("adaptive-gossip:12", 61.0, 3.0))]
+    rows += [row("dmce", "open", s, relay_policy="", t95_s=70.0, payload_kBps=1.0) for s in (1, 2)]
+    table = tables.build_table(rows, "performance")
+    assert table.label_headers == ["World", "Method", "Relay policy"]
+    assert table.seeds == [2]  # two runs per row: the policies are not pooled
+    cells = {tuple(c for c in labels[1:]): cells for labels, cells in table.groups[0]}
+    assert set(cells) == {("dmce+mh", "flood-latest"), ("dmce+mh", "adaptive-gossip:12"), ("dmce", "")}
+    assert "61.5" in cells[("dmce+mh", "flood-latest")][1].text()  # T95 mean of 61 and 62
+    assert "62.5" in cells[("dmce+mh", "adaptive-gossip:12")][1].text()
+
+
 def write_csv(path, rows):
     cols = list(dict.fromkeys(k for r in rows for k in r))
     with open(path, "w", newline="") as f:

@@ -50,12 +50,15 @@ class Layout:
 
 
 def layout(rows: Sequence[Dict[str, Any]]) -> Layout:
-    """Conditions: world, team size and any other varying top-level field; rows: method and varying parameters."""
+    """Conditions: world, team size and any other varying top-level field; rows: method, relay policy and
+    parameters, where they vary."""
     cond = ["env", "robots"]
     for k in ("duration_s",):
         if len(distinct_values(rows, k)) > 1:
             cond.append(k)
-    row_keys = ["method"] + [k for k in override_columns(rows) if len(distinct_values(rows, k)) > 1]
+    # A swept relay policy tells rows apart like a swept parameter (else its runs would pool).
+    row_keys = ["method"] + [k for k in ("relay_policy",) if len(distinct_values(rows, k)) > 1] + \
+        [k for k in override_columns(rows) if len(distinct_values(rows, k)) > 1]
     shown = ["env"] + [k for k in cond[1:] if len(distinct_values(rows, k)) > 1]
     return Layout(condition_keys=cond, row_keys=row_keys, shown_condition_keys=shown)
 

@@ -191,7 +191,8 @@ def _tex(text: str) -> str:
     return "".join(repl.get(ch, ch) for ch in text)
 
 
-_LABEL_TITLES = {"env": "World", "robots": "Robots", "method": "Method", "duration_s": "Duration [s]"}
+_LABEL_TITLES = {"env": "World", "robots": "Robots", "method": "Method", "duration_s": "Duration [s]",
+                 "relay_policy": "Relay policy"}
 
 
 def build_table(rows: Sequence[Dict[str, Any]], name: str, columns: Optional[Sequence[Column]] = None,
