@@ -81,8 +81,8 @@ int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& p
   tiles_x_ = (geometry.width + kTileCells - 1) / kTileCells;
   tiles_y_ = (geometry.height + kTileCells - 1) / kTileCells;
   const size_t tiles = static_cast<size_t>(tiles_x_) * static_cast<size_t>(tiles_y_);
-  if (tile_segments_.size() != tiles) tile_segments_.assign(tiles, {});
-  for (auto& list : tile_segments_) list.clear();
+  tile_begin_.assign(tiles + 1, 0);
+  tile_ids_.clear();
   if (values_.size() != static_cast<size_t>(geometry.size())) {
     values_.assign(static_cast<size_t>(geometry.size()), 0.0f);
     cell_built_.assign(static_cast<size_t>(geometry.size()), 0);
@@ -110,11 +110,10 @@ int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& p
     seg.x1 = std::min(geometry.width - 1, static_cast<int>(fx1));
     seg.y0 = std::max(0, static_cast<int>(std::floor(fy0)));
     seg.y1 = std::min(geometry.height - 1, static_cast<int>(fy1));
-    const int32_t id = static_cast<int32_t>(segments_.size());
     segments_.push_back(seg);
     for (int ty = seg.y0 / kTileCells; ty <= seg.y1 / kTileCells; ++ty)
       for (int tx = seg.x0 / kTileCells; tx <= seg.x1 / kTileCells; ++tx)
-        tile_segments_[static_cast<size_t>(ty * tiles_x_ + tx)].push_back(id);
+        ++tile_begin_[static_cast<size_t>(ty * tiles_x_ + tx) + 1];
   };
   for (const PeerPlan* plan : fresh) {
     const auto& w = plan->waypoints;
@@ -129,6 +128,16 @@ int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& p
     // The final waypoint closes the last segment (a lone waypoint: segment 0).
     add({w.back(), Eigen::Vector2d::Zero(), dp, 1, std::exp(-params_.lambda_s * std::max(n - 2, 0)), 0, 0, 0, 0});
   }
+  // Each tile's segments in segment order, in one array (counted above, then placed).
+  for (size_t t = 0; t < tiles; ++t) tile_begin_[t + 1] += tile_begin_[t];
+  tile_ids_.resize(static_cast<size_t>(tile_begin_[tiles]));
+  fill_.assign(tile_begin_.begin(), tile_begin_.end() - 1);
+  for (size_t id = 0; id < segments_.size(); ++id) {
+    const Segment& seg = segments_[id];
+    for (int ty = seg.y0 / kTileCells; ty <= seg.y1 / kTileCells; ++ty)
+      for (int tx = seg.x0 / kTileCells; tx <= seg.x1 / kTileCells; ++tx)
+        tile_ids_[static_cast<size_t>(fill_[static_cast<size_t>(ty * tiles_x_ + tx)]++)] = static_cast<int32_t>(id);
+  }
   return plans_used_;
 }
 
@@ -140,8 +149,8 @@ void PpiField::FillCell(int x, int y) const {
   const double inv2s2 = 1.0 / (2.0 * params_.sigma_m * params_.sigma_m);
   const int tile = (y / kTileCells) * tiles_x_ + x / kTileCells;
   float best = 0.0f;
-  for (const int32_t id : tile_segments_[static_cast<size_t>(tile)]) {
-    const Segment& seg = segments_[static_cast<size_t>(id)];
+  for (int32_t k = tile_begin_[static_cast<size_t>(tile)]; k < tile_begin_[static_cast<size_t>(tile) + 1]; ++k) {
+    const Segment& seg = segments_[static_cast<size_t>(tile_ids_[static_cast<size_t>(k)])];
     if (x < seg.x0 || x > seg.x1 || y < seg.y0 || y > seg.y1) continue;
     const double py = g.origin.y() + (y + 0.5) * res - seg.a.y();
     const double px = g.origin.x() + (x + 0.5) * res - seg.a.x();

@@ -126,7 +126,8 @@ class PpiField {
   int plans_used_ = 0;
   std::vector<Segment> segments_;
   int tiles_x_ = 0, tiles_y_ = 0;
-  std::vector<std::vector<int32_t>> tile_segments_;  // per tile: the segments that reach into it, in order
+  // Per tile t: the segments that reach into it, in order, are tile_ids_[tile_begin_[t] .. tile_begin_[t + 1]).
+  std::vector<int32_t> tile_begin_, tile_ids_, fill_;
   // The lazily filled raster (logically const: every value is determined by the last Build).
   mutable std::vector<float> values_;
   mutable std::vector<uint32_t> cell_built_;  // == epoch_: the cell holds this Build's value
