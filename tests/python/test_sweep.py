@@ -26,7 +26,7 @@ SMOKE = CONFIGS / "smoke.toml"
 #: Trials each shipped config expands to (ppi_sensitivity: the (1, 1) point is shared by both variants).
 EXPECTED_TRIALS = {"smoke": 12, "main": 440, "team_size": 360, "communication": 80, "ppi_sensitivity": 100,
                    "ablation": 160,
-                   "diagnostics": 20, "scale": 720}
+                   "diagnostics": 20, "scale": 720, "gossip": 180}
 
 
 def run_cli(*args, timeout=300):
