@@ -92,7 +92,7 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
   ports_ = std::move(ports);
   for (const auto& p : ports_)
     if (p->local() == nullptr) parallel_ok_ = all_local_ = false;  // agents elsewhere keep their own order (lockstep)
-  inputs_.assign(static_cast<size_t>(n), TickInput{});
+  inputs_.assign(static_cast<size_t>(n), CacheAligned<TickInput>{});
   knowledge_series_.assign(static_cast<size_t>(n), {});
   for (int i = 0; i < n; ++i) {
     RobotState r;
@@ -150,7 +150,7 @@ void Episode::SenseAll() {
   ForEachRobot(
       [&](int i) {
         const RobotState& r = bodies_[static_cast<size_t>(i)];
-        TickInput& in = inputs_[static_cast<size_t>(i)];
+        TickInput& in = inputs_[static_cast<size_t>(i)].value;
         in.utime = utime;
         in.position = r.position;
         in.heading_rad = r.heading_rad;
@@ -164,7 +164,7 @@ void Episode::SenseAll() {
         const int32_t cell = tg.Index(c.x(), c.y());
         if (cell == scanned) return;
         scanned = cell;
-        std::vector<int32_t>& observed = observed_[static_cast<size_t>(i)];
+        std::vector<int32_t>& observed = observed_[static_cast<size_t>(i)].value;
         observed.clear();
         lidar_.Observe(truth_, r.position, &observed, &in.ranges);
         // Only cells this robot has not observed yet need the (serial, ordered) marking
@@ -180,7 +180,7 @@ void Episode::SenseAll() {
       false);
   for (size_t i = 0; i < n; ++i)
     if (rescanned_[i])
-      for (int32_t cell : observed_[i]) coverage_.Mark(cell, static_cast<int>(i));
+      for (int32_t cell : observed_[i].value) coverage_.Mark(cell, static_cast<int>(i));
 }
 
 double Episode::KnowledgeOf(int robot) const {
@@ -222,7 +222,7 @@ void Episode::Broadcast(int sender, std::vector<RadioMessage>* outbox) {
 
 void Episode::Deliver(int receiver) {
   const size_t n = bodies_.size();
-  std::vector<Delivery>& inbox = inputs_[static_cast<size_t>(receiver)].inbox;
+  std::vector<Delivery>& inbox = inputs_[static_cast<size_t>(receiver)].value.inbox;
   for (size_t i = 0; i < n; ++i) {  // in sender order, as the sender queued them
     if (static_cast<int>(i) == receiver) continue;
     const bool in_range = can_talk_[i * n + static_cast<size_t>(receiver)] != 0;
@@ -275,8 +275,8 @@ void Episode::Step() {
   const int n = num_robots();
   std::vector<std::vector<RadioMessage>> outboxes(static_cast<size_t>(n));
   const auto send = [this](int i) {
-    Port(i).Send(inputs_[static_cast<size_t>(i)]);
-    inputs_[static_cast<size_t>(i)].inbox.clear();
+    Port(i).Send(inputs_[static_cast<size_t>(i)].value);
+    inputs_[static_cast<size_t>(i)].value.inbox.clear();
   };
   ForEachRobot(send, true);
   for (int i = 0; i < n; ++i) {

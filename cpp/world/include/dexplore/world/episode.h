@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dexplore/agent/robot_agent.h"
+#include "dexplore/common/cache_aligned.h"
 #include "dexplore/metrics/coverage_tracker.h"
 #include "dexplore/metrics/threshold_crossing.h"
 #include "dexplore/planners/method_params.h"
@@ -174,10 +175,10 @@ class Episode {
   std::vector<std::shared_ptr<AgentPort>> ports_;
   std::unique_ptr<TickPool> pool_;   // robots' ticks in parallel (EpisodeThreads())
   bool parallel_ok_ = true;          // every agent in-process, no shared relay policy with state
-  std::vector<TickInput> inputs_;        // per robot: the next tick's input (sensors and inbox)
+  std::vector<CacheAligned<TickInput>> inputs_;  // per robot: the next tick's input (sensors and inbox)
   /// Per belief cell: explorable truth cells whose centre lies in it (knowledge weights).
   std::vector<uint32_t> knowledge_weights_;
-  std::vector<std::vector<int32_t>> observed_;  // per robot: the truth cells its last scan observed first
+  std::vector<CacheAligned<std::vector<int32_t>>> observed_;  // per robot: the truth cells its last scan observed first
   std::vector<int32_t> scan_cell_;       // truth cell each robot's current scan (inputs_[i].ranges) is from; -1: none
   std::vector<uint8_t> rescanned_;       // per robot: scanned anew this step (its observed_ counts for coverage)
   std::vector<uint8_t> can_talk_;        // n x n, row = sender: in radio range now (rows of this step's senders)
@@ -189,7 +190,7 @@ class Episode {
     const uint8_t* data;
     size_t size;
   };
-  struct SenderLog {  // what one sender broadcast this step
+  struct alignas(kCacheLineBytes) SenderLog {  // what one sender broadcast this step (written by its thread)
     std::vector<OnAir> on_air;
     // With every agent in-process, a sender's messages lie back to back: every receiver reads
     // them all in order, which the memory system streams (a hundred robots' relays are
