@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -29,8 +30,8 @@ void SetEpisodeThreads(int threads) {
   g_threads.store(threads);
 }
 
-TickPool::TickPool(int threads) {
-  for (int k = 1; k < threads; ++k) helpers_.emplace_back([this] { Work(); });
+TickPool::TickPool(int threads) : blocks_(static_cast<size_t>(std::max(threads, 1))) {
+  for (int k = 1; k < threads; ++k) helpers_.emplace_back([this, k] { Work(k); });
 }
 
 TickPool::~TickPool() {
@@ -42,25 +43,40 @@ TickPool::~TickPool() {
   for (std::thread& t : helpers_) t.join();
 }
 
-void TickPool::Drain() {
-  // Takes indices until none is left; called with mutex_ unlocked.
+namespace {
+// A block's range [front, back) in one word, so that the owner (from the front) and
+// helpers (from the back) never take the same index.
+constexpr uint64_t Pack(uint32_t front, uint32_t back) { return (static_cast<uint64_t>(front) << 32) | back; }
+}  // namespace
+
+int TickPool::Take(Block& block, bool own) {
+  uint64_t range = block.range.load();
   while (true) {
-    int i;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (next_ >= n_) return;
-      i = next_++;
-    }
-    try {
-      (*fn_)(i);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!error_) error_ = std::current_exception();
+    const uint32_t front = static_cast<uint32_t>(range >> 32), back = static_cast<uint32_t>(range);
+    if (front >= back) return -1;
+    const uint64_t rest = own ? Pack(front + 1, back) : Pack(front, back - 1);
+    if (block.range.compare_exchange_weak(range, rest)) return static_cast<int>(own ? front : back - 1);
+  }
+}
+
+void TickPool::Drain(int self) {
+  // Own block from its front, then the others' from their backs, until none is
+  // left; called with mutex_ unlocked.
+  const size_t count = blocks_.size();
+  for (size_t k = 0; k < count; ++k) {
+    Block& block = blocks_[(static_cast<size_t>(self) + k) % count];
+    for (int i = Take(block, k == 0); i >= 0; i = Take(block, k == 0)) {
+      try {
+        (*fn_)(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+      }
     }
   }
 }
 
-void TickPool::Work() {
+void TickPool::Work(int self) {
   unsigned seen = 0;
   while (true) {
     {
@@ -70,7 +86,7 @@ void TickPool::Work() {
       seen = generation_;
       ++busy_;
     }
-    Drain();
+    Drain(self);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       --busy_;
@@ -87,15 +103,21 @@ void TickPool::Run(int n, const std::function<void(int)>& fn) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     fn_ = &fn;
-    n_ = n;
-    next_ = 0;
+    const size_t count = blocks_.size();
+    for (size_t k = 0; k < count; ++k)
+      blocks_[k].range.store(Pack(static_cast<uint32_t>(static_cast<size_t>(n) * k / count),
+                                  static_cast<uint32_t>(static_cast<size_t>(n) * (k + 1) / count)));
     error_ = nullptr;
     ++generation_;
   }
   start_.notify_all();
-  Drain();
+  Drain(0);
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return next_ >= n_ && busy_ == 0; });
+  // Every index is taken (this thread's Drain found all blocks empty); wait for the
+  // helpers still running one. A helper that wakes only after this Run returned finds
+  // the blocks empty, or takes indices of the next Run (a block's range changes in one
+  // atomic word, so never a mix of two): it is counted busy there.
+  done_.wait(lock, [&] { return busy_ == 0; });
   fn_ = nullptr;
   if (error_) std::rethrow_exception(error_);
 }

@@ -5,7 +5,9 @@
 /// state; the world routes their messages afterwards, in id order), so the
 /// episode is the same whatever the thread count: only wall time changes.
 
+#include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -32,18 +34,30 @@ class TickPool {
 
   /// fn(0) .. fn(n - 1), each exactly once, spread over the threads; returns
   /// when all are done. The first exception thrown by fn is rethrown here.
+  /// Thread k starts on the k-th of `threads` equal blocks of indices, in order, and
+  /// then helps with the others' rest from their ends: a robot mostly runs on the same
+  /// thread every step, so its memory stays in that core's cache and is freed by the
+  /// thread that allocated it.
   void Run(int n, const std::function<void(int)>& fn);
   int threads() const { return static_cast<int>(helpers_.size()) + 1; }
 
  private:
-  void Work();
-  void Drain();
+  void Work(int self);
+  void Drain(int self);
+
+  /// One thread's block of indices: the range [front, back) as (front << 32) | back.
+  struct alignas(64) Block {
+    std::atomic<uint64_t> range{0};
+  };
+  /// The next index of `block`: its front for its owner, its back for a helper; -1 if empty.
+  static int Take(Block& block, bool own);
 
   std::vector<std::thread> helpers_;
   std::mutex mutex_;
   std::condition_variable start_, done_;
   const std::function<void(int)>* fn_ = nullptr;
-  int n_ = 0, next_ = 0, busy_ = 0;
+  std::vector<Block> blocks_;  // one per thread
+  int busy_ = 0;  // helpers inside Drain
   unsigned generation_ = 0;
   bool stop_ = false;
   std::exception_ptr error_;
