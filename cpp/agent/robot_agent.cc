@@ -76,6 +76,7 @@ RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, 
   tiles_x_ = (map_.width + t - 1) / t;
   tiles_y_ = (map_.height + t - 1) / t;
   tile_dirty_.assign(static_cast<size_t>(tiles_x_ * tiles_y_), 0);
+  merged_tile_bytes_.assign(tile_dirty_.size(), {});
   last_heard_s_.assign(static_cast<size_t>(num_robots), kNever);
   peer_position_.assign(static_cast<size_t>(num_robots), Eigen::Vector2d::Zero());
 }
@@ -106,15 +107,29 @@ Reject RobotAgent::ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* 
       break;
     }
     case RadioKind::kMap: {
-      Reject r = DecodePatch(data, size, map_, params_.tile_cells * params_.tile_cells * 4, &patch_);
+      // DecodePatch, but the cells are unpacked only if they are not a repeat of the
+      // tile's last merged ones (those were checked then, and merging them again
+      // changes nothing).
+      const uint8_t* packed = nullptr;
+      size_t packed_size = 0;
+      Reject r = DecodePatchHeader(data, size, map_, params_.tile_cells * params_.tile_cells * 4, &patch_, &packed,
+                                   &packed_size);
+      const int tile = r == Reject::kNone ? TileOf(patch_) : -1;
+      std::vector<uint8_t>* last = tile >= 0 ? &merged_tile_bytes_[static_cast<size_t>(tile)] : nullptr;
+      const bool repeat = last != nullptr && last->size() == packed_size &&
+                          std::memcmp(last->data(), packed, packed_size) == 0;
+      if (r == Reject::kNone && !repeat) r = UnpackPatchCells(packed, &patch_);
       if (r == Reject::kNone && patch_.robot_id != transmitter) r = Reject::kBadId;
       if (r == Reject::kNone && static_cast<double>(patch_.utime) * 1e-6 > now + future_tolerance_s_)
         r = Reject::kFromFuture;
       if (r != Reject::kNone) return Rejected(kind, r);
-      changed_.clear();
-      counters_.cells_from_peers += MergePatch(patch_, &belief_, &changed_);
       ++counters_.patches_merged;
-      MarkChanged(changed_);
+      if (!repeat) {
+        changed_.clear();
+        counters_.cells_from_peers += MergePatch(patch_, &belief_, &changed_);
+        MarkChanged(changed_);
+        if (last != nullptr) last->assign(packed, packed + packed_size);
+      }
       break;
     }
     case RadioKind::kBeacon: {
@@ -130,6 +145,14 @@ Reject RobotAgent::ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* 
   }
   Heard(transmitter);
   return Reject::kNone;
+}
+
+int RobotAgent::TileOf(const PatchInput& patch) const {
+  const int t = params_.tile_cells;
+  if (patch.ix0 % t != 0 || patch.iy0 % t != 0) return -1;
+  if (patch.width != std::min(t, map_.width - patch.ix0) || patch.height != std::min(t, map_.height - patch.iy0))
+    return -1;
+  return (patch.iy0 / t) * tiles_x_ + patch.ix0 / t;
 }
 
 void RobotAgent::InsertScan(const RangeScan& scan) {

@@ -215,7 +215,8 @@ struct Unpacked4Table {
 constexpr Unpacked4Table kUnpacked4;
 }  // namespace
 
-Reject DecodePatch(const uint8_t* data, size_t size, const GridGeometry& map, int max_cells, PatchInput* out) noexcept {
+Reject DecodePatchHeader(const uint8_t* data, size_t size, const GridGeometry& map, int max_cells, PatchInput* out,
+                         const uint8_t** packed, size_t* packed_size) noexcept {
   if (data == nullptr || !FingerprintMatches<dexplore_msgs::map_patch_t>(data, size) || size < kPatchHeader)
     return Reject::kMalformed;
   const int32_t num_bytes = static_cast<int32_t>(ReadU32(data + kPatchHeader - 4));
@@ -254,14 +255,26 @@ Reject DecodePatch(const uint8_t* data, size_t size, const GridGeometry& map, in
   if (msg.ix0 < 0 || msg.iy0 < 0 || int64_t{msg.ix0} + msg.width > map.width ||
       int64_t{msg.iy0} + msg.height > map.height)
     return Reject::kOutOfMap;
-  const int cells = msg.width * msg.height;
-  if (num_bytes != (cells + 3) / 4) return Reject::kBadCount;
+  if (num_bytes != (msg.width * msg.height + 3) / 4) return Reject::kBadCount;
+  out->utime = msg.utime;
+  out->robot_id = msg.robot_id;
+  out->sequence = msg.sequence;
+  out->ix0 = msg.ix0;
+  out->iy0 = msg.iy0;
+  out->width = msg.width;
+  out->height = msg.height;
+  *packed = data + kPatchHeader;
+  *packed_size = static_cast<size_t>(num_bytes);
+  return Reject::kNone;
+}
+
+Reject UnpackPatchCells(const uint8_t* packed, PatchInput* out) noexcept {
+  const int cells = out->width * out->height;
   try {
     out->cells.resize(static_cast<size_t>(cells));
   } catch (...) {
     return Reject::kMalformed;
   }
-  const uint8_t* packed = data + kPatchHeader;
   uint8_t* unpacked = out->cells.data();
   const int whole = cells / 4;  // bytes of four cells; the last may hold fewer
   // A cell of value 3 has both bits set: eight bytes (32 cells) tested at once.
@@ -279,14 +292,14 @@ Reject DecodePatch(const uint8_t* data, size_t size, const GridGeometry& map, in
     if (v == 3) return Reject::kMalformed;
     unpacked[i] = v;
   }
-  out->utime = msg.utime;
-  out->robot_id = msg.robot_id;
-  out->sequence = msg.sequence;
-  out->ix0 = msg.ix0;
-  out->iy0 = msg.iy0;
-  out->width = msg.width;
-  out->height = msg.height;
   return Reject::kNone;
+}
+
+Reject DecodePatch(const uint8_t* data, size_t size, const GridGeometry& map, int max_cells, PatchInput* out) noexcept {
+  const uint8_t* packed = nullptr;
+  size_t packed_size = 0;
+  const Reject r = DecodePatchHeader(data, size, map, max_cells, out, &packed, &packed_size);
+  return r != Reject::kNone ? r : UnpackPatchCells(packed, out);
 }
 
 void EncodePatch(const OccupancyGrid& grid, int ix0, int iy0, int width, int height, int robot_id, int64_t sequence,

@@ -155,6 +155,47 @@ TEST(RobotAgent, BeaconsMapsAndGoals) {
   EXPECT_THROW(a->Tick(0, {2.25, 5.25}, 0.0), std::invalid_argument);  // the clock never goes back
 }
 
+// A tile whose cells repeat the last ones merged for it is not unpacked or merged
+// again, but its header is still checked like any other patch; other cells for the
+// same tile are merged as always.
+TEST(RobotAgent, RepeatedMapTilesAreCheckedButNotMergedAgain) {
+  auto a = Agent("frontier", 0, 3);
+  std::vector<float> ranges;
+  OccupancyGrid seen(Geometry()), more(Geometry());
+  InsertScan(Scan(&ranges, 2.0f), &seen);
+  more = seen;
+  RangeScan far = Scan(&ranges, 6.0f);
+  far.origin = {8.25, 5.25};
+  InsertScan(far, &more);
+  // Tile 0 of the 40 x 20 grid (32-cell tiles): x in [0, 32), y in [0, 20).
+  const auto patch = [&](const OccupancyGrid& g, int robot, int64_t utime) {
+    std::vector<uint8_t> bytes;
+    EncodePatch(g, 0, 0, 32, 20, robot, 1, utime, &bytes);
+    return bytes;
+  };
+  const auto receive = [&](int from, const std::vector<uint8_t>& bytes) {
+    return a->ReceiveRadio(from, RadioKind::kMap, bytes.data(), bytes.size());
+  };
+  ASSERT_EQ(receive(1, patch(seen, 1, 0)), Reject::kNone);
+  const std::vector<uint8_t> after_first = a->belief().cells();
+  EXPECT_EQ(receive(2, patch(seen, 2, 0)), Reject::kNone);  // the same cells from another robot
+  EXPECT_EQ(a->belief().cells(), after_first);
+  EXPECT_EQ(receive(2, patch(seen, 1, 0)), Reject::kBadId);  // a repeat's header is checked
+  EXPECT_EQ(receive(1, patch(seen, 1, int64_t{60} * 1000000)), Reject::kFromFuture);
+  EXPECT_EQ(a->counters().patches_merged, 2);
+  ASSERT_EQ(receive(1, patch(more, 1, 0)), Reject::kNone);  // new cells for the same tile
+  OccupancyGrid want(Geometry());
+  for (const OccupancyGrid* g : {&seen, &more}) {
+    PatchInput in;
+    const std::vector<uint8_t> bytes = patch(*g, 1, 0);
+    ASSERT_EQ(DecodePatch(bytes.data(), bytes.size(), Geometry(), 4096, &in), Reject::kNone);
+    MergePatch(in, &want);
+  }
+  EXPECT_EQ(a->belief().cells(), want.cells());
+  EXPECT_NE(a->belief().cells(), after_first);
+  EXPECT_EQ(a->counters().patches_merged, 3);
+}
+
 TEST(RobotAgent, AuthenticatedTeamsTalkAndRejectWhatIsNotAuthentic) {
   MethodParams sealed;
   sealed.gossip.authenticate = true;

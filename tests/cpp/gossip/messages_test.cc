@@ -186,6 +186,20 @@ TEST(Messages, PatchFieldsAreWhatLcmDecodes) {
     const int at = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(cells)));
     bad[bad.size() - static_cast<size_t>(m.num_bytes) + static_cast<size_t>(at / 4)] |= static_cast<uint8_t>(3u << (2 * (at % 4)));
     EXPECT_EQ(DecodePatch(bad.data(), bad.size(), Map(), 1024, &patch), Reject::kMalformed) << trial;
+    // In two steps: the header passes, the cells' check is the second step's.
+    PatchInput header;
+    const uint8_t* packed = nullptr;
+    size_t packed_size = 0;
+    ASSERT_EQ(DecodePatchHeader(bad.data(), bad.size(), Map(), 1024, &header, &packed, &packed_size), Reject::kNone);
+    EXPECT_EQ(packed, bad.data() + bad.size() - static_cast<size_t>(m.num_bytes));
+    EXPECT_EQ(packed_size, static_cast<size_t>(m.num_bytes));
+    EXPECT_EQ(header.ix0, m.ix0);
+    EXPECT_EQ(header.height, m.height);
+    EXPECT_TRUE(header.cells.empty());
+    EXPECT_EQ(UnpackPatchCells(packed, &header), Reject::kMalformed) << trial;
+    ASSERT_EQ(DecodePatchHeader(bytes.data(), bytes.size(), Map(), 1024, &header, &packed, &packed_size), Reject::kNone);
+    ASSERT_EQ(UnpackPatchCells(packed, &header), Reject::kNone);
+    EXPECT_EQ(header.cells, want) << trial;
   }
 }
 

@@ -220,6 +220,13 @@ class RobotAgent {
   int64_t patch_sequence_ = 0;
   std::vector<int32_t> changed_;
   PatchInput patch_;
+  /// Per tile of this robot's grid: the packed cells of the last peer patch merged for
+  /// exactly that tile's rectangle. In a clustered team most patches repeat one (every
+  /// robot re-sends the tiles its merges changed), and a repeat holds nothing new.
+  std::vector<std::vector<uint8_t>> merged_tile_bytes_;
+  /// The tile whose rectangle `patch` covers exactly (ix0, iy0 at its corner, its size);
+  /// -1 for any other rectangle.
+  int TileOf(const PatchInput& patch) const;
   RangeScan last_scan_;                 // the last scan inserted (ranges point into last_ranges_)
   std::vector<float> last_ranges_;
   bool have_last_scan_ = false;

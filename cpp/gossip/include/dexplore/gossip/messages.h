@@ -108,6 +108,16 @@ struct PatchInput {
 /// origin within 1e-6 m), the rectangle inside it with at most max_cells
 /// cells, num_bytes = ceil(w h / 4), no cell value 3, known encoding.
 Reject DecodePatch(const uint8_t* data, size_t size, const GridGeometry& map, int max_cells, PatchInput* out) noexcept;
+/// DecodePatch in two steps. First every check but the cells': on success the
+/// header fields are in `out` (its cells untouched) and `*packed` points at the
+/// message's `*packed_size` bytes of packed cells. Then UnpackPatchCells checks
+/// those bytes (no cell value 3) and unpacks them into out->cells, for out's
+/// rectangle. A robot that merged the very same bytes for the same rectangle
+/// before need not unpack them again: its belief only grows, so they hold nothing
+/// new.
+Reject DecodePatchHeader(const uint8_t* data, size_t size, const GridGeometry& map, int max_cells, PatchInput* out,
+                         const uint8_t** packed, size_t* packed_size) noexcept;
+Reject UnpackPatchCells(const uint8_t* packed, PatchInput* out) noexcept;
 
 /// Encodes the rectangle [ix0, ix0 + width) x [iy0, iy0 + height) of `grid`
 /// (2 bits per cell). @throws std::invalid_argument if it leaves the grid.
