@@ -100,7 +100,7 @@ class Episode {
   /// positions (metres, free cells). Robots are in-process agents of
   /// `method` unless `ports` (one per robot) are given.
   /// @throws std::invalid_argument on invalid params, no robots, more than
-  /// 64 robots, an unknown method, or a start outside the map or not on a free cell.
+  /// CoverageTracker::kMaxRobots (128) robots, an unknown method, or a start outside the map or not on a free cell.
   Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const EpisodeParams& params,
           const std::string& method, const MethodParams& method_params, uint64_t seed,
           std::vector<std::shared_ptr<AgentPort>> ports = {});
