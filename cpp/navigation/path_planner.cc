@@ -101,7 +101,7 @@ int32_t PathPlanner::Begin(const OccupancyGrid& belief, const std::vector<uint8_
 }
 
 bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
-                         int32_t goal, const PathOptions& options, const SettleFn* settle) {
+                         int32_t goal, const PathOptions& options) {
   const GridGeometry& geo = belief.geometry();
   const int w = geo.width;
   const int h = geo.height;
@@ -144,7 +144,6 @@ bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>
     if (e != Pack(gu + hu, static_cast<float>(hu), u)) continue;
     if (u == goal) return true;
     if (goal < 0 && gu > options.max_cost_m) return false;  // every cell within max_cost_m is final
-    if (settle != nullptr && (*settle)(u, gu)) return true;  // gu is final: later pops cost >= gu
     bool open_axis[4];  // E, W, N, S enterable, for the corner rule
     for (int k = 0; k < 8; ++k) {
       const int nx = ix + kDx[k];
@@ -281,16 +280,31 @@ namespace {
 // reached), and the queues. Nothing survives a call, so the planners on one thread share
 // them: a large team's fields then start from cache, not from each robot's own copy.
 struct FieldScratch {
+  bool busy = false;  // a search is running on it (a settle callback may not start another)
   std::vector<uint8_t> padded_class;
   std::vector<double> padded_cost;
   std::vector<double> fifo_cost[4];
   std::vector<int32_t> fifo_cell[4];
 };
-}  // namespace
 
-void PathPlanner::FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
-                                    const PathOptions& options, std::vector<float>* dist) {
+FieldScratch& ThreadFieldScratch() {
   static thread_local FieldScratch scratch;
+  return scratch;
+}
+
+// The search of FieldWithoutPaths on the thread's scratch, calling on_settle(padded cell, cost)
+// for each cell as it is settled; on_settle returns true to stop there. Returns whether it
+// stopped so; the padded costs stay in the scratch.
+template <typename OnSettle>
+bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
+                       const PathOptions& options, OnSettle&& on_settle) {
+  FieldScratch& scratch = ThreadFieldScratch();
+  if (scratch.busy)
+    throw std::logic_error("PathPlanner: a SettleInOrder callback started another search on its thread");
+  struct Busy {
+    bool& flag;
+    ~Busy() { flag = false; }
+  } busy{scratch.busy = true};
   std::vector<uint8_t>& padded_class_ = scratch.padded_class;
   std::vector<double>& padded_cost_ = scratch.padded_cost;
   std::vector<double>* const fifo_cost_ = scratch.fifo_cost;
@@ -375,6 +389,7 @@ void PathPlanner::FieldWithoutPaths(const OccupancyGrid& belief, const std::vect
     const double gu = g[u];
     if (best_cost != gu) continue;  // stale: a cheaper entry for u came later
     if (gu > max_cost) break;       // every cell within max_cost_m is final
+    if (on_settle(u, gu)) return true;
     bool open[4];
     for (int k = 0; k < 4; ++k) {
       const int32_t v = u + off[k];
@@ -386,6 +401,18 @@ void PathPlanner::FieldWithoutPaths(const OccupancyGrid& belief, const std::vect
       if (open[kSideX[k]] && open[kSideY[k]] && cls[v] != 0) relax(v, gu, 1);
     }
   }
+  return false;
+}
+
+}  // namespace
+
+void PathPlanner::FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
+                                    const PathOptions& options, std::vector<float>* dist) {
+  PaddedFieldSearch(belief, inflated, start, options, [](int32_t, double) { return false; });
+  const GridGeometry& geo = belief.geometry();
+  const int w = geo.width, h = geo.height, pw = w + 2;
+  const double* g = ThreadFieldScratch().padded_cost.data();
+  const double max_cost = options.max_cost_m;
   dist->resize(static_cast<size_t>(belief.size()));
   float* out = dist->data();
   for (int y = 0; y < h; ++y) {
@@ -437,8 +464,11 @@ bool PathPlanner::SettleInOrder(const OccupancyGrid& belief, const std::vector<u
                                 const Eigen::Vector2d& start, const PathOptions& options, const SettleFn& settle) {
   if (!settle) throw std::invalid_argument("PathPlanner::SettleInOrder: settle must not be empty");
   const int32_t s = Begin(belief, inflated, start, options);
-  field_start_ = -1;  // stopped early, g_ is not a field
-  return Search(belief, inflated, s, -1, options, &settle);
+  field_start_ = -1;  // stopped early, and g_ is not a field
+  const int w = belief.geometry().width, pw = w + 2;
+  return PaddedFieldSearch(belief, inflated, s, options, [&](int32_t padded, double cost) {
+    return settle((padded / pw - 1) * w + padded % pw - 1, cost);
+  });
 }
 
 bool PathPlanner::PathInField(const GridGeometry& geometry, const Eigen::Vector2d& goal,

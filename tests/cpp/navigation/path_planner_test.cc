@@ -409,7 +409,7 @@ TEST(PathPlannerTest, SettleInOrderReportsTheFieldInOrderAndStopsExactly) {
         options.max_cost_m = max_cost;
         const Eigen::Vector2d start = grid.geometry().CellCenter(RandomCellOfState(rng, grid, Cell::kFree));
         field.DistanceField(grid, inflated, start, options, &dist);
-        // The whole order: every finite cell once, exact values, nondecreasing (ties by index).
+        // The whole order: every finite cell once, exact values, nondecreasing.
         std::vector<int32_t> order;
         std::vector<double> costs;
         std::vector<int> seen(static_cast<size_t>(grid.size()), 0);
@@ -429,9 +429,6 @@ TEST(PathPlannerTest, SettleInOrderReportsTheFieldInOrderAndStopsExactly) {
           ASSERT_LE(costs[k], max_cost);
           if (k > 0) {
             ASSERT_LE(costs[k - 1], costs[k]);
-            if (costs[k - 1] == costs[k]) {
-              ASSERT_LT(order[k - 1], order[k]);
-            }
           }
         }
         // Stopping anywhere: the same prefix with the same values.
@@ -459,6 +456,22 @@ TEST(PathPlannerTest, SettleInOrderReportsTheFieldInOrderAndStopsExactly) {
                std::invalid_argument);
   EXPECT_THROW(settler.SettleInOrder(grid, {}, grid.geometry().CellCenter(0), PathOptions{}, PathPlanner::SettleFn{}),
                std::invalid_argument);
+  // A callback may not start another search on the thread (they share its scratch);
+  // the thread's searches work again afterwards.
+  PathPlanner inner;
+  EXPECT_THROW(settler.SettleInOrder(grid, {}, grid.geometry().CellCenter(0), PathOptions{},
+                                     [&](int32_t, double) {
+                                       inner.SettleInOrder(grid, {}, grid.geometry().CellCenter(1), PathOptions{},
+                                                           [](int32_t, double) { return false; });
+                                       return false;
+                                     }),
+               std::logic_error);
+  int reported = 0;
+  settler.SettleInOrder(grid, {}, grid.geometry().CellCenter(0), PathOptions{}, [&](int32_t, double) {
+    ++reported;
+    return false;
+  });
+  EXPECT_EQ(reported, grid.size());
 }
 
 }  // namespace

@@ -65,15 +65,16 @@ class PathPlanner {
   /// distance is final, so a caller can stop as soon as its answer is known.
   /// `settle(cell, cost_m)` is called once for every cell DistanceField() would
   /// give a finite distance (within options.max_cost_m), in nondecreasing order
-  /// of cost_m (equal costs: lower cell index first). cost_m is the exact
-  /// double the field is built from: static_cast<float>(cost_m) is bit for bit
-  /// DistanceField()'s entry for the cell, however early the search stops (a
-  /// settled cost never changes afterwards, and the search up to the stop is
-  /// the same as the full one). Since float rounding is monotone, the float
-  /// distances arrive in nondecreasing order too.
+  /// of cost_m (cells of equal cost in the order the search reaches them). cost_m
+  /// is the exact double the field is built from: static_cast<float>(cost_m) is
+  /// bit for bit DistanceField()'s entry for the cell, however early the search
+  /// stops (a settled cost never changes afterwards, and the search up to the
+  /// stop is the same as the full one). Since float rounding is monotone, the
+  /// float distances arrive in nondecreasing order too.
   /// Returns true if `settle` stopped the search, false if every reachable
   /// cell was reported. Leaves no field for PathInField(). Throws as
-  /// DistanceField() does, and std::invalid_argument if `settle` is empty.
+  /// DistanceField() does, std::invalid_argument if `settle` is empty, and
+  /// std::logic_error if `settle` starts another field search on this thread.
   bool SettleInOrder(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, const Eigen::Vector2d& start,
                      const PathOptions& options, const SettleFn& settle);
 
@@ -91,11 +92,9 @@ class PathPlanner {
                 const PathOptions& options);
   /// Best-first search from the start cell; stops when `goal` (>= 0) is
   /// popped. Uses the octile heuristic towards `goal`, or none if goal < 0.
-  /// Without a goal, `settle` (if not null) sees each cell as it is popped
-  /// within max_cost_m; the search stops (returning true) when it returns true.
   bool Search(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start, int32_t goal,
-              const PathOptions& options, const SettleFn* settle = nullptr);
-  /// Search() without a goal or a settle function, for DistanceField(): the
+              const PathOptions& options);
+  /// Search() without a goal, for DistanceField(): the
   /// same costs and parents bit for bit, in O(1) per queue operation. A step
   /// costs one of four values (orthogonal or diagonal, inside the inflation band
   /// or not), and cells leave the queue in nondecreasing cost, so the cells
@@ -110,7 +109,7 @@ class PathPlanner {
   /// same additions in any correct Dijkstra order) on a padded copy of the grid.
   /// Each cell's step class (blocked, plain, inflated) is looked up once per call
   /// and the one-cell border of blocked cells needs no bounds checks, divisions or
-  /// epoch stamps. Writes `dist` directly.
+  /// epoch stamps. Writes `dist` directly. SettleInOrder() runs the same search.
   void FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
                          const PathOptions& options, std::vector<float>* dist);
 
