@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace dexplore {
 
@@ -31,23 +32,29 @@ void PlanSupportPoints(const std::vector<Eigen::Vector2d>& waypoints, double spa
 
 std::vector<const PeerPlan*> FreshestPeerPlans(const std::vector<PeerPlan>& plans, int self_id, double now_s,
                                                double fresh_s) {
+  // The plans by source, each source's in list order (a large team's store holds a plan
+  // per peer, and a search of the sources so far for each was quadratic).
+  std::vector<std::pair<int, size_t>> order;
+  order.reserve(plans.size());
+  for (size_t i = 0; i < plans.size(); ++i)
+    if (plans[i].source_id != self_id && !plans[i].waypoints.empty()) order.emplace_back(plans[i].source_id, i);
+  std::sort(order.begin(), order.end());
   std::vector<const PeerPlan*> best;
-  for (const PeerPlan& p : plans) {
-    if (p.source_id == self_id || p.waypoints.empty()) continue;
-    auto it = std::find_if(best.begin(), best.end(), [&](const PeerPlan* b) { return b->source_id == p.source_id; });
-    if (it == best.end()) {
-      best.push_back(&p);
-    } else if (p.generation_time_s > (*it)->generation_time_s ||
-               (p.generation_time_s == (*it)->generation_time_s && p.sequence > (*it)->sequence)) {
-      *it = &p;
+  for (size_t a = 0; a < order.size();) {
+    // The newest of the source's plans; of equal ones the first listed.
+    const PeerPlan* newest = &plans[order[a].second];
+    size_t b = a + 1;
+    for (; b < order.size() && order[b].first == order[a].first; ++b) {
+      const PeerPlan& p = plans[order[b].second];
+      if (p.generation_time_s > newest->generation_time_s ||
+          (p.generation_time_s == newest->generation_time_s && p.sequence > newest->sequence))
+        newest = &p;
     }
+    // Freshness is judged on the newest plan of a source only: an old plan
+    // never stands in for a newer stale one.
+    if (!(now_s - newest->generation_time_s > fresh_s)) best.push_back(newest);
+    a = b;
   }
-  // Freshness is judged on the newest plan of a source only: an old plan
-  // never stands in for a newer stale one.
-  best.erase(std::remove_if(best.begin(), best.end(),
-                            [&](const PeerPlan* p) { return now_s - p->generation_time_s > fresh_s; }),
-             best.end());
-  std::sort(best.begin(), best.end(), [](const PeerPlan* a, const PeerPlan* b) { return a->source_id < b->source_id; });
   return best;
 }
 

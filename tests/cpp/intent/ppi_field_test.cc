@@ -103,6 +103,16 @@ TEST(PpiField, FreshPlansOnly) {
   // ... and a stale newest plan is not replaced by an older fresh one.
   const std::vector<PeerPlan> stale = {Plan(1, 4.0, {{20, 20}}, 7), Plan(1, 3.0, {{0, 0}}, 6)};
   EXPECT_EQ(FreshestPeerPlans(stale, 0, 10.0, 5.0).size(), 0u);
+  // Sources in any order come back sorted by id, each its newest plan (by time, then
+  // sequence; of equal ones the first listed), stale newest plans and the own left out.
+  const std::vector<PeerPlan> mixed = {Plan(3, 8.0, {{0, 0}}, 1), Plan(2, 9.0, {{0, 0}}, 1),
+                                       Plan(3, 9.0, {{0, 0}}, 2), Plan(3, 9.0, {{1, 1}}, 2),
+                                       Plan(0, 9.0, {{0, 0}}, 9), Plan(2, 9.0, {{0, 0}}, 3),
+                                       Plan(5, 1.0, {{0, 0}}, 1), Plan(3, 9.0, {{2, 2}}, 1)};
+  const std::vector<const PeerPlan*> freshest = FreshestPeerPlans(mixed, 0, 10.0, 5.0);
+  ASSERT_EQ(freshest.size(), 2u);
+  EXPECT_EQ(freshest[0], &mixed[5]);  // source 2: sequence 3 beats 1 at the same time
+  EXPECT_EQ(freshest[1], &mixed[2]);  // source 3: the first of the two equal newest
 
   GridGeometry g;
   g.width = g.height = 40;
