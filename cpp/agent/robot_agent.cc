@@ -56,7 +56,9 @@ RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, 
   if (traits.shares_plans) {
     const GossipParams& g = method_params.gossip;
     endpoint_ = std::make_unique<GossipEndpoint>(
-        robot_id, num_robots, g, traits.latest_per_source ? StoreMode::kLatestPerSource : StoreMode::kBufferPerSource,
+        robot_id, num_robots, g,
+        StoresLatestPerSource(traits, method_params.mcts.peer_replay) ? StoreMode::kLatestPerSource
+                                                                      : StoreMode::kBufferPerSource,
         MakeRelayPolicy(!g.relay_policy.empty() ? g.relay_policy : std::string(traits.default_relay),
                         g.hop_limit, g.bytes_per_s, g.relayers),
         &map_);
@@ -164,8 +166,11 @@ void RobotAgent::InsertScan(const RangeScan& scan) {
                      std::memcmp(scan.ranges, last_ranges_.data(), scan.num_ranges * sizeof(float)) == 0));
   if (same) return;
   changed_.clear();
-  dexplore::InsertScan(scan, &belief_, &changed_);
+  newly_known_.clear();
+  dexplore::InsertScan(scan, &belief_, &changed_, &newly_known_);
   MarkChanged(changed_);
+  if (own_mapped_.size() != static_cast<size_t>(map_.size())) own_mapped_.assign(static_cast<size_t>(map_.size()), 0);
+  for (const int32_t c : newly_known_) own_mapped_[static_cast<size_t>(c)] = 1;
   last_scan_ = scan;
   last_ranges_.assign(scan.ranges, scan.ranges + scan.num_ranges);
   last_scan_.ranges = last_ranges_.data();

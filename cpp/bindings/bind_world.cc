@@ -6,6 +6,7 @@
 #include "bindings.h"
 #include "dexplore/agent/robot_agent.h"
 #include "dexplore/gossip/gossip_endpoint.h"
+#include "dexplore/planners/mcts_planner.h"
 #include "dexplore/sensing/radio.h"
 #include "dexplore/world/episode.h"
 #include "dexplore/world/episode_builder.h"
@@ -32,7 +33,18 @@ void BindWorld(py::module_& m) {
       .def_readonly("reason", &DecisionRecord::reason, "for fallbacks: low_gain or no_branch; else empty")
       .def_readonly("gain_m2", &DecisionRecord::gain_m2, "expected newly known area of the chosen plan, m^2")
       .def_readonly("goal", &DecisionRecord::goal, "goal, metres")
-      .def_readonly("goal_distance_m", &DecisionRecord::goal_distance_m, "straight line from the robot, metres");
+      .def_readonly("goal_distance_m", &DecisionRecord::goal_distance_m, "straight line from the robot, metres")
+      .def_readonly("penalty_m2", &DecisionRecord::penalty_m2,
+                    "MCTS: mean PPI penalty lambda*C of the chosen branch, m^2 (0 without PPI)")
+      .def_readonly("best_gain_m2", &DecisionRecord::best_gain_m2, "MCTS: highest mean gain of any root branch, m^2")
+      .def_readonly("best_penalty_m2", &DecisionRecord::best_penalty_m2, "MCTS: that branch's mean PPI penalty, m^2")
+      .def_readonly("ppi_changed", &DecisionRecord::ppi_changed,
+                    "MCTS with PPI: the branch chosen by value is not the best-gain one");
+  py::class_<RolloutRecord>(m, "RolloutRecord", "one MCTS rollout's information gain and PPI exposure")
+      .def_readonly("time_s", &RolloutRecord::time_s, "sim time, seconds")
+      .def_readonly("gain_m2", &RolloutRecord::gain_m2, "IG, m^2")
+      .def_readonly("penalty_m2", &RolloutRecord::penalty_m2, "lambda_PPI * C, m^2")
+      .def_readonly("exposure", &RolloutRecord::exposure, "C: the sum of P over the rollout's steps");
   // RadioParams and LidarParams are bound with their areas (bind_sensing.cc).
   py::class_<RobotParams> robot(m, "RobotParams", "physical robot parameters shared by every method");
   robot.def(py::init<>());
@@ -193,6 +205,26 @@ void BindWorld(py::module_& m) {
            },
            py::arg("robot"), "every decision of the robot's planner with its reasons (DecisionRecord); "
            "empty for methods that keep none")
+      .def("rollout_log", [](const Episode& e, int id) {
+             static const std::vector<RolloutRecord> kNone;
+             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             return e.is_local(id) ? e.planner(id).RolloutLog() : kNone;
+           },
+           py::arg("robot"), "the robot's logged MCTS rollouts (RolloutRecord; mcts.rollout_log_limit > 0)")
+      .def("ppi_field", [](const Episode& e, int id) -> py::object {
+             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             if (!e.is_local(id)) return py::none();
+             const auto* mcts = dynamic_cast<const MctsPlanner*>(&e.planner(id));
+             if (mcts == nullptr || mcts->ppi_field().plans_used() == 0) return py::none();
+             const PpiField& f = mcts->ppi_field();
+             const GridGeometry& g = f.geometry();
+             std::vector<float> v = f.values();
+             py::array_t<float> out({g.height, g.width});
+             std::copy(v.begin(), v.end(), out.mutable_data());
+             return out;
+           },
+           py::arg("robot"), "the PPI field P of the robot's last planning step (height, width) on its belief "
+           "grid, row 0 = lowest y; None without PPI or fresh peer plans")
       .def("peer_plans", &Episode::PeerPlans, py::arg("robot"),
            "the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared")
       .def_property_readonly("sample_times", &Episode::sample_times, "time-series sample times, seconds")

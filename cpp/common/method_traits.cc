@@ -21,7 +21,10 @@ constexpr MethodTraits kMethods[] = {
     // DMCE's unrestricted reference: every publish reaches everyone, every map merges with every other's.
     {"dmce-global", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, true},
     {"dmce-global-plans", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, false},
-    {"dmce+ppi", P::kMcts, U::kFreshest, true, true, true, "one-hop", false, false},
+    // PPI keeps DMCE's replay: "communicated peer trajectories continue to serve their original
+    // role in DMCE" (the seed); only the PPI field takes each source's freshest plan within T_c.
+    {"dmce+ppi", P::kMcts, U::kSampleBuffer, true, true, false, "one-hop", false, false},
+    // MH retains "only the most recent received plan" per source, stale ones dropped by T_c (the seed).
     {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "adaptive-gossip", false, false},
     {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "adaptive-gossip", false, false},
 };
@@ -32,6 +35,19 @@ std::vector<std::string> MethodNames() {
   for (const MethodTraits& m : kMethods) names.emplace_back(m.name);
   std::sort(names.begin(), names.end());
   return names;
+}
+
+PeerPlanUse PeerReplayOf(const MethodTraits& method, const std::string& replay) {
+  if (method.peer_plans == PeerPlanUse::kNone || replay.empty()) return method.peer_plans;
+  if (replay == "buffer") return PeerPlanUse::kSampleBuffer;
+  if (replay == "freshest") return PeerPlanUse::kFreshest;
+  throw std::invalid_argument("mcts.peer_replay must be \"\" (the method's own), \"buffer\" or \"freshest\", got '" +
+                              replay + "'");
+}
+
+bool StoresLatestPerSource(const MethodTraits& method, const std::string& replay) {
+  if (method.peer_plans == PeerPlanUse::kNone) return method.latest_per_source;
+  return PeerReplayOf(method, replay) == PeerPlanUse::kFreshest;
 }
 
 const MethodTraits& TraitsOf(const std::string& method) {

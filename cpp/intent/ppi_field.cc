@@ -9,14 +9,16 @@
 namespace dexplore {
 
 void PlanSupportPoints(const std::vector<Eigen::Vector2d>& waypoints, double spacing_m,
-                       std::vector<PpiSupportPoint>* out) {
-  if (waypoints.empty()) return;
-  if (waypoints.size() == 1) {
-    out->push_back({waypoints[0], 0});
+                       std::vector<PpiSupportPoint>* out, bool from_start) {
+  const int first = from_start ? 0 : 1;  // the first waypoint with support
+  const int n = static_cast<int>(waypoints.size());
+  if (n <= first) return;
+  if (n == first + 1) {
+    out->push_back({waypoints[static_cast<size_t>(first)], first});
     return;
   }
-  const int segments = static_cast<int>(waypoints.size()) - 1;
-  for (int k = 0; k < segments; ++k) {
+  const int segments = n - 1;
+  for (int k = first; k < segments; ++k) {
     const Eigen::Vector2d a = waypoints[static_cast<size_t>(k)];
     const Eigen::Vector2d d = waypoints[static_cast<size_t>(k) + 1] - a;
     const double length = d.norm();
@@ -64,7 +66,7 @@ double EvaluatePpi(const std::vector<PeerPlan>& plans, int self_id, double now_s
   std::vector<PpiSupportPoint> points;
   for (const PeerPlan* plan : FreshestPeerPlans(plans, self_id, now_s, params.fresh_s)) {
     points.clear();
-    PlanSupportPoints(plan->waypoints, params.spacing_m, &points);
+    PlanSupportPoints(plan->waypoints, params.spacing_m, &points, params.from_start);
     for (const PpiSupportPoint& s : points) {
       const double v = std::exp(-params.lambda_s * s.segment) *
                        std::exp(-(x - s.q).squaredNorm() / (2.0 * params.sigma_m * params.sigma_m));
@@ -122,18 +124,20 @@ int PpiField::Build(const GridGeometry& geometry, const std::vector<PeerPlan>& p
       for (int tx = seg.x0 / kTileCells; tx <= seg.x1 / kTileCells; ++tx)
         ++tile_begin_[static_cast<size_t>(ty * tiles_x_ + tx) + 1];
   };
+  const int first = params_.from_start ? 0 : 1;  // the first waypoint with support (PlanSupportPoints)
   for (const PeerPlan* plan : fresh) {
     const auto& w = plan->waypoints;
     const int n = static_cast<int>(w.size());
-    for (int k = 0; k + 1 < n; ++k) {
+    if (n <= first) continue;
+    for (int k = first; k + 1 < n; ++k) {
       const Eigen::Vector2d d = w[static_cast<size_t>(k) + 1] - w[static_cast<size_t>(k)];
       const double length = d.norm();
       const int count = length > 0.0 ? static_cast<int>(std::ceil(length / dp - 1e-9)) : 1;
       add({w[static_cast<size_t>(k)], length > 0.0 ? Eigen::Vector2d(d / length) : Eigen::Vector2d::Zero(), dp, count,
            std::exp(-params_.lambda_s * k), 0, 0, 0, 0});
     }
-    // The final waypoint closes the last segment (a lone waypoint: segment 0).
-    add({w.back(), Eigen::Vector2d::Zero(), dp, 1, std::exp(-params_.lambda_s * std::max(n - 2, 0)), 0, 0, 0, 0});
+    // The final waypoint closes the last segment (a lone waypoint: its own index).
+    add({w.back(), Eigen::Vector2d::Zero(), dp, 1, std::exp(-params_.lambda_s * std::max(n - 2, first)), 0, 0, 0, 0});
   }
   // Each tile's segments in segment order, in one array (counted above, then placed).
   for (size_t t = 0; t < tiles; ++t) tile_begin_[t + 1] += tile_begin_[t];

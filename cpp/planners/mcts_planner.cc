@@ -32,6 +32,7 @@ MctsPlanner::MctsPlanner(const MctsParams& params, const PpiParams& ppi, PeerPla
     : params_(params), ppi_params_(ppi), peers_(peers), robot_(robot), robot_id_(robot_id), name_(std::move(name)),
       ppi_(ppi) {
   params_.Validate();
+  exposure_on_descent_ = ppi_params_.exposure_steps != "rollout";
   Require(robot.speed_mps > 0.0 && Finite(robot.speed_mps), "robot speed_mps must be positive (m/s)");
   Require(robot_id >= 0, "robot id must be >= 0");
 }
@@ -53,10 +54,13 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
   }
   predicted_->Reset(*belief_);
   frontier_cells_ready_ = clusters_ready_ = false;
-  cell_value_ = g.resolution * g.resolution / params_.value_area_m2;
+  value_area_ = params_.value_area_m2 > 0.0 ? params_.value_area_m2
+                                            : static_cast<double>(g.width) * g.height * g.resolution * g.resolution;
+  cell_value_ = g.resolution * g.resolution / value_area_;
+  time_s_ = ctx.time_s;
 
   for (auto& group : peer_groups_) group.clear();
-  fresh_peers_ = 0;
+  fresh_peers_ = fresh_relayed_ = 0;
   const std::vector<PeerPlan> none;
   const std::vector<PeerPlan>& plans = ctx.peer_plans != nullptr ? *ctx.peer_plans : none;
   std::vector<Replay> previous;
@@ -70,6 +74,7 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
   peer_sensors_.clear();
   for (const PeerPlan* p : FreshestPeerPlans(plans, robot_id_, ctx.time_s, params_.peer_fresh_s)) {
     ++fresh_peers_;
+    if (p->hop_count >= 1) ++fresh_relayed_;
     if (peers_ != PeerPlanUse::kFreshest) continue;
     for (const Eigen::Vector2d& w : p->waypoints) {
       const double fx = (w.x() - g.origin.x()) / g.resolution, fy = (w.y() - g.origin.y()) / g.resolution;
@@ -338,12 +343,12 @@ void MctsPlanner::EnsurePeerScansAround(const Eigen::Vector2d& position) {
                            static_cast<int>(std::floor(fx + rc)), static_cast<int>(std::floor(fy + rc)));
 }
 
-void MctsPlanner::Accumulate(const Eigen::Vector2d& position, double duration_s) {
+void MctsPlanner::Accumulate(const Eigen::Vector2d& position, double duration_s, bool exposed) {
   t_s_ += duration_s;
   EnsurePeerScansAround(position);
   const int gained = predicted_->Sense(position);
   if (gained > 0) ig_ += std::pow(params_.gain_discount, t_s_) * gained * cell_value_;
-  if (ppi_params_.enabled) exposure_ += ppi_.At(position);
+  if (ppi_params_.enabled && exposed) exposure_ += ppi_.At(position);
 }
 
 void MctsPlanner::ComputeReplay(Replay* replay) {
@@ -386,6 +391,7 @@ void MctsPlanner::Iterate() {
   predicted_->BeginRollout();
   ReplayPeers(true);
   fresh_sum_ += fresh_peers_;
+  fresh_relayed_sum_ += fresh_relayed_;
 
   t_s_ = ig_ = exposure_ = 0.0;
   MctsNode* node = root_.get();
@@ -412,12 +418,12 @@ void MctsPlanner::Iterate() {
     node = SelectUcb(*node, params_.exploration_c);
     descent_.push_back(node);
   }
-  for (const MctsNode* n : descent_) Accumulate(n->position, n->duration_s);
+  for (const MctsNode* n : descent_) Accumulate(n->position, n->duration_s, exposure_on_descent_);
   Eigen::Vector2d position = node->position, end;
   double heading = node->heading_rad, angle = 0.0;
   for (int step = 0; step < params_.rollout_depth; ++step) {
     if (!SampleDisplacement(position, heading, false, &end, &angle)) break;
-    Accumulate(end, Duration(position, end));
+    Accumulate(end, Duration(position, end), true);
     position = end;
     heading = angle;
   }
@@ -428,6 +434,8 @@ void MctsPlanner::Iterate() {
     exposure_sum_ += exposure_;
     if (exposure_ > 0.0) ++ppi_nonzero_;
   }
+  if (static_cast<int64_t>(rollout_log_.size()) < params_.rollout_log_limit)
+    rollout_log_.push_back({time_s_, ig_ * value_area_, (ig_ - value) * value_area_, exposure_});
   Backup(node, value, ig_, params_.gamma);
 }
 
@@ -472,12 +480,26 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
     while (root_->visits < params_.min_root_visits) Iterate();
   }
 
-  const std::vector<const MctsNode*> branch = GreedyBranch(*root_, params_.max_plan_waypoints - 1);
+  std::vector<const MctsNode*> branch = GreedyBranch(*root_, params_.max_plan_waypoints - 1);
+  pending_ = DecisionRecord{};
   if (branch.empty()) {
     ++fallback_no_branch_;
     return Logged(ctx, Fallback(ctx), "fallback", "no_branch", 0.0);
   }
-  const double gain_m2 = branch.front()->MeanGain() * params_.value_area_m2;
+  RecordRootBranches(branch.front());
+  double gain_m2 = branch.front()->MeanGain() * value_area_;
+  if (gain_m2 < params_.min_gain_m2 && params_.fallback_gain == "best" &&
+      pending_.best_gain_m2 >= params_.min_gain_m2) {
+    // The chosen branch has too little gain, another has enough: the best-valued of those.
+    const MctsNode* pick = nullptr;
+    for (const auto& c : root_->children)
+      if (c->count > 0.0 && c->MeanGain() * value_area_ >= params_.min_gain_m2 && (!pick || c->Mean() > pick->Mean()))
+        pick = c.get();
+    branch = {pick};
+    for (const MctsNode* n : GreedyBranch(*pick, params_.max_plan_waypoints - 2)) branch.push_back(n);
+    gain_m2 = pick->MeanGain() * value_area_;
+    pending_.penalty_m2 = (pick->MeanGain() - pick->Mean()) * value_area_;
+  }
   if (gain_m2 < params_.min_gain_m2) {
     ++fallback_low_gain_;
     return Logged(ctx, Fallback(ctx), "fallback", "low_gain", gain_m2);
@@ -499,9 +521,23 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
   return Logged(ctx, d, kind, "", gain_m2);
 }
 
+void MctsPlanner::RecordRootBranches(const MctsNode* chosen) {
+  pending_.penalty_m2 = (chosen->MeanGain() - chosen->Mean()) * value_area_;
+  const MctsNode* best = nullptr;
+  for (const auto& c : root_->children)
+    if (c->count > 0.0 && (!best || c->MeanGain() > best->MeanGain())) best = c.get();
+  if (best == nullptr) return;
+  pending_.best_gain_m2 = best->MeanGain() * value_area_;
+  pending_.best_penalty_m2 = (best->MeanGain() - best->Mean()) * value_area_;
+  pending_.ppi_changed = ppi_params_.enabled && best != chosen;
+  if (pending_.ppi_changed) ++ppi_changed_;
+  penalty_chosen_sum_m2_ += pending_.penalty_m2;
+}
+
 Decision MctsPlanner::Logged(const PlannerContext& ctx, Decision d, const char* kind, const char* reason,
                              double gain_m2) {
-  DecisionRecord r;
+  DecisionRecord r = pending_;
+  pending_ = DecisionRecord{};
   r.time_s = ctx.time_s;
   r.kind = d.has_goal ? kind : "none";
   r.reason = reason;
@@ -595,6 +631,9 @@ std::map<std::string, double> MctsPlanner::Diagnostics() const {
   return {
       {"iterations", static_cast<double>(iterations_)},
       {"fresh_peer_plans_sum", fresh_sum_},
+      {"fresh_relayed_plans_sum", fresh_relayed_sum_},
+      {"ppi_changed_decisions", static_cast<double>(ppi_changed_)},
+      {"chosen_penalty_sum_m2", penalty_chosen_sum_m2_},
       {"ppi_rollouts", static_cast<double>(ppi_rollouts_)},
       {"ppi_exposure_sum", exposure_sum_},
       {"ppi_nonzero_rollouts", static_cast<double>(ppi_nonzero_)},

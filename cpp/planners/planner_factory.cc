@@ -22,7 +22,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& method, const MethodPara
       // The DMCE family: one planner, differing in peer-plan use and the PPI penalty.
       PpiParams ppi = params.ppi;
       ppi.enabled = traits.ppi;
-      return std::make_unique<MctsPlanner>(params.mcts, ppi, traits.peer_plans, robot, robot_id,
+      return std::make_unique<MctsPlanner>(params.mcts, ppi, PeerReplayOf(traits, params.mcts.peer_replay), robot, robot_id,
                                            std::string(traits.name));
     }
   }

@@ -21,9 +21,13 @@ struct Marker {
   OccupancyGrid* belief;
   std::vector<int32_t>* changed;
   ScanInsertStats* stats;
+  std::vector<int32_t>* newly_known;
   void operator()(int index, Cell value) const {
     const Cell before = belief->at(index);
-    if (belief->Observe(index, value)) ++stats->newly_known;
+    if (belief->Observe(index, value)) {
+      ++stats->newly_known;
+      if (newly_known != nullptr) newly_known->push_back(index);
+    }
     if (belief->at(index) != before) {
       ++stats->changed;
       if (changed != nullptr) changed->push_back(index);
@@ -106,7 +110,8 @@ bool FootprintKnown(const OccupancyGrid& belief, int cx, int cy, int reach) {
 }
 }  // namespace
 
-ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::vector<int32_t>* changed) {
+ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::vector<int32_t>* changed,
+                           std::vector<int32_t>* newly_known) {
   if (belief == nullptr) throw std::invalid_argument("InsertScan: belief must not be null");
   if (scan.ranges == nullptr && scan.num_ranges > 0)
     throw std::invalid_argument("InsertScan: ranges is null but num_ranges > 0");
@@ -121,7 +126,7 @@ ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::ve
     stats.beams_skipped = static_cast<int>(scan.num_ranges);
     return stats;
   }
-  const Marker mark{belief, changed, &stats};
+  const Marker mark{belief, changed, &stats, newly_known};
   const double max_cells = scan.range_max / g.resolution;
   BeamDirections& dir = tl_directions;
   dir.Update(scan);

@@ -322,6 +322,7 @@ void Episode::Step() {
   t90_.Update(prev_coverage_, cov, time_s_, params_.dt_s);
   if (t95_.Update(prev_coverage_, cov, time_s_, params_.dt_s)) {
     overlap_t95_ = coverage_.overlap();
+    overlap_mapped_t95_ = OverlapMapped();
     knowledge_at_t95_.clear();
     for (int i = 0; i < n; ++i) knowledge_at_t95_.push_back(KnowledgeOf(i));
   }
@@ -341,6 +342,26 @@ bool Episode::done() const {
   return time_s_ + 1e-9 >= params_.duration_s || coverage_.coverage() >= params_.stop_coverage;
 }
 
+double Episode::OverlapMapped() const {
+  const int n = num_robots();
+  std::vector<const std::vector<uint8_t>*> mapped;
+  for (int i = 0; i < n; ++i) {
+    const RobotAgent* a = Port(i).local();
+    if (a == nullptr) return -1.0;
+    if (!a->own_mapped().empty()) mapped.push_back(&a->own_mapped());
+  }
+  uint64_t once = 0, twice = 0;
+  for (size_t c = 0; c < knowledge_weights_.size(); ++c) {
+    const uint32_t w = knowledge_weights_[c];
+    if (w == 0) continue;
+    int by = 0;
+    for (const auto* m : mapped) by += (*m)[c];
+    if (by >= 1) once += w;
+    if (by >= 2) twice += w;
+  }
+  return once > 0 ? static_cast<double>(twice) / static_cast<double>(once) : 0.0;
+}
+
 OccupancyGrid Episode::TeamMap() const {
   OccupancyGrid team(belief_geometry_);
   for (int i = 0; i < num_robots(); ++i) team.MergeFrom(belief(i));
@@ -358,6 +379,11 @@ std::map<std::string, double> Episode::Metrics() const {
   // (both negative if T95 was not reached): lifetime overlap keeps growing in
   // the tail, while robots look for the last few cells.
   m["overlap_t95"] = overlap_t95_;
+  // The same, counting a cell for a robot only when its own scan made the cell known in
+  // its own belief (not when it saw again what a teammate's map had told it): "the area
+  // redundantly mapped by multiple robots" (the seed's lifetime overlap).
+  m["overlap_mapped"] = OverlapMapped();
+  m["overlap_mapped_t95"] = overlap_mapped_t95_;
   m["tail_s"] = t95_.reached() ? time_s_ - t95_.time_s() : -1.0;
   m["explorable_cells"] = static_cast<double>(coverage_.explorable_count());
   std::vector<double> knowledge = knowledge_at_t95_;
@@ -404,6 +430,12 @@ std::map<std::string, double> Episode::Metrics() const {
   m["plans_relayed"] = static_cast<double>(relayed);
   m["plans_rejected"] = static_cast<double>(rejected);
   m["relay_fraction"] = accepted > 0 ? double(relayed) / double(accepted) : 0.0;
+  // The seed's relay share: of the source plans in use when planning (each MCTS
+  // iteration's fresh peer plans), the fraction that arrived through a relay.
+  const double used = diagnostics.count("fresh_peer_plans_sum") ? diagnostics["fresh_peer_plans_sum"] : 0.0;
+  const double used_relayed =
+      diagnostics.count("fresh_relayed_plans_sum") ? diagnostics["fresh_relayed_plans_sum"] : 0.0;
+  m["relay_fraction_used"] = used > 0.0 ? used_relayed / used : 0.0;
   m["auth_unauthenticated"] = static_cast<double>(unauthenticated);
   m["auth_wrong_key"] = static_cast<double>(wrong_key);
   m["auth_replayed"] = static_cast<double>(replayed);

@@ -20,9 +20,9 @@ from .worlds import World, make_world
 #: Keys every metrics.json has (see docs/design.md section 4 for the definitions).
 METRIC_KEYS = (
     "method", "env", "robots", "seed", "duration_s", "t90_s", "t95_s", "coverage_final", "overlap", "overlap_t95",
-    "tail_s",
+    "overlap_mapped", "overlap_mapped_t95", "tail_s",
     "knowledge_mean", "knowledge_worst", "knowledge_gap", "payload_kBps", "payload_kBps_per_robot", "relay_fraction",
-    "wall_s", "sim_s",
+    "relay_fraction_used", "wall_s", "sim_s",
 )
 
 #: Start positions are drawn from this stream of the seed, the same for every
@@ -82,10 +82,13 @@ class EpisodeResult:
             rows.append(f"{t:.3f},{c:.6f}," + ",".join(f"{v:.6f}" for v in k))
         write_atomic(out / "timeseries.csv", "\n".join(rows) + "\n")
         if self.decisions:
-            lines = ["robot,time_s,kind,reason,gain_m2,goal_x,goal_y,goal_distance_m"]
+            lines = ["robot,time_s,kind,reason,gain_m2,goal_x,goal_y,goal_distance_m,penalty_m2,best_gain_m2,"
+                     "best_penalty_m2,ppi_changed"]
             for d in self.decisions:
                 lines.append(f"{d['robot']},{d['time_s']:.3f},{d['kind']},{d['reason']},{d['gain_m2']:.3f},"
-                             f"{d['goal'][0]:.3f},{d['goal'][1]:.3f},{d['goal_distance_m']:.3f}")
+                             f"{d['goal'][0]:.3f},{d['goal'][1]:.3f},{d['goal_distance_m']:.3f},"
+                             f"{d['penalty_m2']:.3f},{d['best_gain_m2']:.3f},{d['best_penalty_m2']:.3f},"
+                             f"{int(d['ppi_changed'])}")
             write_atomic(out / "decisions.csv", "\n".join(lines) + "\n")
         if picture:
             from .plots import plot_episode
@@ -208,12 +211,18 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         "overlap_t95": raw["overlap_t95"] if raw["overlap_t95"] >= 0 else None,
         "tail_s": raw["tail_s"] if raw["tail_s"] >= 0 else None,
         "overlap": raw["overlap"],
+        # The seed's lifetime overlap: a cell counts for a robot only when its own scan made
+        # it known in its own belief (None if robots run in other processes).
+        "overlap_mapped": raw["overlap_mapped"] if raw["overlap_mapped"] >= 0 else None,
+        "overlap_mapped_t95": raw["overlap_mapped_t95"] if raw["overlap_mapped_t95"] >= 0 else None,
         "knowledge_mean": raw["knowledge_mean"],
         "knowledge_worst": raw["knowledge_worst"],
         "knowledge_gap": raw["knowledge_gap"],
         "payload_kBps": raw["payload_kBps"],
         "payload_kBps_per_robot": raw["payload_kBps_per_robot"],
         "relay_fraction": raw["relay_fraction"],
+        # The seed's relay share: of the source plans in use when planning, those that came through relays.
+        "relay_fraction_used": raw["relay_fraction_used"],
         "sim_s": raw["sim_s"],
         "wall_s": wall_s,
         "python_share": max(0.0, 1.0 - core_s / wall_s) if wall_s > 0 else 0.0,
@@ -257,7 +266,9 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         team_map=episode.team_map().cells(),
         belief_resolution_m=episode.belief_geometry.resolution,
         decisions=[{"robot": i, "time_s": r.time_s, "kind": r.kind, "reason": r.reason, "gain_m2": r.gain_m2,
-                    "goal": (float(r.goal[0]), float(r.goal[1])), "goal_distance_m": r.goal_distance_m}
+                    "goal": (float(r.goal[0]), float(r.goal[1])), "goal_distance_m": r.goal_distance_m,
+                    "penalty_m2": r.penalty_m2, "best_gain_m2": r.best_gain_m2,
+                    "best_penalty_m2": r.best_penalty_m2, "ppi_changed": bool(r.ppi_changed)}
                    for i in range(n) for r in episode.decision_log(i)],
         explorable=episode.explorable(),
     )
@@ -281,6 +292,7 @@ def planner_diagnostics(raw: Dict[str, float]) -> Dict[str, Any]:
         "mcts_iterations": int(iterations),
         "mcts_iterations_per_decision": iterations / decisions if decisions > 0 and iterations > 0 else 0.0,
         "fresh_peer_plans_mean": ratio("fresh_peer_plans_sum", "iterations"),
+        "ppi_changed_fraction": ratio("ppi_changed_decisions", "decisions"),
         "ppi_exposure_mean": ratio("ppi_exposure_sum", "ppi_rollouts"),
         "ppi_nonzero_fraction": ratio("ppi_nonzero_rollouts", "ppi_rollouts"),
         # Why MCTS decisions went the way they did (docs/planner-investigation.md).

@@ -47,6 +47,16 @@ struct MethodTraits {
 /// method (the message lists the known ones).
 const MethodTraits& TraitsOf(const std::string& method);
 
+/// The peer replay of a method's MCTS planner: its own (`replay` ""), DMCE's buffer
+/// ("buffer") or the freshest plan per source ("freshest"); methods without peer
+/// plans keep kNone. @throws std::invalid_argument for another `replay`.
+PeerPlanUse PeerReplayOf(const MethodTraits& method, const std::string& replay);
+
+/// Whether a method's plan store keeps only the freshest plan per source (dropped
+/// after T_c): for the DMCE family it follows the replay (PeerReplayOf), so a
+/// replayed buffer always exists; otherwise MethodTraits::latest_per_source.
+bool StoresLatestPerSource(const MethodTraits& method, const std::string& replay);
+
 /// Every method name, sorted.
 std::vector<std::string> MethodNames();
 

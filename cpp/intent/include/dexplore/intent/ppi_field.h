@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dexplore/common/param_list.h"
@@ -23,6 +24,14 @@ struct PpiParams {
   double spacing_m = 0.10;      ///< interpolation spacing dp along each plan, metres
   double fresh_s = 5.0;         ///< plans older than this (T_c) are ignored, seconds
   double truncate_sigmas = 3.5; ///< rasterisation cut-off radius, in sigmas (error <= exp(-t^2/2))
+  /// Support from the plan's start too: the segment from the peer's position at
+  /// generation (waypoint 0) to its first future waypoint. false: the seed's
+  /// rule, support points between *future* waypoints only.
+  bool from_start = false;
+  /// Rollout steps C sums P over: "trajectory" = every simulated step after the
+  /// root (the descent, the new node and the random rollout: the steps IG is
+  /// measured over, as in DMCE), "rollout" = only the random steps after the new node.
+  std::string exposure_steps = "trajectory";
 
   /// The member list (common/param_list.h); config group "ppi". `enabled` is
   /// not listed: the method sets it (bound on its own for Python).
@@ -35,6 +44,11 @@ struct PpiParams {
     v("spacing_m", &PpiParams::spacing_m, "metres", "interpolation spacing dp along plans", Positive());
     v("fresh_s", &PpiParams::fresh_s, "seconds", "plans older than this (T_c) are ignored", AtLeast(0));
     v("truncate_sigmas", &PpiParams::truncate_sigmas, "sigmas", "rasterisation cut-off radius", InRange(1, 10));
+    v("from_start", &PpiParams::from_start, "bool",
+      "support also from the peer's start position (false: future waypoints only, the seed)", Any());
+    v("exposure_steps", &PpiParams::exposure_steps, "",
+      "C sums P over: trajectory (every simulated step after the root, as IG) or rollout (the random steps only)",
+      OneOf({"trajectory", "rollout"}, "trajectory or rollout"));
   }
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const { ValidateFields(*this, "ppi"); }
@@ -50,9 +64,11 @@ struct PpiSupportPoint {
 /// Support points of one trajectory: each segment k (waypoints k -> k+1) is
 /// sampled at arc lengths 0, dp, 2 dp, ... below its length; the final
 /// waypoint closes the last segment. A single waypoint gives one point, k = 0.
-/// Appends to `out`.
+/// With `from_start` false, waypoint 0 (the peer's position when it planned)
+/// is left out: the points lie between future waypoints 1, 2, ... and keep
+/// their segment index k (a plan of its start alone has none). Appends to `out`.
 void PlanSupportPoints(const std::vector<Eigen::Vector2d>& waypoints, double spacing_m,
-                       std::vector<PpiSupportPoint>* out);
+                       std::vector<PpiSupportPoint>* out, bool from_start = true);
 
 /// The plans the field uses: for every source other than `self_id`, its most
 /// recent plan (by generation time, then sequence) if that plan's age at

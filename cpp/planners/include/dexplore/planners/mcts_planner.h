@@ -43,10 +43,12 @@ struct MctsParams {
   /// Think in batches this often, seconds (0 = every step). Each Think() first
   /// syncs with the belief and the peers' plans, so fewer, larger batches cost less.
   double think_period_s = 0.5;
-  /// Newly known area worth a value of 1, m^2. Values and gains are in these
-  /// units whatever the map's size or resolution (DMCE normalises by its
-  /// whole map, 100 x 100 m in its open and tunnel scenarios).
-  double value_area_m2 = 10000.0;
+  /// Newly known area worth a value of 1, m^2; 0 = the area of the robot's
+  /// belief map, i.e. the value is the known fraction of the robot's own map,
+  /// V(M) = 1 - H_rel(M), as in the seed and DMCE's code (whose robot map
+  /// spans the whole world). A fixed area (e.g. 10000) makes values
+  /// independent of the map's size instead.
+  double value_area_m2 = 0.0;
   double min_gain_m2 = 10.0;        ///< best plan's expected new area below this, m^2: nearest-frontier fallback
   int max_plan_waypoints = 12;      ///< longest plan shared with peers (start included)
   double reuse_tolerance_m = 1.0;   ///< the tree is reused if the robot is this close to its root, metres
@@ -64,6 +66,19 @@ struct MctsParams {
   /// Decide again, before arriving, once nothing unknown is left in sensor
   /// range of the goal (false: DMCE's rule, drive on until the goal is reached).
   bool replan_exhausted_goals = true;
+  /// Peer replay: "" = the method's own (dmce, dmce+ppi: DMCE's buffer; +mh: the
+  /// freshest plan per source), "buffer" = one of the last gossip.buffer_per_peer
+  /// plans per peer, drawn each iteration, any age (DMCE's DMCTSPlanner),
+  /// "freshest" = each source's newest plan while it is at most T_c old. The
+  /// plan store follows (common/method_traits.h StoresLatestPerSource).
+  std::string peer_replay;
+  /// What the fallback rule compares with min_gain_m2: "chosen" = the gain of
+  /// the branch chosen by value (DMCE: the plan it would execute), "best" = the
+  /// highest gain of any root branch; with "best", a chosen branch below the
+  /// threshold is replaced by the best-valued root branch that reaches it.
+  std::string fallback_gain = "chosen";
+  /// Keep (time, IG, exposure) of up to this many rollouts (RolloutLog(); 0 = none).
+  int rollout_log_limit = 0;
 
   /// The member list (common/param_list.h); config group "mcts".
   template <class V>
@@ -93,7 +108,9 @@ struct MctsParams {
     v("min_root_visits", &P::min_root_visits, "count", "a decision tops up iterations to this many root visits",
       InRange(1, 1000000));
     v("value_area_m2", &P::value_area_m2, "m^2",
-      "newly known area worth a value of 1 (values do not depend on map size or resolution)", Positive());
+      "newly known area worth a value of 1; 0 = the belief map's area (value = known fraction of the own map, "
+      "as the seed and DMCE)",
+      AtLeast(0).Because("0 = the map's area"));
     v("min_gain_m2", &P::min_gain_m2, "m^2",
       "best plan's expected new area below this falls back to the nearest frontier", Finite());
     v("max_plan_waypoints", &P::max_plan_waypoints, "count", "longest shared plan incl. start", InRange(2, 64));
@@ -113,6 +130,15 @@ struct MctsParams {
     v("replan_exhausted_goals", &P::replan_exhausted_goals, "bool",
       "decide again once nothing unknown is left in sensor range of the goal (false: DMCE, drive on to the goal)",
       Any());
+    v("peer_replay", &P::peer_replay, "",
+      "\"\" (the method's own), buffer (DMCE: one of the last plans per peer, any age) or freshest (newest per "
+      "source within T_c)",
+      OneOf({"", "buffer", "freshest"}, "\"\" (the method's own), buffer or freshest"));
+    v("fallback_gain", &P::fallback_gain, "",
+      "fallback when this gain is below min_gain_m2: chosen (the chosen branch's, DMCE) or best (any root branch's)",
+      OneOf({"chosen", "best"}, "chosen or best"));
+    v("rollout_log_limit", &P::rollout_log_limit, "count", "keep IG and exposure of up to this many rollouts",
+      InRange(0, 100000000));
   }
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const { ValidateFields(*this, "mcts"); }
@@ -152,6 +178,9 @@ class MctsPlanner final : public Planner {
   bool GoalExhausted(const PlannerContext& ctx) override;
   std::map<std::string, double> Diagnostics() const override;
   const std::vector<DecisionRecord>& DecisionLog() const override { return log_; }
+  const std::vector<RolloutRecord>& RolloutLog() const override { return rollout_log_; }
+  /// Newly known area worth a value of 1 in use, m^2 (after the 0 = map area rule).
+  double value_area_m2() const { return value_area_; }
 
   const MctsParams& params() const { return params_; }
   const PpiParams& ppi_params() const { return ppi_params_; }
@@ -182,11 +211,16 @@ class MctsPlanner final : public Planner {
   /// Replays one plan per peer into the predicted map (sampled from its buffer, or its newest).
   void ReplayPeers(bool sample);
   bool ClaimedByPeers(int cell);
-  void Accumulate(const Eigen::Vector2d& position, double duration_s);
+  void Accumulate(const Eigen::Vector2d& position, double duration_s, bool exposed);
+  /// The root branches' gains and penalties for the decision record (and "best" fallback rule).
+  void RecordRootBranches(const MctsNode* chosen);
   void UpdateCurrentPlan(const Eigen::Vector2d& position);
   Decision Fallback(const PlannerContext& ctx);
   Decision Logged(const PlannerContext& ctx, Decision d, const char* kind, const char* reason, double gain_m2);
   std::vector<DecisionRecord> log_;
+  std::vector<RolloutRecord> rollout_log_;
+  DecisionRecord pending_;  // the root-branch fields of the decision being made
+  double time_s_ = 0.0;     // sim time of the last Think/Decide
 
   MctsParams params_;
   PpiParams ppi_params_;
@@ -219,6 +253,9 @@ class MctsPlanner final : public Planner {
   std::vector<Replay> replays_;
   std::vector<std::vector<int>> peer_groups_;  // per source: indices into replays_ to sample from
   int fresh_peers_ = 0;
+  int fresh_relayed_ = 0;  // of those, received through a relay (hop count >= 1)
+  double value_area_ = 10000.0;  // m^2 worth a value of 1 (params_.value_area_m2, or the map's area)
+  bool exposure_on_descent_ = true;  // ppi.exposure_steps == "trajectory"
 
   std::unique_ptr<PredictedMap> predicted_;
   PpiField ppi_;
@@ -252,7 +289,8 @@ class MctsPlanner final : public Planner {
   int64_t chose_displacement_ = 0, chose_frontier_ = 0, fallback_low_gain_ = 0, fallback_no_branch_ = 0,
           no_goal_ = 0, unreachable_ = 0, exhausted_ = 0;
   double chosen_gain_sum_m2_ = 0.0, goal_distance_sum_ = 0.0;
-  double fresh_sum_ = 0.0, exposure_sum_ = 0.0;
+  double fresh_sum_ = 0.0, fresh_relayed_sum_ = 0.0, exposure_sum_ = 0.0, penalty_chosen_sum_m2_ = 0.0;
+  int64_t ppi_changed_ = 0;
   int64_t ppi_rollouts_ = 0, ppi_nonzero_ = 0;
 };
 

@@ -61,6 +61,20 @@ struct DecisionRecord {
   double gain_m2 = 0.0;           ///< expected newly known area of the chosen plan, m^2 (tree actions)
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();  ///< metres (unset for "none")
   double goal_distance_m = 0.0;   ///< straight line from the robot to the goal, metres
+  // MCTS: the root branches behind the decision (0 without a tree). Penalties are
+  // lambda_PPI * C in the same m^2 units as gains (0 without PPI).
+  double penalty_m2 = 0.0;        ///< mean PPI penalty of the branch chosen by value
+  double best_gain_m2 = 0.0;      ///< the highest mean gain of any root branch
+  double best_penalty_m2 = 0.0;   ///< the mean PPI penalty of that branch
+  bool ppi_changed = false;       ///< PPI on, and the branch chosen by value is not the best-gain one
+};
+
+/// One MCTS rollout's information gain and PPI exposure (MctsParams::rollout_log_limit).
+struct RolloutRecord {
+  double time_s = 0.0;    ///< sim time, seconds
+  double gain_m2 = 0.0;   ///< IG of the rollout, m^2 (value units times the value area)
+  double penalty_m2 = 0.0;  ///< lambda_PPI * C, m^2
+  double exposure = 0.0;  ///< C, the sum of P over the steps
 };
 
 /// An exploration method for one robot. The world calls Think() every step
@@ -94,6 +108,11 @@ class Planner {
   /// Every decision so far with its reasons (empty for methods that keep none).
   virtual const std::vector<DecisionRecord>& DecisionLog() const {
     static const std::vector<DecisionRecord> kNone;
+    return kNone;
+  }
+  /// Rollouts' IG and PPI exposure, if the planner keeps them (MCTS with mcts.rollout_log_limit > 0).
+  virtual const std::vector<RolloutRecord>& RolloutLog() const {
+    static const std::vector<RolloutRecord> kNone;
     return kNone;
   }
   /// Method-specific diagnostics accumulated so far (name -> value).

@@ -210,6 +210,11 @@ class Episode {
   // exact threshold crossings, interpolated between steps
   ThresholdCrossing t90_{0.90}, t95_{0.95};
   double overlap_t95_ = -1.0;  // lifetime overlap of the cells observed by T95
+  double overlap_mapped_t95_ = -1.0;  // OverlapMapped() at T95
+  /// Of the explorable area that robots' own scans made known in their own beliefs
+  /// (belief cells, weighted by their explorable truth cells), the fraction that
+  /// two or more robots mapped so; -1 if a robot runs in another process.
+  double OverlapMapped() const;
   double prev_coverage_ = 0.0;
   std::vector<double> knowledge_at_t95_;
 };
