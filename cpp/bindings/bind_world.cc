@@ -39,7 +39,19 @@ void BindWorld(py::module_& m) {
       .def_readonly("best_gain_m2", &DecisionRecord::best_gain_m2, "MCTS: highest mean gain of any root branch, m^2")
       .def_readonly("best_penalty_m2", &DecisionRecord::best_penalty_m2, "MCTS: that branch's mean PPI penalty, m^2")
       .def_readonly("ppi_changed", &DecisionRecord::ppi_changed,
-                    "MCTS with PPI: the branch chosen by value is not the best-gain one");
+                    "MCTS with PPI: the branch chosen by value is not the best-gain one")
+      .def_property_readonly("branches", [](const DecisionRecord& r) {
+             py::list out;
+             for (const auto& b : r.branches) {
+               py::dict d;
+               d["end"] = b.end;
+               d["gain_m2"] = b.gain_m2;
+               d["penalty_m2"] = b.penalty_m2;
+               d["visits"] = b.visits;
+               out.append(d);
+             }
+             return out;
+           }, "MCTS: every visited root branch at the decision: end (m), mean gain_m2, mean penalty_m2, visits");
   py::class_<RolloutRecord>(m, "RolloutRecord", "one MCTS rollout's information gain and PPI exposure")
       .def_readonly("time_s", &RolloutRecord::time_s, "sim time, seconds")
       .def_readonly("gain_m2", &RolloutRecord::gain_m2, "IG, m^2")
@@ -211,20 +223,35 @@ void BindWorld(py::module_& m) {
              return e.is_local(id) ? e.planner(id).RolloutLog() : kNone;
            },
            py::arg("robot"), "the robot's logged MCTS rollouts (RolloutRecord; mcts.rollout_log_limit > 0)")
-      .def("ppi_field", [](const Episode& e, int id) -> py::object {
+      .def("mcts_root_branches", [](const Episode& e, int id) -> py::object {
              if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
              if (!e.is_local(id)) return py::none();
              const auto* mcts = dynamic_cast<const MctsPlanner*>(&e.planner(id));
-             if (mcts == nullptr || mcts->ppi_field().plans_used() == 0) return py::none();
-             const PpiField& f = mcts->ppi_field();
-             const GridGeometry& g = f.geometry();
-             std::vector<float> v = f.values();
-             py::array_t<float> out({g.height, g.width});
-             std::copy(v.begin(), v.end(), out.mutable_data());
+             if (mcts == nullptr || mcts->root() == nullptr) return py::none();
+             const MctsNode& root = *mcts->root();
+             const double area = mcts->value_area_m2();
+             py::list children;
+             for (const auto& c : root.children) {
+               py::dict d;
+               d["position"] = c->position;
+               d["frontier"] = c->frontier;
+               d["visits"] = c->visits;
+               d["gain_m2"] = c->MeanGain() * area;
+               d["penalty_m2"] = c->MeanPenalty() * area;
+               d["value_m2"] = c->Mean() * area;
+               py::list branch;
+               for (const MctsNode* n : GreedyBranch(*c)) branch.append(n->position);
+               d["branch"] = branch;
+               children.append(d);
+             }
+             py::dict out;
+             out["root"] = root.position;
+             out["visits"] = root.visits;
+             out["children"] = children;
              return out;
            },
-           py::arg("robot"), "the PPI field P of the robot's last planning step (height, width) on its belief "
-           "grid, row 0 = lowest y; None without PPI or fresh peer plans")
+           py::arg("robot"), "the robot's MCTS tree now: root position and, per root child (a candidate action), "
+           "its end, mean gain, mean PPI penalty and mean value (m^2), visits and greedy branch; None without a tree")
       .def("peer_plans", &Episode::PeerPlans, py::arg("robot"),
            "the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared")
       .def_property_readonly("sample_times", &Episode::sample_times, "time-series sample times, seconds")

@@ -427,16 +427,17 @@ void MctsPlanner::Iterate() {
     position = end;
     heading = angle;
   }
-  double value = ig_;
+  double value = ig_, penalty = 0.0;  // penalty: lambda_PPI C
   if (ppi_params_.enabled) {
-    value -= ppi_params_.lambda_ppi * exposure_;
+    penalty = ppi_params_.lambda_ppi * exposure_;
+    value -= penalty;
     ++ppi_rollouts_;
     exposure_sum_ += exposure_;
     if (exposure_ > 0.0) ++ppi_nonzero_;
   }
   if (static_cast<int64_t>(rollout_log_.size()) < params_.rollout_log_limit)
-    rollout_log_.push_back({time_s_, ig_ * value_area_, (ig_ - value) * value_area_, exposure_});
-  Backup(node, value, ig_, params_.gamma);
+    rollout_log_.push_back({time_s_, ig_ * value_area_, penalty * value_area_, exposure_});
+  Backup(node, value, ig_, params_.gamma, penalty);
 }
 
 void MctsPlanner::UpdateCurrentPlan(const Eigen::Vector2d& position) {
@@ -498,7 +499,7 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
     branch = {pick};
     for (const MctsNode* n : GreedyBranch(*pick, params_.max_plan_waypoints - 2)) branch.push_back(n);
     gain_m2 = pick->MeanGain() * value_area_;
-    pending_.penalty_m2 = (pick->MeanGain() - pick->Mean()) * value_area_;
+    pending_.penalty_m2 = pick->MeanPenalty() * value_area_;
   }
   if (gain_m2 < params_.min_gain_m2) {
     ++fallback_low_gain_;
@@ -522,13 +523,17 @@ Decision MctsPlanner::Decide(const PlannerContext& ctx) {
 }
 
 void MctsPlanner::RecordRootBranches(const MctsNode* chosen) {
-  pending_.penalty_m2 = (chosen->MeanGain() - chosen->Mean()) * value_area_;
+  pending_.penalty_m2 = chosen->MeanPenalty() * value_area_;
   const MctsNode* best = nullptr;
-  for (const auto& c : root_->children)
-    if (c->count > 0.0 && (!best || c->MeanGain() > best->MeanGain())) best = c.get();
+  for (const auto& c : root_->children) {
+    if (c->count <= 0.0) continue;
+    if (!best || c->MeanGain() > best->MeanGain()) best = c.get();
+    pending_.branches.push_back(
+        {c->position, c->MeanGain() * value_area_, c->MeanPenalty() * value_area_, c->visits});
+  }
   if (best == nullptr) return;
   pending_.best_gain_m2 = best->MeanGain() * value_area_;
-  pending_.best_penalty_m2 = (best->MeanGain() - best->Mean()) * value_area_;
+  pending_.best_penalty_m2 = best->MeanPenalty() * value_area_;
   pending_.ppi_changed = ppi_params_.enabled && best != chosen;
   if (pending_.ppi_changed) ++ppi_changed_;
   penalty_chosen_sum_m2_ += pending_.penalty_m2;

@@ -42,8 +42,8 @@ MctsNode* SelectUcb(const MctsNode& node, double c) {
   return best;
 }
 
-void Backup(MctsNode* leaf, double v, double ig, double gamma) {
-  for (MctsNode* n = leaf; n != nullptr; n = n->parent) n->Update(v, ig, gamma);
+void Backup(MctsNode* leaf, double v, double ig, double gamma, double penalty) {
+  for (MctsNode* n = leaf; n != nullptr; n = n->parent) n->Update(v, ig, gamma, penalty);
 }
 
 std::vector<const MctsNode*> GreedyBranch(const MctsNode& root, int max_depth) {

@@ -71,3 +71,37 @@ def test_planner_diagnostics(results, seed):
         else:
             assert m["ppi_nonzero_fraction"] == 0.0 and m["ppi_exposure_mean"] == 0.0, method
         assert m["plans_rejected"] == 0, method  # nothing hostile inside the simulator
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_the_seeds_relay_share_counts_the_plans_in_use(results, seed):
+    # relay_fraction_used: of the fresh peer plans each MCTS iteration uses, those that came by relay.
+    for method in ("mcts", "dmce", "dmce-global", "dmce+ppi"):
+        assert results[method, seed]["relay_fraction_used"] == 0.0, method
+    for method in ("dmce+mh", "dmce+ppi+mh"):
+        assert 0.0 < results[method, seed]["relay_fraction_used"] < 1.0, method
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_the_seeds_overlap_counts_what_each_robot_mapped_itself(results, seed):
+    for method in METHODS:
+        m = results[method, seed]
+        assert 0.0 <= m["overlap_mapped"] <= 1.0, method
+        assert m["overlap_mapped_t95"] is None or 0.0 <= m["overlap_mapped_t95"] <= 1.0, method
+    # Maps merged everywhere, all the time: seeing a teammate's cells again maps nothing.
+    assert results["dmce-global", seed]["overlap_mapped"] < results["dmce-global", seed]["overlap"]
+
+
+def test_one_robot_maps_alone_and_dmce_ppi_without_penalty_is_dmce():
+    alone = dexplore.run_episode(dexplore.EpisodeConfig(env="open", robots=1, method="mcts", seed=1,
+                                                        duration_s=30.0)).metrics
+    assert alone["overlap_mapped"] == 0.0 and alone["overlap"] == 0.0
+    # The seed: with PPI, peer plans keep their DMCE role; so without the penalty, DMCE exactly.
+    runs = {}
+    for method, extra in (("dmce", {}), ("dmce+ppi", {"ppi": {"lambda_ppi": 0.0}})):
+        cfg = dexplore.EpisodeConfig(env="forest", robots=5, method=method, seed=2, duration_s=60.0, params=extra)
+        runs[method] = dexplore.run_episode(cfg)
+    a, b = runs["dmce"], runs["dmce+ppi"]
+    for key in ("t90_s", "coverage_final", "overlap", "overlap_mapped", "payload_kBps", "decisions"):
+        assert a.metrics[key] == b.metrics[key], key
+    assert [d["goal"] for d in a.decisions] == [d["goal"] for d in b.decisions]

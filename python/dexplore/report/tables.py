@@ -50,10 +50,14 @@ COLUMNS: Dict[str, Tuple[Column, ...]] = {
         Column("overlap_t95", "Overlap@T95 [%]", r"Overlap@$T_{95}$ [\%]", scale=100.0, better="low",
                threshold=True),
         Column("tail_s", "Tail [s]", r"Tail [s]", better="low", threshold=True),
+        # The seed's lifetime overlap: cells counted for a robot only when its own scan made them known to it.
+        Column("overlap_mapped", "Mapped overlap [%]", r"Mapped overlap [\%]", scale=100.0, better="low"),
     ),
     "communication": (
         Column("payload_kBps", "Payload [kB/s]", r"Payload [kB/s]", digits=2, better="low", nonzero=True),
         Column("relay_fraction", "Relayed [%]", r"Relayed [\%]", scale=100.0),
+        # The seed's relay share: of the source plans in use when planning.
+        Column("relay_fraction_used", "Relayed, in use [%]", r"Relayed, in use [\%]", scale=100.0),
         Column("knowledge_mean", "Knowledge mean [%]", r"$K_\mathrm{mean}$ [\%]", scale=100.0, better="high"),
         Column("knowledge_worst", "Knowledge worst [%]", r"$K_\mathrm{worst}$ [\%]", scale=100.0, better="high"),
         Column("knowledge_gap", "Knowledge gap [%]", r"$K_\mathrm{gap}$ [\%]", scale=100.0, better="low"),
@@ -64,6 +68,7 @@ COLUMNS: Dict[str, Tuple[Column, ...]] = {
         Column("ppi_nonzero_fraction", "Non-zero exposure [%]", r"Non-zero exposure [\%]", scale=100.0),
         Column("mcts_iterations_per_decision", "Iterations / decision", r"Iterations / decision", digits=0),
         Column("fallback_fraction", "Fallback [%]", r"Fallback [\%]", scale=100.0),
+        Column("ppi_changed_fraction", "PPI changed choice [%]", r"PPI changed [\%]", scale=100.0),
         Column("frontier_action_fraction", "Frontier actions [%]", r"Frontier actions [\%]", scale=100.0),
         Column("idle_fraction", "Idle [%]", r"Idle [\%]", scale=100.0),
     ),

@@ -148,6 +148,17 @@ TEST(RobotAgent, BeaconsMapsAndGoals) {
     ASSERT_EQ(a->belief().at(i), b->belief().at(i)) << "cell " << i;
   EXPECT_GT(b->counters().patches_merged, 0);
   EXPECT_GT(a->counters().decisions, 0);
+  // What each robot mapped itself (the seed's overlap counts these): a mapped every cell
+  // it knows; b knows them all from a's tiles, so seeing them again maps nothing.
+  const auto mapped = [](const RobotAgent& r) {
+    int n = 0;
+    for (const uint8_t m : r.own_mapped()) n += m;
+    return n;
+  };
+  EXPECT_EQ(mapped(*a), a->belief().known_count());
+  b->InsertScan(Scan(&ranges, 6.0f));
+  EXPECT_EQ(mapped(*b), 0);
+  EXPECT_GT(b->belief().known_count(), 0);
   // A forged beacon from an id outside the team is rejected and counted.
   const std::vector<uint8_t> beacon = EncodePose(0, 5, {1.0, 1.0}, 0.0);
   EXPECT_EQ(a->ReceiveRadio(5, RadioKind::kBeacon, beacon.data(), beacon.size()), Reject::kBadId);

@@ -24,7 +24,7 @@ TEST(MethodTraits, EveryMethodAndItsRules) {
   const Want want[] = {
       {"dmce", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", false, false},
       {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "adaptive-gossip", false, false},
-      {"dmce+ppi", P::kMcts, U::kFreshest, true, true, true, "one-hop", false, false},
+      {"dmce+ppi", P::kMcts, U::kSampleBuffer, true, true, false, "one-hop", false, false},
       {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "adaptive-gossip", false, false},
       {"dmce-global", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, true},
       {"dmce-global-plans", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", true, false},
@@ -52,6 +52,24 @@ TEST(MethodTraits, EveryMethodAndItsRules) {
   }
   EXPECT_EQ(MethodNames(), names);  // every method, sorted
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+}
+
+// mcts.peer_replay: "" keeps the method's replay, "buffer" / "freshest" override it for the
+// DMCE family only, and the store follows the replay (a buffered replay needs a buffer).
+TEST(MethodTraits, PeerReplayOverrideAndStoreRule) {
+  using U = PeerPlanUse;
+  EXPECT_EQ(PeerReplayOf(TraitsOf("dmce"), ""), U::kSampleBuffer);
+  EXPECT_EQ(PeerReplayOf(TraitsOf("dmce+ppi"), ""), U::kSampleBuffer);
+  EXPECT_EQ(PeerReplayOf(TraitsOf("dmce+mh"), ""), U::kFreshest);
+  EXPECT_EQ(PeerReplayOf(TraitsOf("dmce+ppi"), "freshest"), U::kFreshest);
+  EXPECT_EQ(PeerReplayOf(TraitsOf("dmce+ppi+mh"), "buffer"), U::kSampleBuffer);
+  EXPECT_EQ(PeerReplayOf(TraitsOf("mcts"), "buffer"), U::kNone);  // no peer plans to replay
+  EXPECT_FALSE(StoresLatestPerSource(TraitsOf("dmce+ppi"), ""));
+  EXPECT_TRUE(StoresLatestPerSource(TraitsOf("dmce+ppi"), "freshest"));
+  EXPECT_TRUE(StoresLatestPerSource(TraitsOf("dmce+mh"), ""));
+  EXPECT_FALSE(StoresLatestPerSource(TraitsOf("dmce+mh"), "buffer"));
+  EXPECT_TRUE(StoresLatestPerSource(TraitsOf("marvel"), "buffer"));  // not MCTS: its own rule
+  EXPECT_THROW(PeerReplayOf(TraitsOf("dmce"), "newest"), std::invalid_argument);
 }
 
 TEST(MethodTraits, UnknownMethodListsTheKnownOnes) {

@@ -19,19 +19,27 @@ PeerPlan Plan(int source, double generation_s, std::vector<Eigen::Vector2d> wayp
 }
 
 // The formula of docs/design.md section 2, written out independently: points every
-// dp along each segment (from its start), the last waypoint closing the plan.
+// dp along each segment (from its start), the last waypoint closing the plan; with
+// first = 1 (the seed's rule) the segment from the plan's start is left out.
 double Reference(const std::vector<Eigen::Vector2d>& w, const Eigen::Vector2d& x, double sigma, double lambda_s,
-                 double dp) {
+                 double dp, size_t first = 0) {
   double best = 0.0;
   auto contribute = [&](const Eigen::Vector2d& q, int k) {
     best = std::max(best, std::exp(-lambda_s * k) * std::exp(-(x - q).squaredNorm() / (2 * sigma * sigma)));
   };
-  for (size_t k = 0; k + 1 < w.size(); ++k) {
+  if (w.size() <= first) return 0.0;
+  for (size_t k = first; k + 1 < w.size(); ++k) {
     const double length = (w[k + 1] - w[k]).norm();
     for (double s = 0.0; s < length - 1e-9; s += dp) contribute(w[k] + (w[k + 1] - w[k]) * (s / length), int(k));
   }
-  contribute(w.back(), int(w.size()) - 2);
+  contribute(w.back(), std::max(int(w.size()) - 2, int(first)));
   return best;
+}
+
+PpiParams FromStart() {
+  PpiParams p;
+  p.from_start = true;
+  return p;
 }
 
 TEST(PpiSupportPoints, SpacingAndSegmentIndex) {
@@ -50,8 +58,52 @@ TEST(PpiSupportPoints, SpacingAndSegmentIndex) {
   EXPECT_EQ(pts[0].segment, 0);
 }
 
+// The seed: support points lie between the peer's *future* waypoints, so the start
+// (its position when it planned) and the first leg carry none; k keeps the plan's index.
+TEST(PpiSupportPoints, FutureWaypointsOnly) {
+  std::vector<PpiSupportPoint> pts;
+  PlanSupportPoints({{0, 0}, {1, 0}, {1, 0.5}}, 0.1, &pts, /*from_start=*/false);
+  ASSERT_EQ(pts.size(), 5u + 1u);
+  for (const PpiSupportPoint& p : pts) {
+    EXPECT_EQ(p.segment, 1);
+    EXPECT_NEAR(p.q.x(), 1.0, 1e-12);
+  }
+  pts.clear();
+  PlanSupportPoints({{0, 0}, {3, 4}}, 0.1, &pts, false);  // one future waypoint: itself, k = 1
+  ASSERT_EQ(pts.size(), 1u);
+  EXPECT_EQ(pts[0].q, Eigen::Vector2d(3, 4));
+  EXPECT_EQ(pts[0].segment, 1);
+  pts.clear();
+  PlanSupportPoints({{2, 3}}, 0.1, &pts, false);  // only the start: no intent at all
+  EXPECT_TRUE(pts.empty());
+
+  const PpiParams seed;  // the default is the seed's rule
+  EXPECT_FALSE(seed.from_start);
+  const std::vector<Eigen::Vector2d> w = {{0, 0}, {3, 0}, {3, 3}, {0, 3}};
+  const std::vector<PeerPlan> plans = {Plan(1, 10.0, w)};
+  EXPECT_LT(EvaluatePpi(plans, 0, 10.0, seed, {0, 0}), 0.02);  // the peer's position: 3 m from any support
+  EXPECT_NEAR(EvaluatePpi(plans, 0, 10.0, seed, {3, 0}), std::exp(-0.02), 1e-12);
+  EXPECT_NEAR(EvaluatePpi(plans, 0, 10.0, FromStart(), {0, 0}), 1.0, 1e-12);
+  Rng rng(5);
+  GridGeometry g;
+  g.width = g.height = 40;
+  g.resolution = 0.25;
+  g.origin = {-2, -2};
+  PpiField field(seed);
+  ASSERT_EQ(field.Build(g, plans, 0, 10.0), 1);
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector2d x(rng.Uniform(-2, 6), rng.Uniform(-2, 6));
+    EXPECT_NEAR(EvaluatePpi(plans, 0, 10.0, seed, x), Reference(w, x, 1.0, 0.02, 0.1, 1), 1e-12);
+    const Eigen::Vector2i c = g.WorldToCell(x);
+    if (g.InBounds(c.x(), c.y())) {
+      const double exact = EvaluatePpi(plans, 0, 10.0, seed, g.CellCenter(c.x(), c.y()));
+      EXPECT_NEAR(field.At(x), exact, exact > 0.01 ? 1e-6 : 0.01);
+    }
+  }
+}
+
 TEST(PpiField, FormulaAtPoints) {
-  PpiParams params;  // sigma 1, lambda_s 0.02, dp 0.1
+  PpiParams params = FromStart();  // sigma 1, lambda_s 0.02, dp 0.1, every waypoint
   const std::vector<Eigen::Vector2d> w = {{0, 0}, {3, 0}, {3, 3}, {0, 3}, {0, 6}};
   const std::vector<PeerPlan> plans = {Plan(1, 10.0, w)};
   // On the first waypoint P = 1; one sigma beside it, exp(-1/2).
@@ -73,7 +125,7 @@ TEST(PpiField, FormulaAtPoints) {
 }
 
 TEST(PpiField, MaxAggregationNotSum) {
-  const PpiParams params;
+  const PpiParams params = FromStart();
   const PeerPlan a = Plan(1, 0.0, {{0, 0}, {4, 0}});
   const PeerPlan b = Plan(2, 0.0, {{0, 0.5}, {4, 0.5}});
   Rng rng(3);
@@ -92,7 +144,7 @@ TEST(PpiField, MaxAggregationNotSum) {
 }
 
 TEST(PpiField, FreshPlansOnly) {
-  const PpiParams params;  // T_c = 5 s
+  const PpiParams params = FromStart();  // T_c = 5 s
   const Eigen::Vector2d x(0, 0);
   EXPECT_NEAR(EvaluatePpi({Plan(1, 5.0, {{0, 0}, {1, 0}})}, 0, 10.0, params, x), 1.0, 1e-12);  // age 5: fresh
   EXPECT_EQ(EvaluatePpi({Plan(1, 4.9, {{0, 0}, {1, 0}})}, 0, 10.0, params, x), 0.0);            // age 5.1: stale
@@ -126,7 +178,9 @@ TEST(PpiField, FreshPlansOnly) {
 }
 
 TEST(PpiField, RasterMatchesDirectEvaluation) {
+  for (const bool from_start : {false, true}) {
   PpiParams params;
+  params.from_start = from_start;
   GridGeometry g;
   g.width = 80;
   g.height = 60;
@@ -165,6 +219,7 @@ TEST(PpiField, RasterMatchesDirectEvaluation) {
   // Exposure = sum over positions.
   const std::vector<Eigen::Vector2d> traj = {g.CellCenter(100), g.CellCenter(2000), {-100, -100}};
   EXPECT_NEAR(Exposure(field, traj), field.AtIndex(100) + field.AtIndex(2000), 1e-6);
+  }
 }
 
 TEST(PpiParams, ValidateNamesTheField) {

@@ -362,6 +362,102 @@ TEST(MctsPlanner, BoxedInIterationsFailAndBackUpMinusOne) {
   EXPECT_LT(p.root()->Mean(), -0.99);
 }
 
+// The seed's value: V(M) = the known fraction of the robot's own map, so by default
+// a value of 1 is the belief map's area (50 x 50 m here); a fixed area overrides it.
+TEST(MctsPlanner, ValuesAreFractionsOfTheOwnMapByDefault) {
+  Fixture f;
+  MctsPlanner p(Params(), PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
+  p.Think(f.Context(), 5);
+  EXPECT_DOUBLE_EQ(p.value_area_m2(), 2500.0);
+  MctsParams fixed = Params();
+  fixed.value_area_m2 = 10000.0;
+  MctsPlanner q(fixed, PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
+  q.Think(f.Context(), 5);
+  EXPECT_DOUBLE_EQ(q.value_area_m2(), 10000.0);
+  fixed.value_area_m2 = -1.0;
+  EXPECT_THROW(MctsPlanner(fixed, PpiParams{}, PeerPlanUse::kNone, f.robot, 0), std::invalid_argument);
+}
+
+// A peer's plan runs along the only unexplored side (the east). The penalty makes every
+// eastward branch worth less than the gainless west: "chosen" (DMCE) falls back, "best"
+// goes east on the best-valued branch with enough gain. Each decision records its root
+// branches, the best gain, the penalties, and whether PPI changed the choice.
+TEST(MctsPlanner, DecisionRecordsExplainThePpiChoiceAndTheFallbackRule) {
+  std::vector<Eigen::Vector2d> line;
+  for (double y = 2; y <= 48; y += 2) line.push_back({31.0, y});
+  for (const char* rule : {"chosen", "best"}) {
+    Fixture f;
+    const GridGeometry& g = f.belief.geometry();
+    for (int i = 0; i < f.belief.size(); ++i)
+      if (g.CellCenter(i).x() < 32.0) f.belief.Set(i, f.truth.at(i));
+    f.inflated = InflateObstacles(f.belief, f.robot.inflation_radius_m());
+    f.plans = {Plan(3, 9.5, line)};
+    MctsParams params = Params();
+    params.frontier_actions = 0;
+    params.fallback_gain = rule;
+    PpiParams ppi;
+    ppi.enabled = true;
+    MctsPlanner p(params, ppi, PeerPlanUse::kNone, f.robot, 0, "dmce+ppi");
+    p.Think(f.Context(), 300);
+    const Decision d = p.Decide(f.Context());
+    ASSERT_TRUE(d.has_goal) << rule;
+    ASSERT_EQ(p.DecisionLog().size(), 1u);
+    const DecisionRecord& r = p.DecisionLog().back();
+    ASSERT_FALSE(r.branches.empty());
+    double best = 0.0;
+    for (const auto& b : r.branches) {
+      best = std::max(best, b.gain_m2);
+      EXPECT_GE(b.penalty_m2, 0.0);
+      EXPECT_GT(b.visits, 0);
+    }
+    EXPECT_DOUBLE_EQ(r.best_gain_m2, best);
+    EXPECT_GT(r.best_gain_m2, params.min_gain_m2);
+    EXPECT_GT(r.best_penalty_m2, r.best_gain_m2) << "the penalty outweighs the gain";
+    EXPECT_TRUE(r.ppi_changed);
+    if (std::string(rule) == "chosen") {
+      EXPECT_EQ(r.kind, "fallback");
+      EXPECT_EQ(r.reason, "low_gain");
+    } else {
+      EXPECT_EQ(r.kind, "displacement");
+      EXPECT_GE(r.gain_m2, params.min_gain_m2);
+      EXPECT_GT(d.goal.x(), f.position.x());
+    }
+  }
+}
+
+// ppi.exposure_steps: "rollout" sums P over the random rollout steps only, "trajectory"
+// (the default) over every simulated step, the new node's included.
+TEST(MctsPlanner, ExposureStepsChooseWhatThePenaltyCounts) {
+  for (const char* steps : {"trajectory", "rollout"}) {
+    Fixture f(/*blocks=*/false);
+    f.plans = {Plan(3, 9.5, {{25, 25}, {31, 25}, {31, 31}, {25, 31}, {19, 31}, {19, 25}, {19, 19}, {25, 19}})};
+    MctsParams params = Params();
+    params.rollout_depth = 0;  // no random steps at all
+    params.rollout_log_limit = 1000;
+    PpiParams ppi;
+    ppi.enabled = true;
+    ppi.exposure_steps = steps;
+    MctsPlanner p(params, ppi, PeerPlanUse::kNone, f.robot, 0);
+    p.Think(f.Context(), 100);
+    const double exposure = p.Diagnostics().at("ppi_exposure_sum");
+    if (std::string(steps) == "rollout") {
+      EXPECT_EQ(exposure, 0.0);
+    } else {
+      EXPECT_GT(exposure, 0.0);
+    }
+    ASSERT_EQ(p.RolloutLog().size(), 100u);
+    double logged = 0.0;
+    for (const RolloutRecord& r : p.RolloutLog()) {
+      logged += r.exposure;
+      EXPECT_NEAR(r.penalty_m2, ppi.lambda_ppi * r.exposure * p.value_area_m2(), 1e-6);
+    }
+    EXPECT_NEAR(logged, exposure, 1e-9);
+  }
+  PpiParams bad;
+  bad.exposure_steps = "everywhere";
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+}
+
 TEST(MctsPlanner, FactoryBuildsTheDmceFamily) {
   MethodParams params;
   RobotParams robot;
@@ -372,11 +468,18 @@ TEST(MctsPlanner, FactoryBuildsTheDmceFamily) {
     EXPECT_EQ(planner->name(), m);
     const std::string name = m;
     EXPECT_EQ(mcts->ppi_params().enabled, name.find("ppi") != std::string::npos) << m;
+    // PPI keeps DMCE's replay; MH keeps each source's freshest plan (the seed).
     const PeerPlanUse want = name == "mcts" ? PeerPlanUse::kNone
-                             : (name == "dmce" || name == "dmce-global") ? PeerPlanUse::kSampleBuffer
-                                                                         : PeerPlanUse::kFreshest;
+                             : name.find("mh") != std::string::npos ? PeerPlanUse::kFreshest
+                                                                    : PeerPlanUse::kSampleBuffer;
     EXPECT_EQ(mcts->peer_plan_use(), want) << m;
   }
+  params.mcts.peer_replay = "freshest";
+  EXPECT_EQ(dynamic_cast<MctsPlanner*>(MakePlanner("dmce+ppi", params, robot, 1).get())->peer_plan_use(),
+            PeerPlanUse::kFreshest);
+  params.mcts.peer_replay = "sometimes";
+  EXPECT_THROW(MakePlanner("dmce", params, robot, 0), std::invalid_argument);
+  params.mcts.peer_replay = "";
   params.mcts.gamma = 1.5;
   EXPECT_THROW(MakePlanner("dmce", params, robot, 0), std::invalid_argument);
 }

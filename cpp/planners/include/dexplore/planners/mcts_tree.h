@@ -34,17 +34,21 @@ struct MctsNode {
   double value = 0.0;   ///< discounted value sum V
   double count = 0.0;   ///< discounted visit count N
   double gain = 0.0;    ///< discounted information-gain sum (the value without the PPI penalty)
+  double penalty = 0.0; ///< discounted PPI-penalty sum (lambda_PPI C; 0 for failed iterations)
   int64_t visits = 0;   ///< undiscounted visits (the minimum-root-visits rule)
 
   /// V / N (0 if never visited).
   double Mean() const { return count > 0.0 ? value / count : 0.0; }
   /// Mean information gain (0 if never visited).
   double MeanGain() const { return count > 0.0 ? gain / count : 0.0; }
-  /// One visit with rollout value `v` and information gain `ig`.
-  void Update(double v, double ig, double gamma) {
+  /// Mean PPI penalty (0 if never visited).
+  double MeanPenalty() const { return count > 0.0 ? penalty / count : 0.0; }
+  /// One visit with rollout value `v`, information gain `ig` and PPI penalty `pen`.
+  void Update(double v, double ig, double gamma, double pen = 0.0) {
     value = gamma * value + v;
     count = gamma * count + 1.0;
     gain = gamma * gain + ig;
+    penalty = gamma * penalty + pen;
     ++visits;
   }
   /// Appends a child reached by `action` and returns it.
@@ -58,8 +62,8 @@ double UcbScore(const MctsNode& parent, const MctsNode& child, double c);
 /// The child with the highest UCB score (first on ties); null without children.
 MctsNode* SelectUcb(const MctsNode& node, double c);
 
-/// Updates every node from `leaf` up to the root with (v, ig).
-void Backup(MctsNode* leaf, double v, double ig, double gamma);
+/// Updates every node from `leaf` up to the root with (v, ig, penalty).
+void Backup(MctsNode* leaf, double v, double ig, double gamma, double penalty = 0.0);
 
 /// Greedy descent by mean value from `root`: the best child at each level,
 /// among visited children, until a node without visited children (or

@@ -67,6 +67,13 @@ struct DecisionRecord {
   double best_gain_m2 = 0.0;      ///< the highest mean gain of any root branch
   double best_penalty_m2 = 0.0;   ///< the mean PPI penalty of that branch
   bool ppi_changed = false;       ///< PPI on, and the branch chosen by value is not the best-gain one
+  /// MCTS: every visited root branch at the decision (a candidate action).
+  struct Branch {
+    Eigen::Vector2d end = Eigen::Vector2d::Zero();  ///< where its action ends, metres
+    double gain_m2 = 0.0, penalty_m2 = 0.0;          ///< mean gain and mean PPI penalty, m^2
+    int64_t visits = 0;
+  };
+  std::vector<Branch> branches;
 };
 
 /// One MCTS rollout's information gain and PPI exposure (MctsParams::rollout_log_limit).
