@@ -98,8 +98,10 @@ def decision_pictures(out: Path, overrides, method: str = "dmce+ppi", seed: int 
             ax.plot(plan[:, 0], plan[:, 1], "-", color=colors[robot], lw=1.5, alpha=0.8)
         ax.plot(snap["position"][0], snap["position"][1], "*", color=colors[robot], ms=15, mec="black", mew=0.6)
         pos = np.asarray(snap["position"])
-        ax.set_xlim(pos[0] - 25, pos[0] + 25)
-        ax.set_ylim(pos[1] - 25, pos[1] + 25)
+        lo = np.maximum(pos - 25, origin)  # a 50 m window around the robot, inside the map
+        hi = np.minimum(lo + 50, origin + res * np.asarray([w, h]))
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
         ax.set_title(f"t = {r.time_s:.1f} s: {r.kind}{' (' + r.reason + ')' if r.reason else ''}, chosen gain "
                      f"{r.gain_m2:.0f} m2, penalty {r.penalty_m2:.0f} m2\nbest gain {r.best_gain_m2:.0f} m2 "
                      f"(penalty {r.best_penalty_m2:.0f} m2), PPI changed the choice: {r.ppi_changed}", fontsize=9)

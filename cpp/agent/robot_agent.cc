@@ -166,11 +166,8 @@ void RobotAgent::InsertScan(const RangeScan& scan) {
                      std::memcmp(scan.ranges, last_ranges_.data(), scan.num_ranges * sizeof(float)) == 0));
   if (same) return;
   changed_.clear();
-  newly_known_.clear();
-  dexplore::InsertScan(scan, &belief_, &changed_, &newly_known_);
+  dexplore::InsertScan(scan, &belief_, &changed_);
   MarkChanged(changed_);
-  if (own_mapped_.size() != static_cast<size_t>(map_.size())) own_mapped_.assign(static_cast<size_t>(map_.size()), 0);
-  for (const int32_t c : newly_known_) own_mapped_[static_cast<size_t>(c)] = 1;
   last_scan_ = scan;
   last_ranges_.assign(scan.ranges, scan.ranges + scan.num_ranges);
   last_scan_.ranges = last_ranges_.data();

@@ -21,13 +21,9 @@ struct Marker {
   OccupancyGrid* belief;
   std::vector<int32_t>* changed;
   ScanInsertStats* stats;
-  std::vector<int32_t>* newly_known;
   void operator()(int index, Cell value) const {
     const Cell before = belief->at(index);
-    if (belief->Observe(index, value)) {
-      ++stats->newly_known;
-      if (newly_known != nullptr) newly_known->push_back(index);
-    }
+    if (belief->Observe(index, value)) ++stats->newly_known;
     if (belief->at(index) != before) {
       ++stats->changed;
       if (changed != nullptr) changed->push_back(index);
@@ -110,8 +106,7 @@ bool FootprintKnown(const OccupancyGrid& belief, int cx, int cy, int reach) {
 }
 }  // namespace
 
-ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::vector<int32_t>* changed,
-                           std::vector<int32_t>* newly_known) {
+ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::vector<int32_t>* changed) {
   if (belief == nullptr) throw std::invalid_argument("InsertScan: belief must not be null");
   if (scan.ranges == nullptr && scan.num_ranges > 0)
     throw std::invalid_argument("InsertScan: ranges is null but num_ranges > 0");
@@ -126,7 +121,7 @@ ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::ve
     stats.beams_skipped = static_cast<int>(scan.num_ranges);
     return stats;
   }
-  const Marker mark{belief, changed, &stats, newly_known};
+  const Marker mark{belief, changed, &stats};
   const double max_cells = scan.range_max / g.resolution;
   BeamDirections& dir = tl_directions;
   dir.Update(scan);

@@ -145,7 +145,11 @@ void Episode::SenseAll() {
   const size_t n = bodies_.size();
   scan_cell_.resize(n, -1);
   observed_.resize(n);
+  newly_mapped_.resize(n);
   rescanned_.assign(n, 0);
+  const size_t words = static_cast<size_t>(coverage_.words_per_cell());
+  if (mapped_.empty()) mapped_.assign(static_cast<size_t>(belief_geometry_.size()) * words, 0);
+  const bool same_grid = belief_geometry_ == tg;
   const int64_t utime = static_cast<int64_t>(std::llround(time_s_ * 1e6));
   ForEachRobot(
       [&](int i) {
@@ -172,6 +176,21 @@ void Episode::SenseAll() {
         observed.erase(std::remove_if(observed.begin(), observed.end(),
                                       [&](int32_t c) { return coverage_.Marked(c, i); }),
                        observed.end());
+        // The belief cells this scan maps for the robot: unknown in its belief until now
+        // (it inserts the scan at its next tick), and not mapped by it before.
+        std::vector<int32_t>& mapped = newly_mapped_[static_cast<size_t>(i)].value;
+        mapped.clear();
+        const OccupancyGrid& own = belief(i);
+        const uint64_t bit = uint64_t{1} << (i & 63);
+        for (const int32_t c : observed) {
+          int32_t b = c;
+          if (!same_grid) {
+            const Eigen::Vector2i bc = belief_geometry_.WorldToCell(tg.CellCenter(c));
+            b = belief_geometry_.Index(bc.x(), bc.y());
+          }
+          if (own.IsKnown(b) || (mapped_[static_cast<size_t>(b) * words + static_cast<size_t>(i >> 6)] & bit)) continue;
+          mapped.push_back(b);
+        }
         in.scan_origin = tg.CellCenter(c.x(), c.y());
         in.angle_increment = 2.0 * M_PI / params_.robot.lidar.beams;
         in.range_max = static_cast<float>(params_.robot.lidar.range_m);  // scan_t carries it as float
@@ -179,8 +198,10 @@ void Episode::SenseAll() {
       },
       false);
   for (size_t i = 0; i < n; ++i)
-    if (rescanned_[i])
+    if (rescanned_[i]) {
       for (int32_t cell : observed_[i].value) coverage_.Mark(cell, static_cast<int>(i));
+      for (int32_t cell : newly_mapped_[i].value) mapped_[static_cast<size_t>(cell) * words + (i >> 6)] |= uint64_t{1} << (i & 63);
+    }
 }
 
 double Episode::KnowledgeOf(int robot) const {
@@ -343,19 +364,16 @@ bool Episode::done() const {
 }
 
 double Episode::OverlapMapped() const {
-  const int n = num_robots();
-  std::vector<const std::vector<uint8_t>*> mapped;
-  for (int i = 0; i < n; ++i) {
-    const RobotAgent* a = Port(i).local();
-    if (a == nullptr) return -1.0;
-    if (!a->own_mapped().empty()) mapped.push_back(&a->own_mapped());
-  }
+  const size_t words = static_cast<size_t>(coverage_.words_per_cell());
   uint64_t once = 0, twice = 0;
   for (size_t c = 0; c < knowledge_weights_.size(); ++c) {
     const uint32_t w = knowledge_weights_[c];
-    if (w == 0) continue;
+    if (w == 0 || mapped_.empty()) continue;
     int by = 0;
-    for (const auto* m : mapped) by += (*m)[c];
+    for (size_t k = 0; k < words && by < 2; ++k) {
+      const uint64_t m = mapped_[c * words + k];
+      if (m != 0) by += (m & (m - 1)) == 0 ? 1 : 2;
+    }
     if (by >= 1) once += w;
     if (by >= 2) twice += w;
   }

@@ -437,6 +437,9 @@ def _collect(cfg: SwarmConfig, world_info, world: RadioWorld, wall_s: float, log
         "payload_kBps": radio.copy_bytes["PLAN"] / 1000.0 / sim_s if sim_s > 0 else 0.0,
         "payload_kBps_per_robot": radio.copy_bytes["PLAN"] / 1000.0 / sim_s / len(world.robots) if sim_s > 0 else 0.0,
         "relay_fraction": accepted_relayed / accepted if accepted else 0.0,
+        # The seed's overlap and relay share need what each robot mapped itself and which plans
+        # its planner used: both stay inside the daemons, so a free-running swarm does not report them.
+        "overlap_mapped": None, "overlap_mapped_t95": None, "relay_fraction_used": None,
         "sim_s": sim_s, "wall_s": wall_s,
         "explorable_cells": world.explorable_count,
         "distance_mean_m": float(np.mean([r.distance_m for r in world.robots])),

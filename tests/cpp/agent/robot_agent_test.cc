@@ -99,7 +99,7 @@ TEST(RobotAgent, GossipFollowsTheMethod) {
   };
   for (const Want& w : {Want{"dmce", StoreMode::kBufferPerSource, "one-hop"},
                         Want{"dmce-global", StoreMode::kBufferPerSource, "one-hop"},
-                        Want{"dmce+ppi", StoreMode::kLatestPerSource, "one-hop"},
+                        Want{"dmce+ppi", StoreMode::kBufferPerSource, "one-hop"},  // DMCE's replay (the seed)
                         Want{"dmce+mh", StoreMode::kLatestPerSource, "adaptive-gossip"},
                         Want{"dmce+ppi+mh", StoreMode::kLatestPerSource, "adaptive-gossip"}}) {
     auto agent = Agent(w.method);
@@ -113,6 +113,12 @@ TEST(RobotAgent, GossipFollowsTheMethod) {
   params.gossip.relay_policy = "gossip-everything";
   EXPECT_THROW(Agent("dmce+mh", 0, 3, params), std::invalid_argument);
   params.gossip.relay_policy = "";
+  // The store follows the replay: MH with DMCE's buffer keeps the buffer; PPI with the freshest plan keeps one.
+  params.mcts.peer_replay = "buffer";
+  EXPECT_EQ(Agent("dmce+mh", 0, 3, params)->gossip()->store().mode(), StoreMode::kBufferPerSource);
+  params.mcts.peer_replay = "freshest";
+  EXPECT_EQ(Agent("dmce+ppi", 0, 3, params)->gossip()->store().mode(), StoreMode::kLatestPerSource);
+  params.mcts.peer_replay = "";
   params.gossip.publish_period_s = 0.0;
   EXPECT_THROW(Agent("dmce", 0, 3, params), std::invalid_argument);
   EXPECT_THROW(Agent("no-such-method"), std::invalid_argument);
@@ -148,17 +154,6 @@ TEST(RobotAgent, BeaconsMapsAndGoals) {
     ASSERT_EQ(a->belief().at(i), b->belief().at(i)) << "cell " << i;
   EXPECT_GT(b->counters().patches_merged, 0);
   EXPECT_GT(a->counters().decisions, 0);
-  // What each robot mapped itself (the seed's overlap counts these): a mapped every cell
-  // it knows; b knows them all from a's tiles, so seeing them again maps nothing.
-  const auto mapped = [](const RobotAgent& r) {
-    int n = 0;
-    for (const uint8_t m : r.own_mapped()) n += m;
-    return n;
-  };
-  EXPECT_EQ(mapped(*a), a->belief().known_count());
-  b->InsertScan(Scan(&ranges, 6.0f));
-  EXPECT_EQ(mapped(*b), 0);
-  EXPECT_GT(b->belief().known_count(), 0);
   // A forged beacon from an id outside the team is rejected and counted.
   const std::vector<uint8_t> beacon = EncodePose(0, 5, {1.0, 1.0}, 0.0);
   EXPECT_EQ(a->ReceiveRadio(5, RadioKind::kBeacon, beacon.data(), beacon.size()), Reject::kBadId);

@@ -107,6 +107,30 @@ TEST(PlanGossip, FloodRelaysKeepSourceAndTimeAndCountHops) {
   EXPECT_EQ(p->hop_count, 2);
 }
 
+// MH with DMCE's buffer (mcts.peer_replay = "buffer"): robots keep the last plans per
+// peer for the replay, but relay only each source's newest, and never one older than T_c.
+TEST(PlanGossip, ABufferingStoreRelaysOnlyFreshPlans) {
+  auto g = Make(StoreMode::kBufferPerSource, std::make_shared<FloodLatestRelay>(), 3);
+  const Plans plans = SomePlans(3);
+  Steps(*g, Line(3), plans, 1.1);  // robot 0's plans reach robot 2 through robot 1
+  ASSERT_NE(From(*g, 2, 0, 1.0), nullptr);
+  EXPECT_EQ(From(*g, 2, 0, 1.0)->hop_count, 1);
+  // Robot 0 leaves; robot 1 keeps its buffered plans but stops relaying them after T_c = 5 s.
+  const Neighbors only_1_2 = {{}, {2}, {1}};
+  Steps(*g, only_1_2, plans, 4.0, 1.1);
+  const PeerPlan* relayed = From(*g, 2, 0, 5.1);
+  ASSERT_NE(relayed, nullptr);
+  const double last = relayed->generation_time_s;
+  Steps(*g, only_1_2, plans, 6.0, 5.1);
+  EXPECT_DOUBLE_EQ(From(*g, 2, 0, 11.1)->generation_time_s, last);  // nothing newer arrived
+  // Per publish now: robots 1 and 2 each send their own plan and relay the other's (4
+  // copies); robot 0's buffered plans, older than T_c, would add one copy each.
+  const int64_t sent_before = g->stats().messages_sent;
+  Steps(*g, only_1_2, plans, 2.0, 11.1);  // publishes at 11.5, 12.0, 12.5, 13.0
+  EXPECT_EQ(g->stats().messages_sent - sent_before, 4 * 4) << "stale plans were relayed";
+  EXPECT_GE(g->PlansFor(1, 13.0).size(), 10u);  // the buffer itself never expires
+}
+
 TEST(PlanGossip, OneHopNeverRelaysAndMhPaysMoreBytes) {
   auto one = Make(StoreMode::kLatestPerSource, nullptr, 5);
   auto mh = Make(StoreMode::kLatestPerSource, std::make_shared<FloodLatestRelay>(), 5);

@@ -162,9 +162,6 @@ class RobotAgent {
   const AgentParams& params() const { return params_; }
   double time_s() const { return time_s_; }
   const OccupancyGrid& belief() const { return belief_; }
-  /// Per belief cell, 1 if this robot's own scans made it known in its belief (a cell
-  /// first known from a peer's map is 0): what the robot itself mapped. Empty before the first scan.
-  const std::vector<uint8_t>& own_mapped() const { return own_mapped_; }
   const Planner& planner() const { return *planner_; }
   /// The planner, for a harness that steers it (the RL environment's external control).
   Planner& mutable_planner() { return *planner_; }
@@ -222,8 +219,7 @@ class RobotAgent {
   int refresh_cursor_ = 0;
   int64_t patch_sequence_ = 0;
   std::vector<int32_t> changed_;
-  std::vector<int32_t> newly_known_;  // InsertScan's scratch
-  std::vector<uint8_t> own_mapped_;   // per belief cell: 1 = the own scans made it known (not a merge)
+
   PatchInput patch_;
   /// Per tile of this robot's grid: the packed cells of the last peer patch merged for
   /// exactly that tile's rectangle. In a clustered team most patches repeat one (every

@@ -51,8 +51,6 @@ struct ScanInsertStats {
 /// appended. Non-finite origin, yaw, angles or range_max make every beam
 /// skipped. Never allocates except through `changed`.
 /// @throws std::invalid_argument if belief is null, or ranges is null while num_ranges > 0.
-/// `newly_known`, if given, gets the cells that were unknown before (appended).
-ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::vector<int32_t>* changed = nullptr,
-                           std::vector<int32_t>* newly_known = nullptr);
+ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::vector<int32_t>* changed = nullptr);
 
 }  // namespace dexplore

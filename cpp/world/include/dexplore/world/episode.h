@@ -181,6 +181,10 @@ class Episode {
   std::vector<CacheAligned<std::vector<int32_t>>> observed_;  // per robot: the truth cells its last scan observed first
   std::vector<int32_t> scan_cell_;       // truth cell each robot's current scan (inputs_[i].ranges) is from; -1: none
   std::vector<uint8_t> rescanned_;       // per robot: scanned anew this step (its observed_ counts for coverage)
+  // The seed's overlap: per belief cell, which robots mapped it themselves (a bit per robot,
+  // coverage_.words_per_cell() words): their lidar observed it while their belief did not know it.
+  std::vector<uint64_t> mapped_;
+  std::vector<CacheAligned<std::vector<int32_t>>> newly_mapped_;  // per robot: belief cells its scan maps
   std::vector<uint8_t> can_talk_;        // n x n, row = sender: in radio range now (rows of this step's senders)
   struct OnAir {
     RadioKind kind;
@@ -211,9 +215,9 @@ class Episode {
   ThresholdCrossing t90_{0.90}, t95_{0.95};
   double overlap_t95_ = -1.0;  // lifetime overlap of the cells observed by T95
   double overlap_mapped_t95_ = -1.0;  // OverlapMapped() at T95
-  /// Of the explorable area that robots' own scans made known in their own beliefs
-  /// (belief cells, weighted by their explorable truth cells), the fraction that
-  /// two or more robots mapped so; -1 if a robot runs in another process.
+  /// Of the explorable area that robots mapped themselves (belief cells, weighted by
+  /// their explorable truth cells; a robot maps a cell when its lidar observes it
+  /// while its belief does not know it yet), the fraction two or more robots mapped.
   double OverlapMapped() const;
   double prev_coverage_ = 0.0;
   std::vector<double> knowledge_at_t95_;
