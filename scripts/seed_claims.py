@@ -43,7 +43,11 @@ def value(row, key):
 
 
 def paired(runs, a, b, env, key):
-    ra, rb = runs.get((a, env), {}), runs.get((b, env), {})
+    return paired_rows(runs.get((a, env), {}), runs.get((b, env), {}), key)
+
+
+def paired_rows(ra, rb, key):
+    """A - B over the seeds both {seed: row} maps have: (mean, standard error, n), or None."""
     seeds = sorted(set(ra) & set(rb))
     d = [value(ra[s], key) - value(rb[s], key) for s in seeds]
     d = [x for x in d if not math.isnan(x)]
@@ -159,12 +163,58 @@ def means(after):
             print(f"| {env} | {m} | " + " | ".join(cells) + " |")
 
 
+def load_variants(d):
+    """{(variant, method, env): {seed: row}} from a sweep with [[variants]] (configs/seed_fidelity.toml)."""
+    runs = defaultdict(dict)
+    with open(Path(d) / "results.csv") as f:
+        for row in csv.DictReader(f):
+            for v in (row.get("variants") or "").split(";"):
+                if v:
+                    runs[v, row["method"], row["env"]][int(row["seed"])] = row
+    return runs
+
+
+def fidelity(d):
+    """Each alternative against the seed's reading (variant "seed"), same method and seeds."""
+    runs = load_variants(d)
+    variants = sorted({v for v, _, _ in runs if v != "seed"})
+    keys = (("t95_s", 1.0, "s"), ("overlap_mapped", 100.0, "pp"), ("overlap", 100.0, "pp"),
+            ("fallback_fraction", 100.0, "pp"))
+    print("\n#### Each choice against the seed's reading: variant - seed, paired over seeds (mean ± se)\n")
+    print("| variant | method | world | T95 [s] | overlap_mapped [pp] | overlap [pp] | fallbacks [pp] |")
+    print("| --- | --- | --- | ---: | ---: | ---: | ---: |")
+    for v in variants:
+        for m in DMCE:
+            for env in WORLDS:
+                if (v, m, env) not in runs or ("seed", m, env) not in runs:
+                    continue
+                cells = []
+                for key, scale, _ in keys:
+                    p = paired_rows(runs[v, m, env], runs["seed", m, env], key)
+                    cells.append("n/a" if p is None else f"{p[0] * scale:+.1f} ± {p[1] * scale:.1f}")
+                print(f"| {v} | {m} | {env} | " + " | ".join(cells) + " |")
+    print("\n#### The seed's reading (variant seed), means over seeds\n")
+    print("| method | world | T95 [s] | overlap_mapped [%] | overlap [%] | fallbacks [%] |")
+    print("| --- | --- | ---: | ---: | ---: | ---: |")
+    for m in DMCE:
+        for env in WORLDS:
+            if ("seed", m, env) in runs:
+                r = {(m, env): runs["seed", m, env]}
+                print(f"| {m} | {env} | {mean(r, m, env, 't95_s'):.1f} | {100 * mean(r, m, env, 'overlap_mapped'):.1f} | "
+                      f"{100 * mean(r, m, env, 'overlap'):.1f} | {100 * mean(r, m, env, 'fallback_fraction'):.1f} |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("after", help="sweep directory of the code under test")
     ap.add_argument("--before", help="sweep directory of the code before, for the before/after columns")
     ap.add_argument("--baselines", help="a sweep directory the classic baselines (or any missing runs) come from")
+    ap.add_argument("--fidelity", action="store_true",
+                    help="AFTER is a configs/seed_fidelity.toml sweep: print each variant against the seed's reading")
     args = ap.parse_args()
+    if args.fidelity:
+        fidelity(args.after)
+        return
     after = load(args.after, args.baselines)
     before = load(args.before, args.baselines) if args.before else None
     for key in ("overlap_mapped", "overlap"):

@@ -24,8 +24,8 @@ CONFIGS = REPO / "configs"
 SMOKE = CONFIGS / "smoke.toml"
 
 #: Trials each shipped config expands to (ppi_sensitivity: the (1, 1) point is shared by both variants).
-EXPECTED_TRIALS = {"smoke": 12, "main": 440, "team_size": 360, "communication": 80, "ppi_sensitivity": 100,
-                   "ablation": 160,
+EXPECTED_TRIALS = {"smoke": 12, "main": 440, "team_size": 360, "communication": 80, "ppi_sensitivity": 120,
+                   "ablation": 160, "seed_claims": 720, "seed_fidelity": 560,
                    "diagnostics": 20, "scale": 720, "gossip": 180}
 
 
@@ -87,7 +87,7 @@ def test_main_config_is_the_standard_study():
 def test_ppi_sensitivity_variants_share_the_reference_point():
     spec = load_sweep(CONFIGS / "ppi_sensitivity.toml")
     by_name = dict(spec.variants)
-    assert by_name["lambda"]["ppi.lambda_ppi"] == [0.1, 0.3, 0.5, 1.0, 2.0] and by_name["lambda"]["ppi.sigma_m"] == [1.0]
+    assert by_name["lambda"]["ppi.lambda_ppi"] == [0.01, 0.03, 0.1, 0.3, 0.5, 1.0, 2.0] and by_name["lambda"]["ppi.sigma_m"] == [1.0]
     assert by_name["sigma"]["ppi.sigma_m"] == [0.5, 0.8, 1.0, 1.5, 2.0, 3.0]
     assert by_name["sigma"]["ppi.lambda_ppi"] == [1.0]
 
