@@ -21,15 +21,21 @@ CLASSIC = ("frontier", "rrt", "mmpf")
 WORLDS = ("open", "forest", "urban", "tunnel")
 
 
-def load(*dirs):
-    """{(method, env): {seed: row}} from the sweeps' results.csv (later dirs fill what earlier ones lack)."""
+SEEDS = None  # restrict every table to these seeds (--seeds)
+
+
+def load(d, baselines=None):
+    """{(method, env): {seed: row}} from a sweep's results.csv; the classic baselines' runs it
+    lacks come from `baselines` (they do not depend on the DMCE family's code)."""
     runs = defaultdict(dict)
-    for d in dirs:
-        if d is None:
+    for source, only in ((d, None), (baselines, CLASSIC)):
+        if source is None:
             continue
-        with open(Path(d) / "results.csv") as f:
+        with open(Path(source) / "results.csv") as f:
             for row in csv.DictReader(f):
-                if row.get("variants"):
+                if row.get("variants") or (only is not None and row["method"] not in only):
+                    continue
+                if SEEDS is not None and int(row["seed"]) not in SEEDS:
                     continue
                 runs[row["method"], row["env"]].setdefault(int(row["seed"]), row)
     return runs
@@ -208,10 +214,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("after", help="sweep directory of the code under test")
     ap.add_argument("--before", help="sweep directory of the code before, for the before/after columns")
-    ap.add_argument("--baselines", help="a sweep directory the classic baselines (or any missing runs) come from")
+    ap.add_argument("--baselines", help="a sweep directory the classic baselines' runs come from, where AFTER lacks them")
     ap.add_argument("--fidelity", action="store_true",
                     help="AFTER is a configs/seed_fidelity.toml sweep: print each variant against the seed's reading")
+    ap.add_argument("--seeds", help="only these seeds, e.g. 1-10 (the acceptance's 10 seeds)")
     args = ap.parse_args()
+    if args.seeds:
+        global SEEDS
+        lo, _, hi = args.seeds.partition("-")
+        SEEDS = set(range(int(lo), int(hi or lo) + 1))
     if args.fidelity:
         fidelity(args.after)
         return
