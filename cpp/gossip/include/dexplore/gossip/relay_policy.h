@@ -19,8 +19,8 @@ struct RelayContext {
   double publish_period_s = 0.5;  ///< time since the previous publish, seconds
   bool has_own_plan = false;      ///< false before the robot's first decision
   PeerPlan own_plan;              ///< this publish's own plan (hop_count 0), if has_own_plan
-  /// The newest plan of every other source the robot holds (fresh ones only
-  /// for PPI/MH stores), in source order, as stored (not yet relayed: a
+  /// The newest plan of every other source the robot holds, if it is at most
+  /// T_c (gossip.fresh_s) old, in source order, as stored (not yet relayed: a
   /// forwarded copy gets hop_count + 1 and sender = robot_id).
   std::vector<PeerPlan> stored;
   std::vector<int> neighbors;     ///< robots that will receive this publish (non-empty)
