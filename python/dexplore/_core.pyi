@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
+__all__: list[str] = ['AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
 class Cell:
     """
     Ternary cell state; merge is max()
@@ -346,6 +346,21 @@ class DecisionRecord:
     one planner decision with its reasons
     """
     @property
+    def best_gain_m2(self) -> float:
+        """
+        MCTS: highest mean gain of any root branch, m^2
+        """
+    @property
+    def best_penalty_m2(self) -> float:
+        """
+        MCTS: that branch's mean PPI penalty, m^2
+        """
+    @property
+    def branches(self) -> list:
+        """
+        MCTS: every visited root branch at the decision: end (m), mean gain_m2, mean penalty_m2, visits
+        """
+    @property
     def gain_m2(self) -> float:
         """
         expected newly known area of the chosen plan, m^2
@@ -366,6 +381,16 @@ class DecisionRecord:
         displacement, frontier, fallback or none (no goal)
         """
     @property
+    def penalty_m2(self) -> float:
+        """
+        MCTS: mean PPI penalty lambda*C of the chosen branch, m^2 (0 without PPI)
+        """
+    @property
+    def ppi_changed(self) -> bool:
+        """
+        MCTS with PPI: the branch chosen by value is not the best-gain one
+        """
+    @property
     def reason(self) -> str:
         """
         for fallbacks: low_gain or no_branch; else empty
@@ -374,6 +399,30 @@ class DecisionRecord:
     def time_s(self) -> float:
         """
         sim time of the decision, seconds
+        """
+class RolloutRecord:
+    """
+    one MCTS rollout's information gain and PPI exposure
+    """
+    @property
+    def exposure(self) -> float:
+        """
+        C: the sum of P over the rollout's steps
+        """
+    @property
+    def gain_m2(self) -> float:
+        """
+        IG, m^2
+        """
+    @property
+    def penalty_m2(self) -> float:
+        """
+        lambda_PPI * C, m^2
+        """
+    @property
+    def time_s(self) -> float:
+        """
+        sim time, seconds
         """
 class RobotParams:
     """
@@ -959,6 +1008,10 @@ class Episode:
         """
         latest shared plan (n, 2), metres; empty if the method shares none
         """
+    def mcts_root_branches(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Any:
+        """
+        the robot's MCTS tree now: root position and, per root child (a candidate action), its end, mean gain, mean PPI penalty and mean value (m^2), visits and greedy branch; None without a tree
+        """
     def metrics(self) -> dict[str, float]:
         """
         scalar metrics (t90_s/t95_s < 0 when not reached)
@@ -982,6 +1035,10 @@ class Episode:
     def robot_counters(self, robot: typing.SupportsInt | typing.SupportsIndex) -> dict:
         """
         the robot's agent counters (decisions, map patches, plans sent / relayed / accepted), cumulative; empty for a robot in another process
+        """
+    def rollout_log(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[RolloutRecord]:
+        """
+        the robot's logged MCTS rollouts (RolloutRecord; mcts.rollout_log_limit > 0)
         """
     def run_until(self, t_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
@@ -1357,6 +1414,14 @@ class MctsParams:
     def exploration_c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def fallback_gain(self) -> str:
+        """
+        fallback when this gain is below min_gain_m2: chosen (the chosen branch's, DMCE) or best (any root branch's); must be one of chosen or best
+        """
+    @fallback_gain.setter
+    def fallback_gain(self, arg0: str) -> None:
+        ...
+    @property
     def fallback_min_distance_m(self) -> float:
         """
         the fallback frontier is at least this far (path length), metres; must be >= 0
@@ -1437,6 +1502,14 @@ class MctsParams:
     def peer_fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def peer_replay(self) -> str:
+        """
+        "" (the method's own), buffer (DMCE: one of the last plans per peer, any age) or freshest (newest per source within T_c); must be one of "" (the method's own), buffer or freshest
+        """
+    @peer_replay.setter
+    def peer_replay(self, arg0: str) -> None:
+        ...
+    @property
     def reachable_root_actions(self) -> bool:
         """
         root actions end on reachable known-free cells, durations by path length (false: DMCE's straight lines through unknown space), bool
@@ -1477,6 +1550,14 @@ class MctsParams:
     def rollout_depth(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def rollout_log_limit(self) -> int:
+        """
+        keep IG and exposure of up to this many rollouts, count; must be in [0, 100000000]
+        """
+    @rollout_log_limit.setter
+    def rollout_log_limit(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def rollout_range_m(self) -> float:
         """
         simulated sensor range; 0 = the robot's lidar range, metres; must be >= 0
@@ -1511,7 +1592,7 @@ class MctsParams:
     @property
     def value_area_m2(self) -> float:
         """
-        newly known area worth a value of 1 (values do not depend on map size or resolution), m^2; must be positive
+        newly known area worth a value of 1; 0 = the belief map's area (value = known fraction of the own map, as the seed and DMCE), m^2; must be >= 0
         """
     @value_area_m2.setter
     def value_area_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1540,12 +1621,28 @@ class PpiParams:
     def enabled(self, arg0: bool) -> None:
         ...
     @property
+    def exposure_steps(self) -> str:
+        """
+        C sums P over: trajectory (every simulated step after the root, as IG) or rollout (the random steps only); must be one of trajectory or rollout
+        """
+    @exposure_steps.setter
+    def exposure_steps(self, arg0: str) -> None:
+        ...
+    @property
     def fresh_s(self) -> float:
         """
         plans older than this (T_c) are ignored, seconds; must be >= 0
         """
     @fresh_s.setter
     def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def from_start(self) -> bool:
+        """
+        support also from the peer's start position (false: future waypoints only, the seed), bool
+        """
+    @from_start.setter
+    def from_start(self, arg0: bool) -> None:
         ...
     @property
     def lambda_ppi(self) -> float:
