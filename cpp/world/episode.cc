@@ -176,19 +176,15 @@ void Episode::SenseAll() {
         observed.erase(std::remove_if(observed.begin(), observed.end(),
                                       [&](int32_t c) { return coverage_.Marked(c, i); }),
                        observed.end());
-        // The belief cells this scan maps for the robot: unknown in its belief until now
-        // (it inserts the scan at its next tick), and not mapped by it before.
+        // The belief cells of those truth cells (the seed's overlap; see below).
         std::vector<int32_t>& mapped = newly_mapped_[static_cast<size_t>(i)].value;
         mapped.clear();
-        const OccupancyGrid& own = belief(i);
-        const uint64_t bit = uint64_t{1} << (i & 63);
         for (const int32_t c : observed) {
           int32_t b = c;
           if (!same_grid) {
             const Eigen::Vector2i bc = belief_geometry_.WorldToCell(tg.CellCenter(c));
             b = belief_geometry_.Index(bc.x(), bc.y());
           }
-          if (own.IsKnown(b) || (mapped_[static_cast<size_t>(b) * words + static_cast<size_t>(i >> 6)] & bit)) continue;
           mapped.push_back(b);
         }
         in.scan_origin = tg.CellCenter(c.x(), c.y());
@@ -197,10 +193,16 @@ void Episode::SenseAll() {
         rescanned_[static_cast<size_t>(i)] = 1;
       },
       false);
+  // A robot maps the belief cells its scan observes while its belief does not know them
+  // yet (it inserts the scan at its next tick). Read here, serially: a belief held in
+  // another process may only be read from this thread (lockstep ports call into Python).
   for (size_t i = 0; i < n; ++i)
     if (rescanned_[i]) {
       for (int32_t cell : observed_[i].value) coverage_.Mark(cell, static_cast<int>(i));
-      for (int32_t cell : newly_mapped_[i].value) mapped_[static_cast<size_t>(cell) * words + (i >> 6)] |= uint64_t{1} << (i & 63);
+      const OccupancyGrid& own = belief(static_cast<int>(i));
+      const uint64_t bit = uint64_t{1} << (i & 63);
+      for (int32_t cell : newly_mapped_[i].value)
+        if (!own.IsKnown(cell)) mapped_[static_cast<size_t>(cell) * words + (i >> 6)] |= bit;
     }
 }
 
