@@ -7,7 +7,16 @@ from typing import Dict, Optional, Set
 from . import _core
 
 
+#: Every benchmark ``--only`` can name; daemon and fuzz run only when named.
+BENCHMARKS = ("scan", "mcts", "episode", "teams", "rl", "record", "daemon", "fuzz")
+
+
 def run_benchmarks(seconds: float = 2.0, only: Optional[Set[str]] = None) -> Dict[str, float]:
+    unknown = sorted(set(only or ()) - set(BENCHMARKS))
+    if unknown:
+        from .errors import DexploreError
+
+        raise DexploreError(f"unknown benchmark {', '.join(unknown)}; choose from: {', '.join(BENCHMARKS)}")
     figures: Dict[str, float] = {}
     if only is None or "scan" in only:
         figures.update(_core.bench_scan(seconds))

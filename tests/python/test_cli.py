@@ -63,6 +63,26 @@ def test_bench_prints_scan_figures():
     assert figures["scan_per_s"] > 0 and figures["octomap_scan_per_s"] > 0
 
 
+def test_bench_rejects_an_unknown_name_and_lists_every_one():
+    from dexplore.bench import BENCHMARKS
+
+    p = run_cli("bench", "--only", "scna", "--seconds", "0.2")
+    assert p.returncode != 0 and p.stdout == ""
+    lines = [line for line in p.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "unknown benchmark scna" in lines[0], p.stderr
+    assert all(name in lines[0] for name in BENCHMARKS)
+    help_text = " ".join(run_cli("bench", "--help").stdout.split())
+    assert all(name in help_text for name in BENCHMARKS)
+
+
+def test_layout_writer_has_a_real_command_line(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    p = subprocess.run([sys.executable, "-m", "dexplore.viz.layout", "--help"], capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 0 and "OUT.json" in p.stdout
+    assert list(tmp_path.iterdir()) == []  # --help writes no file named "--help"
+
+
 def test_help_lists_commands():
     p = run_cli("--help")
     assert p.returncode == 0 and "run" in p.stdout and "bench" in p.stdout

@@ -20,8 +20,9 @@ def register(sub) -> None:
                    help="comma-separated subset: scan, mcts, episode, teams (50 and 100 robots), rl (the RL "
                         "environment's decisions/s; "
                         "needs the rl extra), record (what --record adds to a 450 s episode's wall time, and the "
-                        "file's size; needs the viz extra), daemon (daemon is opt-in: it runs a real "
-                        "5-robot dexplored swarm for 120 s in a private network namespace; needs root)")
+                        "file's size; needs the viz extra), daemon (opt-in: a real 5-robot dexplored swarm for "
+                        "120 s in a private network namespace; needs root), fuzz (opt-in, about a minute: about "
+                        "10^6 invalid messages against a live daemon). An unknown name is an error.")
     p.set_defaults(func=main)
 
 

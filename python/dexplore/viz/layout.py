@@ -67,12 +67,14 @@ def layout_json() -> str:
 
 
 def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 1:
-        print("usage: python -m dexplore.viz.layout OUT.json", file=sys.stderr)
-        return 2
-    Path(argv[0]).write_text(layout_json())
-    print(f"wrote {argv[0]}", file=sys.stderr)
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m dexplore.viz.layout",
+                                     description="Write the Foxglove layout of dexplore's recordings as JSON.")
+    parser.add_argument("out", metavar="OUT.json", help="the layout file to write (e.g. docs/foxglove/dexplore.json)")
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    Path(args.out).write_text(layout_json())
+    print(f"wrote {args.out}", file=sys.stderr)
     return 0
 
 
