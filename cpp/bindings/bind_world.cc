@@ -172,7 +172,7 @@ void BindWorld(py::module_& m) {
              return links;
            }, "robot pairs (i, j), i < j, within radio range and line of sight now")
       .def("robot_counters", [](const Episode& e, int id) {
-             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             e.CheckedRobot(id);
              py::dict d;
              if (!e.is_local(id)) return d;  // its agent counts in its own process
              const AgentCounters& c = e.agent(id).counters();
@@ -199,7 +199,7 @@ void BindWorld(py::module_& m) {
       .def("last_plan", [](const Episode& e, int id) { return PointsArray(e.robot(id).last_plan); },
            py::arg("robot"), "latest shared plan (n, 2), metres; empty if the method shares none")
       .def("current_plan", [](const Episode& e, int id) {
-             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             e.CheckedRobot(id);
              // A robot in another process: the plan it last broadcast.
              return PointsArray(e.is_local(id) ? e.planner(id).CurrentPlan() : e.robot(id).last_plan);
            },
@@ -212,19 +212,19 @@ void BindWorld(py::module_& m) {
       .def("decision_log", [](const Episode& e, int id) {
              // Robots in other processes (dexplore swarm --lockstep) keep their log there.
              static const std::vector<DecisionRecord> kNone;
-             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             e.CheckedRobot(id);
              return e.is_local(id) ? e.planner(id).DecisionLog() : kNone;
            },
            py::arg("robot"), "every decision of the robot's planner with its reasons (DecisionRecord); "
            "empty for methods that keep none")
       .def("rollout_log", [](const Episode& e, int id) {
              static const std::vector<RolloutRecord> kNone;
-             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             e.CheckedRobot(id);
              return e.is_local(id) ? e.planner(id).RolloutLog() : kNone;
            },
            py::arg("robot"), "the robot's logged MCTS rollouts (RolloutRecord; mcts.rollout_log_limit > 0)")
       .def("mcts_root_branches", [](const Episode& e, int id) -> py::object {
-             if (id < 0 || id >= e.num_robots()) throw std::out_of_range("no robot " + std::to_string(id));
+             e.CheckedRobot(id);
              if (!e.is_local(id)) return py::none();
              const auto* mcts = dynamic_cast<const MctsPlanner*>(&e.planner(id));
              if (mcts == nullptr || mcts->root() == nullptr) return py::none();

@@ -109,6 +109,13 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
 
 Episode::~Episode() = default;
 
+size_t Episode::CheckedRobot(int id) const {
+  const size_t n = bodies_.size();
+  if (id < 0 || static_cast<size_t>(id) >= n)
+    throw std::out_of_range("no robot " + std::to_string(id) + ": the team is robots 0-" + std::to_string(n - 1));
+  return static_cast<size_t>(id);
+}
+
 RobotAgent& Episode::agent(int id) const {
   RobotAgent* a = Port(id).local();
   if (a == nullptr) throw std::logic_error("robot " + std::to_string(id) + " runs in another process");

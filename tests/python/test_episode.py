@@ -119,3 +119,13 @@ def test_team_size_limits_and_the_start_area():
     cramped.set("episode.start_area_m", 5.0)  # an explicit area is used as it is
     with pytest.raises(DexploreError, match="holds only"):
         dexplore.run_episode(cramped)
+
+
+def test_a_robot_outside_the_team_is_a_clear_index_error():
+    episode, _ = dexplore.build_episode(dexplore.EpisodeConfig(env="open", robots=3, method="frontier", seed=1,
+                                                               duration_s=5.0))
+    for call in (episode.position, episode.heading, episode.belief, episode.trajectory, episode.decision_log):
+        with pytest.raises(IndexError, match=r"no robot 7: the team is robots 0-2"):
+            call(7)
+    with pytest.raises(IndexError, match="no robot -1"):
+        episode.position(-1)

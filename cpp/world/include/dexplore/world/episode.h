@@ -126,7 +126,10 @@ class Episode {
   const OccupancyGrid& belief(int robot) const { return Port(robot).belief(); }
   /// Union of all beliefs (the team's map).
   OccupancyGrid TeamMap() const;
-  const RobotState& robot(int id) const { return bodies_.at(static_cast<size_t>(id)); }
+  /// @throws std::out_of_range naming the team's ids if `id` is not one of them.
+  const RobotState& robot(int id) const { return bodies_[CheckedRobot(id)]; }
+  /// `id` as an index into the robots, or std::out_of_range ("no robot 7: the team is robots 0-2").
+  size_t CheckedRobot(int id) const;
   const CoverageTracker& coverage() const { return coverage_; }
   /// The in-process agent of robot `id`. @throws std::logic_error if it runs elsewhere.
   RobotAgent& agent(int id) const;
@@ -151,7 +154,7 @@ class Episode {
   std::map<std::string, double> Metrics() const;
 
  private:
-  AgentPort& Port(int robot) const { return *ports_.at(static_cast<size_t>(robot)); }
+  AgentPort& Port(int robot) const { return *ports_[CheckedRobot(robot)]; }
   /// fn(0) .. fn(n - 1) on the episode threads (in order on one); an `fn`
   /// that calls into agents runs on one thread unless parallel_ok_.
   void ForEachRobot(const std::function<void(int)>& fn, bool calls_agents);
