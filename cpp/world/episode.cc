@@ -526,7 +526,8 @@ std::vector<Eigen::Vector2d> SampleStarts(const OccupancyGrid& truth, const Eige
   }
   throw std::invalid_argument("the start area (" + Num(area_m) + " m square around (" + Num(centre.x()) + ", " +
                               Num(centre.y()) + ")) holds only " +
-                              std::to_string(starts.size()) + " robots but " + std::to_string(count) +
+                              std::to_string(starts.size()) + (starts.size() == 1 ? " robot" : " robots") + " but " +
+                              std::to_string(count) +
                               " were asked for; use fewer robots, a larger episode.start_area_m, or a start elsewhere (--start X,Y)");
 }
 

@@ -113,6 +113,13 @@ TEST(SampleStarts, TooManyRobotsIsAClearError) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("holds only"), std::string::npos);
   }
+  // One robot fits in a square smaller than a diameter: said in the singular.
+  try {
+    SampleStarts(truth, truth.geometry().CellCenter(40, 40), 0.9, 3, 1.0, rng);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("holds only 1 robot but 3 were asked for"), std::string::npos) << e.what();
+  }
 }
 
 TEST(EpisodeParams, ValidateNamesTheField) {
