@@ -224,6 +224,11 @@ def test_a_killed_recording_is_readable_up_to_its_last_chunk(tmp_path):
     # What was read decodes: the grids are whole.
     *_, (_, team) = decoded(partial, fo.TOPIC_TEAM_MAP)
     assert len(team.data) == team.column_count * (len(team.data) // team.column_count) > 0
+    # `dexplore log` picks the reader by the file's magic bytes, so the .part file reads as MCAP.
+    shown = subprocess.run([sys.executable, "-m", "dexplore.cli", "log", str(partial), "--json"],
+                           capture_output=True, text=True, timeout=120)
+    assert shown.returncode == 0, shown.stderr
+    assert json.loads(shown.stdout)["complete"] is False
 
 
 def test_the_shipped_layout_is_the_generated_one():

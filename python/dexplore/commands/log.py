@@ -37,7 +37,7 @@ def main(args) -> int:
         skipped = f", {scene.skipped} undecodable messages skipped" if scene.skipped else ""
         print(f"wrote {path} ({frames} frames{skipped})", file=sys.stderr)
         return 0
-    if args.logfile.endswith(".mcap"):
+    if _is_mcap(args.logfile):
         from ..viz.inspect_mcap import summarize as summarize_mcap
 
         rec = summarize_mcap(args.logfile)
@@ -48,3 +48,16 @@ def main(args) -> int:
     summary = summarize(args.logfile)
     print(dumps(summary) if args.json else summary.format())
     return 0
+
+
+#: Every MCAP file starts with these bytes (the MCAP specification's magic).
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+def _is_mcap(path: str) -> bool:
+    """By the file's first bytes, not its name: a recording cut off by kill -9 is FILE.mcap.part."""
+    try:
+        with open(path, "rb") as f:
+            return f.read(len(MCAP_MAGIC)) == MCAP_MAGIC
+    except OSError:
+        return path.endswith(".mcap")  # let the reader name the problem
