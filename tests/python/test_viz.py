@@ -190,6 +190,7 @@ def test_mp4_with_ffmpeg(tmp_path):
     (["--record", "{tmp}/x.mcap", "--record-ppi", "7"], "no such robot"),
     (["--record", "{tmp}/x.mcap", "--record-ppi", "0", "--method", "mcts"], "has no PPI field"),
     (["--record-ppi", "0"], "needs --record"),
+    (["--pace", "2"], "--pace paces the --live view"),
     (["--animate", "{tmp}/x.webm"], "use a .gif or .mp4"),
     (["--live", "--port", "70000"], "must be in 0..65535"),
 ])

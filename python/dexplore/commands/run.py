@@ -46,8 +46,8 @@ def register(sub) -> None:
     p.add_argument("--live", action="store_true",
                    help="serve the episode to Foxglove while it runs (WebSocket, ws://127.0.0.1:PORT)")
     p.add_argument("--port", type=int, default=8765, help="--live: port (0 picks a free one)")
-    p.add_argument("--pace", type=float, default=1.0, metavar="X",
-                   help="--live: run at X times real time (0: as fast as possible)")
+    p.add_argument("--pace", type=float, default=None, metavar="X",
+                   help="--live: run at X times real time (0: as fast as possible) [1]")
     p.add_argument("--animate", metavar="FILE.gif|FILE.mp4",
                    help="also write an animation of the team map, trajectories and plans (mp4 needs ffmpeg)")
     p.add_argument("--key", metavar="FILE",
@@ -149,6 +149,8 @@ def viewers_from_args(args) -> list:
     observers = []
     if args.record_ppi is not None and not (args.record or args.live):
         raise DexploreError("--record-ppi needs --record FILE.mcap or --live")
+    if args.pace is not None and not args.live:
+        raise DexploreError("--pace paces the --live view; add --live, or drop --pace")
     if args.record:
         from ..viz.record import EpisodeRecorder
 
@@ -156,7 +158,8 @@ def viewers_from_args(args) -> list:
     if args.live:
         from ..viz.live import LiveServer
 
-        observers.append(LiveServer(port=args.port, pace=args.pace, ppi_robot=args.record_ppi,
+        pace = 1.0 if args.pace is None else args.pace
+        observers.append(LiveServer(port=args.port, pace=pace, ppi_robot=args.record_ppi,
                                     announce=not args.quiet))  # it prints its address once it listens
     if args.animate:
         from ..viz.animate import EpisodeAnimator
