@@ -350,3 +350,43 @@ def test_an_authenticated_swarm_seals_what_it_sends(tmp_path):
     summary = subprocess.run([sys.executable, "-m", "dexplore.cli", "log", str(tmp_path / "run" / "swarm.lcmlog")],
                              capture_output=True, text=True, timeout=60)
     assert "signed plan_t" in summary.stdout and "signed map_patch_t" in summary.stdout
+
+
+def _daemons_of(out):
+    """PIDs of the dexplored processes whose config lies under `out`."""
+    found = subprocess.run(["pgrep", "-f", f"dexplored --config {out}"], capture_output=True, text=True)
+    return [int(p) for p in found.stdout.split()]
+
+
+@pytest.mark.parametrize("how", ["SIGTERM", "SIGKILL"])
+def test_a_swarm_ended_by_a_signal_leaves_no_daemon_behind(tmp_path, how):
+    import signal
+    import time
+
+    from dexplore.swarm.netns import INSIDE_ENV, private_net_command
+
+    _netns_or_skip()
+    _daemon_or_skip()
+    out = tmp_path / "swarm"
+    # unshare and sh exec into the launcher, so the process here is the launcher itself.
+    proc = subprocess.Popen(private_net_command([sys.executable, "-m", "dexplore.cli", "swarm", "--out", str(out),
+                                                 "--quiet", "--robots", "3", "--duration", "300", "--no-log"]),
+                            env={**os.environ, INSIDE_ENV: "1"}, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 60
+        while len(_daemons_of(out)) < 3:
+            assert time.time() < deadline and proc.poll() is None, "the daemons did not start"
+            time.sleep(0.2)
+        time.sleep(1.0)  # running, not starting
+        proc.send_signal(getattr(signal, how))
+        proc.wait(timeout=60)
+        deadline = time.time() + 15
+        while _daemons_of(out) and time.time() < deadline:
+            time.sleep(0.2)
+        assert _daemons_of(out) == [], f"daemons left running after {how} of the launcher"
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        for pid in _daemons_of(out):
+            os.kill(pid, signal.SIGKILL)

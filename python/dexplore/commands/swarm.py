@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from pathlib import Path
 
@@ -88,6 +89,13 @@ def main(args) -> int:
                          run_lockstep, run_swarm)
     from .run import config_from_args
 
+    # A SIGTERM (a test's timeout, a parent's terminate()) ends the run like Ctrl-C: the
+    # launcher's cleanup stops the daemons (with --private-net, the inner run is killed and its
+    # daemons end with it) instead of leaving them behind.
+    def terminated(signum, frame):
+        raise KeyboardInterrupt(f"dexplore swarm: signal {signum}")
+
+    signal.signal(signal.SIGTERM, terminated)
     if args.private_net and not inside_private_net():
         proc = run_in_private_net([sys.executable, "-m", "dexplore.cli", *_rebuild_argv(args)])
         return proc.returncode

@@ -182,12 +182,29 @@ class DaemonLauncher:
         argv = [str(self.daemon), "--config", str(conf)]
         for item in self.cfg.daemon_sets:
             argv += ["--set", item]
-        procs.daemons.append(subprocess.Popen(argv, env=self.env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                              stderr=procs.open(self.out / "daemons" / f"robot{robot}.log")))
+        procs.daemons.append(start_child(argv, env=self.env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                         stderr=procs.open(self.out / "daemons" / f"robot{robot}.log")))
+
+
+def _die_with_parent() -> None:
+    """In a child before exec (Linux): SIGTERM it when the launcher dies, even by SIGKILL,
+    so no daemon outlives the command that started it."""
+    import ctypes
+
+    PR_SET_PDEATHSIG = 1
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
+
+
+def start_child(argv: List[str], **kwargs) -> subprocess.Popen:
+    """subprocess.Popen for a swarm's daemons, rogues and logger: they end with the launcher."""
+    if sys.platform.startswith("linux"):
+        kwargs["preexec_fn"] = _die_with_parent
+    return subprocess.Popen(argv, **kwargs)
 
 
 class _Processes:
-    """The daemons, the rogues and the logger, stopped in reverse order whatever happens."""
+    """The daemons, the rogues and the logger, stopped in reverse order whatever happens
+    (and, should the launcher be killed outright, ended by the kernel: start_child)."""
 
     def __init__(self):
         self.daemons: List[subprocess.Popen] = []
@@ -216,8 +233,8 @@ class _Processes:
                     "--robots", str(cfg.episode.robots), "--kinds", kinds, "--old-key", str(old_key),
                     "--current-key-id", str(ring[0].id), "--seed", str(cfg.episode.seed * 100 + k),
                     "--report", str(report)]
-            self.rogues.append((subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                                 stderr=self.open(out / "daemons" / f"rogue{k}.log")), report))
+            self.rogues.append((start_child(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                            stderr=self.open(out / "daemons" / f"rogue{k}.log")), report))
 
     def stop_rogues(self) -> Dict[str, int]:
         """Stop the rogues; what they sent, summed by kind."""
@@ -320,7 +337,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
         if log_path is not None:
             if log_path.exists():
                 log_path.unlink()
-            procs.logger = subprocess.Popen(
+            procs.logger = start_child(
                 [str(lcm_tool("lcm-logger")), "-q", "-f", f"--lcm-url={cfg.lcm_url}", str(log_path)],
                 stdout=procs.open(out / "daemons" / "lcm-logger.log"), stderr=subprocess.STDOUT)
         # The world subscribes before any daemon starts, so no announcement is missed.
