@@ -50,17 +50,9 @@ void GossipEndpoint::Publish(double time_s, const std::vector<Eigen::Vector2d>& 
   if (recipients.empty()) return;  // nobody to hear it: the own plan's sequence still advances
   ctx_.neighbors = recipients;
   // Element by element, so that the copies reuse the last publish's storage.
-  // Relays forward the newest plan of every source, and never one older than T_c: a
-  // buffering store (DMCE's replay) keeps old plans, but they are not gossiped on.
-  const std::vector<const PeerPlan*> latest = store_.Latest(time_s);
-  size_t held = 0;
-  for (const PeerPlan* p : latest)
-    if (store_.mode() == StoreMode::kLatestPerSource || !(time_s - p->generation_time_s > params_.fresh_s)) ++held;
-  ctx_.stored.resize(held);
-  held = 0;
-  for (const PeerPlan* p : latest)
-    if (store_.mode() == StoreMode::kLatestPerSource || !(time_s - p->generation_time_s > params_.fresh_s))
-      ctx_.stored[held++] = *p;
+  const std::vector<const PeerPlan*> latest = store_.Latest(time_s);  // never older than T_c
+  ctx_.stored.resize(latest.size());
+  for (size_t i = 0; i < latest.size(); ++i) ctx_.stored[i] = *latest[i];
   const RelayChoice choice = relay_->Select(ctx_);
   if (choice.send_own && ctx_.has_own_plan) {
     out->push_back(EncodePlan(ctx_.own_plan));

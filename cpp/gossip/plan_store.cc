@@ -81,7 +81,7 @@ std::vector<const PeerPlan*> PlanStore::Latest(double now_s) {
   DropStale(now_s);
   std::vector<const PeerPlan*> out;
   for (const auto& held : by_source_)
-    if (!held.empty()) out.push_back(&held.back());
+    if (!held.empty() && !(now_s - held.back().generation_time_s > fresh_s_ + kEps)) out.push_back(&held.back());
   return out;
 }
 

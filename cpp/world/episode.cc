@@ -65,6 +65,7 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
   // Coverage is exact on truth cells; a robot knows a truth cell when it knows
   // the belief cell containing that cell's centre.
   knowledge_weights_.assign(static_cast<size_t>(belief_geometry_.size()), 0);
+  mapped_.assign(static_cast<size_t>(belief_geometry_.size()) * static_cast<size_t>(coverage_.words_per_cell()), 0);
   const std::vector<uint8_t>& explorable = coverage_.explorable();
   for (int i = 0; i < tg.size(); ++i) {
     if (!explorable[static_cast<size_t>(i)]) continue;
@@ -155,7 +156,6 @@ void Episode::SenseAll() {
   newly_mapped_.resize(n);
   rescanned_.assign(n, 0);
   const size_t words = static_cast<size_t>(coverage_.words_per_cell());
-  if (mapped_.empty()) mapped_.assign(static_cast<size_t>(belief_geometry_.size()) * words, 0);
   const bool same_grid = belief_geometry_ == tg;
   const int64_t utime = static_cast<int64_t>(std::llround(time_s_ * 1e6));
   ForEachRobot(
@@ -377,12 +377,8 @@ double Episode::OverlapMapped() const {
   uint64_t once = 0, twice = 0;
   for (size_t c = 0; c < knowledge_weights_.size(); ++c) {
     const uint32_t w = knowledge_weights_[c];
-    if (w == 0 || mapped_.empty()) continue;
-    int by = 0;
-    for (size_t k = 0; k < words && by < 2; ++k) {
-      const uint64_t m = mapped_[c * words + k];
-      if (m != 0) by += (m & (m - 1)) == 0 ? 1 : 2;
-    }
+    if (w == 0) continue;
+    const int by = ObserversUpToTwo(mapped_.data() + c * words, static_cast<int>(words));
     if (by >= 1) once += w;
     if (by >= 2) twice += w;
   }
@@ -406,9 +402,9 @@ std::map<std::string, double> Episode::Metrics() const {
   // (both negative if T95 was not reached): lifetime overlap keeps growing in
   // the tail, while robots look for the last few cells.
   m["overlap_t95"] = overlap_t95_;
-  // The same, counting a cell for a robot only when its own scan made the cell known in
-  // its own belief (not when it saw again what a teammate's map had told it): "the area
-  // redundantly mapped by multiple robots" (the seed's lifetime overlap).
+  // The same over what robots mapped: a belief cell counts for a robot only when its lidar
+  // observed the cell while its belief did not know it (not when it saw again what a
+  // teammate's map had told it): "the area redundantly mapped by multiple robots" (the seed).
   m["overlap_mapped"] = OverlapMapped();
   m["overlap_mapped_t95"] = overlap_mapped_t95_;
   m["tail_s"] = t95_.reached() ? time_s_ - t95_.time_s() : -1.0;

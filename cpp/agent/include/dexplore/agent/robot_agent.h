@@ -219,7 +219,6 @@ class RobotAgent {
   int refresh_cursor_ = 0;
   int64_t patch_sequence_ = 0;
   std::vector<int32_t> changed_;
-
   PatchInput patch_;
   /// Per tile of this robot's grid: the packed cells of the last peer patch merged for
   /// exactly that tile's rectangle. In a clustered team most patches repeat one (every

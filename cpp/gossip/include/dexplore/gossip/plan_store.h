@@ -48,7 +48,9 @@ class PlanStore {
   /// non-const call.
   const std::vector<PeerPlan>& Plans(double now_s);
 
-  /// The newest plan of every source (after DropStale(now_s)), in source order.
+  /// The newest plan of every source, if it is at most fresh_s old at `now_s`
+  /// (after DropStale(now_s)), in source order: what a robot may relay. A
+  /// kBufferPerSource store keeps older plans for DMCE's replay, but never offers them here.
   std::vector<const PeerPlan*> Latest(double now_s);
 
   /// The newest plan held from `source`, or null.

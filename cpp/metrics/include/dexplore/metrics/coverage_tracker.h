@@ -14,6 +14,14 @@ namespace dexplore {
 /// are not included. Returns one entry per cell, 1 = explorable.
 std::vector<uint8_t> ExplorableSet(const OccupancyGrid& truth, const std::vector<int>& starts);
 
+/// How many robots a cell's observer bits (`words` 64-bit words) name: 0, 1, or 2 for two or more.
+inline int ObserversUpToTwo(const uint64_t* bits, int words) {
+  int observers = 0;
+  for (int k = 0; k < words && observers < 2; ++k)
+    if (bits[k] != 0) observers += (bits[k] & (bits[k] - 1)) == 0 ? 1 : 2;
+  return observers;
+}
+
 /// Which robots' own sensors have observed each explorable cell (up to
 /// kMaxRobots robots: one 64-bit word per 64 robots and cell).
 class CoverageTracker {
@@ -33,9 +41,7 @@ class CoverageTracker {
     const int w = robot >> 6;
     const uint64_t bit = uint64_t{1} << (robot & 63);
     if (m[w] & bit) return;
-    int observers = 0;  // before this one: 0, 1, or 2 for more
-    for (int k = 0; k < words_ && observers < 2; ++k)
-      if (m[k] != 0) observers += (m[k] & (m[k] - 1)) == 0 ? 1 : 2;
+    const int observers = ObserversUpToTwo(m, words_);  // before this one
     m[w] |= bit;
     if (!explorable_[static_cast<size_t>(index)]) return;
     if (observers == 0) {
