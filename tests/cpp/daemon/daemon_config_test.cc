@@ -15,7 +15,7 @@ namespace {
 template <class S>
 void ExpectGroupKeys(const std::string& group, S& (*get)(DaemonConfig&), std::vector<std::string>* listed) {
   const std::vector<std::string> keys = DaemonConfig::Keys();
-  S::Fields([&](const char* name, auto member, const char*, const char*, const Check&) {
+  S::Fields([&](const char* name, auto member, const char*, const char*, const Check& check) {
     const std::string key = group + "." + name;
     listed->push_back(key);
     EXPECT_TRUE(std::binary_search(keys.begin(), keys.end(), key)) << key << " is not a dexplored key";
@@ -28,11 +28,23 @@ void ExpectGroupKeys(const std::string& group, S& (*get)(DaemonConfig&), std::ve
       get(direct).*member = !(get(direct).*member);
       by_key.Set(key, get(direct).*member ? "true" : "false");
     } else if constexpr (std::is_same_v<T, std::string>) {
-      get(direct).*member = "one-hop";
-      by_key.Set(key, "one-hop");
+      std::string changed = "one-hop";
+      for (const std::string& choice : check.choices())
+        if (choice != get(direct).*member) changed = choice;
+      get(direct).*member = changed;
+      by_key.Set(key, changed);
     } else {
-      get(direct).*member = static_cast<T>(get(direct).*member + 1);
-      by_key.Set(key, std::to_string(get(direct).*member));
+      // A changed value the field's rule accepts (keys are checked when set).
+      const T base = get(direct).*member;
+      T changed = base;
+      for (const double candidate : {base + 1.0, base * 0.5, base + 0.01, base - 1.0, 1.0})
+        if (static_cast<T>(candidate) != base && check.Accepts(static_cast<T>(candidate))) {
+          changed = static_cast<T>(candidate);
+          break;
+        }
+      ASSERT_NE(changed, base) << key << ": no accepted value to set";
+      get(direct).*member = changed;
+      by_key.Set(key, std::to_string(changed));
     }
     EXPECT_EQ(by_key.Dump(), direct.Dump()) << key;
   });
@@ -59,20 +71,37 @@ TEST(DaemonConfig, EveryListedFieldIsAKeyThatSetsItsMember) {
   }
 }
 
-TEST(DaemonConfig, ValidateNamesTheKeyOfAListedField) {
+TEST(DaemonConfig, SetAndValidateNameTheKeyOfAListedField) {
   DaemonConfig c;
   c.map.width = c.map.height = 10;
   EXPECT_NO_THROW(c.Validate());
-  c.Set("agent.tile_cells", "300");
-  try {
-    c.Validate();
+  try {  // a key is checked against its field's rule when it is set
+    c.Set("agent.tile_cells", "300");
     ADD_FAILURE() << "agent.tile_cells = 300 accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("agent.tile_cells must be in [4, 200]"), std::string::npos) << e.what();
   }
-  c.Set("agent.tile_cells", "32");
-  c.Set("lidar.range_m", "0");
-  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  EXPECT_EQ(c.agent.tile_cells, AgentParams().tile_cells);
+  c.robot.lidar.range_m = 0;  // and a member set directly, by Validate
+  try {
+    c.Validate();
+    ADD_FAILURE() << "lidar.range_m = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lidar.range_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DaemonConfig, ReadsARunConfigDumpWithTheWorldsGroupsLeftOut) {
+  DaemonConfig c;
+  c.Table().FromText("env = \"forest\"\nrobots = 4\nmethod = \"dmce\"\nseed = 7\nduration_s = 450.0\n"
+                     "start = [1.0, 2.0]\n[episode]\ndt_s = 0.1\n[radio]\nrange_m = 30.0\n"
+                     "[mcts]\ngamma = 0.75\n",
+                     "run.toml");
+  EXPECT_EQ(c.num_robots, 4);
+  EXPECT_EQ(c.method, "dmce");
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_EQ(c.method_params.mcts.gamma, 0.75);
+  EXPECT_THROW(c.Table().FromText("[map]\nwidht = 3\n", "robot.toml"), std::invalid_argument);
 }
 
 }  // namespace

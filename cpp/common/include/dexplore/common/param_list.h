@@ -85,6 +85,8 @@ class Check {
     return c;
   }
   const std::string& note() const { return note_; }
+  /// The accepted strings of a OneOf() check (empty for any other).
+  const std::vector<std::string>& choices() const { return choices_; }
 
   /// "<key> must be <rule> (<unit>), got <value> (<note>)".
   template <class T>

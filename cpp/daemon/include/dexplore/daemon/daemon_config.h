@@ -2,15 +2,17 @@
 /// @file daemon_config.h
 /// Configuration of one robot's daemon (dexplored): identity, the shared map
 /// frame, the method and its parameters, the exchange periods, and transport.
-/// Loaded from a file of `key = value` lines (a TOML subset: `[group]`
-/// headers prefix the keys below them with "group."), then overridden by
-/// flags.
+/// Its keys are one ParamTable (common/param_table.h): the daemon's own, the
+/// map grid, and the same groups as a `dexplore run` config. Loaded from a
+/// file in the table's text (what `dexplored --print-config`, the swarm
+/// launcher and `dexplore run --dump-config` write), then overridden by flags.
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "dexplore/agent/robot_agent.h"
+#include "dexplore/common/param_table.h"
 #include "dexplore/map/occupancy_grid.h"
 #include "dexplore/planners/method_params.h"
 #include "dexplore/planners/planner.h"
@@ -61,6 +63,9 @@ struct DaemonConfig {
 
   /// @throws std::invalid_argument naming the first invalid field and the fix.
   void Validate() const;
+
+  /// Every key, over this object (valid while it lives where it is).
+  ParamTable Table();
 
   /// Sets one key from its text value ("map.width", "mcts.gamma", "robot_id",
   /// ...). @throws std::invalid_argument for an unknown key (the message lists

@@ -21,6 +21,18 @@ struct MethodParams {
   PpiParams ppi;        ///< PPI penalty (enabled by the +ppi methods; ppi.enabled is set by the method)
   MarvelParams marvel;  ///< learned baseline (policy file, candidate graph)
   GossipParams gossip;  ///< plan exchange of the DMCE methods
+
+  /// Every group, as a config addresses it (common/param_table.h): v(name, params).
+  template <class V>
+  void Groups(V&& v) {
+    v("frontier", frontier);
+    v("gossip", gossip);
+    v("marvel", marvel);
+    v("mcts", mcts);
+    v("mmpf", mmpf);
+    v("ppi", ppi);
+    v("rrt", rrt);
+  }
 };
 
 }  // namespace dexplore

@@ -14,6 +14,7 @@
 
 #include "dexplore/agent/robot_agent.h"
 #include "dexplore/common/cache_aligned.h"
+#include "dexplore/common/param_table.h"
 #include "dexplore/metrics/coverage_tracker.h"
 #include "dexplore/metrics/threshold_crossing.h"
 #include "dexplore/planners/method_params.h"
@@ -57,9 +58,33 @@ struct EpisodeParams {
       "never finer than the map)",
       Custom([](double r) { return r == 0.0 || (r >= 0.01 && r <= 5.0); }, "0 (automatic) or in [0.01, 5]"));
   }
+  /// Every group, as a config addresses it (common/param_table.h): v(name, params).
+  template <class V>
+  void Groups(V&& v) {
+    v("episode", *this);
+    v("agent", agent);
+    v("robot", robot);
+    v("lidar", robot.lidar);
+    v("radio", radio);
+  }
   /// Every group: episode, agent, radio, robot, lidar.
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const;
+};
+
+/// Everything an episode is configured with: what `dexplore run` configs,
+/// --set flags and sweeps set, through Table() (common/param_table.h).
+struct RunParams {
+  EpisodeParams episode;
+  MethodParams method;
+
+  template <class V>
+  void Groups(V&& v) {
+    episode.Groups(v);
+    method.Groups(v);
+  }
+  /// The table over this object (valid while it lives where it is).
+  ParamTable Table() { return TableOf(*this); }
 };
 
 /// The belief-map resolution an episode uses for a ground truth of
