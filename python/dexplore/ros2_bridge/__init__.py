@@ -9,8 +9,9 @@ result into ``DX<i>_GOAL_RESULT`` (an aborted goal is unreachable).
 - :mod:`.tf_buffer`: a planar TF buffer (tf2_ros is not on PyPI);
 - :mod:`.bridge`: the bridge logic, written against a small ROS-layer interface
   (tested with a fake, and over real DDS);
-- :mod:`.node`: the rclpy node (``python -m dexplore.ros2_bridge.node --help``);
+- :mod:`.bridge_node`: the rclpy node, ``BridgeNode``, around the bridge logic;
   ``rclpy`` is imported only there, when the node runs;
+- :mod:`.node`: its command line (``python -m dexplore.ros2_bridge.node --help``);
 - :mod:`.build_interfaces`: generates tf2_msgs and nav2_msgs for the PyPI wheels.
 
 See docs/robots.md for the TurtleBot3 / Nav2 walkthrough.

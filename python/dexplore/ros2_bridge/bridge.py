@@ -1,6 +1,6 @@
 """The bridge logic between one robot's ROS 2 graph and its dexplored, written
 against a small ROS-layer interface (time, the Nav2 action) so it runs
-unchanged under rclpy (:mod:`.node`) and under a fake in tests.
+unchanged under rclpy (:mod:`.bridge_node`) and under a fake in tests.
 
 Everything here runs on one thread (the node's executor): ROS callbacks,
 goals from the daemon (handed over from the LCM thread) and the action's

@@ -17,18 +17,15 @@ another thread: its goal-response futures can then never complete).
 from __future__ import annotations
 
 import argparse
-import collections
 import math
 import os
 import signal
 import sys
-import threading
-import time
-from typing import Any, Dict, List, Optional, Set, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 from ..cli import join_signed_values
-from .bridge import BridgeConfig, BridgeCore
-from .convert import LIDAR_MODELS, LidarModel, Pose2D, quaternion_from_yaw
+from .bridge import BridgeConfig
+from .convert import LIDAR_MODELS, LidarModel, Pose2D
 
 SIGNED_VALUE_OPTIONS = ("--odom-origin", "--laser-offset")
 
@@ -165,214 +162,48 @@ def config_from_args(args: argparse.Namespace) -> BridgeConfig:
     return cfg
 
 
+def _fail(text: str) -> int:
+    print(f"dexplore ros2_bridge: {text}", file=sys.stderr)
+    return 2
+
+
 def main(argv: Optional[List[str]] = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
+    """Run one robot's bridge until SIGINT or SIGTERM (then cancel its Nav2 goals) or until ROS shuts down;
+    2 for bad arguments, no ROS 2 or no LCM."""
     args, ros_args = parse_args(argv)
     try:
         cfg = config_from_args(args)
     except ValueError as err:
-        print(f"dexplore ros2_bridge: {err}", file=sys.stderr)
-        return 2
+        return _fail(str(err))
     try:
         import rclpy
-        from nav2_msgs.action import NavigateToPose
-        from nav_msgs.msg import OccupancyGrid, Odometry
-        from rclpy.action import ActionClient
-        from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-        from rclpy.node import Node
-        from rclpy.parameter import Parameter
-        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+        from rclpy.executors import SingleThreadedExecutor
         from rclpy.signals import SignalHandlerOptions
-        from sensor_msgs.msg import LaserScan
-        from geometry_msgs.msg import TransformStamped
-        from tf2_msgs.msg import TFMessage
+
+        from .bridge_node import NODE_NAME, BridgeNode
     except ImportError as err:
-        print(f"dexplore ros2_bridge: ROS 2 is not available ({err}). Source your ROS 2 setup.bash, or install "
-              'the wheels: pip install "dexplore[ros2]" && python -m dexplore.ros2_bridge.build_interfaces',
-              file=sys.stderr)
-        return 2
+        return _fail(f"ROS 2 is not available ({err}). Source your ROS 2 setup.bash, or install the wheels: "
+                     'pip install "dexplore[ros2]" && python -m dexplore.ros2_bridge.build_interfaces')
     import lcm
 
     try:
-        lc = lcm.LCM(args.lcm_url)
+        lcm_bus = lcm.LCM(args.lcm_url)
     except (IOError, OSError, RuntimeError, ValueError) as err:
-        print(f"dexplore ros2_bridge: cannot open LCM at {args.lcm_url!r}: {err}", file=sys.stderr)
-        return 2
+        return _fail(f"cannot open LCM at {args.lcm_url!r}: {err}")
 
     # Our own SIGINT/SIGTERM handling: rclpy's would shut the context down before the goal can be cancelled.
     context = rclpy.Context()
-    rclpy.init(args=["dexplore_bridge", *ros_args], context=context, signal_handler_options=SignalHandlerOptions.NO)
-    ns = args.namespace.strip("/")
-    overrides = [Parameter("use_sim_time", Parameter.Type.BOOL, True)] if args.use_sim_time else []
-    node = Node("dexplore_bridge", namespace=ns or None, context=context, parameter_overrides=overrides)
+    rclpy.init(args=[NODE_NAME, *ros_args], context=context, signal_handler_options=SignalHandlerOptions.NO)
+    node = BridgeNode(cfg, lcm_bus, lcm_url=args.lcm_url, context=context, namespace=args.namespace,
+                      use_sim_time=args.use_sim_time)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
-    nav = ActionClient(node, NavigateToPose, "navigate_to_pose")
-    logger = node.get_logger()
-
-    failures: Dict[str, int] = {}
-
-    def safe(what, fn):
-        """A callback that raises must not stop the bridge (it would skip the cancel on exit): log, count, go on."""
-        def call(*a):
-            try:
-                return fn(*a)
-            except Exception as err:  # noqa: BLE001
-                failures[what] = failures.get(what, 0) + 1
-                if failures[what] <= 3:
-                    logger.error(f"{what}: {type(err).__name__}: {err} (ignored; {failures[what]} so far)")
-        return call
-
-    handles: Dict[int, Any] = {}
-    cancel_on_accept: Set[int] = set()
-    cancel_futures: List[Any] = []
-    core_box: List[BridgeCore] = []
-
-    class Layer:
-        def now(self):
-            t = node.get_clock().now().seconds_nanoseconds()
-            return int(t[0]), int(t[1])
-
-        def server_ready(self):
-            return nav.server_is_ready()
-
-        def send_goal(self, token, pose):
-            goal = NavigateToPose.Goal()
-            goal.pose.header.frame_id = pose["frame_id"]
-            goal.pose.header.stamp.sec, goal.pose.header.stamp.nanosec = pose["sec"], pose["nanosec"]
-            goal.pose.pose.position.x, goal.pose.pose.position.y, goal.pose.pose.position.z = pose["position"]
-            o = goal.pose.pose.orientation
-            o.x, o.y, o.z, o.w = pose["orientation"]
-            nav.send_goal_async(goal).add_done_callback(safe("goal response", lambda f: on_response(token, f)))
-
-        def cancel_goal(self, token):
-            handle = handles.get(token)
-            if handle is None:
-                cancel_on_accept.add(token)  # its response has not come yet
-            else:
-                cancel(handle)
-
-        def log(self, text):
-            logger.info(text)
-
-    def cancel(handle):
-        cancel_futures[:] = [f for f in cancel_futures if not f.done()]
-        cancel_futures.append(handle.cancel_goal_async())
-
-    def on_response(token, future):
-        try:
-            handle = future.result()
-        except Exception as err:  # noqa: BLE001 - a failed request is a rejection to the core
-            logger.warning(f"sending goal failed: {err}")
-            handle = None
-        accepted = handle is not None and handle.accepted
-        if accepted:
-            handles[token] = handle
-            if token in cancel_on_accept:
-                cancel(handle)
-            handle.get_result_async().add_done_callback(safe("goal result", lambda f: on_result(token, f)))
-        cancel_on_accept.discard(token)
-        core_box[0].on_goal_response(token, accepted)
-
-    def on_result(token, future):
-        handles.pop(token, None)
-        try:
-            response = future.result()
-        except Exception as err:  # noqa: BLE001 - the core re-sends a goal whose result is lost
-            logger.warning(f"goal result failed: {err}")
-            core_box[0].on_goal_result(token, 0)
-            return
-        result = response.result  # Humble's result is std_msgs/Empty: no error_code, no error_msg
-        core_box[0].on_goal_result(token, int(response.status), int(getattr(result, "error_code", 0)),
-                                   str(getattr(result, "error_msg", "")))
-
-    def publish(channel: str, data: bytes) -> None:
-        lc.publish(channel, data)
-
-    core = BridgeCore(cfg, Layer(), publish)
-    core_box.append(core)
-
-    # LCM -> executor: the LCM thread only queues the bytes and wakes the executor.
-    goals: "collections.deque[bytes]" = collections.deque(maxlen=64)
-
-    def drain_goals():
-        while goals:
-            core.on_goal(goals.popleft())
-
-    wake = node.create_guard_condition(safe("goal", drain_goals))
-
-    def on_lcm_goal(channel, data):
-        goals.append(data)
-        wake.trigger()
-
-    lc.subscribe(core.channels["goal"], on_lcm_goal)
-    stop = threading.Event()
-
-    def lcm_loop():
-        while not stop.is_set():
-            lc.handle_timeout(100)
-
-    # Sensors: best effort matches both best-effort and reliable publishers.
-    node.create_subscription(Odometry, "odom", safe("odom", core.on_odom), qos_profile_sensor_data)
-    if cfg.input == "scan":
-        node.create_subscription(LaserScan, "scan", safe("scan", core.on_scan), qos_profile_sensor_data)
-    else:
-        # map_server and slam_toolbox publish once, latched: only a transient-local subscription gets it.
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        node.create_subscription(OccupancyGrid, "map", safe("map", core.on_map), latched)
-    # TF as tf2_ros' TransformListener: absolute /tf and /tf_static (remap them for a namespaced Nav2).
-    node.create_subscription(TFMessage, "/tf", safe("tf", lambda m: core.on_tf(m, static=False)),
-                             QoSProfile(depth=100))
-    static_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    node.create_subscription(TFMessage, "/tf_static", safe("tf_static", lambda m: core.on_tf(m, static=True)),
-                             static_qos)
-    statics = core.static_transforms()
-    if statics:
-        static_pub = node.create_publisher(TFMessage, "/tf_static", static_qos)
-        msg = TFMessage()
-        stamp = node.get_clock().now().to_msg()
-        for parent, child, pose in statics:
-            t = TransformStamped()
-            t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
-            t.transform.translation.x, t.transform.translation.y = pose.x, pose.y
-            r = t.transform.rotation
-            r.x, r.y, r.z, r.w = quaternion_from_yaw(pose.yaw)
-            msg.transforms.append(t)
-        static_pub.publish(msg)
-    node.create_timer(0.2, safe("timer", core.on_timer))
-
-    def request_stop(signum, frame):  # noqa: ARG001
-        stop.set()
-        wake.trigger()
-
-    signal.signal(signal.SIGINT, request_stop)
-    signal.signal(signal.SIGTERM, request_stop)
-    thread = threading.Thread(target=lcm_loop, name="lcm", daemon=True)
-    thread.start()
-    logger.info(f"bridging robot {cfg.robot_id} ({ns or 'no namespace'}; frames {cfg.odom_frame}, {cfg.base_frame}, "
-                f"{cfg.laser_frame} in {cfg.map_frame}) to LCM {args.lcm_url}")
+    signal.signal(signal.SIGINT, node.request_stop)
+    signal.signal(signal.SIGTERM, node.request_stop)
     try:
-        while not stop.is_set() and context.ok():
-            executor.spin_once(timeout_sec=0.1)
-    except ExternalShutdownException:
-        pass  # someone else (e.g. a launch file) shut ROS down: nothing left to cancel with
+        node.spin(executor)
     finally:
-        stop.set()
-        thread.join(timeout=1.0)  # no more goals from the daemon
-        if context.ok():
-            # Cancel the goals Nav2 has, and give the cancel a moment (wall clock: /clock may have stopped) to go
-            # out and be answered.
-            core.shutdown()
-            deadline = time.monotonic() + 1.0
-            try:
-                while (context.ok() and (cancel_on_accept or any(not f.done() for f in cancel_futures))
-                       and time.monotonic() < deadline):
-                    executor.spin_once(timeout_sec=0.05)
-            except ExternalShutdownException:
-                pass
-        logger.info("stopping: " + ", ".join(f"{k} {v}" for k, v in core.counts.items() if v))
+        node.shutdown(executor)
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown(context=context)
