@@ -17,10 +17,8 @@ set(DEXPLORE_AREAS
   agent
   world
   bench
+  daemon
 )
-if(DEXPLORE_BUILD_DAEMON)
-  list(APPEND DEXPLORE_AREAS daemon)
-endif()
 foreach(area IN LISTS DEXPLORE_AREAS)
   add_subdirectory(${area})
 endforeach()
@@ -28,7 +26,7 @@ endforeach()
 # Everything, for tools and tests.
 add_library(dexplore_all INTERFACE)
 add_library(dexplore::all ALIAS dexplore_all)
-target_link_libraries(dexplore_all INTERFACE dexplore::world dexplore::bench)
+target_link_libraries(dexplore_all INTERFACE dexplore::world dexplore::bench dexplore::daemon)
 
 if(DEXPLORE_BUILD_PYTHON)
   add_subdirectory(bindings)

@@ -15,4 +15,5 @@ void BindBench(py::module_& m);
 void BindWorlds(py::module_& m);
 void BindBaselines(py::module_& m);
 void BindMarvel(py::module_& m);
+void BindParams(py::module_& m);
 }  // namespace dexplore::bindings

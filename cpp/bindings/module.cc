@@ -17,4 +17,5 @@ PYBIND11_MODULE(_core, m) {
   dexplore::bindings::BindWorlds(m);
   dexplore::bindings::BindBaselines(m);
   dexplore::bindings::BindMarvel(m);
+  dexplore::bindings::BindParams(m);
 }

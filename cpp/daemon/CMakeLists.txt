@@ -1,10 +1,14 @@
 # The onboard daemon. dexplore::daemon is its transport-agnostic logic (no
-# liblcm: tests drive it through an in-memory bus); only the dexplored
-# executable links liblcm.
+# liblcm: tests drive it through an in-memory bus, the bindings use its
+# config); only the dexplored executable links liblcm, and is built with
+# DEXPLORE_BUILD_DAEMON.
 dexplore_add_library(daemon
   SOURCES channels.cc daemon_config.cc robot_node.cc transport.cc
   DEPS dexplore::agent dexplore::msgs)
 
+if(NOT DEXPLORE_BUILD_DAEMON)
+  return()
+endif()
 add_executable(dexplored dexplored_main.cc)
 target_link_libraries(dexplored PRIVATE dexplore::daemon lcm)
 dexplore_set_flags(dexplored)

@@ -10,10 +10,12 @@ to one onto the C++ parameter structs::
     [radio]     RadioParams   (range_m)
     [<method group>]          MethodParams.<group>, e.g. [frontier], [mcts], [ppi]
 
-Every key is checked against the C++ struct, so a typo fails before anything
-runs, naming the key and the known ones. The groups' fields are the C++
-structs' member lists (``Fields()``, cpp/common/include/dexplore/common/param_list.h)
-as bound: ``param_fields()`` lists them, ``dexplore run --list-params`` prints them.
+This module is file I/O over the C++ parameter table (``_core.RunParams``,
+cpp/common/include/dexplore/common/param_table.h): the table knows the groups
+and keys (the structs' member lists), checks every value once (type, then the
+field's rule) and names the key and the known ones, so a typo fails before
+anything runs. ``param_fields()`` lists the table, ``dexplore run --list-params``
+prints it.
 """
 from __future__ import annotations
 
@@ -37,9 +39,6 @@ except ModuleNotFoundError:  # pragma: no cover
 #: Fields at the top level of a config file.
 TOP_LEVEL = ("env", "robots", "method", "seed", "duration_s", "start", "resolution_m", "relay_policy")
 
-#: Parameter groups not belonging to a method.
-EPISODE_GROUPS = ("episode", "agent", "robot", "lidar", "radio")
-
 #: Defaults that suit a generated world kind (docs/design.md: 2 m/s in open worlds;
 #: a 0.5 m robot and 3 m displacement actions in urban worlds). User values win.
 WORLD_DEFAULTS: Dict[str, Dict[str, Dict[str, Any]]] = {
@@ -54,44 +53,27 @@ def default_method() -> str:
     return "dmce+ppi+mh" if "dmce+ppi+mh" in names else "frontier"
 
 
-def _fields(obj: Any) -> Dict[str, Any]:
-    """Public readable attributes of a bound C++ params struct."""
-    out = {}
-    for name in dir(obj):
-        if name.startswith("_"):
-            continue
-        value = getattr(obj, name)
-        if callable(value):
-            continue
-        out[name] = value
-    return out
+def known_groups() -> Tuple[str, ...]:
+    """Every parameter group, in the C++ table's order (episode, agent, robot, lidar, radio, then the methods')."""
+    return tuple(_core.RunParams().groups())
 
 
 def method_groups() -> Tuple[str, ...]:
     """Parameter groups of MethodParams (e.g. ``frontier``, ``mcts``)."""
-    return tuple(sorted(_fields(_core.MethodParams())))
+    return tuple(_core.method_param_groups())
 
 
-def known_groups() -> Tuple[str, ...]:
-    return EPISODE_GROUPS + method_groups()
+def episode_groups() -> Tuple[str, ...]:
+    """Parameter groups not belonging to a method (episode, agent, robot, lidar, radio)."""
+    return tuple(g for g in known_groups() if g not in method_groups())
 
 
 def param_fields() -> List[Dict[str, Any]]:
-    """Every parameter of every group, from the C++ structs' member lists (``param_fields()``).
-
-    One dict per field, in group order: group, name, default, unit, check (the
-    accepted values, "" if any) and doc. This is what ``--set group.name=value``
-    and the config's ``[group]`` tables accept."""
-    episode, method = _core.EpisodeParams(), _core.MethodParams()
-    objects = {"episode": episode, "agent": episode.agent, "robot": episode.robot, "lidar": episode.robot.lidar,
-               "radio": episode.radio}
-    out = []
-    for group in known_groups():
-        obj = objects[group] if group in objects else getattr(method, group)
-        for f in type(obj).param_fields():
-            out.append({"group": group, "name": f["name"], "default": getattr(obj, f["name"]), "unit": f["unit"],
-                        "check": f["check"], "doc": f["doc"]})
-    return out
+    """Every parameter of every group, from the C++ parameter table (one dict per field, in group
+    order): group, name, default, unit, check (the accepted values, "" if any) and doc. This is
+    what ``--set group.name=value`` and the config's ``[group]`` tables accept."""
+    return [{"group": f["group"], "name": f["name"], "default": f["value"], "unit": f["unit"], "check": f["check"],
+             "doc": f["doc"]} for f in _core.RunParams().fields()]
 
 
 @dataclasses.dataclass
@@ -213,92 +195,36 @@ class EpisodeConfig:
 
         Precedence: C++ defaults, then the kind's WORLD_DEFAULTS, then the
         world's own defaults (e.g. a DMCE scenario's), then the config's values."""
-        episode = _core.EpisodeParams()
-        episode.duration_s = float(self.duration_s)
-        method = _core.MethodParams()
-        targets = {
-            "episode": (episode, None),
-            "agent": (episode, "agent"),
-            "robot": (episode, "robot"),
-            "lidar": (episode, "robot.lidar"),
-            "radio": (episode, "radio"),
-        }
-        for group in method_groups():
-            targets[group] = (method, group)
+        params = _core.RunParams()
+        params.set("episode.duration_s", float(self.duration_s))
         merged: Dict[str, Dict[str, Any]] = {}
         for group, values in WORLD_DEFAULTS.get(world_kind or "", {}).items():
-            if group in targets:
-                merged.setdefault(group, {}).update(
-                    {k: v for k, v in values.items() if _has_field(targets[group], k)}
-                )
+            merged.setdefault(group, {}).update({k: v for k, v in values.items() if params.has(f"{group}.{k}")})
         for group, values in (world_defaults or {}).items():
             merged.setdefault(group, {}).update(values)
         for group, values in self.params.items():
             merged.setdefault(group, {}).update(values)
+        groups = params.groups()
         for group, values in merged.items():
-            if group not in targets:
-                raise DexploreError(f"unknown parameter group '{group}'; known: {', '.join(targets)}")
-            root, path = targets[group]
+            if group not in groups:
+                raise DexploreError(f"unknown parameter group '{group}'; known: {', '.join(groups)}")
             for name, value in values.items():
-                _assign(root, path, group, name, value)
-        if not method.marvel.weights:  # "" = the policy shipped with the package, where there is one
+                try:  # the C++ table checks the key, the value's type and the field's rule
+                    params.set(f"{group}.{name}", value)
+                except ValueError as err:
+                    raise DexploreError(str(err)) from None
+        if not params.get("marvel.weights"):  # "" = the policy shipped with the package, where there is one
             from .rl.policy import shipped_policy_path
 
             shipped = shipped_policy_path()
             if shipped.is_file():
-                marvel = method.marvel
-                marvel.weights = str(shipped)
-                method.marvel = marvel
+                params.set("marvel.weights", str(shipped))
+        episode = params.episode
         try:
             episode.validate()
         except ValueError as err:
             raise DexploreError(str(err)) from None
-        return episode, method
-
-
-def _has_field(target, name: str) -> bool:
-    root, path = target
-    obj = _resolve(root, path)
-    return name in _fields(obj)
-
-
-def _resolve(root, path: Optional[str]):
-    obj = root
-    for part in (path.split(".") if path else []):
-        obj = getattr(obj, part)
-    return obj
-
-
-def _assign(root, path: Optional[str], group: str, name: str, value: Any) -> None:
-    """Set root.<path>.<name> = value, writing nested structs back (pybind returns copies)."""
-    parts = path.split(".") if path else []
-    chain = [root]
-    for part in parts:
-        chain.append(getattr(chain[-1], part))
-    leaf = chain[-1]
-    known = {k: v for k, v in _fields(leaf).items() if isinstance(v, (bool, int, float, str))}
-    if name not in known:
-        raise DexploreError(f"unknown parameter '{group}.{name}'; known in [{group}]: {', '.join(sorted(known))}")
-    current = known[name]
-    if isinstance(current, bool):
-        if not isinstance(value, bool):
-            raise DexploreError(f"{group}.{name} must be true or false, got {value!r}")
-    elif isinstance(current, int):
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise DexploreError(f"{group}.{name} must be an integer, got {value!r}")
-    elif isinstance(current, float):
-        if not _is_number(value) or not math.isfinite(float(value)):
-            raise DexploreError(f"{group}.{name} must be a finite number, got {value!r}")
-        value = float(value)
-    elif isinstance(current, str):
-        if not isinstance(value, str):
-            raise DexploreError(f"{group}.{name} must be a string, got {value!r}")
-    try:
-        setattr(leaf, name, value)
-    except (TypeError, ValueError) as err:
-        raise DexploreError(f"{group}.{name}: {err}") from None
-    for i in range(len(parts) - 1, -1, -1):  # write modified copies back up the chain
-        setattr(chain[i], parts[i], chain[i + 1])
+        return episode, params.method
 
 
 def _is_number(v: Any) -> bool:

@@ -220,30 +220,31 @@ def test_swarm_rejects_bad_options_with_one_line_errors(tmp_path, capsys):
     assert "robot must be in [0, 2)" in capsys.readouterr().err
 
 
-def test_daemon_settings_are_all_accepted_by_dexplored(tmp_path):
-    """The config the launcher writes for each robot loads in dexplored as is."""
+def test_the_launchers_robot_config_is_what_dexplored_reads_and_prints(tmp_path):
+    """The launcher writes each robot's file through the C++ parameter table; dexplored reads it with the
+    same table and prints it back unchanged, world defaults and overrides included."""
     from dexplore.config import EpisodeConfig
     from dexplore.episode import build_episode
     from dexplore.swarm.binaries import daemon_env
-    from dexplore.swarm.launcher import SwarmConfig, _format, daemon_settings
+    from dexplore.swarm.launcher import SwarmConfig, daemon_config_text
 
     daemon = _daemon_or_skip()
-    env = daemon_env()
-    keys = subprocess.run([str(daemon), "--list-keys"], capture_output=True, text=True, env=env).stdout.split()
     cfg = SwarmConfig(episode=EpisodeConfig(env="urban", robots=2, method="dmce+ppi+mh", duration_s=10,
                                             params={"mcts": {"min_root_visits": 20}, "episode": {"dt_s": 0.2}}),
                       out_dir=tmp_path)
     episode, world = build_episode(cfg.episode)
     _, method_params = cfg.episode.lower(world.kind)
-    s = daemon_settings(cfg, 1, world.truth, episode.params, method_params, keys)
-    assert s["mcts.min_root_visits"] == 20
-    assert s["robot.diameter_m"] == pytest.approx(0.5)  # the urban world default reaches the daemon
+    text = daemon_config_text(cfg, 1, world.truth, episode.params, method_params)
+    lines = text.splitlines()
+    assert "robot_id = 1" in lines and "min_root_visits = 20" in lines
+    assert "diameter_m = 0.5" in lines  # the urban world default reaches the daemon
+    assert "[episode]" not in lines and "[radio]" not in lines  # the world's, not the robot's
     conf = tmp_path / "r1.toml"
-    conf.write_text("".join(f"{k} = {_format(v)}\n" for k, v in s.items()))
+    conf.write_text(text)
     dumped = subprocess.run([str(daemon), "--config", str(conf), "--print-config"], capture_output=True,
-                            text=True, env=env)
+                            text=True, env=daemon_env())
     assert dumped.returncode == 0, dumped.stderr
-    assert "robot_id = 1" in dumped.stdout and "mcts.min_root_visits = 20" in dumped.stdout
+    assert dumped.stdout == text
     cfg.episode.params["mcts"]["no_such_key"] = 1
     with pytest.raises(DexploreError):
         cfg.episode.validate()

@@ -40,7 +40,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Tuple
 
 from .. import _core
-from ..config import EPISODE_GROUPS, TOP_LEVEL, EpisodeConfig, known_groups, load_table, parse_start
+from ..config import TOP_LEVEL, EpisodeConfig, episode_groups, known_groups, load_table, parse_start
 from ..errors import DexploreError
 from ..report import FIGURES, TABLES
 from ..worlds import world_kinds
@@ -80,7 +80,7 @@ class SweepSpec:
         for key in data:
             if key not in SWEEP_KEYS:
                 hint = " (put episode settings under [base] and swept values under [grid])" \
-                    if key in TOP_LEVEL or key in EPISODE_GROUPS else ""
+                    if key in TOP_LEVEL or key in episode_groups() else ""
                 raise DexploreError(f"{source}: unknown key '{key}'; known: {', '.join(SWEEP_KEYS)}{hint}")
         name = data.get("name", default_name)
         if not isinstance(name, str) or not name:

@@ -101,52 +101,31 @@ def parse_kill(text: str) -> Tuple[int, float]:
         raise DexploreError(f"--kill {text}: expected ROBOT@SECONDS, e.g. 2@40") from None
 
 
-def daemon_settings(cfg: SwarmConfig, robot_id: int, truth, episode_params, method_params,
-                    known_keys: List[str]) -> Dict[str, Any]:
-    """The key = value settings of one robot's dexplored (effective values, world defaults applied)."""
+def daemon_config_text(cfg: SwarmConfig, robot_id: int, truth, episode_params, method_params,
+                       lockstep: bool = False) -> str:
+    """One robot's dexplored config file: the episode's robot-side groups (effective values, world
+    defaults applied) through the C++ parameter table, then the daemon's own keys."""
     ep = cfg.episode
+    run = _core.RunParams()
+    run.episode, run.method = episode_params, method_params
+    daemon = _core.DaemonConfig()
+    daemon.from_text(run.to_text(), "episode config")  # the world's groups ([episode], [radio]) are not the robot's
     g = _core.belief_geometry(episode_params, truth.geometry)  # the daemons map at the planning resolution
-    s: Dict[str, Any] = {
+    own: Dict[str, Any] = {
         "robot_id": robot_id, "num_robots": ep.robots, "method": ep.method, "seed": ep.seed,
         "map.width": g.width, "map.height": g.height, "map.resolution": g.resolution,
         "map.origin_x": float(g.origin[0]), "map.origin_y": float(g.origin[1]),
         "lcm_url": cfg.lcm_url, "radio": "world", "input": "scan", "status_period_s": 0.0,
-        "verbose": cfg.verbose,
+        "verbose": cfg.verbose, "lockstep": lockstep,
     }
-    # The robot's body, lidar and loop: every field of their member lists (the daemon's robot.*, lidar.*, agent.*).
-    for group, obj in (("robot", episode_params.robot), ("lidar", episode_params.robot.lidar),
-                       ("agent", episode_params.agent)):
-        for field in type(obj).param_fields():
-            s[f"{group}.{field['name']}"] = getattr(obj, field["name"])
-    for key in known_keys:
-        group, _, field = key.partition(".")
-        if not field or group in ("map", "robot", "lidar", "episode"):
-            continue
-        sub = getattr(method_params, group, None)
-        if sub is not None and hasattr(sub, field):
-            s[key] = getattr(sub, field)
     if isinstance(ep.relay_policy, str):
-        s["gossip.relay_policy"] = ep.relay_policy
-    # Overrides the daemon cannot take are errors, not silently ignored.
-    for group, values in ep.params.items():
-        for name in values:
-            key = f"{group}.{name}"
-            if group in ("episode", "radio"):
-                continue  # a world setting (dt_s, duration_s, radio range, ...)
-            if key not in known_keys:
-                raise DexploreError(f"parameter {key} cannot be passed to dexplored (it knows: "
-                                    f"dexplored --list-keys); drop it for swarm runs")
-    return s
-
-
-def _format(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return json.dumps(value)
-    if isinstance(value, float):
-        return repr(value)
-    return str(value)
+        own["gossip.relay_policy"] = ep.relay_policy
+    try:
+        for key, value in own.items():
+            daemon.set(key, value)
+    except ValueError as err:
+        raise DexploreError(f"robot {robot_id}'s dexplored config: {err}") from None
+    return daemon.to_text()
 
 
 def open_lcm(url: str):
@@ -169,16 +148,15 @@ class DaemonLauncher:
         self.daemon = find_dexplored(cfg.daemon)
         self.env = daemon_env()
         keys = subprocess.run([str(self.daemon), "--list-keys"], capture_output=True, text=True, env=self.env,
-                              check=False)
+                              check=False)  # a daemon that cannot start fails here, with its reason
         if keys.returncode != 0:
             raise DexploreError(f"{self.daemon} --list-keys failed: {keys.stderr.strip()}")
-        self.known_keys: List[str] = keys.stdout.split()
         self.out = Path(cfg.out_dir)
         (self.out / "daemons").mkdir(parents=True, exist_ok=True)
 
-    def start(self, procs: "_Processes", robot: int, settings: Dict[str, Any]) -> None:
+    def start(self, procs: "_Processes", robot: int, config_text: str) -> None:
         conf = self.out / "daemons" / f"robot{robot}.toml"
-        write_atomic(conf, "".join(f"{k} = {_format(v)}\n" for k, v in settings.items()))
+        write_atomic(conf, config_text)
         argv = [str(self.daemon), "--config", str(conf)]
         for item in self.cfg.daemon_sets:
             argv += ["--set", item]
@@ -345,7 +323,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
                            method=cfg.episode.method,
                            seed=cfg.episode.seed)
         for i in range(n):
-            daemons.start(procs, i, daemon_settings(cfg, i, truth, params, method_params, daemons.known_keys))
+            daemons.start(procs, i, daemon_config_text(cfg, i, truth, params, method_params))
         def poll() -> None:
             for i, p in enumerate(procs.daemons):
                 if world.robots[i].alive and p.poll() is not None:

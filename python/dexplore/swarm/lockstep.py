@@ -26,7 +26,7 @@ from .. import _core
 from ..episode import EpisodeResult, build_episode, collect
 from ..errors import DexploreError
 from ..msgs import goal_t, pose_t, scan_t, status_t
-from .launcher import DaemonLauncher, SwarmConfig, _Processes, daemon_settings, open_lcm, rogue_report
+from .launcher import DaemonLauncher, SwarmConfig, _Processes, daemon_config_text, open_lcm, rogue_report
 
 KIND_NAMES = {_core.RadioKind.PLAN: "PLAN", _core.RadioKind.MAP: "MAP", _core.RadioKind.BEACON: "BEACON"}
 KINDS = {name: kind for kind, name in KIND_NAMES.items()}
@@ -221,9 +221,7 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
     procs = _Processes()
     try:
         for i in range(n):
-            settings = daemon_settings(cfg, i, world.truth, params, method_params, daemons.known_keys)
-            settings["lockstep"] = True
-            daemons.start(procs, i, settings)
+            daemons.start(procs, i, daemon_config_text(cfg, i, world.truth, params, method_params, lockstep=True))
 
         def alive() -> None:
             for i, p in enumerate(procs.daemons):
