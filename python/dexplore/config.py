@@ -242,7 +242,7 @@ class EpisodeConfig:
             for name, value in values.items():
                 _assign(root, path, group, name, value)
         if not method.marvel.weights:  # "" = the policy shipped with the package, where there is one
-            from .rl.policy import shipped_policy_path
+            from .policy_file import shipped_policy_path
 
             shipped = shipped_policy_path()
             if shipped.is_file():

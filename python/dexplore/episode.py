@@ -113,7 +113,7 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: O
         if not policy:
             marvel.weights = ""
         else:
-            from .rl.policy import load_policy
+            from .policy_file import load_policy
 
             load_policy(marvel.weights or None)  # a clear one-line error before the episode starts
         method_params.marvel = marvel
@@ -246,7 +246,7 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
     metrics["planner_counters"] = {k[len("diag_"):]: v for k, v in sorted(raw.items()) if k.startswith("diag_")}
     metrics["world_source"] = world.source
     if _core.method_traits(config.method).planner == _core.PlannerKind.MARVEL:
-        from .rl.policy import effective_policy_path, policy_digest
+        from .policy_file import effective_policy_path, policy_digest
 
         metrics["marvel_policy"] = policy_digest(effective_policy_path(config))
     metrics["config"] = config.to_dict()

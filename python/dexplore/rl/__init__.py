@@ -1,12 +1,13 @@
 """dexplore.rl: the learned baseline (marvel) and the RL environment it is trained in.
 
-- ``policy``: the policy file (FEATURE_NAMES, shipped_policy_path, load_policy); no extra needed.
 - ``env``: MarvelParallelEnv, a PettingZoo ParallelEnv over the C++ episode (``rl`` extra).
 - ``gym_env``: MarvelGymEnv, a Gymnasium single-robot wrapper (``rl`` extra).
 - ``model``, ``train``: the PyTorch network and PPO training (``learn`` extra; ``dexplore train marvel``).
 
-Submodules are imported on use, so ``import dexplore.rl`` needs none of the extras."""
-from .policy import FEATURE_NAMES, load_policy, shipped_policy_path
+The policy file (FEATURE_NAMES, shipped_policy_path, load_policy; no extra needed) is
+``dexplore.policy_file``, re-exported here. Submodules are imported on use, so
+``import dexplore.rl`` needs none of the extras."""
+from ..policy_file import FEATURE_NAMES, load_policy, shipped_policy_path
 
 __all__ = ["FEATURE_NAMES", "load_policy", "shipped_policy_path", "MarvelParallelEnv", "MarvelGymEnv",
            "RewardParams"]

@@ -36,8 +36,8 @@ from .. import _core
 from ..config import EpisodeConfig
 from ..episode import build_episode
 from ..errors import DexploreError
+from ..policy_file import FEATURE_NAMES
 from ..worlds import make_world
-from .policy import FEATURE_NAMES
 
 
 @dataclasses.dataclass(frozen=True)

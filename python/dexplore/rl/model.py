@@ -20,7 +20,7 @@ except ImportError as err:  # pragma: no cover - exercised only without the extr
     raise ImportError("training the marvel policy needs PyTorch: pip install 'dexplore[learn]'") from err
 
 from ..io import write_atomic
-from .policy import FEATURE_NAMES, FORMAT
+from ..policy_file import FEATURE_NAMES, FORMAT
 
 
 class MarvelNet(nn.Module):

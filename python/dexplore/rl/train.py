@@ -37,9 +37,9 @@ except ImportError as err:  # pragma: no cover - exercised only without the extr
 from ..config import EpisodeConfig
 from ..errors import DexploreError
 from ..io import write_atomic
+from ..policy_file import FEATURE_NAMES, load_policy
 from .env import MarvelParallelEnv, RewardParams
 from .model import MarvelNet, export_npz
-from .policy import FEATURE_NAMES, load_policy
 
 #: World kinds and team sizes by stage; a stage starts at this fraction of the steps.
 CURRICULUM = (

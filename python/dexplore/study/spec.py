@@ -420,7 +420,7 @@ def trial_id(cfg: EpisodeConfig) -> str:
     canonical = canonical_config(cfg)
     if cfg.method in _core.method_names() and \
             _core.method_traits(cfg.method).planner == _core.PlannerKind.MARVEL:
-        from ..rl.policy import effective_policy_path, policy_digest
+        from ..policy_file import effective_policy_path, policy_digest
 
         canonical["marvel_policy"] = policy_digest(effective_policy_path(cfg))
     text = json.dumps(canonical, sort_keys=True, separators=(",", ":"))

@@ -1,14 +1,16 @@
 """The learned baseline's policy file: where the shipped one lives and how to load one.
 
 Needs no deep-learning library: inference is the C++ core's (Eigen), the
-same code dexplored runs. See docs/design.md, "The learned baseline"."""
+same code dexplored runs. It sits below config and episode, which name the
+policy, not in dexplore.rl, which runs episodes. See docs/design.md, "The
+learned baseline"."""
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Tuple
 
-from .. import _core
-from ..errors import DexploreError
+from . import _core
+from .errors import DexploreError
 
 #: Node features of the candidate-viewpoint graph, in observation order.
 FEATURE_NAMES: Tuple[str, ...] = tuple(_core.viewpoint_feature_names)
@@ -19,7 +21,7 @@ SHIPPED_NAME = "marvel_policy.npz"
 
 def shipped_policy_path() -> Path:
     """The policy that ships inside the package (marvel.weights = "" selects it)."""
-    return Path(__file__).resolve().parent / SHIPPED_NAME
+    return Path(__file__).resolve().parent / "rl" / SHIPPED_NAME
 
 
 def effective_policy_path(config) -> Path:
