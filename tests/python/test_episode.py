@@ -90,7 +90,7 @@ def test_fifty_robots_are_deterministic_on_any_thread_count():
     """Large teams: the default start area holds them, and the robots' ticks on one or two threads give the
     same episode (the agents of a step are independent)."""
     from dexplore import _core
-    from dexplore.study.results import comparable_metrics
+    from dexplore.sweep_results import comparable_metrics
 
     cfg = dexplore.EpisodeConfig(env="open", robots=50, method="dmce+ppi+mh", seed=1, duration_s=6.0)
     results = []

@@ -1,4 +1,4 @@
-"""The dexplore package has no import cycles, and the report does not pull in the sweep runner.
+"""The dexplore package has no import cycles, and the report does not pull in the sweep package.
 
 The graph is read from the source with ast, so it counts every import a module
 can run: top-level and function-local, relative and absolute ``dexplore.``
@@ -15,7 +15,7 @@ import dexplore
 PACKAGE = Path(dexplore.__file__).parent
 
 #: Modules of the sweep machinery that the report must not depend on.
-RUNNER_SIDE = ("dexplore.study.runner", "dexplore.study.spec")
+RUNNER_SIDE = ("dexplore.study", "dexplore.study.runner", "dexplore.study.spec")
 
 
 def module_names(root: Path) -> Dict[str, Path]:
@@ -130,13 +130,13 @@ def test_report_does_not_import_the_sweep_runner():
     report_modules = [m for m in graph if m == "dexplore.report" or m.startswith("dexplore.report.")]
     assert report_modules and all(m in graph for m in RUNNER_SIDE)
     pulled = sorted(reachable(graph, report_modules) & set(RUNNER_SIDE))
-    assert not pulled, f"dexplore.report imports {', '.join(pulled)} (it should need dexplore.study.results only)"
+    assert not pulled, f"dexplore.report imports {', '.join(pulled)} (it should need dexplore.sweep_results only)"
 
 
 def test_report_does_not_load_the_sweep_runner_at_run_time():
-    code = "import sys, dexplore.report; print(' '.join(m for m in sys.modules if m.startswith('dexplore.study')))"
+    code = "import sys, dexplore.report; print(' '.join(m for m in sys.modules if m.startswith('dexplore.')))"
     loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
-    assert "dexplore.study.results" in loaded
+    assert "dexplore.sweep_results" in loaded
     assert not set(loaded) & set(RUNNER_SIDE), loaded
 
 

@@ -11,8 +11,8 @@ from PIL import Image
 import dexplore
 from dexplore import report
 from dexplore.report import figures, tables
-from dexplore.study.results import read_results
 from dexplore.study.runner import run_sweep
+from dexplore.sweep_results import read_results
 
 REPO = Path(__file__).resolve().parents[2]
 SMOKE = REPO / "configs" / "smoke.toml"

@@ -302,7 +302,7 @@ def _team_key(tmp_path):
 def test_rogue_nodes_cannot_steer_an_authenticated_team(tmp_path):
     """--rogue 2 in lockstep: every forged, replayed or old-key message is rejected and counted by reason,
     and the episode equals the same run without rogues."""
-    from dexplore.study.results import comparable_metrics
+    from dexplore.sweep_results import comparable_metrics
 
     key = _team_key(tmp_path)
     common = ("--lockstep", "--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "60",

@@ -14,10 +14,10 @@ import pytest
 
 import dexplore
 from dexplore.config import known_groups
-from dexplore.study.results import comparable_metrics
 from dexplore.study.runner import run_sweep
 from dexplore.study.spec import SweepSpec, load_sweep, trial_id
-from dexplore.study.store import SweepLock
+from dexplore.sweep_dir import SweepLock
+from dexplore.sweep_results import comparable_metrics
 
 REPO = Path(__file__).resolve().parents[2]
 CONFIGS = REPO / "configs"

@@ -2,7 +2,7 @@
 
 ``write_report`` writes DIR/report/: report.md (the Markdown tables and the
 figures), one LaTeX table per kind (<table>.tex) and figures/*.png|pdf. It reads
-the sweep through dexplore.study.results only, never the runner.
+the sweep through dexplore.sweep_results only, never dexplore.study.
 """
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from typing import Dict, List, Optional, Sequence
 
 from ..errors import DexploreError
 from ..io import write_atomic
-from ..study.results import load_trials, read_results, write_results
+from ..sweep_results import load_trials, read_results, write_results
 from .figures import FIGURES, figure_communication, figure_coverage, figure_knowledge, figure_scale, figure_sweeps
 from .grouping import safe_name
 from .tables import TABLES, Table, make_tables

@@ -2,11 +2,12 @@
 
 Modules, each depending only on the ones above it:
 
-- ``store``: the sweep directory (trial directories published by rename, the lock);
-- ``results``: what a sweep directory holds for its readers (trials, results.csv);
-  ``dexplore.report`` needs nothing else;
 - ``spec``: sweep files, their expansion into trials, trial ids;
 - ``runner``: running the unfinished trials on a process pool or a Dask cluster.
 
-This package imports none of them, so reading results does not load the runner.
+The sweep directory itself is below this package, where dexplore.report reads it
+too: ``dexplore.sweep_dir`` (trial directories published by rename, the lock) and
+``dexplore.sweep_results`` (what the directory holds for its readers: trials,
+results.csv). This package imports none of its modules, so importing it loads no
+runner.
 """

@@ -21,9 +21,9 @@ from .. import __version__
 from ..config import EpisodeConfig
 from ..episode import run_episode
 from ..errors import DexploreError
-from .results import Trial, write_manifest, write_results
+from ..sweep_dir import METRICS_FILE, RECORDING_FILE, TIMESERIES_FILE, SweepDir, SweepLock
+from ..sweep_results import Trial, write_manifest, write_results
 from .spec import SweepSpec, load_sweep
-from .store import METRICS_FILE, RECORDING_FILE, TIMESERIES_FILE, SweepDir, SweepLock
 
 
 # ---------------------------------------------------------------------------

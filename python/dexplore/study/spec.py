@@ -43,8 +43,8 @@ from .. import _core
 from ..config import EPISODE_GROUPS, TOP_LEVEL, EpisodeConfig, known_groups, load_table, parse_start
 from ..errors import DexploreError
 from ..report import FIGURES, TABLES
+from ..sweep_results import CORE_FIELDS, Trial
 from ..worlds import world_kinds
-from .results import CORE_FIELDS, Trial
 
 #: Keys of a sweep file.
 SWEEP_KEYS = ("name", "description", "base", "grid", "variants", "report")

@@ -12,8 +12,8 @@ import uuid
 from pathlib import Path
 from typing import Any, Dict, Optional
 
-from ..errors import DexploreError
-from ..io import fsync_dir, write_atomic
+from .errors import DexploreError
+from .io import fsync_dir, write_atomic
 
 #: Per-trial files.
 METRICS_FILE = "metrics.json"

@@ -1,7 +1,7 @@
 """What a sweep directory holds for its readers: the trials (DIR/sweep.json), their metrics, DIR/results.csv.
 
 ``DIR/results.csv`` has one row per finished trial: its swept fields, then its
-scalar metrics. The report reads only this module; the runner writes through it.
+scalar metrics. The report reads only this module; the runner (dexplore.study) writes through it.
 """
 from __future__ import annotations
 
@@ -13,11 +13,11 @@ import json
 from pathlib import Path
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 
-from ..config import EpisodeConfig
-from ..episode import METRIC_KEYS
-from ..errors import DexploreError
-from ..io import write_atomic
-from .store import SweepDir
+from .config import EpisodeConfig
+from .episode import METRIC_KEYS
+from .errors import DexploreError
+from .io import write_atomic
+from .sweep_dir import SweepDir
 
 #: Swept fields every results row has, in this order.
 CORE_FIELDS = ("method", "env", "robots", "seed", "duration_s")
