@@ -3,9 +3,11 @@
 A few lines run an episode::
 
     import dexplore
+    from dexplore.plots import plot_episode
     result = dexplore.run_episode(dexplore.EpisodeConfig(env="forest", robots=5, method="frontier", seed=1))
     result.metrics["coverage_final"], result.coverage, result.knowledge
-    result.save("runs/demo")   # metrics.json, timeseries.csv, episode.png
+    out = result.save("runs/demo")   # metrics.json, timeseries.csv
+    plot_episode(result, out / "episode.png")
 """
 from . import _core
 from .config import EpisodeConfig

@@ -72,8 +72,11 @@ class EpisodeResult:
     decisions: List[Dict[str, Any]] = dataclasses.field(default_factory=list)
     """Every planner decision with its reasons (MCTS methods): robot, time_s, kind, reason, gain_m2, goal."""
 
-    def save(self, out_dir: "str | Path", picture: bool = True) -> Path:
-        """Write metrics.json, timeseries.csv and (optionally) episode.png into out_dir."""
+    def save(self, out_dir: "str | Path") -> Path:
+        """Write metrics.json, timeseries.csv and (MCTS methods) decisions.csv into out_dir.
+
+        The picture is dexplore.plots.plot_episode(result, out_dir / "episode.png"): plots sit
+        above episodes, so that drawing needs nothing of this module at run time."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         write_atomic(out / "metrics.json", json.dumps(self.metrics, indent=2, sort_keys=True) + "\n")
@@ -90,10 +93,6 @@ class EpisodeResult:
                              f"{d['penalty_m2']:.3f},{d['best_gain_m2']:.3f},{d['best_penalty_m2']:.3f},"
                              f"{int(d['ppi_changed'])}")
             write_atomic(out / "decisions.csv", "\n".join(lines) + "\n")
-        if picture:
-            from .plots import plot_episode
-
-            plot_episode(self, out / "episode.png")
         return out
 
 

@@ -7,6 +7,7 @@ import pytest
 import dexplore
 from dexplore import _core
 from dexplore.errors import DexploreError
+from dexplore.plots import plot_episode
 
 BASELINES = ("rrt", "mmpf")
 
@@ -71,6 +72,7 @@ def test_same_outputs_as_every_method(method, tmp_path):
     result = dexplore.run_episode(dexplore.EpisodeConfig(env="forest", robots=2, method=method, seed=1,
                                                          duration_s=20.0))
     result.save(tmp_path)
+    plot_episode(result, tmp_path / "episode.png")
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert metrics["method"] == method
     assert (tmp_path / "timeseries.csv").read_text().startswith("time_s,coverage,")

@@ -7,6 +7,7 @@ import pytest
 import dexplore
 from dexplore.episode import METRIC_KEYS
 from dexplore.errors import DexploreError
+from dexplore.plots import plot_episode
 
 
 def small(method="frontier", **kw):
@@ -76,13 +77,15 @@ def test_start_outside_map_is_a_clear_error():
         dexplore.run_episode(small(start=(-500.0, 3.0)))
 
 
-def test_save_writes_three_files(tmp_path):
+def test_save_writes_the_result_files_and_plot_episode_the_picture(tmp_path):
     r = dexplore.run_episode(small(duration_s=20.0))
     r.save(tmp_path)
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert metrics["robots"] == 3
     header = (tmp_path / "timeseries.csv").read_text().splitlines()[0]
     assert header == "time_s,coverage,knowledge_r0,knowledge_r1,knowledge_r2"
+    assert not (tmp_path / "episode.png").exists()
+    plot_episode(r, tmp_path / "episode.png")
     assert (tmp_path / "episode.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

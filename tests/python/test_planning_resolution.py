@@ -174,7 +174,7 @@ def test_decision_log_explains_every_mcts_decision(tmp_path):
     for d in log:
         if d["kind"] in ("frontier", "displacement"):
             assert d["gain_m2"] >= 10.0  # mcts.min_gain_m2
-    result.save(tmp_path, picture=False)
+    result.save(tmp_path)
     lines = (tmp_path / "decisions.csv").read_text().splitlines()
     assert lines[0].startswith("robot,time_s,kind,reason,gain_m2") and len(lines) == len(log) + 1
     frontier = dexplore.run_episode(dexplore.EpisodeConfig(env="forest", robots=1, method="frontier", duration_s=5))

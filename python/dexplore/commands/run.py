@@ -119,7 +119,11 @@ def main(args) -> int:
         written = getattr(obs, "written", None) or getattr(obs, "path", None)
         if written is not None:
             print(f"wrote {written}", file=sys.stderr)
-    out = result.save(args.out, picture=not args.no_picture)
+    out = result.save(args.out)
+    if not args.no_picture:
+        from ..plots import plot_episode
+
+        plot_episode(result, out / "episode.png")
     if args.octomap:
         from .. import _core
 

@@ -46,7 +46,7 @@ def execute_trial(trial_id: str, config: Dict[str, Any], record: bool = False) -
 
                 observers.append(EpisodeRecorder(Path(tmp) / RECORDING_FILE))
             result = run_episode(cfg, observers=observers)
-            result.save(tmp, picture=False)
+            result.save(tmp)
             metrics = json.loads((Path(tmp) / METRICS_FILE).read_text(encoding="utf-8"))
             timeseries = (Path(tmp) / TIMESERIES_FILE).read_text(encoding="utf-8")
             if record:

@@ -415,7 +415,11 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
     result = _collect(cfg, world_info, world, wall_s, log_path, codes)
     if cfg.rogues:
         result.metrics["swarm"]["rogues"] = rogue_report(cfg, rogue_sent, [r.status for r in world.robots])
-    result.save(out, picture=cfg.picture)
+    result.save(out)
+    if cfg.picture:
+        from ..plots import plot_episode
+
+        plot_episode(result, out / "episode.png")
     return SwarmResult(result, log_path, codes, [r.status for r in world.robots])
 
 

@@ -259,5 +259,9 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
             result.metrics[f"auth_{kind}"] = n
     if any(code not in (0, None) for code in codes):
         print(f"dexplore swarm: daemon exit codes {codes}", file=sys.stderr)
-    result.save(out, picture=cfg.picture)
+    result.save(out)
+    if cfg.picture:
+        from ..plots import plot_episode
+
+        plot_episode(result, out / "episode.png")
     return result
