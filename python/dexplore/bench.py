@@ -109,7 +109,7 @@ def bench_rl(env: str = "forest", robots: int = 5, seed: int = 1) -> Dict[str, f
 def _rl_throughput(env: str, robots: str, seed: str) -> Dict[str, float]:
     import numpy as np
 
-    from .rl.env import MarvelParallelEnv
+    from .rl.marvel_env import MarvelParallelEnv
 
     par = MarvelParallelEnv(env=env, robots=int(robots), duration_s=450.0)
     t0 = time.perf_counter()

@@ -164,7 +164,7 @@ def reachable(graph: Dict[str, Set[str]], starts: List[str]) -> Set[str]:
 # Units and floors
 # ---------------------------------------------------------------------------
 def unit_of(module: str) -> str:
-    """dexplore.rl.env -> rl, dexplore.config -> config, dexplore -> __init__."""
+    """dexplore.rl.gym_env -> rl, dexplore.config -> config, dexplore -> __init__."""
     parts = module.split(".")
     return parts[1] if len(parts) > 1 else "__init__"
 

@@ -1,4 +1,5 @@
 """The learned baseline: the RL environment, the policy file, inference parity and training."""
+import inspect
 import json
 import subprocess
 import sys
@@ -6,14 +7,16 @@ import sys
 import numpy as np
 import pytest
 import torch
-from pettingzoo.test import parallel_api_test
+from pettingzoo import AECEnv
+from pettingzoo.test import api_test, parallel_api_test
 
+import dexplore.rl
 from dexplore import _core
 from dexplore.config import EpisodeConfig
 from dexplore.errors import DexploreError
-from dexplore.rl import FEATURE_NAMES, load_policy, shipped_policy_path
-from dexplore.rl.env import MarvelParallelEnv, RewardParams
+from dexplore.rl import FEATURE_NAMES, load_policy, parallel_env, shipped_policy_path
 from dexplore.rl.gym_env import MarvelGymEnv
+from dexplore.rl.marvel_env import MarvelParallelEnv, RewardParams
 from dexplore.rl.model import MarvelNet, export_npz
 from dexplore.rl.train import TrainConfig, Trainer
 
@@ -39,6 +42,19 @@ def run(env, seed, choose, steps=10_000):
 
 def test_parallel_api():
     parallel_api_test(MarvelParallelEnv(**SMALL), num_cycles=200)
+
+
+def test_module_level_parallel_env_by_the_pettingzoo_convention():
+    made = parallel_env(**SMALL, reward=RewardParams(overlap_weight=0.5))
+    assert isinstance(made, MarvelParallelEnv) and made.reward_params.overlap_weight == 0.5
+    parallel_api_test(parallel_env(**SMALL), num_cycles=200)
+
+
+def test_module_level_env_is_the_aec_view_and_passes_the_api_test():
+    assert inspect.isfunction(dexplore.rl.env)  # no submodule of that name replaces it once imported
+    aec = dexplore.rl.env(**SMALL)
+    assert isinstance(aec, AECEnv) and isinstance(aec.unwrapped, MarvelParallelEnv)
+    api_test(dexplore.rl.env(**SMALL), num_cycles=200)
 
 
 def test_observations_match_the_spaces_and_masks_are_prefixes():

@@ -1,6 +1,8 @@
 """dexplore.rl: the learned baseline (marvel) and the RL environment it is trained in.
 
-- ``env``: MarvelParallelEnv, a PettingZoo ParallelEnv over the C++ episode (``rl`` extra).
+- ``parallel_env(**kwargs)``, ``env(**kwargs)``: the environment by PettingZoo's convention, as a
+  ParallelEnv (MarvelParallelEnv(**kwargs)) and as an AECEnv (``parallel_to_aec`` of it) (``rl`` extra).
+- ``marvel_env``: MarvelParallelEnv, a PettingZoo ParallelEnv over the C++ episode, and RewardParams.
 - ``gym_env``: MarvelGymEnv, a Gymnasium single-robot wrapper (``rl`` extra).
 - ``model``, ``train``: the PyTorch network and PPO training (``learn`` extra; ``dexplore train marvel``).
 
@@ -9,15 +11,30 @@ The policy file (FEATURE_NAMES, shipped_policy_path, load_policy; no extra neede
 ``import dexplore.rl`` needs none of the extras."""
 from ..policy_file import FEATURE_NAMES, load_policy, shipped_policy_path
 
-__all__ = ["FEATURE_NAMES", "load_policy", "shipped_policy_path", "MarvelParallelEnv", "MarvelGymEnv",
-           "RewardParams"]
+__all__ = ["FEATURE_NAMES", "load_policy", "shipped_policy_path", "parallel_env", "env", "MarvelParallelEnv",
+           "MarvelGymEnv", "RewardParams"]
+
+
+def parallel_env(**kwargs):
+    """MarvelParallelEnv(**kwargs): ``config``, ``reward`` and any EpisodeConfig field (env, robots, ...)."""
+    from .marvel_env import MarvelParallelEnv
+
+    return MarvelParallelEnv(**kwargs)
+
+
+def env(**kwargs):
+    """The same environment as a PettingZoo AECEnv (parallel_to_aec): agents act in turn; the last one's step runs
+    the world."""
+    from pettingzoo.utils.conversions import parallel_to_aec
+
+    return parallel_to_aec(parallel_env(**kwargs))
 
 
 def __getattr__(name):
     if name in ("MarvelParallelEnv", "RewardParams"):
-        from . import env
+        from . import marvel_env
 
-        return getattr(env, name)
+        return getattr(marvel_env, name)
     if name == "MarvelGymEnv":
         from .gym_env import MarvelGymEnv
 

@@ -7,7 +7,7 @@ import gymnasium
 
 from ..config import EpisodeConfig
 from ..errors import DexploreError
-from .env import MarvelParallelEnv, RewardParams
+from .marvel_env import MarvelParallelEnv, RewardParams
 
 
 class MarvelGymEnv(gymnasium.Env):

@@ -38,7 +38,7 @@ from ..config import EpisodeConfig
 from ..errors import DexploreError
 from ..io import write_atomic
 from ..policy_file import FEATURE_NAMES, load_policy
-from .env import MarvelParallelEnv, RewardParams
+from .marvel_env import MarvelParallelEnv, RewardParams
 from .model import MarvelNet, export_npz
 
 #: World kinds and team sizes by stage; a stage starts at this fraction of the steps.

@@ -1,4 +1,4 @@
-"""dexplore.rl: a PettingZoo ParallelEnv over the C++ episode (the learned baseline's world).
+"""dexplore.rl.marvel_env: a PettingZoo ParallelEnv over the C++ episode (the learned baseline's world).
 
 Every robot runs the ``marvel`` planner under external control: when its
 decision is due (no goal, goal reached, ``marvel.replan_period_s`` elapsed,
@@ -75,6 +75,7 @@ class MarvelParallelEnv(ParallelEnv):
     the episode of seed s (world, starts and radio), ``reset()`` the next seed."""
 
     metadata = {"name": "dexplore_marvel_v0", "render_modes": [], "is_parallelizable": True}
+    render_mode = None  # PettingZoo's wrappers (parallel_to_aec) read it
 
     def __init__(self, config: Optional[EpisodeConfig] = None, reward: RewardParams = RewardParams(), **overrides):
         cfg = dataclasses.replace(config) if config is not None else EpisodeConfig()
