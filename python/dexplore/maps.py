@@ -98,8 +98,8 @@ def load_map(
         return loaded
     if suffix in IMAGE_SUFFIXES:
         if resolution is None:
-            raise MapError(f"{p}: a bare image needs a resolution; pass resolution=<metres per pixel> "
-                           "or use a map_server YAML")
+            raise MapError(f"{p}: a bare image needs a resolution; pass --resolution <metres per pixel> "
+                           "(resolution_m in a config) or use a map_server YAML")
         return load_map_image(p, resolution, origin if origin is not None else (0.0, 0.0))
     raise MapError(f"{p}: unsupported map file type '{p.suffix}'; use a map_server YAML (.yaml) or a .pgm/.png image")
 

@@ -108,6 +108,15 @@ def test_corrupt_map_file_is_one_line_error(tmp_path):
     assert str(bad) in p.stderr or "broken.png" in p.stderr
 
 
+def test_bare_image_without_resolution_names_the_flag_and_the_config_key(tmp_path):
+    from PIL import Image
+
+    Image.new("L", (8, 8), 255).save(tmp_path / "bare.png")
+    p = run_cli("run", "--env", str(tmp_path / "bare.png"), "--duration", "5", "--out", str(tmp_path / "o"))
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert "needs a resolution; pass --resolution" in p.stderr and "resolution_m" in p.stderr, p.stderr
+
+
 def test_octomap_export_round_trips_through_run(tmp_path):
     p = run_cli("run", "--env", "open", "--robots", "1", "--method", "frontier", "--duration", "5", "--octomap",
                 "--no-picture", "--quiet", "--out", str(tmp_path))

@@ -207,7 +207,7 @@ def test_error_bad_resolution(tmp_path, resolution):
 
 def test_error_bad_resolution_bare_image(tmp_path):
     write_pgm(tmp_path / "m.pgm", [[0]])
-    assert_map_error(["m.pgm", "needs a resolution"], load_map, tmp_path / "m.pgm")
+    assert_map_error(["m.pgm", "needs a resolution", "--resolution", "resolution_m"], load_map, tmp_path / "m.pgm")
     assert_map_error(["m.pgm", "resolution must be a positive number"], load_map, tmp_path / "m.pgm", resolution=-1)
 
 
