@@ -214,7 +214,7 @@ class EpisodeConfig:
                 except ValueError as err:
                     raise DexploreError(str(err)) from None
         if not params.get("marvel.weights"):  # "" = the policy shipped with the package, where there is one
-            from .rl.policy import shipped_policy_path
+            from .policy_file import shipped_policy_path
 
             shipped = shipped_policy_path()
             if shipped.is_file():

@@ -21,9 +21,9 @@ from .. import __version__
 from ..config import EpisodeConfig
 from ..episode import run_episode
 from ..errors import DexploreError
-from .results import Trial, write_manifest, write_results
+from ..sweep_dir import METRICS_FILE, RECORDING_FILE, TIMESERIES_FILE, SweepDir, SweepLock
+from ..sweep_results import Trial, write_manifest, write_results
 from .spec import SweepSpec, load_sweep
-from .store import METRICS_FILE, RECORDING_FILE, TIMESERIES_FILE, SweepDir, SweepLock
 
 
 # ---------------------------------------------------------------------------
@@ -46,7 +46,7 @@ def execute_trial(trial_id: str, config: Dict[str, Any], record: bool = False) -
 
                 observers.append(EpisodeRecorder(Path(tmp) / RECORDING_FILE))
             result = run_episode(cfg, observers=observers)
-            result.save(tmp, picture=False)
+            result.save(tmp)
             metrics = json.loads((Path(tmp) / METRICS_FILE).read_text(encoding="utf-8"))
             timeseries = (Path(tmp) / TIMESERIES_FILE).read_text(encoding="utf-8")
             if record:

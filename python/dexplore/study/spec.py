@@ -43,8 +43,8 @@ from .. import _core
 from ..config import TOP_LEVEL, EpisodeConfig, episode_groups, known_groups, load_table, parse_start
 from ..errors import DexploreError
 from ..report import FIGURES, TABLES
+from ..sweep_results import CORE_FIELDS, Trial
 from ..worlds import world_kinds
-from .results import CORE_FIELDS, Trial
 
 #: Keys of a sweep file.
 SWEEP_KEYS = ("name", "description", "base", "grid", "variants", "report")
@@ -420,7 +420,7 @@ def trial_id(cfg: EpisodeConfig) -> str:
     canonical = canonical_config(cfg)
     if cfg.method in _core.method_names() and \
             _core.method_traits(cfg.method).planner == _core.PlannerKind.MARVEL:
-        from ..rl.policy import effective_policy_path, policy_digest
+        from ..policy_file import effective_policy_path, policy_digest
 
         canonical["marvel_policy"] = policy_digest(effective_policy_path(cfg))
     text = json.dumps(canonical, sort_keys=True, separators=(",", ":"))
