@@ -16,4 +16,5 @@ void BindWorlds(py::module_& m);
 void BindBaselines(py::module_& m);
 void BindMarvel(py::module_& m);
 void BindParams(py::module_& m);
+void BindChannels(py::module_& m);
 }  // namespace dexplore::bindings

@@ -18,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
   dexplore::bindings::BindBaselines(m);
   dexplore::bindings::BindMarvel(m);
   dexplore::bindings::BindParams(m);
+  dexplore::bindings::BindChannels(m);
 }

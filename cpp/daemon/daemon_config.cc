@@ -47,7 +47,8 @@ ParamTable DaemonConfig::Table() {
   // A `dexplore run --dump-config` file is a robot's config too: its team size
   // is num_robots, and what only the world uses is not the robot's.
   t.AddAlias("robots", "num_robots");
-  for (const char* world_side : {"env", "duration_s", "start", "resolution_m", "relay_policy", "episode", "radio"})
+  t.AddAlias("relay_policy", "gossip.relay_policy");
+  for (const char* world_side : {"env", "duration_s", "start", "resolution_m", "episode", "radio"})
     t.Ignore(world_side);
   return t;
 }

@@ -151,10 +151,10 @@ class EpisodeConfig:
             if isinstance(value, dict):
                 tables.append((key, value))
             else:
-                lines.append(f"{key} = {_toml_value(value)}")
+                lines.append(f"{key} = {toml_value(value)}")
         for name, table in tables:
             lines.append(f"\n[{name}]")
-            lines.extend(f"{k} = {_toml_value(v)}" for k, v in table.items())
+            lines.extend(f"{k} = {toml_value(v)}" for k, v in table.items())
         return "\n".join(lines) + "\n"
 
     def set(self, dotted: str, value: Any) -> None:
@@ -278,11 +278,11 @@ def load_table(path: "str | Path") -> Dict[str, Any]:
     raise DexploreError(f"{p}: unknown config format; use .toml, .yaml or .yml")
 
 
-def _toml_value(v: Any) -> str:
+def toml_value(v: Any) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (int, float)):
         return repr(v)
     if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
     return json.dumps(str(v))

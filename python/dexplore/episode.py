@@ -12,7 +12,7 @@ from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence, Tupl
 import numpy as np
 
 from . import _core
-from .config import EpisodeConfig
+from .config import EpisodeConfig, toml_value
 from .errors import DexploreError
 from .io import write_atomic
 from .worlds import World, make_world
@@ -135,6 +135,23 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: O
 
         install_relay_policy(episode, config.relay_policy)
     return episode, world
+
+
+def effective_config_text(config: EpisodeConfig) -> str:
+    """The config as the episode would run it: its top-level fields, then every parameter of the
+    C++ table with world defaults and the start-area rule applied. `EpisodeConfig.load` reads it
+    back to the same episode, and dexplored reads it as a robot's config (the world's groups left out)."""
+    episode, world = build_episode(config)
+    _, method_params = config.lower(world.kind, world.defaults)
+    params = _core.RunParams()
+    params.episode, params.method = episode.params, method_params
+    if isinstance(config.relay_policy, str):  # a robot reads the policy's name from [gossip]
+        try:
+            params.set("gossip.relay_policy", config.relay_policy)
+        except ValueError as err:
+            raise DexploreError(f"relay_policy: {err}") from None
+    top = {k: v for k, v in config.to_dict().items() if not isinstance(v, dict)}
+    return "".join(f"{k} = {toml_value(v)}\n" for k, v in top.items()) + params.to_text()
 
 
 def start_area_for(robots: int, diameter_m: float, default_m: float) -> float:

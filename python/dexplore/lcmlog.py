@@ -7,16 +7,13 @@ from __future__ import annotations
 import collections
 import dataclasses
 import json
-import re
 from pathlib import Path
 from typing import Any, Dict, List, Optional
 
-from . import msgs
+from . import _core, msgs
 from .auth import unseal
 from .errors import DexploreError
 
-_RX = re.compile(r"^([A-Za-z]+)(\d+)_RX(\d+)_(PLAN|MAP|BEACON)$")
-_TX = re.compile(r"^([A-Za-z]+)(\d+)_TX_(PLAN|MAP|BEACON)$")
 
 
 def message_types() -> Dict[bytes, type]:
@@ -129,9 +126,10 @@ def summarize(path: "str | Path") -> LogSummary:
                 except ValueError:
                     out.undecodable += 1
                     continue
-                if _TX.match(event.channel):
+                name = (_core.ChannelNames.parse(event.channel) or {}).get("name")
+                if name == "TX_PLAN":
                     tx_hops[plan.hop_count] += 1
-                elif _RX.match(event.channel):
+                elif name == "RX_PLAN":
                     rx_hops[plan.hop_count] += 1
             elif cls is msgs.status_t:
                 try:

@@ -250,6 +250,33 @@ def test_the_launchers_robot_config_is_what_dexplored_reads_and_prints(tmp_path)
         cfg.episode.validate()
 
 
+def test_dexplored_reads_what_run_dump_config_writes(tmp_path):
+    """`dexplore run --dump-config` writes the table's text: `dexplore run --config` reads it back to the same
+    parameters, and dexplored reads it as a robot's config (the world's groups left out)."""
+    from dexplore import _core
+    from dexplore.config import EpisodeConfig
+    from dexplore.swarm.binaries import daemon_env
+
+    daemon = _daemon_or_skip()
+    dump = tmp_path / "run.toml"
+    proc = subprocess.run([sys.executable, "-m", "dexplore.cli", "run", "--env", "urban", "--method", "dmce+mh",
+                           "--robots", "3", "--set", "mcts.gamma=0.7", "--dump-config", str(dump)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    cfg = EpisodeConfig.load(dump)
+    episode, method = cfg.lower("urban")
+    again = _core.RunParams()
+    again.episode, again.method = episode, method
+    assert again.get("mcts.gamma") == 0.7 and again.get("robot.diameter_m") == 0.5
+    read = subprocess.run([str(daemon), "--config", str(dump), "--set", "robot_id=2", "--set", "map.width=10",
+                           "--set", "map.height=10", "--print-config"], capture_output=True, text=True,
+                          env=daemon_env())
+    assert read.returncode == 0, read.stderr
+    lines = read.stdout.splitlines()
+    assert "num_robots = 3" in lines and 'method = "dmce+mh"' in lines and "gamma = 0.7" in lines
+    assert "diameter_m = 0.5" in lines
+
+
 def test_a_swarm_log_converts_to_the_recording_layout(main_run, tmp_path):
     """dexplore log --mcap on the real swarm log: the simulator's channels, the daemons' maps and decisions."""
     pytest.importorskip("foxglove")

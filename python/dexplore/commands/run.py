@@ -55,6 +55,9 @@ def register(sub) -> None:
                         "the same as --set gossip.authenticate=true --set gossip.key_file=FILE")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.add_argument("--list-methods", action="store_true", help="print the method names and exit")
+    p.add_argument("--dump-config", metavar="FILE",
+                   help="write the effective config (every parameter, world defaults applied; '-' for stdout) and "
+                        "exit: `dexplore run --config FILE` and `dexplored --config FILE` both read it")
     p.add_argument("--list-params", action="store_true",
                    help="print every GROUP.KEY for --set and [group] tables, with default, unit, accepted "
                         "values and meaning, and exit")
@@ -101,6 +104,17 @@ def main(args) -> int:
             print(f"{f['group']}.{f['name']} = {f['default']!r}{unit}  {f['doc']}{check}")
         return 0
     cfg = config_from_args(args)
+    if args.dump_config:
+        from ..episode import effective_config_text
+        from ..io import write_atomic
+
+        text = effective_config_text(cfg)
+        if args.dump_config == "-":
+            sys.stdout.write(text)
+        else:
+            write_atomic(args.dump_config, text)
+            print(f"wrote {args.dump_config}", file=sys.stderr)
+        return 0
 
     def progress(t: float, coverage: float) -> None:
         if not args.quiet:

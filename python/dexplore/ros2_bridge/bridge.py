@@ -40,6 +40,7 @@ import dataclasses
 import math
 from typing import Any, Callable, Dict, List, Optional, Protocol, Tuple
 
+from .. import _core
 from ..msgs import goal_result_t, goal_t
 from .convert import (
     EFFECTIVE_LIDAR_RANGE_M, LidarModel, Pose2D, compose, goal_to_nav2_pose, laserscan_to_scan_t,
@@ -94,7 +95,7 @@ class BridgeConfig:
     input: str = "scan"
     """"scan": /scan + /odom -> DX<i>_SCAN, DX<i>_POSE. "map": /map + pose -> DX<i>_LOCAL_MAP, DX<i>_POSE
     (start the daemon with input = "map")."""
-    channel_prefix: str = "DX"
+    channel_prefix: str = _core.DEFAULT_CHANNEL_PREFIX
     pose_rate_hz: float = 10.0
     """Pose messages are sent at most this often (the daemon ticks on poses with input = "map")."""
     scan_wait_s: float = 0.25
@@ -160,9 +161,9 @@ class BridgeCore:
         self.cfg = config
         self.ros = ros
         self.publish = publish
-        p = f"{config.channel_prefix}{config.robot_id}"
-        self.channels = {"pose": f"{p}_POSE", "scan": f"{p}_SCAN", "map": f"{p}_LOCAL_MAP", "goal": f"{p}_GOAL",
-                         "goal_result": f"{p}_GOAL_RESULT"}
+        names, me = _core.ChannelNames(config.channel_prefix), config.robot_id
+        self.channels = {"pose": names.pose(me), "scan": names.scan(me), "map": names.local_map(me),
+                         "goal": names.goal(me), "goal_result": names.goal_result(me)}
         self.tf = TfBuffer()
         if not config.use_tf:
             self.tf.set_transform(config.map_frame, config.odom_frame, 0, config.odom_origin, static=True)

@@ -23,6 +23,7 @@ import signal
 import sys
 from typing import Any, Dict, List, Optional, Tuple
 
+from .. import _core
 from ..cli import join_signed_values
 from .bridge import BridgeConfig
 from .convert import LIDAR_MODELS, LidarModel, Pose2D
@@ -110,7 +111,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--use-sim-time", action="store_true", help="use /clock (same as --ros-args -p use_sim_time:=true)")
     p.add_argument("--lcm-url", default="udpm://239.255.76.67:7667?ttl=1",
                    help="LCM URL [udpm://239.255.76.67:7667?ttl=1: the robots' LAN]")
-    p.add_argument("--channel-prefix", default="DX", help="LCM channel prefix [DX]")
+    p.add_argument("--channel-prefix", default=_core.DEFAULT_CHANNEL_PREFIX,
+                   help=f"LCM channel prefix [{_core.DEFAULT_CHANNEL_PREFIX}]")
     return p
 
 

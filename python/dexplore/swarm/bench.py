@@ -19,6 +19,8 @@ from typing import Any, Dict, List, Optional
 
 import numpy as np
 
+from .. import _core
+
 
 def decision_times(log_path: "str | Path") -> Dict[int, List[float]]:
     """Per robot, the planning wall time of every decision in a swarm log, milliseconds."""
@@ -30,7 +32,7 @@ def decision_times(log_path: "str | Path") -> Dict[int, List[float]]:
     out: Dict[int, List[float]] = {}
     log = lcm.EventLog(str(log_path), "r")
     for event in log:
-        if not event.channel.endswith("_STATUS"):
+        if (_core.ChannelNames.parse(event.channel) or {}).get("name") != "STATUS":
             continue
         s = status_t.decode(event.data)
         if s.decisions > seen.get(s.robot_id, 0):

@@ -164,10 +164,14 @@ class HostileInput:
         return out
 
     def channel(self, kind: str, transmitter: Optional[int] = None) -> str:
-        p, t = self.w.prefix, self.target
-        if kind in ("POSE", "SCAN", "GOAL_RESULT"):
-            return f"{p}{t}_{kind}"
-        return f"{p}{t}_RX{self.peer if transmitter is None else transmitter}_{kind}"
+        names, t = self.w.channels, self.target
+        if kind == "POSE":
+            return names.pose(t)
+        if kind == "SCAN":
+            return names.scan(t)
+        if kind == "GOAL_RESULT":
+            return names.goal_result(t)
+        return names.rx(t, self.peer if transmitter is None else transmitter, kind)
 
     def inject(self, count: int) -> None:
         """Publish `count` hostile messages: random cases on random channels (at most one

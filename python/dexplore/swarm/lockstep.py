@@ -51,40 +51,43 @@ class _Robot:
 class LcmHub:
     """The world process's LCM handle and what it received, per robot."""
 
-    def __init__(self, lc, n: int, geometry, prefix: str = "DX"):
+    def __init__(self, lc, n: int, geometry, prefix: str = _core.DEFAULT_CHANNEL_PREFIX):
         self.lc, self.prefix = lc, prefix
+        self.channels = _core.ChannelNames(prefix)
         self.robots = [_Robot(geometry) for _ in range(n)]
-        lc.subscribe(f"{prefix}[0-9]+_TX_.*", self._on_tx)
-        lc.subscribe(f"{prefix}[0-9]+_GOAL", self._on_goal)
-        lc.subscribe(f"{prefix}[0-9]+_STATUS", self._on_status)
-        lc.subscribe(f"{prefix}[0-9]+_BELIEF", self._on_belief)
+        lc.subscribe(self.channels.tx_pattern(), self._on_tx)
+        lc.subscribe(self.channels.goal_pattern(), self._on_goal)
+        lc.subscribe(self.channels.status_pattern(), self._on_status)
+        lc.subscribe(self.channels.belief_pattern(), self._on_belief)
 
-    def _robot(self, channel: str, suffix_start: str) -> Optional[int]:
-        body = channel[len(self.prefix):]
-        rid = body.split("_", 1)[0]
-        if not rid.isdigit() or int(rid) >= len(self.robots):
+    def _robot(self, channel: str, name: str) -> Optional[int]:
+        """The team's robot whose channel `name` (GOAL, TX_PLAN, ...) this is, else None."""
+        parsed = _core.ChannelNames.parse(channel)
+        if parsed is None or parsed["prefix"] != self.prefix or parsed["name"] != name \
+                or parsed["robot"] >= len(self.robots):
             return None
-        return int(rid)
+        return parsed["robot"]
 
     def _on_tx(self, channel: str, data: bytes) -> None:
-        i = self._robot(channel, "_TX_")
-        kind = channel.rsplit("_TX_", 1)[-1]
+        parsed = _core.ChannelNames.parse(channel)
+        kind = parsed["name"][len("TX_"):] if parsed is not None else ""
+        i = self._robot(channel, "TX_" + kind)
         if i is not None and kind in KINDS:
             self.robots[i].tx.append((kind, data))
             self.robots[i].tx_total += 1
 
     def _on_goal(self, channel: str, data: bytes) -> None:
-        i = self._robot(channel, "_GOAL")
+        i = self._robot(channel, "GOAL")
         if i is not None:
             self.robots[i].goal = goal_t.decode(data)
 
     def _on_status(self, channel: str, data: bytes) -> None:
-        i = self._robot(channel, "_STATUS")
+        i = self._robot(channel, "STATUS")
         if i is not None:
             self.robots[i].status = status_t.decode(data)
 
     def _on_belief(self, channel: str, data: bytes) -> None:
-        i = self._robot(channel, "_BELIEF")
+        i = self._robot(channel, "BELIEF")
         if i is not None:
             _core.merge_map_patch(self.robots[i].belief, data)
             self.robots[i].belief_patches += 1
@@ -116,16 +119,16 @@ class LcmAgentPort(_core.AgentPort):
         self.ticks = 0
 
     def send(self, inp) -> None:
-        hub, r, me, p = self.hub, self.robot, self.id, self.hub.prefix
+        hub, r, me, names = self.hub, self.robot, self.id, self.hub.channels
         r.tx = []
         for d in inp.inbox:
-            hub.lc.publish(f"{p}{me}_RX{d.transmitter}_{KIND_NAMES[d.kind]}", d.data)
+            hub.lc.publish(names.rx(me, d.transmitter, KIND_NAMES[d.kind]), d.data)
         r.delivered += len(inp.inbox)
         pose = pose_t()
         pose.utime, pose.robot_id = inp.utime, me
         pose.x, pose.y = float(inp.position[0]), float(inp.position[1])
         pose.yaw = inp.heading_rad
-        hub.lc.publish(f"{p}{me}_POSE", pose.encode())
+        hub.lc.publish(names.pose(me), pose.encode())
         scan = scan_t()
         scan.utime, scan.robot_id = inp.utime, me
         scan.x, scan.y = float(inp.scan_origin[0]), float(inp.scan_origin[1])
@@ -133,7 +136,7 @@ class LcmAgentPort(_core.AgentPort):
         scan.range_min, scan.range_max = 0.0, inp.range_max
         scan.ranges = list(inp.ranges)
         scan.num_ranges = len(scan.ranges)
-        hub.lc.publish(f"{p}{me}_SCAN", scan.encode())
+        hub.lc.publish(names.scan(me), scan.encode())
         self.ticks += 1
         self.sent_utime = inp.utime
         # Wait here, not in collect(): with every daemon planning at once, bursts of multicast

@@ -26,11 +26,11 @@ import time
 from pathlib import Path
 from typing import Deque, Dict, List, Optional, Tuple
 
+from .. import _core
 from ..auth import TeamKey, load_keys, seal, unseal
 from ..msgs import map_patch_t, plan_t, signed_t
 
 CATEGORIES = ("unauthenticated", "wrong_key", "replayed")
-_RX = re.compile(r"^([A-Za-z_]*?)(\d+)_RX(\d+)_(PLAN|MAP|BEACON)$")
 SIGNED = signed_t._get_packed_fingerprint()
 
 
@@ -48,13 +48,14 @@ class Rogue:
         self.captured: Deque[Tuple[float, str, bytes]] = collections.deque(maxlen=2000)
         self.inner: Dict[str, bytes] = {}
         self.utime = 0
-        self.prefix = "DX"
+        self.channels = _core.ChannelNames()  # the team's prefix, once a delivery shows it
         self.sequence = 1 << 62  # far ahead of any real transmitter: only the tag can stop these
         # Only the robots transmit on TX channels: what appears there is authentic. What the
         # radio then delivers of it (RX) is worth replaying; other rogues' messages are not.
         self.authentic: "collections.OrderedDict[bytes, None]" = collections.OrderedDict()
-        lc.subscribe(r".*_TX_(PLAN|MAP|BEACON)", self._on_tx)
-        lc.subscribe(r".*_RX[0-9]+_(PLAN|MAP|BEACON)", self._on_rx)
+        any_team = _core.ChannelNames(_core.ANY_CHANNEL_PREFIX)
+        lc.subscribe(any_team.tx_pattern(), self._on_tx)
+        lc.subscribe(any_team.rx_pattern(), self._on_rx)
 
     def _on_tx(self, channel: str, data: bytes) -> None:
         if data[:8] == SIGNED:
@@ -63,16 +64,16 @@ class Rogue:
                 self.authentic.popitem(last=False)
 
     def _on_rx(self, channel: str, data: bytes) -> None:
-        m = _RX.match(channel)
-        if m is None or data[:8] != SIGNED or data not in self.authentic:
+        m = _core.ChannelNames.parse(channel)
+        if m is None or not m["name"].startswith("RX_") or data[:8] != SIGNED or data not in self.authentic:
             return
         opened = unseal(data)
         if opened is None:
             return
         fields, payload = opened
-        self.prefix = m.group(1)
+        self.channels = _core.ChannelNames(m["prefix"])
         self.utime = max(self.utime, fields["utime"])
-        self.inner[m.group(4)] = payload
+        self.inner[m["name"][len("RX_"):]] = payload
         self.captured.append((time.monotonic(), channel, data))
 
     def _pair(self) -> Tuple[int, int]:
@@ -106,7 +107,7 @@ class Rogue:
         if not kinds:
             return
         kind = self.rng.choice(kinds)
-        channel = f"{self.prefix}{j}_RX{i}_{kind}"
+        channel = self.channels.rx(j, i, kind)
         forged = self._forged(kind, i)
         if forged is not None:
             self.lc.publish(channel, forged)

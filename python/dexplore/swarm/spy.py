@@ -23,6 +23,7 @@ import time
 from pathlib import Path
 from typing import Dict, List, Optional
 
+from .. import _core
 from ..errors import DexploreError
 from .binaries import lcm_tool
 from .netns import inside_private_net, run_in_private_net
@@ -62,7 +63,11 @@ def _channels_heard(seconds: float) -> List[str]:
     return sorted(seen)
 
 
-def capture(out: Path, jar: Path, channel: str = "DX0_TX_PLAN", robots: int = 3, settle_s: float = 8.0) -> Dict:
+#: The channel whose viewer opens by default: robot 0's plans.
+DEFAULT_CHANNEL = _core.ChannelNames().tx(0, "PLAN")
+
+
+def capture(out: Path, jar: Path, channel: str = DEFAULT_CHANNEL, robots: int = 3, settle_s: float = 8.0) -> Dict:
     """Run everything and save the screenshot; returns what the checks found. Call inside a private net."""
     from PIL import ImageGrab
 
@@ -131,7 +136,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m dexplore.swarm.spy", description=__doc__.split("\n\n")[0])
     ap.add_argument("out", help="PNG to write")
     ap.add_argument("--jar", required=True, help="dexplore_msgs.jar from scripts/lcm-java.sh")
-    ap.add_argument("--channel", default="DX0_TX_PLAN", help="channel whose viewer to open [DX0_TX_PLAN]")
+    ap.add_argument("--channel", default=DEFAULT_CHANNEL, help=f"channel whose viewer to open [{DEFAULT_CHANNEL}]")
     args = ap.parse_args(argv)
     if not inside_private_net():
         return run_in_private_net([sys.executable, "-m", "dexplore.swarm.spy", *(argv or sys.argv[1:])]).returncode

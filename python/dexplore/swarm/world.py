@@ -79,7 +79,7 @@ class RadioWorld:
     """
 
     def __init__(self, lc, truth, starts: np.ndarray, params, explorable: np.ndarray, loss: float = 0.0,
-                 delay_s: float = 0.0, seed: int = 1, prefix: str = "DX", method: str = ""):
+                 delay_s: float = 0.0, seed: int = 1, prefix: str = _core.DEFAULT_CHANNEL_PREFIX, method: str = ""):
         self.lc = lc
         self.truth = truth
         # The kinds the method delivers to everyone, in range or not (dmce-global's unrestricted radio).
@@ -88,6 +88,7 @@ class RadioWorld:
                                              ("MAP", traits and traits.global_maps)) if on}
         self.params = params
         self.prefix = prefix
+        self.channels = _core.ChannelNames(prefix)
         self.loss = float(loss)
         self.delay_s = float(delay_s)
         self.rng = random.Random(seed * 7919 + 17)
@@ -131,9 +132,9 @@ class RadioWorld:
         self._next_trajectory = params.trajectory_period_s
         self.statuses_seen = 0
         self.repeats = 0
-        lc.subscribe(f"{prefix}[0-9]+_TX_.*", self._on_tx)
-        lc.subscribe(f"{prefix}[0-9]+_GOAL", self._on_goal)
-        lc.subscribe(f"{prefix}[0-9]+_STATUS", self._on_status)
+        lc.subscribe(self.channels.tx_pattern(), self._on_tx)
+        lc.subscribe(self.channels.goal_pattern(), self._on_goal)
+        lc.subscribe(self.channels.status_pattern(), self._on_status)
         self._sense_all()
         self._prev_coverage = self.coverage
         self._sample()
@@ -183,7 +184,7 @@ class RadioWorld:
             pose = pose_t()
             pose.utime, pose.robot_id = utime, r.id
             pose.x, pose.y, pose.yaw = float(r.position[0]), float(r.position[1]), r.heading
-            self.lc.publish(f"{self.prefix}{r.id}_POSE", pose.encode())
+            self.lc.publish(self.channels.pose(r.id), pose.encode())
             ix = int(math.floor((r.position[0] - self.origin[0]) / self.resolution))
             iy = int(math.floor((r.position[1] - self.origin[1]) / self.resolution))
             centre = self.origin + (np.array([ix, iy]) + 0.5) * self.resolution  # the lidar casts from the cell centre
@@ -195,7 +196,7 @@ class RadioWorld:
             scan.range_min, scan.range_max = 0.0, float(self.params.robot.lidar.range_m)
             scan.num_ranges = len(ranges)
             scan.ranges = ranges.tolist()
-            self.lc.publish(f"{self.prefix}{r.id}_SCAN", scan.encode())
+            self.lc.publish(self.channels.scan(r.id), scan.encode())
             if only is None:
                 r.scans_sent += 1
             else:
@@ -257,9 +258,10 @@ class RadioWorld:
 
     # -- what the daemons send ---------------------------------------------------------
     def _parse_tx(self, channel: str) -> Tuple[int, str]:
-        body = channel[len(self.prefix):]
-        rid, _, kind = body.partition("_TX_")
-        return int(rid), kind
+        parsed = _core.ChannelNames.parse(channel)
+        if parsed is None or parsed["prefix"] != self.prefix or not parsed["name"].startswith("TX_"):
+            raise ValueError(f"not a TX channel: {channel}")
+        return parsed["robot"], parsed["name"][len("TX_"):]
 
     def _on_tx(self, channel: str, data: bytes) -> None:
         try:
@@ -302,7 +304,7 @@ class RadioWorld:
                 src = plan.source_id
                 if 0 <= src < len(self.robots) and src != j and not self.neighbors[src, j]:
                     self.radio.relayed_out_of_range += 1
-            out = f"{self.prefix}{j}_RX{sender}_{kind}"
+            out = self.channels.rx(j, sender, kind)
             if self.delay_s > 0.0:
                 self._pending_id += 1
                 heapq.heappush(self._pending, (self.time_s + self.delay_s, self._pending_id, out, data))
@@ -332,7 +334,7 @@ class RadioWorld:
             g = goal_t.decode(data)
         except ValueError:
             return
-        if not 0 <= g.robot_id < len(self.robots) or channel != f"{self.prefix}{g.robot_id}_GOAL":
+        if not 0 <= g.robot_id < len(self.robots) or channel != self.channels.goal(g.robot_id):
             return
         r = self.robots[g.robot_id]
         if g.sequence == r.goal_sequence:
@@ -345,7 +347,7 @@ class RadioWorld:
             s = status_t.decode(data)
         except ValueError:
             return
-        if not 0 <= s.robot_id < len(self.robots) or channel != f"{self.prefix}{s.robot_id}_STATUS":
+        if not 0 <= s.robot_id < len(self.robots) or channel != self.channels.status(s.robot_id):
             return
         r = self.robots[s.robot_id]
         r.status = s

@@ -14,7 +14,6 @@ Times are the messages' own ``utime`` (the robots' clock). Unknown channels and
 types are skipped; a file that is not an LCM log is an error."""
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import Dict, Iterator, List, Optional, Tuple
 
@@ -26,8 +25,14 @@ from ..errors import DexploreError
 from ..lcmlog import message_types
 from .scene import Decision, Event, MapGeometry, PlanView, SceneFrame, SceneHeader
 
-_OWN = re.compile(r"^([A-Za-z_]*?)(\d+)_(POSE|SCAN|GOAL|STATUS|BELIEF|TX_PLAN|TX_MAP|TX_BEACON)$")
-_RX = re.compile(r"^([A-Za-z_]*?)(\d+)_RX(\d+)_(PLAN|MAP|BEACON)$")
+#: The robot's own channels this reader draws (names as _core.ChannelNames.parse gives them).
+_OWN = ("POSE", "SCAN", "GOAL", "STATUS", "BELIEF", "TX_PLAN", "TX_MAP", "TX_BEACON")
+
+
+def _parse(channel: str):
+    """{prefix, robot, name, transmitter} of a drawn channel (own or RX), else None."""
+    m = _core.ChannelNames.parse(channel)
+    return m if m is not None and (m["name"] in _OWN or m["name"].startswith("RX_")) else None
 
 #: A link is shown while deliveries over it are at most this old (beacons come every second).
 LINK_TIMEOUT_S = 2.5
@@ -124,11 +129,10 @@ class LcmLogScene:
         try:
             for event in log:
                 count += 1
-                for pattern in (_OWN, _RX):
-                    m = pattern.match(event.channel)
-                    if m:
-                        robots.update(int(x) for x in m.groups()[1:3] if x is not None and x.isdigit())
-                if geometry is None and event.channel.endswith(("_TX_MAP", "_BELIEF")):
+                m = _parse(event.channel)
+                if m:
+                    robots.update(r for r in (m["robot"], m["transmitter"]) if r >= 0)
+                if geometry is None and m and m["name"] in ("TX_MAP", "BELIEF"):
                     data = bytes(event.data)
                     opened = unseal(data) if data[:8] == msgs.signed_t._get_packed_fingerprint() else None
                     inner = opened[1] if opened is not None else data
@@ -200,9 +204,11 @@ class LcmLogScene:
 
     # -- state updates ---------------------------------------------------------------------
     def _apply(self, channel: str, msg, t: float) -> None:
-        m = _RX.match(channel)
-        if m:
-            receiver, transmitter, kind = int(m.group(2)), int(m.group(3)), m.group(4)
+        m = _parse(channel)
+        if not m:
+            return
+        if m["name"].startswith("RX_"):
+            receiver, transmitter, kind = m["robot"], m["transmitter"], m["name"][len("RX_"):]
             self._robot(receiver)
             self._robot(transmitter)
             self.links[(min(receiver, transmitter), max(receiver, transmitter))] = t
@@ -213,10 +219,7 @@ class LcmLogScene:
                 key = (receiver, transmitter)
                 self.tiles_heard[key] = self.tiles_heard.get(key, 0) + 1
             return
-        m = _OWN.match(channel)
-        if not m:
-            return
-        rid, what = int(m.group(2)), m.group(3)
+        rid, what = m["robot"], m["name"]
         robot = self._robot(rid)
         if what == "POSE" and isinstance(msg, msgs.pose_t):
             robot.has_pose_channel = True

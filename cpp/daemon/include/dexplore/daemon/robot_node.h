@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "dexplore/agent/robot_agent.h"
-#include "dexplore/daemon/channels.h"
+#include "dexplore/gossip/channels.h"
 #include "dexplore/daemon/daemon_config.h"
 #include "dexplore/daemon/transport.h"
 #include "dexplore/gossip/messages.h"

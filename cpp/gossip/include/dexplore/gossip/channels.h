@@ -15,16 +15,33 @@
 ///   DX<j>_RX<i>_PLAN / _MAP / _BEACON   radio -> daemon j: robot i's
 ///                     transmission as robot j received it (radio simulator)
 ///
-/// All names are well under LCM's 63-character limit.
+/// All names are well under LCM's 63-character limit. This is the one place
+/// they are built: the daemon, the world's radio and (bound) every Python
+/// harness use it.
 
+#include <optional>
 #include <string>
 
 #include "dexplore/gossip/messages.h"
 
 namespace dexplore {
 
+/// A channel name read back: <prefix><robot>_<name>, name one of POSE, SCAN,
+/// LOCAL_MAP, GOAL, GOAL_RESULT, STATUS, BELIEF, TX_PLAN|MAP|BEACON, or
+/// RX<transmitter>_PLAN|MAP|BEACON (name "RX_<KIND>").
+struct ParsedChannel {
+  std::string prefix;
+  int robot = -1;
+  std::string name;
+  int transmitter = -1;  ///< the sender of an RX channel (-1 otherwise)
+};
+
 struct ChannelNames {
-  std::string prefix = "DX";
+  static constexpr const char* kDefaultPrefix = "DX";
+  /// A prefix that matches any team's in the patterns below (prefixes are letters).
+  static constexpr const char* kAnyPrefix = "[A-Za-z]+";
+
+  std::string prefix = kDefaultPrefix;
 
   std::string Pose(int robot) const { return Robot(robot) + "_POSE"; }
   std::string Scan(int robot) const { return Robot(robot) + "_SCAN"; }
@@ -37,6 +54,16 @@ struct ChannelNames {
   std::string Rx(int receiver, int transmitter, RadioKind kind) const {
     return Robot(receiver) + "_RX" + std::to_string(transmitter) + "_" + RadioKindName(kind);
   }
+
+  /// LCM subscription patterns (regular expressions) over every robot of the team.
+  std::string TxPattern() const { return prefix + "[0-9]+_TX_(PLAN|MAP|BEACON)"; }
+  std::string RxPattern() const { return prefix + "[0-9]+_RX[0-9]+_(PLAN|MAP|BEACON)"; }
+  std::string GoalPattern() const { return prefix + "[0-9]+_GOAL"; }
+  std::string StatusPattern() const { return prefix + "[0-9]+_STATUS"; }
+  std::string BeliefPattern() const { return prefix + "[0-9]+_BELIEF"; }
+
+  /// Any team's channel (the prefix is read, letters only), or nothing for another name.
+  static std::optional<ParsedChannel> Parse(const std::string& channel);
 
   /// <prefix><i>_TX_<KIND>: true, with the transmitter and kind.
   bool ParseTx(const std::string& channel, int* transmitter, RadioKind* kind) const;

@@ -1,5 +1,6 @@
-#include "dexplore/daemon/channels.h"
+#include "dexplore/gossip/channels.h"
 
+#include <cctype>
 #include <cstring>
 
 namespace dexplore {
@@ -49,6 +50,30 @@ bool ChannelNames::ParseRx(const std::string& channel, int* receiver, int* trans
   size_t pos = 0;
   return Expect(channel, &pos, prefix.c_str()) && ReadId(channel, &pos, receiver) && Expect(channel, &pos, "_RX") &&
          ReadId(channel, &pos, transmitter) && Expect(channel, &pos, "_") && ReadKind(channel, pos, kind);
+}
+
+std::optional<ParsedChannel> ChannelNames::Parse(const std::string& channel) {
+  static const char* const kNames[] = {"POSE",   "SCAN",    "LOCAL_MAP", "GOAL",   "GOAL_RESULT",
+                                       "STATUS", "BELIEF",  "TX_PLAN",   "TX_MAP", "TX_BEACON"};
+  ParsedChannel out;
+  size_t pos = 0;
+  while (pos < channel.size() && std::isalpha(static_cast<unsigned char>(channel[pos]))) ++pos;
+  if (pos == 0) return std::nullopt;
+  out.prefix = channel.substr(0, pos);
+  if (!ReadId(channel, &pos, &out.robot) || !Expect(channel, &pos, "_")) return std::nullopt;
+  const std::string rest = channel.substr(pos);
+  for (const char* name : kNames)
+    if (rest == name) {
+      out.name = name;
+      return out;
+    }
+  RadioKind kind;
+  if (Expect(channel, &pos, "RX") && ReadId(channel, &pos, &out.transmitter) && Expect(channel, &pos, "_") &&
+      ReadKind(channel, pos, &kind)) {
+    out.name = std::string("RX_") + RadioKindName(kind);
+    return out;
+  }
+  return std::nullopt;
 }
 
 }  // namespace dexplore

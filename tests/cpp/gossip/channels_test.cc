@@ -1,5 +1,4 @@
-#include "dexplore/daemon/channels.h"
-#include "dexplore/daemon/transport.h"
+#include "dexplore/gossip/channels.h"
 
 #include <gtest/gtest.h>
 
@@ -30,27 +29,25 @@ TEST(Channels, NamesAndParsing) {
   EXPECT_LT(c.Rx(999, 999, RadioKind::kBeacon).size(), 64u);
 }
 
-}  // namespace
-}  // namespace dexplore
-
-namespace dexplore {
-namespace {
-
-TEST(UdpDrops, SumsTheDropsColumnOfOurSockets) {
-  const std::string table =
-      "   sl  local_address rem_address   st tx_queue rx_queue tr tm->when retrnsmt   uid  timeout inode ref "
-      "pointer drops\n"
-      " 9183: 00000000:CEB4 00000000:0000 07 00000000:00000000 00:00000000 00000000     0        0 577309 2 "
-      "00000000786965fc 0\n"
-      "13086: 434CFFEF:1DF3 00000000:0000 07 00000000:00000000 00:00000000 00000000     0        0 577310 2 "
-      "000000003e291b13 1605\n"
-      "13087: 434CFFEF:1DF3 00000000:0000 07 00000000:00000000 00:00000000 00000000     0        0 999999 2 "
-      "000000003e291b13 7\n";
-  EXPECT_EQ(UdpDropsOf(table, {577309, 577310}), 1605);
-  EXPECT_EQ(UdpDropsOf(table, {999999}), 7);
-  EXPECT_EQ(UdpDropsOf(table, {1}), -1);
-  EXPECT_EQ(UdpDropsOf("garbage\nnot a table\n", {577310}), -1);
-  EXPECT_GE(UdpDropsOfThisProcess(), -1);
+TEST(Channels, ParseReadsAnyTeamsChannel) {
+  const auto rx = ChannelNames::Parse("ABC12_RX3_PLAN");
+  ASSERT_TRUE(rx.has_value());
+  EXPECT_EQ(rx->prefix, "ABC");
+  EXPECT_EQ(rx->robot, 12);
+  EXPECT_EQ(rx->name, "RX_PLAN");
+  EXPECT_EQ(rx->transmitter, 3);
+  ChannelNames c;
+  for (const std::string& name : {c.Pose(0), c.Scan(1), c.LocalMap(2), c.Goal(3), c.GoalResult(4), c.Status(5),
+                                  c.Belief(6), c.Tx(7, RadioKind::kMap)}) {
+    const auto p = ChannelNames::Parse(name);
+    ASSERT_TRUE(p.has_value()) << name;
+    EXPECT_EQ(p->prefix + std::to_string(p->robot) + "_" + p->name, name);
+    EXPECT_EQ(p->transmitter, -1);
+  }
+  for (const char* bad : {"DX1_RX12_MAPS", "DX01_POSE", "DX_POSE", "1_POSE", "DX1_POSES", "DX1", ""})
+    EXPECT_FALSE(ChannelNames::Parse(bad).has_value()) << bad;
+  EXPECT_EQ(c.TxPattern(), "DX[0-9]+_TX_(PLAN|MAP|BEACON)");
+  EXPECT_EQ(ChannelNames{ChannelNames::kAnyPrefix}.RxPattern(), "[A-Za-z]+[0-9]+_RX[0-9]+_(PLAN|MAP|BEACON)");
 }
 
 }  // namespace
