@@ -38,7 +38,7 @@ def test_no_python_module_builds_a_channel_name_by_hand():
 def test_the_check_finds_a_hand_built_name():
     source = ('def f(p, i):\n    """Sends on DX<i>_TX_PLAN."""\n    help = "listens on DX<i>_RX<j>_PLAN"\n'
               '    return f"{p}{i}_TX_PLAN", "DX"\n')
-    assert [text for _, text in spelled_channel_pieces(source, "x.py")] == ["_TX_PLAN", "DX"]
+    assert sorted(text for _, text in spelled_channel_pieces(source, "x.py")) == ["DX", "_TX_PLAN"]
 
 
 def test_the_bound_table_builds_and_reads_every_name():

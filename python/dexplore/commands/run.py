@@ -4,6 +4,7 @@ from __future__ import annotations
 import functools
 import json
 import sys
+from pathlib import Path
 
 from . import HelpFormatter
 from ..config import EpisodeConfig, param_fields, parse_start, parse_value
@@ -112,7 +113,7 @@ def main(args) -> int:
         if args.dump_config == "-":
             sys.stdout.write(text)
         else:
-            write_atomic(args.dump_config, text)
+            write_atomic(Path(args.dump_config), text)
             print(f"wrote {args.dump_config}", file=sys.stderr)
         return 0
 
