@@ -1,102 +1,41 @@
-// Plan gossip: the LCM plan codec, plan stores, relay policies (with a
-// trampoline so Python can implement RelayPolicy) and the PlanGossip layer.
+// Gossip (cpp/gossip): what robots exchange. Radio messages, the LCM plan
+// codec, relay policies (with a trampoline so Python can implement
+// RelayPolicy) and the PlanGossip layer. What an episode's robots exchanged is
+// bound with the episode (bind_world.cc).
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 #include <pybind11/trampoline_self_life_support.h>
 
+#include <string>
+#include <vector>
+
 #include "bindings.h"
-#include "dexplore/common/method_traits.h"
+#include "dexplore/gossip/messages.h"
 #include "dexplore/gossip/plan_codec.h"
 #include "dexplore/gossip/plan_gossip.h"
 #include "dexplore/gossip/relay_policy.h"
-#include "dexplore/world/episode.h"
 
 namespace dexplore::bindings {
 
 namespace {
 
-// Lets a Python subclass of RelayPolicy implement select(ctx) (and name()).
-// select may return a RelayChoice, or an iterable of indices into
-// ctx.stored (the own plan is then sent if there is one).
-class PyRelayPolicy : public RelayPolicy, public py::trampoline_self_life_support {
- public:
-  std::string name() const override {
-    py::gil_scoped_acquire gil;
-    if (py::function f = py::get_override(static_cast<const RelayPolicy*>(this), "name")) return py::str(f());
-    return "python";
-  }
-  RelayChoice Select(const RelayContext& ctx) override {
-    py::gil_scoped_acquire gil;
-    py::function f = py::get_override(static_cast<const RelayPolicy*>(this), "select");
-    if (!f) throw std::runtime_error("relay policy: a RelayPolicy subclass must implement select(ctx)");
-    py::object result = f(py::cast(&ctx, py::return_value_policy::reference));
-    if (py::isinstance<RelayChoice>(result)) return result.cast<RelayChoice>();
-    if (result.is_none()) return {ctx.has_own_plan, {}};
-    return {ctx.has_own_plan, result.cast<std::vector<int>>()};
-  }
-};
-
-py::array_t<double> Points(const std::vector<Eigen::Vector2d>& points) {
-  py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
-  auto a = out.mutable_unchecked<2>();
-  for (size_t i = 0; i < points.size(); ++i) {
-    a(static_cast<py::ssize_t>(i), 0) = points[i].x();
-    a(static_cast<py::ssize_t>(i), 1) = points[i].y();
-  }
-  return out;
+void AddRadioMessageBindings(py::module_& m) {
+  py::enum_<RadioKind>(m, "RadioKind", "what travels over the robots' radio")
+      .value("PLAN", RadioKind::kPlan)
+      .value("MAP", RadioKind::kMap)
+      .value("BEACON", RadioKind::kBeacon);
+  m.def("merge_map_patch", [](OccupancyGrid& grid, const py::bytes& data) {
+          const std::string s = data;
+          PatchInput patch;
+          const Reject r = DecodePatch(reinterpret_cast<const uint8_t*>(s.data()), s.size(), grid.geometry(),
+                                       grid.geometry().size(), &patch);
+          if (r != Reject::kNone) throw std::invalid_argument(std::string("map patch rejected: ") + RejectName(r));
+          return MergePatch(patch, &grid);
+        }, py::arg("grid"), py::arg("data"), "merge an encoded map_patch_t into grid; returns cells newly known");
 }
 
-std::vector<Eigen::Vector2d> FromPoints(py::array_t<double, py::array::c_style | py::array::forcecast> a) {
-  if (a.ndim() != 2 || (a.shape(1) != 2 && a.shape(0) != 0))
-    throw std::invalid_argument("waypoints must be an (n, 2) array of metres");
-  std::vector<Eigen::Vector2d> out;
-  auto r = a.unchecked<2>();
-  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(r(i, 0), r(i, 1));
-  return out;
-}
-
-py::dict StatsDict(const PlanGossip& g) {
-  const CommsStats s = g.stats();
-  py::dict d;
-  d["messages_sent"] = s.messages_sent;
-  d["bytes_sent"] = s.bytes_sent;
-  d["accepted_new"] = s.accepted_new;
-  d["accepted_relayed"] = s.accepted_relayed;
-  d["rejected"] = s.rejected;
-  d["publishes"] = g.publishes();
-  py::dict reasons;
-  for (int r = 1; r < kNumPlanRejects; ++r)
-    reasons[PlanRejectName(static_cast<PlanReject>(r))] = g.reject_counts().by_reason[static_cast<size_t>(r)];
-  d["rejected_by_reason"] = reasons;
-  d["relay_policy"] = g.relay_policy().name();
-  return d;
-}
-
-}  // namespace
-
-void BindGossip(py::module_& m) {
-  if (!py::hasattr(m, "PeerPlan")) {
-    py::class_<PeerPlan>(m, "PeerPlan", "a peer's plan as a receiver holds it (decoded from an LCM plan_t)")
-        .def(py::init<>())
-        .def_readwrite("source_id", &PeerPlan::source_id, "robot that generated the plan")
-        .def_readwrite("sender_id", &PeerPlan::sender_id, "robot that transmitted this copy")
-        .def_readwrite("hop_count", &PeerPlan::hop_count, "relays so far (0 = direct from the source)")
-        .def_readwrite("sequence", &PeerPlan::sequence, "source's plan counter")
-        .def_readwrite("generation_time_s", &PeerPlan::generation_time_s, "source's sim time at generation, seconds")
-        .def_readwrite("received_time_s", &PeerPlan::received_time_s, "receiver's sim time at reception, seconds")
-        .def_property(
-            "waypoints", [](const PeerPlan& p) { return Points(p.waypoints); },
-            [](PeerPlan& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) { p.waypoints = FromPoints(a); },
-            "(n, 2) array of waypoints, metres, map frame; row 0 = the source's position")
-        .def("__repr__", [](const PeerPlan& p) {
-          return "PeerPlan(source_id=" + std::to_string(p.source_id) + ", sender_id=" + std::to_string(p.sender_id) +
-                 ", hop_count=" + std::to_string(p.hop_count) + ", sequence=" + std::to_string(p.sequence) +
-                 ", generation_time_s=" + std::to_string(p.generation_time_s) +
-                 ", waypoints=" + std::to_string(p.waypoints.size()) + ")";
-        });
-  }
-
+void AddPlanCodecBindings(py::module_& m) {
   m.def("encoded_plan_size", &EncodedPlanSize, py::arg("num_waypoints"),
         "LCM-encoded size of a plan_t with that many waypoints, bytes (40 + 8 n)");
   m.def("encode_plan", [](const PeerPlan& plan) {
@@ -124,7 +63,30 @@ void BindGossip(py::module_& m) {
         "validate and decode plan_t bytes received at now_s (s): (\"none\", PeerPlan) or (reason, None); never raises");
   m.def("relay_copy", &RelayCopy, py::arg("plan"), py::arg("relayer"),
         "the copy `relayer` forwards: same source, sequence and time; hop_count + 1");
+}
 
+// Lets a Python subclass of RelayPolicy implement select(ctx) (and name()).
+// select may return a RelayChoice, or an iterable of indices into
+// ctx.stored (the own plan is then sent if there is one).
+class PyRelayPolicy : public RelayPolicy, public py::trampoline_self_life_support {
+ public:
+  std::string name() const override {
+    py::gil_scoped_acquire gil;
+    if (py::function f = py::get_override(static_cast<const RelayPolicy*>(this), "name")) return py::str(f());
+    return "python";
+  }
+  RelayChoice Select(const RelayContext& ctx) override {
+    py::gil_scoped_acquire gil;
+    py::function f = py::get_override(static_cast<const RelayPolicy*>(this), "select");
+    if (!f) throw std::runtime_error("relay policy: a RelayPolicy subclass must implement select(ctx)");
+    py::object result = f(py::cast(&ctx, py::return_value_policy::reference));
+    if (py::isinstance<RelayChoice>(result)) return result.cast<RelayChoice>();
+    if (result.is_none()) return {ctx.has_own_plan, {}};
+    return {ctx.has_own_plan, result.cast<std::vector<int>>()};
+  }
+};
+
+void AddRelayPolicyBindings(py::module_& m) {
   py::class_<RelayContext>(m, "RelayContext", "what a relay policy sees when a robot publishes")
       .def(py::init<>())
       .def_readwrite("robot_id", &RelayContext::robot_id, "the publishing robot")
@@ -175,7 +137,26 @@ void BindGossip(py::module_& m) {
         "a built-in relay policy by name (hop_limit: relays; bytes_per_s: bytes per second; relayers: expected "
         "relays per neighbourhood)");
   m.def("relay_policy_names", &RelayPolicyNames, "names accepted by make_relay_policy");
+}
 
+py::dict StatsDict(const PlanGossip& g) {
+  const CommsStats s = g.stats();
+  py::dict d;
+  d["messages_sent"] = s.messages_sent;
+  d["bytes_sent"] = s.bytes_sent;
+  d["accepted_new"] = s.accepted_new;
+  d["accepted_relayed"] = s.accepted_relayed;
+  d["rejected"] = s.rejected;
+  d["publishes"] = g.publishes();
+  py::dict reasons;
+  for (int r = 1; r < kNumPlanRejects; ++r)
+    reasons[PlanRejectName(static_cast<PlanReject>(r))] = g.reject_counts().by_reason[static_cast<size_t>(r)];
+  d["rejected_by_reason"] = reasons;
+  d["relay_policy"] = g.relay_policy().name();
+  return d;
+}
+
+void AddPlanGossipBindings(py::module_& m) {
   py::enum_<StoreMode>(m, "StoreMode", "storage rule of received plans")
       .value("BUFFER_PER_SOURCE", StoreMode::kBufferPerSource)
       .value("LATEST_PER_SOURCE", StoreMode::kLatestPerSource);
@@ -204,35 +185,15 @@ void BindGossip(py::module_& m) {
       .def("stats", &StatsDict, "totals: messages, bytes, accepted (new / relayed), rejected by reason")
       .def_property_readonly("relay_policy_name", [](const PlanGossip& g) { return g.relay_policy().name(); },
                              "name of the relay policy in use");
+}
 
-  m.def("set_relay_policy", [](Episode& episode, std::shared_ptr<RelayPolicy> relay) {
-          episode.SetRelayPolicy(std::move(relay));
-        }, py::arg("episode"), py::arg("relay"),
-        "install a relay policy (C++ built-in or Python RelayPolicy subclass) in every robot of a DMCE episode");
-  m.def("comms_stats", [](Episode& episode) -> py::object {
-          if (!TraitsOf(episode.method()).shares_plans) return py::none();
-          py::dict d;
-          int64_t accepted = 0, relayed = 0, rejected = 0;
-          RejectCounts reasons_sum;
-          for (int i = 0; i < episode.num_robots(); ++i) {
-            const GossipCounters& c = *episode.agent(i).gossip_counters();
-            accepted += c.accepted_new;
-            relayed += c.accepted_relayed;
-            rejected += c.rejects.total();
-            for (size_t r = 0; r < reasons_sum.by_reason.size(); ++r) reasons_sum.by_reason[r] += c.rejects.by_reason[r];
-          }
-          d["messages_sent"] = episode.plan_copies();
-          d["bytes_sent"] = episode.plan_copy_bytes();
-          d["accepted_new"] = accepted;
-          d["accepted_relayed"] = relayed;
-          d["rejected"] = rejected;
-          py::dict reasons;
-          for (int r = 1; r < kNumPlanRejects; ++r)
-            reasons[PlanRejectName(static_cast<PlanReject>(r))] = reasons_sum.by_reason[static_cast<size_t>(r)];
-          d["rejected_by_reason"] = reasons;
-          d["relay_policy"] = episode.agent(0).gossip()->relay_policy().name();
-          return d;
-        }, py::arg("episode"), "plan-exchange totals of an episode (None if its method shares no plans)");
+}  // namespace
+
+void AddGossipBindings(py::module_& m) {
+  AddRadioMessageBindings(m);
+  AddPlanCodecBindings(m);
+  AddRelayPolicyBindings(m);
+  AddPlanGossipBindings(m);
 }
 
 }  // namespace dexplore::bindings

@@ -1,3 +1,4 @@
+// Grids (cpp/map): cells, geometry, the occupancy grid, and OctoMap files.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -28,9 +29,8 @@ OccupancyGrid GridFromArray(py::array_t<uint8_t, py::array::c_style | py::array:
   grid.Assign(std::vector<uint8_t>(cells.data(), cells.data() + cells.size()));
   return grid;
 }
-}  // namespace
 
-void BindMap(py::module_& m) {
+void AddGridBindings(py::module_& m) {
   py::enum_<Cell>(m, "Cell", "Ternary cell state; merge is max()")
       .value("UNKNOWN", Cell::kUnknown)
       .value("FREE", Cell::kFree)
@@ -66,7 +66,9 @@ void BindMap(py::module_& m) {
              std::copy(mask.begin(), mask.end(), out.mutable_data());
              return out;
            }, py::arg("radius_m"), "cells within radius_m (m) of an occupied cell, as a (height, width) array");
+}
 
+void AddOctomapBindings(py::module_& m) {
   m.def("export_octomap", &ExportOctomap, py::arg("grid"), py::arg("path"), py::arg("z_min") = 0.0,
         py::arg("z_max") = 0.5, "write a belief map as a binary OctoMap .bt (z band in metres)");
   py::class_<OctomapSlice>(m, "OctomapSlice", "height band (m) and output resolution (m; <= 0: the octree's)")
@@ -76,6 +78,12 @@ void BindMap(py::module_& m) {
       .def_readwrite("resolution", &OctomapSlice::resolution, "output cell size, metres");
   m.def("import_octomap", &ImportOctomap, py::arg("path"), py::arg("slice") = OctomapSlice{},
         "read a .bt/.ot OctoMap and slice a height band into a 2-D grid");
+}
+}  // namespace
+
+void AddMapBindings(py::module_& m) {
+  AddGridBindings(m);
+  AddOctomapBindings(m);
 }
 
 }  // namespace dexplore::bindings

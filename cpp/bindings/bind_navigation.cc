@@ -1,3 +1,4 @@
+// Navigation (cpp/navigation): path search on a belief map and frontiers.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -24,9 +25,8 @@ std::vector<uint8_t> MaskFromArray(const OccupancyGrid& belief, const MaskArray&
                                 std::to_string(belief.width()) + ") uint8 array, e.g. belief.inflate(radius_m)");
   return std::vector<uint8_t>(inflated.data(), inflated.data() + inflated.size());
 }
-}  // namespace
 
-void BindNavigation(py::module_& m) {
+void AddPathPlannerBindings(py::module_& m) {
   py::class_<PathOptions>(m, "PathOptions", "Traversability options for path search")
       .def(py::init([](bool unknown_passable, double inflation_penalty) {
              PathOptions o;
@@ -80,7 +80,9 @@ void BindNavigation(py::module_& m) {
           py::arg("belief"), py::arg("inflated"), py::arg("start"), py::arg("options") = PathOptions{},
           "Dijkstra cost-to-go (m) from start (m) as a (height, width) float32 array, row 0 = lowest y; inf = "
           "unreachable");
+}
 
+void AddFrontierBindings(py::module_& m) {
   m.def("find_frontier_cells", &FindFrontierCells, py::arg("belief"),
         "linear indices (iy * width + ix) of free cells with an unknown 8-neighbour, ascending");
 
@@ -96,6 +98,12 @@ void BindNavigation(py::module_& m) {
 
   m.def("cluster_frontiers", &ClusterFrontiers, py::arg("belief"), py::arg("frontier_cells"), py::arg("min_size") = 1,
         "8-connected clusters of frontier cells ordered by smallest index; drops clusters under min_size cells");
+}
+}  // namespace
+
+void AddNavigationBindings(py::module_& m) {
+  AddPathPlannerBindings(m);
+  AddFrontierBindings(m);
 }
 
 }  // namespace dexplore::bindings

@@ -1,3 +1,5 @@
+// Sensing (cpp/sensing): the lidar and the line-of-sight radio. LidarParams is
+// a common type (bind_common.cc).
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -9,14 +11,8 @@
 
 namespace dexplore::bindings {
 
-void BindSensing(py::module_& m) {
-  py::class_<LidarParams> lidar(m, "LidarParams", "Planar 360-degree lidar: beam count and range (m)");
-  lidar.def(py::init([](int beams, double range_m) { return LidarParams{beams, range_m}; }), py::arg("beams") = 360,
-            py::arg("range_m") = 8.0, "beams per revolution (beam 0 along +x) and maximum range, metres");
-  BindFields(lidar).def("__repr__", [](const LidarParams& p) {
-        return "LidarParams(beams=" + std::to_string(p.beams) + ", range_m=" + std::to_string(p.range_m) + ")";
-      });
-
+namespace {
+void AddLidarBindings(py::module_& m) {
   py::class_<Lidar>(m, "Lidar", "Lidar with precomputed rays for one grid geometry")
       .def(py::init<const LidarParams&, const GridGeometry&>(), py::arg("params"), py::arg("geometry"),
            "rays for this geometry; raises ValueError for beams < 1 or range_m <= 0")
@@ -50,7 +46,9 @@ void BindSensing(py::module_& m) {
           },
           py::arg("truth"), py::arg("position"),
           "per-beam distance (m) from the sensor cell centre to the first occupied cell, range_m if none");
+}
 
+void AddRadioBindings(py::module_& m) {
   py::class_<RadioParams> radio(m, "RadioParams", "Line-of-sight radio: maximum link distance (m)");
   radio.def(py::init([](double range_m) { return RadioParams{range_m}; }), py::arg("range_m") = 15.0,
             "maximum link distance, metres");
@@ -63,6 +61,12 @@ void BindSensing(py::module_& m) {
       },
       py::arg("truth"), py::arg("a"), py::arg("b"), py::arg("range_m") = 15.0,
       "True iff points a, b (m) are within range_m (m) and their segment crosses no occupied truth cell");
+}
+}  // namespace
+
+void AddSensingBindings(py::module_& m) {
+  AddLidarBindings(m);
+  AddRadioBindings(m);
 }
 
 }  // namespace dexplore::bindings

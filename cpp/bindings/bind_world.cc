@@ -1,71 +1,42 @@
+// The world (cpp/world): the simulator. Its parameters, the ports through
+// which it reaches agents in other processes (dexplore swarm --lockstep), the
+// Episode and its functions, generated worlds, and what the other areas
+// (intent, gossip, planners) read from or change in a live episode.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+#include <pybind11/trampoline_self_life_support.h>
 
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bind_arrays.h"
 #include "bind_fields.h"
 #include "bindings.h"
 #include "dexplore/agent/robot_agent.h"
+#include "dexplore/common/method_traits.h"
+#include "dexplore/common/rng.h"
 #include "dexplore/gossip/gossip_endpoint.h"
+#include "dexplore/gossip/plan_codec.h"
+#include "dexplore/gossip/relay_policy.h"
+#include "dexplore/intent/ppi_field.h"
+#include "dexplore/planners/marvel_planner.h"
 #include "dexplore/planners/mcts_planner.h"
 #include "dexplore/sensing/radio.h"
+#include "dexplore/world/agent_port.h"
 #include "dexplore/world/episode.h"
 #include "dexplore/world/episode_builder.h"
 #include "dexplore/world/motion.h"
+#include "dexplore/world/tick_pool.h"
+#include "dexplore/world/world_generators.h"
 
 namespace dexplore::bindings {
 
 namespace {
-py::array_t<double> PointsArray(const std::vector<Eigen::Vector2d>& points) {
-  py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
-  auto a = out.mutable_unchecked<2>();
-  for (size_t i = 0; i < points.size(); ++i) {
-    a(i, 0) = points[i].x();
-    a(i, 1) = points[i].y();
-  }
-  return out;
-}
-}  // namespace
 
-void BindWorld(py::module_& m) {
-  py::class_<DecisionRecord>(m, "DecisionRecord", "one planner decision with its reasons")
-      .def_readonly("time_s", &DecisionRecord::time_s, "sim time of the decision, seconds")
-      .def_readonly("kind", &DecisionRecord::kind, "displacement, frontier, fallback or none (no goal)")
-      .def_readonly("reason", &DecisionRecord::reason, "for fallbacks: low_gain or no_branch; else empty")
-      .def_readonly("gain_m2", &DecisionRecord::gain_m2, "expected newly known area of the chosen plan, m^2")
-      .def_readonly("goal", &DecisionRecord::goal, "goal, metres")
-      .def_readonly("goal_distance_m", &DecisionRecord::goal_distance_m, "straight line from the robot, metres")
-      .def_readonly("penalty_m2", &DecisionRecord::penalty_m2,
-                    "MCTS: mean PPI penalty lambda*C of the chosen branch, m^2 (0 without PPI)")
-      .def_readonly("best_gain_m2", &DecisionRecord::best_gain_m2, "MCTS: highest mean gain of any root branch, m^2")
-      .def_readonly("best_penalty_m2", &DecisionRecord::best_penalty_m2, "MCTS: that branch's mean PPI penalty, m^2")
-      .def_readonly("ppi_changed", &DecisionRecord::ppi_changed,
-                    "MCTS with PPI: the branch chosen by value is not the best-gain one")
-      .def_property_readonly("branches", [](const DecisionRecord& r) {
-             py::list out;
-             for (const auto& b : r.branches) {
-               py::dict d;
-               d["end"] = b.end;
-               d["gain_m2"] = b.gain_m2;
-               d["penalty_m2"] = b.penalty_m2;
-               d["visits"] = b.visits;
-               out.append(d);
-             }
-             return out;
-           }, "MCTS: every visited root branch at the decision: end (m), mean gain_m2, mean penalty_m2, visits");
-  py::class_<RolloutRecord>(m, "RolloutRecord", "one MCTS rollout's information gain and PPI exposure")
-      .def_readonly("time_s", &RolloutRecord::time_s, "sim time, seconds")
-      .def_readonly("gain_m2", &RolloutRecord::gain_m2, "IG, m^2")
-      .def_readonly("penalty_m2", &RolloutRecord::penalty_m2, "lambda_PPI * C, m^2")
-      .def_readonly("exposure", &RolloutRecord::exposure, "C: the sum of P over the rollout's steps");
-  // RadioParams and LidarParams are bound with their areas (bind_sensing.cc).
-  py::class_<RobotParams> robot(m, "RobotParams", "physical robot parameters shared by every method");
-  robot.def(py::init<>());
-  BindFields(robot)
-      .def_readwrite("lidar", &RobotParams::lidar, "onboard lidar")
-      .def("validate", &RobotParams::Validate, "raise ValueError naming the first out-of-range field");
-  py::class_<AgentParams> agent(m, "AgentParams", "every robot's decision loop and exchange (the same in dexplored)");
-  agent.def(py::init<>());
-  BindFields(agent).def("validate", &AgentParams::Validate, "raise ValueError naming the first out-of-range field");
+void AddEpisodeParamsBindings(py::module_& m) {
   py::class_<EpisodeParams> episode(m, "EpisodeParams", "episode loop parameters");
   episode.def(py::init<>());
   BindFields(episode)
@@ -73,59 +44,93 @@ void BindWorld(py::module_& m) {
       .def_readwrite("robot", &EpisodeParams::robot, "robot model")
       .def_readwrite("agent", &EpisodeParams::agent, "every robot's decision loop and exchange (AgentParams)")
       .def("validate", &EpisodeParams::Validate, "raise ValueError naming the first out-of-range field");
+}
 
-  BindAgentPorts(m);
+// Agent ports: how a Python world process (dexplore swarm --lockstep) runs the
+// C++ Episode with its agents in other processes.
+class PyAgentPort : public AgentPort, public py::trampoline_self_life_support {
+ public:
+  void Send(const TickInput& input) override {
+    py::gil_scoped_acquire gil;
+    py::function f = py::get_override(static_cast<const AgentPort*>(this), "send");
+    if (!f) throw std::runtime_error("agent port: an AgentPort subclass must implement send(input)");
+    f(py::cast(&input, py::return_value_policy::reference));
+  }
+  TickOutput Collect() override {
+    py::gil_scoped_acquire gil;
+    py::function f = py::get_override(static_cast<const AgentPort*>(this), "collect");
+    if (!f) throw std::runtime_error("agent port: an AgentPort subclass must implement collect()");
+    return f().cast<TickOutput>();
+  }
+  const OccupancyGrid& belief() const override {
+    py::gil_scoped_acquire gil;
+    py::function f = py::get_override(static_cast<const AgentPort*>(this), "belief");
+    if (!f) throw std::runtime_error("agent port: an AgentPort subclass must implement belief()");
+    // The port keeps the grid alive (it is its attribute); this refers into it.
+    return f().cast<const OccupancyGrid&>();
+  }
+  AgentReport Report() const override {
+    py::gil_scoped_acquire gil;
+    py::function f = py::get_override(static_cast<const AgentPort*>(this), "report");
+    if (!f) throw std::runtime_error("agent port: an AgentPort subclass must implement report()");
+    return f().cast<AgentReport>();
+  }
+};
 
-  py::class_<CoverageTracker>(m, "CoverageTracker",
-                              "exact team coverage and lifetime overlap on the truth's explorable cells")
-      .def(py::init([](const py::array_t<uint8_t, py::array::c_style | py::array::forcecast>& explorable,
-                       int num_robots) {
-             return CoverageTracker(std::vector<uint8_t>(explorable.data(), explorable.data() + explorable.size()),
-                                    num_robots);
-           }), py::arg("explorable"), py::arg("num_robots"), "explorable: (height, width) mask, row 0 = lowest y")
-      .def("mark", [](CoverageTracker& t, const py::array_t<int32_t, py::array::c_style | py::array::forcecast>& cells,
-                      int robot) {
-             if (robot < 0 || robot >= t.num_robots())
-               throw std::out_of_range("robot id " + std::to_string(robot) + " outside the team [0, " +
-                                       std::to_string(t.num_robots()) + ")");
-             const auto n = static_cast<int64_t>(t.explorable().size());
-             for (py::ssize_t k = 0; k < cells.size(); ++k) {
-               const int32_t c = cells.data()[k];
-               if (c < 0 || c >= n) throw std::out_of_range("cell index outside the map");
-               t.Mark(c, robot);
-             }
-           }, py::arg("cells"), py::arg("robot"), "count cells (flat indices) robot's own sensor observed")
-      .def_property_readonly("coverage", &CoverageTracker::coverage, "covered fraction of the explorable cells")
-      .def_property_readonly("overlap", &CoverageTracker::overlap,
-                             "fraction of covered cells observed by two or more robots")
-      .def_property_readonly("covered_count", &CoverageTracker::covered_count, "cells covered")
-      .def_property_readonly("explorable_count", &CoverageTracker::explorable_count, "explorable cells")
-      .def("first_count", &CoverageTracker::first_count, py::arg("robot"),
-           "explorable cells the robot observed before any other robot")
-      .def("late_count", &CoverageTracker::late_count, py::arg("robot"),
-           "explorable cells the robot observed after another robot had (its overlap)")
-      .def("first_late_counts", [](const CoverageTracker& t, int num_robots) {
-             py::array_t<int64_t> out({2, num_robots});
-             for (int i = 0; i < num_robots; ++i) {
-               out.mutable_at(0, i) = t.first_count(i);
-               out.mutable_at(1, i) = t.late_count(i);
-             }
+py::bytes Bytes(const std::vector<uint8_t>& v) { return py::bytes(reinterpret_cast<const char*>(v.data()), v.size()); }
+std::vector<uint8_t> Vec(const py::bytes& b) {
+  const std::string s = b;
+  return std::vector<uint8_t>(s.begin(), s.end());
+}
+
+void AddAgentPortBindings(py::module_& m) {
+  py::class_<Delivery>(m, "Delivery", "a peer's broadcast as the radio delivered it")
+      .def_readonly("transmitter", &Delivery::transmitter, "robot that sent it")
+      .def_readonly("kind", &Delivery::kind, "RadioKind")
+      .def_property_readonly(
+          "data", [](const Delivery& d) { return py::bytes(reinterpret_cast<const char*>(d.data), d.size); },
+          "the LCM-encoded bytes");
+  py::class_<TickInput>(m, "TickInput", "what one robot gets in one tick")
+      .def_readonly("utime", &TickInput::utime, "microseconds")
+      .def_readonly("position", &TickInput::position, "metres")
+      .def_readonly("heading_rad", &TickInput::heading_rad, "radians")
+      .def_readonly("scan_origin", &TickInput::scan_origin, "lidar origin, metres")
+      .def_readonly("angle_increment", &TickInput::angle_increment, "radians between beams")
+      .def_readonly("range_max", &TickInput::range_max, "metres")
+      .def_readonly("ranges", &TickInput::ranges, "metres per beam (empty: no scan)")
+      .def_readonly("inbox", &TickInput::inbox, "list of Delivery, in delivery order");
+  py::class_<TickOutput>(m, "TickOutput", "what one robot produced in one tick")
+      .def(py::init<>())
+      .def("add_message", [](TickOutput& o, RadioKind kind, const py::bytes& data) {
+             o.outbox.push_back({kind, Vec(data)});
+           }, py::arg("kind"), py::arg("data"), "append a broadcast (RadioKind, bytes)")
+      .def_property_readonly("messages", [](const TickOutput& o) {
+             py::list out;
+             for (const RadioMessage& msg : o.outbox) out.append(py::make_tuple(msg.kind, Bytes(msg.bytes)));
              return out;
-           }, py::arg("num_robots"), "(2, num_robots) array: first_count and late_count of robots 0..num_robots-1");
+           }, "[(RadioKind, bytes)]")
+      .def_readwrite("goal", &TickOutput::goal, "AgentGoal");
+  py::class_<AgentReport>(m, "AgentReport", "a robot's totals for the episode's metrics")
+      .def(py::init<>())
+      .def_readwrite("decisions", &AgentReport::decisions)
+      .def_readwrite("plans_accepted", &AgentReport::plans_accepted)
+      .def_readwrite("plans_accepted_relayed", &AgentReport::plans_accepted_relayed)
+      .def_readwrite("plans_rejected", &AgentReport::plans_rejected)
+      .def_readwrite("auth_unauthenticated", &AgentReport::auth_unauthenticated)
+      .def_readwrite("auth_wrong_key", &AgentReport::auth_wrong_key)
+      .def_readwrite("auth_replayed", &AgentReport::auth_replayed)
+      .def_readwrite("diagnostics", &AgentReport::diagnostics, "planner diagnostics, name -> value");
+  py::class_<AgentPort, PyAgentPort, py::smart_holder>(
+      m, "AgentPort", "how the world reaches one robot: subclass it and implement send(input) (hand the tick "
+                      "to the robot), collect() -> TickOutput (wait for what it produced), belief() -> "
+                      "OccupancyGrid and report() -> AgentReport; every robot gets send() before any collect()")
+      .def(py::init<>());
+}
 
-  py::class_<ThresholdCrossing>(m, "ThresholdCrossing",
-                                "the first time a coverage series reaches a threshold, interpolated within the step")
-      .def(py::init<double>(), py::arg("threshold"), "threshold: fraction in (0, 1]")
-      .def("update", &ThresholdCrossing::Update, py::arg("before"), py::arg("after"), py::arg("time_s"),
-           py::arg("dt_s"), "coverage went from before to after over the step ending at time_s (s) of length dt_s; "
-           "True the first time the threshold is reached")
-      .def_property_readonly("threshold", &ThresholdCrossing::threshold, "fraction")
-      .def_property_readonly("reached", &ThresholdCrossing::reached, "reached yet")
-      .def_property_readonly("time_s", [](const ThresholdCrossing& c) -> py::object {
-             return c.reached() ? py::cast(c.time_s()) : py::none();
-           }, "the crossing instant, seconds, or None");
-
-  py::class_<Episode>(m, "Episode", "one deterministic multi-robot exploration episode")
+// The Episode, by what it shows: the loop, the maps, each robot, each robot's
+// planner, and the results.
+void AddEpisodeLoopBindings(py::class_<Episode>& episode) {
+  episode
       .def("step", &Episode::Step, "advance one time step")
       .def("run_until", &Episode::RunUntil, py::arg("t_s"), py::call_guard<py::gil_scoped_release>(),
            "step until sim time >= t_s (s) or done")
@@ -133,6 +138,11 @@ void BindWorld(py::module_& m) {
       .def_property_readonly("time_s", &Episode::time_s, "sim time, seconds")
       .def_property_readonly("num_robots", &Episode::num_robots, "team size")
       .def_property_readonly("params", &Episode::params, "the episode's parameters (copy)")
+      .def_property_readonly("method", &Episode::method, "the exploration method");
+}
+
+void AddEpisodeMapBindings(py::class_<Episode>& episode) {
+  episode
       .def_property_readonly("belief_geometry", &Episode::belief_geometry,
                              "geometry of every robot's belief map (the planning resolution)")
       .def_property_readonly("truth", &Episode::truth, py::return_value_policy::reference_internal,
@@ -157,7 +167,11 @@ void BindWorld(py::module_& m) {
              std::copy(masks.begin(), masks.end(), out.mutable_data());
              return out;
            }, "bitmask of robots whose own sensor observed each cell: (height, width) uint64 up to 64 robots, "
-              "(height, width, 2) above (bit r % 64 of word r // 64 = robot r)")
+              "(height, width, 2) above (bit r % 64 of word r // 64 = robot r)");
+}
+
+void AddEpisodeRobotBindings(py::class_<Episode>& episode) {
+  episode
       .def("position", [](const Episode& e, int id) { return e.robot(id).position; }, py::arg("robot"),
            "current position, metres")
       .def("heading", [](const Episode& e, int id) { return e.robot(id).heading_rad; }, py::arg("robot"),
@@ -208,7 +222,11 @@ void BindWorld(py::module_& m) {
              const RobotState& r = e.robot(id);
              if (!r.goal.active) return py::none();
              return py::cast(r.goal.goal);
-           }, py::arg("robot"), "current goal (m) or None")
+           }, py::arg("robot"), "current goal (m) or None");
+}
+
+void AddEpisodePlannerBindings(py::class_<Episode>& episode) {
+  episode
       .def("decision_log", [](const Episode& e, int id) {
              // Robots in other processes (dexplore swarm --lockstep) keep their log there.
              static const std::vector<DecisionRecord> kNone;
@@ -253,15 +271,27 @@ void BindWorld(py::module_& m) {
            py::arg("robot"), "the robot's MCTS tree now: root position and, per root child (a candidate action), "
            "its end, mean gain, mean PPI penalty and mean value (m^2), visits and greedy branch; None without a tree")
       .def("peer_plans", &Episode::PeerPlans, py::arg("robot"),
-           "the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared")
+           "the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared");
+}
+
+void AddEpisodeResultBindings(py::class_<Episode>& episode) {
+  episode
       .def_property_readonly("sample_times", &Episode::sample_times, "time-series sample times, seconds")
       .def_property_readonly("coverage_series", &Episode::coverage_series, "coverage at each sample")
       .def_property_readonly("coverage_tracker", &Episode::coverage, py::return_value_policy::reference_internal,
                              "the live CoverageTracker (coverage, overlap, per-robot first/late counts)")
-      .def_property_readonly("method", &Episode::method, "the exploration method")
       .def_property_readonly("knowledge_series", &Episode::knowledge_series,
                              "per robot, knowledge at each sample")
       .def("metrics", &Episode::Metrics, "scalar metrics (t90_s/t95_s < 0 when not reached)");
+}
+
+void AddEpisodeBindings(py::module_& m) {
+  py::class_<Episode> episode(m, "Episode", "one deterministic multi-robot exploration episode");
+  AddEpisodeLoopBindings(episode);
+  AddEpisodeMapBindings(episode);
+  AddEpisodeRobotBindings(episode);
+  AddEpisodePlannerBindings(episode);
+  AddEpisodeResultBindings(episode);
 
   m.def("make_episode",
         [](OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const EpisodeParams& params,
@@ -296,6 +326,116 @@ void BindWorld(py::module_& m) {
           return SampleStarts(truth, centre, area_m, count, diameter_m, rng);
         }, py::arg("truth"), py::arg("centre"), py::arg("area_m"), py::arg("count"), py::arg("diameter_m"),
         py::arg("seed"), "seeded start positions (m) in a square start area around centre (m)");
+}
+
+void AddGeneratedWorldBindings(py::module_& m) {
+  py::class_<GeneratedWorld>(m, "GeneratedWorld", "A generated ground truth with the defaults that suit it")
+      .def_readonly("kind", &GeneratedWorld::kind, "'open', 'forest', 'urban' or 'tunnel'")
+      .def_readonly("truth", &GeneratedWorld::truth, "ground-truth OccupancyGrid (free/occupied only, border occupied)")
+      .def_readonly("default_start", &GeneratedWorld::default_start, "centre of the default start area, metres")
+      .def_readonly("suggested_speed_mps", &GeneratedWorld::suggested_speed_mps, "robot speed, m/s")
+      .def_readonly("suggested_diameter_m", &GeneratedWorld::suggested_diameter_m, "robot diameter, metres")
+      .def_readonly("stats", &GeneratedWorld::stats, "what the generator built, by name (tunnel: junctions, "
+                    "tunnels, loops, caverns), counts")
+      .def("__repr__", [](const GeneratedWorld& w) {
+        std::ostringstream os;
+        os << "<GeneratedWorld " << w.kind << " " << w.truth.width() << "x" << w.truth.height() << " cells at "
+           << w.truth.resolution() << " m>";
+        return os.str();
+      });
+
+  m.def("generate_world", &GenerateWorld, py::arg("kind"), py::arg("seed"), py::arg("resolution_m") = 0.0,
+        "deterministic procedural world; resolution_m in metres (<= 0: default_resolution(kind))");
+  m.def("world_kinds", &WorldKinds, "names accepted by generate_world");
+  m.def("default_resolution", &DefaultResolution, py::arg("kind"),
+        "default planning resolution for a kind, metres (0.25 urban, else 0.5)");
+}
+
+void AddEpisodePpiBindings(py::module_& m) {
+  m.def("ppi_field", [](const Episode& episode, int robot) {
+          const auto* planner = dynamic_cast<const MctsPlanner*>(&episode.planner(robot));
+          const GridGeometry& g = episode.belief(robot).geometry();
+          if (planner == nullptr || !planner->ppi_params().enabled) return FieldArray(g, {});
+          const PpiField& f = planner->ppi_field();
+          return FieldArray(g, f.geometry() == g ? f.values() : std::vector<float>{});
+        }, py::arg("episode"), py::arg("robot"),
+        "the PPI field robot last planned with, (height, width) float32 (zeros unless the method uses PPI)");
+}
+
+void AddEpisodeGossipBindings(py::module_& m) {
+  m.def("set_relay_policy", [](Episode& episode, std::shared_ptr<RelayPolicy> relay) {
+          episode.SetRelayPolicy(std::move(relay));
+        }, py::arg("episode"), py::arg("relay"),
+        "install a relay policy (C++ built-in or Python RelayPolicy subclass) in every robot of a DMCE episode");
+  m.def("comms_stats", [](Episode& episode) -> py::object {
+          if (!TraitsOf(episode.method()).shares_plans) return py::none();
+          py::dict d;
+          int64_t accepted = 0, relayed = 0, rejected = 0;
+          RejectCounts reasons_sum;
+          for (int i = 0; i < episode.num_robots(); ++i) {
+            const GossipCounters& c = *episode.agent(i).gossip_counters();
+            accepted += c.accepted_new;
+            relayed += c.accepted_relayed;
+            rejected += c.rejects.total();
+            for (size_t r = 0; r < reasons_sum.by_reason.size(); ++r) reasons_sum.by_reason[r] += c.rejects.by_reason[r];
+          }
+          d["messages_sent"] = episode.plan_copies();
+          d["bytes_sent"] = episode.plan_copy_bytes();
+          d["accepted_new"] = accepted;
+          d["accepted_relayed"] = relayed;
+          d["rejected"] = rejected;
+          py::dict reasons;
+          for (int r = 1; r < kNumPlanRejects; ++r)
+            reasons[PlanRejectName(static_cast<PlanReject>(r))] = reasons_sum.by_reason[static_cast<size_t>(r)];
+          d["rejected_by_reason"] = reasons;
+          d["relay_policy"] = episode.agent(0).gossip()->relay_policy().name();
+          return d;
+        }, py::arg("episode"), "plan-exchange totals of an episode (None if its method shares no plans)");
+}
+
+MarvelPlanner& MarvelPlannerOf(Episode& episode, int robot) {
+  if (robot < 0 || robot >= episode.num_robots())
+    throw std::out_of_range("robot " + std::to_string(robot) + " is not in [0, " + std::to_string(episode.num_robots()) + ")");
+  auto* planner = dynamic_cast<MarvelPlanner*>(&episode.agent(robot).mutable_planner());
+  if (planner == nullptr)
+    throw std::invalid_argument("robot " + std::to_string(robot) + " runs '" + episode.method() +
+                                "', not marvel: build the episode with method 'marvel'");
+  return *planner;
+}
+
+// The RL environment's (dexplore.rl) external control of a marvel episode's planners.
+void AddEpisodeMarvelBindings(py::module_& m) {
+  // The RL environment's inner loop in C++ (a Python loop over ticks was a tenth of its time).
+  m.def("marvel_step_until_waiting", [](Episode& episode) {
+          std::vector<MarvelPlanner*> planners;
+          for (int i = 0; i < episode.num_robots(); ++i) planners.push_back(&MarvelPlannerOf(episode, i));
+          std::vector<int> waiting;
+          {
+            py::gil_scoped_release release;
+            while (!episode.done() && waiting.empty()) {
+              episode.Step();
+              for (int i = 0; i < episode.num_robots(); ++i)
+                if (planners[static_cast<size_t>(i)]->awaiting()) waiting.push_back(i);
+            }
+          }
+          return waiting;
+        }, py::arg("episode"),
+        "step a marvel episode until some robot's planner waits for an action (or the episode is done); "
+        "returns the waiting robots");
+  m.def("marvel_planner", &MarvelPlannerOf, py::arg("episode"), py::arg("robot"), py::return_value_policy::reference,
+        py::keep_alive<0, 1>(), "the MarvelPlanner of robot `robot` of a marvel episode");
+}
+
+}  // namespace
+
+void AddWorldBindings(py::module_& m) {
+  AddEpisodeParamsBindings(m);
+  AddAgentPortBindings(m);
+  AddEpisodeBindings(m);
+  AddGeneratedWorldBindings(m);
+  AddEpisodePpiBindings(m);
+  AddEpisodeGossipBindings(m);
+  AddEpisodeMarvelBindings(m);
 }
 
 }  // namespace dexplore::bindings

@@ -1,18 +1,21 @@
 #pragma once
+// One Add<Area>Bindings per C++ area (bind_<area>.cc): every type is bound
+// once, in the file of the area whose header declares it (functions that take
+// an Episode are world's). module.cc calls them bottom up (cpp/CMakeLists.txt's
+// order), so a type is bound before any signature names it.
 #include <pybind11/pybind11.h>
 
 namespace dexplore::bindings {
 namespace py = pybind11;
-void BindMap(py::module_& m);
-void BindSensing(py::module_& m);
-void BindNavigation(py::module_& m);
-void BindWorld(py::module_& m);
-void BindAgentPorts(py::module_& m);
-void BindPlanners(py::module_& m);
-void BindGossip(py::module_& m);
-void BindIntent(py::module_& m);
-void BindBench(py::module_& m);
-void BindWorlds(py::module_& m);
-void BindBaselines(py::module_& m);
-void BindMarvel(py::module_& m);
+void AddCommonBindings(py::module_& m);
+void AddMapBindings(py::module_& m);
+void AddSensingBindings(py::module_& m);
+void AddNavigationBindings(py::module_& m);
+void AddMetricsBindings(py::module_& m);
+void AddIntentBindings(py::module_& m);
+void AddGossipBindings(py::module_& m);
+void AddPlannersBindings(py::module_& m);
+void AddAgentBindings(py::module_& m);
+void AddWorldBindings(py::module_& m);
+void AddBenchBindings(py::module_& m);
 }  // namespace dexplore::bindings

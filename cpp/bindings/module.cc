@@ -1,4 +1,6 @@
-// dexplore._core: the module file only calls one Bind<Area> per area.
+// dexplore._core: only assembles the areas' bindings, one file per area
+// (bind_<area>.cc), bottom up. The daemon area has none: dexplored is its own
+// program.
 #include <pybind11/pybind11.h>
 
 #include "bindings.h"
@@ -6,15 +8,16 @@
 PYBIND11_MODULE(_core, m) {
   m.doc() = "dexplore C++ core (private; use the dexplore package)";
   m.attr("__version__") = DEXPLORE_VERSION;
-  dexplore::bindings::BindMap(m);
-  dexplore::bindings::BindSensing(m);
-  dexplore::bindings::BindNavigation(m);
-  dexplore::bindings::BindWorld(m);
-  dexplore::bindings::BindPlanners(m);
-  dexplore::bindings::BindGossip(m);
-  dexplore::bindings::BindIntent(m);
-  dexplore::bindings::BindBench(m);
-  dexplore::bindings::BindWorlds(m);
-  dexplore::bindings::BindBaselines(m);
-  dexplore::bindings::BindMarvel(m);
+  namespace b = dexplore::bindings;
+  b::AddCommonBindings(m);
+  b::AddMapBindings(m);
+  b::AddSensingBindings(m);
+  b::AddNavigationBindings(m);
+  b::AddMetricsBindings(m);
+  b::AddIntentBindings(m);
+  b::AddGossipBindings(m);
+  b::AddPlannersBindings(m);
+  b::AddAgentBindings(m);
+  b::AddWorldBindings(m);
+  b::AddBenchBindings(m);
 }

@@ -7,186 +7,6 @@ import numpy
 import numpy.typing
 import typing
 __all__: list[str] = ['AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
-class Cell:
-    """
-    Ternary cell state; merge is max()
-    
-    Members:
-    
-      UNKNOWN
-    
-      FREE
-    
-      OCCUPIED
-    """
-    FREE: typing.ClassVar[Cell]
-    OCCUPIED: typing.ClassVar[Cell]
-    UNKNOWN: typing.ClassVar[Cell]
-    __members__: typing.ClassVar[dict[str, Cell]]
-    @typing.overload
-    def __eq__(self, other: Cell) -> bool:
-        ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: Cell) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class GridGeometry:
-    """
-    Grid size (cells), resolution (m) and lower-left origin (m)
-    """
-    def __init__(self) -> None:
-        ...
-    def cell_center(self, ix: typing.SupportsInt | typing.SupportsIndex, iy: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        centre of cell (ix, iy), metres
-        """
-    def contains(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> bool:
-        """
-        True iff point p (m) lies in the grid
-        """
-    def world_to_cell(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[2, 1]"]:
-        """
-        cell (ix, iy) containing point p (m)
-        """
-    @property
-    def height(self) -> int:
-        """
-        cells along y
-        """
-    @height.setter
-    def height(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        lower-left corner, metres
-        """
-    @origin.setter
-    def origin(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> None:
-        ...
-    @property
-    def resolution(self) -> float:
-        """
-        cell side, metres
-        """
-    @resolution.setter
-    def resolution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def width(self) -> int:
-        """
-        cells along x
-        """
-    @width.setter
-    def width(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-class OccupancyGrid:
-    """
-    Dense ternary occupancy grid (0 unknown, 1 free, 2 occupied)
-    """
-    def __init__(self, cells: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], resolution: typing.SupportsFloat | typing.SupportsIndex, origin: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> None:
-        """
-        from a (height, width) uint8 array, row 0 = lowest y; resolution in m, origin in m
-        """
-    def cells(self) -> numpy.typing.NDArray[numpy.uint8]:
-        """
-        copy of the cells as a (height, width) uint8 array, row 0 = lowest y
-        """
-    def inflate(self, radius_m: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.uint8]:
-        """
-        cells within radius_m (m) of an occupied cell, as a (height, width) array
-        """
-    def merge_from(self, peer: OccupancyGrid) -> int:
-        """
-        merge a peer's map; returns cells newly known
-        """
-    @property
-    def geometry(self) -> GridGeometry:
-        """
-        grid geometry
-        """
-    @property
-    def height(self) -> int:
-        """
-        cells along y
-        """
-    @property
-    def known_count(self) -> int:
-        """
-        number of known cells
-        """
-    @property
-    def known_fraction(self) -> float:
-        """
-        known fraction of all cells
-        """
-    @property
-    def resolution(self) -> float:
-        """
-        cell side, metres
-        """
-    @property
-    def width(self) -> int:
-        """
-        cells along x
-        """
-class OctomapSlice:
-    """
-    height band (m) and output resolution (m; <= 0: the octree's)
-    """
-    def __init__(self) -> None:
-        ...
-    @property
-    def resolution(self) -> float:
-        """
-        output cell size, metres
-        """
-    @resolution.setter
-    def resolution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def z_max(self) -> float:
-        """
-        upper edge of the band, metres
-        """
-    @z_max.setter
-    def z_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def z_min(self) -> float:
-        """
-        lower edge of the band, metres
-        """
-    @z_min.setter
-    def z_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
 class LidarParams:
     """
     Planar 360-degree lidar: beam count and range (m)
@@ -218,212 +38,6 @@ class LidarParams:
     @range_m.setter
     def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
-class Lidar:
-    """
-    Lidar with precomputed rays for one grid geometry
-    """
-    def __init__(self, params: LidarParams, geometry: GridGeometry) -> None:
-        """
-        rays for this geometry; raises ValueError for beams < 1 or range_m <= 0
-        """
-    def ranges(self, truth: OccupancyGrid, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        per-beam distance (m) from the sensor cell centre to the first occupied cell, range_m if none
-        """
-    def scan(self, truth: OccupancyGrid, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], belief: OccupancyGrid) -> int:
-        """
-        cast a scan from position (m) on truth into belief (in place); returns cells newly known
-        """
-    def scan_observed(self, truth: OccupancyGrid, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], belief: OccupancyGrid) -> tuple[int, numpy.typing.NDArray[numpy.int32]]:
-        """
-        like scan (position in m); returns (cells newly known, int32 linear indices iy*width+ix of observed cells)
-        """
-    @property
-    def params(self) -> LidarParams:
-        """
-        the lidar's parameters
-        """
-class RadioParams:
-    """
-    Line-of-sight radio: maximum link distance (m)
-    """
-    @staticmethod
-    def param_fields() -> list:
-        """
-        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
-        """
-    def __init__(self, range_m: typing.SupportsFloat | typing.SupportsIndex = 15.0) -> None:
-        """
-        maximum link distance, metres
-        """
-    @property
-    def range_m(self) -> float:
-        """
-        maximum link distance, metres; must be positive
-        """
-    @range_m.setter
-    def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-class PathOptions:
-    """
-    Traversability options for path search
-    """
-    def __init__(self, unknown_passable: bool = True, inflation_penalty: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
-        """
-        unknown_passable: unknown cells traversable; inflation_penalty: extra cost factor (>= 0, unitless)
-        """
-    def __repr__(self) -> str:
-        ...
-    @property
-    def inflation_penalty(self) -> float:
-        """
-        a step into an inflated cell costs (1 + inflation_penalty) x its length (unitless)
-        """
-    @inflation_penalty.setter
-    def inflation_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def keep_paths(self) -> bool:
-        """
-        distance_field only: keep predecessors (False: the same distances, faster)
-        """
-    @keep_paths.setter
-    def keep_paths(self, arg0: bool) -> None:
-        ...
-    @property
-    def max_cost_m(self) -> float:
-        """
-        distance_field only: cells farther than this path length (m) are reported unreachable
-        """
-    @max_cost_m.setter
-    def max_cost_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def unknown_passable(self) -> bool:
-        """
-        unknown cells are traversable
-        """
-    @unknown_passable.setter
-    def unknown_passable(self, arg0: bool) -> None:
-        ...
-class PathPlanner:
-    """
-    A*/Dijkstra on an 8-connected belief map; reuses buffers across calls
-    """
-    def __init__(self) -> None:
-        ...
-    def distance_field(self, belief: OccupancyGrid, inflated: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], options: PathOptions = ...) -> numpy.typing.NDArray[numpy.float32]:
-        """
-        Dijkstra cost-to-go (m) from start (m) as a (height, width) float32 array, row 0 = lowest y; inf = unreachable
-        """
-    def plan(self, belief: OccupancyGrid, inflated: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], options: PathOptions = ...) -> list[tuple[float, float]] | None:
-        """
-        A* from start to goal (m): list of (x, y) cell centres (m) after the start cell, or None if unreachable
-        """
-class FrontierCluster:
-    """
-    An 8-connected component of frontier cells
-    """
-    def __repr__(self) -> str:
-        ...
-    @property
-    def cells(self) -> list[int]:
-        """
-        linear cell indices, ascending
-        """
-    @property
-    def centroid(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        mean of the cell centres, metres
-        """
-    @property
-    def nearest_cell_to_centroid(self) -> int:
-        """
-        linear index of the member cell closest to the centroid
-        """
-class DecisionRecord:
-    """
-    one planner decision with its reasons
-    """
-    @property
-    def best_gain_m2(self) -> float:
-        """
-        MCTS: highest mean gain of any root branch, m^2
-        """
-    @property
-    def best_penalty_m2(self) -> float:
-        """
-        MCTS: that branch's mean PPI penalty, m^2
-        """
-    @property
-    def branches(self) -> list:
-        """
-        MCTS: every visited root branch at the decision: end (m), mean gain_m2, mean penalty_m2, visits
-        """
-    @property
-    def gain_m2(self) -> float:
-        """
-        expected newly known area of the chosen plan, m^2
-        """
-    @property
-    def goal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        goal, metres
-        """
-    @property
-    def goal_distance_m(self) -> float:
-        """
-        straight line from the robot, metres
-        """
-    @property
-    def kind(self) -> str:
-        """
-        displacement, frontier, fallback or none (no goal)
-        """
-    @property
-    def penalty_m2(self) -> float:
-        """
-        MCTS: mean PPI penalty lambda*C of the chosen branch, m^2 (0 without PPI)
-        """
-    @property
-    def ppi_changed(self) -> bool:
-        """
-        MCTS with PPI: the branch chosen by value is not the best-gain one
-        """
-    @property
-    def reason(self) -> str:
-        """
-        for fallbacks: low_gain or no_branch; else empty
-        """
-    @property
-    def time_s(self) -> float:
-        """
-        sim time of the decision, seconds
-        """
-class RolloutRecord:
-    """
-    one MCTS rollout's information gain and PPI exposure
-    """
-    @property
-    def exposure(self) -> float:
-        """
-        C: the sum of P over the rollout's steps
-        """
-    @property
-    def gain_m2(self) -> float:
-        """
-        IG, m^2
-        """
-    @property
-    def penalty_m2(self) -> float:
-        """
-        lambda_PPI * C, m^2
-        """
-    @property
-    def time_s(self) -> float:
-        """
-        sim time, seconds
-        """
 class RobotParams:
     """
     physical robot parameters shared by every method
@@ -470,1219 +84,6 @@ class RobotParams:
         """
     @speed_mps.setter
     def speed_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-class AgentParams:
-    """
-    every robot's decision loop and exchange (the same in dexplored)
-    """
-    @staticmethod
-    def param_fields() -> list:
-        """
-        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
-        """
-    def __init__(self) -> None:
-        ...
-    def validate(self) -> None:
-        """
-        raise ValueError naming the first out-of-range field
-        """
-    @property
-    def beacon_period_s(self) -> float:
-        """
-        own pose broadcast period, seconds; must be positive
-        """
-    @beacon_period_s.setter
-    def beacon_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def goal_tolerance_m(self) -> float:
-        """
-        the goal counts as reached this close to it or its path's end, metres; must be >= 0
-        """
-    @goal_tolerance_m.setter
-    def goal_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def idle_retry_s(self) -> float:
-        """
-        a robot with no goal asks its planner again after this, seconds; must be >= 0
-        """
-    @idle_retry_s.setter
-    def idle_retry_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def iterations_per_decision(self) -> int:
-        """
-        extra planner iterations right before every decision, count; must be >= 0
-        """
-    @iterations_per_decision.setter
-    def iterations_per_decision(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def iterations_per_s(self) -> int:
-        """
-        planner iterations per second of the robot's clock, count; must be >= 0
-        """
-    @iterations_per_s.setter
-    def iterations_per_s(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def map_share_period_s(self) -> float:
-        """
-        changed map tiles are broadcast this often, seconds; must be positive
-        """
-    @map_share_period_s.setter
-    def map_share_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def max_path_points(self) -> int:
-        """
-        longest path handed to the controller, points; must be in [1, 8000]
-        """
-    @max_path_points.setter
-    def max_path_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def neighbor_timeout_s(self) -> float:
-        """
-        a peer not heard for this long is out of range, seconds; must be positive
-        """
-    @neighbor_timeout_s.setter
-    def neighbor_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def refresh_tiles(self) -> int:
-        """
-        known tiles re-sent per share besides the changed ones, count; must be >= 0
-        """
-    @refresh_tiles.setter
-    def refresh_tiles(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def stuck_timeout_s(self) -> float:
-        """
-        no progress for this long forces a new decision, seconds; must be positive
-        """
-    @stuck_timeout_s.setter
-    def stuck_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def tile_cells(self) -> int:
-        """
-        map tiles are tile_cells x tile_cells cells, cells; must be in [4, 200]
-        """
-    @tile_cells.setter
-    def tile_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-class EpisodeParams:
-    """
-    episode loop parameters
-    """
-    @staticmethod
-    def param_fields() -> list:
-        """
-        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
-        """
-    def __init__(self) -> None:
-        ...
-    def validate(self) -> None:
-        """
-        raise ValueError naming the first out-of-range field
-        """
-    @property
-    def agent(self) -> AgentParams:
-        """
-        every robot's decision loop and exchange (AgentParams)
-        """
-    @agent.setter
-    def agent(self, arg0: AgentParams) -> None:
-        ...
-    @property
-    def dt_s(self) -> float:
-        """
-        fixed time step, seconds; must be in (0, 1]
-        """
-    @dt_s.setter
-    def dt_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def duration_s(self) -> float:
-        """
-        time limit, seconds; must be positive
-        """
-    @duration_s.setter
-    def duration_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def planning_resolution_m(self) -> float:
-        """
-        belief-map resolution (planning, scan insertion); 0 = automatic (half the robot diameter, at most 0.5 m, never finer than the map), metres; must be 0 (automatic) or in [0.01, 5]
-        """
-    @planning_resolution_m.setter
-    def planning_resolution_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def radio(self) -> RadioParams:
-        """
-        radio model
-        """
-    @radio.setter
-    def radio(self, arg0: RadioParams) -> None:
-        ...
-    @property
-    def robot(self) -> RobotParams:
-        """
-        robot model
-        """
-    @robot.setter
-    def robot(self, arg0: RobotParams) -> None:
-        ...
-    @property
-    def sample_period_s(self) -> float:
-        """
-        time-series sampling period, seconds; must be positive
-        """
-    @sample_period_s.setter
-    def sample_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def start_area_m(self) -> float:
-        """
-        side of the square start area, metres; must be positive
-        """
-    @start_area_m.setter
-    def start_area_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def stop_coverage(self) -> float:
-        """
-        stop once coverage >= this, fraction; must be in (0, 1]
-        """
-    @stop_coverage.setter
-    def stop_coverage(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def trajectory_period_s(self) -> float:
-        """
-        trajectory recording period, seconds; must be positive
-        """
-    @trajectory_period_s.setter
-    def trajectory_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-class RadioKind:
-    """
-    what travels over the robots' radio
-    
-    Members:
-    
-      PLAN
-    
-      MAP
-    
-      BEACON
-    """
-    BEACON: typing.ClassVar[RadioKind]
-    MAP: typing.ClassVar[RadioKind]
-    PLAN: typing.ClassVar[RadioKind]
-    __members__: typing.ClassVar[dict[str, RadioKind]]
-    @typing.overload
-    def __eq__(self, other: RadioKind) -> bool:
-        ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: RadioKind) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class Delivery:
-    """
-    a peer's broadcast as the radio delivered it
-    """
-    @property
-    def data(self) -> bytes:
-        """
-        the LCM-encoded bytes
-        """
-    @property
-    def kind(self) -> RadioKind:
-        """
-        RadioKind
-        """
-    @property
-    def transmitter(self) -> int:
-        """
-        robot that sent it
-        """
-class TickInput:
-    """
-    what one robot gets in one tick
-    """
-    @property
-    def angle_increment(self) -> float:
-        """
-        radians between beams
-        """
-    @property
-    def heading_rad(self) -> float:
-        """
-        radians
-        """
-    @property
-    def inbox(self) -> list[Delivery]:
-        """
-        list of Delivery, in delivery order
-        """
-    @property
-    def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        metres
-        """
-    @property
-    def range_max(self) -> float:
-        """
-        metres
-        """
-    @property
-    def ranges(self) -> list[float]:
-        """
-        metres per beam (empty: no scan)
-        """
-    @property
-    def scan_origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        lidar origin, metres
-        """
-    @property
-    def utime(self) -> int:
-        """
-        microseconds
-        """
-class AgentGoal:
-    """
-    the goal output of an agent
-    """
-    def __init__(self) -> None:
-        ...
-    @property
-    def active(self) -> bool:
-        """
-        False: stand still
-        """
-    @active.setter
-    def active(self, arg0: bool) -> None:
-        ...
-    @property
-    def goal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        metres
-        """
-    @goal.setter
-    def goal(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> None:
-        ...
-    @property
-    def path(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
-        """
-        list of points, metres
-        """
-    @path.setter
-    def path(self, arg0: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]]) -> None:
-        ...
-    @property
-    def sequence(self) -> int:
-        """
-        changes whenever the goal or its path changes
-        """
-    @sequence.setter
-    def sequence(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-class TickOutput:
-    """
-    what one robot produced in one tick
-    """
-    def __init__(self) -> None:
-        ...
-    def add_message(self, kind: RadioKind, data: bytes) -> None:
-        """
-        append a broadcast (RadioKind, bytes)
-        """
-    @property
-    def goal(self) -> AgentGoal:
-        """
-        AgentGoal
-        """
-    @goal.setter
-    def goal(self, arg0: AgentGoal) -> None:
-        ...
-    @property
-    def messages(self) -> list:
-        """
-        [(RadioKind, bytes)]
-        """
-class AgentReport:
-    """
-    a robot's totals for the episode's metrics
-    """
-    def __init__(self) -> None:
-        ...
-    @property
-    def auth_replayed(self) -> int:
-        ...
-    @auth_replayed.setter
-    def auth_replayed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def auth_unauthenticated(self) -> int:
-        ...
-    @auth_unauthenticated.setter
-    def auth_unauthenticated(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def auth_wrong_key(self) -> int:
-        ...
-    @auth_wrong_key.setter
-    def auth_wrong_key(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def decisions(self) -> int:
-        ...
-    @decisions.setter
-    def decisions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def diagnostics(self) -> dict[str, float]:
-        """
-        planner diagnostics, name -> value
-        """
-    @diagnostics.setter
-    def diagnostics(self, arg0: collections.abc.Mapping[str, typing.SupportsFloat | typing.SupportsIndex]) -> None:
-        ...
-    @property
-    def plans_accepted(self) -> int:
-        ...
-    @plans_accepted.setter
-    def plans_accepted(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def plans_accepted_relayed(self) -> int:
-        ...
-    @plans_accepted_relayed.setter
-    def plans_accepted_relayed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def plans_rejected(self) -> int:
-        ...
-    @plans_rejected.setter
-    def plans_rejected(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-class AgentPort:
-    """
-    how the world reaches one robot: subclass it and implement send(input) (hand the tick to the robot), collect() -> TickOutput (wait for what it produced), belief() -> OccupancyGrid and report() -> AgentReport; every robot gets send() before any collect()
-    """
-    def __init__(self) -> None:
-        ...
-class CoverageTracker:
-    """
-    exact team coverage and lifetime overlap on the truth's explorable cells
-    """
-    def __init__(self, explorable: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], num_robots: typing.SupportsInt | typing.SupportsIndex) -> None:
-        """
-        explorable: (height, width) mask, row 0 = lowest y
-        """
-    def first_count(self, robot: typing.SupportsInt | typing.SupportsIndex) -> int:
-        """
-        explorable cells the robot observed before any other robot
-        """
-    def first_late_counts(self, num_robots: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.int64]:
-        """
-        (2, num_robots) array: first_count and late_count of robots 0..num_robots-1
-        """
-    def late_count(self, robot: typing.SupportsInt | typing.SupportsIndex) -> int:
-        """
-        explorable cells the robot observed after another robot had (its overlap)
-        """
-    def mark(self, cells: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], robot: typing.SupportsInt | typing.SupportsIndex) -> None:
-        """
-        count cells (flat indices) robot's own sensor observed
-        """
-    @property
-    def coverage(self) -> float:
-        """
-        covered fraction of the explorable cells
-        """
-    @property
-    def covered_count(self) -> int:
-        """
-        cells covered
-        """
-    @property
-    def explorable_count(self) -> int:
-        """
-        explorable cells
-        """
-    @property
-    def overlap(self) -> float:
-        """
-        fraction of covered cells observed by two or more robots
-        """
-class ThresholdCrossing:
-    """
-    the first time a coverage series reaches a threshold, interpolated within the step
-    """
-    def __init__(self, threshold: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        """
-        threshold: fraction in (0, 1]
-        """
-    def update(self, before: typing.SupportsFloat | typing.SupportsIndex, after: typing.SupportsFloat | typing.SupportsIndex, time_s: typing.SupportsFloat | typing.SupportsIndex, dt_s: typing.SupportsFloat | typing.SupportsIndex) -> bool:
-        """
-        coverage went from before to after over the step ending at time_s (s) of length dt_s; True the first time the threshold is reached
-        """
-    @property
-    def reached(self) -> bool:
-        """
-        reached yet
-        """
-    @property
-    def threshold(self) -> float:
-        """
-        fraction
-        """
-    @property
-    def time_s(self) -> typing.Any:
-        """
-        the crossing instant, seconds, or None
-        """
-class Episode:
-    """
-    one deterministic multi-robot exploration episode
-    """
-    def belief(self, robot: typing.SupportsInt | typing.SupportsIndex) -> OccupancyGrid:
-        """
-        robot's belief map
-        """
-    def current_plan(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        plan the robot would publish now (n, 2), metres
-        """
-    def decision_log(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[DecisionRecord]:
-        """
-        every decision of the robot's planner with its reasons (DecisionRecord); empty for methods that keep none
-        """
-    def explorable(self) -> numpy.typing.NDArray[numpy.uint8]:
-        """
-        explorable set as a (height, width) uint8 array, row 0 = lowest y
-        """
-    def goal(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Any:
-        """
-        current goal (m) or None
-        """
-    def heading(self, robot: typing.SupportsInt | typing.SupportsIndex) -> float:
-        """
-        current heading, radians (counter-clockwise from +x)
-        """
-    def last_plan(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        latest shared plan (n, 2), metres; empty if the method shares none
-        """
-    def mcts_root_branches(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Any:
-        """
-        the robot's MCTS tree now: root position and, per root child (a candidate action), its end, mean gain, mean PPI penalty and mean value (m^2), visits and greedy branch; None without a tree
-        """
-    def metrics(self) -> dict[str, float]:
-        """
-        scalar metrics (t90_s/t95_s < 0 when not reached)
-        """
-    def observers(self) -> numpy.typing.NDArray[numpy.uint64]:
-        """
-        bitmask of robots whose own sensor observed each cell: (height, width) uint64 up to 64 robots, (height, width, 2) above (bit r % 64 of word r // 64 = robot r)
-        """
-    def peer_plans(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[...]:
-        """
-        the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared
-        """
-    def position(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        current position, metres
-        """
-    def radio_links(self) -> list[tuple[int, int]]:
-        """
-        robot pairs (i, j), i < j, within radio range and line of sight now
-        """
-    def robot_counters(self, robot: typing.SupportsInt | typing.SupportsIndex) -> dict:
-        """
-        the robot's agent counters (decisions, map patches, plans sent / relayed / accepted), cumulative; empty for a robot in another process
-        """
-    def rollout_log(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[RolloutRecord]:
-        """
-        the robot's logged MCTS rollouts (RolloutRecord; mcts.rollout_log_limit > 0)
-        """
-    def run_until(self, t_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        """
-        step until sim time >= t_s (s) or done
-        """
-    def start(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        start position, metres
-        """
-    def step(self) -> None:
-        """
-        advance one time step
-        """
-    def team_map(self) -> OccupancyGrid:
-        """
-        union of all beliefs
-        """
-    def trajectory(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        sampled positions (n, 2), metres
-        """
-    @property
-    def belief_geometry(self) -> GridGeometry:
-        """
-        geometry of every robot's belief map (the planning resolution)
-        """
-    @property
-    def coverage_series(self) -> list[float]:
-        """
-        coverage at each sample
-        """
-    @property
-    def coverage_tracker(self) -> CoverageTracker:
-        """
-        the live CoverageTracker (coverage, overlap, per-robot first/late counts)
-        """
-    @property
-    def done(self) -> bool:
-        """
-        time limit or coverage saturation reached
-        """
-    @property
-    def initial_belief(self) -> OccupancyGrid:
-        """
-        the belief every robot starts with (cells beyond the truth's extent are walls)
-        """
-    @property
-    def knowledge_series(self) -> list[list[float]]:
-        """
-        per robot, knowledge at each sample
-        """
-    @property
-    def method(self) -> str:
-        """
-        the exploration method
-        """
-    @property
-    def num_robots(self) -> int:
-        """
-        team size
-        """
-    @property
-    def params(self) -> EpisodeParams:
-        """
-        the episode's parameters (copy)
-        """
-    @property
-    def sample_times(self) -> list[float]:
-        """
-        time-series sample times, seconds
-        """
-    @property
-    def time_s(self) -> float:
-        """
-        sim time, seconds
-        """
-    @property
-    def truth(self) -> OccupancyGrid:
-        """
-        ground-truth grid
-        """
-class FrontierParams:
-    """
-    greedy nearest-frontier baseline
-    """
-    @staticmethod
-    def param_fields() -> list:
-        """
-        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
-        """
-    def __init__(self) -> None:
-        ...
-    @property
-    def min_cluster_cells(self) -> int:
-        """
-        ignore frontier clusters smaller than this, cells
-        """
-    @min_cluster_cells.setter
-    def min_cluster_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def replan_period_s(self) -> float:
-        """
-        re-choose the goal this often, seconds
-        """
-    @replan_period_s.setter
-    def replan_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-class MethodParams:
-    """
-    parameters of every method, by group
-    """
-    def __init__(self) -> None:
-        ...
-    @property
-    def frontier(self) -> FrontierParams:
-        """
-        frontier baseline
-        """
-    @frontier.setter
-    def frontier(self, arg0: FrontierParams) -> None:
-        ...
-    @property
-    def gossip(self) -> GossipParams:
-        """
-        plan exchange (GossipParams)
-        """
-    @gossip.setter
-    def gossip(self, arg0: GossipParams) -> None:
-        ...
-    @property
-    def marvel(self) -> MarvelParams:
-        """
-        learned baseline (MarvelParams)
-        """
-    @marvel.setter
-    def marvel(self, arg0: MarvelParams) -> None:
-        ...
-    @property
-    def mcts(self) -> MctsParams:
-        """
-        MCTS / DMCE planner (MctsParams)
-        """
-    @mcts.setter
-    def mcts(self, arg0: MctsParams) -> None:
-        ...
-    @property
-    def mmpf(self) -> MmpfParams:
-        """
-        mmpf baseline (MmpfParams)
-        """
-    @mmpf.setter
-    def mmpf(self, arg0: MmpfParams) -> None:
-        ...
-    @property
-    def ppi(self) -> PpiParams:
-        """
-        PPI penalty (PpiParams; enabled by the method)
-        """
-    @ppi.setter
-    def ppi(self, arg0: PpiParams) -> None:
-        ...
-    @property
-    def rrt(self) -> RrtParams:
-        """
-        rrt baseline (RrtParams)
-        """
-    @rrt.setter
-    def rrt(self, arg0: RrtParams) -> None:
-        ...
-class PlannerKind:
-    """
-    the planner a method runs
-    
-    Members:
-    
-      FRONTIER
-    
-      RRT
-    
-      MMPF
-    
-      MCTS
-    
-      MARVEL
-    """
-    FRONTIER: typing.ClassVar[PlannerKind]
-    MARVEL: typing.ClassVar[PlannerKind]
-    MCTS: typing.ClassVar[PlannerKind]
-    MMPF: typing.ClassVar[PlannerKind]
-    RRT: typing.ClassVar[PlannerKind]
-    __members__: typing.ClassVar[dict[str, PlannerKind]]
-    @typing.overload
-    def __eq__(self, other: PlannerKind) -> bool:
-        ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: PlannerKind) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class PeerPlanUse:
-    """
-    how an MCTS planner replays peer plans
-    
-    Members:
-    
-      NONE
-    
-      SAMPLE_BUFFER
-    
-      FRESHEST
-    """
-    FRESHEST: typing.ClassVar[PeerPlanUse]
-    NONE: typing.ClassVar[PeerPlanUse]
-    SAMPLE_BUFFER: typing.ClassVar[PeerPlanUse]
-    __members__: typing.ClassVar[dict[str, PeerPlanUse]]
-    @typing.overload
-    def __eq__(self, other: PeerPlanUse) -> bool:
-        ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: PeerPlanUse) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class MethodTraits:
-    """
-    what a method is made of (method_traits(name))
-    """
-    def __repr__(self) -> str:
-        ...
-    @property
-    def default_relay(self) -> str:
-        """
-        relay policy when gossip.relay_policy is empty ("" if it shares no plans)
-        """
-    @property
-    def global_maps(self) -> bool:
-        """
-        every map merges with every other's
-        """
-    @property
-    def global_plans(self) -> bool:
-        """
-        every publish reaches every robot
-        """
-    @property
-    def latest_per_source(self) -> bool:
-        """
-        stores the freshest plan per source (else the last gossip.buffer_per_peer per peer)
-        """
-    @property
-    def name(self) -> str:
-        """
-        method name
-        """
-    @property
-    def peer_plans(self) -> PeerPlanUse:
-        """
-        MCTS: how peer plans are replayed
-        """
-    @property
-    def planner(self) -> PlannerKind:
-        """
-        the planner it runs
-        """
-    @property
-    def ppi(self) -> bool:
-        """
-        MCTS: the PPI penalty is enabled
-        """
-    @property
-    def shares_plans(self) -> bool:
-        """
-        publishes and receives plans
-        """
-class MctsParams:
-    """
-    MCTS / DMCE planner (docs/design.md Appendix A)
-    """
-    @staticmethod
-    def param_fields() -> list:
-        """
-        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
-        """
-    def __init__(self) -> None:
-        ...
-    def validate(self) -> None:
-        """
-        raises ValueError naming the first out-of-range field
-        """
-    @property
-    def action_length_m(self) -> float:
-        """
-        displacement length; 0 = 12 belief cells (6 m at 0.5 m, 3 m at 0.25 m), metres; must be >= 0
-        """
-    @action_length_m.setter
-    def action_length_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def action_overhead_s(self) -> float:
-        """
-        action duration = this + distance / speed, seconds; must be >= 0
-        """
-    @action_overhead_s.setter
-    def action_overhead_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def actions_per_node(self) -> int:
-        """
-        displacement actions sampled per node, count; must be in [1, 64]
-        """
-    @actions_per_node.setter
-    def actions_per_node(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def exploration_c(self) -> float:
-        """
-        UCB exploration constant c, unitless; must be >= 0
-        """
-    @exploration_c.setter
-    def exploration_c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def fallback_gain(self) -> str:
-        """
-        fallback when this gain is below min_gain_m2: chosen (the chosen branch's, DMCE) or best (any root branch's); must be one of chosen or best
-        """
-    @fallback_gain.setter
-    def fallback_gain(self, arg0: str) -> None:
-        ...
-    @property
-    def fallback_min_distance_m(self) -> float:
-        """
-        the fallback frontier is at least this far (path length), metres; must be >= 0
-        """
-    @fallback_min_distance_m.setter
-    def fallback_min_distance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def frontier_actions(self) -> int:
-        """
-        root actions to the nearest frontier-cluster centroids, count; must be in [0, 64]
-        """
-    @frontier_actions.setter
-    def frontier_actions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def gain_discount(self) -> float:
-        """
-        gain discounted by this^t (t in seconds), unitless; must be in (0, 1]
-        """
-    @gain_discount.setter
-    def gain_discount(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def gamma(self) -> float:
-        """
-        discount of the UCT statistics per visit, unitless; must be in (0, 1]
-        """
-    @gamma.setter
-    def gamma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def max_plan_waypoints(self) -> int:
-        """
-        longest shared plan incl. start, count; must be in [2, 64]
-        """
-    @max_plan_waypoints.setter
-    def max_plan_waypoints(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def max_turn_deg(self) -> float:
-        """
-        below the root, actions within +- this of the node's heading, degrees; must be in (0, 180]
-        """
-    @max_turn_deg.setter
-    def max_turn_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def min_displacement_fraction(self) -> float:
-        """
-        a cut-short root displacement keeps at least this fraction of the action length, unitless; must be in (0, 1]
-        """
-    @min_displacement_fraction.setter
-    def min_displacement_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def min_gain_m2(self) -> float:
-        """
-        best plan's expected new area below this falls back to the nearest frontier, m^2; must be finite
-        """
-    @min_gain_m2.setter
-    def min_gain_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def min_root_visits(self) -> int:
-        """
-        a decision tops up iterations to this many root visits, count; must be in [1, 1000000]
-        """
-    @min_root_visits.setter
-    def min_root_visits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def peer_fresh_s(self) -> float:
-        """
-        peer plans this young count as fresh (freshest-plan replay, diagnostics), seconds; must be >= 0
-        """
-    @peer_fresh_s.setter
-    def peer_fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def peer_replay(self) -> str:
-        """
-        "" (the method's own), buffer (DMCE: one of the last plans per peer, any age) or freshest (newest per source within T_c); must be one of "" (the method's own), buffer or freshest
-        """
-    @peer_replay.setter
-    def peer_replay(self, arg0: str) -> None:
-        ...
-    @property
-    def reachable_root_actions(self) -> bool:
-        """
-        root actions end on reachable known-free cells, durations by path length (false: DMCE's straight lines through unknown space), bool
-        """
-    @reachable_root_actions.setter
-    def reachable_root_actions(self, arg0: bool) -> None:
-        ...
-    @property
-    def replan_exhausted_goals(self) -> bool:
-        """
-        decide again once nothing unknown is left in sensor range of the goal (false: DMCE, drive on to the goal), bool
-        """
-    @replan_exhausted_goals.setter
-    def replan_exhausted_goals(self, arg0: bool) -> None:
-        ...
-    @property
-    def reuse_tolerance_m(self) -> float:
-        """
-        the tree is reused if the robot is this close to its root, metres; must be >= 0
-        """
-    @reuse_tolerance_m.setter
-    def reuse_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def rollout_beams(self) -> int:
-        """
-        beams of the simulated rollout sensor, count; must be in [1, 100000]
-        """
-    @rollout_beams.setter
-    def rollout_beams(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def rollout_depth(self) -> int:
-        """
-        random displacements after the new node, count; must be in [0, 100]
-        """
-    @rollout_depth.setter
-    def rollout_depth(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def rollout_log_limit(self) -> int:
-        """
-        keep IG and exposure of up to this many rollouts, count; must be in [0, 100000000]
-        """
-    @rollout_log_limit.setter
-    def rollout_log_limit(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def rollout_range_m(self) -> float:
-        """
-        simulated sensor range; 0 = the robot's lidar range, metres; must be >= 0
-        """
-    @rollout_range_m.setter
-    def rollout_range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def sample_attempts(self) -> int:
-        """
-        tries per random displacement, count; must be in [1, 1000]
-        """
-    @sample_attempts.setter
-    def sample_attempts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def sibling_min_sep_deg(self) -> float:
-        """
-        minimum angle between sibling actions, degrees; must be in [0, 180)
-        """
-    @sibling_min_sep_deg.setter
-    def sibling_min_sep_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def think_period_s(self) -> float:
-        """
-        think in batches this often, with the iterations granted since (0 = every step), seconds; must be in [0, 10]
-        """
-    @think_period_s.setter
-    def think_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def value_area_m2(self) -> float:
-        """
-        newly known area worth a value of 1; 0 = the belief map's area (value = known fraction of the own map, as the seed and DMCE), m^2; must be >= 0
-        """
-    @value_area_m2.setter
-    def value_area_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-class PpiParams:
-    """
-    Probabilistic Peer Intent field and penalty (docs/design.md section 2)
-    """
-    @staticmethod
-    def param_fields() -> list:
-        """
-        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
-        """
-    def __init__(self) -> None:
-        ...
-    def validate(self) -> None:
-        """
-        raises ValueError naming the first out-of-range field
-        """
-    @property
-    def enabled(self) -> bool:
-        """
-        apply the penalty (set by the +ppi methods), bool
-        """
-    @enabled.setter
-    def enabled(self, arg0: bool) -> None:
-        ...
-    @property
-    def exposure_steps(self) -> str:
-        """
-        C sums P over: trajectory (every simulated step after the root, as IG) or rollout (the random steps only); must be one of trajectory or rollout
-        """
-    @exposure_steps.setter
-    def exposure_steps(self, arg0: str) -> None:
-        ...
-    @property
-    def fresh_s(self) -> float:
-        """
-        plans older than this (T_c) are ignored, seconds; must be >= 0
-        """
-    @fresh_s.setter
-    def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def from_start(self) -> bool:
-        """
-        support also from the peer's start position (false: future waypoints only, the seed), bool
-        """
-    @from_start.setter
-    def from_start(self, arg0: bool) -> None:
-        ...
-    @property
-    def lambda_ppi(self) -> float:
-        """
-        R = IG - lambda_ppi * C, known fraction per unit exposure; must be >= 0
-        """
-    @lambda_ppi.setter
-    def lambda_ppi(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lambda_s(self) -> float:
-        """
-        future-step decay exp(-lambda_s k), per segment; must be >= 0
-        """
-    @lambda_s.setter
-    def lambda_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def sigma_m(self) -> float:
-        """
-        Gaussian width sigma, metres; must be positive
-        """
-    @sigma_m.setter
-    def sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def spacing_m(self) -> float:
-        """
-        interpolation spacing dp along plans, metres; must be positive
-        """
-    @spacing_m.setter
-    def spacing_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def truncate_sigmas(self) -> float:
-        """
-        rasterisation cut-off radius, sigmas; must be in [1, 10]
-        """
-    @truncate_sigmas.setter
-    def truncate_sigmas(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class GossipParams:
     """
@@ -1874,6 +275,697 @@ class PeerPlan:
         """
     @waypoints.setter
     def waypoints(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+class PlannerKind:
+    """
+    the planner a method runs
+    
+    Members:
+    
+      FRONTIER
+    
+      RRT
+    
+      MMPF
+    
+      MCTS
+    
+      MARVEL
+    """
+    FRONTIER: typing.ClassVar[PlannerKind]
+    MARVEL: typing.ClassVar[PlannerKind]
+    MCTS: typing.ClassVar[PlannerKind]
+    MMPF: typing.ClassVar[PlannerKind]
+    RRT: typing.ClassVar[PlannerKind]
+    __members__: typing.ClassVar[dict[str, PlannerKind]]
+    @typing.overload
+    def __eq__(self, other: PlannerKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: PlannerKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class PeerPlanUse:
+    """
+    how an MCTS planner replays peer plans
+    
+    Members:
+    
+      NONE
+    
+      SAMPLE_BUFFER
+    
+      FRESHEST
+    """
+    FRESHEST: typing.ClassVar[PeerPlanUse]
+    NONE: typing.ClassVar[PeerPlanUse]
+    SAMPLE_BUFFER: typing.ClassVar[PeerPlanUse]
+    __members__: typing.ClassVar[dict[str, PeerPlanUse]]
+    @typing.overload
+    def __eq__(self, other: PeerPlanUse) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: PeerPlanUse) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class MethodTraits:
+    """
+    what a method is made of (method_traits(name))
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def default_relay(self) -> str:
+        """
+        relay policy when gossip.relay_policy is empty ("" if it shares no plans)
+        """
+    @property
+    def global_maps(self) -> bool:
+        """
+        every map merges with every other's
+        """
+    @property
+    def global_plans(self) -> bool:
+        """
+        every publish reaches every robot
+        """
+    @property
+    def latest_per_source(self) -> bool:
+        """
+        stores the freshest plan per source (else the last gossip.buffer_per_peer per peer)
+        """
+    @property
+    def name(self) -> str:
+        """
+        method name
+        """
+    @property
+    def peer_plans(self) -> PeerPlanUse:
+        """
+        MCTS: how peer plans are replayed
+        """
+    @property
+    def planner(self) -> PlannerKind:
+        """
+        the planner it runs
+        """
+    @property
+    def ppi(self) -> bool:
+        """
+        MCTS: the PPI penalty is enabled
+        """
+    @property
+    def shares_plans(self) -> bool:
+        """
+        publishes and receives plans
+        """
+class Cell:
+    """
+    Ternary cell state; merge is max()
+    
+    Members:
+    
+      UNKNOWN
+    
+      FREE
+    
+      OCCUPIED
+    """
+    FREE: typing.ClassVar[Cell]
+    OCCUPIED: typing.ClassVar[Cell]
+    UNKNOWN: typing.ClassVar[Cell]
+    __members__: typing.ClassVar[dict[str, Cell]]
+    @typing.overload
+    def __eq__(self, other: Cell) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Cell) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class GridGeometry:
+    """
+    Grid size (cells), resolution (m) and lower-left origin (m)
+    """
+    def __init__(self) -> None:
+        ...
+    def cell_center(self, ix: typing.SupportsInt | typing.SupportsIndex, iy: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        centre of cell (ix, iy), metres
+        """
+    def contains(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> bool:
+        """
+        True iff point p (m) lies in the grid
+        """
+    def world_to_cell(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[2, 1]"]:
+        """
+        cell (ix, iy) containing point p (m)
+        """
+    @property
+    def height(self) -> int:
+        """
+        cells along y
+        """
+    @height.setter
+    def height(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        lower-left corner, metres
+        """
+    @origin.setter
+    def origin(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> None:
+        ...
+    @property
+    def resolution(self) -> float:
+        """
+        cell side, metres
+        """
+    @resolution.setter
+    def resolution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def width(self) -> int:
+        """
+        cells along x
+        """
+    @width.setter
+    def width(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class OccupancyGrid:
+    """
+    Dense ternary occupancy grid (0 unknown, 1 free, 2 occupied)
+    """
+    def __init__(self, cells: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], resolution: typing.SupportsFloat | typing.SupportsIndex, origin: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> None:
+        """
+        from a (height, width) uint8 array, row 0 = lowest y; resolution in m, origin in m
+        """
+    def cells(self) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        copy of the cells as a (height, width) uint8 array, row 0 = lowest y
+        """
+    def inflate(self, radius_m: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        cells within radius_m (m) of an occupied cell, as a (height, width) array
+        """
+    def merge_from(self, peer: OccupancyGrid) -> int:
+        """
+        merge a peer's map; returns cells newly known
+        """
+    @property
+    def geometry(self) -> GridGeometry:
+        """
+        grid geometry
+        """
+    @property
+    def height(self) -> int:
+        """
+        cells along y
+        """
+    @property
+    def known_count(self) -> int:
+        """
+        number of known cells
+        """
+    @property
+    def known_fraction(self) -> float:
+        """
+        known fraction of all cells
+        """
+    @property
+    def resolution(self) -> float:
+        """
+        cell side, metres
+        """
+    @property
+    def width(self) -> int:
+        """
+        cells along x
+        """
+class OctomapSlice:
+    """
+    height band (m) and output resolution (m; <= 0: the octree's)
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def resolution(self) -> float:
+        """
+        output cell size, metres
+        """
+    @resolution.setter
+    def resolution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def z_max(self) -> float:
+        """
+        upper edge of the band, metres
+        """
+    @z_max.setter
+    def z_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def z_min(self) -> float:
+        """
+        lower edge of the band, metres
+        """
+    @z_min.setter
+    def z_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class Lidar:
+    """
+    Lidar with precomputed rays for one grid geometry
+    """
+    def __init__(self, params: LidarParams, geometry: GridGeometry) -> None:
+        """
+        rays for this geometry; raises ValueError for beams < 1 or range_m <= 0
+        """
+    def ranges(self, truth: OccupancyGrid, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        per-beam distance (m) from the sensor cell centre to the first occupied cell, range_m if none
+        """
+    def scan(self, truth: OccupancyGrid, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], belief: OccupancyGrid) -> int:
+        """
+        cast a scan from position (m) on truth into belief (in place); returns cells newly known
+        """
+    def scan_observed(self, truth: OccupancyGrid, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], belief: OccupancyGrid) -> tuple[int, numpy.typing.NDArray[numpy.int32]]:
+        """
+        like scan (position in m); returns (cells newly known, int32 linear indices iy*width+ix of observed cells)
+        """
+    @property
+    def params(self) -> LidarParams:
+        """
+        the lidar's parameters
+        """
+class RadioParams:
+    """
+    Line-of-sight radio: maximum link distance (m)
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self, range_m: typing.SupportsFloat | typing.SupportsIndex = 15.0) -> None:
+        """
+        maximum link distance, metres
+        """
+    @property
+    def range_m(self) -> float:
+        """
+        maximum link distance, metres; must be positive
+        """
+    @range_m.setter
+    def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class PathOptions:
+    """
+    Traversability options for path search
+    """
+    def __init__(self, unknown_passable: bool = True, inflation_penalty: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+        """
+        unknown_passable: unknown cells traversable; inflation_penalty: extra cost factor (>= 0, unitless)
+        """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def inflation_penalty(self) -> float:
+        """
+        a step into an inflated cell costs (1 + inflation_penalty) x its length (unitless)
+        """
+    @inflation_penalty.setter
+    def inflation_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def keep_paths(self) -> bool:
+        """
+        distance_field only: keep predecessors (False: the same distances, faster)
+        """
+    @keep_paths.setter
+    def keep_paths(self, arg0: bool) -> None:
+        ...
+    @property
+    def max_cost_m(self) -> float:
+        """
+        distance_field only: cells farther than this path length (m) are reported unreachable
+        """
+    @max_cost_m.setter
+    def max_cost_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def unknown_passable(self) -> bool:
+        """
+        unknown cells are traversable
+        """
+    @unknown_passable.setter
+    def unknown_passable(self, arg0: bool) -> None:
+        ...
+class PathPlanner:
+    """
+    A*/Dijkstra on an 8-connected belief map; reuses buffers across calls
+    """
+    def __init__(self) -> None:
+        ...
+    def distance_field(self, belief: OccupancyGrid, inflated: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], options: PathOptions = ...) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        Dijkstra cost-to-go (m) from start (m) as a (height, width) float32 array, row 0 = lowest y; inf = unreachable
+        """
+    def plan(self, belief: OccupancyGrid, inflated: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], start: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], options: PathOptions = ...) -> list[tuple[float, float]] | None:
+        """
+        A* from start to goal (m): list of (x, y) cell centres (m) after the start cell, or None if unreachable
+        """
+class FrontierCluster:
+    """
+    An 8-connected component of frontier cells
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def cells(self) -> list[int]:
+        """
+        linear cell indices, ascending
+        """
+    @property
+    def centroid(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        mean of the cell centres, metres
+        """
+    @property
+    def nearest_cell_to_centroid(self) -> int:
+        """
+        linear index of the member cell closest to the centroid
+        """
+class CoverageTracker:
+    """
+    exact team coverage and lifetime overlap on the truth's explorable cells
+    """
+    def __init__(self, explorable: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], num_robots: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        explorable: (height, width) mask, row 0 = lowest y
+        """
+    def first_count(self, robot: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        explorable cells the robot observed before any other robot
+        """
+    def first_late_counts(self, num_robots: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        (2, num_robots) array: first_count and late_count of robots 0..num_robots-1
+        """
+    def late_count(self, robot: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        explorable cells the robot observed after another robot had (its overlap)
+        """
+    def mark(self, cells: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], robot: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        count cells (flat indices) robot's own sensor observed
+        """
+    @property
+    def coverage(self) -> float:
+        """
+        covered fraction of the explorable cells
+        """
+    @property
+    def covered_count(self) -> int:
+        """
+        cells covered
+        """
+    @property
+    def explorable_count(self) -> int:
+        """
+        explorable cells
+        """
+    @property
+    def overlap(self) -> float:
+        """
+        fraction of covered cells observed by two or more robots
+        """
+class ThresholdCrossing:
+    """
+    the first time a coverage series reaches a threshold, interpolated within the step
+    """
+    def __init__(self, threshold: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        threshold: fraction in (0, 1]
+        """
+    def update(self, before: typing.SupportsFloat | typing.SupportsIndex, after: typing.SupportsFloat | typing.SupportsIndex, time_s: typing.SupportsFloat | typing.SupportsIndex, dt_s: typing.SupportsFloat | typing.SupportsIndex) -> bool:
+        """
+        coverage went from before to after over the step ending at time_s (s) of length dt_s; True the first time the threshold is reached
+        """
+    @property
+    def reached(self) -> bool:
+        """
+        reached yet
+        """
+    @property
+    def threshold(self) -> float:
+        """
+        fraction
+        """
+    @property
+    def time_s(self) -> typing.Any:
+        """
+        the crossing instant, seconds, or None
+        """
+class PpiParams:
+    """
+    Probabilistic Peer Intent field and penalty (docs/design.md section 2)
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raises ValueError naming the first out-of-range field
+        """
+    @property
+    def enabled(self) -> bool:
+        """
+        apply the penalty (set by the +ppi methods), bool
+        """
+    @enabled.setter
+    def enabled(self, arg0: bool) -> None:
+        ...
+    @property
+    def exposure_steps(self) -> str:
+        """
+        C sums P over: trajectory (every simulated step after the root, as IG) or rollout (the random steps only); must be one of trajectory or rollout
+        """
+    @exposure_steps.setter
+    def exposure_steps(self, arg0: str) -> None:
+        ...
+    @property
+    def fresh_s(self) -> float:
+        """
+        plans older than this (T_c) are ignored, seconds; must be >= 0
+        """
+    @fresh_s.setter
+    def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def from_start(self) -> bool:
+        """
+        support also from the peer's start position (false: future waypoints only, the seed), bool
+        """
+    @from_start.setter
+    def from_start(self, arg0: bool) -> None:
+        ...
+    @property
+    def lambda_ppi(self) -> float:
+        """
+        R = IG - lambda_ppi * C, known fraction per unit exposure; must be >= 0
+        """
+    @lambda_ppi.setter
+    def lambda_ppi(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lambda_s(self) -> float:
+        """
+        future-step decay exp(-lambda_s k), per segment; must be >= 0
+        """
+    @lambda_s.setter
+    def lambda_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sigma_m(self) -> float:
+        """
+        Gaussian width sigma, metres; must be positive
+        """
+    @sigma_m.setter
+    def sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def spacing_m(self) -> float:
+        """
+        interpolation spacing dp along plans, metres; must be positive
+        """
+    @spacing_m.setter
+    def spacing_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def truncate_sigmas(self) -> float:
+        """
+        rasterisation cut-off radius, sigmas; must be in [1, 10]
+        """
+    @truncate_sigmas.setter
+    def truncate_sigmas(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class PpiField:
+    """
+    PPI field P(x) in [0, 1] rasterised at cell centres
+    """
+    def __init__(self, params: PpiParams = ...) -> None:
+        ...
+    def at(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> float:
+        """
+        P at the cell containing p (m); 0 outside
+        """
+    def build(self, geometry: GridGeometry, plans: collections.abc.Sequence[PeerPlan], self_id: typing.SupportsInt | typing.SupportsIndex, now_s: typing.SupportsFloat | typing.SupportsIndex) -> int:
+        """
+        rasterise from the fresh peer plans at now_s (s); returns the number of plans used
+        """
+    def values(self) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        the field as a (height, width) float32 array, row 0 = lowest y
+        """
+    @property
+    def plans_used(self) -> int:
+        """
+        fresh peer plans in the field
+        """
+class RadioKind:
+    """
+    what travels over the robots' radio
+    
+    Members:
+    
+      PLAN
+    
+      MAP
+    
+      BEACON
+    """
+    BEACON: typing.ClassVar[RadioKind]
+    MAP: typing.ClassVar[RadioKind]
+    PLAN: typing.ClassVar[RadioKind]
+    __members__: typing.ClassVar[dict[str, RadioKind]]
+    @typing.overload
+    def __eq__(self, other: RadioKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: RadioKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
         ...
 class RelayContext:
     """
@@ -2107,65 +1199,347 @@ class PlanGossip:
         """
         name of the relay policy in use
         """
-class PpiField:
+class DecisionRecord:
     """
-    PPI field P(x) in [0, 1] rasterised at cell centres
+    one planner decision with its reasons
     """
-    def __init__(self, params: PpiParams = ...) -> None:
-        ...
-    def at(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> float:
+    @property
+    def best_gain_m2(self) -> float:
         """
-        P at the cell containing p (m); 0 outside
-        """
-    def build(self, geometry: GridGeometry, plans: collections.abc.Sequence[PeerPlan], self_id: typing.SupportsInt | typing.SupportsIndex, now_s: typing.SupportsFloat | typing.SupportsIndex) -> int:
-        """
-        rasterise from the fresh peer plans at now_s (s); returns the number of plans used
-        """
-    def values(self) -> numpy.typing.NDArray[numpy.float32]:
-        """
-        the field as a (height, width) float32 array, row 0 = lowest y
+        MCTS: highest mean gain of any root branch, m^2
         """
     @property
-    def plans_used(self) -> int:
+    def best_penalty_m2(self) -> float:
         """
-        fresh peer plans in the field
+        MCTS: that branch's mean PPI penalty, m^2
         """
-class GeneratedWorld:
-    """
-    A generated ground truth with the defaults that suit it
-    """
-    def __repr__(self) -> str:
-        ...
     @property
-    def default_start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+    def branches(self) -> list:
         """
-        centre of the default start area, metres
+        MCTS: every visited root branch at the decision: end (m), mean gain_m2, mean penalty_m2, visits
+        """
+    @property
+    def gain_m2(self) -> float:
+        """
+        expected newly known area of the chosen plan, m^2
+        """
+    @property
+    def goal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        goal, metres
+        """
+    @property
+    def goal_distance_m(self) -> float:
+        """
+        straight line from the robot, metres
         """
     @property
     def kind(self) -> str:
         """
-        'open', 'forest', 'urban' or 'tunnel'
+        displacement, frontier, fallback or none (no goal)
         """
     @property
-    def stats(self) -> dict[str, float]:
+    def penalty_m2(self) -> float:
         """
-        what the generator built, by name (tunnel: junctions, tunnels, loops, caverns), counts
-        """
-    @property
-    def suggested_diameter_m(self) -> float:
-        """
-        robot diameter, metres
+        MCTS: mean PPI penalty lambda*C of the chosen branch, m^2 (0 without PPI)
         """
     @property
-    def suggested_speed_mps(self) -> float:
+    def ppi_changed(self) -> bool:
         """
-        robot speed, m/s
+        MCTS with PPI: the branch chosen by value is not the best-gain one
         """
     @property
-    def truth(self) -> OccupancyGrid:
+    def reason(self) -> str:
         """
-        ground-truth OccupancyGrid (free/occupied only, border occupied)
+        for fallbacks: low_gain or no_branch; else empty
         """
+    @property
+    def time_s(self) -> float:
+        """
+        sim time of the decision, seconds
+        """
+class RolloutRecord:
+    """
+    one MCTS rollout's information gain and PPI exposure
+    """
+    @property
+    def exposure(self) -> float:
+        """
+        C: the sum of P over the rollout's steps
+        """
+    @property
+    def gain_m2(self) -> float:
+        """
+        IG, m^2
+        """
+    @property
+    def penalty_m2(self) -> float:
+        """
+        lambda_PPI * C, m^2
+        """
+    @property
+    def time_s(self) -> float:
+        """
+        sim time, seconds
+        """
+class FrontierParams:
+    """
+    greedy nearest-frontier baseline
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self) -> None:
+        ...
+    @property
+    def min_cluster_cells(self) -> int:
+        """
+        ignore frontier clusters smaller than this, cells
+        """
+    @min_cluster_cells.setter
+    def min_cluster_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def replan_period_s(self) -> float:
+        """
+        re-choose the goal this often, seconds
+        """
+    @replan_period_s.setter
+    def replan_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class MctsParams:
+    """
+    MCTS / DMCE planner (docs/design.md Appendix A)
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raises ValueError naming the first out-of-range field
+        """
+    @property
+    def action_length_m(self) -> float:
+        """
+        displacement length; 0 = 12 belief cells (6 m at 0.5 m, 3 m at 0.25 m), metres; must be >= 0
+        """
+    @action_length_m.setter
+    def action_length_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def action_overhead_s(self) -> float:
+        """
+        action duration = this + distance / speed, seconds; must be >= 0
+        """
+    @action_overhead_s.setter
+    def action_overhead_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def actions_per_node(self) -> int:
+        """
+        displacement actions sampled per node, count; must be in [1, 64]
+        """
+    @actions_per_node.setter
+    def actions_per_node(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def exploration_c(self) -> float:
+        """
+        UCB exploration constant c, unitless; must be >= 0
+        """
+    @exploration_c.setter
+    def exploration_c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def fallback_gain(self) -> str:
+        """
+        fallback when this gain is below min_gain_m2: chosen (the chosen branch's, DMCE) or best (any root branch's); must be one of chosen or best
+        """
+    @fallback_gain.setter
+    def fallback_gain(self, arg0: str) -> None:
+        ...
+    @property
+    def fallback_min_distance_m(self) -> float:
+        """
+        the fallback frontier is at least this far (path length), metres; must be >= 0
+        """
+    @fallback_min_distance_m.setter
+    def fallback_min_distance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def frontier_actions(self) -> int:
+        """
+        root actions to the nearest frontier-cluster centroids, count; must be in [0, 64]
+        """
+    @frontier_actions.setter
+    def frontier_actions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gain_discount(self) -> float:
+        """
+        gain discounted by this^t (t in seconds), unitless; must be in (0, 1]
+        """
+    @gain_discount.setter
+    def gain_discount(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gamma(self) -> float:
+        """
+        discount of the UCT statistics per visit, unitless; must be in (0, 1]
+        """
+    @gamma.setter
+    def gamma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_plan_waypoints(self) -> int:
+        """
+        longest shared plan incl. start, count; must be in [2, 64]
+        """
+    @max_plan_waypoints.setter
+    def max_plan_waypoints(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_turn_deg(self) -> float:
+        """
+        below the root, actions within +- this of the node's heading, degrees; must be in (0, 180]
+        """
+    @max_turn_deg.setter
+    def max_turn_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_displacement_fraction(self) -> float:
+        """
+        a cut-short root displacement keeps at least this fraction of the action length, unitless; must be in (0, 1]
+        """
+    @min_displacement_fraction.setter
+    def min_displacement_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_gain_m2(self) -> float:
+        """
+        best plan's expected new area below this falls back to the nearest frontier, m^2; must be finite
+        """
+    @min_gain_m2.setter
+    def min_gain_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_root_visits(self) -> int:
+        """
+        a decision tops up iterations to this many root visits, count; must be in [1, 1000000]
+        """
+    @min_root_visits.setter
+    def min_root_visits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def peer_fresh_s(self) -> float:
+        """
+        peer plans this young count as fresh (freshest-plan replay, diagnostics), seconds; must be >= 0
+        """
+    @peer_fresh_s.setter
+    def peer_fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def peer_replay(self) -> str:
+        """
+        "" (the method's own), buffer (DMCE: one of the last plans per peer, any age) or freshest (newest per source within T_c); must be one of "" (the method's own), buffer or freshest
+        """
+    @peer_replay.setter
+    def peer_replay(self, arg0: str) -> None:
+        ...
+    @property
+    def reachable_root_actions(self) -> bool:
+        """
+        root actions end on reachable known-free cells, durations by path length (false: DMCE's straight lines through unknown space), bool
+        """
+    @reachable_root_actions.setter
+    def reachable_root_actions(self, arg0: bool) -> None:
+        ...
+    @property
+    def replan_exhausted_goals(self) -> bool:
+        """
+        decide again once nothing unknown is left in sensor range of the goal (false: DMCE, drive on to the goal), bool
+        """
+    @replan_exhausted_goals.setter
+    def replan_exhausted_goals(self, arg0: bool) -> None:
+        ...
+    @property
+    def reuse_tolerance_m(self) -> float:
+        """
+        the tree is reused if the robot is this close to its root, metres; must be >= 0
+        """
+    @reuse_tolerance_m.setter
+    def reuse_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rollout_beams(self) -> int:
+        """
+        beams of the simulated rollout sensor, count; must be in [1, 100000]
+        """
+    @rollout_beams.setter
+    def rollout_beams(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rollout_depth(self) -> int:
+        """
+        random displacements after the new node, count; must be in [0, 100]
+        """
+    @rollout_depth.setter
+    def rollout_depth(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rollout_log_limit(self) -> int:
+        """
+        keep IG and exposure of up to this many rollouts, count; must be in [0, 100000000]
+        """
+    @rollout_log_limit.setter
+    def rollout_log_limit(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rollout_range_m(self) -> float:
+        """
+        simulated sensor range; 0 = the robot's lidar range, metres; must be >= 0
+        """
+    @rollout_range_m.setter
+    def rollout_range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sample_attempts(self) -> int:
+        """
+        tries per random displacement, count; must be in [1, 1000]
+        """
+    @sample_attempts.setter
+    def sample_attempts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sibling_min_sep_deg(self) -> float:
+        """
+        minimum angle between sibling actions, degrees; must be in [0, 180)
+        """
+    @sibling_min_sep_deg.setter
+    def sibling_min_sep_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def think_period_s(self) -> float:
+        """
+        think in batches this often, with the iterations granted since (0 = every step), seconds; must be in [0, 10]
+        """
+    @think_period_s.setter
+    def think_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def value_area_m2(self) -> float:
+        """
+        newly known area worth a value of 1; 0 = the belief map's area (value = known fraction of the own map, as the seed and DMCE), m^2; must be >= 0
+        """
+    @value_area_m2.setter
+    def value_area_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class RrtParams:
     """
     RRT frontier exploration (Umari & Mukhopadhyay 2017)
@@ -2491,6 +1865,68 @@ class MarvelParams:
     @weights.setter
     def weights(self, arg0: str) -> None:
         ...
+class MethodParams:
+    """
+    parameters of every method, by group
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def frontier(self) -> FrontierParams:
+        """
+        frontier baseline
+        """
+    @frontier.setter
+    def frontier(self, arg0: FrontierParams) -> None:
+        ...
+    @property
+    def gossip(self) -> GossipParams:
+        """
+        plan exchange (GossipParams)
+        """
+    @gossip.setter
+    def gossip(self, arg0: GossipParams) -> None:
+        ...
+    @property
+    def marvel(self) -> MarvelParams:
+        """
+        learned baseline (MarvelParams)
+        """
+    @marvel.setter
+    def marvel(self, arg0: MarvelParams) -> None:
+        ...
+    @property
+    def mcts(self) -> MctsParams:
+        """
+        MCTS / DMCE planner (MctsParams)
+        """
+    @mcts.setter
+    def mcts(self, arg0: MctsParams) -> None:
+        ...
+    @property
+    def mmpf(self) -> MmpfParams:
+        """
+        mmpf baseline (MmpfParams)
+        """
+    @mmpf.setter
+    def mmpf(self, arg0: MmpfParams) -> None:
+        ...
+    @property
+    def ppi(self) -> PpiParams:
+        """
+        PPI penalty (PpiParams; enabled by the method)
+        """
+    @ppi.setter
+    def ppi(self, arg0: PpiParams) -> None:
+        ...
+    @property
+    def rrt(self) -> RrtParams:
+        """
+        rrt baseline (RrtParams)
+        """
+    @rrt.setter
+    def rrt(self, arg0: RrtParams) -> None:
+        ...
 class MarvelPolicy:
     """
     the MARVEL-style attention policy, Eigen inference of a .npz
@@ -2539,6 +1975,570 @@ class MarvelPlanner:
     @external.setter
     def external(self, arg1: bool) -> None:
         ...
+class AgentParams:
+    """
+    every robot's decision loop and exchange (the same in dexplored)
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raise ValueError naming the first out-of-range field
+        """
+    @property
+    def beacon_period_s(self) -> float:
+        """
+        own pose broadcast period, seconds; must be positive
+        """
+    @beacon_period_s.setter
+    def beacon_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def goal_tolerance_m(self) -> float:
+        """
+        the goal counts as reached this close to it or its path's end, metres; must be >= 0
+        """
+    @goal_tolerance_m.setter
+    def goal_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def idle_retry_s(self) -> float:
+        """
+        a robot with no goal asks its planner again after this, seconds; must be >= 0
+        """
+    @idle_retry_s.setter
+    def idle_retry_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def iterations_per_decision(self) -> int:
+        """
+        extra planner iterations right before every decision, count; must be >= 0
+        """
+    @iterations_per_decision.setter
+    def iterations_per_decision(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def iterations_per_s(self) -> int:
+        """
+        planner iterations per second of the robot's clock, count; must be >= 0
+        """
+    @iterations_per_s.setter
+    def iterations_per_s(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def map_share_period_s(self) -> float:
+        """
+        changed map tiles are broadcast this often, seconds; must be positive
+        """
+    @map_share_period_s.setter
+    def map_share_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_path_points(self) -> int:
+        """
+        longest path handed to the controller, points; must be in [1, 8000]
+        """
+    @max_path_points.setter
+    def max_path_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def neighbor_timeout_s(self) -> float:
+        """
+        a peer not heard for this long is out of range, seconds; must be positive
+        """
+    @neighbor_timeout_s.setter
+    def neighbor_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def refresh_tiles(self) -> int:
+        """
+        known tiles re-sent per share besides the changed ones, count; must be >= 0
+        """
+    @refresh_tiles.setter
+    def refresh_tiles(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stuck_timeout_s(self) -> float:
+        """
+        no progress for this long forces a new decision, seconds; must be positive
+        """
+    @stuck_timeout_s.setter
+    def stuck_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tile_cells(self) -> int:
+        """
+        map tiles are tile_cells x tile_cells cells, cells; must be in [4, 200]
+        """
+    @tile_cells.setter
+    def tile_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class AgentGoal:
+    """
+    the goal output of an agent
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def active(self) -> bool:
+        """
+        False: stand still
+        """
+    @active.setter
+    def active(self, arg0: bool) -> None:
+        ...
+    @property
+    def goal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        metres
+        """
+    @goal.setter
+    def goal(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> None:
+        ...
+    @property
+    def path(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
+        """
+        list of points, metres
+        """
+    @path.setter
+    def path(self, arg0: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]]) -> None:
+        ...
+    @property
+    def sequence(self) -> int:
+        """
+        changes whenever the goal or its path changes
+        """
+    @sequence.setter
+    def sequence(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class EpisodeParams:
+    """
+    episode loop parameters
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raise ValueError naming the first out-of-range field
+        """
+    @property
+    def agent(self) -> AgentParams:
+        """
+        every robot's decision loop and exchange (AgentParams)
+        """
+    @agent.setter
+    def agent(self, arg0: AgentParams) -> None:
+        ...
+    @property
+    def dt_s(self) -> float:
+        """
+        fixed time step, seconds; must be in (0, 1]
+        """
+    @dt_s.setter
+    def dt_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def duration_s(self) -> float:
+        """
+        time limit, seconds; must be positive
+        """
+    @duration_s.setter
+    def duration_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def planning_resolution_m(self) -> float:
+        """
+        belief-map resolution (planning, scan insertion); 0 = automatic (half the robot diameter, at most 0.5 m, never finer than the map), metres; must be 0 (automatic) or in [0.01, 5]
+        """
+    @planning_resolution_m.setter
+    def planning_resolution_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radio(self) -> RadioParams:
+        """
+        radio model
+        """
+    @radio.setter
+    def radio(self, arg0: RadioParams) -> None:
+        ...
+    @property
+    def robot(self) -> RobotParams:
+        """
+        robot model
+        """
+    @robot.setter
+    def robot(self, arg0: RobotParams) -> None:
+        ...
+    @property
+    def sample_period_s(self) -> float:
+        """
+        time-series sampling period, seconds; must be positive
+        """
+    @sample_period_s.setter
+    def sample_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def start_area_m(self) -> float:
+        """
+        side of the square start area, metres; must be positive
+        """
+    @start_area_m.setter
+    def start_area_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stop_coverage(self) -> float:
+        """
+        stop once coverage >= this, fraction; must be in (0, 1]
+        """
+    @stop_coverage.setter
+    def stop_coverage(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def trajectory_period_s(self) -> float:
+        """
+        trajectory recording period, seconds; must be positive
+        """
+    @trajectory_period_s.setter
+    def trajectory_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class Delivery:
+    """
+    a peer's broadcast as the radio delivered it
+    """
+    @property
+    def data(self) -> bytes:
+        """
+        the LCM-encoded bytes
+        """
+    @property
+    def kind(self) -> RadioKind:
+        """
+        RadioKind
+        """
+    @property
+    def transmitter(self) -> int:
+        """
+        robot that sent it
+        """
+class TickInput:
+    """
+    what one robot gets in one tick
+    """
+    @property
+    def angle_increment(self) -> float:
+        """
+        radians between beams
+        """
+    @property
+    def heading_rad(self) -> float:
+        """
+        radians
+        """
+    @property
+    def inbox(self) -> list[Delivery]:
+        """
+        list of Delivery, in delivery order
+        """
+    @property
+    def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        metres
+        """
+    @property
+    def range_max(self) -> float:
+        """
+        metres
+        """
+    @property
+    def ranges(self) -> list[float]:
+        """
+        metres per beam (empty: no scan)
+        """
+    @property
+    def scan_origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        lidar origin, metres
+        """
+    @property
+    def utime(self) -> int:
+        """
+        microseconds
+        """
+class TickOutput:
+    """
+    what one robot produced in one tick
+    """
+    def __init__(self) -> None:
+        ...
+    def add_message(self, kind: RadioKind, data: bytes) -> None:
+        """
+        append a broadcast (RadioKind, bytes)
+        """
+    @property
+    def goal(self) -> AgentGoal:
+        """
+        AgentGoal
+        """
+    @goal.setter
+    def goal(self, arg0: AgentGoal) -> None:
+        ...
+    @property
+    def messages(self) -> list:
+        """
+        [(RadioKind, bytes)]
+        """
+class AgentReport:
+    """
+    a robot's totals for the episode's metrics
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def auth_replayed(self) -> int:
+        ...
+    @auth_replayed.setter
+    def auth_replayed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def auth_unauthenticated(self) -> int:
+        ...
+    @auth_unauthenticated.setter
+    def auth_unauthenticated(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def auth_wrong_key(self) -> int:
+        ...
+    @auth_wrong_key.setter
+    def auth_wrong_key(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def decisions(self) -> int:
+        ...
+    @decisions.setter
+    def decisions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def diagnostics(self) -> dict[str, float]:
+        """
+        planner diagnostics, name -> value
+        """
+    @diagnostics.setter
+    def diagnostics(self, arg0: collections.abc.Mapping[str, typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def plans_accepted(self) -> int:
+        ...
+    @plans_accepted.setter
+    def plans_accepted(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def plans_accepted_relayed(self) -> int:
+        ...
+    @plans_accepted_relayed.setter
+    def plans_accepted_relayed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def plans_rejected(self) -> int:
+        ...
+    @plans_rejected.setter
+    def plans_rejected(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class AgentPort:
+    """
+    how the world reaches one robot: subclass it and implement send(input) (hand the tick to the robot), collect() -> TickOutput (wait for what it produced), belief() -> OccupancyGrid and report() -> AgentReport; every robot gets send() before any collect()
+    """
+    def __init__(self) -> None:
+        ...
+class Episode:
+    """
+    one deterministic multi-robot exploration episode
+    """
+    def belief(self, robot: typing.SupportsInt | typing.SupportsIndex) -> OccupancyGrid:
+        """
+        robot's belief map
+        """
+    def current_plan(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        plan the robot would publish now (n, 2), metres
+        """
+    def decision_log(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[DecisionRecord]:
+        """
+        every decision of the robot's planner with its reasons (DecisionRecord); empty for methods that keep none
+        """
+    def explorable(self) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        explorable set as a (height, width) uint8 array, row 0 = lowest y
+        """
+    def goal(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Any:
+        """
+        current goal (m) or None
+        """
+    def heading(self, robot: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        current heading, radians (counter-clockwise from +x)
+        """
+    def last_plan(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        latest shared plan (n, 2), metres; empty if the method shares none
+        """
+    def mcts_root_branches(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Any:
+        """
+        the robot's MCTS tree now: root position and, per root child (a candidate action), its end, mean gain, mean PPI penalty and mean value (m^2), visits and greedy branch; None without a tree
+        """
+    def metrics(self) -> dict[str, float]:
+        """
+        scalar metrics (t90_s/t95_s < 0 when not reached)
+        """
+    def observers(self) -> numpy.typing.NDArray[numpy.uint64]:
+        """
+        bitmask of robots whose own sensor observed each cell: (height, width) uint64 up to 64 robots, (height, width, 2) above (bit r % 64 of word r // 64 = robot r)
+        """
+    def peer_plans(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[PeerPlan]:
+        """
+        the peer plans (PeerPlan) robot holds now, after its storage rule; empty if none are shared
+        """
+    def position(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        current position, metres
+        """
+    def radio_links(self) -> list[tuple[int, int]]:
+        """
+        robot pairs (i, j), i < j, within radio range and line of sight now
+        """
+    def robot_counters(self, robot: typing.SupportsInt | typing.SupportsIndex) -> dict:
+        """
+        the robot's agent counters (decisions, map patches, plans sent / relayed / accepted), cumulative; empty for a robot in another process
+        """
+    def rollout_log(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[RolloutRecord]:
+        """
+        the robot's logged MCTS rollouts (RolloutRecord; mcts.rollout_log_limit > 0)
+        """
+    def run_until(self, t_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        step until sim time >= t_s (s) or done
+        """
+    def start(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        start position, metres
+        """
+    def step(self) -> None:
+        """
+        advance one time step
+        """
+    def team_map(self) -> OccupancyGrid:
+        """
+        union of all beliefs
+        """
+    def trajectory(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        sampled positions (n, 2), metres
+        """
+    @property
+    def belief_geometry(self) -> GridGeometry:
+        """
+        geometry of every robot's belief map (the planning resolution)
+        """
+    @property
+    def coverage_series(self) -> list[float]:
+        """
+        coverage at each sample
+        """
+    @property
+    def coverage_tracker(self) -> CoverageTracker:
+        """
+        the live CoverageTracker (coverage, overlap, per-robot first/late counts)
+        """
+    @property
+    def done(self) -> bool:
+        """
+        time limit or coverage saturation reached
+        """
+    @property
+    def initial_belief(self) -> OccupancyGrid:
+        """
+        the belief every robot starts with (cells beyond the truth's extent are walls)
+        """
+    @property
+    def knowledge_series(self) -> list[list[float]]:
+        """
+        per robot, knowledge at each sample
+        """
+    @property
+    def method(self) -> str:
+        """
+        the exploration method
+        """
+    @property
+    def num_robots(self) -> int:
+        """
+        team size
+        """
+    @property
+    def params(self) -> EpisodeParams:
+        """
+        the episode's parameters (copy)
+        """
+    @property
+    def sample_times(self) -> list[float]:
+        """
+        time-series sample times, seconds
+        """
+    @property
+    def time_s(self) -> float:
+        """
+        sim time, seconds
+        """
+    @property
+    def truth(self) -> OccupancyGrid:
+        """
+        ground-truth grid
+        """
+class GeneratedWorld:
+    """
+    A generated ground truth with the defaults that suit it
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def default_start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        centre of the default start area, metres
+        """
+    @property
+    def kind(self) -> str:
+        """
+        'open', 'forest', 'urban' or 'tunnel'
+        """
+    @property
+    def stats(self) -> dict[str, float]:
+        """
+        what the generator built, by name (tunnel: junctions, tunnels, loops, caverns), counts
+        """
+    @property
+    def suggested_diameter_m(self) -> float:
+        """
+        robot diameter, metres
+        """
+    @property
+    def suggested_speed_mps(self) -> float:
+        """
+        robot speed, m/s
+        """
+    @property
+    def truth(self) -> OccupancyGrid:
+        """
+        ground-truth OccupancyGrid (free/occupied only, border occupied)
+        """
 def belief_geometry(params: EpisodeParams, truth: GridGeometry) -> GridGeometry:
     """
     the geometry of every robot's belief for a truth geometry
@@ -2607,7 +2607,7 @@ def import_octomap(path: str, slice: OctomapSlice = ...) -> OccupancyGrid:
     """
     read a .bt/.ot OctoMap and slice a height band into a 2-D grid
     """
-def make_episode(truth: OccupancyGrid, starts: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]], params: EpisodeParams, method: str, method_params: ..., seed: typing.SupportsInt | typing.SupportsIndex, ports: collections.abc.Sequence[AgentPort] = []) -> Episode:
+def make_episode(truth: OccupancyGrid, starts: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]], params: EpisodeParams, method: str, method_params: MethodParams, seed: typing.SupportsInt | typing.SupportsIndex, ports: collections.abc.Sequence[AgentPort] = []) -> Episode:
     """
     an Episode for a method by name; ports (one per robot, AgentPort) run the agents elsewhere (default: in this process)
     """
