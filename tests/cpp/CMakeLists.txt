@@ -7,6 +7,10 @@ include(GoogleTest)
 add_library(dexplore_test_fixtures INTERFACE)
 target_include_directories(dexplore_test_fixtures INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(dexplore_test_fixtures INTERFACE dexplore::map)
+# What a planner reads ("testing/planner_inputs.h"): only for executables that
+# link dexplore::planners, so the lower areas' tests never wait for it.
+add_library(dexplore_planner_fixtures INTERFACE)
+target_link_libraries(dexplore_planner_fixtures INTERFACE dexplore_test_fixtures dexplore::planners)
 
 file(GLOB _areas LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(area IN LISTS _areas)
@@ -33,7 +37,7 @@ foreach(area IN LISTS _areas)
   gtest_discover_tests(dexplore_${area}_test DISCOVERY_TIMEOUT 60)
 endforeach()
 
-# The planners' tests write hostile .npz files with libzip directly.
+# The planners' tests build PlannerContexts, and write hostile .npz files with libzip directly.
 if(TARGET dexplore_planners_test)
-  target_link_libraries(dexplore_planners_test PRIVATE dexplore_deps::libzip)
+  target_link_libraries(dexplore_planners_test PRIVATE dexplore_planner_fixtures dexplore_deps::libzip)
 endif()

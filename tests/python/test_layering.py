@@ -112,3 +112,12 @@ def test_a_new_area_must_be_listed_and_then_may_be_used(tree: Path):
     world.write_text(world.read_text().replace("DEPS dexplore::agent", "DEPS dexplore::mission dexplore::agent"))
     p = run(tree)
     assert p.returncode == 0, p.stdout
+
+
+def test_a_fixture_header_may_include_only_what_the_fixture_targets_link(tree: Path):
+    # testing/planner_inputs.h includes planners (dexplore_planner_fixtures links it), not world.
+    line = inject(tree / "tests" / "cpp" / "testing" / "planner_inputs.h", '#include "dexplore/world/episode.h"')
+    p = run(tree)
+    assert p.returncode == 1
+    assert f"tests/cpp/testing/planner_inputs.h:{line}" in p.stdout
+    assert "area 'testing' does not depend on 'world'" in p.stdout

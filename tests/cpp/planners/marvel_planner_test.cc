@@ -16,6 +16,7 @@
 #include "dexplore/planners/npz.h"
 #include "dexplore/planners/planner_factory.h"
 #include "testing/grids.h"
+#include "testing/planner_inputs.h"
 
 namespace dexplore {
 namespace {
@@ -68,25 +69,8 @@ std::map<std::string, NpyArray> RandomPolicy(int hidden, uint64_t seed, int feat
   return p;
 }
 
-struct Fixture {
-  OccupancyGrid belief = HalfKnownRoom();
-  std::vector<uint8_t> inflated;
-  RobotParams robot;
-  std::vector<Eigen::Vector2d> neighbors;
-  std::vector<PeerPlan> plans;
-  Rng rng{3};
-  PlannerContext Context(const Eigen::Vector2d& position) {
-    inflated = InflateObstacles(belief, robot.inflation_radius_m());
-    PlannerContext ctx;
-    ctx.position = position;
-    ctx.belief = &belief;
-    ctx.inflated = &inflated;
-    ctx.robot = &robot;
-    ctx.neighbor_positions = &neighbors;
-    ctx.peer_plans = &plans;
-    ctx.rng = &rng;
-    return ctx;
-  }
+struct Fixture : fixtures::PlannerInputs {
+  Fixture() : PlannerInputs(/*seed=*/3, HalfKnownRoom()) {}
 };
 
 TEST(Npz, RoundTripsFloatArrays) {

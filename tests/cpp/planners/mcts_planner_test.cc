@@ -7,6 +7,7 @@
 #include "dexplore/planners/planner_factory.h"
 #include "dexplore/sensing/lidar.h"
 #include "dexplore/sensing/radio.h"
+#include "testing/planner_inputs.h"
 
 namespace dexplore {
 namespace {
@@ -31,36 +32,23 @@ OccupancyGrid Truth(bool blocks = true) {
   return t;
 }
 
-struct Fixture {
+// Robot 0 of 5, alone in radio range, at `position` and `time_s`.
+struct Fixture : fixtures::PlannerInputs {
   OccupancyGrid truth;
-  OccupancyGrid belief{truth.geometry()};
-  std::vector<uint8_t> inflated;
-  RobotParams robot;
-  std::vector<Eigen::Vector2d> no_neighbors;
-  std::vector<PeerPlan> plans;
-  Rng rng{42};
   Eigen::Vector2d position{25.25, 25.25};  // a cell centre, as in episodes
   double time_s = 10.0;
 
-  explicit Fixture(bool blocks = true) : truth(Truth(blocks)) { Sense(position); }
+  explicit Fixture(bool blocks = true) : PlannerInputs(/*seed=*/42), truth(Truth(blocks)) {
+    num_robots = 5;
+    belief = OccupancyGrid(truth.geometry());
+    Sense(position);
+  }
   void Sense(const Eigen::Vector2d& p) {
     Lidar(robot.lidar, truth.geometry()).Scan(truth, p, &belief);
-    inflated = InflateObstacles(belief, robot.inflation_radius_m());
+    Inflate();
   }
-  PlannerContext Context() {
-    PlannerContext ctx;
-    ctx.robot_id = 0;
-    ctx.num_robots = 5;
-    ctx.time_s = time_s;
-    ctx.position = position;
-    ctx.belief = &belief;
-    ctx.inflated = &inflated;
-    ctx.robot = &robot;
-    ctx.neighbor_positions = &no_neighbors;
-    ctx.peer_plans = &plans;
-    ctx.rng = &rng;
-    return ctx;
-  }
+  // Inflated as last sensed: some tests change the belief and keep the old inflation.
+  PlannerContext Context() { return ContextKeepingInflated(position, time_s); }
 };
 
 PeerPlan Plan(int source, double t, std::vector<Eigen::Vector2d> w, int64_t seq = 1) {
@@ -183,7 +171,7 @@ TEST(MctsPlanner, FallbackSkipsTheFrontierAPeersPlanWillSee) {
   const int west = here.x() - 16, east = here.x() + 30;
   pocket(west);
   pocket(east);
-  f.inflated = InflateObstacles(f.belief, f.robot.inflation_radius_m());
+  f.Inflate();
   const auto goal_x = [&](bool peer) {
     Fixture run = f;
     if (peer) run.plans = {Plan(1, run.time_s, {g.CellCenter(west, here.y()), g.CellCenter(west, here.y() + 2)})};
@@ -331,7 +319,7 @@ TEST(MctsPlanner, FallsBackToTheNearestFrontierWithoutGain) {
   const GridGeometry& g = f.belief.geometry();
   for (int y = 90; y < 98; ++y)
     for (int x = 90; x < 98; ++x) f.belief.Set(g.Index(x, y), Cell::kUnknown);
-  f.inflated = InflateObstacles(f.belief, f.robot.inflation_radius_m());
+  f.Inflate();
   MctsParams params = Params();
   params.frontier_actions = 0;  // only displacements, which gain nothing near the start
   MctsPlanner p(params, PpiParams{}, PeerPlanUse::kNone, f.robot, 0);
@@ -390,7 +378,7 @@ TEST(MctsPlanner, DecisionRecordsExplainThePpiChoiceAndTheFallbackRule) {
     const GridGeometry& g = f.belief.geometry();
     for (int i = 0; i < f.belief.size(); ++i)
       if (g.CellCenter(i).x() < 32.0) f.belief.Set(i, f.truth.at(i));
-    f.inflated = InflateObstacles(f.belief, f.robot.inflation_radius_m());
+    f.Inflate();
     f.plans = {Plan(3, 9.5, line)};
     MctsParams params = Params();
     params.frontier_actions = 0;

@@ -11,6 +11,7 @@
 #include "dexplore/navigation/frontiers.h"
 #include "dexplore/planners/planner_factory.h"
 #include "testing/grids.h"
+#include "testing/planner_inputs.h"
 
 namespace dexplore {
 namespace {
@@ -46,24 +47,8 @@ int CellAt(const OccupancyGrid& grid, const Eigen::Vector2d& p) {
   return grid.geometry().Index(c.x(), c.y());
 }
 
-struct Fixture {
-  OccupancyGrid belief;
-  std::vector<uint8_t> inflated;
-  RobotParams robot;
-  std::vector<Eigen::Vector2d> neighbors;
-  Rng rng{7};
-  PlannerContext Context(const Eigen::Vector2d& position, double time_s = 0.0) {
-    inflated = InflateObstacles(belief, robot.inflation_radius_m());
-    PlannerContext ctx;
-    ctx.time_s = time_s;
-    ctx.position = position;
-    ctx.belief = &belief;
-    ctx.inflated = &inflated;
-    ctx.robot = &robot;
-    ctx.neighbor_positions = &neighbors;
-    ctx.rng = &rng;
-    return ctx;
-  }
+struct Fixture : fixtures::PlannerInputs {
+  Fixture() : PlannerInputs(/*seed=*/7) {}
 };
 
 MmpfField FieldFor(const OccupancyGrid& belief, const MmpfParams& params, std::vector<Eigen::Vector2d> teammates = {},

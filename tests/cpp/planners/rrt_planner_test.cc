@@ -9,6 +9,7 @@
 #include "dexplore/planners/planner_factory.h"
 #include "dexplore/planners/rrt_tree.h"
 #include "testing/grids.h"
+#include "testing/planner_inputs.h"
 
 namespace dexplore {
 namespace {
@@ -32,23 +33,8 @@ bool NextToKnownFree(const OccupancyGrid& grid, const Eigen::Vector2d& p) {
   return false;
 }
 
-struct Fixture {
-  OccupancyGrid belief;
-  std::vector<uint8_t> inflated;
-  RobotParams robot;
-  std::vector<Eigen::Vector2d> neighbors;
-  Rng rng{7};
-  PlannerContext Context(const Eigen::Vector2d& position) {
-    inflated = InflateObstacles(belief, robot.inflation_radius_m());
-    PlannerContext ctx;
-    ctx.position = position;
-    ctx.belief = &belief;
-    ctx.inflated = &inflated;
-    ctx.robot = &robot;
-    ctx.neighbor_positions = &neighbors;
-    ctx.rng = &rng;
-    return ctx;
-  }
+struct Fixture : fixtures::PlannerInputs {
+  Fixture() : PlannerInputs(/*seed=*/7) {}
 };
 
 TEST(CheckSegment, FreeBlockedUnknown) {
