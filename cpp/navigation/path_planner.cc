@@ -15,6 +15,24 @@ constexpr uint8_t kFreeValue = static_cast<uint8_t>(Cell::kFree);
 constexpr uint8_t kUnknownValue = static_cast<uint8_t>(Cell::kUnknown);
 constexpr double kSqrt2 = 1.41421356237309504880;
 
+// The eight steps: orthogonal first (E, W, N, S), then diagonal (NE, NW, SE, SW).
+constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+// For diagonal step k (4..7): the orthogonal steps it passes between.
+constexpr int kSideX[8] = {0, 0, 0, 0, 0, 1, 0, 1};
+constexpr int kSideY[8] = {0, 0, 0, 0, 2, 2, 3, 3};
+constexpr bool SidesMatchSteps() {
+  for (int k = 4; k < 8; ++k)
+    if (kSideX[k] != (kDx[k] > 0 ? 0 : 1) || kSideY[k] != (kDy[k] > 0 ? 2 : 3)) return false;
+  return true;
+}
+static_assert(SidesMatchSteps(), "kSideX/kSideY must name the orthogonal steps beside each diagonal of kDx/kDy");
+
+// The corner rule: diagonal step k (4..7) may be taken only if both orthogonal
+// steps it passes between are open (open_axis: E, W, N, S enterable), so a path
+// never cuts the corner of a blocked cell.
+inline bool CutsNoCorner(const bool open_axis[4], int k) { return open_axis[kSideX[k]] && open_axis[kSideY[k]]; }
+
 // Cell index of a point, or -1 if outside. Compares in floating point before
 // casting, so NaN and huge coordinates are rejected instead of overflowing.
 int32_t CellIndexOf(const GridGeometry& g, const Eigen::Vector2d& p) {
@@ -107,9 +125,6 @@ bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>
   const int h = geo.height;
   const double res = geo.resolution;
   const double step_len[8] = {res, res, res, res, kSqrt2 * res, kSqrt2 * res, kSqrt2 * res, kSqrt2 * res};
-  // Orthogonal first (E, W, N, S), then diagonals (NE, NW, SE, SW).
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-  static constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
   const double inflated_factor = 1.0 + options.inflation_penalty;
   const uint8_t* cells = belief.cells().data();
   const uint8_t* infl = inflated.empty() ? nullptr : inflated.data();
@@ -153,10 +168,8 @@ bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>
       const bool ok = in && enterable(v);
       if (k < 4) {
         open_axis[k] = ok;
-      } else {
-        const bool x_side = kDx[k] > 0 ? open_axis[0] : open_axis[1];
-        const bool y_side = kDy[k] > 0 ? open_axis[2] : open_axis[3];
-        if (!(x_side && y_side)) continue;
+      } else if (!CutsNoCorner(open_axis, k)) {
+        continue;
       }
       if (!ok) continue;
       const double cost = (infl != nullptr && infl[v] != 0) ? step_len[k] * inflated_factor : step_len[k];
@@ -180,8 +193,6 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
   const double res = geo.resolution;
   // The same step costs (and arithmetic) as Search().
   const double step_len[8] = {res, res, res, res, kSqrt2 * res, kSqrt2 * res, kSqrt2 * res, kSqrt2 * res};
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-  static constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
   const int32_t offset[8] = {1, -1, w, -w, w + 1, w - 1, -w + 1, -w - 1};
   const double inflated_factor = 1.0 + options.inflation_penalty;
   const uint8_t* cells = belief.cells().data();
@@ -249,10 +260,8 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
         if (open_axis[k]) relax(u, gu, v, k);
       }
       for (int k = 4; k < 8; ++k) {
-        const bool x_side = kDx[k] > 0 ? open_axis[0] : open_axis[1];
-        const bool y_side = kDy[k] > 0 ? open_axis[2] : open_axis[3];
         const int32_t v = u + offset[k];
-        if (x_side && y_side && enterable(v)) relax(u, gu, v, k);
+        if (CutsNoCorner(open_axis, k) && enterable(v)) relax(u, gu, v, k);
       }
       continue;
     }
@@ -264,10 +273,8 @@ void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uin
       const bool ok = in && enterable(v);
       if (k < 4) {
         open_axis[k] = ok;
-      } else {
-        const bool x_side = kDx[k] > 0 ? open_axis[0] : open_axis[1];
-        const bool y_side = kDy[k] > 0 ? open_axis[2] : open_axis[3];
-        if (!(x_side && y_side)) continue;
+      } else if (!CutsNoCorner(open_axis, k)) {
+        continue;
       }
       if (ok) relax(u, gu, v, k);
     }
@@ -334,9 +341,6 @@ bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& 
   const double inflated_factor = 1.0 + options.inflation_penalty;
   const double step_cost[4] = {res, kSqrt2 * res, res * inflated_factor, kSqrt2 * res * inflated_factor};
   const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
-  // For diagonal k (4..7): the orthogonal steps it passes between (the corner rule).
-  static constexpr int kSideX[8] = {0, 0, 0, 0, 0, 1, 0, 1};
-  static constexpr int kSideY[8] = {0, 0, 0, 0, 2, 2, 3, 3};
   const uint8_t* cls = padded_class_.data();
   double* g = padded_cost_.data();
   // Four FIFO queues in the vectors' storage, grown by doubling: local pointers and
@@ -398,7 +402,7 @@ bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& 
     }
     for (int k = 4; k < 8; ++k) {
       const int32_t v = u + off[k];
-      if (open[kSideX[k]] && open[kSideY[k]] && cls[v] != 0) relax(v, gu, 1);
+      if (CutsNoCorner(open, k) && cls[v] != 0) relax(v, gu, 1);
     }
   }
   return false;
