@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'CoverageTracker', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
+__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DEFAULT_CHANNEL_PREFIX', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
 class LidarParams:
     """
     Planar 360-degree lidar: beam count and range (m)
@@ -917,6 +917,56 @@ class PpiField:
         """
         fresh peer plans in the field
         """
+class ChannelNames:
+    """
+    a team's LCM channel names, <prefix><robot>_<NAME>
+    """
+    @staticmethod
+    def parse(channel: str) -> typing.Any:
+        """
+        any team's channel as {prefix, robot, name, transmitter} (name POSE, ..., TX_PLAN, RX_PLAN, ...; transmitter -1 unless RX), or None
+        """
+    def __init__(self, prefix: str = 'DX') -> None:
+        ...
+    def belief(self, robot: typing.SupportsInt | typing.SupportsIndex) -> str:
+        ...
+    def belief_pattern(self) -> str:
+        ...
+    def goal(self, robot: typing.SupportsInt | typing.SupportsIndex) -> str:
+        ...
+    def goal_pattern(self) -> str:
+        ...
+    def goal_result(self, robot: typing.SupportsInt | typing.SupportsIndex) -> str:
+        ...
+    def local_map(self, robot: typing.SupportsInt | typing.SupportsIndex) -> str:
+        ...
+    def pose(self, robot: typing.SupportsInt | typing.SupportsIndex) -> str:
+        ...
+    def rx(self, receiver: typing.SupportsInt | typing.SupportsIndex, transmitter: typing.SupportsInt | typing.SupportsIndex, kind: str) -> str:
+        """
+        <prefix><receiver>_RX<transmitter>_<KIND>: the transmission as the receiver got it
+        """
+    def rx_pattern(self) -> str:
+        """
+        LCM subscription pattern of every robot's RX channels
+        """
+    def scan(self, robot: typing.SupportsInt | typing.SupportsIndex) -> str:
+        ...
+    def status(self, robot: typing.SupportsInt | typing.SupportsIndex) -> str:
+        ...
+    def status_pattern(self) -> str:
+        ...
+    def tx(self, robot: typing.SupportsInt | typing.SupportsIndex, kind: str) -> str:
+        """
+        <prefix><robot>_TX_<KIND>, kind PLAN, MAP or BEACON
+        """
+    def tx_pattern(self) -> str:
+        """
+        LCM subscription pattern of every robot's TX channels
+        """
+    @property
+    def prefix(self) -> str:
+        ...
 class RadioKind:
     """
     what travels over the robots' radio
@@ -2211,6 +2261,68 @@ class EpisodeParams:
     @trajectory_period_s.setter
     def trajectory_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class RunParams:
+    """
+    everything an episode is configured with, as one table: EpisodeParams and MethodParams
+    """
+    def __init__(self) -> None:
+        ...
+    def fields(self) -> list:
+        """
+        every parameter: [{group, name, value, unit, check, doc}], in table order
+        """
+    def from_text(self, text: str, source: str = 'config') -> None:
+        """
+        apply config text (what to_text writes); raises ValueError naming source:line and the problem
+        """
+    def get(self, key: str) -> bool | int | float | str:
+        """
+        the value of one parameter; raises ValueError for an unknown key
+        """
+    def groups(self) -> list[str]:
+        """
+        the parameter groups, in table order
+        """
+    def has(self, key: str) -> bool:
+        """
+        whether the table has this key
+        """
+    def keys(self) -> list[str]:
+        """
+        every key, in table order
+        """
+    def load_file(self, path: str) -> None:
+        """
+        apply a config file
+        """
+    def set(self, key: str, value: typing.Any) -> None:
+        """
+        set one parameter, 'group.name' (or a top-level key) = bool, int, float or str; raises ValueError naming the key and the rule (or the known keys)
+        """
+    def set_text(self, key: str, text: str) -> None:
+        """
+        set one parameter from its text, as a config file writes it
+        """
+    def to_text(self) -> str:
+        """
+        every key with its value, as config text (TOML; numbers read back bit for bit)
+        """
+    @property
+    def episode(self) -> EpisodeParams:
+        """
+        episode loop, robot, lidar, radio and agent (EpisodeParams)
+        """
+    @episode.setter
+    def episode(self, arg0: EpisodeParams) -> None:
+        ...
+    @property
+    def method(self) -> MethodParams:
+        """
+        every method's parameters (MethodParams)
+        """
+    @method.setter
+    def method(self, arg0: MethodParams) -> None:
+        ...
 class Delivery:
     """
     a peer's broadcast as the radio delivered it
@@ -2539,6 +2651,56 @@ class GeneratedWorld:
         """
         ground-truth OccupancyGrid (free/occupied only, border occupied)
         """
+class DaemonConfig:
+    """
+    one robot's dexplored config: its own keys, the map grid and the robot's groups
+    """
+    def __init__(self) -> None:
+        ...
+    def fields(self) -> list:
+        """
+        every parameter: [{group, name, value, unit, check, doc}], in table order
+        """
+    def from_text(self, text: str, source: str = 'config') -> None:
+        """
+        apply config text (what to_text writes); raises ValueError naming source:line and the problem
+        """
+    def get(self, key: str) -> bool | int | float | str:
+        """
+        the value of one parameter; raises ValueError for an unknown key
+        """
+    def groups(self) -> list[str]:
+        """
+        the parameter groups, in table order
+        """
+    def has(self, key: str) -> bool:
+        """
+        whether the table has this key
+        """
+    def keys(self) -> list[str]:
+        """
+        every key, in table order
+        """
+    def load_file(self, path: str) -> None:
+        """
+        apply a config file
+        """
+    def set(self, key: str, value: typing.Any) -> None:
+        """
+        set one parameter, 'group.name' (or a top-level key) = bool, int, float or str; raises ValueError naming the key and the rule (or the known keys)
+        """
+    def set_text(self, key: str, text: str) -> None:
+        """
+        set one parameter from its text, as a config file writes it
+        """
+    def to_text(self) -> str:
+        """
+        every key with its value, as config text (TOML; numbers read back bit for bit)
+        """
+    def validate(self) -> None:
+        """
+        raise ValueError naming the first invalid key
+        """
 def belief_geometry(params: EpisodeParams, truth: GridGeometry) -> GridGeometry:
     """
     the geometry of every robot's belief for a truth geometry
@@ -2631,6 +2793,10 @@ def method_names() -> list[str]:
     """
     every method name accepted by make_episode
     """
+def method_param_groups() -> list[str]:
+    """
+    the groups of MethodParams, in table order
+    """
 def method_traits(method: str) -> MethodTraits:
     """
     the traits of a method; raises ValueError for an unknown one
@@ -2663,5 +2829,7 @@ def world_kinds() -> list[str]:
     """
     names accepted by generate_world
     """
+ANY_CHANNEL_PREFIX: str = '[A-Za-z]+'
+DEFAULT_CHANNEL_PREFIX: str = 'DX'
 __version__: str = '0.1.0'
 viewpoint_feature_names: list = ['gain', 'path_distance', 'frontier', 'teammate_distance', 'peer_plan_distance', 'own_trajectory', 'current_goal', 'heading_alignment', 'utility']
