@@ -95,16 +95,21 @@ std::vector<std::string> RelayPolicyNames() {
   return {"adaptive-gossip", "byte-budget", "flood-latest", "hop-limited", "one-hop"};
 }
 
-std::unique_ptr<RelayPolicy> MakeRelayPolicy(const std::string& name, int hop_limit, double bytes_per_s,
+std::unique_ptr<RelayPolicy> MakeRelayPolicy(const std::string& spec, int hop_limit, double bytes_per_s,
                                              double relayers) {
+  std::string name;
+  if (!ParseRelayPolicySpec(spec, &name, &hop_limit, &bytes_per_s, &relayers)) {
+    std::string known;
+    for (const auto& n : RelayPolicyNames()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown relay policy '" + spec + "'; choose one of: " + known +
+                                " (hop-limited:K, byte-budget:BYTES_PER_S and adaptive-gossip:RELAYERS take an "
+                                "argument)");
+  }
   if (name == "adaptive-gossip") return std::make_unique<AdaptiveGossipRelay>(relayers);
   if (name == "one-hop") return std::make_unique<OneHopRelay>();
   if (name == "flood-latest") return std::make_unique<FloodLatestRelay>();
   if (name == "hop-limited") return std::make_unique<HopLimitedRelay>(hop_limit);
-  if (name == "byte-budget") return std::make_unique<ByteBudgetRelay>(bytes_per_s);
-  std::string known;
-  for (const auto& n : RelayPolicyNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown relay policy '" + name + "'; choose one of: " + known);
+  return std::make_unique<ByteBudgetRelay>(bytes_per_s);
 }
 
 }  // namespace dexplore

@@ -151,7 +151,10 @@ def effective_config_text(config: EpisodeConfig) -> str:
         except ValueError as err:
             raise DexploreError(f"relay_policy: {err}") from None
     top = {k: v for k, v in config.to_dict().items() if not isinstance(v, dict)}
-    return "".join(f"{k} = {toml_value(v)}\n" for k, v in top.items()) + params.to_text()
+    note = ""
+    if config.relay_policy is not None and not isinstance(config.relay_policy, str):
+        note = f"# relay_policy: {top.pop('relay_policy')}, a Python object, cannot be written to a file\n"
+    return note + "".join(f"{k} = {toml_value(v)}\n" for k, v in top.items()) + params.to_text()
 
 
 def start_area_for(robots: int, diameter_m: float, default_m: float) -> float:

@@ -134,29 +134,12 @@ def as_relay_policy(spec: Any, hop_limit: Optional[int] = None, bytes_per_s: Opt
     """
     if isinstance(spec, _core.RelayPolicy):
         return spec
-    if isinstance(spec, str):
+    if isinstance(spec, str):  # the C++ reads the spec (ParseRelayPolicySpec), as dexplored does
         defaults = _core.GossipParams()
-        name, _, arg = spec.strip().partition(":")
-        if name not in BUILTIN_NAMES:
-            raise DexploreError(f"unknown relay policy '{spec}'; choose one of: {', '.join(BUILTIN_NAMES)} "
-                                "(or pass a dexplore.relay.RelayPolicy object)")
         k = defaults.hop_limit if hop_limit is None else hop_limit
         budget = defaults.bytes_per_s if bytes_per_s is None else bytes_per_s
         copies = defaults.relayers if relayers is None else relayers
-        if arg:
-            try:
-                if name == "hop-limited":
-                    k = int(arg)
-                elif name == "byte-budget":
-                    budget = float(arg)
-                elif name == "adaptive-gossip":
-                    copies = float(arg)
-                else:
-                    raise ValueError
-            except ValueError:
-                raise DexploreError(f"relay policy '{spec}': bad argument '{arg}'; use e.g. hop-limited:2, "
-                                    "byte-budget:1500 (bytes/s) or adaptive-gossip:8 (relayers)") from None
-        return _checked(lambda: _core.make_relay_policy(name, int(k), float(budget), float(copies)))
+        return _checked(lambda: _core.make_relay_policy(spec.strip(), int(k), float(budget), float(copies)))
     if callable(spec):
         return FunctionRelay(spec)
     raise DexploreError(f"relay_policy must be a name, a dexplore.relay.RelayPolicy or a function, "

@@ -126,3 +126,24 @@ def test_octomap_export_round_trips_through_run(tmp_path):
 
     world = dexplore.make_world(str(tmp_path / "team_map.bt"))
     assert (world.truth.cells() == 1).sum() > 100
+
+
+def test_a_runs_config_toml_replays_the_same_episode(tmp_path):
+    """Every run writes its effective config (every parameter, world defaults applied) to DIR/config.toml;
+    `--config` on that file replays the episode, and `--print-config` prints the same text."""
+    first, second = tmp_path / "a", tmp_path / "b"
+    args = ["--env", "urban", "--robots", "2", "--method", "dmce+ppi", "--duration", "20", "--seed", "3",
+            "--set", "mcts.gamma=0.8", "--no-picture", "--quiet"]
+    p = run_cli("run", *args, "--out", str(first))
+    assert p.returncode == 0, p.stderr
+    text = (first / "config.toml").read_text()
+    assert "[mcts]\n" in text and "gamma = 0.8\n" in text and "diameter_m = 0.5\n" in text
+    printed = run_cli("run", *args, "--print-config")
+    assert printed.returncode == 0 and printed.stdout == text
+    p = run_cli("run", "--config", str(first / "config.toml"), "--no-picture", "--quiet", "--out", str(second))
+    assert p.returncode == 0, p.stderr
+    a, b = (json.loads((d / "metrics.json").read_text()) for d in (first, second))
+    for m in (a, b):
+        for key in ("wall_s", "python_share", "config"):
+            m.pop(key)
+    assert a == b

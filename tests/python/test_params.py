@@ -63,6 +63,8 @@ def _bad_value(check: str, default):
         return int(high) + 1 if isinstance(default, int) else high + 1.0
     if check.startswith("0 (automatic) or in"):
         return 7.0
+    if check.startswith('"" (method default), one-hop'):  # a relay policy spec
+        return "hop-limited:x"
     raise AssertionError(f"test does not know how to violate {check!r}")
 
 

@@ -190,3 +190,28 @@ def test_adaptive_gossip_is_flood_latest_while_no_robot_hears_more_than_relayers
     # With fewer relayers than neighbours, a clustered team sends fewer relays and still relays.
     sparse, flood = _episode_metrics(6, "adaptive-gossip:2"), _episode_metrics(6, "flood-latest")
     assert 0 < sparse["plans_relayed"] and sparse["plan_bytes"] < flood["plan_bytes"]
+
+
+def test_a_relay_spec_is_accepted_wherever_a_relay_policy_is(tmp_path):
+    """hop-limited:3 as EpisodeConfig(relay_policy=...), --set gossip.relay_policy=... and a [gossip] table:
+    the same episode."""
+    import subprocess
+    import sys
+
+    base = dict(env="open", robots=3, method="dmce+mh", duration_s=30.0, seed=2)
+    by_object = dexplore.run_episode(dexplore.EpisodeConfig(**base, relay_policy="hop-limited:1")).metrics
+    by_table = dexplore.run_episode(dexplore.EpisodeConfig(**base, params={"gossip": {"relay_policy": "hop-limited:1"}}))
+    one_hop = dexplore.run_episode(dexplore.EpisodeConfig(**base, relay_policy="one-hop")).metrics
+    for key in ("coverage_final", "plans_relayed", "payload_kBps"):
+        assert by_table.metrics[key] == by_object[key], key
+    assert by_object["plans_relayed"] > 0 == one_hop["plans_relayed"]  # the spec took effect
+    with pytest.raises(DexploreError, match="gossip.relay_policy must be"):
+        dexplore.EpisodeConfig(**base, params={"gossip": {"relay_policy": "hop-limited:x"}}).validate()
+    out = tmp_path / "cli"
+    p = subprocess.run([sys.executable, "-m", "dexplore.cli", "run", "--env", "open", "--robots", "3", "--method",
+                        "dmce+mh", "--duration", "30", "--seed", "2", "--relay-policy", "hop-limited:1",
+                        "--no-picture", "--quiet", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    import json
+
+    assert json.loads((out / "metrics.json").read_text())["plans_relayed"] == by_object["plans_relayed"]

@@ -250,8 +250,8 @@ def test_the_launchers_robot_config_is_what_dexplored_reads_and_prints(tmp_path)
         cfg.episode.validate()
 
 
-def test_dexplored_reads_what_run_dump_config_writes(tmp_path):
-    """`dexplore run --dump-config` writes the table's text: `dexplore run --config` reads it back to the same
+def test_dexplored_reads_what_run_print_config_writes(tmp_path):
+    """`dexplore run --print-config` prints the table's text: `dexplore run --config` reads it back to the same
     parameters, and dexplored reads it as a robot's config (the world's groups left out)."""
     from dexplore import _core
     from dexplore.config import EpisodeConfig
@@ -260,9 +260,10 @@ def test_dexplored_reads_what_run_dump_config_writes(tmp_path):
     daemon = _daemon_or_skip()
     dump = tmp_path / "run.toml"
     proc = subprocess.run([sys.executable, "-m", "dexplore.cli", "run", "--env", "urban", "--method", "dmce+mh",
-                           "--robots", "3", "--set", "mcts.gamma=0.7", "--dump-config", str(dump)],
+                           "--robots", "3", "--set", "mcts.gamma=0.7", "--print-config"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
+    dump.write_text(proc.stdout)
     cfg = EpisodeConfig.load(dump)
     episode, method = cfg.lower("urban")
     again = _core.RunParams()

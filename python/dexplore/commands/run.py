@@ -4,7 +4,6 @@ from __future__ import annotations
 import functools
 import json
 import sys
-from pathlib import Path
 
 from . import HelpFormatter
 from ..config import EpisodeConfig, param_fields, parse_start, parse_value
@@ -30,6 +29,9 @@ def register(sub) -> None:
                                                   "[world default; a loaded map: free spot near its centre]")
     p.add_argument("--resolution", type=float, metavar="M",
                    help="grid resolution in metres (generated worlds: 0.5, urban 0.25; required for bare PNG maps)")
+    p.add_argument("--relay-policy", metavar="SPEC",
+                   help="multi-hop relay policy: one-hop, flood-latest, hop-limited[:K], byte-budget[:BYTES_PER_S] "
+                        "or adaptive-gossip[:RELAYERS] [the method's own]")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.KEY=VALUE",
                    help="override a parameter, e.g. --set robot.speed_mps=1.5 --set mcts.gamma=0.8 (repeatable)")
     p.add_argument("--out", default="runs/latest", metavar="DIR", help="output directory")
@@ -56,9 +58,10 @@ def register(sub) -> None:
                         "the same as --set gossip.authenticate=true --set gossip.key_file=FILE")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.add_argument("--list-methods", action="store_true", help="print the method names and exit")
-    p.add_argument("--dump-config", metavar="FILE",
-                   help="write the effective config (every parameter, world defaults applied; '-' for stdout) and "
-                        "exit: `dexplore run --config FILE` and `dexplored --config FILE` both read it")
+    p.add_argument("--print-config", action="store_true",
+                   help="print the effective config (every parameter, world defaults applied) and exit; "
+                        "`dexplore run --config FILE` and `dexplored --config FILE` both read it (every run also "
+                        "writes it to DIR/config.toml)")
     p.add_argument("--list-params", action="store_true",
                    help="print every GROUP.KEY for --set and [group] tables, with default, unit, accepted "
                         "values and meaning, and exit")
@@ -74,6 +77,8 @@ def config_from_args(args) -> EpisodeConfig:
             setattr(cfg, field, value)
     if args.start is not None:
         cfg.start = parse_start(args.start)
+    if getattr(args, "relay_policy", None):
+        cfg.relay_policy = args.relay_policy
     for item in args.set:
         if "=" not in item:
             raise DexploreError(f"--set {item}: expected GROUP.KEY=VALUE")
@@ -105,16 +110,12 @@ def main(args) -> int:
             print(f"{f['group']}.{f['name']} = {f['default']!r}{unit}  {f['doc']}{check}")
         return 0
     cfg = config_from_args(args)
-    if args.dump_config:
-        from ..episode import effective_config_text
-        from ..io import write_atomic
+    from ..episode import effective_config_text
+    from ..io import write_atomic
 
-        text = effective_config_text(cfg)
-        if args.dump_config == "-":
-            sys.stdout.write(text)
-        else:
-            write_atomic(Path(args.dump_config), text)
-            print(f"wrote {args.dump_config}", file=sys.stderr)
+    effective = effective_config_text(cfg)
+    if args.print_config:
+        sys.stdout.write(effective)
         return 0
 
     def progress(t: float, coverage: float) -> None:
@@ -135,6 +136,7 @@ def main(args) -> int:
         if written is not None:
             print(f"wrote {written}", file=sys.stderr)
     out = result.save(args.out)
+    write_atomic(out / "config.toml", effective)
     if not args.no_picture:
         from ..plots import plot_episode
 

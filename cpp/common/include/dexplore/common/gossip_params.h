@@ -2,11 +2,42 @@
 /// @file gossip_params.h
 /// Parameters of plan exchange between robots (DMCE family).
 
+#include <cstdlib>
 #include <string>
 
 #include "dexplore/common/param_list.h"
 
 namespace dexplore {
+
+/// Reads a relay policy spec: a built-in name, optionally with its argument
+/// ("hop-limited:3" relays, "byte-budget:1500" bytes/s, "adaptive-gossip:8"
+/// relayers), which then replaces the matching default. False for an unknown
+/// name or a bad argument (outputs untouched).
+inline bool ParseRelayPolicySpec(const std::string& spec, std::string* name, int* hop_limit, double* bytes_per_s,
+                                 double* relayers) {
+  const size_t colon = spec.find(':');
+  const std::string n = spec.substr(0, colon);
+  if (n != "one-hop" && n != "flood-latest" && n != "hop-limited" && n != "byte-budget" && n != "adaptive-gossip")
+    return false;
+  if (colon != std::string::npos) {
+    const std::string arg = spec.substr(colon + 1);
+    char* end = nullptr;
+    if (arg.empty()) return false;
+    if (n == "hop-limited") {
+      const long k = std::strtol(arg.c_str(), &end, 10);
+      if (*end != '\0' || k < 0 || k > 1000000) return false;
+      *hop_limit = static_cast<int>(k);
+    } else if (n == "byte-budget" || n == "adaptive-gossip") {
+      const double v = std::strtod(arg.c_str(), &end);
+      if (*end != '\0' || !(v >= 0.0) || v > 1e12 || (n == "adaptive-gossip" && !(v > 0.0))) return false;
+      *(n == "byte-budget" ? bytes_per_s : relayers) = v;
+    } else {
+      return false;  // one-hop and flood-latest take no argument
+    }
+  }
+  *name = n;
+  return true;
+}
 
 /// How plans are published, validated, stored and relayed.
 struct GossipParams {
@@ -15,7 +46,7 @@ struct GossipParams {
   double fresh_s = 5.0;           ///< PPI/MH stores: plans older than this (T_c) are dropped, seconds
   /// Relay policy: "" = the method's default (one-hop; adaptive-gossip for the
   /// +mh methods), or "one-hop", "flood-latest", "hop-limited", "byte-budget",
-  /// "adaptive-gossip".
+  /// "adaptive-gossip", optionally with its argument (ParseRelayPolicySpec).
   std::string relay_policy;
   int hop_limit = 2;              ///< hop-limited: relay plans that have made fewer than this many hops
   double bytes_per_s = 2000.0;    ///< byte-budget: bytes each robot may broadcast per second
@@ -41,9 +72,17 @@ struct GossipParams {
     v("buffer_per_peer", &GossipParams::buffer_per_peer, "count", "dmce: plans kept per peer", InRange(1, 10000));
     v("fresh_s", &GossipParams::fresh_s, "seconds", "ppi/mh stores drop plans older than this (T_c)", AtLeast(0));
     v("relay_policy", &GossipParams::relay_policy, "",
-      "\"\" (method default), one-hop, flood-latest, hop-limited, byte-budget or adaptive-gossip",
-      OneOf({"", "one-hop", "flood-latest", "hop-limited", "byte-budget", "adaptive-gossip"},
-            "\"\" (method default), one-hop, flood-latest, hop-limited, byte-budget or adaptive-gossip"));
+      "\"\" (method default), one-hop, flood-latest, hop-limited[:K], byte-budget[:BYTES_PER_S] or "
+      "adaptive-gossip[:RELAYERS] (an argument replaces hop_limit, bytes_per_s or relayers)",
+      CustomText(
+          [](const std::string& spec) {
+            std::string name;
+            int k = 0;
+            double b = 0, r = 1;
+            return spec.empty() || ParseRelayPolicySpec(spec, &name, &k, &b, &r);
+          },
+          "\"\" (method default), one-hop, flood-latest, hop-limited[:K], byte-budget[:BYTES_PER_S] or "
+          "adaptive-gossip[:RELAYERS]"));
     v("hop_limit", &GossipParams::hop_limit, "count", "hop-limited: at most this many relays", AtLeast(0));
     v("bytes_per_s", &GossipParams::bytes_per_s, "bytes/s", "byte-budget: broadcast budget per robot", AtLeast(0));
     v("relayers", &GossipParams::relayers, "count",

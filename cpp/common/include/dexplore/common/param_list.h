@@ -34,7 +34,7 @@ namespace dexplore {
 /// custom predicate; strings: one of a list; Any(): no restriction.
 class Check {
  public:
-  enum class Type { kAny, kFinite, kInterval, kOneOf, kCustom };
+  enum class Type { kAny, kFinite, kInterval, kOneOf, kCustom, kCustomText };
 
   Check() = default;
   Type type() const { return type_; }
@@ -45,7 +45,8 @@ class Check {
     switch (type_) {
       case Type::kAny: return "";
       case Type::kFinite: return "finite";
-      case Type::kCustom: return what_;
+      case Type::kCustom:
+      case Type::kCustomText: return what_;
       case Type::kOneOf: return "one of " + what_;
       case Type::kInterval: break;
     }
@@ -60,7 +61,8 @@ class Check {
       case Type::kAny: return true;
       case Type::kFinite: return std::isfinite(v);
       case Type::kCustom: return pred_ != nullptr && pred_(v);
-      case Type::kOneOf: return false;
+      case Type::kOneOf:
+      case Type::kCustomText: return false;
       case Type::kInterval: break;
     }
     if (!std::isfinite(v)) return false;
@@ -71,6 +73,7 @@ class Check {
   bool Accepts(int v) const { return Accepts(static_cast<double>(v)); }
   bool Accepts(const std::string& v) const {
     if (type_ == Type::kAny) return true;
+    if (type_ == Type::kCustomText) return text_pred_ != nullptr && text_pred_(v);
     if (type_ != Type::kOneOf) return false;
     for (const std::string& c : choices_)
       if (v == c) return true;
@@ -114,6 +117,7 @@ class Check {
   friend Check Interval(double lo, double hi, const char* brackets);
   friend Check OneOf(std::vector<std::string> choices, std::string what);
   friend Check Custom(bool (*pred)(double), std::string what);
+  friend Check CustomText(bool (*pred)(const std::string&), std::string what);
 
   static std::string Show(double v) { return Num(v); }
   static std::string Show(int v) { return std::to_string(v); }
@@ -127,6 +131,7 @@ class Check {
   bool hi_open_ = false;
   std::vector<std::string> choices_;
   bool (*pred_)(double) = nullptr;
+  bool (*text_pred_)(const std::string&) = nullptr;
   std::string what_;
   std::string note_;
 };
@@ -168,6 +173,15 @@ inline Check Custom(bool (*pred)(double), std::string what) {
   Check c;
   c.type_ = Check::Type::kCustom;
   c.pred_ = pred;
+  c.what_ = std::move(what);
+  return c;
+}
+
+/// A string for which `pred` is true; `what` completes "must be ...".
+inline Check CustomText(bool (*pred)(const std::string&), std::string what) {
+  Check c;
+  c.type_ = Check::Type::kCustomText;
+  c.text_pred_ = pred;
   c.what_ = std::move(what);
   return c;
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dexplore/common/gossip_params.h"
 #include "dexplore/common/peer_plan.h"
 
 namespace dexplore {
@@ -118,10 +119,12 @@ class ByteBudgetRelay final : public RelayPolicy {
   std::vector<double> tokens_;  // per robot, bytes
 };
 
-/// A built-in by name: "one-hop", "flood-latest", "hop-limited" (hop_limit),
-/// "byte-budget" (bytes_per_s), "adaptive-gossip" (relayers). @throws std::invalid_argument for an unknown
-/// name (the message lists the known ones).
-std::unique_ptr<RelayPolicy> MakeRelayPolicy(const std::string& name, int hop_limit = 2,
+/// A built-in by its spec: "one-hop", "flood-latest", "hop-limited" (hop_limit),
+/// "byte-budget" (bytes_per_s), "adaptive-gossip" (relayers), where a spec's
+/// argument ("hop-limited:3", common/gossip_params.h ParseRelayPolicySpec)
+/// replaces the matching default. @throws std::invalid_argument for an unknown
+/// name or a bad argument (the message lists the known names).
+std::unique_ptr<RelayPolicy> MakeRelayPolicy(const std::string& spec, int hop_limit = 2,
                                              double bytes_per_s = 2000.0, double relayers = 12.0);
 
 /// Names accepted by MakeRelayPolicy.
