@@ -94,7 +94,7 @@ TEST(ParamList, SharedStructsValidateThroughTheirLists) {
     g.Validate();
     ADD_FAILURE() << "unknown relay policy accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gossip.relay_policy must be one of"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gossip.relay_policy must be \"\" (method default), one-hop"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("'carrier-pigeon'"), std::string::npos) << e.what();
   }
   RobotParams r;
