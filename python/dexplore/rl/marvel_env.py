@@ -34,7 +34,7 @@ except ImportError as err:  # pragma: no cover - exercised only without the extr
 
 from .. import _core
 from ..config import EpisodeConfig
-from ..episode import build_episode
+from ..episode import build_episode, collect
 from ..errors import DexploreError
 from ..policy_file import FEATURE_NAMES
 from ..worlds import make_world
@@ -201,6 +201,14 @@ class MarvelParallelEnv(ParallelEnv):
     def episode(self):
         """The C++ Episode of the current run (metrics(), team_map(), ...)."""
         return self._episode
+
+    def metrics(self) -> Dict[str, Any]:
+        """The current run's metrics, as ``dexplore.run_episode`` reports them (``None`` where a
+        threshold was not reached; wall-clock fields measure nothing here and are 0)."""
+        if self._episode is None:
+            raise DexploreError("metrics(): no episode yet; call reset() first")
+        cfg = dataclasses.replace(self.config, seed=self.seed_used)
+        return collect(cfg, self.world, self._episode, wall_s=0.0, core_s=0.0).metrics
 
     def waiting_agents(self) -> List[str]:
         """The agents whose action the next step uses."""
