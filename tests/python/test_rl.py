@@ -289,3 +289,19 @@ def test_train_cli_needs_an_empty_out_or_resume(tmp_path):
     assert p.returncode == 2 and "--resume" in p.stderr
     p = _cli("train", "marvel", "--out", str(tmp_path), "--steps", "10", "--quiet", "--resume")
     assert p.returncode == 2 and "unreadable" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_misuse_gets_one_line_errors_and_metrics_follow_run_episode():
+    with pytest.raises(DexploreError, match="steers marvel robots only"):
+        dexplore.rl.MarvelParallelEnv(env="open", robots=2, method="dmce")
+    env = dexplore.rl.MarvelParallelEnv(env="open", robots=2, duration_s=10.0)
+    with pytest.raises(DexploreError, match=r"step\(\) before reset\(\)"):
+        env.step({})
+    with pytest.raises(DexploreError, match="call reset"):
+        env.metrics()
+    obs, _ = env.reset(seed=1)
+    while env.agents:
+        obs, *_ = env.step({a: int(o["action_mask"].argmax()) for a, o in obs.items()})
+    m = env.metrics()
+    assert m["method"] == "marvel" and m["robots"] == 2
+    assert m["t95_s"] is None or m["t95_s"] > 0  # None, not -1, when T95 is not reached

@@ -82,6 +82,9 @@ class MarvelParallelEnv(ParallelEnv):
         for key, value in overrides.items():
             if not hasattr(cfg, key):
                 raise DexploreError(f"unknown environment setting '{key}'; use an EpisodeConfig field")
+            if key == "method" and value != "marvel":
+                raise DexploreError(f"method={value!r}: the RL environment steers marvel robots only; drop method "
+                                    "(the environment sets method='marvel')")
             setattr(cfg, key, value)
         cfg.method = "marvel"
         cfg.validate()
@@ -138,6 +141,8 @@ class MarvelParallelEnv(ParallelEnv):
         return observations, self._infos()
 
     def step(self, actions: Dict[str, Any]):
+        if self._episode is None:
+            raise DexploreError("step() before reset(); call reset() first")
         if not self.agents:
             raise DexploreError("step() after the episode ended; call reset()")
         for i in self._waiting:
