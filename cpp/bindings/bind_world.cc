@@ -188,14 +188,41 @@ void AddEpisodeRobotBindings(py::class_<Episode>& episode) {
       .def("heading", [](const Episode& e, int id) { return e.robot(id).heading_rad; }, py::arg("robot"),
            "current heading, radians (counter-clockwise from +x)")
       .def("radio_links", [](const Episode& e) {
-             // The pairs the radio connects now: the same range and line-of-sight test Route uses.
+             // The pairs the episode's radio connects now (its Route, e.g. range and line of sight).
+             const int n = e.num_robots();
+             std::vector<Eigen::Vector2d> positions;
+             for (int i = 0; i < n; ++i) positions.push_back(e.robot(i).position);
+             std::vector<uint8_t> row(static_cast<size_t>(n));
              std::vector<std::pair<int, int>> links;
-             for (int i = 0; i < e.num_robots(); ++i)
-               for (int j = i + 1; j < e.num_robots(); ++j)
-                 if (CanTalk(e.truth(), e.robot(i).position, e.robot(j).position, e.params().radio))
-                   links.emplace_back(i, j);
+             for (int i = 0; i < n; ++i) {
+               e.radio().Route(e.truth(), positions, i, row.data());
+               for (int j = i + 1; j < n; ++j)
+                 if (row[static_cast<size_t>(j)]) links.emplace_back(i, j);
+             }
              return links;
-           }, "robot pairs (i, j), i < j, within radio range and line of sight now")
+           }, "robot pairs (i, j), i < j, the radio connects now (within range and line of sight)")
+      .def("stop_agent", &Episode::StopAgent, py::arg("robot"),
+           "the robot's agent is gone (a killed daemon): its port is no longer called, its body stands still, "
+           "and the radio neither reaches it nor carries anything from it")
+      .def("agent_stopped", &Episode::agent_stopped, py::arg("robot"), "stop_agent(robot) was called")
+      .def("inbox", &Episode::Inbox, py::arg("robot"), py::return_value_policy::reference_internal,
+           "what the radio delivered for the robot's next tick (list of Delivery)")
+      .def("radio_counters", [](const Episode& e) {
+             const RadioCounters c = e.radio_counters();
+             const auto by_kind = [](const std::array<int64_t, kNumRadioKinds>& v) {
+               py::dict d;
+               for (int k = 0; k < kNumRadioKinds; ++k) d[RadioKindName(static_cast<RadioKind>(k))] = v[k];
+               return d;
+             };
+             py::dict out;
+             out["transmissions"] = by_kind(c.transmissions);
+             out["copies"] = by_kind(c.copies);
+             out["copy_bytes"] = by_kind(c.copy_bytes);
+             out["lost"] = c.lost;
+             out["delivered"] = c.delivered;
+             return out;
+           }, "what the radio carried: {'transmissions'|'copies'|'copy_bytes': {'PLAN'|'MAP'|'BEACON': n}, "
+              "'lost': n, 'delivered': n} (copies: one per broadcast and receiver reached, lost ones included)")
       .def("robot_counters", [](const Episode& e, int id) {
              e.CheckedRobot(id);
              py::dict d;

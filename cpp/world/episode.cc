@@ -17,6 +17,8 @@ namespace {
 void Require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
+// The radio's loss draws: one stream per receiver, derived from the episode seed.
+constexpr uint64_t kRadioLossStream = 0x524144494F4C4F53ULL;
 std::string Num(double v) {  // shortest readable form, e.g. "450" or "0.25", not "450.000000"
   std::ostringstream out;
   out << v;
@@ -58,8 +60,7 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
           static_cast<int>(starts.size())) {
   const int n = static_cast<int>(starts.size());
   const MethodTraits& traits = TraitsOf(method_);
-  global_plans_ = traits.global_plans;
-  global_maps_ = traits.global_maps;
+  radio_ = std::make_shared<LineOfSightRadio>(params_.radio, traits.global_plans, traits.global_maps);
   const GridGeometry& tg = truth_.geometry();
   belief_geometry_ = BeliefGeometry(tg, PlanningResolution(params_, tg.resolution));
   // Coverage is exact on truth cells; a robot knows a truth cell when it knows
@@ -94,6 +95,10 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
   for (const auto& p : ports_)
     if (p->local() == nullptr) parallel_ok_ = all_local_ = false;  // agents elsewhere keep their own order (lockstep)
   inputs_.assign(static_cast<size_t>(n), CacheAligned<TickInput>{});
+  stopped_.assign(static_cast<size_t>(n), 0);
+  receivers_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i)
+    receivers_[static_cast<size_t>(i)].loss_rng = Rng::Derive(seed ^ kRadioLossStream, static_cast<uint64_t>(i));
   knowledge_series_.assign(static_cast<size_t>(n), {});
   for (int i = 0; i < n; ++i) {
     RobotState r;
@@ -129,6 +134,32 @@ void Episode::SetRelayPolicy(std::shared_ptr<RelayPolicy> relay) {
   for (int i = 0; i < num_robots(); ++i)
     if (GossipEndpoint* g = agent(i).gossip()) g->SetRelayPolicy(relay);
   if (relay && !relay->stateless()) parallel_ok_ = false;  // one instance with state serves every robot
+}
+
+void Episode::SetRadio(std::shared_ptr<const Radio> radio) {
+  Require(radio != nullptr, "the radio is null");
+  radio_ = std::move(radio);
+}
+
+void Episode::StopAgent(int id) {
+  const size_t i = CheckedRobot(id);
+  if (stopped_[i]) return;
+  stopped_[i] = 1;
+  ++stopped_count_;
+  RobotState& r = bodies_[i];
+  r.goal.active = false;
+  r.goal.path.clear();
+  inputs_[i].value.inbox.clear();
+  receivers_[i].pending.clear();
+}
+
+RadioCounters Episode::radio_counters() const {
+  RadioCounters c = sent_;
+  for (const ReceiverLog& rx : receivers_) {
+    c.lost += rx.lost;
+    c.delivered += rx.delivered;
+  }
+  return c;
 }
 
 void Episode::ForEachRobot(const std::function<void(int)>& fn, bool calls_agents) {
@@ -232,13 +263,13 @@ void Episode::Broadcast(int sender, std::vector<RadioMessage>* outbox) {
   for (int j = 0; j < n; ++j) in_range_count += in_range[j];
   SenderLog& log = senders_[static_cast<size_t>(sender)];
   for (RadioMessage& m : *outbox) {
-    const bool global = (m.kind == RadioKind::kPlan && global_plans_) || (m.kind == RadioKind::kMap && global_maps_);
-    const int receivers = global ? n - 1 : in_range_count;
+    const bool global = radio_->Global(m.kind);
+    const int receivers = global ? n - stopped_count_ - 1 : in_range_count;
+    const size_t k = static_cast<size_t>(m.kind);
+    ++log.transmissions[k];
     if (receivers == 0) continue;
-    if (m.kind == RadioKind::kPlan) {
-      log.plan_copies += receivers;
-      log.plan_copy_bytes += static_cast<int64_t>(receivers) * static_cast<int64_t>(m.bytes.size());
-    }
+    log.copies[k] += receivers;
+    log.copy_bytes[k] += static_cast<int64_t>(receivers) * static_cast<int64_t>(m.bytes.size());
     // One copy of the bytes for every receiver.
     OnAir air{m.kind, global, nullptr, log.arena.size(), nullptr, m.bytes.size()};
     if (all_local_)
@@ -252,14 +283,43 @@ void Episode::Broadcast(int sender, std::vector<RadioMessage>* outbox) {
 
 void Episode::Deliver(int receiver) {
   const size_t n = bodies_.size();
+  if (stopped_[static_cast<size_t>(receiver)]) return;
   std::vector<Delivery>& inbox = inputs_[static_cast<size_t>(receiver)].value.inbox;
+  ReceiverLog& rx = receivers_[static_cast<size_t>(receiver)];
+  const bool perfect = radio_->Perfect();
+  const double next_tick_s = static_cast<double>(step_ + 1) * params_.dt_s;
+  if (!rx.pending.empty()) {  // delayed copies now due first: they were sent at earlier ticks
+    std::stable_sort(rx.pending.begin(), rx.pending.end(), [](const PendingCopy& a, const PendingCopy& b) {
+      return a.due_s < b.due_s || (a.due_s == b.due_s && a.order < b.order);
+    });
+    size_t due = 0;
+    while (due < rx.pending.size() && rx.pending[due].due_s <= next_tick_s + 1e-9)
+      inbox.push_back(std::move(rx.pending[due++].delivery));
+    rx.delivered += static_cast<int64_t>(due);
+    rx.pending.erase(rx.pending.begin(), rx.pending.begin() + static_cast<std::ptrdiff_t>(due));
+  }
   for (size_t i = 0; i < n; ++i) {  // in sender order, as the sender queued them
     if (static_cast<int>(i) == receiver) continue;
     const bool in_range = can_talk_[i * n + static_cast<size_t>(receiver)] != 0;
-    for (const OnAir& b : senders_[i].on_air)
-      if (b.global || in_range) {
-        inbox.push_back({static_cast<int>(i), b.kind, b.data, b.size, b.bytes});  // an owner only for agents elsewhere
+    for (const OnAir& b : senders_[i].on_air) {
+      if (!b.global && !in_range) continue;
+      Delivery d{static_cast<int>(i), b.kind, b.data, b.size, b.bytes};  // an owner only for agents elsewhere
+      if (!perfect) {
+        const CopyFate fate = radio_->Fate(static_cast<int>(i), receiver, b.kind, rx.loss_rng);
+        if (fate.lost) {
+          ++rx.lost;
+          continue;
+        }
+        if (time_s_ + fate.delay_s > next_tick_s + 1e-9) {  // later than the next tick: keep it (and its bytes)
+          if (!d.bytes) d.bytes = std::make_shared<const std::vector<uint8_t>>(b.data, b.data + b.size);
+          d.data = d.bytes->data();
+          rx.pending.push_back({time_s_ + fate.delay_s, rx.next_order++, std::move(d)});
+          continue;
+        }
       }
+      inbox.push_back(std::move(d));
+      ++rx.delivered;
+    }
   }
 }
 
@@ -305,11 +365,12 @@ void Episode::Step() {
   const int n = num_robots();
   std::vector<std::vector<RadioMessage>> outboxes(static_cast<size_t>(n));
   const auto send = [this](int i) {
-    Port(i).Send(inputs_[static_cast<size_t>(i)].value);
+    if (!stopped_[static_cast<size_t>(i)]) Port(i).Send(inputs_[static_cast<size_t>(i)].value);
     inputs_[static_cast<size_t>(i)].value.inbox.clear();
   };
   ForEachRobot(send, true);
   for (int i = 0; i < n; ++i) {
+    if (stopped_[static_cast<size_t>(i)]) continue;
     TickOutput out = Port(i).Collect();
     RobotState& r = bodies_[static_cast<size_t>(i)];
     if (out.goal.sequence != r.goal.sequence) {
@@ -322,25 +383,34 @@ void Episode::Step() {
   // it now and what it puts on the air; then per receiver, its inbox.
   can_talk_.resize(static_cast<size_t>(n) * static_cast<size_t>(n));
   senders_.resize(static_cast<size_t>(n));
+  positions_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) positions_[static_cast<size_t>(i)] = bodies_[static_cast<size_t>(i)].position;
   ForEachRobot(
       [&](int i) {
         std::vector<RadioMessage>& outbox = outboxes[static_cast<size_t>(i)];
         SenderLog& log = senders_[static_cast<size_t>(i)];
         log.on_air.clear();
         log.arena.clear();
-        log.plan_copies = log.plan_copy_bytes = 0;
+        log.transmissions.fill(0);
+        log.copies.fill(0);
+        log.copy_bytes.fill(0);
         if (outbox.empty()) return;
         OwnPlanOf(i, outbox);
-        const Eigen::Vector2d& from = bodies_[static_cast<size_t>(i)].position;
         uint8_t* row = can_talk_.data() + static_cast<size_t>(i) * static_cast<size_t>(n);
-        for (int j = 0; j < n; ++j)
-          row[j] = j != i && CanTalk(truth_, from, bodies_[static_cast<size_t>(j)].position, params_.radio);
+        radio_->Route(truth_, positions_, i, row);
+        if (stopped_count_ > 0)
+          for (int j = 0; j < n; ++j) row[j] = row[j] && !stopped_[static_cast<size_t>(j)];
         Broadcast(i, &outbox);
       },
       false);
   for (const SenderLog& log : senders_) {
-    plan_copies_ += log.plan_copies;
-    plan_copy_bytes_ += log.plan_copy_bytes;
+    for (size_t k = 0; k < static_cast<size_t>(kNumRadioKinds); ++k) {
+      sent_.transmissions[k] += log.transmissions[k];
+      sent_.copies[k] += log.copies[k];
+      sent_.copy_bytes[k] += log.copy_bytes[k];
+    }
+    plan_copies_ += log.copies[static_cast<size_t>(RadioKind::kPlan)];
+    plan_copy_bytes_ += log.copy_bytes[static_cast<size_t>(RadioKind::kPlan)];
   }
   ForEachRobot([this](int j) { Deliver(j); }, false);
   for (int i = 0; i < n; ++i) Move(i);

@@ -652,6 +652,22 @@ class RadioParams:
         maximum link distance, metres
         """
     @property
+    def delay_s(self) -> float:
+        """
+        latency in sim time; 0 = at the receiver's next tick, seconds; must be >= 0
+        """
+    @delay_s.setter
+    def delay_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def loss(self) -> float:
+        """
+        probability that one copy of a broadcast (one receiver) is lost, drawn from a seeded stream per receiver, probability; must be in [0, 1)
+        """
+    @loss.setter
+    def loss(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def range_m(self) -> float:
         """
         maximum link distance, metres; must be positive
@@ -2475,6 +2491,10 @@ class Episode:
     """
     one deterministic multi-robot exploration episode
     """
+    def agent_stopped(self, robot: typing.SupportsInt | typing.SupportsIndex) -> bool:
+        """
+        stop_agent(robot) was called
+        """
     def belief(self, robot: typing.SupportsInt | typing.SupportsIndex) -> OccupancyGrid:
         """
         robot's belief map
@@ -2498,6 +2518,10 @@ class Episode:
     def heading(self, robot: typing.SupportsInt | typing.SupportsIndex) -> float:
         """
         current heading, radians (counter-clockwise from +x)
+        """
+    def inbox(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[Delivery]:
+        """
+        what the radio delivered for the robot's next tick (list of Delivery)
         """
     def last_plan(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -2523,9 +2547,13 @@ class Episode:
         """
         current position, metres
         """
+    def radio_counters(self) -> dict:
+        """
+        what the radio carried: {'transmissions'|'copies'|'copy_bytes': {'PLAN'|'MAP'|'BEACON': n}, 'lost': n, 'delivered': n} (copies: one per broadcast and receiver reached, lost ones included)
+        """
     def radio_links(self) -> list[tuple[int, int]]:
         """
-        robot pairs (i, j), i < j, within radio range and line of sight now
+        robot pairs (i, j), i < j, the radio connects now (within range and line of sight)
         """
     def robot_counters(self, robot: typing.SupportsInt | typing.SupportsIndex) -> dict:
         """
@@ -2546,6 +2574,10 @@ class Episode:
     def step(self) -> None:
         """
         advance one time step
+        """
+    def stop_agent(self, robot: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        the robot's agent is gone (a killed daemon): its port is no longer called, its body stands still, and the radio neither reaches it nor carries anything from it
         """
     def team_map(self) -> OccupancyGrid:
         """

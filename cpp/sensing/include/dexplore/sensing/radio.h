@@ -11,11 +11,18 @@ namespace dexplore {
 
 struct RadioParams {
   double range_m = 15.0;  ///< maximum link distance, metres
+  double loss = 0.0;      ///< probability that one copy (one receiver) of a broadcast is lost
+  double delay_s = 0.0;   ///< latency, seconds of sim time (0: at the receiver's next tick)
 
   /// The member list (common/param_list.h); config group "radio".
   template <class V>
   static void Fields(V&& v) {
     v("range_m", &RadioParams::range_m, "metres", "maximum link distance", Positive());
+    v("loss", &RadioParams::loss, "probability",
+      "probability that one copy of a broadcast (one receiver) is lost, drawn from a seeded stream per receiver",
+      InRange(0, 1, "[)"));
+    v("delay_s", &RadioParams::delay_s, "seconds", "latency in sim time; 0 = at the receiver's next tick",
+      AtLeast(0));
   }
 };
 

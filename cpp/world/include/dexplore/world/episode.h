@@ -6,6 +6,7 @@
 /// section 4.
 
 #include <Eigen/Core>
+#include <array>
 #include <functional>
 #include <map>
 #include <memory>
@@ -19,9 +20,10 @@
 #include "dexplore/metrics/threshold_crossing.h"
 #include "dexplore/planners/method_params.h"
 #include "dexplore/sensing/lidar.h"
-#include "dexplore/world/agent_port.h"
-#include "dexplore/world/tick_pool.h"
 #include "dexplore/sensing/radio.h"
+#include "dexplore/world/agent_port.h"
+#include "dexplore/world/radio_model.h"
+#include "dexplore/world/tick_pool.h"
 
 namespace dexplore {
 
@@ -110,13 +112,23 @@ struct RobotState {
   std::vector<Eigen::Vector2d> last_plan;   ///< latest own plan broadcast (for pictures)
 };
 
+/// What the radio carried over an episode; arrays by RadioKind (index = int(kind)).
+struct RadioCounters {
+  std::array<int64_t, kNumRadioKinds> transmissions{};  ///< broadcasts put on the air
+  std::array<int64_t, kNumRadioKinds> copies{};         ///< one per broadcast and robot it reached, lost ones included
+  std::array<int64_t, kNumRadioKinds> copy_bytes{};
+  int64_t lost = 0;       ///< copies the radio lost
+  int64_t delivered = 0;  ///< copies handed to a receiver's tick (a delayed one once due)
+};
+
 /// The world: ground truth, the robots' bodies (motion, lidar), the radio
 /// that carries their broadcasts, and the metrics; it drives one agent per
 /// robot through an AgentPort, tick by tick:
 ///   1. each agent gets what the radio delivered since the last tick, its
 ///      pose and its scan, and ticks (robots in id order);
-///   2. the radio carries each broadcast to every robot in range now (or to
-///      all, for the method's global kinds), for delivery at the next tick;
+///   2. the radio (a Radio, default LineOfSightRadio) carries each broadcast
+///      to every robot in range now (or to all, for the method's global
+///      kinds), for delivery at the next tick or, delayed, a later one;
 ///   3. bodies drive along their agents' paths for dt; time advances; the
 ///      lidar scans for the next tick and coverage is counted.
 class Episode {
@@ -165,6 +177,18 @@ class Episode {
   /// Installs a relay policy in every in-process agent. @throws std::invalid_argument
   /// if the method shares no plans.
   void SetRelayPolicy(std::shared_ptr<RelayPolicy> relay);
+  /// Replaces the radio (default: LineOfSightRadio over params.radio and the
+  /// method's global kinds). @throws std::invalid_argument if null.
+  void SetRadio(std::shared_ptr<const Radio> radio);
+  const Radio& radio() const { return *radio_; }
+  /// Robot `id`'s agent is gone (e.g. its process was killed): from now on
+  /// its port is not called, its body stands still and the radio neither
+  /// reaches it nor carries anything from it.
+  void StopAgent(int id);
+  bool agent_stopped(int id) const { return stopped_[CheckedRobot(id)] != 0; }
+  /// What the radio delivered for robot `id`'s next tick (handed over with it).
+  const std::vector<Delivery>& Inbox(int id) const { return inputs_[CheckedRobot(id)].value.inbox; }
+  RadioCounters radio_counters() const;
   /// Plan messages the radio carried (copies, one per receiver) and their bytes.
   int64_t plan_copies() const { return plan_copies_; }
   int64_t plan_copy_bytes() const { return plan_copy_bytes_; }
@@ -185,7 +209,7 @@ class Episode {
   void ForEachRobot(const std::function<void(int)>& fn, bool calls_agents);
   void SenseAll();
   void Broadcast(int sender, std::vector<RadioMessage>* outbox);  // its on_air, by can_talk_'s row
-  void Deliver(int receiver);  // every sender's on_air it hears, into its inbox
+  void Deliver(int receiver);  // every sender's on_air it hears (and its due delayed copies), into its inbox
   void OwnPlanOf(int robot, const std::vector<RadioMessage>& outbox);  // its hop-0 plan into last_plan
   void Move(int id);
   void Sample();
@@ -194,7 +218,7 @@ class Episode {
   OccupancyGrid truth_;
   EpisodeParams params_;
   std::string method_;
-  bool global_plans_ = false, global_maps_ = false;
+  std::shared_ptr<const Radio> radio_;
   GridGeometry belief_geometry_;
   OccupancyGrid initial_belief_;
   Lidar lidar_;
@@ -214,6 +238,9 @@ class Episode {
   std::vector<uint64_t> mapped_;
   std::vector<CacheAligned<std::vector<int32_t>>> newly_mapped_;  // per robot: belief cells its scan maps
   std::vector<uint8_t> can_talk_;        // n x n, row = sender: in radio range now (rows of this step's senders)
+  std::vector<Eigen::Vector2d> positions_;  // the bodies' positions, as the radio routes
+  std::vector<uint8_t> stopped_;         // per robot: its agent is gone (StopAgent)
+  int stopped_count_ = 0;
   struct OnAir {
     RadioKind kind;
     bool global;  // heard by every robot (the method's global kinds)
@@ -228,10 +255,22 @@ class Episode {
     // them all in order, which the memory system streams (a hundred robots' relays are
     // megabytes, read by each robot).
     std::vector<uint8_t> arena;
-    int64_t plan_copies = 0, plan_copy_bytes = 0;
+    std::array<int64_t, kNumRadioKinds> transmissions{}, copies{}, copy_bytes{};
+  };
+  struct PendingCopy {  // a delayed copy: it owns its bytes
+    double due_s;
+    int64_t order;
+    Delivery delivery;
+  };
+  struct alignas(kCacheLineBytes) ReceiverLog {  // one receiver's side of the radio (written by its thread)
+    Rng loss_rng;  // the receiver's own stream: draws do not depend on threads
+    std::vector<PendingCopy> pending;
+    int64_t next_order = 0, lost = 0, delivered = 0;
   };
   bool all_local_ = true;  // every agent in this process (deliveries need no owner)
   std::vector<SenderLog> senders_;
+  std::vector<ReceiverLog> receivers_;
+  RadioCounters sent_;  // transmissions and copies so far (lost and delivered live in receivers_)
   double time_s_ = 0.0;
   int64_t step_ = 0;
   double next_sample_s_ = 0.0;
