@@ -1,7 +1,8 @@
 """One process per robot on real LCM: ``dexplore swarm`` starts N ``dexplored``
-daemons and a world process that simulates motion and lidar and acts as the
-radio (see :mod:`dexplore.swarm.world`); with ``--lockstep`` the world is the
-C++ Episode of ``dexplore run`` itself (see :mod:`dexplore.swarm.lockstep`)."""
+daemons and a world process, the C++ Episode of ``dexplore run`` (motion,
+lidar, the radio, the metrics) stepping over LCM ports: free-running by
+default (see :mod:`dexplore.swarm.world`), tick by tick with ``--lockstep``
+(see :mod:`dexplore.swarm.lockstep`)."""
 from .binaries import find_dexplored, lcm_tool
 from .launcher import DEFAULT_LCM_URL, SwarmConfig, SwarmResult, parse_kill, run_swarm
 from .lockstep import run_lockstep

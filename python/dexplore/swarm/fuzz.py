@@ -21,7 +21,7 @@ from typing import Callable, Dict, List, Optional, Tuple
 from ..config import EpisodeConfig
 from ..msgs import goal_result_t, map_patch_t, plan_t, pose_t, scan_t, status_t
 from .launcher import SwarmConfig, run_swarm
-from .world import RadioWorld
+from .world import SwarmWorld
 
 #: status_t INPUT_ index of each target channel kind.
 INPUTS = {"POSE": status_t.INPUT_POSE, "SCAN": status_t.INPUT_SCAN, "PLAN": status_t.INPUT_PLAN,
@@ -32,8 +32,9 @@ class HostileInput:
     """Generators of invalid messages for robot ``target`` of a team of ``robots``
     (``peer`` is the transmitter forged on its radio channels)."""
 
-    def __init__(self, world: RadioWorld, target: int, peer: int, seed: int):
+    def __init__(self, world: SwarmWorld, target: int, peer: int, seed: int):
         self.w = world
+        self.geometry = world.episode.truth.geometry
         self.target, self.peer = target, peer
         self.rng = random.Random(seed)
         self.sent: Dict[str, int] = collections.Counter()
@@ -47,14 +48,14 @@ class HostileInput:
         m = pose_t()
         m.utime = self._now() if utime is None else utime
         m.robot_id = robot
-        p = self.w.robots[robot].position
+        p = self.w.position(robot)
         m.x, m.y, m.yaw = float(p[0]), float(p[1]), 0.0
         return m
 
     def _scan(self) -> scan_t:
         m = scan_t()
         m.utime, m.robot_id = self._now(), self.target
-        p = self.w.robots[self.target].position
+        p = self.w.position(self.target)
         m.x, m.y, m.yaw = float(p[0]), float(p[1]), 0.0
         m.angle_min, m.angle_increment, m.range_min, m.range_max = 0.0, 2 * math.pi / 90, 0.0, 8.0
         m.num_ranges = 90
@@ -66,7 +67,7 @@ class HostileInput:
         m.utime = self._now()
         m.source_id = m.sender_id = self.peer
         m.hop_count, m.sequence = 0, 10**6 + self.rng.randrange(10**6)
-        p = self.w.robots[self.peer].position
+        p = self.w.position(self.peer)
         m.num_waypoints = 3
         m.x = [float(p[0]), float(p[0]) + 1.0, float(p[0]) + 2.0]
         m.y = [float(p[1])] * 3
@@ -75,9 +76,10 @@ class HostileInput:
     def _patch(self) -> map_patch_t:
         m = map_patch_t()
         m.utime, m.robot_id, m.sequence = self._now(), self.peer, 10**6
-        m.resolution = self.w.resolution
-        m.map_origin_x, m.map_origin_y = float(self.w.origin[0]), float(self.w.origin[1])
-        m.map_width, m.map_height = self.w.width, self.w.height
+        g = self.geometry
+        m.resolution = g.resolution
+        m.map_origin_x, m.map_origin_y = float(g.origin[0]), float(g.origin[1])
+        m.map_width, m.map_height = g.width, g.height
         m.ix0, m.iy0, m.width, m.height = 0, 0, 8, 8
         m.encoding = map_patch_t.ENCODING_PACKED2
         m.num_bytes = 16
@@ -89,7 +91,7 @@ class HostileInput:
         m = goal_result_t()
         m.utime, m.robot_id, m.sequence = self._now(), self.target, -1
         m.outcome = goal_result_t.OUTCOME_UNREACHABLE
-        p = self.w.robots[self.target].position
+        p = self.w.position(self.target)
         m.x, m.y = float(p[0]), float(p[1])
         m.error_code, m.reason = 0, "fuzz"
         return m
@@ -106,7 +108,7 @@ class HostileInput:
         ]
 
     def cases(self) -> Dict[str, List[Tuple[str, bytes]]]:
-        w, r = self.w, self.rng
+        g, r = self.geometry, self.rng
         big = 1.0e5
         out: Dict[str, List[Tuple[str, bytes]]] = {}
         pose = self._pose(self.target)
@@ -138,7 +140,7 @@ class HostileInput:
         m.num_waypoints, m.x, m.y = 0, [], []
         out["PLAN"].append(("no_waypoints", m.encode()))
         out["MAP"] = self._generic(self._patch().encode(), pose.encode())
-        for name, field, value in (("bad_geometry", "resolution", w.resolution * 2), ("out_of_map", "ix0", w.width - 2),
+        for name, field, value in (("bad_geometry", "resolution", g.resolution * 2), ("out_of_map", "ix0", g.width - 2),
                                    ("wrong_robot", "robot_id", self.target), ("future", "utime", self._now() + 10**8),
                                    ("bad_value", "data", bytes([0xFF] * 16))):
             m = self._patch()
@@ -188,7 +190,7 @@ class HostileInput:
                 future_used.add(kind)
             channel = self.channel(kind)
             if kind == "PLAN" and self.rng.random() < 0.1:
-                channel = self.channel(kind, transmitter=len(self.w.robots) + 3)  # not a team member
+                channel = self.channel(kind, transmitter=self.w.episode.num_robots + 3)  # not a team member
                 name = "bad_transmitter"
             self.w.lc.publish(channel, data)
             self.sent[kind] += 1
@@ -208,7 +210,7 @@ def fuzz_swarm(out_dir: "str | Path", duration_s: float = 40.0, per_step: int = 
         cfg.lcm_url = lcm_url
     state: Dict[str, object] = {}
 
-    def on_step(world: RadioWorld) -> None:
+    def on_step(world: SwarmWorld) -> None:
         if "hostile" not in state:
             state["hostile"] = HostileInput(world, target=0, peer=1, seed=seed)
         if world.time_s + 1e-9 < start_s or world.time_s + 1e-9 >= duration_s - stop_margin_s:
@@ -216,7 +218,7 @@ def fuzz_swarm(out_dir: "str | Path", duration_s: float = 40.0, per_step: int = 
                 state["wall_end"] = time.perf_counter()
             return
         if "decisions_at_start" not in state:
-            s = world.robots[0].status
+            s = world.status(0)
             state["decisions_at_start"] = int(s.decisions) if s is not None else 0
             state["wall_start"] = time.perf_counter()
         state["hostile"].inject(per_step)

@@ -17,11 +17,11 @@ import numpy as np
 
 from .. import _core
 from ..config import EpisodeConfig
-from ..episode import EpisodeResult, build_episode, planner_diagnostics
+from ..episode import EpisodeResult, build_episode, collect
 from ..errors import DexploreError
 from ..io import write_atomic
 from .binaries import daemon_env, find_dexplored, lcm_tool
-from .world import RadioWorld
+from .world import FreeRunningHub, FreeRunningPort, SwarmWorld
 
 #: Loopback multicast with ttl=0: nothing leaves the host (or the private namespace).
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
@@ -291,20 +291,24 @@ class SwarmResult:
 
 
 def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None]] = None,
-              on_step: Optional[Callable[[RadioWorld], None]] = None) -> SwarmResult:
+              on_step: Optional[Callable[[SwarmWorld], None]] = None) -> SwarmResult:
     """Run one swarm episode (see the module docstring) and write its files into cfg.out_dir.
 
-    ``on_step(world)`` runs once per step after every daemon acknowledged the
-    step's sensor tick, before motion (e.g. to inject messages with world.lc)."""
+    ``on_step(world)`` runs before every step, once every live daemon acknowledged the
+    previous tick (e.g. to inject messages with world.lc)."""
     cfg.validate()
     wall0 = time.perf_counter()
-    episode, world_info = build_episode(cfg.episode)
-    params = episode.params
+    if cfg.loss > 0:
+        cfg.episode.set("radio.loss", cfg.loss)  # the Episode's radio loses and delays copies
+    if cfg.delay_s > 0:
+        cfg.episode.set("radio.delay_s", cfg.delay_s)
+    probe, world_info = build_episode(cfg.episode)  # validates the config; the starts and geometry of the run
+    params = probe.params
+    geometry = probe.belief_geometry
+    del probe
     _, method_params = cfg.episode.lower(world_info.kind, world_info.defaults)
     truth = world_info.truth
     n = cfg.episode.robots
-    starts = np.asarray([episode.start(i) for i in range(n)], dtype=float)
-    explorable = episode.explorable()
 
     daemons = DaemonLauncher(cfg)
     out = daemons.out
@@ -319,87 +323,90 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
                 [str(lcm_tool("lcm-logger")), "-q", "-f", f"--lcm-url={cfg.lcm_url}", str(log_path)],
                 stdout=procs.open(out / "daemons" / "lcm-logger.log"), stderr=subprocess.STDOUT)
         # The world subscribes before any daemon starts, so no announcement is missed.
-        world = RadioWorld(lc, truth, starts, params, explorable, loss=cfg.loss, delay_s=cfg.delay_s,
-                           method=cfg.episode.method,
-                           seed=cfg.episode.seed)
+        hub = FreeRunningHub(lc, n, geometry)
+        hub.truth, hub.range_m = truth, params.radio.range_m
         for i in range(n):
             daemons.start(procs, i, daemon_config_text(cfg, i, truth, params, method_params))
+        episode = None
+
         def poll() -> None:
             for i, p in enumerate(procs.daemons):
-                if world.robots[i].alive and p.poll() is not None:
-                    world.robots[i].alive = False
-                    print(f"dexplore swarm: daemon {i} exited with {p.returncode} at t = {world.time_s:.1f} s "
+                if hub.robots[i].alive and p.poll() is not None:
+                    hub.robots[i].alive = False
+                    t = episode.time_s if episode is not None else 0.0
+                    print(f"dexplore swarm: daemon {i} exited with {p.returncode} at t = {t:.1f} s "
                           f"(see {out / 'daemons' / f'robot{i}.log'})", file=sys.stderr)
 
+        def give_up(i: int) -> None:
+            procs.daemons[i].kill()
+            hub.robots[i].alive = False
+
         # Every daemon announces itself once it has subscribed; the logger gets a moment to subscribe too.
-        up = world.wait_for(lambda: all(r.status is not None or not r.alive for r in world.robots), 30.0, poll)
-        if not up or not any(r.alive for r in world.robots):
+        up = hub.wait_for(lambda: all(r.status is not None or not r.alive for r in hub.robots), 30.0, poll)
+        if not up or not any(r.alive for r in hub.robots):
             raise DexploreError(f"the daemons did not start; see {out / 'daemons'}/robot*.log")
         if procs.logger is not None:
             time.sleep(0.3)
             if procs.logger.poll() is not None:
                 raise DexploreError(f"lcm-logger exited early; see {out / 'daemons' / 'lcm-logger.log'}")
         procs.start_rogues(cfg, out)
+        ports = [FreeRunningPort(hub, i, cfg.ack_timeout_s, poll, give_up) for i in range(n)]
+        episode, world_info = build_episode(cfg.episode, world_info, ports=ports)
+        hub.episode = episode
+        world = SwarmWorld(episode, hub)
         kills = sorted(cfg.kills, key=lambda k: k[1])
         next_progress = 0.0
         sim_wall0 = time.monotonic()
-        while not world.done:
-            while kills and world.time_s + 1e-9 >= kills[0][1]:
+        core_s = 0.0
+        while not episode.done:
+            while kills and episode.time_s + 1e-9 >= kills[0][1]:
                 robot, _ = kills.pop(0)
-                if world.robots[robot].alive:
+                if hub.robots[robot].alive:
                     procs.daemons[robot].kill()
                     procs.daemons[robot].wait()
-                    world.robots[robot].alive = False
-            world.update_neighbors()
-            world.deliver_due()
-            world.publish_sensors()
-            # A scan lost on the way (UDP) would stall the clock: repeat it every second until acknowledged.
-            acked = False
-            deadline = time.monotonic() + cfg.ack_timeout_s
-            while not acked and time.monotonic() < deadline:
-                acked = world.wait_for(lambda: not world.pending_acks(), min(1.0, deadline - time.monotonic()), poll)
-                if not acked:
-                    world.publish_sensors(only=world.pending_acks())
-            if not acked:
-                for i in world.pending_acks():
-                    print(f"dexplore swarm: daemon {i} did not acknowledge t = {world.time_s:.1f} s within "
-                          f"{cfg.ack_timeout_s:g} s; stopping it", file=sys.stderr)
-                    procs.daemons[i].kill()
-                    world.robots[i].alive = False
-            if not any(r.alive for r in world.robots):
+                    hub.robots[robot].alive = False
+            for i in range(n):
+                if not hub.robots[i].alive and not episode.agent_stopped(i):
+                    episode.stop_agent(i)
+            if all(episode.agent_stopped(i) for i in range(n)):
                 raise DexploreError(f"every daemon died; see {out / 'daemons'}/robot*.log")
             if on_step is not None:
                 on_step(world)
-            world.advance()
+            t0 = time.perf_counter()
+            episode.step()
+            core_s += time.perf_counter() - t0
             if cfg.pace > 0:
-                ahead = world.time_s / cfg.pace - (time.monotonic() - sim_wall0)
+                ahead = episode.time_s / cfg.pace - (time.monotonic() - sim_wall0)
                 if ahead > 0:
-                    world.drain(ahead)
-            if progress is not None and world.time_s + 1e-9 >= next_progress:
-                progress(world.time_s, world.coverage)
-                next_progress = world.time_s + 5.0
+                    hub.drain(ahead)
+            if progress is not None and episode.time_s + 1e-9 >= next_progress:
+                progress(episode.time_s, episode.coverage_tracker.coverage)
+                next_progress = episode.time_s + 5.0
+        for i, port in enumerate(ports):  # what the radio carried in the last step reaches its robots too
+            if not episode.agent_stopped(i) and hub.robots[i].alive:
+                port.deliver(episode.inbox(i))
         rogue_sent = procs.stop_rogues()
-        world.drain(0.3 if procs.rogues else 0.1)  # the daemons handle what the rogues sent last
+        hub.drain(0.3 if procs.rogues else 0.1)  # the daemons handle what the rogues and the radio sent last
         codes = procs.stop_daemons()
-        world.drain(0.3)  # the daemons' last statuses and tiles
+        hub.drain(0.3)  # the daemons' last statuses and tiles
         procs.stop_logger()
     finally:
         procs.close()
     killed = {robot for robot, _ in cfg.kills}
+    statuses = [r.status for r in hub.robots]
     for i, code in enumerate(codes):
-        if code not in (0, None) and i not in killed and world.robots[i].status is not None:
+        if code not in (0, None) and i not in killed and statuses[i] is not None:
             print(f"dexplore swarm: daemon {i} exited with {code}", file=sys.stderr)
     wall_s = time.perf_counter() - wall0
-    result = _collect(cfg, world_info, world, wall_s, log_path, codes)
+    result = _collect(cfg, world_info, episode, hub, wall_s, core_s, log_path, codes)
     if cfg.rogues:
-        result.metrics["swarm"]["rogues"] = rogue_report(cfg, rogue_sent, [r.status for r in world.robots])
+        result.metrics["swarm"]["rogues"] = rogue_report(cfg, rogue_sent, statuses)
     result.save(out)
     if cfg.picture:
         from ..plots import plot_episode
 
         plot_episode(result, out / "episode.png")
-    return SwarmResult(result, log_path, codes, [r.status for r in world.robots])
-
+    return SwarmResult(result, log_path, codes, statuses)
 
 def rogue_report(cfg: "SwarmConfig", sent: Dict[str, int], statuses: List[Any]) -> Dict[str, Any]:
     """What the rogues sent by kind, next to what the daemons rejected for that reason."""
@@ -412,78 +419,48 @@ def rogue_report(cfg: "SwarmConfig", sent: Dict[str, int], statuses: List[Any]) 
     return {"processes": cfg.rogues, "sent": sent, "rejected": rejected}
 
 
-def _collect(cfg: SwarmConfig, world_info, world: RadioWorld, wall_s: float, log_path: Optional[Path],
-             codes: List[Optional[int]]) -> EpisodeResult:
+def _collect(cfg: SwarmConfig, world_info, episode, hub: FreeRunningHub, wall_s: float, core_s: float,
+             log_path: Optional[Path], codes: List[Optional[int]]) -> EpisodeResult:
+    """The result of `dexplore run` from the Episode, with the swarm's own meanings where
+    they differ: the daemons' final statuses, and no seed overlap (robots map inside the daemons)."""
     ep = cfg.episode
-    statuses = [r.status for r in world.robots]
-    knowledge = world.knowledge_at_t95 or world.knowledge()
+    result = collect(ep, world_info, episode, wall_s, core_s)
+    metrics = result.metrics
+    statuses = [r.status for r in hub.robots]
     accepted = sum(int(s.plans_accepted) for s in statuses if s is not None)
     accepted_relayed = sum(int(s.plans_accepted_relayed) for s in statuses if s is not None)
-    decisions = sum(int(s.decisions) for s in statuses if s is not None)
-    iterations = sum(int(s.planner_iterations if s.planner_iterations >= 0 else s.iterations)
-                     for s in statuses if s is not None)
-    rejected = sum(int(sum(s.rejects)) for s in statuses if s is not None)
-    radio = world.radio
-    sim_s = world.time_s
-    metrics: Dict[str, Any] = {
-        "method": ep.method, "env": ep.env, "robots": ep.robots, "seed": ep.seed,
-        "duration_s": float(ep.duration_s),
-        "t90_s": world.t90_s, "t95_s": world.t95_s,
-        "coverage_final": world.coverage, "overlap": world.overlap(), "overlap_t95": world.overlap_t95,
-        "tail_s": sim_s - world.t95_s if world.t95_s is not None else None,
-        "knowledge_mean": float(np.mean(knowledge)), "knowledge_worst": float(np.min(knowledge)),
-        "knowledge_gap": float(np.max(knowledge) - np.min(knowledge)),
-        "payload_kBps": radio.copy_bytes["PLAN"] / 1000.0 / sim_s if sim_s > 0 else 0.0,
-        "payload_kBps_per_robot": radio.copy_bytes["PLAN"] / 1000.0 / sim_s / len(world.robots) if sim_s > 0 else 0.0,
-        "relay_fraction": accepted_relayed / accepted if accepted else 0.0,
-        # The seed's overlap and relay share need what each robot mapped itself and which plans
-        # its planner used: both stay inside the daemons, so a free-running swarm does not report them.
-        "overlap_mapped": None, "overlap_mapped_t95": None, "relay_fraction_used": None,
-        "sim_s": sim_s, "wall_s": wall_s,
-        "explorable_cells": world.explorable_count,
-        "distance_mean_m": float(np.mean([r.distance_m for r in world.robots])),
-        "decisions": decisions,
-        "plan_messages": radio.copies["PLAN"], "plan_bytes": radio.copy_bytes["PLAN"],
-        "plans_accepted": accepted, "plans_relayed": accepted_relayed, "plans_rejected": rejected,
-    }
     from ..msgs import status_t
 
+    metrics.update({
+        # The seed's overlap and relay share need what each robot mapped itself and which plans
+        # its planner used: both stay inside the daemons (the Episode sees broadcast tiles).
+        "overlap_mapped": None, "overlap_mapped_t95": None, "relay_fraction_used": None,
+        "decisions": sum(int(s.decisions) for s in statuses if s is not None),
+        "plans_accepted": accepted, "plans_relayed": accepted_relayed,
+        "plans_rejected": sum(int(sum(s.rejects)) for s in statuses if s is not None),
+        "relay_fraction": accepted_relayed / accepted if accepted else 0.0,
+    })
     for kind, index in (("unauthenticated", status_t.REJECT_UNAUTHENTICATED), ("wrong_key", status_t.REJECT_WRONG_KEY),
                         ("replayed", status_t.REJECT_REPLAYED)):
         metrics[f"auth_{kind}"] = sum(int(s.rejects[index]) for s in statuses if s is not None and len(s.rejects) > index)
-    metrics.update(planner_diagnostics({"diag_iterations": float(iterations), "decisions": float(decisions)}))
+    radio = hub.radio
+    radio.add_counters(episode.radio_counters())
     walls = [s.plan_wall_us_mean for s in statuses if s is not None and s.decisions > 0]
     metrics["swarm"] = {
-        "lcm_url": cfg.lcm_url, "loss": cfg.loss, "delay_s": cfg.delay_s,
+        "lcm_url": cfg.lcm_url, "loss": episode.params.radio.loss, "delay_s": episode.params.radio.delay_s,
         "kills": [[r, t] for r, t in cfg.kills],
         "log": str(log_path) if log_path else None,
         "exit_codes": codes,
         "radio": dataclasses.asdict(radio),
         "plans_relayed_out_of_range": radio.relayed_out_of_range,
         "max_hop_count": radio.max_hop_count,
-        "repeated_ticks": world.repeats,
+        "repeated_ticks": hub.repeats,
         "plan_wall_us_mean": float(np.mean(walls)) if walls else None,
         "plan_wall_us_max": max((int(s.plan_wall_us_max) for s in statuses if s is not None), default=None),
         "rss_kb_max": max((int(s.rss_kb) for s in statuses if s is not None), default=None),
         "robots": [_status_summary(s) for s in statuses],
     }
-    metrics["world_source"] = world_info.source
-    metrics["config"] = ep.to_dict()
-    metrics["version"] = _core.__version__
-    n = len(world.robots)
-    return EpisodeResult(
-        config=ep, world=world_info, metrics=metrics,
-        times=np.asarray(world.times, dtype=float),
-        coverage=np.asarray(world.coverage_series, dtype=float),
-        knowledge=np.asarray(world.knowledge_series, dtype=float).reshape(len(world.times), n),
-        trajectories=[np.vstack([np.asarray(r.trajectory, dtype=float), r.position[None, :]]) for r in world.robots],
-        starts=np.asarray([r.start for r in world.robots], dtype=float),
-        plans=[np.asarray(r.last_plan, dtype=float).reshape(-1, 2) for r in world.robots],
-        team_map=world.beliefs.max(axis=0),
-        belief_resolution_m=world.belief_resolution,
-        explorable=np.asarray(world.explorable.reshape(world.height, world.width), dtype=np.uint8),
-    )
-
+    return result
 
 def _status_summary(s) -> Optional[Dict[str, Any]]:
     if s is None:

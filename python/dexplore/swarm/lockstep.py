@@ -25,10 +25,10 @@ import numpy as np
 from .. import _core
 from ..episode import EpisodeResult, build_episode, collect
 from ..errors import DexploreError
-from ..msgs import goal_t, pose_t, scan_t, status_t
+from ..msgs import goal_t, status_t
 from .launcher import DaemonLauncher, SwarmConfig, _Processes, daemon_config_text, open_lcm, rogue_report
+from .world import KIND_NAMES, agent_goal, agent_report, publish_tick
 
-KIND_NAMES = {_core.RadioKind.PLAN: "PLAN", _core.RadioKind.MAP: "MAP", _core.RadioKind.BEACON: "BEACON"}
 KINDS = {name: kind for kind, name in KIND_NAMES.items()}
 #: The order an agent emits its broadcasts in one tick (plans, beacon, map tiles).
 EMIT_ORDER = {"PLAN": 0, "BEACON": 1, "MAP": 2}
@@ -119,24 +119,10 @@ class LcmAgentPort(_core.AgentPort):
         self.ticks = 0
 
     def send(self, inp) -> None:
-        hub, r, me, names = self.hub, self.robot, self.id, self.hub.channels
+        r = self.robot
         r.tx = []
-        for d in inp.inbox:
-            hub.lc.publish(names.rx(me, d.transmitter, KIND_NAMES[d.kind]), d.data)
+        publish_tick(self.hub.lc, self.hub.channels, self.id, inp)
         r.delivered += len(inp.inbox)
-        pose = pose_t()
-        pose.utime, pose.robot_id = inp.utime, me
-        pose.x, pose.y = float(inp.position[0]), float(inp.position[1])
-        pose.yaw = inp.heading_rad
-        hub.lc.publish(names.pose(me), pose.encode())
-        scan = scan_t()
-        scan.utime, scan.robot_id = inp.utime, me
-        scan.x, scan.y = float(inp.scan_origin[0]), float(inp.scan_origin[1])
-        scan.yaw, scan.angle_min, scan.angle_increment = 0.0, 0.0, inp.angle_increment
-        scan.range_min, scan.range_max = 0.0, inp.range_max
-        scan.ranges = list(inp.ranges)
-        scan.num_ranges = len(scan.ranges)
-        hub.lc.publish(names.scan(me), scan.encode())
         self.ticks += 1
         self.sent_utime = inp.utime
         # Wait here, not in collect(): with every daemon planning at once, bursts of multicast
@@ -172,32 +158,14 @@ class LcmAgentPort(_core.AgentPort):
         out = _core.TickOutput()
         for kind, data in sorted(r.tx, key=lambda m: EMIT_ORDER[m[0]]):  # stable: the daemon's order per kind
             out.add_message(KINDS[kind], data)
-        goal = _core.AgentGoal()
-        if r.goal is not None:
-            goal.sequence = int(r.goal.sequence)
-            goal.active = r.goal.state == goal_t.STATE_ACTIVE
-            goal.goal = np.array([r.goal.x, r.goal.y]) if goal.active else np.zeros(2)
-            goal.path = [np.array([x, y], dtype=float) for x, y in zip(r.goal.path_x, r.goal.path_y)]
-        out.goal = goal
+        out.goal = agent_goal(r.goal)
         return out
 
     def belief(self):
         return self.robot.belief
 
     def report(self) -> "_core.AgentReport":
-        s = self.robot.status
-        rep = _core.AgentReport()
-        if s is not None:
-            rep.decisions = int(s.decisions)
-            rep.plans_accepted = int(s.plans_accepted)
-            rep.plans_accepted_relayed = int(s.plans_accepted_relayed)
-            rep.plans_rejected = int(s.plans_rejected)
-            if len(s.rejects) > status_t.REJECT_REPLAYED:
-                rep.auth_unauthenticated = int(s.rejects[status_t.REJECT_UNAUTHENTICATED])
-                rep.auth_wrong_key = int(s.rejects[status_t.REJECT_WRONG_KEY])
-                rep.auth_replayed = int(s.rejects[status_t.REJECT_REPLAYED])
-            rep.diagnostics = dict(zip(s.diagnostic_names, s.diagnostic_values))
-        return rep
+        return agent_report(self.robot.status)
 
 
 def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None]] = None) -> EpisodeResult:

@@ -1,38 +1,40 @@
-"""The world process of ``dexplore swarm``: it simulates the robots' motion and
-lidar on the ground truth, is the team's clock, and acts as the radio.
+"""The free-running world of ``dexplore swarm``: the C++ Episode of ``dexplore
+run`` (truth, motion, lidar, the radio, coverage and T90/T95) stepping over one
+:class:`FreeRunningPort` per dexplored process, on the world's clock.
 
-Every step (dt of the episode config) the world publishes each live robot's
-pose and scan (``DX<i>_POSE``, ``DX<i>_SCAN``, stamped with sim time), waits
-until every live daemon has acknowledged the tick with its status, then moves
-the robots along the paths of their latest goals at their speed. Each robot
-transmits on its own channels (``DX<i>_TX_PLAN|MAP|BEACON``); the world forwards
-a transmission to robot j as ``DX<j>_RX<i>_<KIND>`` only if the two can talk
-(line of sight within radio range, the C++ ``can_talk``; plans and map tiles of
-methods with global delivery, e.g. dmce-global, reach everyone), dropping each copy
-with probability ``loss`` (seeded) and delaying it by ``delay_s`` of sim time.
+Every step the Episode hands each live robot its tick: the port publishes the
+radio's deliveries (``DX<i>_RX<j>_<KIND>``; the Episode's radio routes by line
+of sight within range, or to everyone for the method's global kinds, and loses
+and delays copies as ``radio.loss`` and ``radio.delay_s`` say), then its pose
+and scan (``DX<i>_POSE``, ``DX<i>_SCAN``, stamped with sim time). The port then
+waits only for the daemon's acknowledgement (its status for that tick) and
+returns whatever the daemon sent so far: its broadcasts (``DX<i>_TX_*``) and
+its latest goal. The daemons plan asynchronously: a goal that arrives later is
+driven from a later tick on. Unlike ``--lockstep``, nothing waits for a
+decision, so runs are not deterministic.
 
-Coverage comes from the robots' own sensor footprints on the truth (the same
-definition as ``dexplore run``); each robot's knowledge is measured on the map
-it broadcasts (its tiles as the radio carried them).
+Each robot's knowledge is measured on the map it broadcasts (its tiles as the
+radio carried them). This module also keeps the radio's statistics
+(:class:`RadioStats`) from the Episode's counters and what the ports saw.
 """
 from __future__ import annotations
 
 import dataclasses
-import heapq
-import math
-import random
+import sys
 import time
-from typing import Callable, Dict, List, Optional, Tuple
+from typing import Callable, Dict, List, Optional
 
 import numpy as np
 
 from .. import _core
 from ..auth import unseal
-from ..msgs import goal_t, map_patch_t, plan_t, pose_t, scan_t, signed_t, status_t
+from ..msgs import goal_t, plan_t, pose_t, scan_t, signed_t, status_t
 
 SIGNED_FINGERPRINT = signed_t._get_packed_fingerprint()
 
 KINDS = ("PLAN", "MAP", "BEACON")
+KIND_NAMES = {_core.RadioKind.PLAN: "PLAN", _core.RadioKind.MAP: "MAP", _core.RadioKind.BEACON: "BEACON"}
+RADIO_KINDS = {name: kind for kind, name in KIND_NAMES.items()}
 
 
 @dataclasses.dataclass
@@ -51,310 +53,171 @@ class RadioStats:
     max_hop_count: int = 0
     malformed: int = 0
 
-
-@dataclasses.dataclass
-class RobotBody:
-    id: int
-    position: np.ndarray
-    start: np.ndarray
-    heading: float = 0.0
-    path: List[Tuple[float, float]] = dataclasses.field(default_factory=list)
-    goal_sequence: int = -1
-    alive: bool = True
-    scans_sent: int = 0
-    acked_ticks: int = 0
-    distance_m: float = 0.0
-    trajectory: List[Tuple[float, float]] = dataclasses.field(default_factory=list)
-    last_plan: List[Tuple[float, float]] = dataclasses.field(default_factory=list)
-    status: Optional[status_t] = None
+    def add_counters(self, counters: Dict[str, object]) -> None:
+        """The Episode's radio_counters() (transmissions, copies, bytes, lost, delivered)."""
+        for key in ("transmissions", "copies", "copy_bytes"):
+            getattr(self, key).update({k: int(v) for k, v in counters[key].items()})
+        self.dropped = int(counters["lost"])
+        self.delivered = int(counters["delivered"])
 
 
-class RadioWorld:
-    """Simulator, clock and radio of one swarm run (see the module docstring).
+def inner_bytes(data: bytes) -> bytes:
+    """A message from inside its seal (an authenticated team's), else as it is; b"" if the seal is broken."""
+    if data[:8] != SIGNED_FINGERPRINT:
+        return data
+    opened = unseal(data)
+    return opened[1] if opened is not None else b""
 
-    ``truth``: the ground-truth grid; ``starts``: (n, 2) metres; ``params``: the
-    episode's EpisodeParams (dt, duration, radio range, robot, lidar);
-    ``explorable``: (h, w) mask. ``lc``: an lcm.LCM the world publishes and
-    receives on.
-    """
 
-    def __init__(self, lc, truth, starts: np.ndarray, params, explorable: np.ndarray, loss: float = 0.0,
-                 delay_s: float = 0.0, seed: int = 1, prefix: str = _core.DEFAULT_CHANNEL_PREFIX, method: str = ""):
-        self.lc = lc
-        self.truth = truth
-        # The kinds the method delivers to everyone, in range or not (dmce-global's unrestricted radio).
-        traits = _core.method_traits(method) if method else None
-        self.global_kinds = {k for k, on in (("PLAN", traits and traits.global_plans),
-                                             ("MAP", traits and traits.global_maps)) if on}
-        self.params = params
-        self.prefix = prefix
+def publish_tick(lc, names, robot: int, inp) -> List[tuple]:
+    """A tick's deliveries, pose and scan on robot's channels; returns the (channel, bytes)
+    of its pose and scan (to repeat them)."""
+    for d in inp.inbox:
+        lc.publish(names.rx(robot, d.transmitter, KIND_NAMES[d.kind]), d.data)
+    pose = pose_t()
+    pose.utime, pose.robot_id = inp.utime, robot
+    pose.x, pose.y = float(inp.position[0]), float(inp.position[1])
+    pose.yaw = inp.heading_rad
+    scan = scan_t()
+    scan.utime, scan.robot_id = inp.utime, robot
+    scan.x, scan.y = float(inp.scan_origin[0]), float(inp.scan_origin[1])
+    scan.yaw, scan.angle_min, scan.angle_increment = 0.0, 0.0, inp.angle_increment
+    scan.range_min, scan.range_max = 0.0, inp.range_max
+    scan.ranges = list(inp.ranges)
+    scan.num_ranges = len(scan.ranges)
+    sensors = [(names.pose(robot), pose.encode()), (names.scan(robot), scan.encode())]
+    for channel, data in sensors:
+        lc.publish(channel, data)
+    return sensors
+
+
+def agent_goal(goal: Optional[goal_t]) -> "_core.AgentGoal":
+    out = _core.AgentGoal()
+    if goal is not None:
+        out.sequence = int(goal.sequence)
+        out.active = goal.state == goal_t.STATE_ACTIVE
+        out.goal = np.array([goal.x, goal.y]) if out.active else np.zeros(2)
+        out.path = [np.array([x, y], dtype=float) for x, y in zip(goal.path_x, goal.path_y)]
+    return out
+
+
+def agent_report(s: Optional[status_t]) -> "_core.AgentReport":
+    """A daemon's status as the Episode's per-robot totals."""
+    rep = _core.AgentReport()
+    if s is not None:
+        rep.decisions = int(s.decisions)
+        rep.plans_accepted = int(s.plans_accepted)
+        rep.plans_accepted_relayed = int(s.plans_accepted_relayed)
+        rep.plans_rejected = int(s.plans_rejected)
+        if len(s.rejects) > status_t.REJECT_REPLAYED:
+            rep.auth_unauthenticated = int(s.rejects[status_t.REJECT_UNAUTHENTICATED])
+            rep.auth_wrong_key = int(s.rejects[status_t.REJECT_WRONG_KEY])
+            rep.auth_replayed = int(s.rejects[status_t.REJECT_REPLAYED])
+        rep.diagnostics = dict(zip(s.diagnostic_names, s.diagnostic_values))
+    return rep
+
+
+class _Daemon:
+    """What the world has heard from one daemon."""
+
+    def __init__(self, geometry):
+        self.alive = True
+        self.status: Optional[status_t] = None
+        self.goal: Optional[goal_t] = None
+        self.tx: List[tuple] = []  # (RadioKind, bytes) since the last collect
+        # The map it broadcast, as the radio carried it: its knowledge.
+        self.belief = _core.OccupancyGrid(np.zeros((geometry.height, geometry.width), np.uint8),
+                                          geometry.resolution, geometry.origin)
+
+    @property
+    def acked_ticks(self) -> int:
+        return int(self.status.ticks) if self.status is not None else 0
+
+
+class FreeRunningHub:
+    """The world process's LCM handle and what it heard from each daemon (and the radio's stats)."""
+
+    def __init__(self, lc, n: int, geometry, prefix: str = _core.DEFAULT_CHANNEL_PREFIX):
+        self.lc, self.prefix = lc, prefix
         self.channels = _core.ChannelNames(prefix)
-        self.loss = float(loss)
-        self.delay_s = float(delay_s)
-        self.rng = random.Random(seed * 7919 + 17)
-        g = truth.geometry
-        self.width, self.height, self.resolution = g.width, g.height, g.resolution
-        self.origin = np.asarray(g.origin, dtype=float)
-        self.lidar = _core.Lidar(params.robot.lidar, g)
-        self.explorable = explorable.ravel().astype(bool)
-        self.explorable_count = int(self.explorable.sum())
-        n = len(starts)
-        self.robots = [RobotBody(i, np.array(s, dtype=float), np.array(s, dtype=float)) for i, s in enumerate(starts)]
-        for r in self.robots:
-            r.trajectory.append(tuple(r.position))
-        self.tracker = _core.CoverageTracker(explorable, n)  # the same counting as `dexplore run`
-        self._footprints = [_core.OccupancyGrid(np.zeros((g.height, g.width), np.uint8), g.resolution, g.origin)
-                            for _ in range(n)]
-        # The daemons map at the planning resolution: knowledge counts the explorable truth
-        # cells whose centre lies in a known cell of the map a robot broadcasts (as `dexplore run`).
-        bg = _core.belief_geometry(params, g)
-        self.belief_width, self.belief_height, self.belief_resolution = bg.width, bg.height, bg.resolution
-        self.beliefs = np.zeros((n, bg.height, bg.width), dtype=np.uint8)
-        ys, xs = np.divmod(np.flatnonzero(self.explorable), g.width)
-        bx = np.floor((self.origin[0] + (xs + 0.5) * g.resolution - bg.origin[0]) / bg.resolution).astype(int)
-        by = np.floor((self.origin[1] + (ys + 0.5) * g.resolution - bg.origin[1]) / bg.resolution).astype(int)
-        self._explorable_in_belief = by * bg.width + bx
-        self.neighbors = np.zeros((n, n), dtype=bool)
+        self.robots = [_Daemon(geometry) for _ in range(n)]
         self.radio = RadioStats()
-        self.time_s = 0.0
-        self.step_index = 0
-        self._pending: List[Tuple[float, int, str, bytes]] = []
-        self._pending_id = 0
-        self.times: List[float] = []
-        self.coverage_series: List[float] = []
-        self.knowledge_series: List[List[float]] = []
-        self.t90 = _core.ThresholdCrossing(0.90)  # the same interpolation as `dexplore run`
-        self.t95 = _core.ThresholdCrossing(0.95)
-        self.knowledge_at_t95: Optional[List[float]] = None
-        self.overlap_t95: Optional[float] = None
-        self._prev_coverage = 0.0
-        self._next_sample = 0.0
-        self._next_trajectory = params.trajectory_period_s
-        self.statuses_seen = 0
         self.repeats = 0
+        self.episode = None  # set once the Episode exists (positions, for relayed_out_of_range)
+        self.truth, self.range_m = None, 0.0
         lc.subscribe(self.channels.tx_pattern(), self._on_tx)
         lc.subscribe(self.channels.goal_pattern(), self._on_goal)
         lc.subscribe(self.channels.status_pattern(), self._on_status)
-        self._sense_all()
-        self._prev_coverage = self.coverage
-        self._sample()
 
-    # -- metrics ---------------------------------------------------------------
-    @property
-    def t90_s(self) -> Optional[float]:
-        return self.t90.time_s
-
-    @property
-    def t95_s(self) -> Optional[float]:
-        return self.t95.time_s
-
-    @property
-    def coverage(self) -> float:
-        return self.tracker.coverage
-
-    def overlap(self) -> float:
-        return self.tracker.overlap
-
-    def knowledge(self) -> List[float]:
-        flat = self.beliefs.reshape(len(self.robots), -1)[:, self._explorable_in_belief]
-        return [float((row != 0).sum()) / self.explorable_count for row in flat]
-
-    def _sample(self) -> None:
-        self.times.append(self.time_s)
-        self.coverage_series.append(self.coverage)
-        self.knowledge_series.append(self.knowledge())
-        self._next_sample = self.time_s + self.params.sample_period_s
-
-    # -- sensing and clock ---------------------------------------------------------
-    def _sense_all(self) -> None:
-        for r in self.robots:
-            if not r.alive:
-                continue
-            _, observed = self.lidar.scan_observed(self.truth, r.position, self._footprints[r.id])
-            self.tracker.mark(observed, r.id)
-
-    def publish_sensors(self, only: Optional[List[int]] = None) -> None:
-        """Pose and scan of every live robot (or of `only`, as a repeat) at the current sim time.
-        A repeat has the same time stamp: the daemon acknowledges it without a second tick."""
-        utime = int(round(self.time_s * 1e6))
-        beams = self.params.robot.lidar.beams
-        for r in self.robots:
-            if not r.alive or (only is not None and r.id not in only):
-                continue
-            pose = pose_t()
-            pose.utime, pose.robot_id = utime, r.id
-            pose.x, pose.y, pose.yaw = float(r.position[0]), float(r.position[1]), r.heading
-            self.lc.publish(self.channels.pose(r.id), pose.encode())
-            ix = int(math.floor((r.position[0] - self.origin[0]) / self.resolution))
-            iy = int(math.floor((r.position[1] - self.origin[1]) / self.resolution))
-            centre = self.origin + (np.array([ix, iy]) + 0.5) * self.resolution  # the lidar casts from the cell centre
-            ranges = self.lidar.ranges(self.truth, centre)
-            scan = scan_t()
-            scan.utime, scan.robot_id = utime, r.id
-            scan.x, scan.y, scan.yaw = float(centre[0]), float(centre[1]), 0.0
-            scan.angle_min, scan.angle_increment = 0.0, 2.0 * math.pi / beams
-            scan.range_min, scan.range_max = 0.0, float(self.params.robot.lidar.range_m)
-            scan.num_ranges = len(ranges)
-            scan.ranges = ranges.tolist()
-            self.lc.publish(self.channels.scan(r.id), scan.encode())
-            if only is None:
-                r.scans_sent += 1
-            else:
-                self.repeats += 1
-
-    def pending_acks(self) -> List[int]:
-        return [r.id for r in self.robots if r.alive and r.acked_ticks < r.scans_sent]
-
-    def update_neighbors(self) -> None:
-        n = len(self.robots)
-        self.neighbors[:] = False
-        rng = self.params.radio.range_m
-        for i in range(n):
-            for j in range(i + 1, n):
-                a, b = self.robots[i], self.robots[j]
-                if a.alive and b.alive and _core.can_talk(self.truth, a.position, b.position, rng):
-                    self.neighbors[i, j] = self.neighbors[j, i] = True
-
-    def deliver_due(self) -> None:
-        while self._pending and self._pending[0][0] <= self.time_s + 1e-9:
-            _, _, channel, data = heapq.heappop(self._pending)
-            self.lc.publish(channel, data)
-
-    def advance(self) -> None:
-        """Motion over one step, then time, sensing for coverage, and samples."""
-        dt = self.params.dt_s
-        speed = self.params.robot.speed_mps
-        for r in self.robots:
-            if r.alive:
-                self._move(r, speed * dt)
-        self.step_index += 1
-        self.time_s = self.step_index * dt
-        self._sense_all()
-        cov = self.coverage
-        self.t90.update(self._prev_coverage, cov, self.time_s, dt)
-        if self.t95.update(self._prev_coverage, cov, self.time_s, dt):
-            self.knowledge_at_t95 = self.knowledge()
-            self.overlap_t95 = self.overlap()
-        self._prev_coverage = cov
-        if self.time_s + 1e-9 >= self._next_trajectory:
-            for r in self.robots:
-                r.trajectory.append(tuple(r.position))
-            self._next_trajectory = self.time_s + self.params.trajectory_period_s
-        if self.time_s + 1e-9 >= self._next_sample or self.done:
-            self._sample()
-
-    @property
-    def done(self) -> bool:
-        return self.time_s + 1e-9 >= self.params.duration_s or self.coverage >= self.params.stop_coverage
-
-    def _move(self, r: RobotBody, budget: float) -> None:
-        """The simulator's motion (C++ FollowPath): along the goal's path, stopping before truth obstacles."""
-        if not r.path:
-            return
-        position, heading, reached, moved = _core.follow_path(self.truth, r.path, 0, r.position, r.heading, budget)
-        r.position, r.heading = np.asarray(position, dtype=float), float(heading)
-        r.distance_m += moved
-        del r.path[:reached]
-
-    # -- what the daemons send ---------------------------------------------------------
-    def _parse_tx(self, channel: str) -> Tuple[int, str]:
+    def _robot(self, channel: str, name_prefix: str) -> Optional[tuple]:
+        """(robot, channel name) of a team robot's channel whose name starts with name_prefix, else None."""
         parsed = _core.ChannelNames.parse(channel)
-        if parsed is None or parsed["prefix"] != self.prefix or not parsed["name"].startswith("TX_"):
-            raise ValueError(f"not a TX channel: {channel}")
-        return parsed["robot"], parsed["name"][len("TX_"):]
+        if parsed is None or parsed["prefix"] != self.prefix or not parsed["name"].startswith(name_prefix) \
+                or not 0 <= parsed["robot"] < len(self.robots):
+            return None
+        return parsed["robot"], parsed["name"]
 
     def _on_tx(self, channel: str, data: bytes) -> None:
-        try:
-            sender, kind = self._parse_tx(channel)
-        except ValueError:
+        found = self._robot(channel, "TX_")
+        kind = found[1][len("TX_"):] if found is not None else ""
+        if kind not in KINDS:
             self.radio.malformed += 1
             return
-        if kind not in KINDS or not 0 <= sender < len(self.robots) or not self.robots[sender].alive:
+        r = self.robots[found[0]]
+        if not r.alive:
             return
-        self.radio.transmissions[kind] += 1
-        # An authenticated team seals what it sends: the radio carries the sealed bytes as they are;
-        # what it observes (plans, tiles for the knowledge metric) it reads from inside the seal.
-        inner = data
-        if data[:8] == SIGNED_FINGERPRINT:
-            opened = unseal(data)
-            inner = opened[1] if opened is not None else b""
-        plan = None
-        if kind == "PLAN":
+        r.tx.append((RADIO_KINDS[kind], data))
+        if kind == "MAP":
             try:
-                plan = plan_t.decode(inner)
+                _core.merge_map_patch(r.belief, inner_bytes(data))
             except ValueError:
                 self.radio.malformed += 1
-            else:
-                if plan.hop_count == 0:
-                    self.robots[sender].last_plan = list(zip(plan.x, plan.y))
-        elif kind == "MAP":
-            self._record_patch(sender, inner)
-        for j, receiver in enumerate(self.robots):
-            if j == sender or not (self.neighbors[sender, j] or kind in self.global_kinds):
-                continue
-            self.radio.copies[kind] += 1
-            self.radio.copy_bytes[kind] += len(data)
-            if self.loss > 0.0 and self.rng.random() < self.loss:
-                self.radio.dropped += 1
-                continue
-            self.radio.delivered += 1
-            if plan is not None and plan.hop_count >= 1:
-                self.radio.relayed_delivered += 1
-                self.radio.max_hop_count = max(self.radio.max_hop_count, plan.hop_count)
-                src = plan.source_id
-                if 0 <= src < len(self.robots) and src != j and not self.neighbors[src, j]:
-                    self.radio.relayed_out_of_range += 1
-            out = self.channels.rx(j, sender, kind)
-            if self.delay_s > 0.0:
-                self._pending_id += 1
-                heapq.heappush(self._pending, (self.time_s + self.delay_s, self._pending_id, out, data))
-            else:
-                self.lc.publish(out, data)
-
-    def _record_patch(self, sender: int, data: bytes) -> None:
-        try:
-            m = map_patch_t.decode(data)
-        except ValueError:
-            self.radio.malformed += 1
-            return
-        w, h, x0, y0 = m.width, m.height, m.ix0, m.iy0
-        if w < 1 or h < 1 or x0 < 0 or y0 < 0 or x0 + w > self.belief_width or y0 + h > self.belief_height:
-            self.radio.malformed += 1
-            return
-        raw = np.frombuffer(m.data, dtype=np.uint8)
-        cells = np.stack([(raw >> (2 * k)) & 3 for k in range(4)], axis=1).ravel()[: w * h]
-        if len(cells) != w * h:
-            self.radio.malformed += 1
-            return
-        region = self.beliefs[sender, y0:y0 + h, x0:x0 + w]
-        np.maximum(region, cells.reshape(h, w), out=region)
+        elif kind == "PLAN":
+            try:
+                plan_t.decode(inner_bytes(data))
+            except ValueError:
+                self.radio.malformed += 1
 
     def _on_goal(self, channel: str, data: bytes) -> None:
+        found = self._robot(channel, "GOAL")
+        if found is None or found[1] != "GOAL":
+            return
         try:
-            g = goal_t.decode(data)
+            self.robots[found[0]].goal = goal_t.decode(data)
         except ValueError:
-            return
-        if not 0 <= g.robot_id < len(self.robots) or channel != self.channels.goal(g.robot_id):
-            return
-        r = self.robots[g.robot_id]
-        if g.sequence == r.goal_sequence:
-            return  # a republished copy
-        r.goal_sequence = g.sequence
-        r.path = list(zip(g.path_x, g.path_y)) if g.state == goal_t.STATE_ACTIVE else []
+            pass
 
     def _on_status(self, channel: str, data: bytes) -> None:
+        found = self._robot(channel, "STATUS")
+        if found is None or found[1] != "STATUS":
+            return
         try:
             s = status_t.decode(data)
         except ValueError:
             return
-        if not 0 <= s.robot_id < len(self.robots) or channel != self.channels.status(s.robot_id):
-            return
-        r = self.robots[s.robot_id]
-        r.status = s
-        r.acked_ticks = max(r.acked_ticks, int(s.ticks))
-        self.statuses_seen += 1
+        r = self.robots[found[0]]
+        if r.status is None or s.ticks >= r.status.ticks:  # a late repeat's status never goes back
+            r.status = s
 
-    # -- the loop --------------------------------------------------------------------
+    def count_delivery(self, receiver: int, kind, data: bytes) -> None:
+        """Relay statistics of a plan copy handed to `receiver` (hops, and whether it
+        reached a robot that cannot talk to the plan's source now)."""
+        if kind != _core.RadioKind.PLAN:
+            return
+        try:
+            plan = plan_t.decode(inner_bytes(data))
+        except ValueError:
+            return
+        if plan.hop_count < 1:
+            return
+        self.radio.relayed_delivered += 1
+        self.radio.max_hop_count = max(self.radio.max_hop_count, int(plan.hop_count))
+        src, e = plan.source_id, self.episode
+        if e is not None and 0 <= src < len(self.robots) and src != receiver:
+            if e.agent_stopped(src) or not _core.can_talk(self.truth, e.position(src), e.position(receiver),
+                                                         self.range_m):
+                self.radio.relayed_out_of_range += 1
+
     def wait_for(self, condition: Callable[[], bool], timeout_s: float, poll: Callable[[], None]) -> bool:
         """Handle LCM messages until condition() holds (True) or timeout_s of wall time passed (False).
         ``poll`` runs between handles (e.g. to notice dead processes)."""
@@ -372,3 +235,94 @@ class RadioWorld:
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:
             self.lc.handle_timeout(int(max(1, (deadline - time.monotonic()) * 1000)))
+
+
+class FreeRunningPort(_core.AgentPort):
+    """One dexplored process as a free-running agent of the C++ Episode (see the module docstring).
+
+    ``poll()`` notices daemons that exited (it clears their ``alive``); ``give_up(robot)``
+    stops a daemon that did not acknowledge its tick within ``ack_timeout_s``."""
+
+    def __init__(self, hub: FreeRunningHub, robot_id: int, ack_timeout_s: float, poll: Callable[[], None],
+                 give_up: Callable[[int], None]):
+        super().__init__()
+        self.hub, self.id, self.ack_timeout_s = hub, robot_id, ack_timeout_s
+        self.poll, self.give_up = poll, give_up
+        self.daemon = hub.robots[robot_id]
+        self.ticks = 0
+        self._sensors: List[tuple] = []
+        self._utime = 0
+
+    def deliver(self, inbox) -> None:
+        """Publish deliveries (the radio's, e.g. the last step's after the episode ended)."""
+        hub, me = self.hub, self.id
+        for d in inbox:
+            data = d.data
+            hub.count_delivery(me, d.kind, data)
+            hub.lc.publish(hub.channels.rx(me, d.transmitter, KIND_NAMES[d.kind]), data)
+
+    def send(self, inp) -> None:
+        if not self.daemon.alive:
+            return
+        for d in inp.inbox:
+            self.hub.count_delivery(self.id, d.kind, d.data)
+        self._sensors = publish_tick(self.hub.lc, self.hub.channels, self.id, inp)
+        self._utime = inp.utime
+        self.ticks += 1
+
+    def collect(self) -> "_core.TickOutput":
+        r = self.daemon
+        # A scan lost on the way (UDP) would stall the clock: repeat it every second until
+        # acknowledged; a repeat has the same time stamp, so the daemon acknowledges it without a second tick.
+        deadline = time.monotonic() + self.ack_timeout_s
+        acked = lambda: not r.alive or r.acked_ticks >= self.ticks  # noqa: E731
+        while r.alive and not self.hub.wait_for(acked, min(1.0, max(0.0, deadline - time.monotonic())), self.poll):
+            if time.monotonic() >= deadline:
+                print(f"dexplore swarm: daemon {self.id} did not acknowledge t = {self._utime * 1e-6:.1f} s within "
+                      f"{self.ack_timeout_s:g} s; stopping it", file=sys.stderr)
+                self.give_up(self.id)
+                break
+            for channel, data in self._sensors:
+                self.hub.lc.publish(channel, data)
+            self.hub.repeats += 1
+        out = _core.TickOutput()
+        if not r.alive:  # gone: the body stops now (the launcher stops its agent after the step)
+            out.goal = _core.AgentGoal()
+            out.goal.sequence = -1
+            return out
+        for kind, data in r.tx:
+            out.add_message(kind, data)
+        r.tx = []
+        out.goal = agent_goal(r.goal)
+        return out
+
+    def belief(self):
+        return self.daemon.belief
+
+    def report(self) -> "_core.AgentReport":
+        return agent_report(self.daemon.status)
+
+
+class SwarmWorld:
+    """What a free-running swarm's ``on_step`` hook sees: the Episode and the world's LCM side."""
+
+    def __init__(self, episode, hub: FreeRunningHub):
+        self.episode, self.hub = episode, hub
+
+    @property
+    def lc(self):
+        return self.hub.lc
+
+    @property
+    def channels(self):
+        return self.hub.channels
+
+    @property
+    def time_s(self) -> float:
+        return self.episode.time_s
+
+    def position(self, robot: int) -> np.ndarray:
+        return np.asarray(self.episode.position(robot), dtype=float)
+
+    def status(self, robot: int) -> Optional[status_t]:
+        return self.hub.robots[robot].status
