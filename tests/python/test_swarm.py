@@ -209,6 +209,44 @@ def test_twenty_percent_message_loss_still_completes(tmp_path):
     assert not (tmp_path / "swarm.lcmlog").exists()
 
 
+def delivery_lags(log_path):
+    """Per radio copy of a source's own plan (hop 0) in a log: the sim time of the tick it
+    was handed over with, minus the plan's time (a tick's deliveries precede its scan)."""
+    import lcm
+
+    from dexplore import _core
+    from dexplore.msgs import plan_t, scan_t
+
+    last_scan, lags = {}, []
+    log = lcm.EventLog(str(log_path), "r")
+    for event in log:
+        c = _core.ChannelNames.parse(event.channel)
+        if c is None:
+            continue
+        if c["name"] == "SCAN":
+            last_scan[c["robot"]] = scan_t.decode(event.data).utime * 1e-6
+        elif c["name"] == "RX_PLAN" and c["robot"] in last_scan:
+            plan = plan_t.decode(event.data)
+            if plan.hop_count == 0:
+                lags.append(last_scan[c["robot"]] + 0.1 - plan.utime * 1e-6)
+    log.close()
+    return np.asarray(lags)
+
+
+def test_a_radio_delay_holds_every_copy_for_that_much_sim_time(tmp_path):
+    proc, m = swarm(tmp_path, "--robots", "3", "--method", "dmce+ppi+mh", "--duration", "20", "--delay", "0.5",
+                    "--no-picture")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert m["swarm"]["delay_s"] == 0.5 and m["config"]["radio"]["delay_s"] == 0.5
+    radio = m["swarm"]["radio"]
+    assert radio["delivered"] > 100 and radio["dropped"] == 0
+    assert radio["delivered"] <= sum(radio["copies"].values())  # the last half second is still on the air
+    lags = delivery_lags(tmp_path / "swarm.lcmlog")
+    assert len(lags) > 20
+    assert lags.min() >= 0.5 - 1e-3
+    assert np.median(lags) < 0.5 + 0.05  # handed over with the first tick it is due (without delay: 0.1 s)
+
+
 def test_swarm_rejects_bad_options_with_one_line_errors(tmp_path, capsys):
     from dexplore import cli
 
