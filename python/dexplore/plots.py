@@ -36,6 +36,16 @@ def show_grid(ax, cells: np.ndarray, resolution: float, origin, title: Optional[
         ax.set_title(title, fontsize=10)
 
 
+#: Metrics every episode picture carries in its PNG text chunks, so a committed picture can be
+#: checked against the run it claims to show (tests/python/test_docs_pictures.py).
+STAMPED = ("method", "env", "robots", "seed", "duration_s", "t90_s", "t95_s", "coverage_final", "overlap")
+
+
+def picture_stamp(metrics: dict) -> dict:
+    """PNG text chunks naming the episode a picture shows: "dexplore:<metric>" -> repr of its value."""
+    return {f"dexplore:{k}": repr(metrics.get(k)) for k in STAMPED}
+
+
 def plot_episode(result: "EpisodeResult", path: "str | Path") -> Path:
     """Ground truth, the team's map with trajectories, starts and last plans, and coverage over time."""
     truth = result.world.truth
@@ -69,12 +79,12 @@ def plot_episode(result: "EpisodeResult", path: "str | Path") -> Path:
     ax_cov.set_ylim(0, 1.02)
     ax_cov.grid(alpha=0.3)
     ax_cov.legend(loc="lower right", fontsize=8)
-    ax_cov.set_title(
-        f"{m['method']}, {m['robots']} robots, seed {m['seed']}: coverage {m['coverage_final']:.3f}, "
-        f"overlap {m['overlap']:.2f}", fontsize=10)
+    ax_cov.set_title(  # two lines: one would run past the figure's right edge
+        f"{m['method']}, {m['robots']} robots, seed {m['seed']}\n"
+        f"coverage {m['coverage_final']:.3f}, overlap {m['overlap']:.2f}", fontsize=10)
     fig.tight_layout()
     out = Path(path)
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=110, metadata=picture_stamp(m))
     plt.close(fig)
     return out
 
