@@ -3,7 +3,11 @@
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -106,6 +110,33 @@ bool ValidFullNode(std::istream& in, int depth, int64_t* nodes) {
   return true;
 }
 
+/// Debian's liboctomap is built with its debug prints on: every read writes
+/// "Reading binary octree type OcTree" and " done." to stderr. The file is
+/// validated before OctoMap reads it, so what it would say is noise; stderr is
+/// pointed at /dev/null for the read and restored whatever happens.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDERR_FILENO);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
 std::unique_ptr<octomap::OcTree> ReadTree(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, "cannot be opened (missing or unreadable); check the path");
@@ -122,9 +153,18 @@ std::unique_ptr<octomap::OcTree> ReadTree(const std::string& path) {
   std::unique_ptr<octomap::OcTree> tree;
   if (header.binary) {
     tree = std::make_unique<octomap::OcTree>(header.resolution);
-    if (!tree->readBinary(in)) Fail(path, "is corrupt: OctoMap could not read the binary data");
+    bool read = false;
+    {
+      const QuietStderr quiet;
+      read = tree->readBinary(in);
+    }
+    if (!read) Fail(path, "is corrupt: OctoMap could not read the binary data");
   } else {
-    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(in));
+    std::unique_ptr<octomap::AbstractOcTree> any;
+    {
+      const QuietStderr quiet;
+      any.reset(octomap::AbstractOcTree::read(in));
+    }
     if (!any) Fail(path, "is corrupt: OctoMap could not read the .ot data");
     auto* as_octree = dynamic_cast<octomap::OcTree*>(any.get());
     if (as_octree == nullptr)

@@ -117,15 +117,17 @@ def test_bare_image_without_resolution_names_the_flag_and_the_config_key(tmp_pat
     assert "needs a resolution; pass --resolution" in p.stderr and "resolution_m" in p.stderr, p.stderr
 
 
-def test_octomap_export_round_trips_through_run(tmp_path):
+def test_octomap_export_round_trips_through_run(tmp_path, capfd):
     p = run_cli("run", "--env", "open", "--robots", "1", "--method", "frontier", "--duration", "5", "--octomap",
                 "--no-picture", "--quiet", "--out", str(tmp_path))
     assert p.returncode == 0, p.stderr
     # The exported team map loads back as a world (unknown -> occupied) whose free cells were seen.
     import dexplore
 
+    capfd.readouterr()
     world = dexplore.make_world(str(tmp_path / "team_map.bt"))
     assert (world.truth.cells() == 1).sum() > 100
+    assert capfd.readouterr() == ("", "")  # OctoMap's own debug prints are kept quiet
 
 
 def test_a_runs_config_toml_replays_the_same_episode(tmp_path):

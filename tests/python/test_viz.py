@@ -184,6 +184,16 @@ def test_mp4_with_ffmpeg(tmp_path):
     assert anim.written == tmp_path / "x.mp4" and anim.written.stat().st_size > 1000
 
 
+def test_without_ffmpeg_the_gif_fallback_is_said_once(tmp_path, monkeypatch, capsys):
+    from dexplore.viz import animate
+
+    monkeypatch.setattr(animate.shutil, "which", lambda name: None)
+    anim = animate.EpisodeAnimator(tmp_path / "x.mp4")
+    run_episode(small_config(), observers=[anim])
+    assert anim.written == tmp_path / "x.gif" and anim.written.is_file()
+    assert capsys.readouterr().err.count("ffmpeg is not installed") == 1
+
+
 @pytest.mark.parametrize("args, message", [
     (["--record", "{tmp}/file.txt/x.mcap"], "cannot create its directory"),
     (["--record", "{tmp}"], "is a directory"),

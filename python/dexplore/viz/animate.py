@@ -89,8 +89,7 @@ class EpisodeAnimator:
     """An episode observer that keeps a light frame every ``period_s`` and renders at the end."""
 
     def __init__(self, path: "str | Path", period_s: float = 2.0, fps: int = 10):
-        animation_path(path)  # fail before the episode runs
-        self.path = Path(path)
+        self.path = animation_path(path)  # fail (or say it falls back to a GIF) once, before the episode runs
         self.period_s = period_s
         self.fps = fps
         self.frames: List[SceneFrame] = []
