@@ -119,6 +119,11 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: O
     centre = config.start if config.start is not None else world.default_start
     if not world.truth.geometry.contains(np.asarray(centre, dtype=float)):
         raise DexploreError(f"start {centre[0]:g},{centre[1]:g} lies outside the map; pick a point inside it")
+    if config.start is not None:  # a start the user chose is used as given, not quietly moved
+        ix, iy = world.truth.geometry.world_to_cell(np.asarray(centre, dtype=float))
+        if world.truth.cells()[iy, ix] != 1:
+            raise DexploreError(f"start {centre[0]:g},{centre[1]:g} lies in an obstacle (not a free cell of the map); "
+                                "pick a free point: the robots start around it")
     if "start_area_m" not in config.params.get("episode", {}):
         episode_params.start_area_m = start_area_for(config.robots, episode_params.robot.diameter_m,
                                                      episode_params.start_area_m)

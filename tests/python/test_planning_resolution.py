@@ -142,6 +142,10 @@ def test_start_accepts_a_negative_x(tmp_path):
     p = run_cli("run", "--env", "open", "--robots", "1", "--method", "frontier", "--duration", "3",
                 "--start", "50,50", "--out", str(tmp_path), "--quiet", "--no-picture")
     assert p.returncode == 0, p.stderr
+    # The open world's border is a wall: a start there is refused, not quietly moved.
+    p = run_cli("run", "--env", "open", "--robots", "1", "--method", "frontier", "--duration", "3",
+                "--start", "0.1,50", "--out", str(tmp_path), "--quiet", "--no-picture")
+    assert p.returncode == 2 and "start 0.1,50 lies in an obstacle" in p.stderr, p.stderr
 
 
 def test_overlap_at_t95_and_tail_in_metrics():

@@ -16,7 +16,9 @@ def register(sub) -> None:
     )
     p.add_argument("model", choices=["marvel"], help="what to train (marvel)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
-    p.add_argument("--steps", type=int, metavar="N", help="agent decisions in all [1000000]")
+    p.add_argument("--steps", type=int, metavar="N",
+                   help="agent decisions in all, at least: training stops after the first PPO batch (whole "
+                        "episodes, about steps_per_iteration decisions) that reaches N [1000000]")
     p.add_argument("--resume", action="store_true", help="continue the run in DIR from its checkpoint")
     p.add_argument("--seed", type=int, metavar="S", help="training seed [0]")
     p.add_argument("--config", metavar="FILE", help="JSON file of TrainConfig fields (e.g. a train_config.json)")

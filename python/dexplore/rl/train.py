@@ -54,7 +54,7 @@ CURVE_FIELDS = ("iteration", "steps", "wall_s", "stage", "episodes", "episode_re
 
 @dataclasses.dataclass
 class TrainConfig:
-    steps: int = 1_000_000             # agent decisions in all
+    steps: int = 1_000_000             # agent decisions in all, at least (batches are whole episodes)
     steps_per_iteration: int = 4096    # decisions per PPO batch
     duration_s: float = 300.0          # training episode length, simulated seconds
     hidden: int = 32
@@ -249,6 +249,9 @@ class Trainer:
                 self.curve.append(row)
                 self._save()
                 if bar is not None:
+                    # Batches are whole episodes, so the last one overshoots --steps: the bar's
+                    # total follows, instead of tqdm dropping it.
+                    bar.total = max(bar.total, row["steps"])
                     bar.update(row["steps"] - bar.n)
                     bar.set_postfix(stage=row["stage"], ret=f"{row['episode_return']:.2f}",
                                     cov=f"{row['coverage']:.2f}")
