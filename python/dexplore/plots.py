@@ -46,6 +46,26 @@ def picture_stamp(metrics: dict) -> dict:
     return {f"dexplore:{k}": repr(metrics.get(k)) for k in STAMPED}
 
 
+def draw_team_map_rgb(episode, world, size_px: int = 480) -> np.ndarray:
+    """A live episode's team map with every robot's trajectory and position, as an (H, W, 3) uint8 image."""
+    truth = world.truth
+    fig = plt.figure(figsize=(size_px / 100, size_px / 100), dpi=100)
+    ax = fig.add_axes([0, 0, 1, 1])
+    show_grid(ax, episode.team_map().cells(), episode.belief_geometry.resolution,
+              np.asarray(truth.geometry.origin), "")
+    ax.set_axis_off()
+    for i, color in enumerate(distinct_colors(episode.num_robots)):
+        x, y = episode.position(i)
+        traj = episode.trajectory(i)
+        if len(traj):
+            ax.plot(traj[:, 0], traj[:, 1], "-", color=color, lw=1.0)
+        ax.plot([x], [y], "^", color=color, ms=6, mec="black", mew=0.5)
+    fig.canvas.draw()
+    image = np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy()
+    plt.close(fig)
+    return image
+
+
 def plot_episode(result: "EpisodeResult", path: "str | Path") -> Path:
     """Ground truth, the team's map with trajectories, starts and last plans, and coverage over time."""
     truth = result.world.truth

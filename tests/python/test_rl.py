@@ -305,3 +305,21 @@ def test_misuse_gets_one_line_errors_and_metrics_follow_run_episode():
     m = env.metrics()
     assert m["method"] == "marvel" and m["robots"] == 2
     assert m["t95_s"] is None or m["t95_s"] > 0  # None, not -1, when T95 is not reached
+
+
+def test_gymnasium_id_state_and_rgb_render():
+    import gymnasium
+
+    env = gymnasium.make(dexplore.rl.GYM_ID, env="open", duration_s=20.0, render_mode="rgb_array")
+    obs, _ = env.reset(seed=1)
+    obs, reward, terminated, truncated, _ = env.step(int(obs["action_mask"].argmax()))
+    image = env.render()
+    assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3 and image.std() > 0
+    par = dexplore.rl.MarvelParallelEnv(**SMALL)
+    assert par.state().shape == par.state_space.shape and not par.state().any()  # zeros before reset
+    obs, _ = par.reset(seed=1)
+    state = par.state()
+    assert par.state_space.contains(state)
+    assert np.array_equal(state[0], obs["robot_0"]["features"])
+    with pytest.raises(DexploreError, match="renders 'rgb_array'"):
+        dexplore.rl.MarvelParallelEnv(render_mode="human", **SMALL)

@@ -16,13 +16,15 @@ class MarvelGymEnv(gymnasium.Env):
     Same observation dict, action (a node index) and reward as
     MarvelParallelEnv; every step is a decision of the robot."""
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
-    def __init__(self, config: Optional[EpisodeConfig] = None, reward: RewardParams = RewardParams(), **overrides):
+    def __init__(self, config: Optional[EpisodeConfig] = None, reward: RewardParams = RewardParams(),
+                 render_mode: Optional[str] = None, **overrides):
         robots = overrides.pop("robots", None)
         if robots not in (None, 1) or (config is not None and config.robots != 1 and robots is None):
             raise DexploreError("MarvelGymEnv is one robot; use MarvelParallelEnv for teams")
-        self._env = MarvelParallelEnv(config, reward, robots=1, **overrides)
+        self._env = MarvelParallelEnv(config, reward, render_mode=render_mode, robots=1, **overrides)
+        self.render_mode = render_mode
         self._agent = self._env.possible_agents[0]
         self.observation_space = self._env.observation_space(self._agent)
         self.action_space = self._env.action_space(self._agent)
@@ -36,6 +38,9 @@ class MarvelGymEnv(gymnasium.Env):
         obs, rewards, terminations, truncations, infos = self._env.step({self._agent: action})
         return (obs[self._agent], rewards[self._agent], terminations[self._agent], truncations[self._agent],
                 infos[self._agent])
+
+    def render(self):
+        return self._env.render()
 
     @property
     def episode(self):

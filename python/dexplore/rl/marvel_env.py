@@ -74,10 +74,14 @@ class MarvelParallelEnv(ParallelEnv):
     parameter (its method is replaced by ``marvel``); ``reset(seed=s)`` runs
     the episode of seed s (world, starts and radio), ``reset()`` the next seed."""
 
-    metadata = {"name": "dexplore_marvel_v0", "render_modes": [], "is_parallelizable": True}
-    render_mode = None  # PettingZoo's wrappers (parallel_to_aec) read it
+    metadata = {"name": "dexplore_marvel_v0", "render_modes": ["rgb_array"], "render_fps": 4,
+                "is_parallelizable": True}
 
-    def __init__(self, config: Optional[EpisodeConfig] = None, reward: RewardParams = RewardParams(), **overrides):
+    def __init__(self, config: Optional[EpisodeConfig] = None, reward: RewardParams = RewardParams(),
+                 render_mode: Optional[str] = None, **overrides):
+        if render_mode not in (None, "rgb_array"):
+            raise DexploreError(f"render_mode={render_mode!r}: the environment renders 'rgb_array' (or None)")
+        self.render_mode = render_mode  # PettingZoo's wrappers (parallel_to_aec) read it
         cfg = dataclasses.replace(config) if config is not None else EpisodeConfig()
         for key, value in overrides.items():
             if not hasattr(cfg, key):
@@ -111,6 +115,20 @@ class MarvelParallelEnv(ParallelEnv):
     @functools.lru_cache(maxsize=None)
     def action_space(self, agent: str) -> spaces.Discrete:
         return spaces.Discrete(self.max_nodes)
+
+    @property
+    def state_space(self) -> spaces.Box:
+        """The global state (a centralised critic's input): every agent's node features, stacked."""
+        k, f = self.max_nodes, len(FEATURE_NAMES)
+        return spaces.Box(low=-1.0, high=3.0, shape=(len(self.possible_agents), k, f), dtype=np.float32)
+
+    def state(self) -> np.ndarray:
+        """Every agent's latest node features, (robots, K, F), in possible_agents order (zero before reset)."""
+        out = np.zeros(self.state_space.shape, np.float32)
+        if self._episode is not None:
+            for i, agent in enumerate(self.possible_agents):
+                out[i] = self._obs[agent]["features"]
+        return out
 
     # -- the loop -----------------------------------------------------------------------------
     def reset(self, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
@@ -219,8 +237,16 @@ class MarvelParallelEnv(ParallelEnv):
         """The agents whose action the next step uses."""
         return [self.possible_agents[i] for i in self._waiting]
 
-    def render(self):  # pragma: no cover - no render modes
-        return None
+    def render(self) -> Optional[np.ndarray]:
+        """render_mode "rgb_array": the team map with the robots' trajectories, (H, W, 3) uint8 (as the
+        middle panel of episode.png); None without a render mode."""
+        if self.render_mode is None:
+            return None
+        if self._episode is None:
+            raise DexploreError("render(): no episode yet; call reset() first")
+        from ..plots import draw_team_map_rgb
+
+        return draw_team_map_rgb(self._episode, self.world)
 
     def close(self):
         self._episode = None
