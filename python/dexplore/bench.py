@@ -87,8 +87,8 @@ def _rl_installed() -> bool:
 def bench_rl(env: str = "forest", robots: int = 5, seed: int = 1) -> Dict[str, float]:
     """Agent decisions per second of the RL environment (dexplore.rl), one process pinned to one core.
 
-    One full 450 s episode; every waiting agent takes the highest-utility node
-    (a fixed, cheap choice, so the figure is the environment's own cost). Runs
+    One episode to its end (450 s, or stop_coverage first); every waiting agent takes the
+    highest-utility node (a fixed, cheap choice, so the figure is the environment's own cost). Runs
     in a subprocess so the pinning and BLAS's thread count do not leak."""
     import json
     import subprocess
