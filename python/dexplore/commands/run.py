@@ -161,7 +161,7 @@ def main(args) -> int:
     print(json.dumps(summary))
     print(f"wrote {out / 'metrics.json'}, {out / 'timeseries.csv'}"
           + (f", {out / 'decisions.csv'}" if result.decisions else "")
-          + ("" if args.no_picture else f", {out / 'episode.png'}"), file=sys.stderr)
+          + ("" if args.no_picture else f", {out / 'episode.png'}") + f", {out / 'config.toml'}", file=sys.stderr)
     return 0
 
 
