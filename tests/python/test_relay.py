@@ -200,7 +200,8 @@ def test_a_relay_spec_is_accepted_wherever_a_relay_policy_is(tmp_path):
 
     base = dict(env="open", robots=3, method="dmce+mh", duration_s=30.0, seed=2)
     by_object = dexplore.run_episode(dexplore.EpisodeConfig(**base, relay_policy="hop-limited:1")).metrics
-    by_table = dexplore.run_episode(dexplore.EpisodeConfig(**base, params={"gossip": {"relay_policy": "hop-limited:1"}}))
+    in_gossip = {"gossip": {"relay_policy": "hop-limited:1"}}
+    by_table = dexplore.run_episode(dexplore.EpisodeConfig(**base, params=in_gossip))
     one_hop = dexplore.run_episode(dexplore.EpisodeConfig(**base, relay_policy="one-hop")).metrics
     for key in ("coverage_final", "plans_relayed", "payload_kBps"):
         assert by_table.metrics[key] == by_object[key], key
