@@ -65,7 +65,8 @@ def method_groups() -> Tuple[str, ...]:
 
 def episode_groups() -> Tuple[str, ...]:
     """Parameter groups not belonging to a method (episode, agent, robot, lidar, radio)."""
-    return tuple(g for g in known_groups() if g not in method_groups())
+    methods = method_groups()
+    return tuple(g for g in known_groups() if g not in methods)
 
 
 def param_fields() -> List[Dict[str, Any]]:

@@ -71,6 +71,8 @@ class EpisodeResult:
     """Cell size of team_map and of every belief map, metres (the planning resolution)."""
     decisions: List[Dict[str, Any]] = dataclasses.field(default_factory=list)
     """Every planner decision with its reasons (MCTS methods): robot, time_s, kind, reason, gain_m2, goal."""
+    episode_params: Any = None
+    """The EpisodeParams the episode ran with (world defaults and the start-area rule applied)."""
 
     def save(self, out_dir: "str | Path") -> Path:
         """Write metrics.json, timeseries.csv and (MCTS methods) decisions.csv into out_dir.
@@ -142,14 +144,19 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: O
     return episode, world
 
 
-def effective_config_text(config: EpisodeConfig) -> str:
+def effective_config_text(config: EpisodeConfig, world: Optional[World] = None, episode_params=None) -> str:
     """The config as the episode would run it: its top-level fields, then every parameter of the
     C++ table with world defaults and the start-area rule applied. `EpisodeConfig.load` reads it
-    back to the same episode, and dexplored reads it as a robot's config (the world's groups left out)."""
-    episode, world = build_episode(config)
+    back to the same episode, and dexplored reads it as a robot's config (the world's groups left out).
+
+    ``world`` and ``episode_params`` (an EpisodeResult's) are those of an episode that ran; without
+    them the episode is built here."""
+    if world is None or episode_params is None:
+        episode, world = build_episode(config)
+        episode_params = episode.params
     _, method_params = config.lower(world.kind, world.defaults)
     params = _core.RunParams()
-    params.episode, params.method = episode.params, method_params
+    params.episode, params.method = episode_params, method_params
     if isinstance(config.relay_policy, str):  # a robot reads the policy's name from [gossip]
         try:
             params.set("gossip.relay_policy", config.relay_policy)
@@ -295,7 +302,16 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
                     "best_penalty_m2": r.best_penalty_m2, "ppi_changed": bool(r.ppi_changed)}
                    for i in range(n) for r in episode.decision_log(i)],
         explorable=episode.explorable(),
+        episode_params=_own_copy(episode.params),
     )
+
+
+def _own_copy(episode_params):
+    """EpisodeParams held apart from the Episode (the bound property refers into it and would keep a
+    finished episode, maps and all, alive as long as its result)."""
+    holder = _core.RunParams()
+    holder.episode = episode_params
+    return holder.episode
 
 
 def last_shared_plan(episode, robot: int) -> np.ndarray:

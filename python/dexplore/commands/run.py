@@ -113,9 +113,8 @@ def main(args) -> int:
     from ..episode import effective_config_text
     from ..io import write_atomic
 
-    effective = effective_config_text(cfg)
     if args.print_config:
-        sys.stdout.write(effective)
+        sys.stdout.write(effective_config_text(cfg))
         return 0
 
     def progress(t: float, coverage: float) -> None:
@@ -136,7 +135,7 @@ def main(args) -> int:
         if written is not None:
             print(f"wrote {written}", file=sys.stderr)
     out = result.save(args.out)
-    write_atomic(out / "config.toml", effective)
+    write_atomic(out / "config.toml", effective_config_text(cfg, result.world, result.episode_params))
     if not args.no_picture:
         from ..plots import plot_episode
 
