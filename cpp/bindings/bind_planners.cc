@@ -11,6 +11,7 @@
 
 #include "bind_fields.h"
 #include "bindings.h"
+#include "dexplore/planners/decision_csv.h"
 #include "dexplore/planners/marvel_planner.h"
 #include "dexplore/planners/method_params.h"
 #include "dexplore/planners/planner.h"
@@ -51,6 +52,7 @@ void AddDecisionRecordBindings(py::module_& m) {
       .def_readonly("gain_m2", &RolloutRecord::gain_m2, "IG, m^2")
       .def_readonly("penalty_m2", &RolloutRecord::penalty_m2, "lambda_PPI * C, m^2")
       .def_readonly("exposure", &RolloutRecord::exposure, "C: the sum of P over the rollout's steps");
+  m.attr("DECISIONS_CSV_HEADER") = DecisionCsvHeader();  // dexplored's decisions_csv files start with it too
 }
 
 // The method groups of MethodParams; PpiParams (intent) and GossipParams

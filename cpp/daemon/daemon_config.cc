@@ -34,6 +34,7 @@ ParamTable DaemonConfig::Table() {
   t.Add("", "radio", radio, "", "world (a radio simulator forwards) or direct (real radios)");
   t.Add("", "input", input, "", "scan (pose + scan_t) or map (pose + map_patch_t)");
   t.Add("", "verbose", verbose, "", "0: warnings, 1: decisions, 2: every message");
+  t.Add("", "decisions_csv", decisions_csv, "", "append every decision to this CSV file (\"\" = none)");
   t.Add("map", "width", map.width, "cells", "the team's shared map grid: width");
   t.Add("map", "height", map.height, "cells", "the team's shared map grid: height");
   t.Add("map", "resolution", map.resolution, "metres", "the team's shared map grid: cell size");

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "dexplore/gossip/plan_codec.h"
+#include "dexplore/planners/decision_csv.h"
 #include "dexplore/planners/planner_factory.h"
 
 namespace dexplore {
@@ -61,6 +62,21 @@ RobotNode::RobotNode(const DaemonConfig& config, Transport* transport)
     const auto now = std::chrono::system_clock::now().time_since_epoch();
     auth->set_next_sequence(std::chrono::duration_cast<std::chrono::microseconds>(now).count());
   }
+  if (!config_.decisions_csv.empty()) {
+    decisions_out_.open(config_.decisions_csv, std::ios::out | std::ios::trunc);
+    if (!decisions_out_)
+      throw std::invalid_argument("decisions_csv: cannot write " + config_.decisions_csv +
+                                  " (does its directory exist and is it writable?)");
+    decisions_out_ << DecisionCsvHeader() << '\n' << std::flush;
+  }
+}
+
+void RobotNode::WriteNewDecisions() {
+  const std::vector<DecisionRecord>& log = agent_->planner().DecisionLog();
+  if (!decisions_out_.is_open() || decisions_written_ >= log.size()) return;
+  for (; decisions_written_ < log.size(); ++decisions_written_)
+    decisions_out_ << DecisionCsvRow(config_.robot_id, log[decisions_written_]) << '\n';
+  decisions_out_.flush();
 }
 
 RobotNode::~RobotNode() = default;
@@ -269,6 +285,7 @@ void RobotNode::Tick(int64_t utime) {
   const int64_t decisions = agent_->counters().decisions;
   const auto t0 = std::chrono::steady_clock::now();
   agent_->Tick(utime, position_, heading_);
+  WriteNewDecisions();
   if (agent_->counters().decisions != decisions) {  // wall time of ticks with a decision
     const int64_t wall = WallMicros(t0, std::chrono::steady_clock::now());
     counters_.plan_wall_us_last = wall;

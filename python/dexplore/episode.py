@@ -87,8 +87,7 @@ class EpisodeResult:
             rows.append(f"{t:.3f},{c:.6f}," + ",".join(f"{v:.6f}" for v in k))
         write_atomic(out / "timeseries.csv", "\n".join(rows) + "\n")
         if self.decisions:
-            lines = ["robot,time_s,kind,reason,gain_m2,goal_x,goal_y,goal_distance_m,penalty_m2,best_gain_m2,"
-                     "best_penalty_m2,ppi_changed"]
+            lines = [_core.DECISIONS_CSV_HEADER]  # rows as C++ DecisionCsvRow writes them (dexplored)
             for d in self.decisions:
                 lines.append(f"{d['robot']},{d['time_s']:.3f},{d['kind']},{d['reason']},{d['gain_m2']:.3f},"
                              f"{d['goal'][0]:.3f},{d['goal'][1]:.3f},{d['goal_distance_m']:.3f},"
@@ -96,6 +95,28 @@ class EpisodeResult:
                              f"{int(d['ppi_changed'])}")
             write_atomic(out / "decisions.csv", "\n".join(lines) + "\n")
         return out
+
+
+def load_decisions_csv(path: "str | Path") -> List[Dict[str, Any]]:
+    """The decisions of a decisions.csv (or of a dexplored decisions_csv file), as in EpisodeResult.decisions."""
+    path = Path(path)
+    with path.open(newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows or ",".join(rows[0]) != _core.DECISIONS_CSV_HEADER:
+        raise DexploreError(f"{path}: not a decisions.csv (its first line must be {_core.DECISIONS_CSV_HEADER!r})")
+    out = []
+    for number, row in enumerate(rows[1:], start=2):
+        try:
+            (robot, time_s, kind, reason, gain, gx, gy, distance, penalty, best_gain, best_penalty,
+             changed) = row
+            out.append({"robot": int(robot), "time_s": float(time_s), "kind": kind, "reason": reason,
+                        "gain_m2": float(gain), "goal": (float(gx), float(gy)), "goal_distance_m": float(distance),
+                        "penalty_m2": float(penalty), "best_gain_m2": float(best_gain),
+                        "best_penalty_m2": float(best_penalty), "ppi_changed": changed == "1"})
+        except ValueError:
+            raise DexploreError(f"{path} line {number}: expected 12 fields in the header's order, "
+                                f"got {row!r}") from None
+    return out
 
 
 def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: Optional[list] = None,

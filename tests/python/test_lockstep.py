@@ -32,6 +32,14 @@ def test_lockstep_swarm_equals_run(tmp_path, method):
     differ = {k: (expected.get(k), got.get(k)) for k in set(expected) | set(got)
               if k not in WALL_CLOCK and expected.get(k) != got.get(k)}
     assert not differ, f"lockstep swarm and run differ: {differ}"
+    # The daemons' decision logs, merged, are the run's decisions.csv to the byte (frontier keeps none).
+    if method == "frontier":
+        assert not (tmp_path / "run" / "decisions.csv").exists()
+        assert not (tmp_path / "swarm" / "decisions.csv").exists()
+    else:
+        run_decisions = (tmp_path / "run" / "decisions.csv").read_text()
+        assert (tmp_path / "swarm" / "decisions.csv").read_text() == run_decisions
+        assert len(run_decisions.splitlines()) > 10
     # Not a trivially equal pair: the robots explored and (for DMCE) exchanged plans.
     assert got["coverage_final"] > 0.4 and got["decisions"] > 10
     if method.startswith("dmce"):

@@ -78,6 +78,13 @@ def test_swarm_exits_0_and_writes_the_files_of_run(main_run):
     assert len(rows) > 100
     assert (out / "episode.png").stat().st_size > 10000
     assert (out / "swarm.lcmlog").stat().st_size > 100000
+    # decisions.csv as `dexplore run` writes it: every daemon's decisions, robot by robot.
+    from dexplore.episode import load_decisions_csv
+
+    decisions = load_decisions_csv(out / "decisions.csv")
+    per_robot = [sum(1 for d in decisions if d["robot"] == i) for i in range(3)]
+    assert per_robot == [r["decisions"] for r in m["swarm"]["robots"]]
+    assert [d["robot"] for d in decisions] == sorted(d["robot"] for d in decisions)
     summary = json.loads(proc.stdout.strip().splitlines()[-1])
     assert summary["coverage_final"] == pytest.approx(m["coverage_final"])
     # Every daemon ran the whole episode on the world's clock and stopped cleanly.
@@ -189,6 +196,11 @@ def test_killing_a_daemon_leaves_the_others_exploring_and_its_plans_expire(tmp_p
         before = max(s.decisions for r, t, s in survivors if r == robot and t <= kill_s)
         assert m["swarm"]["robots"][robot]["decisions"] > before
         assert m["swarm"]["robots"][robot]["ticks"] == 450
+    # The killed daemon's decisions up to its death are in decisions.csv (written as they were made).
+    from dexplore.episode import load_decisions_csv
+
+    killed = [d["time_s"] for d in load_decisions_csv(tmp_path / "decisions.csv") if d["robot"] == 2]
+    assert killed and max(killed) <= kill_s
     data = np.genfromtxt(tmp_path / "timeseries.csv", delimiter=",", names=True)
     at_kill = data["coverage"][np.searchsorted(data["time_s"], kill_s)]
     assert data["coverage"][-1] > at_kill + 0.05

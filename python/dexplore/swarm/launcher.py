@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import _core
 from ..config import EpisodeConfig
-from ..episode import EpisodeResult, build_episode, collect
+from ..episode import EpisodeResult, build_episode, collect, load_decisions_csv
 from ..errors import DexploreError
 from ..io import write_atomic
 from .binaries import daemon_env, find_dexplored, lcm_tool
@@ -157,11 +157,30 @@ class DaemonLauncher:
     def start(self, procs: "_Processes", robot: int, config_text: str) -> None:
         conf = self.out / "daemons" / f"robot{robot}.toml"
         write_atomic(conf, config_text)
-        argv = [str(self.daemon), "--config", str(conf)]
+        argv = [str(self.daemon), "--config", str(conf), "--set", f"decisions_csv={self.decisions_csv(robot)}"]
         for item in self.cfg.daemon_sets:
             argv += ["--set", item]
         procs.daemons.append(start_child(argv, env=self.env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                          stderr=procs.open(self.out / "daemons" / f"robot{robot}.log")))
+
+
+    def decisions_csv(self, robot: int) -> Path:
+        """Where robot's daemon appends its decisions."""
+        return self.out / "daemons" / f"robot{robot}.decisions.csv"
+
+    def decisions(self, robots: int) -> List[Dict[str, Any]]:
+        """Every robot's decisions, robot by robot as `dexplore run` lists them (a daemon that wrote
+        none, or a file that cannot be read, is said on stderr and skipped)."""
+        out: List[Dict[str, Any]] = []
+        for robot in range(robots):
+            path = self.decisions_csv(robot)
+            if not path.exists():
+                continue
+            try:
+                out += load_decisions_csv(path)
+            except DexploreError as err:
+                print(f"dexplore swarm: robot {robot}'s decisions left out: {err}", file=sys.stderr)
+        return out
 
 
 def _die_with_parent() -> None:
@@ -399,6 +418,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
             print(f"dexplore swarm: daemon {i} exited with {code}", file=sys.stderr)
     wall_s = time.perf_counter() - wall0
     result = _collect(cfg, world_info, episode, hub, wall_s, core_s, log_path, codes)
+    result.decisions = daemons.decisions(cfg.episode.robots)
     if cfg.rogues:
         result.metrics["swarm"]["rogues"] = rogue_report(cfg, rogue_sent, statuses)
     result.save(out)

@@ -220,6 +220,7 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
         _drain(hub, 0.3)  # the daemons' last statuses: every message they handled is counted there
     finally:
         procs.close()
+    result.decisions = daemons.decisions(n)  # the planners ran in the daemons
     result.metrics["swarm"] = {"lockstep": True, "lcm_url": cfg.lcm_url, "exit_codes": codes}
     if cfg.rogues:
         report = rogue_report(cfg, rogue_sent, [r.status for r in hub.robots])

@@ -9,11 +9,13 @@
 #include <dexplore_msgs/scan_t.hpp>
 #include <dexplore_msgs/status_t.hpp>
 #include <algorithm>
+#include <fstream>
 #include <limits>
 #include <map>
 
 #include "dexplore/common/rng.h"
 #include "dexplore/gossip/plan_codec.h"
+#include "dexplore/planners/decision_csv.h"
 #include "dexplore/sensing/lidar.h"
 
 namespace dexplore {
@@ -215,6 +217,41 @@ TEST(RobotNode, OneRobotMapsDecidesAndDrives) {
   EXPECT_EQ(s.utime, 39900000);
   EXPECT_EQ(node.counters().rejected_total(), 0);
   EXPECT_GT(node.agent().counters().patches_sent, 0);
+}
+
+TEST(RobotNode, WritesEveryDecisionToItsDecisionsCsvAsItIsMade) {
+  const std::string path = ::testing::TempDir() + "robot_node_decisions.csv";
+  MiniWorld world(1, "dmce", {{3.0, 3.0}});
+  world.config(0).decisions_csv = path;
+  world.Start();
+  world.Run(30.0);
+  const RobotNode& node = *world.nodes_[0];
+  std::ifstream in(path);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, DecisionCsvHeader());
+  int64_t rows = 0;
+  while (std::getline(in, line)) {
+    EXPECT_EQ(line.rfind("0,", 0), 0u) << line;  // robot 0
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 11) << line;
+    ++rows;
+  }
+  EXPECT_GT(rows, 2);
+  EXPECT_EQ(rows, node.agent().counters().decisions);  // flushed: no decision still buffered
+}
+
+TEST(RobotNode, AnUnwritableDecisionsCsvIsRefusedNamingThePath) {
+  DaemonConfig c;
+  c.num_robots = 1;
+  c.map = Room().geometry();
+  c.decisions_csv = "/nonexistent-dir/decisions.csv";
+  MemoryBus bus;
+  try {
+    RobotNode node(c, &bus);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/decisions.csv"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RobotNode, PlanningBudgetIsCountedInIterations) {

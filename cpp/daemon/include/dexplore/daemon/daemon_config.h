@@ -60,6 +60,10 @@ struct DaemonConfig {
   /// ready-made occupancy map as map_patch_t (e.g. a ROS /map), ticking on poses.
   std::string input = "scan";
   int verbose = 0;                  ///< 0: warnings (rate limited), 1: decisions, 2: every message
+  /// Every decision of the planner is appended to this file as it is made
+  /// (decisions.csv's format, flushed per line, so a killed daemon's file is
+  /// whole up to its last decision); "" = none.
+  std::string decisions_csv;
 
   /// @throws std::invalid_argument naming the first invalid field and the fix.
   void Validate() const;

@@ -24,6 +24,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <string>
@@ -130,6 +131,7 @@ class RobotNode {
   void PublishGoal();
   void PublishBelief();
   void PublishStatus(int8_t state);
+  void WriteNewDecisions();
   void Rejected(Input input, Reject reason, const std::string& channel);
   void Log(const std::string& line) const;
 
@@ -139,6 +141,8 @@ class RobotNode {
   std::function<void(const std::string&)> log_;
   NodeCounters counters_;
   std::unique_ptr<RobotAgent> agent_;
+  std::ofstream decisions_out_;      // config_.decisions_csv, if set
+  size_t decisions_written_ = 0;     // planner decision log entries written there
   ScanInput scan_;
   PatchInput patch_;
 
