@@ -209,7 +209,12 @@ void ExportOctomap(const OccupancyGrid& grid, const std::string& path, double z_
   tree.updateInnerOccupancy();
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error("ExportOctomap: cannot open '" + path + "' for writing; check the directory");
-  if (!tree.writeBinary(out) || !out.flush())
+  bool written = false;
+  {
+    const QuietStderr quiet;  // OctoMap's own progress prints
+    written = tree.writeBinary(out) && out.flush();
+  }
+  if (!written)
     throw std::runtime_error("ExportOctomap: writing '" + path + "' failed (disk full or I/O error)");
 }
 

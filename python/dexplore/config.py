@@ -37,7 +37,11 @@ except ModuleNotFoundError:  # pragma: no cover
     import tomli as tomllib  # type: ignore[no-redef]
 
 #: Fields at the top level of a config file.
-TOP_LEVEL = ("env", "robots", "method", "seed", "duration_s", "start", "resolution_m", "relay_policy")
+TOP_LEVEL = ("env", "robots", "method", "seed", "duration_s", "start", "resolution_m", "height_band_m",
+             "relay_policy")
+
+#: Map files sliced to a 2-D grid over a height band (height_band_m).
+OCTOMAP_SUFFIXES = (".bt", ".ot")
 
 #: Defaults that suit a generated world kind (docs/design.md: 2 m/s in open worlds;
 #: a 0.5 m robot and 3 m displacement actions in urban worlds). User values win.
@@ -91,6 +95,9 @@ class EpisodeConfig:
     """Centre of the start area, metres in the map frame; None: the world's default."""
     resolution_m: Optional[float] = None
     """Grid resolution, metres: generated worlds (None: 0.5 m, urban 0.25 m) and bare PNG maps (required)."""
+    height_band_m: Optional[Tuple[float, float]] = None
+    """OctoMap maps (.bt/.ot): the band (z_min, z_max), metres, whose occupied voxels are obstacles;
+    None: 0.1 to 1.0 m (a ground robot's body)."""
     relay_policy: Any = None
     """Multi-hop relay policy: a name or a Python object (see dexplore.relay); None: the method's own."""
     params: Dict[str, Dict[str, Any]] = dataclasses.field(default_factory=dict)
@@ -117,6 +124,8 @@ class EpisodeConfig:
                 )
         if cfg.start is not None:
             cfg.start = parse_start(cfg.start)
+        if cfg.height_band_m is not None:
+            cfg.height_band_m = parse_height_band(cfg.height_band_m)
         cfg.validate()
         return cfg
 
@@ -136,6 +145,8 @@ class EpisodeConfig:
             out["start"] = list(self.start)
         if self.resolution_m is not None:
             out["resolution_m"] = self.resolution_m
+        if self.height_band_m is not None:
+            out["height_band_m"] = list(self.height_band_m)
         if isinstance(self.relay_policy, str):
             out["relay_policy"] = self.relay_policy
         elif self.relay_policy is not None:
@@ -189,6 +200,11 @@ class EpisodeConfig:
             raise DexploreError("env must be a world kind or a map file path")
         if self.resolution_m is not None and (not _is_number(self.resolution_m) or not self.resolution_m > 0):
             raise DexploreError(f"resolution_m must be a positive number of metres, got {self.resolution_m!r}")
+        if self.height_band_m is not None:
+            self.height_band_m = parse_height_band(self.height_band_m)
+            if not self.env.lower().endswith(OCTOMAP_SUFFIXES):
+                raise DexploreError(f"height_band_m slices an OctoMap map (.bt/.ot); env {self.env!r} is not "
+                                    "one: drop --height-band")
         self.lower(world_kind=None)  # checks every override against the C++ structs
 
     def lower(self, world_kind: Optional[str], world_defaults: Optional[Dict[str, Dict[str, Any]]] = None):
@@ -243,6 +259,18 @@ def parse_start(value: Any) -> Tuple[float, float]:
             raise ValueError
     except (TypeError, ValueError):
         raise DexploreError(f"start must be X,Y in metres (e.g. --start 10,12.5), got {value!r}") from None
+    return parts[0], parts[1]
+
+
+def parse_height_band(value: Any) -> Tuple[float, float]:
+    """'Z_MIN,Z_MAX' or [Z_MIN, Z_MAX] (metres, Z_MIN < Z_MAX) -> (z_min, z_max)."""
+    try:
+        parts = [float(p) for p in (value.split(",") if isinstance(value, str) else value)]
+        if len(parts) != 2 or not all(math.isfinite(p) for p in parts) or not parts[0] < parts[1]:
+            raise ValueError
+    except (TypeError, ValueError):
+        raise DexploreError("height_band_m must be Z_MIN,Z_MAX in metres with Z_MIN < Z_MAX (e.g. --height-band "
+                            f"0.05,0.4 for a TurtleBot3), got {value!r}") from None
     return parts[0], parts[1]
 
 

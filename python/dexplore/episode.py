@@ -128,7 +128,8 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: O
     ``policy=False``: marvel robots load no policy (the RL environment steers them)."""
     config.validate()
     if world is None:
-        world = make_world(config.env, seed=config.seed, resolution_m=config.resolution_m)
+        world = make_world(config.env, seed=config.seed, resolution_m=config.resolution_m,
+                           height_band_m=config.height_band_m)
     episode_params, method_params = config.lower(world.kind, world.defaults)
     if _core.method_traits(config.method).planner == _core.PlannerKind.MARVEL:
         marvel = method_params.marvel

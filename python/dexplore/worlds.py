@@ -32,7 +32,8 @@ def world_kinds():
     return list(_core.world_kinds())
 
 
-def make_world(env: str, seed: int = 1, resolution_m: Optional[float] = None) -> World:
+def make_world(env: str, seed: int = 1, resolution_m: Optional[float] = None,
+               height_band_m: Optional[Tuple[float, float]] = None) -> World:
     """A generated world (``env`` is a kind) or a map loaded from a file (``env`` is a path)."""
     if env in world_kinds():
         try:
@@ -61,7 +62,7 @@ def make_world(env: str, seed: int = 1, resolution_m: Optional[float] = None) ->
         return World(kind="file", truth=scenario.grid, default_start=start, source=str(path),
                      defaults=scenario.defaults)
     if path.suffix.lower() in (".bt", ".ot"):
-        truth = _load_octomap(path, resolution_m)
+        truth = _load_octomap(path, resolution_m, height_band_m)
     else:
         from . import maps
 
@@ -73,10 +74,12 @@ def make_world(env: str, seed: int = 1, resolution_m: Optional[float] = None) ->
     return World(kind="file", truth=truth, default_start=free_spot_near_centre(truth), source=str(path))
 
 
-def _load_octomap(path: Path, resolution_m: Optional[float]):
+def _load_octomap(path: Path, resolution_m: Optional[float], height_band_m: Optional[Tuple[float, float]]):
     slice_ = _core.OctomapSlice()
     if resolution_m:
         slice_.resolution = float(resolution_m)
+    if height_band_m is not None:
+        slice_.z_min, slice_.z_max = (float(z) for z in height_band_m)
     try:
         grid = _core.import_octomap(str(path), slice_)
     except (RuntimeError, ValueError) as err:

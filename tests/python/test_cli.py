@@ -130,6 +130,31 @@ def test_octomap_export_round_trips_through_run(tmp_path, capfd):
     assert capfd.readouterr() == ("", "")  # OctoMap's own debug prints are kept quiet
 
 
+def test_the_octomap_height_band_comes_from_the_cli_and_the_config(tmp_path, capfd):
+    """--height-band (height_band_m in a config) chooses the slice of a .bt map; a band with no
+    voxel, a malformed band and a band for a map that is not an OctoMap are one-line errors."""
+    import dexplore
+    from dexplore import _core
+
+    bt = tmp_path / "forest.bt"
+    _core.export_octomap(dexplore.make_world("forest").truth, str(bt), 0.0, 0.5)  # voxels from 0 to 0.5 m
+    assert capfd.readouterr() == ("", "")  # OctoMap's progress prints are kept quiet on writing too
+    base = ["run", "--env", str(bt), "--robots", "1", "--duration", "5", "--no-picture", "--quiet"]
+    p = run_cli(*base, "--height-band", "0.1,0.4", "--out", str(tmp_path / "ok"))
+    assert p.returncode == 0, p.stderr
+    assert "height_band_m = [0.1, 0.4]" in (tmp_path / "ok" / "config.toml").read_text()
+    p = run_cli(*base, "--height-band", "0.6,1.0", "--out", str(tmp_path / "above"))
+    assert p.returncode != 0 and "no voxel in the z band [0.6" in p.stderr and "Traceback" not in p.stderr
+    p = run_cli("run", "--config", str(tmp_path / "ok" / "config.toml"), "--set", "height_band_m=[0.6, 1.0]",
+                "--print-config")
+    assert p.returncode != 0 and "no voxel in the z band [0.6" in p.stderr
+    for bad in ("0.4,0.1", "0.1", "a,b"):
+        p = run_cli(*base, "--height-band", bad, "--print-config")
+        assert p.returncode != 0 and "height_band_m must be Z_MIN,Z_MAX" in p.stderr, (bad, p.stderr)
+    p = run_cli("run", "--env", "forest", "--height-band", "0.1,0.4", "--print-config")
+    assert p.returncode != 0 and "slices an OctoMap map" in p.stderr
+
+
 def test_a_runs_config_toml_replays_the_same_episode(tmp_path):
     """Every run writes its effective config (every parameter, world defaults applied) to DIR/config.toml;
     `--config` on that file replays the episode, and `--print-config` prints the same text."""

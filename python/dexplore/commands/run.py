@@ -6,7 +6,7 @@ import json
 import sys
 
 from . import HelpFormatter
-from ..config import EpisodeConfig, param_fields, parse_start, parse_value
+from ..config import EpisodeConfig, param_fields, parse_height_band, parse_start, parse_value
 from ..errors import DexploreError
 
 
@@ -29,6 +29,9 @@ def register(sub) -> None:
                                                   "[world default; a loaded map: free spot near its centre]")
     p.add_argument("--resolution", type=float, metavar="M",
                    help="grid resolution in metres (generated worlds: 0.5, urban 0.25; required for bare PNG maps)")
+    p.add_argument("--height-band", metavar="Z_MIN,Z_MAX",
+                   help="OctoMap maps (.bt/.ot): the height band, metres, whose occupied voxels are obstacles "
+                        "[0.1,1.0]")
     p.add_argument("--relay-policy", metavar="SPEC",
                    help="multi-hop relay policy: one-hop, flood-latest, hop-limited[:K], byte-budget[:BYTES_PER_S] "
                         "or adaptive-gossip[:RELAYERS] [the method's own]")
@@ -77,6 +80,8 @@ def config_from_args(args) -> EpisodeConfig:
             setattr(cfg, field, value)
     if args.start is not None:
         cfg.start = parse_start(args.start)
+    if getattr(args, "height_band", None) is not None:
+        cfg.height_band_m = parse_height_band(args.height_band)
     if getattr(args, "relay_policy", None):
         cfg.relay_policy = args.relay_policy
     for item in args.set:

@@ -136,7 +136,8 @@ class MarvelParallelEnv(ParallelEnv):
             self._next_seed = int(seed)
         cfg = dataclasses.replace(self.config, seed=self._next_seed)
         self._next_seed += 1
-        world = make_world(cfg.env, seed=cfg.seed, resolution_m=cfg.resolution_m)
+        world = make_world(cfg.env, seed=cfg.seed, resolution_m=cfg.resolution_m,
+                           height_band_m=cfg.height_band_m)
         self._episode, self.world = build_episode(cfg, world, policy=False)
         ep = self._episode
         self.seed_used = cfg.seed
