@@ -304,6 +304,46 @@ def test_live_server_streams_poses_to_a_websocket_client(tmp_path):
     assert times == sorted(times) and times[-1] > times[0]
 
 
+def test_live_server_speaks_foxglove_sdk_v1_and_refuses_the_old_subprotocol_name(tmp_path):
+    """The README's client list: the SDK's server accepts only the `foxglove.sdk.v1` subprotocol
+    (the same protocol as `foxglove.websocket.v1` under a new name); a client offering only the old
+    name gets HTTP 400. Should the SDK start accepting it, this fails and the README changes."""
+    websockets = pytest.importorskip("websockets")
+    from websockets.exceptions import InvalidStatus
+
+    port = _free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "dexplore.cli", "run", "--live", "--port", str(port), "--pace", "1",
+                             "--robots", "1", "--env", "open", "--duration", "60", "--out", str(tmp_path / "o"),
+                             "--quiet", "--no-picture"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    async def connect(subprotocol):
+        for _ in range(300):
+            try:
+                return await websockets.connect(f"ws://127.0.0.1:{port}", subprotocols=[subprotocol], max_size=None)
+            except OSError:
+                await asyncio.sleep(0.05)
+        raise AssertionError("the live server never accepted a connection")
+
+    async def both():
+        try:
+            await connect("foxglove.websocket.v1")
+            refused = None
+        except InvalidStatus as err:
+            refused = err.response.status_code
+        ws = await connect("foxglove.sdk.v1")
+        async with ws:
+            first = json.loads(await ws.recv())
+            return refused, ws.subprotocol, first
+
+    try:
+        refused, spoken, first = asyncio.run(asyncio.wait_for(both(), 120))
+    finally:
+        proc.kill()
+        proc.wait()
+    assert refused == 400
+    assert spoken == "foxglove.sdk.v1" and first["op"] == "serverInfo"
+
+
 def _free_port() -> int:
     import socket
 
