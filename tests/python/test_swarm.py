@@ -469,3 +469,24 @@ def test_a_swarm_ended_by_a_signal_leaves_no_daemon_behind(tmp_path, how):
             proc.kill()
         for pid in _daemons_of(out):
             os.kill(pid, signal.SIGKILL)
+
+
+def test_the_leak_check_sees_a_running_daemon():
+    """conftest's check, which fails any test that leaves a dexplored running, can see one."""
+    import time
+
+    from conftest import running_daemons
+    from dexplore.swarm.binaries import daemon_env, find_dexplored
+
+    _daemon_or_skip()
+    proc = subprocess.Popen([str(find_dexplored()), "--lcm-url", "memq://", "--set", "map.width=10", "--set",
+                             "map.height=10"], env=daemon_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 10
+        while proc.pid not in running_daemons():
+            assert proc.poll() is None and time.monotonic() < deadline, "dexplored did not start"
+            time.sleep(0.05)
+    finally:
+        proc.kill()
+        proc.wait()
+    assert proc.pid not in running_daemons()

@@ -26,6 +26,7 @@ from typing import Dict, List, Optional
 from .. import _core
 from ..errors import DexploreError
 from .binaries import lcm_tool
+from .launcher import start_child
 from .netns import inside_private_net, run_in_private_net
 
 LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
@@ -81,12 +82,12 @@ def capture(out: Path, jar: Path, channel: str = DEFAULT_CHANNEL, robots: int = 
     procs: List[subprocess.Popen] = []
     work = Path(tempfile.mkdtemp(prefix="dexplore-spy-"))
     try:
-        procs.append(subprocess.Popen(["Xvfb", display, "-screen", "0", f"{SCREEN[0]}x{SCREEN[1]}x24", "-nolisten", "tcp"],
+        procs.append(start_child(["Xvfb", display, "-screen", "0", f"{SCREEN[0]}x{SCREEN[1]}x24", "-nolisten", "tcp"],
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         time.sleep(1.0)
-        procs.append(subprocess.Popen([str(lcm_tool("lcm-spy")), f"--lcm-url={LCM_URL}"], env=env,
+        procs.append(start_child([str(lcm_tool("lcm-spy")), f"--lcm-url={LCM_URL}"], env=env,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        procs.append(subprocess.Popen([sys.executable, "-m", "dexplore.cli", "swarm", "--robots", str(robots),
+        procs.append(start_child([sys.executable, "-m", "dexplore.cli", "swarm", "--robots", str(robots),
                                        "--duration", "120", "--pace", "1", "--out", str(work / "swarm"), "--quiet"],
                                       env=dict(os.environ), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         deadline = time.time() + 60
