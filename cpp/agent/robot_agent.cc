@@ -35,7 +35,8 @@ double RemainingLength(const Eigen::Vector2d& position, const std::vector<Eigen:
 
 RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, const MethodParams& method_params,
                        const RobotParams& robot, const AgentParams& params, const GridGeometry& map,
-                       std::unique_ptr<Planner> planner, uint64_t seed, const OccupancyGrid* initial_belief)
+                       std::unique_ptr<Planner> planner, uint64_t seed, const OccupancyGrid* initial_belief,
+                       int64_t boot_epoch)
     : robot_id_(robot_id),
       num_robots_(num_robots),
       method_(method),
@@ -52,7 +53,6 @@ RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, 
   Require(belief_.geometry() == map_, "RobotAgent: the initial belief has another geometry than the map");
   const MethodTraits& traits = TraitsOf(method);
   global_plans_ = traits.global_plans;
-  future_tolerance_s_ = method_params.gossip.future_tolerance_s;
   if (traits.shares_plans) {
     const GossipParams& g = method_params.gossip;
     endpoint_ = std::make_unique<GossipEndpoint>(
@@ -72,7 +72,7 @@ RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, 
       throw std::invalid_argument(err.what());
     }
     auth_ = std::make_unique<Authenticator>(robot_id, num_robots, std::move(keys),
-                                            AuthParams{g.auth_window_s, g.auth_future_s});
+                                            AuthParams{g.auth_max_rate_hz, g.auth_max_burst}, boot_epoch);
   }
   const int t = params_.tile_cells;
   tiles_x_ = (map_.width + t - 1) / t;
@@ -94,9 +94,13 @@ Reject RobotAgent::Rejected(RadioKind kind, Reject reason) {
 }
 
 Reject RobotAgent::ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* data, size_t size) {
+  return ReceiveRadio(transmitter, kind, data, size, time_s_);
+}
+
+Reject RobotAgent::ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* data, size_t size, double now_s) {
   ++counters_.radio_received;
   if (transmitter < 0 || transmitter >= num_robots_ || transmitter == robot_id_) return Rejected(kind, Reject::kBadId);
-  const double now = time_s_;
+  const double now = std::max(now_s, time_s_);
   if (auth_) {  // only what is authentic and new gets further (and so only that is ever relayed)
     const Reject r = auth_->Open(transmitter, kind, data, size, now, &data, &size);
     if (r != Reject::kNone) return Rejected(kind, r);
@@ -121,9 +125,8 @@ Reject RobotAgent::ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* 
       const bool repeat = last != nullptr && last->size() == packed_size &&
                           std::memcmp(last->data(), packed, packed_size) == 0;
       if (r == Reject::kNone && !repeat) r = UnpackPatchCells(packed, &patch_);
+      // Its utime is on the peer's clock, which need not agree with ours: not judged here.
       if (r == Reject::kNone && patch_.robot_id != transmitter) r = Reject::kBadId;
-      if (r == Reject::kNone && static_cast<double>(patch_.utime) * 1e-6 > now + future_tolerance_s_)
-        r = Reject::kFromFuture;
       if (r != Reject::kNone) return Rejected(kind, r);
       ++counters_.patches_merged;
       if (!repeat) {
@@ -137,9 +140,7 @@ Reject RobotAgent::ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* 
     case RadioKind::kBeacon: {
       PoseInput pose;
       Reject r = DecodePose(data, size, map_, &pose);
-      if (r == Reject::kNone && pose.robot_id != transmitter) r = Reject::kBadId;
-      if (r == Reject::kNone && static_cast<double>(pose.utime) * 1e-6 > now + future_tolerance_s_)
-        r = Reject::kFromFuture;
+      if (r == Reject::kNone && pose.robot_id != transmitter) r = Reject::kBadId;  // utime: the peer's clock
       if (r != Reject::kNone) return Rejected(kind, r);
       peer_position_[static_cast<size_t>(transmitter)] = pose.position;
       break;
@@ -411,7 +412,7 @@ std::vector<RadioMessage> RobotAgent::TakeOutbox() {
   out.swap(outbox_);
   if (auth_) {
     for (RadioMessage& m : out) {
-      auth_->Seal(m.kind, utime_, m.bytes, &sealed_);
+      auth_->Seal(m.kind, m.bytes, &sealed_);
       m.bytes.swap(sealed_);
     }
   }

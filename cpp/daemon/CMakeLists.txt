@@ -3,7 +3,7 @@
 # config); only the dexplored executable links liblcm, and is built with
 # DEXPLORE_BUILD_DAEMON.
 dexplore_add_library(daemon
-  SOURCES daemon_config.cc robot_node.cc transport.cc
+  SOURCES daemon_config.cc robot_node.cc sensor_clock.cc transport.cc
   DEPS dexplore::agent dexplore::msgs)
 
 if(NOT DEXPLORE_BUILD_DAEMON)

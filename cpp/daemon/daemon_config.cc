@@ -27,6 +27,11 @@ ParamTable DaemonConfig::Table() {
   t.Add("", "status_period_s", status_period_s, "seconds", "status period; 0 = after every sensor tick");
   t.Add("", "goal_repeat_s", goal_repeat_s, "seconds", "the current goal is republished this often");
   t.Add("", "max_message_bytes", max_message_bytes, "bytes", "larger incoming messages are rejected unread");
+  t.Add("", "clock", clock, "", "wall (a robot: the system clock) or sim (a simulator's clock)");
+  t.Add("", "clock_resync_span_s", clock_resync_span_s, "seconds",
+        "a clock step is followed once three agreeing stamps span this long");
+  t.Add("", "state_dir", state_dir, "",
+        "state kept across restarts (the boot epoch); \"\" = $XDG_STATE_HOME/dexplore or ~/.local/state/dexplore");
   t.Add("", "max_clock_jump_s", max_clock_jump_s, "seconds",
         "an own input stamped this much after the previous one is rejected unless three agree");
   t.Add("", "lcm_url", lcm_url, "", "LCM provider URL (\"\" = LCM's default / $LCM_DEFAULT_URL)");
@@ -87,6 +92,12 @@ void DaemonConfig::Validate() const {
   Require(Positive(goal_repeat_s), "goal_repeat_s must be positive (seconds)");
   Require(max_message_bytes >= 1024 && max_message_bytes <= (1 << 24), "max_message_bytes must be in [1024, 2^24]");
   Require(Positive(max_clock_jump_s), "max_clock_jump_s must be positive (seconds)");
+  Require(clock == "wall" || clock == "sim", "clock must be 'wall' (a robot) or 'sim' (a simulator's clock)");
+  Require(clock_resync_span_s >= 0.0 && std::isfinite(clock_resync_span_s),
+          "clock_resync_span_s must be >= 0 (seconds)");
+  Require(!method_params.gossip.authenticate || !method_params.gossip.key_file.empty(),
+          "gossip.authenticate needs gossip.key_file: a robot never uses the public simulation key; create a "
+          "team key with `dexplore keygen team.key` and pass --set gossip.key_file=team.key");
   Require(!channel_prefix.empty() && channel_prefix.size() <= 16 &&
               channel_prefix.find_first_of("0123456789_.*+?()[]{}|^$\\ ") == std::string::npos,
           "channel_prefix must be 1-16 characters without digits, '_', spaces or regex characters");

@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <dexplore_msgs/goal_result_t.hpp>
 #include <dexplore_msgs/goal_t.hpp>
 #include <dexplore_msgs/plan_t.hpp>
 #include <dexplore_msgs/status_t.hpp>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -25,8 +27,6 @@ namespace dexplore {
 namespace {
 constexpr double kNever = -1e300;
 constexpr int kMaxBeams = 100000;
-
-int64_t Micros(double s) { return static_cast<int64_t>(std::llround(s * 1e6)); }
 
 int64_t WallMicros(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration_cast<std::chrono::microseconds>(b - a).count();
@@ -50,18 +50,19 @@ int64_t NodeCounters::rejected_total() const {
 }
 
 RobotNode::RobotNode(const DaemonConfig& config, Transport* transport)
-    : config_((config.Validate(), config)), transport_(transport), reported_belief_(config.map) {
+    : config_((config.Validate(), config)), transport_(transport),
+      pose_clock_(config.clock == "wall", config.max_clock_jump_s, config.clock_resync_span_s),
+      scan_clock_(config.clock == "wall", config.max_clock_jump_s, config.clock_resync_span_s),
+      reported_belief_(config.map) {
   if (transport_ == nullptr) throw std::invalid_argument("RobotNode: transport must not be null");
   channels_.prefix = config_.channel_prefix;
   log_ = [](const std::string& line) { std::cerr << line << std::endl; };
+  // A restart is new to the team by its boot epoch, whatever this robot's clock says.
+  const int64_t boot_epoch = config_.method_params.gossip.authenticate ? NextBootEpoch() : 1;
   agent_ = std::make_unique<RobotAgent>(
       config_.robot_id, config_.num_robots, config_.method, config_.method_params, config_.robot, config_.agent,
-      config_.map, MakePlanner(config_.method, config_.method_params, config_.robot, config_.robot_id), config_.seed);
-  if (Authenticator* auth = agent_->authenticator()) {
-    // Sequences continue from the wall clock, so a restarted daemon's messages are still new to its peers.
-    const auto now = std::chrono::system_clock::now().time_since_epoch();
-    auth->set_next_sequence(std::chrono::duration_cast<std::chrono::microseconds>(now).count());
-  }
+      config_.map, MakePlanner(config_.method, config_.method_params, config_.robot, config_.robot_id), config_.seed,
+      nullptr, boot_epoch);
   if (!config_.decisions_csv.empty()) {
     decisions_out_.open(config_.decisions_csv, std::ios::out | std::ios::trunc);
     if (!decisions_out_)
@@ -77,6 +78,46 @@ void RobotNode::WriteNewDecisions() {
   for (; decisions_written_ < log.size(); ++decisions_written_)
     decisions_out_ << DecisionCsvRow(config_.robot_id, log[decisions_written_]) << '\n';
   decisions_out_.flush();
+}
+
+int64_t RobotNode::NextBootEpoch() const {
+  std::string dir = config_.state_dir;
+  if (dir.empty()) {
+    const char* xdg = std::getenv("XDG_STATE_HOME");
+    const char* home = std::getenv("HOME");
+    if (xdg != nullptr && *xdg != '\0') {
+      dir = std::string(xdg) + "/dexplore";
+    } else if (home != nullptr && *home != '\0') {
+      dir = std::string(home) + "/.local/state/dexplore";
+    } else {
+      throw std::invalid_argument("authenticated gossip keeps a boot epoch on disk: set state_dir (neither "
+                                  "XDG_STATE_HOME nor HOME is set)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string path = dir + "/boot_epoch.robot" + std::to_string(config_.robot_id);
+  int64_t epoch = 0;
+  {
+    std::ifstream in(path);
+    if (in && !(in >> epoch)) epoch = -1;
+  }
+  if (epoch < 0 || epoch >= (int64_t{1} << 62))
+    throw std::invalid_argument(path + " does not hold a boot epoch (a non-negative integer); remove it only if "
+                                "every peer has restarted since, else peers reject this robot as replayed");
+  ++epoch;
+  // Written to a temporary file and renamed, so a crash leaves the old epoch or the new one.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << epoch << '\n';
+    out.flush();
+    if (!out) throw std::invalid_argument("cannot write the boot epoch to " + tmp + "; set state_dir to a writable "
+                                          "directory");
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::invalid_argument("cannot save the boot epoch as " + path + ": " + ec.message());
+  return epoch;
 }
 
 RobotNode::~RobotNode() = default;
@@ -156,7 +197,7 @@ void RobotNode::OnMessage(const std::string& channel, const uint8_t* data, size_
     case Input::kLocalMap: HandleLocalMap(data, size); break;
     case Input::kGoalResult: HandleGoalResult(data, size); break;
     default: {
-      const Reject r = agent_->ReceiveRadio(transmitter, kind, data, size);
+      const Reject r = agent_->ReceiveRadio(transmitter, kind, data, size, Now());
       if (r != Reject::kNone)
         Rejected(input, r, config_.radio == "world" ? channels_.Rx(me, transmitter, kind) : channels_.Tx(transmitter, kind));
       break;
@@ -168,12 +209,11 @@ void RobotNode::HandlePose(const uint8_t* data, size_t size) {
   PoseInput pose;
   Reject r = DecodePose(data, size, config_.map, &pose);
   if (r == Reject::kNone && pose.robot_id != config_.robot_id) r = Reject::kBadId;
-  if (r == Reject::kNone) r = CheckOwnTime(pose.utime, last_pose_utime_, &pose_jump_);
+  if (r == Reject::kNone) r = CheckOwnTime(&pose_clock_, pose.utime, config_.input == "map");
   if (r != Reject::kNone) {
     Rejected(Input::kPose, r, channels_.Pose(config_.robot_id));
     return;
   }
-  last_pose_utime_ = pose.utime;
   have_pose_ = true;
   position_ = pose.position;
   heading_ = pose.yaw;
@@ -186,20 +226,30 @@ void RobotNode::HandlePose(const uint8_t* data, size_t size) {
   }
 }
 
-Reject RobotNode::CheckOwnTime(int64_t utime, int64_t last, JumpVotes* jump) {
-  if (utime < last) return Reject::kStale;
-  if (last == INT64_MIN || static_cast<double>(utime - last) * 1e-6 <= config_.max_clock_jump_s) {
-    jump->votes = 0;
-    return Reject::kNone;
+Reject RobotNode::CheckOwnTime(SensorClock* clock, int64_t utime, bool ticking) {
+  const auto steady = std::chrono::steady_clock::now();
+  const int64_t steady_us = WallMicros(std::chrono::steady_clock::time_point{}, steady);
+  const int64_t wall_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const int64_t before = clock->last();
+  const bool was_started = clock->started();
+  bool resynced = false;
+  const Reject r = clock->Check(utime, steady_us, wall_us, &resynced);
+  if (r != Reject::kNone || !resynced) return r;
+  ++clock_resyncs_;
+  Log("sensor clock stepped by " + std::to_string((static_cast<double>(utime) - static_cast<double>(before)) * 1e-6) +
+      " s (" + std::to_string(SensorClock::kVotes) + " agreeing stamps); following it");
+  if (ticking && was_started && started()) {
+    // The agent's clock runs on from its last tick by the time that passed (wall) or a microsecond (sim).
+    const int64_t elapsed = config_.clock == "wall" ? std::max<int64_t>(1, WallMicros(last_tick_steady_, steady)) : 1;
+    clock_offset_us_ = Micros(agent_->time_s()) + elapsed - utime;
   }
-  const bool agrees = jump->votes > 0 && utime >= jump->utime &&
-                      static_cast<double>(utime - jump->utime) * 1e-6 <= config_.max_clock_jump_s;
-  jump->votes = agrees ? jump->votes + 1 : 1;
-  jump->utime = utime;
-  if (jump->votes < 3) return Reject::kFromFuture;
-  jump->votes = 0;
-  Log("sensor clock jumped by " + std::to_string(static_cast<double>(utime - last) * 1e-6) + " s; following it");
-  return Reject::kNone;
+  return r;
+}
+
+double RobotNode::Now() const {
+  if (config_.clock != "wall" || !started()) return agent_->time_s();
+  return agent_->time_s() + 1e-6 * static_cast<double>(WallMicros(last_tick_steady_, std::chrono::steady_clock::now()));
 }
 
 void RobotNode::HandleScan(const uint8_t* data, size_t size) {
@@ -212,7 +262,7 @@ void RobotNode::HandleScan(const uint8_t* data, size_t size) {
                                                    : dexplore_msgs::status_t::STATE_WAITING);
     return;
   }
-  if (r == Reject::kNone) r = CheckOwnTime(scan_.utime, last_utime_, &scan_jump_);
+  if (r == Reject::kNone) r = CheckOwnTime(&scan_clock_, scan_.utime, true);
   if (r != Reject::kNone) {
     Rejected(Input::kScan, r, channels_.Scan(config_.robot_id));
     return;
@@ -284,7 +334,8 @@ void RobotNode::Tick(int64_t utime) {
   last_utime_ = utime;
   const int64_t decisions = agent_->counters().decisions;
   const auto t0 = std::chrono::steady_clock::now();
-  agent_->Tick(utime, position_, heading_);
+  last_tick_steady_ = t0;
+  agent_->Tick(utime + clock_offset_us_, position_, heading_);
   WriteNewDecisions();
   if (agent_->counters().decisions != decisions) {  // wall time of ticks with a decision
     const int64_t wall = WallMicros(t0, std::chrono::steady_clock::now());
@@ -428,6 +479,9 @@ std::vector<uint8_t> RobotNode::EncodeStatus(int8_t state) const {
   msg.goal_sequence = goal.sequence;
   msg.goals_unreachable = counters_.goals_unreachable;
   msg.beacons_sent = c.beacons_sent;
+  msg.boot_epoch = agent_->authenticator() ? agent_->authenticator()->boot_epoch() : 0;
+  msg.clock_resyncs = clock_resyncs_;
+  msg.clock_offset_us = clock_offset_us_;
   msg.radio_received = c.radio_received;
   msg.plans_rejected = g.rejects.total();
   msg.belief_patches_sent = counters_.belief_patches_sent;

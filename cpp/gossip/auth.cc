@@ -68,7 +68,7 @@ const TeamKey* KeyRing::Find(int32_t id) const {
 
 KeyRing KeyRing::ForSimulation() {
   TeamKey key;
-  key.id = 1;
+  key.id = kSimulationKeyId;
   static const char kLabel[] = "dexplore simulation team key (public: measures the cost, keeps no secret)";
   SHA256(reinterpret_cast<const unsigned char*>(kLabel), sizeof(kLabel) - 1, key.bytes.data());
   return KeyRing(key);
@@ -111,10 +111,11 @@ KeyRing KeyRing::Load(const std::string& path) {
           !std::all_of(id_text.begin(), id_text.end(), [](char c) { return c >= '0' && c <= '9'; }))
         throw std::invalid_argument("id");
       const long long id = std::stoll(id_text);
-      if (id > 2147483647LL) throw std::invalid_argument("id");
+      if (id > 2147483647LL || id == kSimulationKeyId) throw std::invalid_argument("id");
       key.id = static_cast<int32_t>(id);
     } catch (const std::exception&) {
-      throw std::runtime_error(where + "key id must be an integer in 0..2147483647, got '" + id_text + "'");
+      throw std::runtime_error(where + "key id must be an integer in 1..2147483647 (0 is the public simulation "
+                               "key's), got '" + id_text + "'");
     }
     if (hex.size() != 2 * kKeyBytes)
       throw std::runtime_error(where + "a key is 64 hex digits (32 bytes), got " + std::to_string(hex.size()));
@@ -136,25 +137,42 @@ KeyRing KeyRing::Load(const std::string& path) {
 
 // -- replay ------------------------------------------------------------------------------------
 
-ReplayGuard::ReplayGuard(int num_robots) : windows_(static_cast<size_t>(std::max(num_robots, 0))) {}
+ReplayGuard::ReplayGuard(int num_robots, AuthParams params)
+    : params_(params), windows_(static_cast<size_t>(std::max(num_robots, 0))) {}
 
-// Differences in unsigned arithmetic: any two int64 sequences (even extreme ones a key holder
+// Differences in unsigned arithmetic: any two int64 values (even extreme ones a key holder
 // could send) give a defined distance.
 static uint64_t Distance(int64_t hi, int64_t lo) { return static_cast<uint64_t>(hi) - static_cast<uint64_t>(lo); }
 
-bool ReplayGuard::Fresh(int sender, int64_t sequence) const {
-  if (sender < 0 || static_cast<size_t>(sender) >= windows_.size()) return false;
+Reject ReplayGuard::Check(int sender, int64_t epoch, int64_t sequence, double now_s) const {
+  if (sender < 0 || static_cast<size_t>(sender) >= windows_.size()) return Reject::kBadId;
   const Window& w = windows_[static_cast<size_t>(sender)];
-  if (!w.any || sequence > w.highest) return true;
+  if (!w.any) return Reject::kNone;
+  if (epoch < w.epoch) return Reject::kReplayed;  // an earlier boot of the sender
+  // What a sender can have sent since we last accepted one of its messages.
+  const double elapsed = std::max(0.0, now_s - w.last_accept_s);
+  const double reach = static_cast<double>(params_.max_burst) + params_.max_rate_hz * elapsed;
+  if (epoch > w.epoch) {
+    // A restart per second at most; its sequence starts again from 1.
+    const double restarts = static_cast<double>(Distance(epoch, w.epoch));
+    if (restarts > 1.0 + elapsed || static_cast<double>(sequence) > reach) return Reject::kImplausible;
+    return Reject::kNone;
+  }
+  if (sequence > w.highest)
+    return static_cast<double>(Distance(sequence, w.highest)) > reach ? Reject::kImplausible : Reject::kNone;
   const uint64_t behind = Distance(w.highest, sequence);
-  if (behind >= static_cast<uint64_t>(kWindow)) return false;
-  return ((w.seen >> behind) & 1u) == 0;
+  if (behind >= static_cast<uint64_t>(kWindow)) return Reject::kReplayed;
+  return ((w.seen >> behind) & 1u) == 0 ? Reject::kNone : Reject::kReplayed;
 }
 
-void ReplayGuard::Accept(int sender, int64_t sequence) {
+void ReplayGuard::Accept(int sender, int64_t epoch, int64_t sequence, double now_s) {
   Window& w = windows_.at(static_cast<size_t>(sender));
-  if (!w.any) {
-    w = Window{true, sequence, 1};
+  w.last_accept_s = now_s;
+  if (!w.any || epoch > w.epoch) {
+    w.any = true;
+    w.epoch = epoch;
+    w.highest = sequence;
+    w.seen = 1;
   } else if (sequence > w.highest) {
     const uint64_t shift = Distance(sequence, w.highest);
     w.seen = shift >= static_cast<uint64_t>(kWindow) ? 1 : (w.seen << shift) | 1u;
@@ -167,20 +185,20 @@ void ReplayGuard::Accept(int sender, int64_t sequence) {
 
 // -- sealing -----------------------------------------------------------------------------------
 
-Authenticator::Authenticator(int robot_id, int num_robots, KeyRing keys, AuthParams params, int64_t first_sequence)
+Authenticator::Authenticator(int robot_id, int num_robots, KeyRing keys, AuthParams params, int64_t boot_epoch)
     : robot_id_(robot_id), num_robots_(num_robots), keys_(std::move(keys)), params_(params),
-      next_sequence_(first_sequence), guard_(num_robots) {
+      boot_epoch_(boot_epoch), guard_(num_robots, params) {
   if (robot_id < 0 || robot_id >= num_robots) throw std::invalid_argument("Authenticator: robot id outside the team");
-  if (!(params.window_s > 0) || !(params.future_s >= 0))
-    throw std::invalid_argument("Authenticator: window_s must be > 0 and future_s >= 0");
+  if (!(params.max_rate_hz > 0) || params.max_burst < 0)
+    throw std::invalid_argument("Authenticator: max_rate_hz must be > 0 and max_burst >= 0");
+  if (boot_epoch < 1) throw std::invalid_argument("Authenticator: the boot epoch starts at 1");
 }
 
-void Authenticator::Seal(RadioKind kind, int64_t utime, const std::vector<uint8_t>& payload,
-                         std::vector<uint8_t>* out) {
+void Authenticator::Seal(RadioKind kind, const std::vector<uint8_t>& payload, std::vector<uint8_t>* out) {
   out->clear();
   out->reserve(payload.size() + kSealOverhead);
   PutBE(static_cast<uint64_t>(dexplore_msgs::signed_t::getHash()), 8, out);
-  PutBE(static_cast<uint64_t>(utime), 8, out);
+  PutBE(static_cast<uint64_t>(boot_epoch_), 8, out);
   PutBE(static_cast<uint32_t>(robot_id_), 4, out);
   out->push_back(static_cast<uint8_t>(kind));
   PutBE(static_cast<uint32_t>(keys_.current().id), 4, out);
@@ -205,7 +223,7 @@ Reject Authenticator::Open(int transmitter, RadioKind kind, const uint8_t* data,
   if (!FingerprintIs(data, size, dexplore_msgs::signed_t::getHash())) return Reject::kUnauthenticated;
   if (size < kSealOverhead) return Reject::kMalformed;
   const uint8_t* p = data + 8;
-  const int64_t utime = static_cast<int64_t>(GetBE(p, 8));
+  const int64_t epoch = static_cast<int64_t>(GetBE(p, 8));
   const int32_t sender = static_cast<int32_t>(GetBE(p + 8, 4));
   const int8_t msg_kind = static_cast<int8_t>(p[12]);
   const int32_t key_id = static_cast<int32_t>(GetBE(p + 13, 4));
@@ -223,11 +241,10 @@ Reject Authenticator::Open(int transmitter, RadioKind kind, const uint8_t* data,
     return Reject::kWrongKey;
   }
   if (CRYPTO_memcmp(tag.data(), data + size - kTagBytes, kTagBytes) != 0) return Reject::kWrongKey;
-  // Authentic from here on: the time window and the sequence say whether it is new.
-  const double sent_s = static_cast<double>(utime) * 1e-6;
-  if (!(sent_s >= now_s - params_.window_s) || !(sent_s <= now_s + params_.future_s)) return Reject::kReplayed;
-  if (!guard_.Fresh(sender, sequence)) return Reject::kReplayed;
-  guard_.Accept(sender, sequence);
+  // Authentic from here on: the boot epoch and the sequence say whether it is new.
+  const Reject fresh = guard_.Check(sender, epoch, sequence, now_s);
+  if (fresh != Reject::kNone) return fresh;
+  guard_.Accept(sender, epoch, sequence, now_s);
   *payload = data + 37;
   *payload_size = static_cast<size_t>(num_bytes);
   return Reject::kNone;

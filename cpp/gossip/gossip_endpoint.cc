@@ -18,7 +18,6 @@ GossipEndpoint::GossipEndpoint(int robot_id, int num_robots, const GossipParams&
   limits_.num_robots = num_robots;
   limits_.max_waypoints = params_.max_waypoints;
   limits_.max_hop_count = params_.max_hop_count;
-  limits_.future_tolerance_s = params_.future_tolerance_s;
   if (map != nullptr) SetMapGeometry(*map);
 }
 
@@ -42,6 +41,7 @@ void GossipEndpoint::Publish(double time_s, const std::vector<Eigen::Vector2d>& 
     own.source_id = own.sender_id = robot_id_;
     own.hop_count = 0;
     own.sequence = ++sequence_;
+    own.source_utime = Micros(time_s);
     own.generation_time_s = time_s;
     own.received_time_s = time_s;
     const size_t count = std::min(own_plan.size(), static_cast<size_t>(params_.max_waypoints));
@@ -55,7 +55,7 @@ void GossipEndpoint::Publish(double time_s, const std::vector<Eigen::Vector2d>& 
   for (size_t i = 0; i < latest.size(); ++i) ctx_.stored[i] = *latest[i];
   const RelayChoice choice = relay_->Select(ctx_);
   if (choice.send_own && ctx_.has_own_plan) {
-    out->push_back(EncodePlan(ctx_.own_plan));
+    out->push_back(EncodePlan(ctx_.own_plan, time_s));
     ++counters_.own_sent;
   }
   for (int i : choice.relay) {
@@ -66,33 +66,39 @@ void GossipEndpoint::Publish(double time_s, const std::vector<Eigen::Vector2d>& 
     relayed_ = ctx_.stored[static_cast<size_t>(i)];  // RelayCopy, in storage kept across publishes
     relayed_.sender_id = robot_id_;
     relayed_.hop_count += 1;
-    out->push_back(EncodePlan(relayed_));
+    out->push_back(EncodePlan(relayed_, time_s));  // age: now minus its generation, so held time counts
     ++counters_.relayed_sent;
   }
 }
 
 namespace {
-using plan_layout::kHopAt, plan_layout::kHopEnd, plan_layout::kSenderAt, plan_layout::kSourceAt;
+using plan_layout::kAgeAt, plan_layout::kCopyEnd, plan_layout::kHopAt, plan_layout::kSenderAt, plan_layout::kSourceAt;
 int32_t ReadI32(const uint8_t* p) {
   return static_cast<int32_t>((uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]});
+}
+int64_t ReadI64(const uint8_t* p) {
+  return static_cast<int64_t>((static_cast<uint64_t>(static_cast<uint32_t>(ReadI32(p))) << 32) |
+                              static_cast<uint32_t>(ReadI32(p + 4)));
 }
 }  // namespace
 
 const PeerPlan* GossipEndpoint::DecodeKnownCopy(int transmitter, const uint8_t* data, size_t size, double time_s) {
-  if (size < kHopEnd) return nullptr;
+  if (size < kCopyEnd) return nullptr;
   const int32_t source = ReadI32(data + kSourceAt);
   if (source < 0 || static_cast<size_t>(source) >= last_raw_.size()) return nullptr;
   const std::vector<uint8_t>& raw = last_raw_[static_cast<size_t>(source)];
   if (raw.size() != size || std::memcmp(raw.data(), data, kSenderAt) != 0 ||
-      std::memcmp(raw.data() + kHopEnd, data + kHopEnd, size - kHopEnd) != 0)
+      std::memcmp(raw.data() + kCopyEnd, data + kCopyEnd, size - kCopyEnd) != 0)
     return nullptr;
   // The rest decoded before (and the clock only moved on): only the header fields differ,
   // so check them as DecodePlan does, or leave the verdict to it.
   const int32_t sender = ReadI32(data + kSenderAt), hop = ReadI32(data + kHopAt);
+  const int64_t age_us = ReadI64(data + kAgeAt);
   if (sender < 0 || sender >= limits_.num_robots || (transmitter >= 0 && sender != transmitter)) return nullptr;
   if (hop < 0 || hop > limits_.max_hop_count || (hop == 0 && sender != source)) return nullptr;
+  if (age_us < 0 || age_us > (int64_t{1} << 52)) return nullptr;
   PeerPlan& known = last_decoded_[static_cast<size_t>(source)];
-  if (!(known.generation_time_s <= time_s + limits_.future_tolerance_s)) return nullptr;  // the clock went back
+  known.generation_time_s = GenerationTime(time_s, age_us);
   known.sender_id = sender;
   known.hop_count = hop;
   known.received_time_s = time_s;
@@ -117,7 +123,7 @@ PlanReject GossipEndpoint::Receive(int transmitter, const uint8_t* data, size_t 
           last_decoded_.resize(s + 1);
         }
         last_raw_[s].assign(data, data + size);
-        std::fill(last_raw_[s].begin() + kSenderAt, last_raw_[s].begin() + kHopEnd, uint8_t{0});
+        std::fill(last_raw_[s].begin() + kSenderAt, last_raw_[s].begin() + kCopyEnd, uint8_t{0});
         last_decoded_[s] = decoded_;
       }
     }

@@ -17,6 +17,7 @@ static_assert(static_cast<int>(Reject::kBadGeometry) == dexplore_msgs::status_t:
 static_assert(static_cast<int>(Reject::kStale) == dexplore_msgs::status_t::REJECT_STALE, "");
 static_assert(static_cast<int>(Reject::kOversized) == dexplore_msgs::status_t::REJECT_OVERSIZED, "");
 static_assert(static_cast<int>(Reject::kReplayed) == dexplore_msgs::status_t::REJECT_REPLAYED, "");
+static_assert(static_cast<int>(Reject::kImplausible) == dexplore_msgs::status_t::REJECT_IMPLAUSIBLE, "");
 static_assert(static_cast<int>(GoalOutcome::kReached) == dexplore_msgs::goal_result_t::OUTCOME_REACHED, "");
 static_assert(static_cast<int>(GoalOutcome::kUnreachable) == dexplore_msgs::goal_result_t::OUTCOME_UNREACHABLE, "");
 static_assert(static_cast<int>(GoalOutcome::kCanceled) == dexplore_msgs::goal_result_t::OUTCOME_CANCELED, "");
@@ -94,6 +95,7 @@ const char* RejectName(Reject reason) {
     case Reject::kUnauthenticated: return "unauthenticated";
     case Reject::kWrongKey: return "wrong_key";
     case Reject::kReplayed: return "replayed";
+    case Reject::kImplausible: return "implausible";
   }
   return "unknown";
 }

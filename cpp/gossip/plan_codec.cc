@@ -1,5 +1,6 @@
 #include "dexplore/gossip/plan_codec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <dexplore_msgs/plan_t.hpp>
@@ -28,16 +29,19 @@ int64_t RejectCounts::total() const {
   return sum;
 }
 
-void EncodePlan(const PeerPlan& plan, std::vector<uint8_t>* out) {
+void EncodePlan(const PeerPlan& plan, double now_s, std::vector<uint8_t>* out) {
   const size_t n = plan.waypoints.size();
   if (n == 0 || n > (size_t{1} << 20))
     throw std::invalid_argument("EncodePlan: a plan needs 1 to 2^20 waypoints, got " + std::to_string(n));
   // Kept per thread: every robot encodes its relays each publish, and the arrays keep their storage.
   thread_local dexplore_msgs::plan_t msg;
-  msg.utime = static_cast<int64_t>(std::llround(plan.generation_time_s * 1e6));
+  msg.utime = plan.source_utime;
   msg.source_id = plan.source_id;
   msg.sender_id = plan.sender_id;
   msg.hop_count = plan.hop_count;
+  // In whole microseconds of both clock readings, so that a receiver at the sender's
+  // instant recovers the generation time exactly (simulation: one clock, no transit).
+  msg.age_us = Micros(now_s) - Micros(plan.generation_time_s);  // negative: a receiver rejects it
   msg.sequence = plan.sequence;
   msg.num_waypoints = static_cast<int32_t>(n);
   msg.x.resize(n);
@@ -51,9 +55,9 @@ void EncodePlan(const PeerPlan& plan, std::vector<uint8_t>* out) {
   if (msg.encode(out->data(), 0, size) != size) throw std::runtime_error("EncodePlan: lcm encode failed");
 }
 
-std::vector<uint8_t> EncodePlan(const PeerPlan& plan) {
+std::vector<uint8_t> EncodePlan(const PeerPlan& plan, double now_s) {
   std::vector<uint8_t> out;
-  EncodePlan(plan, &out);
+  EncodePlan(plan, now_s, &out);
   return out;
 }
 
@@ -66,7 +70,7 @@ PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits
   for (int i = 0; i < 8; ++i) fingerprint = (fingerprint << 8) | data[i];
   if (fingerprint != static_cast<uint64_t>(dexplore_msgs::plan_t::getHash())) return PlanReject::kMalformed;
   // lcm-gen resizes the arrays to num_waypoints before it checks the length:
-  // read the count (big-endian int32 after hash, utime, 3 ids, sequence) first.
+  // read the count (big-endian int32 after hash, utime, 3 ids, age, sequence) first.
   const uint8_t* c = data + kHeader - 4;
   const int32_t n = static_cast<int32_t>((uint32_t{c[0]} << 24) | (uint32_t{c[1]} << 16) | (uint32_t{c[2]} << 8) |
                                          uint32_t{c[3]});
@@ -84,12 +88,13 @@ PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits
     std::memcpy(&f, &bits, sizeof f);
     return f;
   };
-  static_assert(EncodedPlanSize(0) == 40, "plan_t's fixed fields end at byte 40");
+  static_assert(EncodedPlanSize(0) == 48, "plan_t's fixed fields end at byte 48");
   const int64_t utime = i64(data + 8);
-  const int32_t source_id = static_cast<int32_t>(u32(data + 16));
-  const int32_t sender_id = static_cast<int32_t>(u32(data + 20));
-  const int32_t hop_count = static_cast<int32_t>(u32(data + 24));
-  const int64_t sequence = i64(data + 28);
+  const int32_t source_id = static_cast<int32_t>(u32(data + plan_layout::kSourceAt));
+  const int32_t sender_id = static_cast<int32_t>(u32(data + plan_layout::kSenderAt));
+  const int32_t hop_count = static_cast<int32_t>(u32(data + plan_layout::kHopAt));
+  const int64_t age_us = i64(data + plan_layout::kAgeAt);
+  const int64_t sequence = i64(data + plan_layout::kCopyEnd);
   const uint8_t* xs = data + kHeader;
   const uint8_t* ys = xs + 4 * static_cast<size_t>(n);
   if (source_id < 0 || source_id >= limits.num_robots || sender_id < 0 || sender_id >= limits.num_robots ||
@@ -106,14 +111,15 @@ PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits
                             : std::abs(x) <= limits.max_abs_coordinate_m && std::abs(y) <= limits.max_abs_coordinate_m;
     if (!inside) return PlanReject::kOutOfMap;
   }
-  const double generation_s = static_cast<double>(utime) * 1e-6;
-  if (!(generation_s <= now_s + limits.future_tolerance_s)) return PlanReject::kFromFuture;
+  // An age above 2^52 us (143 years) is as absurd as a negative one, and keeps the subtraction exact.
+  if (age_us < 0 || age_us > (int64_t{1} << 52)) return PlanReject::kFromFuture;
   try {
     out->source_id = source_id;
     out->sender_id = sender_id;
     out->hop_count = hop_count;
     out->sequence = sequence;
-    out->generation_time_s = generation_s;
+    out->source_utime = utime;
+    out->generation_time_s = GenerationTime(now_s, age_us);
     out->received_time_s = now_s;
     out->waypoints.resize(static_cast<size_t>(n));
     for (int32_t i = 0; i < n; ++i) out->waypoints[static_cast<size_t>(i)] = {f32(xs + 4 * i), f32(ys + 4 * i)};
@@ -121,6 +127,10 @@ PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits
     return PlanReject::kMalformed;
   }
   return PlanReject::kNone;
+}
+
+double GenerationTime(double now_s, int64_t age_us) {
+  return static_cast<double>(Micros(now_s) - age_us) * 1e-6;
 }
 
 PeerPlan RelayCopy(const PeerPlan& plan, int relayer) {
@@ -131,7 +141,7 @@ PeerPlan RelayCopy(const PeerPlan& plan, int relayer) {
 }
 
 bool PeekPlanHop(const uint8_t* data, size_t size, int32_t* hop) noexcept {
-  if (data == nullptr || size < plan_layout::kHopEnd) return false;
+  if (data == nullptr || size < plan_layout::kAgeAt) return false;
   const uint8_t* p = data + plan_layout::kHopAt;
   *hop = static_cast<int32_t>((uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]});
   return true;

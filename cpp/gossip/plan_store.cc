@@ -32,7 +32,8 @@ OfferResult PlanStore::Offer(const PeerPlan& plan, double now_s) {
     return OfferResult::kStale;
   std::vector<PeerPlan>& held = by_source_[static_cast<size_t>(plan.source_id)];
   for (const PeerPlan& h : held)
-    if (h.sequence == plan.sequence && h.generation_time_s == plan.generation_time_s) return OfferResult::kDuplicate;
+    // The same plan by its identity (two copies' generation times on this clock differ by their transit)
+    if (h.sequence == plan.sequence && h.source_utime == plan.source_utime) return OfferResult::kDuplicate;
   if (!held.empty() && !Newer(plan, held.back())) return OfferResult::kOlder;
   if (mode_ == StoreMode::kLatestPerSource && held.size() == 1) {
     held.front() = plan;  // in place: the waypoints keep their storage

@@ -119,7 +119,7 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
 
 int MctsPlanner::ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous) {
   const auto same = [&](const Replay& r) {
-    return r.source == plan.source_id && r.sequence == plan.sequence && r.generation_time_s == plan.generation_time_s &&
+    return r.source == plan.source_id && r.sequence == plan.sequence && r.source_utime == plan.source_utime &&
            r.waypoints == plan.waypoints;
   };
   for (size_t i = 0; i < replays_.size(); ++i)
@@ -134,7 +134,7 @@ int MctsPlanner::ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous) 
   Replay r;
   r.source = plan.source_id;
   r.sequence = plan.sequence;
-  r.generation_time_s = plan.generation_time_s;
+  r.source_utime = plan.source_utime;
   r.waypoints = plan.waypoints;
   const double reach = predicted_->range_m() + 2.0 * predicted_->geometry().resolution;
   r.lo = r.hi = plan.waypoints.front();

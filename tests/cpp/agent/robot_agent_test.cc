@@ -187,8 +187,10 @@ TEST(RobotAgent, RepeatedMapTilesAreCheckedButNotMergedAgain) {
   EXPECT_EQ(receive(2, patch(seen, 2, 0)), Reject::kNone);  // the same cells from another robot
   EXPECT_EQ(a->belief().cells(), after_first);
   EXPECT_EQ(receive(2, patch(seen, 1, 0)), Reject::kBadId);  // a repeat's header is checked
-  EXPECT_EQ(receive(1, patch(seen, 1, int64_t{60} * 1000000)), Reject::kFromFuture);
-  EXPECT_EQ(a->counters().patches_merged, 2);
+  // A tile's stamp is its sender's clock, which need not agree with ours: not judged (a repeat, merged once).
+  EXPECT_EQ(receive(1, patch(seen, 1, int64_t{60} * 1000000)), Reject::kNone);
+  EXPECT_EQ(a->belief().cells(), after_first);
+  EXPECT_EQ(a->counters().patches_merged, 3);
   ASSERT_EQ(receive(1, patch(more, 1, 0)), Reject::kNone);  // new cells for the same tile
   OccupancyGrid want(Geometry());
   for (const OccupancyGrid* g : {&seen, &more}) {
@@ -199,7 +201,7 @@ TEST(RobotAgent, RepeatedMapTilesAreCheckedButNotMergedAgain) {
   }
   EXPECT_EQ(a->belief().cells(), want.cells());
   EXPECT_NE(a->belief().cells(), after_first);
-  EXPECT_EQ(a->counters().patches_merged, 3);
+  EXPECT_EQ(a->counters().patches_merged, 4);
 }
 
 TEST(RobotAgent, AuthenticatedTeamsTalkAndRejectWhatIsNotAuthentic) {

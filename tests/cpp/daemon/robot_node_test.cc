@@ -15,6 +15,7 @@
 
 #include "dexplore/common/rng.h"
 #include "dexplore/gossip/plan_codec.h"
+#include "dexplore/daemon/sensor_clock.h"
 #include "dexplore/planners/decision_csv.h"
 #include "dexplore/sensing/lidar.h"
 
@@ -79,6 +80,7 @@ class MiniWorld {
       c.map = truth_.geometry();
       c.robot.lidar = lidar_.params();
       c.agent.iterations_per_s = 100;
+      c.clock = "sim";  // stamps from 0, as a simulator sends them
       configs_.push_back(c);
     }
   }
@@ -347,19 +349,19 @@ TEST(RobotNode, HostileInputsAreRejectedCountedAndDoNotStopPlanning) {
   plan.source_id = plan.sender_id = 1;
   plan.generation_time_s = now;
   plan.waypoints = {{6.0, 8.0}, {8.0, 8.0}};
-  const std::vector<uint8_t> good_plan = EncodePlan(plan);
+  const std::vector<uint8_t> good_plan = EncodePlan(plan, now);
   std::vector<uint8_t> b = good_plan;
   b.pop_back();
   feed(ch.Rx(0, 1, RadioKind::kPlan), b);  // truncated
   feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePose(0, 1, {3.0, 8.0}, 0.0));  // wrong fingerprint
   feed(ch.Rx(0, 1, RadioKind::kPlan), std::vector<uint8_t>(70000, 7));  // oversized
   plan.waypoints[1].x() = std::numeric_limits<double>::quiet_NaN();
-  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePlan(plan));
+  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePlan(plan, now));
   plan.waypoints[1] = {500.0, 8.0};
-  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePlan(plan));
+  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePlan(plan, now));
   plan.waypoints[1] = {8.0, 8.0};
   plan.generation_time_s = now + 60.0;
-  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePlan(plan));
+  feed(ch.Rx(0, 1, RadioKind::kPlan), EncodePlan(plan, now));  // a negative age
   feed(ch.Rx(0, 2, RadioKind::kPlan), good_plan);   // transmitter 2 is not in a team of 2
   feed(ch.Rx(0, 1, RadioKind::kPlan).substr(0, 9) + "7_PLAN", good_plan);  // DX0_RX1_7...: not ours
   feed(ch.Pose(0), EncodePose(0, 0, {3.0, 8.0}, 0.0));      // time going backwards
@@ -412,7 +414,7 @@ TEST(RobotNode, RandomFloodOnEveryChannelNeverCrashes) {
   plan.waypoints = {{6.0, 8.0}, {8.0, 8.0}, {9.0, 9.0}};
   std::vector<uint8_t> patch;
   EncodePatch(node.belief(), 0, 0, 16, 16, 1, 1, 0, &patch);
-  const std::vector<uint8_t> seeds[3] = {EncodePlan(plan), patch, EncodePose(0, 1, {3.0, 8.0}, 0.0)};
+  const std::vector<uint8_t> seeds[3] = {EncodePlan(plan, node.time_s()), patch, EncodePose(0, 1, {3.0, 8.0}, 0.0)};
   for (int k = 0; k < 5000; ++k) {
     std::vector<uint8_t> b = seeds[k % 3];
     const int mode = static_cast<int>(rng.UniformInt(4));
@@ -430,7 +432,7 @@ TEST(RobotNode, RandomFloodOnEveryChannelNeverCrashes) {
   EXPECT_LE(world.log_.size(), 200u);  // rejects are logged rate-limited
 }
 
-TEST(RobotNode, AForgedSensorTimeCannotStallTheClockButARealJumpIsFollowed) {
+TEST(RobotNode, AForgedSensorTimeCannotStallTheClockButARealStepIsFollowedEitherWay) {
   MiniWorld world(1, "frontier", {{3.0, 3.0}});
   world.Start();
   world.Run(2.0);
@@ -445,16 +447,48 @@ TEST(RobotNode, AForgedSensorTimeCannotStallTheClockButARealJumpIsFollowed) {
   world.Run(2.0);  // the real clock goes on
   EXPECT_NEAR(node.time_s(), 3.9, 1e-9);
   EXPECT_EQ(node.counters().rejected_total(), 1);
-  // A real jump (e.g. the robot's clock was reset forward): three agreeing inputs.
+  // Three agreeing forged stamps at once do not capture it either: votes must span clock_resync_span_s.
   pose_at(1000.0);
   pose_at(1000.1);
-  EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kFromFuture)], 3);
   pose_at(1000.2);
-  EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kFromFuture)], 3);
+  EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kFromFuture)], 4);
+  world.Run(0.5);
+  EXPECT_NEAR(node.time_s(), 4.4, 1e-9);
+  EXPECT_EQ(world.last_status_[0].clock_resyncs, 0);
+  // A real step forward (the robot's clock set ahead): followed once the stamps agree over 1 s; the
+  // daemon's own clock runs on smoothly from where it was (its stores and timers never jump).
   world.time_s_ = 1000.3;
-  world.Run(1.0);  // scans need their own three votes: two more rejects, then followed
-  EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kFromFuture)], 5);
-  EXPECT_NEAR(node.time_s(), 1001.2, 1e-6);
+  world.Run(2.0);  // 1000.3 .. 1002.2: rejected up to 1001.2, followed at 1001.3
+  EXPECT_NEAR(node.time_s(), 4.4 + 0.9, 1e-5);
+  EXPECT_EQ(world.last_status_[0].clock_resyncs, 2);  // the scans' clock and the poses'
+  EXPECT_NE(world.last_status_[0].clock_offset_us, 0);
+  // And back (a simulator restarted from 0): stale, then followed the same way.
+  const int64_t stale = node.counters().rejects[static_cast<size_t>(Reject::kStale)];
+  world.time_s_ = 0.0;
+  world.Run(2.0);
+  EXPECT_GT(node.counters().rejects[static_cast<size_t>(Reject::kStale)], stale);
+  EXPECT_NEAR(node.time_s(), 4.4 + 0.9 + 0.9, 1e-5);
+  EXPECT_EQ(world.last_status_[0].clock_resyncs, 4);
+}
+
+TEST(SensorClock, OnTheWallClockTheFirstStampMustBeNearItAndVotesMustSpanMonotonicTime) {
+  SensorClock clock(true, 5.0, 1.0);
+  bool resynced = false;
+  const int64_t wall = 1'700'000'000'000'000;
+  EXPECT_EQ(clock.Check(1'000'000, 0, wall, &resynced), Reject::kFromFuture);  // a sim stamp on a robot
+  EXPECT_FALSE(clock.started());
+  EXPECT_EQ(clock.Check(wall + 100'000, 0, wall, &resynced), Reject::kNone);
+  EXPECT_FALSE(resynced);
+  // A burst of agreeing stamps 1 s apart in their own time but sent within 10 ms: not a clock step.
+  for (int k = 0; k < 5; ++k)
+    EXPECT_NE(clock.Check(wall + 60'000'000 + k * 500'000, 1'000 * k, wall, &resynced), Reject::kNone) << k;
+  // The same stamps arriving at their own pace are.
+  Reject last = Reject::kFromFuture;
+  for (int k = 0; k < 5 && last != Reject::kNone; ++k)
+    last = clock.Check(wall + 90'000'000 + k * 500'000, 1'000'000 + k * 500'000, wall, &resynced);
+  EXPECT_EQ(last, Reject::kNone);
+  EXPECT_TRUE(resynced);
+  EXPECT_EQ(clock.last(), wall + 90'000'000 + 2 * 500'000);
 }
 
 /// The navigation stack's answer to `goal`, as a Nav2 bridge sends it.

@@ -48,7 +48,7 @@ TEST(Authenticator, SealedMessagesOpenToTheirPayload) {
   Authenticator tx(0, 3, KeyRing(Key(7, 0xAB)), AuthParams{});
   Authenticator rx(1, 3, KeyRing(Key(7, 0xAB)), AuthParams{});
   std::vector<uint8_t> sealed;
-  tx.Seal(RadioKind::kBeacon, 1'000'000, Payload(), &sealed);
+  tx.Seal(RadioKind::kBeacon, Payload(), &sealed);
   EXPECT_EQ(sealed.size(), Payload().size() + kSealOverhead);
   const Opened o = OpenAt(&rx, sealed, 1.0);
   EXPECT_EQ(o.verdict, Reject::kNone);
@@ -59,7 +59,7 @@ TEST(Authenticator, ForgeriesReplaysAndOldKeysAreRejected) {
   Authenticator tx(0, 3, KeyRing(Key(7, 0xAB)), AuthParams{});
   Authenticator rx(1, 3, KeyRing(Key(7, 0xAB)), AuthParams{});
   std::vector<uint8_t> sealed;
-  tx.Seal(RadioKind::kBeacon, 1'000'000, Payload(), &sealed);
+  tx.Seal(RadioKind::kBeacon, Payload(), &sealed);
   // Not sealed at all.
   EXPECT_EQ(OpenAt(&rx, Payload(), 1.0).verdict, Reject::kUnauthenticated);
   // One flipped bit anywhere (payload, header, tag): the tag no longer matches.
@@ -72,7 +72,7 @@ TEST(Authenticator, ForgeriesReplaysAndOldKeysAreRejected) {
   // Sealed with another key of the same id: wrong key.
   Authenticator rogue(0, 3, KeyRing(Key(7, 0xCD)), AuthParams{});
   std::vector<uint8_t> forged;
-  rogue.Seal(RadioKind::kBeacon, 1'000'000, Payload(), &forged);
+  rogue.Seal(RadioKind::kBeacon, Payload(), &forged);
   EXPECT_EQ(OpenAt(&rx, forged, 1.0).verdict, Reject::kWrongKey);
   // From another transmitter than it claims, or on another kind's channel.
   EXPECT_EQ(OpenAt(&rx, sealed, 1.0, 2).verdict, Reject::kBadId);
@@ -80,12 +80,10 @@ TEST(Authenticator, ForgeriesReplaysAndOldKeysAreRejected) {
   // Authentic: once, then a replay.
   EXPECT_EQ(OpenAt(&rx, sealed, 1.0).verdict, Reject::kNone);
   EXPECT_EQ(OpenAt(&rx, sealed, 1.1).verdict, Reject::kReplayed);
-  // Too old, and from the future, even when never seen.
+  // No clock is judged: a message sealed long ago, or on a clock far ahead, is new if its sequence is.
   std::vector<uint8_t> later;
-  tx.Seal(RadioKind::kBeacon, 1'000'000, Payload(), &later);
-  EXPECT_EQ(OpenAt(&rx, later, 1.0 + 2.5).verdict, Reject::kReplayed);
-  tx.Seal(RadioKind::kBeacon, 9'000'000, Payload(), &later);
-  EXPECT_EQ(OpenAt(&rx, later, 1.0).verdict, Reject::kReplayed);
+  tx.Seal(RadioKind::kBeacon, Payload(), &later);
+  EXPECT_EQ(OpenAt(&rx, later, 1.0e6).verdict, Reject::kNone);
   // Truncated envelopes never read past the end.
   for (size_t n = 0; n < sealed.size(); n += 7) {
     std::vector<uint8_t> cut(sealed.begin(), sealed.begin() + static_cast<long>(n));
@@ -95,34 +93,62 @@ TEST(Authenticator, ForgeriesReplaysAndOldKeysAreRejected) {
 
 TEST(Authenticator, RotationAcceptsThePreviousKeyOnly) {
   Authenticator old_tx(0, 2, KeyRing(Key(1, 0x11)), AuthParams{});
-  Authenticator older_tx(0, 2, KeyRing(Key(0, 0x22)), AuthParams{}, 100);
+  Authenticator older_tx(0, 2, KeyRing(Key(5, 0x22)), AuthParams{}, 100);
   Authenticator rx(1, 2, KeyRing(Key(2, 0x33), Key(1, 0x11)), AuthParams{});
   std::vector<uint8_t> m;
-  old_tx.Seal(RadioKind::kMap, 0, Payload(), &m);
+  old_tx.Seal(RadioKind::kMap, Payload(), &m);
   EXPECT_EQ(OpenAt(&rx, m, 0.0, 0, RadioKind::kMap).verdict, Reject::kNone);
-  older_tx.Seal(RadioKind::kMap, 0, Payload(), &m);
+  older_tx.Seal(RadioKind::kMap, Payload(), &m);
   EXPECT_EQ(OpenAt(&rx, m, 0.0, 0, RadioKind::kMap).verdict, Reject::kWrongKey);  // rotated out
 }
 
 TEST(ReplayGuard, AcceptsReorderingWithinTheWindowOnce) {
   ReplayGuard g(2);
+  const auto fresh = [&](int sender, int64_t seq) { return g.Check(sender, 1, seq, 1.0) == Reject::kNone; };
   for (int64_t s : {10, 12, 11, 40, 39}) {
-    ASSERT_TRUE(g.Fresh(0, s)) << s;
-    g.Accept(0, s);
+    ASSERT_TRUE(fresh(0, s)) << s;
+    g.Accept(0, 1, s, 1.0);
   }
-  for (int64_t s : {10, 11, 12, 39, 40}) EXPECT_FALSE(g.Fresh(0, s)) << s;
-  EXPECT_TRUE(g.Fresh(0, 13));
-  EXPECT_TRUE(g.Fresh(1, 10));  // per sender
-  g.Accept(0, 200);
-  EXPECT_FALSE(g.Fresh(0, 200 - ReplayGuard::kWindow));  // too far behind to tell: rejected
-  EXPECT_TRUE(g.Fresh(0, 200 - ReplayGuard::kWindow + 1));
-  EXPECT_FALSE(g.Fresh(5, 1));  // not in the team
-  // Extreme sequences (a key holder can send any) never overflow.
-  g.Accept(1, std::numeric_limits<int64_t>::min());
-  EXPECT_TRUE(g.Fresh(1, std::numeric_limits<int64_t>::max()));
-  g.Accept(1, std::numeric_limits<int64_t>::max());
-  EXPECT_FALSE(g.Fresh(1, std::numeric_limits<int64_t>::min()));
-  EXPECT_FALSE(g.Fresh(1, std::numeric_limits<int64_t>::max()));
+  for (int64_t s : {10, 11, 12, 39, 40}) EXPECT_EQ(g.Check(0, 1, s, 1.0), Reject::kReplayed) << s;
+  EXPECT_TRUE(fresh(0, 13));
+  EXPECT_TRUE(fresh(1, 10));  // per sender
+  g.Accept(0, 1, 200, 1.0);
+  EXPECT_FALSE(fresh(0, 200 - ReplayGuard::kWindow));  // too far behind to tell: rejected
+  EXPECT_TRUE(fresh(0, 200 - ReplayGuard::kWindow + 1));
+  EXPECT_EQ(g.Check(5, 1, 1, 1.0), Reject::kBadId);  // not in the team
+}
+
+TEST(ReplayGuard, AHigherBootEpochIsARestartAndALowerOneAReplay) {
+  ReplayGuard g(2);
+  g.Accept(0, 3, 5000, 10.0);
+  // The sender restarted (its clock may have stepped back: no clock is compared): sequences start again.
+  EXPECT_EQ(g.Check(0, 4, 1, 10.5), Reject::kNone);
+  g.Accept(0, 4, 1, 10.5);
+  EXPECT_EQ(g.Check(0, 4, 1, 10.6), Reject::kReplayed);
+  EXPECT_EQ(g.Check(0, 4, 2, 10.6), Reject::kNone);
+  // Everything of the earlier boot is now a replay, whatever its sequence.
+  EXPECT_EQ(g.Check(0, 3, 5001, 10.6), Reject::kReplayed);
+}
+
+TEST(ReplayGuard, ASequenceOrEpochRunningAheadImplausiblyFastIsRejected) {
+  AuthParams p;
+  p.max_rate_hz = 100.0;
+  p.max_burst = 1000;
+  ReplayGuard g(1, p);
+  g.Accept(0, 1, 10, 0.0);
+  EXPECT_EQ(g.Check(0, 1, 10 + 1000, 0.0), Reject::kNone);         // a burst
+  EXPECT_EQ(g.Check(0, 1, 10 + 1001, 0.0), Reject::kImplausible);  // more than a burst at once
+  EXPECT_EQ(g.Check(0, 1, 10 + 1000 + 100 * 60, 60.0), Reject::kNone);  // a minute out of range
+  // A key holder's extreme values are rejected, not adopted, and never overflow.
+  EXPECT_EQ(g.Check(0, 1, std::numeric_limits<int64_t>::max(), 1.0), Reject::kImplausible);
+  EXPECT_EQ(g.Check(0, std::numeric_limits<int64_t>::max(), 1, 1.0), Reject::kImplausible);
+  EXPECT_EQ(g.Check(0, 3, 1, 1.0), Reject::kNone);        // two restarts within a second and a half
+  EXPECT_EQ(g.Check(0, 1, 11, 1.0), Reject::kNone);       // the sender itself is not locked out
+  EXPECT_EQ(g.Check(0, std::numeric_limits<int64_t>::min(), 1, 1.0), Reject::kReplayed);
+}
+
+TEST(KeyRing, TheSimulationKeyHasTheReservedIdNoKeyFileMayUse) {
+  EXPECT_EQ(KeyRing::ForSimulation().current().id, kSimulationKeyId);
 }
 
 class KeyFile : public ::testing::Test {
@@ -167,6 +193,8 @@ TEST_F(KeyFile, BadFilesSayWhatIsWrong) {
   EXPECT_NE(ErrorOf().find("key id"), std::string::npos);
   Write(std::string("key 1 ") + kHexA + "\nkey 1 " + kHexB + "\n");
   EXPECT_NE(ErrorOf().find("twice"), std::string::npos);
+  Write(std::string("key 0 ") + kHexA + "\n");
+  EXPECT_NE(ErrorOf().find("0 is the public simulation key"), std::string::npos) << ErrorOf();
   Write("# nothing\n");
   EXPECT_NE(ErrorOf().find("no key"), std::string::npos);
   Write(std::string("key 1 ") + kHexA + "\nkey 2 " + kHexB + "\nkey 3 " + kHexA + "\n");

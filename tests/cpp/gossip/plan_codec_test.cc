@@ -20,6 +20,7 @@ PeerPlan Sample(int source = 2, int sender = 2, int hops = 0, double t = 12.3) {
   p.hop_count = hops;
   p.sequence = 41;
   p.generation_time_s = t;
+  p.source_utime = Micros(t);
   p.waypoints = {{1.5, 2.25}, {7.5, 2.25}, {7.5, 8.0}};
   return p;
 }
@@ -46,6 +47,7 @@ dexplore_msgs::plan_t Msg() {
   m.source_id = 2;
   m.sender_id = 2;
   m.hop_count = 0;
+  m.age_us = 0;
   m.sequence = 41;
   m.num_waypoints = 2;
   m.x = {1.0f, 2.0f};
@@ -60,26 +62,29 @@ PlanReject Decode(const std::vector<uint8_t>& b, double now = 20.0, int transmit
 
 TEST(PlanCodec, RoundTripIsRealLcm) {
   const PeerPlan p = Sample();
-  const std::vector<uint8_t> bytes = EncodePlan(p);
+  const std::vector<uint8_t> bytes = EncodePlan(p, 12.8);  // sent 0.5 s after its generation
   EXPECT_EQ(bytes.size(), static_cast<size_t>(EncodedPlanSize(3)));
-  EXPECT_EQ(EncodedPlanSize(3), 64);
+  EXPECT_EQ(EncodedPlanSize(3), 72);
   dexplore_msgs::plan_t msg;  // the generated type reads our bytes
   ASSERT_EQ(msg.decode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
   EXPECT_EQ(msg.utime, 12300000);
+  EXPECT_EQ(msg.age_us, 500000);
   EXPECT_EQ(msg.num_waypoints, 3);
   EXPECT_FLOAT_EQ(msg.y[2], 8.0f);
 
   PeerPlan out;
-  ASSERT_EQ(DecodePlan(bytes.data(), bytes.size(), Limits(), 13.0, &out), PlanReject::kNone);
+  // On a receiver whose clock reads 1000 s more: the age, not the stamp, places the generation.
+  ASSERT_EQ(DecodePlan(bytes.data(), bytes.size(), Limits(), 1013.0, &out), PlanReject::kNone);
   EXPECT_EQ(out.source_id, 2);
   EXPECT_EQ(out.sender_id, 2);
   EXPECT_EQ(out.hop_count, 0);
   EXPECT_EQ(out.sequence, 41);
-  EXPECT_NEAR(out.generation_time_s, 12.3, 1e-9);
-  EXPECT_EQ(out.received_time_s, 13.0);
+  EXPECT_NEAR(out.generation_time_s, 1012.5, 1e-9);
+  EXPECT_EQ(out.source_utime, 12300000);
+  EXPECT_EQ(out.received_time_s, 1013.0);
   ASSERT_EQ(out.waypoints.size(), 3u);
   EXPECT_EQ(out.waypoints[1], Eigen::Vector2d(7.5, 2.25));
-  EXPECT_THROW(EncodePlan(PeerPlan{}), std::invalid_argument);
+  EXPECT_THROW(EncodePlan(PeerPlan{}, 0.0), std::invalid_argument);
 }
 
 // DecodePlan reads the fields in place: what LCM's decoder reads, for random
@@ -95,6 +100,7 @@ TEST(PlanCodec, FieldsAreWhatLcmDecodes) {
     m.sender_id = static_cast<int32_t>(rng.UniformInt(5));
     m.hop_count = m.sender_id == m.source_id ? static_cast<int32_t>(rng.UniformInt(3)) : 1 + static_cast<int32_t>(rng.UniformInt(2));
     m.sequence = static_cast<int64_t>(rng.NextU64());
+    m.age_us = static_cast<int64_t>(rng.UniformInt(20000000));
     m.num_waypoints = 1 + static_cast<int32_t>(rng.UniformInt(12));
     for (int k = 0; k < m.num_waypoints; ++k) {
       const double r = rng.Uniform();
@@ -111,7 +117,8 @@ TEST(PlanCodec, FieldsAreWhatLcmDecodes) {
     EXPECT_EQ(out.sender_id, lcm.sender_id);
     EXPECT_EQ(out.hop_count, lcm.hop_count);
     EXPECT_EQ(out.sequence, lcm.sequence);
-    EXPECT_EQ(out.generation_time_s, static_cast<double>(lcm.utime) * 1e-6);
+    EXPECT_EQ(out.source_utime, lcm.utime);
+    EXPECT_EQ(out.generation_time_s, static_cast<double>(25000000 - lcm.age_us) * 1e-6);
     ASSERT_EQ(out.waypoints.size(), static_cast<size_t>(lcm.num_waypoints));
     for (int k = 0; k < lcm.num_waypoints; ++k) {
       EXPECT_EQ(out.waypoints[static_cast<size_t>(k)].x(), static_cast<double>(lcm.x[static_cast<size_t>(k)]));
@@ -136,14 +143,14 @@ TEST(PlanCodec, RelayCopyKeepsSourceAndTime) {
 // The in-place reads agree with what lcm decodes (the offsets are plan_t's layout).
 TEST(PlanCodec, PeekedHopAndHeaderOffsetsMatchTheDecodedMessage) {
   for (const int hops : {0, 1, 7, 123456}) {
-    const std::vector<uint8_t> bytes = EncodePlan(Sample(3, 1, hops));
+    const std::vector<uint8_t> bytes = EncodePlan(Sample(3, 1, hops), 13.0);
     int32_t hop = -1;
     ASSERT_TRUE(PeekPlanHop(bytes.data(), bytes.size(), &hop));
     dexplore_msgs::plan_t msg;
     ASSERT_GT(msg.decode(bytes.data(), 0, static_cast<int>(bytes.size())), 0);
     EXPECT_EQ(hop, msg.hop_count);
     EXPECT_EQ(hop, hops);
-    uint8_t edited[plan_layout::kHopEnd];
+    uint8_t edited[plan_layout::kAgeAt];
     std::memcpy(edited, bytes.data(), sizeof edited);
     edited[plan_layout::kSourceAt + 3] ^= 1;  // the low bytes of source_id and sender_id
     edited[plan_layout::kSenderAt + 3] ^= 2;
@@ -151,8 +158,8 @@ TEST(PlanCodec, PeekedHopAndHeaderOffsetsMatchTheDecodedMessage) {
     EXPECT_EQ(hop, hops);
   }
   int32_t hop = 99;
-  const std::vector<uint8_t> bytes = EncodePlan(Sample());
-  EXPECT_FALSE(PeekPlanHop(bytes.data(), plan_layout::kHopEnd - 1, &hop));
+  const std::vector<uint8_t> bytes = EncodePlan(Sample(), 13.0);
+  EXPECT_FALSE(PeekPlanHop(bytes.data(), plan_layout::kAgeAt - 1, &hop));
   EXPECT_FALSE(PeekPlanHop(nullptr, 0, &hop));
   EXPECT_EQ(hop, 99);
 }
@@ -177,8 +184,8 @@ TEST(PlanCodec, RejectsEachKindOfBadMessage) {
 
   for (int32_t n : {0, -1, -2147483647 - 1, 65, 2147483647}) {
     bytes = Raw(m);
-    const uint32_t u = static_cast<uint32_t>(n);  // patch num_waypoints (big-endian at byte 36)
-    bytes[36] = uint8_t(u >> 24), bytes[37] = uint8_t(u >> 16), bytes[38] = uint8_t(u >> 8), bytes[39] = uint8_t(u);
+    const uint32_t u = static_cast<uint32_t>(n);  // patch num_waypoints (big-endian at byte 44)
+    bytes[44] = uint8_t(u >> 24), bytes[45] = uint8_t(u >> 16), bytes[46] = uint8_t(u >> 8), bytes[47] = uint8_t(u);
     EXPECT_EQ(Decode(bytes), PlanReject::kBadCount) << n;
   }
   auto big = m;  // a consistent message with too many waypoints
@@ -217,12 +224,13 @@ TEST(PlanCodec, RejectsEachKindOfBadMessage) {
     EXPECT_EQ(Decode(Raw(s)), PlanReject::kBadId) << id;
   }
   auto f = m;
-  f.utime = 20500000;  // 0.5 s after the receiver's clock
+  f.age_us = -1;  // a negative age claims the future
   EXPECT_EQ(Decode(Raw(f)), PlanReject::kFromFuture);
-  f.utime = 20000000;
+  f.age_us = std::numeric_limits<int64_t>::max();
+  EXPECT_EQ(Decode(Raw(f)), PlanReject::kFromFuture);
+  f.age_us = 0;
+  f.utime = std::numeric_limits<int64_t>::max();  // the source's clock is its own: any stamp identifies
   EXPECT_EQ(Decode(Raw(f)), PlanReject::kNone);
-  f.utime = std::numeric_limits<int64_t>::max();
-  EXPECT_EQ(Decode(Raw(f)), PlanReject::kFromFuture);
 }
 
 TEST(PlanCodec, WithoutMapOnlyAbsurdCoordinatesAreOutOfMap) {
@@ -261,6 +269,7 @@ TEST(PlanCodecFuzz, RandomAndMutatedMessagesAreRejectedAndCounted) {
     } else {  // a valid message, then mutated
       dexplore_msgs::plan_t m;
       m.utime = static_cast<int64_t>((now - rng.Uniform(-1.0, 10.0)) * 1e6);
+      m.age_us = static_cast<int64_t>(rng.Uniform(-1.0, 10.0) * 1e6);
       m.source_id = static_cast<int32_t>(rng.UniformInt(7)) - 1;
       m.sender_id = rng.Uniform() < 0.7 ? m.source_id : static_cast<int32_t>(rng.UniformInt(7)) - 1;
       m.hop_count = static_cast<int32_t>(rng.UniformInt(5)) - 1;
@@ -289,7 +298,7 @@ TEST(PlanCodecFuzz, RandomAndMutatedMessagesAreRejectedAndCounted) {
       EXPECT_GE(out.sender_id, 0);
       EXPECT_LT(out.sender_id, 5);
       EXPECT_GE(out.hop_count, 0);
-      EXPECT_LE(out.generation_time_s, now + limits.future_tolerance_s);
+      EXPECT_LE(out.generation_time_s, now + 1e-6);
       ASSERT_GE(out.waypoints.size(), 1u);
       EXPECT_LE(out.waypoints.size(), 64u);
       for (const auto& w : out.waypoints) EXPECT_TRUE(limits.map.Contains(w));

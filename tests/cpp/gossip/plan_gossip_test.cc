@@ -286,12 +286,12 @@ TEST(PlanGossip, SpoofedAndOutOfMapCopiesAreRejected) {
   p.sequence = 1;
   p.generation_time_s = 1.0;
   p.waypoints = {{2, 2}};
-  auto bytes = EncodePlan(p);
+  auto bytes = EncodePlan(p, 1.0);
   EXPECT_EQ(g->Receive(0, 2, bytes.data(), bytes.size(), 1.0), PlanReject::kBadId);  // transmitter 2 claims to be 1
   EXPECT_EQ(g->Receive(0, 1, bytes.data(), bytes.size(), 1.0), PlanReject::kNone);
   p.waypoints = {{2, 20}};
   p.sequence = 2;
-  bytes = EncodePlan(p);
+  bytes = EncodePlan(p, 1.0);
   EXPECT_EQ(g->Receive(0, 1, bytes.data(), bytes.size(), 1.0), PlanReject::kOutOfMap);
   EXPECT_EQ(g->stats().rejected, 2);
   EXPECT_EQ(g->reject_counts().by_reason[static_cast<size_t>(PlanReject::kOutOfMap)], 1);

@@ -112,10 +112,12 @@ class RobotAgent {
   /// `map`: the team's shared grid (every belief has this geometry);
   /// `initial_belief`, if non-null, is the starting belief (e.g. walls
   /// beyond the world's extent). @throws std::invalid_argument on invalid
-  /// parameters, ids, or a null planner.
+  /// parameters, ids, or a null planner. `boot_epoch` seals authenticated
+  /// messages (gossip/auth.h): a daemon's persisted epoch; simulations run 1.
   RobotAgent(int robot_id, int num_robots, const std::string& method, const MethodParams& method_params,
              const RobotParams& robot, const AgentParams& params, const GridGeometry& map,
-             std::unique_ptr<Planner> planner, uint64_t seed, const OccupancyGrid* initial_belief = nullptr);
+             std::unique_ptr<Planner> planner, uint64_t seed, const OccupancyGrid* initial_belief = nullptr,
+             int64_t boot_epoch = 1);
   ~RobotAgent();
   RobotAgent(const RobotAgent&) = delete;
   RobotAgent& operator=(const RobotAgent&) = delete;
@@ -123,8 +125,11 @@ class RobotAgent {
   // -- inputs -----------------------------------------------------------------------------
   /// A peer's broadcast as this robot received it. Validates (never throws
   /// on bad bytes), stores or merges, and marks the peer heard. Returns the
-  /// reason it was dropped, or kNone.
+  /// reason it was dropped, or kNone. It arrived at the last tick's time, or,
+  /// with `now_s`, at that reading of this robot's clock (a daemon between
+  /// ticks: the last stamp plus the time elapsed since).
   Reject ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* data, size_t size);
+  Reject ReceiveRadio(int transmitter, RadioKind kind, const uint8_t* data, size_t size, double now_s);
   /// Inserts a range scan into the belief. A scan equal to the last one
   /// (a robot that stayed in its cell: the simulator scans from cell centres)
   /// is skipped: the belief only grows (Observe keeps the larger state), so
@@ -207,7 +212,6 @@ class RobotAgent {
   std::unique_ptr<GossipEndpoint> endpoint_;
   std::unique_ptr<Authenticator> auth_;
   std::vector<uint8_t> sealed_;
-  double future_tolerance_s_ = 1e-3;
 
   // mapping
   OccupancyGrid belief_;

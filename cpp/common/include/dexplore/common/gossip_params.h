@@ -55,7 +55,6 @@ struct GossipParams {
   double relayers = 12.0;
   int max_waypoints = 64;         ///< decoder: more waypoints than this is rejected
   int max_hop_count = 64;         ///< decoder: a larger hop count is rejected
-  double future_tolerance_s = 1e-3;  ///< decoder: generation times later than now + this are rejected, seconds
   /// Seal every robot-to-robot message (plans, map tiles, beacons) with an
   /// HMAC-SHA256 of the team key and reject what is not authentic or is
   /// replayed (gossip/auth.h). Tags count in the payload.
@@ -63,8 +62,10 @@ struct GossipParams {
   /// The team key file (dexplore keygen); "" with authenticate: the fixed,
   /// public simulation key (measures the cost, keeps no secret).
   std::string key_file;
-  double auth_window_s = 2.0;  ///< authenticated messages sent longer ago than this are rejected, seconds
-  double auth_future_s = 0.5;  ///< ... and sent later than now + this (clock skew between robots), seconds
+  /// authenticate: a sender's sequence may run ahead of the last one accepted by
+  /// at most auth_max_burst + auth_max_rate_hz x the seconds since (gossip/auth.h).
+  double auth_max_rate_hz = 5000.0;
+  int auth_max_burst = 100000;
   /// The member list (common/param_list.h); config group "gossip".
   template <class V>
   static void Fields(V&& v) {
@@ -90,16 +91,14 @@ struct GossipParams {
       Positive());
     v("max_waypoints", &GossipParams::max_waypoints, "count", "decoder rejects longer plans", InRange(1, 100000));
     v("max_hop_count", &GossipParams::max_hop_count, "count", "decoder rejects larger hop counts", AtLeast(0));
-    v("future_tolerance_s", &GossipParams::future_tolerance_s, "seconds",
-      "decoder rejects generation times beyond now + this", AtLeast(0));
     v("authenticate", &GossipParams::authenticate, "bool",
       "seal robot-to-robot messages with HMAC-SHA256 of the team key; reject forged and replayed ones", Any());
     v("key_file", &GossipParams::key_file, "", "team key file (dexplore keygen); \"\": the public simulation key",
       Any());
-    v("auth_window_s", &GossipParams::auth_window_s, "seconds", "authenticate: reject messages sent longer ago",
-      Positive());
-    v("auth_future_s", &GossipParams::auth_future_s, "seconds",
-      "authenticate: reject messages sent later than now + this (clock skew)", AtLeast(0));
+    v("auth_max_rate_hz", &GossipParams::auth_max_rate_hz, "1/s",
+      "authenticate: a sender's sequence may run ahead at most this fast (plus auth_max_burst)", Positive());
+    v("auth_max_burst", &GossipParams::auth_max_burst, "count",
+      "authenticate: how far a sender's sequence may run ahead at once", AtLeast(0));
   }
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const { ValidateFields(*this, "gossip"); }

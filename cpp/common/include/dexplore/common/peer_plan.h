@@ -15,8 +15,14 @@ struct PeerPlan {
   int sender_id = -1;               ///< robot that transmitted this copy
   int hop_count = 0;                ///< relays so far (0 = direct from the source)
   int64_t sequence = 0;             ///< source's plan counter
-  double generation_time_s = 0.0;   ///< source's sim time at generation, seconds
-  double received_time_s = 0.0;     ///< receiver's sim time at reception, seconds
+  /// Generation time on THIS robot's clock, seconds: its own clock for its own
+  /// plans; for a peer's, the reception time minus the age the copy carried
+  /// (robots' clocks need not agree; docs/robots.md, "Time").
+  double generation_time_s = 0.0;
+  double received_time_s = 0.0;     ///< this robot's clock at reception, seconds
+  /// Generation time on the SOURCE's clock, microseconds (plan_t utime): with
+  /// source_id and sequence the plan's identity, kept by every relay.
+  int64_t source_utime = 0;
   std::vector<Eigen::Vector2d> waypoints;  ///< metres, map frame; [0] = source position
 };
 

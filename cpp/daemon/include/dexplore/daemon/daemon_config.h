@@ -44,10 +44,21 @@ struct DaemonConfig {
   double status_period_s = 0.0;     ///< status period, seconds; 0 = after every sensor tick
   double goal_repeat_s = 1.0;       ///< the current goal is republished this often, seconds
   int max_message_bytes = 65000;    ///< larger incoming messages are rejected unread, bytes
-  /// An own pose/scan stamped more than this after the previous one is
-  /// rejected (from_future) unless three consecutive inputs agree on the new
-  /// time (a real clock jump): one forged time stamp cannot stall the daemon's clock, seconds.
+  /// The clock the daemon runs on (daemon/sensor_clock.h): "wall" on a robot
+  /// (the first own stamp must be within max_clock_jump_s of the system
+  /// clock; between ticks, "now" is the last stamp plus the monotonic time
+  /// elapsed), "sim" in simulation (any first stamp; now = the last tick).
+  std::string clock = "wall";
+  /// An own pose/scan stamped more than this after the previous one, or
+  /// before it, is rejected (from_future / stale) unless three consecutive
+  /// inputs agree on the new time over clock_resync_span_s (a real clock
+  /// step, either way): one forged stamp cannot stall the daemon's clock, seconds.
   double max_clock_jump_s = 5.0;
+  double clock_resync_span_s = 1.0;  ///< how much time the agreeing stamps must span, seconds
+  /// Where the daemon keeps its state across restarts: the boot epoch of
+  /// authenticated gossip (boot_epoch.robot<ID>, incremented at every start).
+  /// "" = $XDG_STATE_HOME/dexplore, else ~/.local/state/dexplore.
+  std::string state_dir;
 
   // -- transport -----------------------------------------------------------------
   std::string lcm_url;              ///< LCM provider URL ("" = LCM's default / $LCM_DEFAULT_URL)

@@ -33,6 +33,7 @@
 #include "dexplore/agent/robot_agent.h"
 #include "dexplore/gossip/channels.h"
 #include "dexplore/daemon/daemon_config.h"
+#include "dexplore/daemon/sensor_clock.h"
 #include "dexplore/daemon/transport.h"
 #include "dexplore/gossip/messages.h"
 
@@ -123,11 +124,14 @@ class RobotNode {
   /// The published goal of `sequence`, if still in the ring (else null).
   const SentGoal* FindSentGoal(int64_t sequence) const;
   void Tick(int64_t utime);
-  struct JumpVotes {
-    int64_t utime = 0;  // candidate new clock after a jump
-    int votes = 0;
-  };
-  Reject CheckOwnTime(int64_t utime, int64_t last, JumpVotes* votes);
+  /// The SensorClock verdict on an own input's stamp; a resync of the ticking
+  /// input shifts the agent's clock offset so that its time runs on smoothly.
+  Reject CheckOwnTime(SensorClock* clock, int64_t utime, bool ticking);
+  /// This robot's clock now, seconds: the last tick's, plus (clock = "wall")
+  /// the monotonic time elapsed since it.
+  double Now() const;
+  /// The boot epoch for authenticated gossip: state_dir's, incremented and saved.
+  int64_t NextBootEpoch() const;
   void PublishGoal();
   void PublishBelief();
   void PublishStatus(int8_t state);
@@ -146,10 +150,12 @@ class RobotNode {
   ScanInput scan_;
   PatchInput patch_;
 
-  int64_t last_utime_ = INT64_MIN;
-  int64_t last_pose_utime_ = INT64_MIN;
+  int64_t last_utime_ = INT64_MIN;   // the last tick's own stamp, microseconds
   bool have_pose_ = false;
-  JumpVotes pose_jump_, scan_jump_;
+  SensorClock pose_clock_, scan_clock_;
+  int64_t clock_offset_us_ = 0;      // agent time = own stamp + this (changed only by a resync)
+  int32_t clock_resyncs_ = 0;
+  std::chrono::steady_clock::time_point last_tick_steady_{};
   Eigen::Vector2d position_ = Eigen::Vector2d::Zero();
   double heading_ = 0.0;
 

@@ -5,8 +5,9 @@
 /// encoding. The transmitter seals what it sends; every hop re-seals (a relay
 /// authenticates its own copy, so the hop count needs no exemption). A
 /// receiver opens: the envelope is well formed and from the radio's sender,
-/// the key id is the current or the previous key, the tag matches, the
-/// transmission time lies in its window, and the sender's sequence is new.
+/// the key id is one the robot holds, the tag matches, and the sender's
+/// (boot epoch, sequence) is new and plausible. No clock is compared: robots'
+/// clocks need not agree (docs/robots.md, "Time").
 
 #include <array>
 #include <cstddef>
@@ -20,8 +21,10 @@
 namespace dexplore {
 
 constexpr size_t kKeyBytes = 32;
+/// The public simulation key's id (KeyRing::ForSimulation); no key file may use it.
+constexpr int32_t kSimulationKeyId = 0;
 constexpr size_t kTagBytes = 32;
-/// signed_t's bytes around the payload: fingerprint, utime, sender, kind, key id, sequence, count; tag.
+/// signed_t's bytes around the payload: fingerprint, boot epoch, sender, kind, key id, sequence, count; tag.
 constexpr size_t kSealOverhead = 8 + 8 + 4 + 1 + 4 + 8 + 4 + kTagBytes;
 
 struct TeamKey {
@@ -55,50 +58,63 @@ class KeyRing {
   std::optional<TeamKey> previous_;
 };
 
-/// Accepts each (sender, sequence) once: sequences above the highest seen,
-/// and up to kWindow below it that were not seen yet (radio reordering), as
-/// IPsec's anti-replay window does.
+struct AuthParams {
+  /// A sender's sequence may run ahead of the last one accepted by at most
+  /// max_burst + max_rate_hz x the seconds since (this robot's clock): a
+  /// message cannot jump a sender's counter far ahead and lock it out.
+  double max_rate_hz = 5000.0;
+  int64_t max_burst = 100000;
+};
+
+/// Accepts each (sender, boot epoch, sequence) once. Within an epoch:
+/// sequences above the highest seen, and up to kWindow below it that were not
+/// seen yet (radio reordering), as IPsec's anti-replay window does. A higher
+/// epoch is the sender restarted (the daemon persists and increments it at
+/// every start, whatever its clock says): its window starts again. A lower
+/// epoch is an old boot: replayed. A sequence or an epoch that runs ahead
+/// faster than a robot can send (AuthParams) is implausible.
 class ReplayGuard {
  public:
   static constexpr int64_t kWindow = 64;
-  explicit ReplayGuard(int num_robots);
-  bool Fresh(int sender, int64_t sequence) const;
-  void Accept(int sender, int64_t sequence);
+  explicit ReplayGuard(int num_robots, AuthParams params = {});
+  /// kNone (new), kReplayed or kImplausible, for a message opened at `now_s`.
+  Reject Check(int sender, int64_t epoch, int64_t sequence, double now_s) const;
+  void Accept(int sender, int64_t epoch, int64_t sequence, double now_s);
 
  private:
   struct Window {
     bool any = false;
+    int64_t epoch = 0;
     int64_t highest = 0;
     uint64_t seen = 0;  ///< bit k: highest - k was accepted
+    double last_accept_s = 0.0;
   };
+  AuthParams params_;
   std::vector<Window> windows_;
-};
-
-struct AuthParams {
-  double window_s = 2.0;    ///< transmissions older than this are rejected, seconds
-  double future_s = 0.5;    ///< ... and later than now + this (clock skew), seconds
 };
 
 class Authenticator {
  public:
-  /// Seals as robot `robot_id`; its sequence starts at `first_sequence` (a
-  /// daemon starts from its wall clock, so a restart keeps it increasing).
-  Authenticator(int robot_id, int num_robots, KeyRing keys, AuthParams params, int64_t first_sequence = 1);
+  /// Seals as robot `robot_id` in boot epoch `boot_epoch` (a daemon reads and
+  /// increments it on disk at every start; simulations run epoch 1); the
+  /// sequence starts at 1 in every epoch.
+  Authenticator(int robot_id, int num_robots, KeyRing keys, AuthParams params, int64_t boot_epoch = 1);
 
-  /// signed_t bytes of `payload` (an encoded plan_t / map_patch_t / pose_t) sent at `utime` (microseconds).
-  void Seal(RadioKind kind, int64_t utime, const std::vector<uint8_t>& payload, std::vector<uint8_t>* out);
+  /// signed_t bytes of `payload` (an encoded plan_t / map_patch_t / pose_t).
+  void Seal(RadioKind kind, const std::vector<uint8_t>& payload, std::vector<uint8_t>* out);
 
   /// Opens a message the radio delivered from `transmitter` at `now_s` (the
-  /// receiver's clock, seconds). kNone: authentic and new; `payload` /
-  /// `payload_size` then point at the inner message inside `data`. Otherwise
-  /// kUnauthenticated (not sealed), kMalformed or kBadId (broken envelope, other
-  /// kind or sender), kWrongKey (unknown key id or a tag that does not match),
-  /// kReplayed (outside the time window, or a sequence seen before). Never throws.
+  /// receiver's clock, seconds; only differences of it are used). kNone:
+  /// authentic and new; `payload` / `payload_size` then point at the inner
+  /// message inside `data`. Otherwise kUnauthenticated (not sealed), kMalformed
+  /// or kBadId (broken envelope, other kind or sender), kWrongKey (unknown key
+  /// id or a tag that does not match), kReplayed (an old boot epoch, or a
+  /// sequence seen before or too far behind), kImplausible (ReplayGuard). Never throws.
   Reject Open(int transmitter, RadioKind kind, const uint8_t* data, size_t size, double now_s,
               const uint8_t** payload, size_t* payload_size) noexcept;
 
   int64_t next_sequence() const { return next_sequence_; }
-  void set_next_sequence(int64_t sequence) { next_sequence_ = sequence; }
+  int64_t boot_epoch() const { return boot_epoch_; }
   const KeyRing& keys() const { return keys_; }
 
  private:
@@ -106,7 +122,8 @@ class Authenticator {
   int num_robots_;
   KeyRing keys_;
   AuthParams params_;
-  int64_t next_sequence_;
+  int64_t boot_epoch_;
+  int64_t next_sequence_ = 1;
   ReplayGuard guard_;
 };
 

@@ -33,15 +33,16 @@ enum class Reject : int8_t {
   kOutOfMap,       ///< position or cell outside the map
   kBadHopCount,
   kBadId,          ///< robot id outside the team / not the transmitter / not this robot
-  kFromFuture,     ///< time stamp later than the daemon's clock
+  kFromFuture,     ///< a plan's negative age; an own sensor stamp jumping ahead, not yet confirmed
   kStale,          ///< too old (plans, goal results for goals no longer remembered), or own sensor time going back
   kOversized,      ///< above the daemon's message size limit
   kBadGeometry,    ///< map patch of another grid
   kUnauthenticated,  ///< authentication on, and the message is not sealed (auth.h)
   kWrongKey,         ///< sealed with an unknown key, or a tag that does not match
-  kReplayed,         ///< authentic, but seen before or sent outside the time window
+  kReplayed,         ///< authentic, but from an earlier boot epoch or a sequence seen before
+  kImplausible,      ///< authentic, but its sequence or epoch ran ahead faster than a robot sends
 };
-constexpr int kNumRejects = 13;
+constexpr int kNumRejects = 14;
 
 /// Short name, e.g. "malformed", "bad_geometry".
 const char* RejectName(Reject reason);

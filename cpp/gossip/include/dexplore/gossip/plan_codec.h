@@ -5,6 +5,7 @@
 /// throws on hostile input.
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -24,7 +25,7 @@ enum class PlanReject : uint8_t {
   kOutOfMap,     ///< a waypoint outside the map
   kBadHopCount,  ///< negative or absurd hop count
   kBadId,        ///< source or sender id outside the team, or sender not the transmitter
-  kFromFuture,   ///< generation time later than the receiver's clock
+  kFromFuture,   ///< a negative age (claims to be from the future)
   kStale,        ///< older than the store's freshness limit (PPI/MH stores)
 };
 constexpr int kNumPlanRejects = 9;
@@ -44,41 +45,50 @@ struct PlanLimits {
   int num_robots = 1;          ///< valid ids are [0, num_robots)
   int max_waypoints = 64;      ///< num_waypoints must be in [1, max_waypoints]
   int max_hop_count = 64;      ///< hop_count must be in [0, max_hop_count]
-  double future_tolerance_s = 1e-3;  ///< reject generation times above now + this, seconds
   bool check_map = false;      ///< also reject waypoints outside `map`
   GridGeometry map;            ///< the map extent, if check_map
   double max_abs_coordinate_m = 1e6;  ///< without a map: reject |x| or |y| above this, metres
 };
 
-/// Encoded size of a plan with n waypoints, bytes (fingerprint included): 40 + 8 n.
-constexpr int EncodedPlanSize(int num_waypoints) { return 8 + 8 + 4 + 4 + 4 + 8 + 4 + 8 * num_waypoints; }
+/// Encoded size of a plan with n waypoints, bytes (fingerprint included): 48 + 8 n.
+constexpr int EncodedPlanSize(int num_waypoints) { return 8 + 8 + 4 + 4 + 4 + 8 + 8 + 4 + 8 * num_waypoints; }
 
-/// Encodes `plan` (generation_time_s -> utime in microseconds, coordinates as
-/// float metres) into `out` (resized). @throws std::invalid_argument if the
-/// plan has no waypoints or more than 2^20.
-void EncodePlan(const PeerPlan& plan, std::vector<uint8_t>* out);
-std::vector<uint8_t> EncodePlan(const PeerPlan& plan);
+/// Whole microseconds of a clock reading in seconds (every plan time on the wire).
+inline int64_t Micros(double seconds) { return static_cast<int64_t>(std::llround(seconds * 1e6)); }
+
+/// Encodes `plan` as sent at `now_s` (this robot's clock, seconds): utime =
+/// source_utime, age_us = now - generation_time_s (>= 0), coordinates as float
+/// metres, into `out` (resized). @throws std::invalid_argument if the plan has
+/// no waypoints or more than 2^20.
+void EncodePlan(const PeerPlan& plan, double now_s, std::vector<uint8_t>* out);
+std::vector<uint8_t> EncodePlan(const PeerPlan& plan, double now_s);
 
 /// Decodes and validates one message received at `now_s` (seconds, the
 /// receiver's clock). The header is checked before lcm decodes the arrays,
 /// so hostile counts never allocate. On success fills `out` (received_time_s
-/// = now_s) and returns kNone; otherwise returns the reason and leaves `out`
-/// in an unspecified state. `transmitter` >= 0 additionally requires
-/// sender_id == transmitter. Never throws.
+/// = now_s, generation_time_s = now_s - age) and returns kNone; otherwise
+/// returns the reason and leaves `out` in an unspecified state. `transmitter`
+/// >= 0 additionally requires sender_id == transmitter. Never throws.
 PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits, double now_s, PeerPlan* out,
                       int transmitter = -1) noexcept;
 
 /// Byte offsets in an encoded plan_t: fingerprint and utime (8 each), then the
-/// int32 source_id, sender_id and hop_count (big-endian), then the rest.
+/// int32 source_id, sender_id and hop_count and the int64 age_us (big-endian),
+/// then the rest. [kSenderAt, kCopyEnd) is what differs between two copies of
+/// one plan (who sent it, after how many hops, how old it was then).
 namespace plan_layout {
-constexpr size_t kSourceAt = 16, kSenderAt = 20, kHopAt = 24, kHopEnd = 28;
+constexpr size_t kSourceAt = 16, kSenderAt = 20, kHopAt = 24, kAgeAt = 28, kCopyEnd = 36;
 }  // namespace plan_layout
 
 /// The hop_count of an encoded plan_t, read in place without decoding or
 /// validating anything; false if `size` is too short to hold it.
 bool PeekPlanHop(const uint8_t* data, size_t size, int32_t* hop) noexcept;
 
-/// The copy a robot relays: same source, sequence, generation time and
+/// A generation time on the receiver's clock (seconds) from its reading `now_s`
+/// and a copy's age, in whole microseconds as EncodePlan wrote them.
+double GenerationTime(double now_s, int64_t age_us);
+
+/// The copy a robot relays: same source, sequence, generation times and
 /// waypoints; sender = `relayer`, hop_count + 1.
 PeerPlan RelayCopy(const PeerPlan& plan, int relayer);
 

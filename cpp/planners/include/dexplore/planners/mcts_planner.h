@@ -238,7 +238,7 @@ class MctsPlanner final : public Planner {
   struct Replay {
     int source = -1;
     int64_t sequence = 0;
-    double generation_time_s = 0.0;
+    int64_t source_utime = 0;  // with source and sequence: the plan's identity
     std::vector<Eigen::Vector2d> waypoints;
     Eigen::Vector2d lo, hi;  // bounding box of the scans, metres
     bool valid = false;
