@@ -2,7 +2,7 @@
 # Installs what dexplore needs on a fresh Debian (bookworm) machine, then builds
 # and installs the package into ./.venv. Idempotent; safe to re-run.
 #   Debian: compilers, CMake, Eigen, OctoMap, GoogleTest, libzip, OpenSSL, GLib (liblcm needs it);
-#   with the test extra also Java, Xvfb, xdotool and ffmpeg (tools the tests drive).
+#   with the test extra also Java, Xvfb, xdotool, ffmpeg and faketime (tools the tests drive).
 #   PyPI (into .venv): the package and its deps (lcm, numpy, matplotlib, ...);
 #   pass extras as arguments, e.g. `scripts/setup.sh test`.
 set -euo pipefail
@@ -14,8 +14,8 @@ packages="build-essential cmake pkg-config libeigen3-dev liboctomap-dev libgtest
 python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || packages="$packages python3-venv"  # Debian splits ensurepip out
 case " $* " in
   # The tests drive real tools: lcm-spy (Java with AWT; javac for the type jar) on a virtual
-  # screen (Xvfb, xdotool), and mp4 animations (ffmpeg).
-  *" test "*) packages="$packages openjdk-17-jre openjdk-17-jdk-headless xvfb xdotool ffmpeg" ;;
+  # screen (Xvfb, xdotool), mp4 animations (ffmpeg), and robots with skewed clocks (faketime).
+  *" test "*) packages="$packages openjdk-17-jre openjdk-17-jdk-headless xvfb xdotool ffmpeg faketime" ;;
 esac
 python3 -c 'import os, sysconfig, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' \
   || packages="$packages python3-dev"

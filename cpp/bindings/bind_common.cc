@@ -55,8 +55,11 @@ void AddPeerPlanBindings(py::module_& m) {
       .def_readwrite("sender_id", &PeerPlan::sender_id, "robot that transmitted this copy")
       .def_readwrite("hop_count", &PeerPlan::hop_count, "relays so far (0 = direct from the source)")
       .def_readwrite("sequence", &PeerPlan::sequence, "source's plan counter")
-      .def_readwrite("generation_time_s", &PeerPlan::generation_time_s, "source's sim time at generation, seconds")
-      .def_readwrite("received_time_s", &PeerPlan::received_time_s, "receiver's sim time at reception, seconds")
+      .def_readwrite("generation_time_s", &PeerPlan::generation_time_s,
+                     "generation time on the holder's clock, seconds (a peer's: reception time minus its age)")
+      .def_readwrite("received_time_s", &PeerPlan::received_time_s, "the holder's clock at reception, seconds")
+      .def_readwrite("source_utime", &PeerPlan::source_utime,
+                     "generation time on the source's clock, microseconds (with source_id and sequence: its identity)")
       .def_property(
           "waypoints", [](const PeerPlan& p) { return PointsArray(p.waypoints); },
           [](PeerPlan& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {

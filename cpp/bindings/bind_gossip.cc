@@ -38,11 +38,13 @@ void AddRadioMessageBindings(py::module_& m) {
 
 void AddPlanCodecBindings(py::module_& m) {
   m.def("encoded_plan_size", &EncodedPlanSize, py::arg("num_waypoints"),
-        "LCM-encoded size of a plan_t with that many waypoints, bytes (40 + 8 n)");
-  m.def("encode_plan", [](const PeerPlan& plan) {
-          const std::vector<uint8_t> b = EncodePlan(plan);
+        "LCM-encoded size of a plan_t with that many waypoints, bytes (48 + 8 n)");
+  m.def("encode_plan", [](const PeerPlan& plan, double now_s) {
+          const std::vector<uint8_t> b = EncodePlan(plan, now_s);
           return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
-        }, py::arg("plan"), "LCM plan_t bytes of a plan (utime in microseconds, float metres)");
+        }, py::arg("plan"), py::arg("now_s"),
+        "LCM plan_t bytes of a plan sent at now_s (the sender's clock, s): utime = source_utime, "
+        "age_us = now_s - generation_time_s, float metres");
   m.def("decode_plan", [](const py::bytes& data, int num_robots, double now_s, const GridGeometry* map,
                           int max_waypoints, int max_hop_count, int transmitter) -> py::tuple {
           const std::string s = data;

@@ -125,9 +125,9 @@ def fingerprint() -> bytes:
     return signed_t._get_packed_fingerprint()
 
 
-def seal(key: TeamKey, sender: int, kind: str, sequence: int, utime: int, payload: bytes) -> bytes:
+def seal(key: TeamKey, sender: int, kind: str, sequence: int, boot_epoch: int, payload: bytes) -> bytes:
     """signed_t bytes of ``payload`` (an encoded message) as the daemon writes them."""
-    head = fingerprint() + struct.pack(">qibiqi", utime, sender, KINDS[kind], key.id, sequence, len(payload))
+    head = fingerprint() + struct.pack(">qibiqi", boot_epoch, sender, KINDS[kind], key.id, sequence, len(payload))
     body = head + payload
     return body + hmac.new(key.secret, body, hashlib.sha256).digest()
 
@@ -136,10 +136,10 @@ def unseal(data: bytes) -> Optional[Tuple[dict, bytes]]:
     """(envelope fields, payload) of signed_t bytes, unverified (for logs); None if not a signed_t."""
     if len(data) < 8 + 29 + TAG_BYTES or data[:8] != fingerprint():
         return None
-    utime, sender, kind, key_id, sequence, n = struct.unpack_from(">qibiqi", data, 8)
+    boot_epoch, sender, kind, key_id, sequence, n = struct.unpack_from(">qibiqi", data, 8)
     if n < 0 or 37 + n + TAG_BYTES != len(data):
         return None
-    return ({"utime": utime, "sender_id": sender, "kind": kind, "key_id": key_id, "sequence": sequence,
+    return ({"boot_epoch": boot_epoch, "sender_id": sender, "kind": kind, "key_id": key_id, "sequence": sequence,
              "tag": data[-TAG_BYTES:]}, data[37:37 + n])
 
 

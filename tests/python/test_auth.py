@@ -56,7 +56,7 @@ def test_seal_and_verify_round_trip():
     key = TeamKey(4, bytes(range(32)))
     data = seal(key, 2, "PLAN", 17, 1_500_000, b"payload bytes")
     fields, payload = unseal(data)
-    assert (fields["sender_id"], fields["kind"], fields["key_id"], fields["sequence"], fields["utime"]) == \
+    assert (fields["sender_id"], fields["kind"], fields["key_id"], fields["sequence"], fields["boot_epoch"]) == \
         (2, 0, 4, 17, 1_500_000)
     assert payload == b"payload bytes"
     assert verify([key], data)
@@ -116,14 +116,14 @@ def test_keygen_edge_cases(tmp_path):
         write_key_file(path, rotate=True)
 
 
-def test_a_swarm_delay_beyond_the_auth_window_is_refused(tmp_path):
+def test_an_authenticated_swarm_takes_any_radio_delay(tmp_path):
+    """No clock is compared when a message is opened (its boot epoch and sequence say whether it is
+    new), so a slow radio is not mistaken for a replay."""
     from dexplore.swarm import SwarmConfig
 
     key = tmp_path / "team.key"
     write_key_file(key)
-    cfg = SwarmConfig(episode=EpisodeConfig(robots=2), out_dir=tmp_path, key_file=str(key), delay_s=2.5)
-    with pytest.raises(DexploreError, match="authentication window"):
-        cfg.validate()
+    SwarmConfig(episode=EpisodeConfig(robots=2), out_dir=tmp_path, key_file=str(key), delay_s=2.5).validate()
 
 
 def test_pictures_show_the_plans_of_an_authenticated_team():

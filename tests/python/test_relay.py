@@ -129,15 +129,18 @@ def test_plan_bytes_are_real_lcm():
     p.source_id = p.sender_id = 2
     p.sequence = 7
     p.generation_time_s = 1.5
+    p.source_utime = 1_500_000
     p.waypoints = np.array([[1.0, 2.0], [3.5, 4.0]])
-    data = _core.encode_plan(p)
-    assert len(data) == relay.encoded_plan_size(2) == 56
+    data = _core.encode_plan(p, now_s=1.75)
+    assert len(data) == relay.encoded_plan_size(2) == 64
     msg = plan_t.decode(data)
-    assert (msg.utime, msg.source_id, msg.num_waypoints, list(msg.x)) == (1500000, 2, 2, [1.0, 3.5])
-    reason, back = _core.decode_plan(data, num_robots=4, now_s=2.0)
+    assert (msg.utime, msg.age_us, msg.source_id, msg.num_waypoints, list(msg.x)) == (1500000, 250000, 2, 2, [1.0, 3.5])
+    # The receiver's clock need not agree with the sender's: the age places the plan on it.
+    reason, back = _core.decode_plan(data, num_robots=4, now_s=100.0)
     assert reason == "none" and np.array_equal(back.waypoints, p.waypoints)
+    assert back.generation_time_s == pytest.approx(99.75) and back.source_utime == 1_500_000
     assert _core.decode_plan(data, num_robots=2, now_s=2.0) == ("bad_id", None)
-    assert _core.decode_plan(data, num_robots=4, now_s=1.0) == ("from_future", None)
+    assert _core.decode_plan(_core.encode_plan(p, now_s=1.0), num_robots=4, now_s=1.0) == ("from_future", None)
     assert _core.decode_plan(data[:-1], num_robots=4, now_s=2.0) == ("malformed", None)
 
 

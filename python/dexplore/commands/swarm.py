@@ -56,6 +56,9 @@ def register(sub) -> None:
                    help="with --key: also start K rogue nodes without the key that forge plans and map tiles, "
                         "replay captured messages and seal with an old key; metrics.json counts what they sent "
                         "and what the daemons rejected (swarm.rogues)")
+    p.add_argument("--clock-skew", type=float, default=0.0, metavar="SECONDS",
+                   help="robots' clocks disagree: robot i's runs ahead of the world's by an offset spread evenly "
+                        "over [0, 2 x SECONDS] (its scans are stamped with it; its dexplored runs under faketime)")
     p.add_argument("--no-log", action="store_true", help="do not record swarm.lcmlog")
     p.add_argument("--daemon", metavar="PATH", help="dexplored binary [the installed one, or $DEXPLORED]")
     p.add_argument("--daemon-set", action="append", default=[], metavar="KEY=VALUE",
@@ -115,6 +118,7 @@ def main(args) -> int:
         verbose=1 if args.verbose else 0,
         key_file=args.key,
         rogues=args.rogue,
+        clock_skew_s=args.clock_skew,
     )
     for item in cfg.daemon_sets:
         if "=" not in item:

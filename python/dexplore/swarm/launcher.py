@@ -57,6 +57,16 @@ class SwarmConfig:
     """Team key file: every daemon authenticates its radio messages with it (gossip.authenticate)."""
     rogues: int = 0
     """Extra processes without the key that forge, replay and re-seal messages with an old key."""
+    clock_skew_s: float = 0.0
+    """Robots whose clocks disagree: robot i's clock reads the world's plus clock_offset_s(i), spread evenly
+    over [-skew, +skew] (plus skew, so no stamp is negative). The world stamps its scans and poses with it,
+    and its dexplored runs under libfaketime (Debian faketime) at that offset."""
+
+    def clock_offset_s(self, robot: int) -> float:
+        """Robot's clock minus the world's, seconds."""
+        n = self.episode.robots
+        spread = 2.0 * robot / (n - 1) - 1.0 if n > 1 else 0.0
+        return self.clock_skew_s * (1.0 + spread)
 
     def validate(self) -> None:
         if self.key_file is not None:
@@ -65,12 +75,6 @@ class SwarmConfig:
             load_keys(self.key_file)  # the daemons' checks, before any process starts
             self.episode.set("gossip.authenticate", True)
             self.episode.set("gossip.key_file", str(Path(self.key_file).resolve()))
-        if self.key_file is not None:
-            window = float(self.episode.params.get("gossip", {}).get("auth_window_s", 2.0))
-            if self.delay_s >= window:
-                raise DexploreError(f"--delay {self.delay_s:g} s is not below the authentication window "
-                                    f"({window:g} s): every message would arrive too old and be rejected; "
-                                    f"raise it with --set gossip.auth_window_s=SECONDS or shorten --delay")
         if self.rogues < 0:
             raise DexploreError(f"--rogue must be >= 0, got {self.rogues}")
         if self.rogues > 0 and self.key_file is None:
@@ -83,6 +87,8 @@ class SwarmConfig:
             raise DexploreError(f"--delay must be >= 0 seconds, got {self.delay_s}")
         if not self.pace >= 0.0:
             raise DexploreError(f"--pace must be >= 0 (sim seconds per wall second), got {self.pace}")
+        if not (0.0 <= self.clock_skew_s <= 1e6):
+            raise DexploreError(f"--clock-skew must be in [0, 1e6] seconds, got {self.clock_skew_s}")
         for robot, t in self.kills:
             if not 0 <= robot < self.episode.robots:
                 raise DexploreError(f"--kill {robot}@{t}: robot must be in [0, {self.episode.robots})")
@@ -116,6 +122,7 @@ def daemon_config_text(cfg: SwarmConfig, robot_id: int, truth, episode_params, m
         "map.width": g.width, "map.height": g.height, "map.resolution": g.resolution,
         "map.origin_x": float(g.origin[0]), "map.origin_y": float(g.origin[1]),
         "lcm_url": cfg.lcm_url, "radio": "world", "input": "scan", "status_period_s": 0.0,
+        "clock": "sim",  # the world's clock, from 0
         "verbose": cfg.verbose, "lockstep": lockstep,
     }
     if isinstance(ep.relay_policy, str):
@@ -153,11 +160,22 @@ class DaemonLauncher:
             raise DexploreError(f"{self.daemon} --list-keys failed: {keys.stderr.strip()}")
         self.out = Path(cfg.out_dir)
         (self.out / "daemons").mkdir(parents=True, exist_ok=True)
+        self.faketime = ""
+        if cfg.clock_skew_s > 0:
+            import shutil
+
+            self.faketime = shutil.which("faketime") or ""
+            if not self.faketime:
+                raise DexploreError("--clock-skew runs each daemon under libfaketime: install it (apt-get install "
+                                    "faketime)")
 
     def start(self, procs: "_Processes", robot: int, config_text: str) -> None:
         conf = self.out / "daemons" / f"robot{robot}.toml"
         write_atomic(conf, config_text)
-        argv = [str(self.daemon), "--config", str(conf), "--set", f"decisions_csv={self.decisions_csv(robot)}"]
+        argv = [str(self.daemon), "--config", str(conf), "--set", f"decisions_csv={self.decisions_csv(robot)}",
+                "--set", f"state_dir={self.out / 'daemons'}"]  # the boot epoch, kept across restarts
+        if self.cfg.clock_skew_s > 0:  # this robot's whole process runs on its own clock
+            argv = [self.faketime, "-f", f"{self.cfg.clock_offset_s(robot):+.6f}s"] + argv
         for item in self.cfg.daemon_sets:
             argv += ["--set", item]
         procs.daemons.append(start_child(argv, env=self.env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
@@ -369,7 +387,8 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
             if procs.logger.poll() is not None:
                 raise DexploreError(f"lcm-logger exited early; see {out / 'daemons' / 'lcm-logger.log'}")
         procs.start_rogues(cfg, out)
-        ports = [FreeRunningPort(hub, i, cfg.ack_timeout_s, poll, give_up) for i in range(n)]
+        ports = [FreeRunningPort(hub, i, cfg.ack_timeout_s, poll, give_up, clock_offset_s=cfg.clock_offset_s(i))
+                 for i in range(n)]
         episode, world_info = build_episode(cfg.episode, world_info, ports=ports)
         hub.episode = episode
         world = SwarmWorld(episode, hub)

@@ -47,7 +47,7 @@ class Rogue:
         self.sent: Dict[str, int] = collections.Counter()
         self.captured: Deque[Tuple[float, str, bytes]] = collections.deque(maxlen=2000)
         self.inner: Dict[str, bytes] = {}
-        self.utime = 0
+        self.epoch = 1  # the highest boot epoch seen sealed: the forgeries claim the same
         self.channels = _core.ChannelNames()  # the team's prefix, once a delivery shows it
         self.sequence = 1 << 62  # far ahead of any real transmitter: only the tag can stop these
         # Only the robots transmit on TX channels: what appears there is authentic. What the
@@ -72,7 +72,7 @@ class Rogue:
             return
         fields, payload = opened
         self.channels = _core.ChannelNames(m["prefix"])
-        self.utime = max(self.utime, fields["utime"])
+        self.epoch = max(self.epoch, fields["boot_epoch"])
         self.inner[m["name"][len("RX_"):]] = payload
         self.captured.append((time.monotonic(), channel, data))
 
@@ -88,13 +88,13 @@ class Rogue:
             return None
         if kind == "PLAN":
             p = plan_t.decode(payload)
-            p.utime, p.source_id, p.sender_id, p.hop_count = self.utime, i, i, 0
+            p.utime, p.source_id, p.sender_id, p.hop_count, p.age_us = time.monotonic_ns() // 1000, i, i, 0, 0
             p.sequence = self.sequence
             p.x = [x + self.rng.uniform(-20, 20) for x in p.x]  # herd the team somewhere else
             return p.encode()
         if kind == "MAP":
             t = map_patch_t.decode(payload)
-            t.utime, t.robot_id, t.sequence = self.utime, i, self.sequence
+            t.utime, t.robot_id, t.sequence = time.monotonic_ns() // 1000, i, self.sequence
             t.data = bytes([0xAA]) * len(t.data)  # every cell occupied
             return t.encode()
         return None
@@ -115,7 +115,7 @@ class Rogue:
         self.sequence += 1
         payload = self.inner[kind]
         for key in (self.old_key, self.guessed):
-            self.lc.publish(channel, seal(key, i, kind, self.sequence, self.utime, payload))
+            self.lc.publish(channel, seal(key, i, kind, self.sequence, self.epoch, payload))
             self.sent["wrong_key"] += 1
             self.sequence += 1
         # A replay goes to the robot that received the original, after it did.

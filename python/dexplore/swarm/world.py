@@ -69,17 +69,17 @@ def inner_bytes(data: bytes) -> bytes:
     return opened[1] if opened is not None else b""
 
 
-def publish_tick(lc, names, robot: int, inp) -> List[tuple]:
-    """A tick's deliveries, pose and scan on robot's channels; returns the (channel, bytes)
-    of its pose and scan (to repeat them)."""
+def publish_tick(lc, names, robot: int, inp, clock_offset_us: int = 0) -> List[tuple]:
+    """A tick's deliveries, pose and scan on robot's channels (stamped on the robot's clock: the
+    world's plus clock_offset_us); returns the (channel, bytes) of its pose and scan (to repeat them)."""
     for d in inp.inbox:
         lc.publish(names.rx(robot, d.transmitter, KIND_NAMES[d.kind]), d.data)
     pose = pose_t()
-    pose.utime, pose.robot_id = inp.utime, robot
+    pose.utime, pose.robot_id = inp.utime + clock_offset_us, robot
     pose.x, pose.y = float(inp.position[0]), float(inp.position[1])
     pose.yaw = inp.heading_rad
     scan = scan_t()
-    scan.utime, scan.robot_id = inp.utime, robot
+    scan.utime, scan.robot_id = inp.utime + clock_offset_us, robot
     scan.x, scan.y = float(inp.scan_origin[0]), float(inp.scan_origin[1])
     scan.yaw, scan.angle_min, scan.angle_increment = 0.0, 0.0, inp.angle_increment
     scan.range_min, scan.range_max = 0.0, inp.range_max
@@ -244,8 +244,9 @@ class FreeRunningPort(_core.AgentPort):
     stops a daemon that did not acknowledge its tick within ``ack_timeout_s``."""
 
     def __init__(self, hub: FreeRunningHub, robot_id: int, ack_timeout_s: float, poll: Callable[[], None],
-                 give_up: Callable[[int], None]):
+                 give_up: Callable[[int], None], clock_offset_s: float = 0.0):
         super().__init__()
+        self.clock_offset_us = int(round(clock_offset_s * 1e6))
         self.hub, self.id, self.ack_timeout_s = hub, robot_id, ack_timeout_s
         self.poll, self.give_up = poll, give_up
         self.daemon = hub.robots[robot_id]
@@ -266,7 +267,7 @@ class FreeRunningPort(_core.AgentPort):
             return
         for d in inp.inbox:
             self.hub.count_delivery(self.id, d.kind, d.data)
-        self._sensors = publish_tick(self.hub.lc, self.hub.channels, self.id, inp)
+        self._sensors = publish_tick(self.hub.lc, self.hub.channels, self.id, inp, self.clock_offset_us)
         self._utime = inp.utime
         self.ticks += 1
 

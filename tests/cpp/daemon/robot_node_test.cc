@@ -9,6 +9,8 @@
 #include <dexplore_msgs/scan_t.hpp>
 #include <dexplore_msgs/status_t.hpp>
 #include <algorithm>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -93,9 +95,9 @@ class MiniWorld {
       RobotNode* node = nodes_.back().get();
       node->SetLogSink([this](const std::string& line) { log_.push_back(line); });
       const int id = c.robot_id;
-      for (const std::string& s : node->Subscriptions())
-        bus_.Subscribe(s, [this, node, id](const std::string& ch, const uint8_t* d, size_t n) {
-          if (alive_[static_cast<size_t>(id)]) node->OnMessage(ch, d, n);
+      for (const std::string& s : node->Subscriptions())  // the node by id: Restart replaces it
+        bus_.Subscribe(s, [this, id](const std::string& ch, const uint8_t* d, size_t n) {
+          if (alive_[static_cast<size_t>(id)]) nodes_[static_cast<size_t>(id)]->OnMessage(ch, d, n);
         });
     }
     bus_.Subscribe("DX[0-9]+_TX_.*", [this](const std::string& ch, const uint8_t* d, size_t n) { Forward(ch, d, n); });
@@ -127,10 +129,18 @@ class MiniWorld {
     return (positions_[static_cast<size_t>(a)] - positions_[static_cast<size_t>(b)]).norm() <= range_m_;
   }
 
+  /// Robot i's daemon starts again (its process died and was restarted), with its config.
+  void Restart(int i) {
+    nodes_[static_cast<size_t>(i)] = std::make_unique<RobotNode>(configs_[static_cast<size_t>(i)], &bus_);
+    nodes_[static_cast<size_t>(i)]->SetLogSink([this](const std::string& line) { log_.push_back(line); });
+  }
+
   void Step() {
-    const int64_t utime = static_cast<int64_t>(std::llround(time_s_ * 1e6));
     for (int i = 0; i < static_cast<int>(nodes_.size()); ++i) {
       if (!alive_[static_cast<size_t>(i)]) continue;
+      // Stamped on robot i's clock (robots' clocks need not agree).
+      const double offset = clock_offset_s_.empty() ? 0.0 : clock_offset_s_[static_cast<size_t>(i)];
+      const int64_t utime = static_cast<int64_t>(std::llround((time_s_ + offset) * 1e6));
       const Eigen::Vector2d p = positions_[static_cast<size_t>(i)];
       bus_.Publish(names_.Pose(i), EncodePose(utime, i, p, 0.0));
       const GridGeometry& g = truth_.geometry();
@@ -183,6 +193,7 @@ class MiniWorld {
   Lidar lidar_;
   double range_m_;
   double dt_ = 0.1, time_s_ = 0.0;
+  std::vector<double> clock_offset_s_;  // robot i's clock minus the world's, seconds (empty: all 0)
   bool move_ = true;
   MemoryBus bus_;
   ChannelNames names_;
@@ -469,6 +480,47 @@ TEST(RobotNode, AForgedSensorTimeCannotStallTheClockButARealStepIsFollowedEither
   EXPECT_GT(node.counters().rejects[static_cast<size_t>(Reject::kStale)], stale);
   EXPECT_NEAR(node.time_s(), 4.4 + 0.9 + 0.9, 1e-5);
   EXPECT_EQ(world.last_status_[0].clock_resyncs, 4);
+}
+
+// Two authenticated robots whose clocks disagree by 40 s; robot 1 restarts with its clock stepped
+// back 60 s. Its boot epoch (kept in state_dir) makes it new to robot 0 at once, and its plans'
+// ages, not their stamps, place them on robot 0's clock: robot 0 holds its new plans within 2 s.
+TEST(RobotNode, ARestartedRobotWhoseClockSteppedBackRejoinsWithinTwoSeconds) {
+  const std::string dir = ::testing::TempDir() + "dexplore_rejoin_" + std::to_string(::getpid());
+  const std::string key = dir + ".key";
+  {
+    std::ofstream(key) << "key 5 00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
+    ::chmod(key.c_str(), 0600);
+  }
+  MiniWorld world(2, "dmce+ppi+mh", {{3.0, 8.0}, {6.0, 8.0}});
+  for (int i = 0; i < 2; ++i) {
+    world.config(i).method_params.gossip.authenticate = true;
+    world.config(i).method_params.gossip.key_file = key;
+    world.config(i).state_dir = dir;
+  }
+  world.clock_offset_s_ = {100.0, 160.0};
+  world.move_ = false;  // in radio range throughout
+  world.Start();
+  world.Run(10.0);
+  const PlanStore* store = world.nodes_[0]->store();
+  ASSERT_NE(store, nullptr);
+  ASSERT_NE(store->NewestFrom(1), nullptr);
+  EXPECT_GT(store->NewestFrom(1)->source_utime, int64_t{160} * 1000000);  // robot 1's clock
+  const int64_t rejected = world.nodes_[0]->counters().rejected_total();
+  EXPECT_EQ(rejected, 0);
+  world.clock_offset_s_[1] = 100.0;  // stepped back 60 s
+  world.Restart(1);
+  EXPECT_EQ(world.nodes_[1]->agent().authenticator()->boot_epoch(), 2);
+  world.Run(2.0);
+  const PeerPlan* p = store->NewestFrom(1);
+  ASSERT_NE(p, nullptr);
+  // A plan of the restarted robot (stamped after the step back), generated in the last 2 s on robot 0's clock.
+  EXPECT_LT(p->source_utime, int64_t{160} * 1000000);
+  EXPECT_GE(p->generation_time_s, world.nodes_[0]->time_s() - 2.0);
+  EXPECT_EQ(world.nodes_[0]->counters().rejected_total(), rejected);  // nothing of it rejected
+  std::remove(key.c_str());
+  std::remove((dir + "/boot_epoch.robot0").c_str());
+  std::remove((dir + "/boot_epoch.robot1").c_str());
 }
 
 TEST(SensorClock, OnTheWallClockTheFirstStampMustBeNearItAndVotesMustSpanMonotonicTime) {
