@@ -101,20 +101,20 @@ class GossipParams:
         raises ValueError naming the first out-of-range field
         """
     @property
-    def auth_future_s(self) -> float:
+    def auth_max_burst(self) -> int:
         """
-        authenticate: reject messages sent later than now + this (clock skew), seconds; must be >= 0
+        authenticate: how far a sender's sequence may run ahead at once, count; must be >= 0
         """
-    @auth_future_s.setter
-    def auth_future_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    @auth_max_burst.setter
+    def auth_max_burst(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def auth_window_s(self) -> float:
+    def auth_max_rate_hz(self) -> float:
         """
-        authenticate: reject messages sent longer ago, seconds; must be positive
+        authenticate: a sender's sequence may run ahead at most this fast (plus auth_max_burst), 1/s; must be positive
         """
-    @auth_window_s.setter
-    def auth_window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    @auth_max_rate_hz.setter
+    def auth_max_rate_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def authenticate(self) -> bool:
@@ -147,14 +147,6 @@ class GossipParams:
         """
     @fresh_s.setter
     def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def future_tolerance_s(self) -> float:
-        """
-        decoder rejects generation times beyond now + this, seconds; must be >= 0
-        """
-    @future_tolerance_s.setter
-    def future_tolerance_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def hop_limit(self) -> int:
@@ -223,7 +215,7 @@ class PeerPlan:
     @property
     def generation_time_s(self) -> float:
         """
-        source's sim time at generation, seconds
+        generation time on the holder's clock, seconds (a peer's: reception time minus its age)
         """
     @generation_time_s.setter
     def generation_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -239,7 +231,7 @@ class PeerPlan:
     @property
     def received_time_s(self) -> float:
         """
-        receiver's sim time at reception, seconds
+        the holder's clock at reception, seconds
         """
     @received_time_s.setter
     def received_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -267,6 +259,14 @@ class PeerPlan:
         """
     @source_id.setter
     def source_id(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def source_utime(self) -> int:
+        """
+        generation time on the source's clock, microseconds (with source_id and sequence: its identity)
+        """
+    @source_utime.setter
+    def source_utime(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def waypoints(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -2765,13 +2765,13 @@ def default_resolution(kind: str) -> float:
     """
     default planning resolution for a kind, metres (0.25 urban, else 0.5)
     """
-def encode_plan(plan: PeerPlan) -> bytes:
+def encode_plan(plan: PeerPlan, now_s: typing.SupportsFloat | typing.SupportsIndex) -> bytes:
     """
-    LCM plan_t bytes of a plan (utime in microseconds, float metres)
+    LCM plan_t bytes of a plan sent at now_s (the sender's clock, s): utime = source_utime, age_us = now_s - generation_time_s, float metres
     """
 def encoded_plan_size(num_waypoints: typing.SupportsInt | typing.SupportsIndex) -> int:
     """
-    LCM-encoded size of a plan_t with that many waypoints, bytes (40 + 8 n)
+    LCM-encoded size of a plan_t with that many waypoints, bytes (48 + 8 n)
     """
 def episode_threads() -> int:
     """

@@ -162,23 +162,22 @@ class DaemonLauncher:
         (self.out / "daemons").mkdir(parents=True, exist_ok=True)
         self.faketime = ""
         if cfg.clock_skew_s > 0:
-            import shutil
-
-            self.faketime = shutil.which("faketime") or ""
-            if not self.faketime:
-                raise DexploreError("--clock-skew runs each daemon under libfaketime: install it (apt-get install "
-                                    "faketime)")
+            self.faketime = find_libfaketime()
 
     def start(self, procs: "_Processes", robot: int, config_text: str) -> None:
         conf = self.out / "daemons" / f"robot{robot}.toml"
         write_atomic(conf, config_text)
         argv = [str(self.daemon), "--config", str(conf), "--set", f"decisions_csv={self.decisions_csv(robot)}",
                 "--set", f"state_dir={self.out / 'daemons'}"]  # the boot epoch, kept across restarts
-        if self.cfg.clock_skew_s > 0:  # this robot's whole process runs on its own clock
-            argv = [self.faketime, "-f", f"{self.cfg.clock_offset_s(robot):+.6f}s"] + argv
+
         for item in self.cfg.daemon_sets:
             argv += ["--set", item]
-        procs.daemons.append(start_child(argv, env=self.env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+        env = self.env
+        if self.cfg.clock_skew_s > 0:
+            # This robot's whole process runs on its own clock. The library, not the faketime
+            # wrapper, which would fork: the daemon would not end with the launcher (start_child).
+            env = dict(env, LD_PRELOAD=self.faketime, FAKETIME=f"{self.cfg.clock_offset_s(robot):+.6f}s")
+        procs.daemons.append(start_child(argv, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                          stderr=procs.open(self.out / "daemons" / f"robot{robot}.log")))
 
 
@@ -199,6 +198,18 @@ class DaemonLauncher:
             except DexploreError as err:
                 print(f"dexplore swarm: robot {robot}'s decisions left out: {err}", file=sys.stderr)
         return out
+
+
+def find_libfaketime() -> str:
+    """The path of libfaketime (Debian's faketime package), or a DexploreError that says how to get it."""
+    import glob
+
+    for pattern in ("/usr/lib/*/faketime/libfaketime.so.1", "/usr/lib/faketime/libfaketime.so.1",
+                    "/usr/local/lib/faketime/libfaketime.so.1"):
+        found = sorted(glob.glob(pattern))
+        if found:
+            return found[0]
+    raise DexploreError("--clock-skew runs each daemon under libfaketime: install it (apt-get install faketime)")
 
 
 def _die_with_parent() -> None:

@@ -1,0 +1,80 @@
+"""Robots whose clocks disagree (docs/robots.md, "Time"): `dexplore swarm --clock-skew S` stamps
+robot i's scans and poses with its own clock, offsets spread over 2 S, and runs its dexplored
+under libfaketime at that offset. An authenticated team explores as if the clocks agreed: plans
+are accepted and relayed, nothing is rejected as from the future, replayed or implausible, and
+coverage, plans accepted and payload stay within the unskewed run's seed-to-seed spread."""
+import json
+
+import pytest
+
+from test_swarm import swarm
+
+pytestmark = pytest.mark.multicast
+
+ARGS = ("--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "60", "--no-log",
+        "--no-picture")
+
+#: max - min over seeds 1-4 of the unskewed authenticated run of ARGS (free-running, so not exact
+#: even for one seed), measured once with `python tests/python/test_clock_skew.py` on the
+#: 2-core CI machine; the skewed run of seed 1 must stay this close to the unskewed run of seed 1.
+#: Measured 2026-12-23: coverage_final 0.499-0.642, plans_accepted 111-212, payload_kBps 0.91-1.39.
+SPREAD = {"coverage_final": 0.143, "plans_accepted": 101, "payload_kBps": 0.485}
+
+
+def rejects(metrics, name):
+    from dexplore.msgs import status_t
+
+    index = getattr(status_t, f"REJECT_{name}")
+    return sum(r["rejects"][index] for r in metrics["swarm"]["robots"] if r is not None)
+
+
+@pytest.fixture(scope="module")
+def key(tmp_path_factory):
+    from dexplore.auth import write_key_file
+
+    path = tmp_path_factory.mktemp("key") / "team.key"
+    write_key_file(path)
+    return str(path)
+
+
+@pytest.fixture(scope="module")
+def unskewed(tmp_path_factory, key):
+    proc, m = swarm(tmp_path_factory.mktemp("unskewed"), *ARGS, "--seed", "1", "--key", key)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return m
+
+
+@pytest.mark.parametrize("skew_s", [2.0, 30.0])
+def test_robots_with_skewed_clocks_explore_as_if_they_agreed(tmp_path, key, unskewed, skew_s):
+    proc, m = swarm(tmp_path, *ARGS, "--seed", "1", "--key", key, "--clock-skew", str(skew_s))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    daemons = json.loads((tmp_path / "metrics.json").read_text())["swarm"]["robots"]
+    assert all(r is not None and r["ticks"] == 600 for r in daemons)
+    # Plans are still accepted and used (relayed ones too), and nothing is wrongly rejected.
+    assert m["plans_accepted"] > 20 and m["plans_relayed"] > 0
+    for reason in ("FROM_FUTURE", "REPLAYED", "IMPLAUSIBLE", "UNAUTHENTICATED", "WRONG_KEY"):
+        assert rejects(m, reason) == 0, reason
+    assert rejects(m, "STALE") <= rejects(unskewed, "STALE") + 5
+    for metric, spread in SPREAD.items():
+        assert abs(m[metric] - unskewed[metric]) <= spread, (metric, m[metric], unskewed[metric])
+
+
+if __name__ == "__main__":  # measures SPREAD (inside a private network namespace, as the tests run)
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    from dexplore.auth import write_key_file
+    from dexplore.swarm.netns import run_in_private_net
+
+    work = Path(tempfile.mkdtemp())
+    write_key_file(work / "team.key")
+    runs = []
+    for seed in (1, 2, 3, 4):
+        out = work / f"s{seed}"
+        run_in_private_net([sys.executable, "-m", "dexplore.cli", "swarm", "--out", str(out), "--quiet", *ARGS,
+                            "--seed", str(seed), "--key", str(work / "team.key")], check=True)
+        runs.append(json.loads((out / "metrics.json").read_text()))
+    for metric in SPREAD:
+        values = [r[metric] for r in runs]
+        print(f"{metric}: {values} -> spread {max(values) - min(values):.4g}")
