@@ -1,15 +1,20 @@
 import os
 import signal
 import time
+import uuid
 from pathlib import Path
 
 import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+# Every process this test session starts inherits it, even one reparented to init after its
+# parent died: the leak check counts this session's daemons, not another session's.
+SESSION_MARK = f"DEXPLORE_TEST_SESSION={uuid.uuid4().hex}".encode()
+os.environ["DEXPLORE_TEST_SESSION"] = SESSION_MARK.split(b"=", 1)[1].decode()
 
 
 def running_daemons() -> set:
-    """PIDs of the live (not zombie) dexplored processes on this machine, in any network namespace."""
+    """PIDs of this test session's live (not zombie) dexplored processes, in any network namespace."""
     pids = set()
     for proc in Path("/proc").iterdir():
         if not proc.name.isdigit():
@@ -18,9 +23,10 @@ def running_daemons() -> set:
             if (proc / "comm").read_text().strip() != "dexplored":
                 continue
             state = (proc / "stat").read_text().rsplit(")", 1)[1].split()[0]
+            ours = SESSION_MARK in (proc / "environ").read_bytes().split(b"\0")
         except OSError:  # ended meanwhile
             continue
-        if state != "Z":
+        if state != "Z" and ours:
             pids.add(int(proc.name))
     return pids
 
