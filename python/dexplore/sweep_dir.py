@@ -2,6 +2,9 @@
 
 A trial is written by renaming a finished temporary directory, so it is either
 completely there or absent: a sweep killed at any point resumes by re-running.
+Beside its result a trial keeps its identity (identity.json: code id, config
+digest, map digests; config.toml: the effective config), which decides whether
+a resumed sweep may reuse it (dexplore.study.identity).
 """
 from __future__ import annotations
 
@@ -19,10 +22,13 @@ from .io import fsync_dir, write_atomic
 METRICS_FILE = "metrics.json"
 TIMESERIES_FILE = "timeseries.csv"
 RECORDING_FILE = "episode.mcap"
+IDENTITY_FILE = "identity.json"
+CONFIG_FILE = "config.toml"
 
 
 class SweepDir:
-    """DIR/sweep.json, DIR/trials/<id>/{metrics.json,timeseries.csv}, DIR/results.csv, DIR/errors/<id>.txt."""
+    """DIR/sweep.json, DIR/trials/<id>/{metrics.json,timeseries.csv,identity.json,config.toml}, DIR/results.csv,
+    DIR/errors/<id>.txt."""
 
     def __init__(self, root: "str | Path"):
         self.root = Path(root)
@@ -43,6 +49,21 @@ class SweepDir:
             return None
         return metrics
 
+    def identity(self, tid: str) -> Optional[Dict[str, Any]]:
+        """The identity a finished trial was produced with (its identity.json), None if it has none."""
+        try:
+            doc = json.loads((self.trial_dir(tid) / IDENTITY_FILE).read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return None
+        return doc if isinstance(doc, dict) else None
+
+    def config_text(self, tid: str) -> Optional[str]:
+        """The effective config a finished trial ran with (its config.toml), None if it has none."""
+        try:
+            return (self.trial_dir(tid) / CONFIG_FILE).read_text(encoding="utf-8")
+        except OSError:
+            return None
+
     def prepare(self) -> None:
         self.trials.mkdir(parents=True, exist_ok=True)
         for stale in self.trials.glob(".tmp-*"):  # left by a killed sweep; we hold the lock
@@ -52,11 +73,12 @@ class SweepDir:
                 shutil.rmtree(tid_dir, ignore_errors=True)  # not ours (hand-edited); redo it
 
     def write_trial(self, tid: str, metrics_text: str, timeseries_text: str,
-                    files: Optional[Dict[str, bytes]] = None) -> bool:
+                    files: Optional[Dict[str, bytes]] = None, replace: bool = False) -> bool:
         """Publish a trial's files atomically (rename of a complete directory). False if it already exists.
-        ``files``: more files (name -> bytes), e.g. the trial's recording."""
+        ``files``: more files (name -> bytes), e.g. the trial's recording. ``replace``: an existing
+        (stale) result is replaced (killed between the two renames, the trial is absent: the next run redoes it)."""
         final = self.trial_dir(tid)
-        if final.exists():
+        if final.exists() and not replace:
             return False
         tmp = self.trials / f".tmp-{tid}-{uuid.uuid4().hex[:8]}"
         tmp.mkdir()
@@ -70,7 +92,13 @@ class SweepDir:
                     f.write(data)
                     f.flush()
                     os.fsync(f.fileno())
-            os.rename(tmp, final)
+            if replace and final.exists():  # the stale result moves aside (.tmp-*: prepare() removes it)
+                old = self.trials / f".tmp-{tid}-old-{uuid.uuid4().hex[:8]}"
+                os.rename(final, old)
+                os.rename(tmp, final)
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                os.rename(tmp, final)
         except OSError:
             shutil.rmtree(tmp, ignore_errors=True)
             if final.exists():

@@ -32,7 +32,7 @@ DESIGN = Path(__file__).resolve().parents[2] / "docs" / "design.md"
 #: of lower floors, never of a higher one; units never import each other in a circle.
 FLOORS: Tuple[Tuple[str, Tuple[str, ...]], ...] = (
     ("core", ("_core", "errors", "io", "msgs")),
-    ("files and helpers", ("maps", "dmce_scenario", "auth", "lcmlog", "relay", "policy_file")),
+    ("files and helpers", ("maps", "dmce_scenario", "auth", "lcmlog", "relay", "policy_file", "code_id")),
     ("episode inputs", ("config", "worlds")),
     ("episode", ("episode",)),
     ("around an episode", ("__init__", "plots", "viz", "rl", "swarm", "sweep_dir", "sweep_results")),

@@ -17,12 +17,12 @@ import traceback
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional
 
-from .. import __version__
 from ..config import EpisodeConfig
 from ..episode import run_episode
 from ..errors import DexploreError
-from ..sweep_dir import METRICS_FILE, RECORDING_FILE, TIMESERIES_FILE, SweepDir, SweepLock
+from ..sweep_dir import CONFIG_FILE, IDENTITY_FILE, METRICS_FILE, RECORDING_FILE, TIMESERIES_FILE, SweepDir, SweepLock
 from ..sweep_results import Trial, write_manifest, write_results
+from .identity import changed_keys, changed_maps, redone_summary, stale_reasons, trial_identities
 from .spec import SweepSpec, load_sweep
 
 
@@ -143,13 +143,18 @@ class SweepOutcome:
     ran: List[str]
     """Ids of trials run (and written) by this call."""
     skipped: List[str]
-    """Ids already finished before this call."""
+    """Ids already finished before this call (with the identity they have now: reused)."""
     failed: Dict[str, str]
     """Id -> one-line error, for trials that raised (DIR/errors/<id>.txt has the traceback)."""
     elapsed_s: float
     wall_s: List[float]
     """Per-trial wall time, seconds, of every finished trial of the sweep."""
     results: Path
+    redone: Dict[str, List[str]] = dataclasses.field(default_factory=dict)
+    """Id -> why, for finished trials run again because their identity changed ("code changed",
+    "config changed", "map changed", "no identity recorded"); see dexplore.study.identity."""
+    redone_text: str = ""
+    """The one-line account of ``redone`` ("sweep: 12 of 40 trials redone: code changed (8), ..."), or ""."""
 
     def wall_summary(self) -> Dict[str, float]:
         import numpy as np
@@ -180,7 +185,8 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
     need dexplore installed; they return results to this process, which writes
     them, so no shared filesystem is needed). ``executor``: any
     concurrent.futures.Executor to use instead. Safe to interrupt at any point:
-    re-running resumes. ``on_result(trial_id, metrics)`` is called after each
+    re-running resumes, reusing a finished trial only if its identity (code id,
+    full effective config, map file contents; dexplore.study.identity) is unchanged. ``on_result(trial_id, metrics)`` is called after each
     trial is written. ``record``: each trial run now also leaves a Foxglove
     recording, DIR/trials/<id>/episode.mcap (trials already finished are kept as they are).
     """
@@ -202,22 +208,34 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
     ran: List[str] = []
     failed: Dict[str, str] = {}
     done: Dict[str, Dict[str, Any]] = {}
+    redone: Dict[str, List[str]] = {}
+    redone_text = ""
     try:
         sdir.root.mkdir(parents=True, exist_ok=True)
         with SweepLock(sdir.root):
             sdir.prepare()
             write_manifest(sdir.root, spec.to_dict(), trials)
+            identities = trial_identities(trials)
+            details: Dict[str, set] = {"config changed": set(), "map changed": set()}
             for t in trials:
                 m = sdir.finished(t.id)
-                if m is not None:
+                if m is None:
+                    continue
+                stored, now = sdir.identity(t.id), identities[t.id]
+                reasons = stale_reasons(stored, now)
+                if not reasons:
                     done[t.id] = m
+                    continue
+                redone[t.id] = reasons  # stays on disk until its new result replaces it
+                if now is not None and "config changed" in reasons:
+                    details["config changed"].update(changed_keys(sdir.config_text(t.id), now.config_text))
+                if now is not None and "map changed" in reasons:
+                    details["map changed"].update(changed_maps(stored, now))
             skipped = list(done)
-            stale = sorted({str(m.get("version")) for m in done.values()} - {__version__})
-            if stale and progress:
-                n = sum(1 for m in done.values() if m.get("version") != __version__)
-                print(f"note: {n} finished trials were produced by dexplore {', '.join(stale)} (this is "
-                      f"{__version__}); they are kept; delete their DIR/trials/<id> to redo them",
-                      file=stream, flush=True)
+            if redone:
+                redone_text = redone_summary(len(trials), redone, {k: sorted(v) for k, v in details.items()})
+                if progress:
+                    print(redone_text, file=stream, flush=True)
             pending = sorted((t for t in trials if t.id not in done), key=lambda t: -t.cost())
             n_workers = min(workers or default_workers(), max(1, len(pending)))
             bar = Progress(len(trials), len(skipped), stream=stream, enabled=progress)
@@ -225,7 +243,8 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
                 where = (f"Dask scheduler {scheduler}" if scheduler and client is not None else
                          "the given executor" if executor is not None else f"{n_workers} local processes")
                 print(f"sweep '{spec.name}': {len(trials)} trials, {len(skipped)} already done, "
-                      f"{len(pending)} to run on {where} -> {sdir.root}", file=stream, flush=True)
+                      f"{len(pending)} to run{f' ({len(redone)} redone)' if redone else ''} on {where} "
+                      f"-> {sdir.root}", file=stream, flush=True)
                 bar.draw(force=True)
             if pending and executor is None:
                 import multiprocessing as mp
@@ -250,7 +269,12 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
                         sdir.write_error(t.id, f"{json.dumps(t.config)}\n{res.get('traceback', res['error'])}")
                         bar.update(ok=False)
                         continue
-                    sdir.write_trial(t.id, res["metrics"], res["timeseries"], res.get("files"))
+                    files = dict(res.get("files") or {})
+                    identity = identities.get(t.id)
+                    if identity is not None:  # written here, not on the worker: the identity is this process's
+                        files[IDENTITY_FILE] = identity.to_json().encode("utf-8")
+                        files[CONFIG_FILE] = identity.config_text.encode("utf-8")
+                    sdir.write_trial(t.id, res["metrics"], res["timeseries"], files, replace=t.id in redone)
                     done[t.id] = json.loads(res["metrics"])
                     ran.append(t.id)
                     if on_result is not None:
@@ -275,7 +299,7 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
     outcome = SweepOutcome(out=sdir.root, trials=trials, ran=ran, skipped=skipped, failed=failed,
                            elapsed_s=time.monotonic() - t0,
                            wall_s=[float(done[t.id].get("wall_s", 0.0)) for t in trials if t.id in done],
-                           results=results)
+                           results=results, redone=redone, redone_text=redone_text)
     if progress:
         print(summary_text(spec.name, outcome), file=stream, flush=True)
     return outcome
@@ -285,6 +309,8 @@ def summary_text(name: str, outcome: SweepOutcome) -> str:
     lines = [f"sweep '{name}': {len(outcome.trials)} trials: {len(outcome.ran)} run now, "
              f"{len(outcome.skipped)} already done, {len(outcome.failed)} failed; "
              f"{outcome.elapsed_s:.1f} s elapsed -> {outcome.results}"]
+    if outcome.redone_text:
+        lines.append(outcome.redone_text)
     w = outcome.wall_summary()
     if w:
         lines.append(f"per-trial wall time over {len(outcome.wall_s)} finished trials, s: min {w['min']:.2f}  "

@@ -26,7 +26,10 @@ Grid keys are the episode's top-level fields (``method``, ``env`` — alias ``wo
 ``robots``, ``seed``, ``duration_s``, ...) and any parameter as ``"group.field"`` (or
 as a sub-table ``[grid.ppi]``). Every trial is one episode config; its id is a
 hash of the canonical config (overrides equal to the defaults are dropped), so the
-same episode appearing in two variants runs once. Seeds are matched across
+same episode appearing in two variants runs once. The id names what the sweep
+file asks for; whether a finished result still holds (same code, same effective
+config with its defaults, same map file contents) is the trial's identity,
+dexplore.study.identity. Seeds are matched across
 methods: the world and the starts depend on the seed only.
 """
 from __future__ import annotations
