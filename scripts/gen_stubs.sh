@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 .venv/bin/python -m pip install -q pybind11-stubgen
 out=$(mktemp -d)
 .venv/bin/pybind11-stubgen dexplore._core -o "$out" --ignore-all-errors >/dev/null
-cp "$out/dexplore/_core.pyi" python/dexplore/_core.pyi
+# SOURCE_DIGEST's value changes with every C++ edit; the stub keeps only its type, so it stays current.
+sed -E "s/^SOURCE_DIGEST: str = '[0-9a-f]+'$/SOURCE_DIGEST: str/" "$out/dexplore/_core.pyi" > python/dexplore/_core.pyi
 rm -rf "$out"
 echo "wrote python/dexplore/_core.pyi"

@@ -119,8 +119,8 @@ def test_a_changed_map_file_redoes_only_its_trials(finished, tmp_path):
     shutil.copytree(finished, folder)
     text = (folder / "s.toml").read_text().replace(str(finished), str(folder))
     (folder / "s.toml").write_text(text)
-    first = resume(folder / "s.toml", folder / "out")  # the copy's own map paths: new ids, all run once
-    assert len(first.ran) == 6 and not first.redone
+    first = resume(folder / "s.toml", folder / "out")  # the copy's own map paths: new ids for the map trials
+    assert by_env(first, first.ran) == ["a.yaml", "a.yaml", "b.yaml", "b.yaml"] and not first.redone
     before = stamps(folder / "out")
     write_map(folder, "b", pillar_at=60)  # same path, other bytes (the YAML is unchanged)
     p = subprocess.run([sys.executable, "-m", "dexplore.cli", "sweep", str(folder / "s.toml"), "--out",
