@@ -186,8 +186,8 @@ def run_sweep(spec: "SweepSpec | str | Path", out: "str | Path", workers: Option
     them, so no shared filesystem is needed). ``executor``: any
     concurrent.futures.Executor to use instead. Safe to interrupt at any point:
     re-running resumes, reusing a finished trial only if its identity (code id,
-    full effective config, map file contents; dexplore.study.identity) is unchanged. ``on_result(trial_id, metrics)`` is called after each
-    trial is written. ``record``: each trial run now also leaves a Foxglove
+    full effective config, map file contents; dexplore.study.identity) is
+    unchanged. ``on_result(trial_id, metrics)`` is called after each trial is written. ``record``: each trial run now also leaves a Foxglove
     recording, DIR/trials/<id>/episode.mcap (trials already finished are kept as they are).
     """
     import concurrent.futures as cf
