@@ -219,11 +219,15 @@ void AddChannelNamesBindings(py::module_& m) {
           },
           py::arg("receiver"), py::arg("transmitter"), py::arg("kind"),
           "<prefix><receiver>_RX<transmitter>_<KIND>: the transmission as the receiver got it")
+      .def("radio_tick", &ChannelNames::RadioTick, py::arg("receiver"),
+           "<prefix><receiver>_RADIO_TICK: lockstep, the radio delivered everything for the receiver's tick")
       .def("tx_pattern", &ChannelNames::TxPattern, "LCM subscription pattern of every robot's TX channels")
       .def("rx_pattern", &ChannelNames::RxPattern, "LCM subscription pattern of every robot's RX channels")
       .def("goal_pattern", &ChannelNames::GoalPattern)
       .def("status_pattern", &ChannelNames::StatusPattern)
       .def("belief_pattern", &ChannelNames::BeliefPattern)
+      .def("robot_io_pattern", &ChannelNames::RobotIoPattern,
+           "every robot's own POSE, SCAN, LOCAL_MAP, GOAL and GOAL_RESULT (robot side only)")
       .def_static(
           "parse",
           [](const std::string& channel) -> py::object {

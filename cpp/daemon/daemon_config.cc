@@ -29,7 +29,9 @@ ParamTable DaemonConfig::Table() {
   t.Add("", "max_message_bytes", max_message_bytes, "bytes", "larger incoming messages are rejected unread");
   t.Add("", "max_clock_jump_s", max_clock_jump_s, "seconds",
         "an own input stamped this much after the previous one is rejected unless three agree");
-  t.Add("", "lcm_url", lcm_url, "", "LCM provider URL (\"\" = LCM's default / $LCM_DEFAULT_URL)");
+  t.Add("", "lcm_url", lcm_url, "", "the radio's LCM URL: peers' TX/RX (\"\" = LCM's default / $LCM_DEFAULT_URL)");
+  t.Add("", "robot_lcm_url", robot_lcm_url, "",
+        "the robot's own I/O (pose, scan, goal, status, ...): a host-local LCM URL, not lcm_url");
   t.Add("", "channel_prefix", channel_prefix, "", "channels are <prefix><id>_<NAME>");
   t.Add("", "radio", radio, "", "world (a radio simulator forwards) or direct (real radios)");
   t.Add("", "input", input, "", "scan (pose + scan_t) or map (pose + map_patch_t)");
@@ -90,6 +92,9 @@ void DaemonConfig::Validate() const {
   Require(!channel_prefix.empty() && channel_prefix.size() <= 16 &&
               channel_prefix.find_first_of("0123456789_.*+?()[]{}|^$\\ ") == std::string::npos,
           "channel_prefix must be 1-16 characters without digits, '_', spaces or regex characters");
+  Require(!robot_lcm_url.empty() && robot_lcm_url != lcm_url,
+          "robot_lcm_url must be set and differ from lcm_url: the robot's own pose, scans and goals must not "
+          "travel on the radio (e.g. robot_lcm_url = " + std::string(kDefaultRobotLcmUrl) + ")");
   Require(radio == "world" || radio == "direct", "radio must be 'world' (radio simulator) or 'direct' (real radios)");
   Require(input == "scan" || input == "map", "input must be 'scan' (pose + scan_t) or 'map' (pose + map_patch_t)");
   method_params.gossip.Validate();

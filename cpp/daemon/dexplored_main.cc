@@ -3,10 +3,12 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
+#include <poll.h>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -54,10 +56,24 @@ class LcmTransport final : public dexplore::Transport {
 
 struct Handler {
   dexplore::RobotNode* node;
+  dexplore::Side side;  // which LCM the message came through: the node trusts the robot side only
   void Handle(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    node->OnMessage(channel, static_cast<const uint8_t*>(rbuf->data), rbuf->data_size);
+    node->OnMessage(side, channel, static_cast<const uint8_t*>(rbuf->data), rbuf->data_size);
   }
 };
+
+// Waits up to timeout_ms for either LCM and handles one message from each
+// that has one: 0 (handled or timed out), -1 if polling or handling failed.
+// The order across the two does not matter: lockstep orders a tick's radio
+// deliveries before its scan with the RADIO_TICK marker (RobotNode).
+int HandleEither(lcm::LCM& robot, lcm::LCM& radio, int timeout_ms) {
+  pollfd fds[2] = {{robot.getFileno(), POLLIN, 0}, {radio.getFileno(), POLLIN, 0}};
+  const int ready = poll(fds, 2, timeout_ms);
+  if (ready <= 0) return ready < 0 && errno != EINTR ? -1 : 0;
+  for (int k = 0; k < 2; ++k)
+    if ((fds[k].revents & POLLIN) != 0 && (k == 0 ? robot : radio).handle() != 0) return -1;
+  return 0;
+}
 
 const char* kUsage = R"(usage: dexplored [--config FILE] [--set KEY=VALUE]... [options]
 
@@ -72,7 +88,9 @@ options:
   --robot-id N         this robot's index in the team            (key robot_id)
   --num-robots N       team size                                 (key num_robots)
   --method NAME        exploration method, see --list-methods    (key method)
-  --lcm-url URL        LCM provider, e.g. udpm://239.255.76.67:7667?ttl=1 (key lcm_url)
+  --lcm-url URL        the radio (peers' plans, tiles, beacons), e.g. udpm://239.255.76.67:7667?ttl=1
+                       (key lcm_url)
+  --robot-lcm-url URL  the robot's own I/O, host-local [udpm://239.255.76.68:7668?ttl=0] (key robot_lcm_url)
   --key FILE           authenticate radio messages with this team key file (dexplore keygen;
                        mode 0600); keys gossip.authenticate = true, gossip.key_file = FILE
   --verbose            log decisions (twice: more)
@@ -82,11 +100,12 @@ options:
   -h, --help           this help
 
 Required: map.width, map.height (cells), map.resolution (m), map.origin_x/y (m):
-the team's shared map grid. Channels (prefix DX, robot i): DX<i>_POSE, DX<i>_SCAN
-and DX<i>_GOAL_RESULT (the navigation stack's verdict on a goal: an unreachable
-one is blacklisted) in; DX<i>_GOAL, DX<i>_STATUS, DX<i>_TX_PLAN|MAP|BEACON out;
-peers' messages on DX<i>_RX<j>_PLAN|MAP|BEACON (radio = world) or DX<j>_TX_*
-(radio = direct).
+the team's shared map grid. Channels (prefix DX, robot i), robot side
+(--robot-lcm-url): DX<i>_POSE, DX<i>_SCAN and DX<i>_GOAL_RESULT (the navigation
+stack's verdict on a goal: an unreachable one is blacklisted) in; DX<i>_GOAL and
+DX<i>_STATUS out. Radio side (--lcm-url): DX<i>_TX_PLAN|MAP|BEACON out; peers'
+messages on DX<i>_RX<j>_PLAN|MAP|BEACON (radio = world) or DX<j>_TX_* (radio =
+direct) in. A robot channel heard on the radio is rejected (wrong_side).
 )";
 
 }  // namespace
@@ -121,6 +140,8 @@ int main(int argc, char** argv) {
         sets.emplace_back("method", value());
       } else if (arg == "--lcm-url") {
         sets.emplace_back("lcm_url", value());
+      } else if (arg == "--robot-lcm-url") {
+        sets.emplace_back("robot_lcm_url", value());
       } else if (arg == "--key") {
         sets.emplace_back("gossip.key_file", value());
         sets.emplace_back("gossip.authenticate", "true");
@@ -156,24 +177,32 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  lcm::LCM lcm(config.lcm_url);
-  if (!lcm.good()) {
-    std::cerr << "dexplored: error: cannot create LCM for url '" << config.lcm_url
+  lcm::LCM lcm(config.lcm_url);  // the radio
+  lcm::LCM robot_lcm(config.robot_lcm_url);
+  for (const auto& [bus, url] : {std::pair<lcm::LCM*, std::string>{&lcm, config.lcm_url}, {&robot_lcm, config.robot_lcm_url}}) {
+    if (bus->good()) continue;
+    std::cerr << "dexplored: error: cannot create LCM for url '" << url
               << "'; for udpm:// the host needs a multicast route (e.g. ip route add 224.0.0.0/4 dev lo)"
               << std::endl;
     return 3;
   }
   LcmTransport transport(&lcm);
+  LcmTransport robot_transport(&robot_lcm);
   std::unique_ptr<dexplore::RobotNode> node;
   try {
-    node = std::make_unique<dexplore::RobotNode>(config, &transport);
+    node = std::make_unique<dexplore::RobotNode>(config, &robot_transport, &transport);
   } catch (const std::exception& e) {
     std::cerr << "dexplored: error: " << e.what() << std::endl;
     return 2;
   }
-  Handler handler{node.get()};
-  for (const std::string& pattern : node->Subscriptions()) {
+  Handler handler{node.get(), dexplore::Side::kRadio};
+  Handler robot_handler{node.get(), dexplore::Side::kRobot};
+  for (const std::string& pattern : node->RadioSubscriptions()) {
     lcm::Subscription* sub = lcm.subscribe(pattern, &Handler::Handle, &handler);
+    if (sub != nullptr) sub->setQueueCapacity(10000);
+  }
+  for (const std::string& pattern : node->RobotSubscriptions()) {
+    lcm::Subscription* sub = robot_lcm.subscribe(pattern, &Handler::Handle, &robot_handler);
     if (sub != nullptr) sub->setQueueCapacity(10000);
   }
 
@@ -187,7 +216,7 @@ int main(int argc, char** argv) {
 
   std::cerr << "dexplored: robot " << config.robot_id << " of " << config.num_robots << ", method " << config.method
             << ", map " << config.map.width << "x" << config.map.height << " cells at " << config.map.resolution
-            << " m, lcm '" << config.lcm_url << "'" << std::endl;
+            << " m, radio lcm '" << config.lcm_url << "', robot lcm '" << config.robot_lcm_url << "'" << std::endl;
   int status = 0;
   node->Announce();
   auto last_announce = std::chrono::steady_clock::now();
@@ -196,7 +225,7 @@ int main(int argc, char** argv) {
       node->Announce();
       last_announce = std::chrono::steady_clock::now();
     }
-    const int r = lcm.handleTimeout(100);
+    const int r = HandleEither(robot_lcm, lcm, 100);
     if (r < 0) {
       if (g_stop) break;  // interrupted by the signal
       std::cerr << "dexplored: error: LCM handle failed" << std::endl;

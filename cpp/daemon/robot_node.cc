@@ -7,11 +7,13 @@
 #include <dexplore_msgs/goal_result_t.hpp>
 #include <dexplore_msgs/goal_t.hpp>
 #include <dexplore_msgs/plan_t.hpp>
+#include <dexplore_msgs/pose_t.hpp>
 #include <dexplore_msgs/status_t.hpp>
 #include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <unistd.h>
@@ -32,6 +34,15 @@ int64_t WallMicros(std::chrono::steady_clock::time_point a, std::chrono::steady_
   return std::chrono::duration_cast<std::chrono::microseconds>(b - a).count();
 }
 
+// A daemon start's name in its goals: random, not the clock, so two starts
+// within a clock tick (or a clock reset) still differ. Positive and never 0.
+int64_t DrawInstanceId() {
+  std::random_device entropy;
+  const uint64_t bits = (uint64_t{entropy()} << 32) ^ uint64_t{entropy()};
+  const int64_t id = static_cast<int64_t>(bits & static_cast<uint64_t>(INT64_MAX));
+  return id != 0 ? id : 1;
+}
+
 template <typename Msg>
 std::vector<uint8_t> Encode(const Msg& msg) {
   std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
@@ -42,6 +53,7 @@ std::vector<uint8_t> Encode(const Msg& msg) {
 
 static_assert(kNumInputs == dexplore_msgs::status_t::INPUT_COUNT, "Input must mirror status_t INPUT_");
 static_assert(static_cast<int>(Input::kGoalResult) == dexplore_msgs::status_t::INPUT_GOAL_RESULT, "");
+static_assert(static_cast<int>(Input::kGoal) == dexplore_msgs::status_t::INPUT_GOAL, "");
 
 int64_t NodeCounters::rejected_total() const {
   int64_t sum = 0;
@@ -49,9 +61,16 @@ int64_t NodeCounters::rejected_total() const {
   return sum;
 }
 
-RobotNode::RobotNode(const DaemonConfig& config, Transport* transport)
-    : config_((config.Validate(), config)), transport_(transport), reported_belief_(config.map) {
-  if (transport_ == nullptr) throw std::invalid_argument("RobotNode: transport must not be null");
+RobotNode::RobotNode(const DaemonConfig& config, Transport* robot_side, Transport* radio_side, int64_t instance_id)
+    : config_((config.Validate(), config)),
+      robot_(robot_side),
+      radio_(radio_side),
+      instance_id_(instance_id != 0 ? instance_id : DrawInstanceId()),
+      reported_belief_(config.map) {
+  if (robot_ == nullptr || radio_ == nullptr) throw std::invalid_argument("RobotNode: transports must not be null");
+  if (robot_ == radio_)
+    throw std::invalid_argument("RobotNode: the robot side and the radio need separate transports "
+                                "(robot I/O must not travel on the radio)");
   channels_.prefix = config_.channel_prefix;
   log_ = [](const std::string& line) { std::cerr << line << std::endl; };
   agent_ = std::make_unique<RobotAgent>(
@@ -81,17 +100,39 @@ void RobotNode::WriteNewDecisions() {
 
 RobotNode::~RobotNode() = default;
 
-std::vector<std::string> RobotNode::Subscriptions() const {
+std::vector<std::string> RobotNode::RobotSubscriptions() const {
   const int me = config_.robot_id;
   std::vector<std::string> subs = {channels_.Pose(me)};
   subs.push_back(config_.input == "scan" ? channels_.Scan(me) : channels_.LocalMap(me));
   subs.push_back(channels_.GoalResult(me));
+  return subs;
+}
+
+std::vector<std::string> RobotNode::RadioSubscriptions() const {
+  const int me = config_.robot_id;
+  std::vector<std::string> subs;
   const std::string kinds = agent_->gossip() ? "(PLAN|MAP|BEACON)" : "(MAP|BEACON)";
   if (config_.radio == "world")
     subs.push_back(channels_.prefix + std::to_string(me) + "_RX[0-9]+_" + kinds);
   else
     subs.push_back(channels_.prefix + "[0-9]+_TX_" + kinds);
+  if (config_.lockstep) subs.push_back(channels_.RadioTick(me));
+  // Our own channels, heard on the radio only to be rejected and counted: a
+  // forgery is then visible in the status instead of silently dropped.
+  subs.push_back(channels_.Pose(me) + "|" + channels_.Scan(me) + "|" + channels_.LocalMap(me) + "|" +
+                 channels_.Goal(me) + "|" + channels_.GoalResult(me));
   return subs;
+}
+
+bool RobotNode::RobotInputOf(const std::string& channel, Input* input) const {
+  const int me = config_.robot_id;
+  if (channel == channels_.Pose(me)) *input = Input::kPose;
+  else if (channel == channels_.Scan(me)) *input = Input::kScan;
+  else if (channel == channels_.LocalMap(me)) *input = Input::kLocalMap;
+  else if (channel == channels_.GoalResult(me)) *input = Input::kGoalResult;
+  else if (channel == channels_.Goal(me)) *input = Input::kGoal;
+  else return false;
+  return true;
 }
 
 void RobotNode::Log(const std::string& line) const {
@@ -112,23 +153,55 @@ void RobotNode::Rejected(Input input, Reject reason, const std::string& channel)
         std::to_string(counters_.rejects[r]) + " so far)");
 }
 
-void RobotNode::OnMessage(const std::string& channel, const uint8_t* data, size_t size) {
+void RobotNode::OnMessage(Side side, const std::string& channel, const uint8_t* data, size_t size) {
   ++counters_.messages_received;
+  if (side == Side::kRobot)
+    OnRobotMessage(channel, data, size);
+  else
+    OnRadioMessage(channel, data, size);
+}
+
+void RobotNode::OnRobotMessage(const std::string& channel, const uint8_t* data, size_t size) {
+  Input input;
+  // Only what the robot's own stack sends; the daemon's own goals (an echo) and the rest are not inputs.
+  if (!RobotInputOf(channel, &input) || input == Input::kGoal ||
+      (input == Input::kScan && config_.input != "scan") || (input == Input::kLocalMap && config_.input != "map")) {
+    ++counters_.ignored;
+    return;
+  }
+  if (size > static_cast<size_t>(config_.max_message_bytes)) {
+    Rejected(input, Reject::kOversized, channel);
+    return;
+  }
+  switch (input) {
+    case Input::kPose: HandlePose(data, size); break;
+    case Input::kScan: HandleScan(data, size); break;
+    case Input::kLocalMap: HandleLocalMap(data, size); break;
+    default: HandleGoalResult(data, size); break;
+  }
+}
+
+void RobotNode::OnRadioMessage(const std::string& channel, const uint8_t* data, size_t size) {
   const int me = config_.robot_id;
   Input input;
+  if (RobotInputOf(channel, &input)) {
+    // The robot's own I/O never travels on the radio: whoever sent this is
+    // not the robot (a host on the network forging sensor data or goals).
+    Rejected(input, Reject::kWrongSide, channel);
+    return;
+  }
+  if (config_.lockstep && channel == channels_.RadioTick(me)) {
+    if (size > static_cast<size_t>(config_.max_message_bytes)) {
+      ++counters_.ignored;
+      return;
+    }
+    HandleRadioTick(data, size);
+    return;
+  }
   int transmitter = -1, receiver = -1;
   RadioKind kind = RadioKind::kPlan;
-  if (channel == channels_.Pose(me)) {
-    input = Input::kPose;
-  } else if (config_.input == "scan" && channel == channels_.Scan(me)) {
-    input = Input::kScan;
-  } else if (config_.input == "map" && channel == channels_.LocalMap(me)) {
-    input = Input::kLocalMap;
-  } else if (channel == channels_.GoalResult(me)) {
-    input = Input::kGoalResult;
-  } else if ((config_.radio == "world" && channels_.ParseRx(channel, &receiver, &transmitter, &kind) &&
-              receiver == me) ||
-             (config_.radio == "direct" && channels_.ParseTx(channel, &transmitter, &kind))) {
+  if ((config_.radio == "world" && channels_.ParseRx(channel, &receiver, &transmitter, &kind) && receiver == me) ||
+      (config_.radio == "direct" && channels_.ParseTx(channel, &transmitter, &kind))) {
     if (config_.radio == "direct" && transmitter == me) {
       ++counters_.ignored;  // our own multicast echo
       return;
@@ -150,17 +223,24 @@ void RobotNode::OnMessage(const std::string& channel, const uint8_t* data, size_
     Rejected(input, Reject::kOversized, channel);
     return;
   }
-  switch (input) {
-    case Input::kPose: HandlePose(data, size); break;
-    case Input::kScan: HandleScan(data, size); break;
-    case Input::kLocalMap: HandleLocalMap(data, size); break;
-    case Input::kGoalResult: HandleGoalResult(data, size); break;
-    default: {
-      const Reject r = agent_->ReceiveRadio(transmitter, kind, data, size);
-      if (r != Reject::kNone)
-        Rejected(input, r, config_.radio == "world" ? channels_.Rx(me, transmitter, kind) : channels_.Tx(transmitter, kind));
-      break;
-    }
+  const Reject r = agent_->ReceiveRadio(transmitter, kind, data, size);
+  if (r != Reject::kNone)
+    Rejected(input, r, config_.radio == "world" ? channels_.Rx(me, transmitter, kind) : channels_.Tx(transmitter, kind));
+}
+
+void RobotNode::HandleRadioTick(const uint8_t* data, size_t size) {
+  // Lockstep only: everything the radio delivered for the tick at utime was
+  // sent before this marker on the same bus, so it has all been handled now.
+  // The tick's scan (robot side, another socket) may have overtaken it.
+  dexplore_msgs::pose_t tick;
+  if (tick.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size) || tick.robot_id != config_.robot_id) {
+    ++counters_.ignored;
+    return;
+  }
+  radio_tick_utime_ = std::max(radio_tick_utime_, tick.utime);
+  if (scan_pending_ && scan_.utime <= radio_tick_utime_) {
+    scan_pending_ = false;
+    TickOnScan();
   }
 }
 
@@ -217,6 +297,15 @@ void RobotNode::HandleScan(const uint8_t* data, size_t size) {
     Rejected(Input::kScan, r, channels_.Scan(config_.robot_id));
     return;
   }
+  if (config_.lockstep && scan_.utime > radio_tick_utime_) {
+    scan_pending_ = true;  // the radio's deliveries for this tick are still on their way
+    return;
+  }
+  scan_pending_ = false;
+  TickOnScan();
+}
+
+void RobotNode::TickOnScan() {
   agent_->InsertScan(scan_.scan);
   if (!have_pose_) {
     position_ = scan_.scan.origin;
@@ -239,6 +328,8 @@ void RobotNode::HandleGoalResult(const uint8_t* data, size_t size) {
   GoalResultInput result;
   Reject r = DecodeGoalResult(data, size, config_.map, &result);
   if (r == Reject::kNone && result.robot_id != config_.robot_id) r = Reject::kBadId;
+  // An answer to another daemon instance (before a restart, or made up) names none of our goals.
+  if (r == Reject::kNone && result.instance_id != instance_id_) r = Reject::kStale;
   if (r == Reject::kNone) {
     // Only an answer to a recent goal, as published, is believed: otherwise a
     // stale or forged report could blacklist any point of the map (and push
@@ -302,7 +393,7 @@ void RobotNode::Tick(int64_t utime) {
   }
   // Broadcasts first, then the goal, the belief (lockstep) and the status:
   // a world that has the status has everything the tick produced.
-  for (const RadioMessage& m : agent_->TakeOutbox()) transport_->Publish(channels_.Tx(config_.robot_id, m.kind), m.bytes);
+  for (const RadioMessage& m : agent_->TakeOutbox()) radio_->Publish(channels_.Tx(config_.robot_id, m.kind), m.bytes);
   const double now = agent_->time_s();
   if (agent_->goal().sequence != goal_sequence_sent_ || now + 1e-9 >= next_goal_repeat_s_) PublishGoal();
   if (config_.lockstep) PublishBelief();
@@ -313,22 +404,42 @@ void RobotNode::Tick(int64_t utime) {
   }
 }
 
+Eigen::Vector2d RobotNode::InsideMap(const Eigen::Vector2d& p) const {
+  if (config_.map.Contains(p)) return p;
+  const Eigen::Vector2i c = config_.map.WorldToCell(p);
+  return config_.map.CellCenter(std::clamp(c.x(), 0, config_.map.width - 1), std::clamp(c.y(), 0, config_.map.height - 1));
+}
+
 void RobotNode::PublishGoal() {
   const AgentGoal& g = agent_->goal();
   goal_sequence_sent_ = g.sequence;
+  const size_t begin = std::min(agent_->path_next(), g.path.size());
+  // The robot drives wherever a goal says: one outside the shared map (a
+  // planner bug, a corrupt belief) is never sent; the robot holds instead.
+  bool active = g.active;
+  if (active) {
+    bool inside = config_.map.Contains(g.goal);
+    for (size_t k = begin; k < g.path.size() && inside; ++k) inside = config_.map.Contains(g.path[k]);
+    if (!inside) {
+      active = false;
+      if (++counters_.goals_outside_map <= 5)
+        Log("goal " + std::to_string(g.sequence) + " or its path lies outside the map grid: published as idle");
+    }
+  }
   dexplore_msgs::goal_t msg;
   msg.utime = Micros(agent_->time_s());
   msg.robot_id = config_.robot_id;
   msg.sequence = g.sequence;
-  msg.state = g.active ? dexplore_msgs::goal_t::STATE_ACTIVE : dexplore_msgs::goal_t::STATE_IDLE;
-  msg.x = g.active ? g.goal.x() : position_.x();
-  msg.y = g.active ? g.goal.y() : position_.y();
+  msg.instance_id = instance_id_;
+  msg.state = active ? dexplore_msgs::goal_t::STATE_ACTIVE : dexplore_msgs::goal_t::STATE_IDLE;
+  const Eigen::Vector2d at = active ? g.goal : InsideMap(position_);
+  msg.x = at.x();
+  msg.y = at.y();
   const Eigen::Vector2d d = g.goal - position_;
-  msg.yaw = g.active && d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : heading_;
+  msg.yaw = active && d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : heading_;
   // A repeat carries the rest of the path, so a controller that restarts on
   // every goal_t does not drive back to its start.
-  const size_t begin = std::min(agent_->path_next(), g.path.size());
-  msg.num_path = g.active ? static_cast<int32_t>(g.path.size() - begin) : 0;
+  msg.num_path = active ? static_cast<int32_t>(g.path.size() - begin) : 0;
   msg.path_x.resize(static_cast<size_t>(msg.num_path));
   msg.path_y.resize(static_cast<size_t>(msg.num_path));
   for (size_t k = 0; k < static_cast<size_t>(msg.num_path); ++k) {
@@ -341,9 +452,9 @@ void RobotNode::PublishGoal() {
   if (sent_goal_count_ == 0 || slot(sent_goal_count_ - 1).sequence != g.sequence) ++sent_goal_count_;
   SentGoal& sent = slot(sent_goal_count_ - 1);
   sent.sequence = g.sequence;
-  sent.active = g.active;
+  sent.active = active;
   sent.point = {msg.x, msg.y};
-  transport_->Publish(channels_.Goal(config_.robot_id), Encode(msg));
+  robot_->Publish(channels_.Goal(config_.robot_id), Encode(msg));
   ++counters_.goals_sent;
   next_goal_repeat_s_ = agent_->time_s() + config_.goal_repeat_s;
 }
@@ -369,7 +480,7 @@ void RobotNode::PublishBelief() {
         }
       EncodePatch(b, x0, y0, std::min(t, w - x0), std::min(t, h - y0), config_.robot_id,
                   ++counters_.belief_patches_sent, Micros(agent_->time_s()), &wire_);
-      transport_->Publish(channels_.Belief(config_.robot_id), wire_);
+      robot_->Publish(channels_.Belief(config_.robot_id), wire_);
     }
   }
 }
@@ -431,7 +542,7 @@ std::vector<uint8_t> RobotNode::EncodeStatus(int8_t state) const {
   msg.radio_received = c.radio_received;
   msg.plans_rejected = g.rejects.total();
   msg.belief_patches_sent = counters_.belief_patches_sent;
-  msg.kernel_drops = transport_->KernelDrops();
+  msg.kernel_drops = radio_->KernelDrops();  // the process's sockets: both sides
   const Authenticator* auth = agent_->authenticator();
   msg.authenticate = auth != nullptr ? 1 : 0;
   msg.key_id = auth != nullptr ? auth->keys().current().id : -1;
@@ -445,7 +556,7 @@ std::vector<uint8_t> RobotNode::EncodeStatus(int8_t state) const {
 
 void RobotNode::PublishStatus(int8_t state) {
   if (PlanStore* store = agent_->gossip() ? &agent_->gossip()->store() : nullptr) store->DropStale(agent_->time_s());
-  transport_->Publish(channels_.Status(config_.robot_id), EncodeStatus(state));
+  robot_->Publish(channels_.Status(config_.robot_id), EncodeStatus(state));
 }
 
 void RobotNode::Announce() { PublishStatus(dexplore_msgs::status_t::STATE_WAITING); }
@@ -455,12 +566,14 @@ void RobotNode::Shutdown() {
   stop.utime = Micros(agent_->time_s());
   stop.robot_id = config_.robot_id;
   stop.sequence = agent_->goal().sequence + 1;
+  stop.instance_id = instance_id_;
   stop.state = dexplore_msgs::goal_t::STATE_STOP;
-  stop.x = position_.x();
-  stop.y = position_.y();
+  const Eigen::Vector2d at = InsideMap(position_);
+  stop.x = at.x();
+  stop.y = at.y();
   stop.yaw = heading_;
   stop.num_path = 0;
-  transport_->Publish(channels_.Goal(config_.robot_id), Encode(stop));
+  robot_->Publish(channels_.Goal(config_.robot_id), Encode(stop));
   PublishStatus(dexplore_msgs::status_t::STATE_STOPPED);
   const GossipCounters none;
   const GossipCounters& g = agent_->gossip_counters() ? *agent_->gossip_counters() : none;

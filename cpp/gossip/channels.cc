@@ -54,7 +54,7 @@ bool ChannelNames::ParseRx(const std::string& channel, int* receiver, int* trans
 
 std::optional<ParsedChannel> ChannelNames::Parse(const std::string& channel) {
   static const char* const kNames[] = {"POSE",   "SCAN",    "LOCAL_MAP", "GOAL",   "GOAL_RESULT",
-                                       "STATUS", "BELIEF",  "TX_PLAN",   "TX_MAP", "TX_BEACON"};
+                                       "STATUS", "BELIEF",  "TX_PLAN",   "TX_MAP", "TX_BEACON", "RADIO_TICK"};
   ParsedChannel out;
   size_t pos = 0;
   while (pos < channel.size() && std::isalpha(static_cast<unsigned char>(channel[pos]))) ++pos;

@@ -17,6 +17,7 @@ static_assert(static_cast<int>(Reject::kBadGeometry) == dexplore_msgs::status_t:
 static_assert(static_cast<int>(Reject::kStale) == dexplore_msgs::status_t::REJECT_STALE, "");
 static_assert(static_cast<int>(Reject::kOversized) == dexplore_msgs::status_t::REJECT_OVERSIZED, "");
 static_assert(static_cast<int>(Reject::kReplayed) == dexplore_msgs::status_t::REJECT_REPLAYED, "");
+static_assert(static_cast<int>(Reject::kWrongSide) == dexplore_msgs::status_t::REJECT_WRONG_SIDE, "");
 static_assert(static_cast<int>(GoalOutcome::kReached) == dexplore_msgs::goal_result_t::OUTCOME_REACHED, "");
 static_assert(static_cast<int>(GoalOutcome::kUnreachable) == dexplore_msgs::goal_result_t::OUTCOME_UNREACHABLE, "");
 static_assert(static_cast<int>(GoalOutcome::kCanceled) == dexplore_msgs::goal_result_t::OUTCOME_CANCELED, "");
@@ -36,7 +37,7 @@ constexpr size_t kPoseSize = 8 + 8 + 4 + 3 * 8;
 constexpr size_t kScanHeader = 8 + 8 + 4 + 5 * 8 + 2 * 4 + 4;
 constexpr size_t kPatchHeader = 8 + 8 + 4 + 8 + 3 * 8 + 6 * 4 + 1 + 4;
 // Up to and including the reason's length (strlen + 1); then its bytes and a NUL.
-constexpr size_t kGoalResultHeader = 8 + 8 + 4 + 8 + 1 + 2 * 8 + 4 + 4;
+constexpr size_t kGoalResultHeader = 8 + 8 + 4 + 8 + 8 + 1 + 2 * 8 + 4 + 4;  // ... sequence, instance_id, ...
 
 uint32_t ReadU32(const uint8_t* p) {
   return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]};
@@ -94,6 +95,7 @@ const char* RejectName(Reject reason) {
     case Reject::kUnauthenticated: return "unauthenticated";
     case Reject::kWrongKey: return "wrong_key";
     case Reject::kReplayed: return "replayed";
+    case Reject::kWrongSide: return "wrong_side";
   }
   return "unknown";
 }
@@ -153,6 +155,7 @@ Reject DecodeGoalResult(const uint8_t* data, size_t size, const GridGeometry& ma
   out->utime = msg.utime;
   out->robot_id = msg.robot_id;
   out->sequence = msg.sequence;
+  out->instance_id = msg.instance_id;
   out->outcome = static_cast<GoalOutcome>(msg.outcome);
   out->goal = {msg.x, msg.y};
   out->error_code = msg.error_code;

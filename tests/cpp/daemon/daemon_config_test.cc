@@ -91,6 +91,24 @@ TEST(DaemonConfig, SetAndValidateNameTheKeyOfAListedField) {
   }
 }
 
+TEST(DaemonConfig, RobotIoHasItsOwnHostLocalLcmUrl) {
+  DaemonConfig c;
+  c.map.width = c.map.height = 10;
+  EXPECT_EQ(c.robot_lcm_url, "udpm://239.255.76.68:7668?ttl=0");
+  EXPECT_NE(c.robot_lcm_url, c.lcm_url);
+  c.Set("lcm_url", "udpm://239.255.76.67:7667?ttl=1");
+  c.Set("robot_lcm_url", "udpm://239.255.76.67:7667?ttl=1");
+  try {
+    c.Validate();
+    ADD_FAILURE() << "robot I/O on the radio's URL accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("robot_lcm_url must be set and differ from lcm_url"), std::string::npos)
+        << e.what();
+  }
+  c.Set("robot_lcm_url", "");
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+}
+
 TEST(DaemonConfig, ReadsARunConfigDumpWithTheWorldsGroupsLeftOut) {
   DaemonConfig c;
   c.Table().FromText("env = \"forest\"\nrobots = 4\nmethod = \"dmce\"\nseed = 7\nduration_s = 450.0\n"

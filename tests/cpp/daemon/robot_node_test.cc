@@ -61,6 +61,18 @@ OccupancyGrid Room() {
   return truth;
 }
 
+// Which bus a channel travels on: the robot's own channels on the robot side, the rest on the radio.
+Side SideOf(const std::string& channel) {
+  const auto parsed = ChannelNames::Parse(channel);
+  static const std::vector<std::string> robot = {"POSE", "SCAN", "LOCAL_MAP", "GOAL", "GOAL_RESULT", "STATUS", "BELIEF"};
+  return parsed && std::find(robot.begin(), robot.end(), parsed->name) != robot.end() ? Side::kRobot : Side::kRadio;
+}
+
+/// Hands `node` a message on the side its channel belongs to, as dexplored's two LCMs do.
+void Feed(RobotNode& node, const std::string& channel, const std::vector<uint8_t>& b) {
+  node.OnMessage(SideOf(channel), channel, b.data(), b.size());
+}
+
 // The radio simulator of dexplore swarm, in miniature: moves robots along the
 // paths of their goals, scans on the truth, forwards radio transmissions to
 // robots within range (distance only), optionally drops robots.
@@ -87,16 +99,20 @@ class MiniWorld {
 
   void Start() {
     for (const DaemonConfig& c : configs_) {
-      nodes_.push_back(std::make_unique<RobotNode>(c, &bus_));
+      nodes_.push_back(std::make_unique<RobotNode>(c, &bus_, &radio_));
       RobotNode* node = nodes_.back().get();
       node->SetLogSink([this](const std::string& line) { log_.push_back(line); });
       const int id = c.robot_id;
-      for (const std::string& s : node->Subscriptions())
+      for (const std::string& s : node->RobotSubscriptions())
         bus_.Subscribe(s, [this, node, id](const std::string& ch, const uint8_t* d, size_t n) {
-          if (alive_[static_cast<size_t>(id)]) node->OnMessage(ch, d, n);
+          if (alive_[static_cast<size_t>(id)]) node->OnMessage(Side::kRobot, ch, d, n);
+        });
+      for (const std::string& s : node->RadioSubscriptions())
+        radio_.Subscribe(s, [this, node, id](const std::string& ch, const uint8_t* d, size_t n) {
+          if (alive_[static_cast<size_t>(id)]) node->OnMessage(Side::kRadio, ch, d, n);
         });
     }
-    bus_.Subscribe("DX[0-9]+_TX_.*", [this](const std::string& ch, const uint8_t* d, size_t n) { Forward(ch, d, n); });
+    radio_.Subscribe(names_.TxPattern(), [this](const std::string& ch, const uint8_t* d, size_t n) { Forward(ch, d, n); });
     bus_.Subscribe("DX[0-9]+_GOAL", [this](const std::string& ch, const uint8_t* d, size_t n) {
       const auto goal = Decode<dexplore_msgs::goal_t>(std::vector<uint8_t>(d, d + n));
       auto& path = paths_[static_cast<size_t>(goal.robot_id)];
@@ -117,7 +133,7 @@ class MiniWorld {
     if (!names_.ParseTx(channel, &from, &kind) || !alive_[static_cast<size_t>(from)]) return;
     for (int j = 0; j < static_cast<int>(nodes_.size()); ++j) {
       if (j == from || !alive_[static_cast<size_t>(j)] || !InRange(from, j)) continue;
-      bus_.Publish(names_.Rx(j, from, kind), data, size);
+      radio_.Publish(names_.Rx(j, from, kind), data, size);
     }
   }
 
@@ -150,7 +166,7 @@ class MiniWorld {
       scan.ranges.assign(ranges.begin(), ranges.end());
       bus_.Publish(names_.Scan(i), Bytes(scan));
     }
-    bus_.Deliver();
+    DeliverAll();
     for (size_t i = 0; i < nodes_.size(); ++i) {
       if (!alive_[i] || !move_) continue;
       double budget = 1.0 * dt_;
@@ -172,6 +188,14 @@ class MiniWorld {
     time_s_ += dt_;
   }
 
+  // Both buses, until neither has anything left (a tick's broadcasts reach the peers in the same step).
+  void DeliverAll() {
+    while (bus_.pending() > 0 || radio_.pending() > 0) {
+      bus_.Deliver();
+      radio_.Deliver();
+    }
+  }
+
   void Run(double seconds) {
     const int steps = static_cast<int>(std::lround(seconds / dt_));
     for (int k = 0; k < steps; ++k) Step();
@@ -182,7 +206,8 @@ class MiniWorld {
   double range_m_;
   double dt_ = 0.1, time_s_ = 0.0;
   bool move_ = true;
-  MemoryBus bus_;
+  MemoryBus bus_;    // the robots' own I/O (each robot's host-local bus, shared here: channels carry the id)
+  MemoryBus radio_;  // the team's network
   ChannelNames names_;
   std::vector<DaemonConfig> configs_;
   std::vector<std::unique_ptr<RobotNode>> nodes_;
@@ -245,9 +270,9 @@ TEST(RobotNode, AnUnwritableDecisionsCsvIsRefusedNamingThePath) {
   c.num_robots = 1;
   c.map = Room().geometry();
   c.decisions_csv = "/nonexistent-dir/decisions.csv";
-  MemoryBus bus;
+  MemoryBus bus, radio;
   try {
-    RobotNode node(c, &bus);
+    RobotNode node(c, &bus, &radio);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/decisions.csv"), std::string::npos) << e.what();
@@ -339,9 +364,7 @@ TEST(RobotNode, HostileInputsAreRejectedCountedAndDoNotStopPlanning) {
   RobotNode& node = *world.nodes_[0];
   const NodeCounters before = node.counters();
   ChannelNames ch;
-  const auto feed = [&](const std::string& channel, const std::vector<uint8_t>& b) {
-    node.OnMessage(channel, b.data(), b.size());
-  };
+  const auto feed = [&](const std::string& channel, const std::vector<uint8_t>& b) { Feed(node, channel, b); };
   const double now = node.time_s();
   PeerPlan plan;
   plan.source_id = plan.sender_id = 1;
@@ -421,7 +444,7 @@ TEST(RobotNode, RandomFloodOnEveryChannelNeverCrashes) {
     else if (mode == 2) { b.resize(rng.UniformInt(200)); for (auto& x : b) x = static_cast<uint8_t>(rng.NextU64()); }
     else b.resize(66000 + rng.UniformInt(1000));
     const std::string& c = channels[rng.UniformInt(channels.size())];
-    node.OnMessage(c, b.data(), b.size());
+    node.OnMessage(SideOf(c), c, b.data(), b.size());
   }
   EXPECT_GT(node.counters().rejected_total(), 3000);
   const int64_t decisions = node.agent().counters().decisions;
@@ -438,7 +461,7 @@ TEST(RobotNode, AForgedSensorTimeCannotStallTheClockButARealJumpIsFollowed) {
   ChannelNames ch;
   const auto pose_at = [&](double t) {
     const std::vector<uint8_t> b = EncodePose(static_cast<int64_t>(t * 1e6), 0, world.positions_[0], 0.0);
-    node.OnMessage(ch.Pose(0), b.data(), b.size());
+    Feed(node, ch.Pose(0), b);
   };
   pose_at(5000.0);  // forged: one pose 5000 s ahead
   EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kFromFuture)], 1);
@@ -463,6 +486,7 @@ goal_result_t ResultFor(const goal_t& goal, int8_t outcome) {
   r.utime = 123456;
   r.robot_id = goal.robot_id;
   r.sequence = goal.sequence;
+  r.instance_id = goal.instance_id;
   r.outcome = outcome;
   r.x = goal.x;
   r.y = goal.y;
@@ -499,7 +523,7 @@ struct RobotAtRest {
 TEST(RobotNode, AnUnreachableGoalResultBlacklistsTheGoalAndTheDaemonDecidesAgain) {
   RobotAtRest r;
   RobotNode& node = r.node();
-  const std::vector<std::string> subs = node.Subscriptions();
+  const std::vector<std::string> subs = node.RobotSubscriptions();
   EXPECT_NE(std::find(subs.begin(), subs.end(), "DX0_GOAL_RESULT"), subs.end());
   ASSERT_TRUE(node.has_goal());
   const goal_t goal = r.last_goal;
@@ -509,7 +533,7 @@ TEST(RobotNode, AnUnreachableGoalResultBlacklistsTheGoalAndTheDaemonDecidesAgain
   const int64_t decisions = node.agent().counters().decisions;
   // Through the bus, as dexplored receives it.
   r.world.bus_.Publish(r.world.names_.GoalResult(0), Bytes(ResultFor(goal, goal_result_t::OUTCOME_UNREACHABLE)));
-  r.world.bus_.Deliver();
+  r.world.DeliverAll();
   EXPECT_EQ(node.counters().goal_results, 1);
   EXPECT_EQ(node.counters().goals_unreachable, 1);
   EXPECT_EQ(node.counters().rejected_total(), 0);
@@ -540,7 +564,7 @@ TEST(RobotNode, InvalidGoalResultsAreRejectedCountedAndDropNothing) {
   ASSERT_EQ(goal.state, goal_t::STATE_ACTIVE);
   const NodeCounters before = node.counters();
   const std::string channel = r.world.names_.GoalResult(0);
-  const auto feed = [&](const std::vector<uint8_t>& b) { node.OnMessage(channel, b.data(), b.size()); };
+  const auto feed = [&](const std::vector<uint8_t>& b) { Feed(node, channel, b); };
   const goal_result_t valid = ResultFor(goal, goal_result_t::OUTCOME_UNREACHABLE);
   std::vector<uint8_t> b = Bytes(valid);
   b.pop_back();
@@ -613,8 +637,7 @@ TEST(RobotNode, AGoalResultMustNameAnActiveGoalAtItsPoint) {
   const double tolerance = node.config().agent.goal_tolerance_m;
   const std::string channel = r.world.names_.GoalResult(0);
   const auto feed = [&](const goal_result_t& m) {
-    const std::vector<uint8_t> b = Bytes(m);
-    node.OnMessage(channel, b.data(), b.size());
+    Feed(node, channel, Bytes(m));
   };
   const auto malformed = [&] { return node.counters().rejects[static_cast<size_t>(Reject::kMalformed)]; };
   const int64_t malformed_before = malformed();
@@ -665,8 +688,7 @@ TEST(RobotNode, AGoalResultForASequenceNoLongerInTheRingIsStale) {
   goals[first.sequence] = first;
   const std::string channel = r.world.names_.GoalResult(0);
   const auto feed = [&](const goal_result_t& m) {
-    const std::vector<uint8_t> b = Bytes(m);
-    node.OnMessage(channel, b.data(), b.size());
+    Feed(node, channel, Bytes(m));
   };
   // Each goal reported unreachable costs two sequences: the drop (idle), then the next decision.
   while (goals.rbegin()->first < first.sequence + RobotNode::kGoalsRemembered) {
@@ -705,6 +727,151 @@ TEST(RobotNode, AGoalResultForASequenceNoLongerInTheRingIsStale) {
   r.world.Step();
   EXPECT_TRUE(node.has_goal());
   EXPECT_EQ(r.last_goal.sequence, newest) << "the current goal stands";
+}
+
+TEST(RobotNode, RobotIoArrivingThroughTheRadioIsRejectedAndChangesNothing) {
+  RobotAtRest r;
+  RobotNode& node = r.node();
+  ASSERT_TRUE(node.has_goal());
+  const goal_t goal = r.last_goal;
+  const int64_t known = node.belief().known_count();
+  const int64_t ticks = node.agent().counters().ticks;
+  const Eigen::Vector2d position = node.position();
+  const NodeCounters before = node.counters();
+  ChannelNames ch;
+  const auto radio = [&](const std::string& channel, const std::vector<uint8_t>& b) {
+    node.OnMessage(Side::kRadio, channel, b.data(), b.size());
+  };
+  // Every one of these would be accepted on the robot side: a well-formed scan of
+  // walls all around, a pose, a local map tile, a goal and an answer to the current goal.
+  dexplore_msgs::scan_t scan;
+  scan.utime = static_cast<int64_t>(std::llround((node.time_s() + 0.05) * 1e6));
+  scan.robot_id = 0;
+  scan.x = 10.0;
+  scan.y = 10.0;
+  scan.angle_increment = 2.0 * M_PI / 180;
+  scan.range_max = 8.0f;
+  scan.num_ranges = 180;
+  scan.ranges.assign(180, 1.0f);
+  radio(ch.Scan(0), Bytes(scan));
+  radio(ch.Pose(0), EncodePose(scan.utime, 0, {10.0, 10.0}, 0.0));
+  std::vector<uint8_t> tile;
+  OccupancyGrid walls(node.belief().geometry(), Cell::kOccupied);
+  EncodePatch(walls, 0, 0, 16, 16, 0, 1, scan.utime, &tile);
+  radio(ch.LocalMap(0), tile);
+  goal_t forged = goal;
+  forged.sequence = std::numeric_limits<int64_t>::max();
+  forged.x = 20.0;
+  radio(ch.Goal(0), Bytes(forged));
+  radio(ch.GoalResult(0), Bytes(ResultFor(goal, goal_result_t::OUTCOME_UNREACHABLE)));
+  const NodeCounters& after = node.counters();
+  EXPECT_EQ(after.rejects[static_cast<size_t>(Reject::kWrongSide)], 5);
+  EXPECT_EQ(after.rejected_total() - before.rejected_total(), 5);
+  for (Input input : {Input::kPose, Input::kScan, Input::kLocalMap, Input::kGoal, Input::kGoalResult})
+    EXPECT_EQ(after.rejects_by_input[static_cast<size_t>(input)] -
+                  before.rejects_by_input[static_cast<size_t>(input)], 1) << static_cast<int>(input);
+  EXPECT_EQ(node.agent().counters().ticks, ticks) << "no tick on a forged scan";
+  EXPECT_EQ(node.belief().known_count(), known) << "no forged wall mapped";
+  EXPECT_EQ(node.position(), position);
+  EXPECT_EQ(after.goal_results, 0);
+  r.world.Step();
+  EXPECT_EQ(r.last_goal.sequence, goal.sequence) << "the goal stands";
+  EXPECT_EQ(r.status().rejects[status_t::REJECT_WRONG_SIDE], 5);
+  EXPECT_EQ(r.status().rejects_by_input[status_t::INPUT_GOAL], 1);
+  // The radio side's subscriptions are the only ones naming peers' broadcasts; the robot side's only our own.
+  for (const std::string& s : node.RobotSubscriptions()) EXPECT_EQ(s.find("_RX"), std::string::npos) << s;
+  const std::vector<std::string> radio_subs = node.RadioSubscriptions();
+  EXPECT_NE(std::find(radio_subs.begin(), radio_subs.end(), "DX0_RX[0-9]+_(PLAN|MAP|BEACON)"), radio_subs.end());
+}
+
+TEST(RobotNode, GoalsNameTheDaemonInstanceAndResultsForAnotherInstanceAreStale) {
+  RobotAtRest r;
+  RobotNode& node = r.node();
+  const goal_t goal = r.last_goal;
+  EXPECT_NE(goal.instance_id, 0);
+  EXPECT_EQ(goal.instance_id, node.instance_id());
+  goal_result_t other = ResultFor(goal, goal_result_t::OUTCOME_UNREACHABLE);
+  other.instance_id = goal.instance_id + 1;  // the daemon before a restart (its sequences may match ours)
+  Feed(node, r.world.names_.GoalResult(0), Bytes(other));
+  EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kStale)], 1);
+  EXPECT_EQ(node.counters().goals_unreachable, 0);
+  Feed(node, r.world.names_.GoalResult(0), Bytes(ResultFor(goal, goal_result_t::OUTCOME_UNREACHABLE)));
+  EXPECT_EQ(node.counters().goals_unreachable, 1);
+  // Two starts, two instances (random, not the clock).
+  DaemonConfig c = node.config();
+  MemoryBus robot, radio;
+  RobotNode a(c, &robot, &radio), b(c, &robot, &radio);
+  EXPECT_NE(a.instance_id(), b.instance_id());
+  EXPECT_GT(a.instance_id(), 0);
+  EXPECT_THROW(RobotNode(c, &robot, &robot), std::invalid_argument) << "robot I/O on the radio's transport";
+}
+
+TEST(RobotNode, IdleAndStopGoalsLieInsideTheMapEvenBeforeAnyPose) {
+  DaemonConfig c;
+  c.num_robots = 1;
+  c.map = Room().geometry();
+  c.map.origin = {10.0, 10.0};  // (0, 0), where the node starts without a pose, is outside
+  MemoryBus robot, radio;
+  std::vector<goal_t> goals;
+  robot.Subscribe("DX0_GOAL", [&](const std::string&, const uint8_t* d, size_t n) {
+    goals.push_back(Decode<goal_t>(std::vector<uint8_t>(d, d + n)));
+  });
+  RobotNode node(c, &robot, &radio);
+  node.SetLogSink(nullptr);
+  node.Shutdown();
+  robot.Deliver();
+  ASSERT_EQ(goals.size(), 1u);
+  EXPECT_EQ(goals[0].state, goal_t::STATE_STOP);
+  EXPECT_TRUE(c.map.Contains({goals[0].x, goals[0].y})) << goals[0].x << ", " << goals[0].y;
+  EXPECT_EQ(goals[0].instance_id, node.instance_id());
+  EXPECT_TRUE(radio.history().empty()) << "goals and status stay on the robot side";
+}
+
+TEST(RobotNode, LockstepTicksOnlyOnceTheRadioDeliveredEverythingForTheTick) {
+  MiniWorld world(2, "dmce+ppi+mh", {{3.0, 8.0}, {6.0, 8.0}});
+  world.Start();
+  world.Run(2.0);
+  RobotNode& peer = *world.nodes_[1];
+  DaemonConfig c = world.config(0);
+  c.lockstep = true;
+  MemoryBus robot, radio;
+  RobotNode node(c, &robot, &radio);
+  node.SetLogSink(nullptr);
+  ChannelNames ch;
+  const int64_t utime = 2000000;
+  // The tick's scan overtakes the radio's deliveries (two sockets): it waits.
+  Feed(node, ch.Pose(0), EncodePose(utime, 0, {3.0, 8.0}, 0.0));
+  dexplore_msgs::scan_t scan;
+  scan.utime = utime;
+  scan.robot_id = 0;
+  scan.x = 3.0;
+  scan.y = 8.0;
+  scan.angle_increment = 2.0 * M_PI / 90;
+  scan.range_max = 8.0f;
+  scan.num_ranges = 90;
+  scan.ranges.assign(90, 2.0f);
+  Feed(node, ch.Scan(0), Bytes(scan));
+  EXPECT_TRUE(node.scan_waiting_for_radio());
+  EXPECT_EQ(node.agent().counters().ticks, 0);
+  // A delivery for the tick, then the marker: the delivery counts in that tick.
+  const std::vector<uint8_t> beacon = EncodePose(utime, 1, peer.position(), 0.0);
+  node.OnMessage(Side::kRadio, ch.Rx(0, 1, RadioKind::kBeacon), beacon.data(), beacon.size());
+  const std::vector<uint8_t> early = EncodePose(utime - 100000, 0, {0.0, 0.0}, 0.0);
+  node.OnMessage(Side::kRadio, ch.RadioTick(0), early.data(), early.size());
+  EXPECT_TRUE(node.scan_waiting_for_radio()) << "a marker of an earlier tick releases nothing";
+  const std::vector<uint8_t> marker = EncodePose(utime, 0, {0.0, 0.0}, 0.0);
+  node.OnMessage(Side::kRadio, ch.RadioTick(0), marker.data(), marker.size());
+  EXPECT_FALSE(node.scan_waiting_for_radio());
+  EXPECT_EQ(node.agent().counters().ticks, 1);
+  EXPECT_EQ(node.agent().counters().radio_received, 1);
+  EXPECT_EQ(node.Neighbors(), std::vector<int>{1});
+  // Marker first (the usual order): the scan ticks at once.
+  const std::vector<uint8_t> next = EncodePose(utime + 100000, 0, {0.0, 0.0}, 0.0);
+  node.OnMessage(Side::kRadio, ch.RadioTick(0), next.data(), next.size());
+  scan.utime = utime + 100000;
+  Feed(node, ch.Scan(0), Bytes(scan));
+  EXPECT_EQ(node.agent().counters().ticks, 2);
+  EXPECT_EQ(node.counters().rejected_total(), 0);
 }
 
 TEST(DaemonConfig, FileFlagsAndErrors) {

@@ -50,7 +50,16 @@ struct DaemonConfig {
   double max_clock_jump_s = 5.0;
 
   // -- transport -----------------------------------------------------------------
-  std::string lcm_url;              ///< LCM provider URL ("" = LCM's default / $LCM_DEFAULT_URL)
+  /// The radio's LCM provider URL: peers' plans, map tiles and beacons (TX,
+  /// RX). On real robots the team's network, e.g. udpm://239.255.76.67:7667?ttl=1
+  /// ("" = LCM's default / $LCM_DEFAULT_URL).
+  std::string lcm_url;
+  /// The robot's own I/O: pose, scan, local map, goal, goal result, status,
+  /// belief. Host-local (ttl=0, its own group, routed via lo): nothing on the
+  /// network can feed the daemon sensor data or steer the robot. Must differ
+  /// from lcm_url.
+  std::string robot_lcm_url = kDefaultRobotLcmUrl;
+  static constexpr const char* kDefaultRobotLcmUrl = "udpm://239.255.76.68:7668?ttl=0";
   std::string channel_prefix = "DX";///< channels are <prefix><id>_<NAME>
   /// "world": peers' messages arrive as <prefix><me>_RX<peer>_<KIND> (forwarded
   /// by a radio simulator); "direct": the daemon listens to every peer's

@@ -18,7 +18,16 @@
 /// it sent, and reports the latest such sequence with the point it sent. Else
 /// it is rejected (older sequences: stale; later ones: from_future; an idle
 /// goal's or another point: malformed), so a stale or forged report cannot
-/// blacklist an arbitrary point.
+/// blacklist an arbitrary point. It must also name this daemon instance
+/// (goal_t / goal_result_t instance_id, random per start), so results meant
+/// for a daemon before a restart are stale.
+///
+/// Two sides, two transports: the robot side (host-local LCM) carries the
+/// robot's own I/O, the radio side the team's network. The node subscribes to
+/// its robot channels on the robot side only; the same names arriving through
+/// the radio (someone else on the network) are rejected as wrong_side, never
+/// handled. Goals, status and belief go out on the robot side, broadcasts on
+/// the radio. Every published goal lies inside the shared map grid.
 
 #include <Eigen/Core>
 #include <array>
@@ -39,8 +48,14 @@
 namespace dexplore {
 
 /// Inputs counted in status_t (the INPUT_ indices).
-enum class Input : int8_t { kPose = 0, kScan, kLocalMap, kPlan, kMap, kBeacon, kGoalResult };
-constexpr int kNumInputs = 7;
+enum class Input : int8_t { kPose = 0, kScan, kLocalMap, kPlan, kMap, kBeacon, kGoalResult, kGoal };
+constexpr int kNumInputs = 8;
+
+/// Which transport a message came through.
+enum class Side : int8_t {
+  kRobot,  ///< the host-local bus of the robot's own I/O (DaemonConfig::robot_lcm_url)
+  kRadio,  ///< the team's network (DaemonConfig::lcm_url)
+};
 
 /// What the node counts besides its agent (reported in status_t).
 struct NodeCounters {
@@ -50,6 +65,7 @@ struct NodeCounters {
   int64_t goals_sent = 0;
   int64_t goal_results = 0;       ///< goal results accepted (any outcome): valid, about a recent active goal
   int64_t goals_unreachable = 0;  ///< of those, UNREACHABLE: blacklisted (status_t.goals_unreachable)
+  int64_t goals_outside_map = 0;  ///< goals of the agent outside the map grid, published as idle instead
   int64_t belief_patches_sent = 0;  ///< lockstep only
   std::array<int64_t, kNumRejects> rejects{};        ///< own inputs and radio, by reason
   std::array<int64_t, kNumInputs> rejects_by_input{};
@@ -66,17 +82,26 @@ class RobotNode {
   /// sequence or a made-up one cannot name a point of its choosing.
   static constexpr int64_t kGoalsRemembered = 16;
 
-  /// @throws std::invalid_argument on an invalid config (Validate()).
-  RobotNode(const DaemonConfig& config, Transport* transport);
+  /// `robot_side` carries the robot's own I/O, `radio_side` the team's
+  /// network; they must be different transports (robot I/O never travels on
+  /// the radio). `instance_id` names this daemon start in its goals (0 = draw
+  /// one from std::random_device; tests pass their own).
+  /// @throws std::invalid_argument on an invalid config (Validate()) or transports.
+  RobotNode(const DaemonConfig& config, Transport* robot_side, Transport* radio_side, int64_t instance_id = 0);
   ~RobotNode();
   RobotNode(const RobotNode&) = delete;
   RobotNode& operator=(const RobotNode&) = delete;
 
-  /// LCM subscription patterns (regexes matching whole channel names).
-  std::vector<std::string> Subscriptions() const;
-  /// Handles one received message. Never throws on bad bytes: they are
-  /// counted by reason and input, and logged (rate limited).
-  void OnMessage(const std::string& channel, const uint8_t* data, size_t size);
+  /// LCM subscription patterns (regexes matching whole channel names) of the
+  /// robot side: this robot's pose, scan or local map, and goal results.
+  std::vector<std::string> RobotSubscriptions() const;
+  /// ... of the radio side: peers' broadcasts (RX or TX), the radio's tick
+  /// marker (lockstep), and this robot's own channels, to reject and count
+  /// forgeries of them.
+  std::vector<std::string> RadioSubscriptions() const;
+  /// Handles one message received on `side`. Never throws on bad bytes: they
+  /// are counted by reason and input, and logged (rate limited).
+  void OnMessage(Side side, const std::string& channel, const uint8_t* data, size_t size);
   /// Publishes a WAITING status: "subscribed and ready" (dexplored repeats it
   /// until the first sensor tick, so a world or bridge knows the daemon is up).
   void Announce();
@@ -88,6 +113,10 @@ class RobotNode {
 
   const DaemonConfig& config() const { return config_; }
   const ChannelNames& channels() const { return channels_; }
+  /// This daemon start's goal_t instance_id (never 0).
+  int64_t instance_id() const { return instance_id_; }
+  /// Lockstep: a scan waiting for the radio's tick marker of its time (RADIO_TICK).
+  bool scan_waiting_for_radio() const { return scan_pending_; }
   /// The daemon's clock: time of the last own sensor tick, seconds.
   double time_s() const { return agent_->time_s(); }
   bool started() const { return agent_->counters().ticks > 0; }
@@ -114,6 +143,12 @@ class RobotNode {
   void HandleScan(const uint8_t* data, size_t size);
   void HandleLocalMap(const uint8_t* data, size_t size);
   void HandleGoalResult(const uint8_t* data, size_t size);
+  void HandleRadioTick(const uint8_t* data, size_t size);
+  void TickOnScan();
+  void OnRobotMessage(const std::string& channel, const uint8_t* data, size_t size);
+  void OnRadioMessage(const std::string& channel, const uint8_t* data, size_t size);
+  /// The input of one of this robot's own channels, or false.
+  bool RobotInputOf(const std::string& channel, Input* input) const;
   /// A published goal, as a goal result must name it (HandleGoalResult).
   struct SentGoal {
     int64_t sequence = 0;
@@ -129,6 +164,8 @@ class RobotNode {
   };
   Reject CheckOwnTime(int64_t utime, int64_t last, JumpVotes* votes);
   void PublishGoal();
+  /// p, or the centre of the map cell nearest to it if p lies outside the map.
+  Eigen::Vector2d InsideMap(const Eigen::Vector2d& p) const;
   void PublishBelief();
   void PublishStatus(int8_t state);
   void WriteNewDecisions();
@@ -136,7 +173,9 @@ class RobotNode {
   void Log(const std::string& line) const;
 
   DaemonConfig config_;
-  Transport* transport_;
+  Transport* robot_;  // the robot's own I/O (host-local)
+  Transport* radio_;  // the team's network
+  int64_t instance_id_;
   ChannelNames channels_;
   std::function<void(const std::string&)> log_;
   NodeCounters counters_;
@@ -144,6 +183,8 @@ class RobotNode {
   std::ofstream decisions_out_;      // config_.decisions_csv, if set
   size_t decisions_written_ = 0;     // planner decision log entries written there
   ScanInput scan_;
+  bool scan_pending_ = false;            // lockstep: scan_ waits for the radio tick of its time
+  int64_t radio_tick_utime_ = INT64_MIN; // lockstep: the newest radio tick marker handled
   PatchInput patch_;
 
   int64_t last_utime_ = INT64_MIN;

@@ -14,6 +14,13 @@
 ///   DX<i>_TX_BEACON   pose_t       daemon -> radio   (who is in range)
 ///   DX<j>_RX<i>_PLAN / _MAP / _BEACON   radio -> daemon j: robot i's
 ///                     transmission as robot j received it (radio simulator)
+///   DX<j>_RADIO_TICK  pose_t       radio -> daemon j  (lockstep only: the radio simulator has
+///                     delivered everything for robot j's tick at utime)
+///
+/// Two sides: the robot's own I/O (POSE, SCAN, LOCAL_MAP, GOAL, GOAL_RESULT,
+/// STATUS, BELIEF) travels on a host-local LCM; the radio (TX, RX,
+/// RADIO_TICK) on the team's network. RobotNode rejects a robot channel that
+/// arrives through the radio.
 ///
 /// All names are well under LCM's 63-character limit. This is the one place
 /// they are built: the daemon, the world's radio and (bound) every Python
@@ -54,6 +61,7 @@ struct ChannelNames {
   std::string Rx(int receiver, int transmitter, RadioKind kind) const {
     return Robot(receiver) + "_RX" + std::to_string(transmitter) + "_" + RadioKindName(kind);
   }
+  std::string RadioTick(int receiver) const { return Robot(receiver) + "_RADIO_TICK"; }
 
   /// LCM subscription patterns (regular expressions) over every robot of the team.
   std::string TxPattern() const { return prefix + "[0-9]+_TX_(PLAN|MAP|BEACON)"; }
@@ -61,6 +69,8 @@ struct ChannelNames {
   std::string GoalPattern() const { return prefix + "[0-9]+_GOAL"; }
   std::string StatusPattern() const { return prefix + "[0-9]+_STATUS"; }
   std::string BeliefPattern() const { return prefix + "[0-9]+_BELIEF"; }
+  /// Every robot's own channels (POSE, SCAN, LOCAL_MAP, GOAL, GOAL_RESULT): a rogue's forgeries on the radio.
+  std::string RobotIoPattern() const { return prefix + "[0-9]+_(POSE|SCAN|LOCAL_MAP|GOAL|GOAL_RESULT)"; }
 
   /// Any team's channel (the prefix is read, letters only), or nothing for another name.
   static std::optional<ParsedChannel> Parse(const std::string& channel);

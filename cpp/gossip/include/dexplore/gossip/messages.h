@@ -40,8 +40,9 @@ enum class Reject : int8_t {
   kUnauthenticated,  ///< authentication on, and the message is not sealed (auth.h)
   kWrongKey,         ///< sealed with an unknown key, or a tag that does not match
   kReplayed,         ///< authentic, but seen before or sent outside the time window
+  kWrongSide,        ///< a robot channel (pose, scan, local map, goal, goal result) that came through the radio
 };
-constexpr int kNumRejects = 13;
+constexpr int kNumRejects = 14;
 
 /// Short name, e.g. "malformed", "bad_geometry".
 const char* RejectName(Reject reason);
@@ -74,6 +75,7 @@ struct GoalResultInput {
   int64_t utime = 0;
   int robot_id = -1;
   int64_t sequence = 0;  ///< the goal_t sequence it answers
+  int64_t instance_id = 0;  ///< the goal_t instance_id of that goal (the daemon instance that sent it)
   GoalOutcome outcome = GoalOutcome::kReached;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();  ///< metres, map frame, as the daemon sent it
   int32_t error_code = 0;                          ///< the navigation stack's own code, 0 if none
