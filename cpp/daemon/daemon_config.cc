@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "dexplore/common/method_traits.h"
@@ -14,6 +15,14 @@ void Require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
 bool Positive(double v) { return v > 0.0 && std::isfinite(v); }
+
+// What LCM opens for an empty URL.
+std::string LcmDefaultUrl() {
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  return env != nullptr && *env != '\0' ? env : "udpm://239.255.76.67:7667?ttl=0";
+}
+// The bus a URL names: its options (ttl, recv_buf_size) do not make another one.
+std::string Bus(const std::string& url) { return url.substr(0, url.find('?')); }
 
 }  // namespace
 
@@ -92,9 +101,9 @@ void DaemonConfig::Validate() const {
   Require(!channel_prefix.empty() && channel_prefix.size() <= 16 &&
               channel_prefix.find_first_of("0123456789_.*+?()[]{}|^$\\ ") == std::string::npos,
           "channel_prefix must be 1-16 characters without digits, '_', spaces or regex characters");
-  Require(!robot_lcm_url.empty() && robot_lcm_url != lcm_url,
-          "robot_lcm_url must be set and differ from lcm_url: the robot's own pose, scans and goals must not "
-          "travel on the radio (e.g. robot_lcm_url = " + std::string(kDefaultRobotLcmUrl) + ")");
+  Require(!robot_lcm_url.empty() && Bus(robot_lcm_url) != Bus(lcm_url.empty() ? LcmDefaultUrl() : lcm_url),
+          "robot_lcm_url must be set and name another bus (group and port) than lcm_url: the robot's own pose, "
+          "scans and goals must not travel on the radio (e.g. robot_lcm_url = " + std::string(kDefaultRobotLcmUrl) + ")");
   Require(radio == "world" || radio == "direct", "radio must be 'world' (radio simulator) or 'direct' (real radios)");
   Require(input == "scan" || input == "map", "input must be 'scan' (pose + scan_t) or 'map' (pose + map_patch_t)");
   method_params.gossip.Validate();

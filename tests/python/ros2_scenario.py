@@ -306,13 +306,13 @@ def main():
     cfg = json.loads(sys.argv[1])
     world = make_world("forest", seed=1)
     g = world.truth.geometry
-    url = "udpm://239.255.76.67:7667?ttl=0"
+    url = _core.DEFAULT_ROBOT_LCM_URL  # the daemon's robot side: the bridge never talks on the radio
     offset = np.array(cfg["map_offset"])
     start_map = np.array(world.default_start) - offset
     cfg["odom_origin"] = [float(start_map[0]), float(start_map[1]), float(cfg.get("odom_yaw", 0.0))]
     env = dict(os.environ)
     daemon = subprocess.Popen(
-        [str(find_dexplored()), "--lcm-url", url, "--set", f"map.width={g.width}", "--set", f"map.height={g.height}",
+        [str(find_dexplored()), "--robot-lcm-url", url, "--set", f"map.width={g.width}", "--set", f"map.height={g.height}",
          "--set", f"map.resolution={g.resolution}", "--set", f"map.origin_x={-offset[0]}",
          "--set", f"map.origin_y={-offset[1]}", "--set", "radio=direct", "--set", "method=dmce+ppi+mh",
          "--set", "robot.speed_mps=0.22", "--set", "robot.diameter_m=0.3"],
@@ -352,7 +352,7 @@ def main():
     threading.Thread(target=lcm_loop, daemon=True).start()
     origin = ",".join(f"{v:g}" for v in cfg["odom_origin"])
     bridge_cmd = [sys.executable, "-m", "dexplore.ros2_bridge.node", "--robot-id", "0", "--namespace",
-                  cfg["namespace"], "--lcm-url", url, "--effective-range", "3.5",
+                  cfg["namespace"], "--robot-lcm-url", url, "--effective-range", "3.5",
                   *(a.replace("{odom_origin}", origin) for a in cfg["bridge_args"])]
     bridge = subprocess.Popen(bridge_cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 

@@ -14,6 +14,7 @@ from dexplore.ros2_bridge import (
     LIDAR_MODELS, BridgeConfig, BridgeCore, Pose2D, TfBuffer, compose, goal_to_nav2_pose, laserscan_to_scan_t,
     occupancy_grid_to_patches, quaternion_from_yaw, stamp_to_utime, yaw_from_quaternion,
 )
+from dexplore.ros2_bridge.bridge import STATUS_ABORTED
 
 
 def test_importing_the_bridge_does_not_import_rclpy():
@@ -157,9 +158,10 @@ def laser(t, ranges, range_min=0.12, range_max=3.5):
               ranges=ranges)
 
 
-def goal(robot, seq, state, x=1.0, y=2.0, yaw=0.5):
+def goal(robot, seq, state, x=1.0, y=2.0, yaw=0.5, instance=77):
     g = msgs.goal_t()
     g.utime, g.robot_id, g.sequence, g.state, g.x, g.y, g.yaw = 0, robot, seq, state, x, y, yaw
+    g.instance_id = instance
     g.num_path, g.path_x, g.path_y = 1, [x], [y]
     return g.encode()
 
@@ -443,6 +445,21 @@ def test_node_arguments_ros_args_negative_numbers_and_lidar_models():
         with pytest.raises(SystemExit):
             node.parse_args(["--robot-id", "0", *bad])
 
+
+def test_node_talks_on_the_robot_side_only(capsys):
+    from dexplore import _core as core
+    from dexplore.ros2_bridge import node
+
+    args, _ = node.parse_args(["--robot-id", "0", "--max-goal-distance", "25", "--map-grid", "10,20,0.5,-1,-2"])
+    assert args.robot_lcm_url == core.DEFAULT_ROBOT_LCM_URL == "udpm://239.255.76.68:7668?ttl=0"
+    cfg = node.config_from_args(args)
+    assert cfg.max_goal_distance_m == 25.0 and (cfg.map_width, cfg.map_height, cfg.map_origin) == (10, 20, (-1.0, -2.0))
+    with pytest.raises(SystemExit):  # the radio's flag: a clear error, not a bridge on the radio
+        node.parse_args(["--robot-id", "0", "--lcm-url", "udpm://239.255.76.67:7667?ttl=1"])
+    assert "--robot-lcm-url" in capsys.readouterr().err
+    assert node.ttl_is_zero(core.DEFAULT_ROBOT_LCM_URL) and node.ttl_is_zero("udpm://239.255.76.68:7668")
+    assert not node.ttl_is_zero("udpm://239.255.76.68:7668?recv_buf_size=100&ttl=1")
+
 @pytest.mark.multicast
 def test_bridge_drives_a_real_dexplored_to_send_nav2_goals(tmp_path):
     """Fake TurtleBot (odometry + scans from a simulated world) -> bridge -> LCM -> dexplored -> goals -> bridge -> fake Nav2."""
@@ -468,12 +485,12 @@ def test_bridge_drives_a_real_dexplored_to_send_nav2_goals(tmp_path):
         from dexplore.msgs import status_t
         from dexplore.ros2_bridge import BridgeConfig, BridgeCore, Pose2D
         from dexplore.swarm.binaries import daemon_env
-        url = "udpm://239.255.76.67:7667?ttl=0"
+        url = _core.DEFAULT_ROBOT_LCM_URL  # the daemon's robot side; its radio stays on LCM's default
         world = make_world("forest", seed=1)
         g = world.truth.geometry
         d = subprocess.Popen([{str(daemon)!r}, "--set", "map.width=%d" % g.width, "--set", "map.height=%d" % g.height,
                               "--set", "map.resolution=%g" % g.resolution, "--set", "radio=direct",
-                              "--set", "robot.speed_mps=0.26", "--set", "robot.diameter_m=0.3", "--lcm-url", url,
+                              "--set", "robot.speed_mps=0.26", "--set", "robot.diameter_m=0.3", "--robot-lcm-url", url,
                               "--set", "method=dmce+ppi+mh"], env=daemon_env(), stderr=subprocess.DEVNULL)
         lc = lcm.LCM(url)
         ros = FakeRos()
@@ -556,21 +573,58 @@ def test_hostile_goal_bytes_are_counted_never_raised():
     assert core.counts["ignored_goals"] == 6 and core.goal is None
 
 
-def test_a_restarted_daemon_is_followed_and_old_copies_are_not():
+def test_a_restarted_daemon_is_followed_by_its_instance_id_and_old_copies_are_not():
     ros = FakeRos()
-    core, _ = _core(BridgeConfig(robot_id=0), ros)
+    core, out = _core(BridgeConfig(robot_id=0), ros)
 
-    def at(seq, utime, x):
-        g = msgs.goal_t.decode(goal(0, seq, msgs.goal_t.STATE_ACTIVE, x, 1.0))
+    def at(seq, utime, x, instance=77):
+        g = msgs.goal_t.decode(goal(0, seq, msgs.goal_t.STATE_ACTIVE, x, 1.0, instance=instance))
         g.utime = utime
         return g.encode()
 
     core.on_goal(at(40, 100, 1.0))
     core.on_goal(at(39, 90, 5.0))    # an older copy arriving late: ignored
+    core.on_goal(at(39, 500, 5.0))   # a lower sequence at a later time, same instance: still old
     assert len(ros.sent) == 1
-    core.on_goal(at(2, 200, 7.0))    # sequence back to 2, later time: the daemon restarted
+    core.on_goal(at(2, 50, 7.0, instance=78))  # another instance: a restart, whatever its clock says
     assert len(ros.sent) == 2 and ros.sent[1][1]["position"][0] == 7.0
-    assert any("restarted" in line for line in ros.lines)
+    assert any("restarted" in line for line in ros.lines) and core.counts["daemon_restarts"] == 1
+    # Results name the instance that sent the goal, so the new daemon can tell them from the old one's.
+    core.on_goal_response(ros.sent[1][0], True)
+    core.on_goal_result(ros.sent[1][0], STATUS_ABORTED)
+    assert [(r.sequence, r.instance_id) for r in _results(out)] == [(2, 78)]
+
+
+def test_an_implausible_sequence_jump_is_refused_and_does_not_silence_the_daemon():
+    ros = FakeRos()
+    core, _ = _core(BridgeConfig(robot_id=0), ros)
+    core.on_goal(goal(0, 5, msgs.goal_t.STATE_ACTIVE, 1.0, 1.0))
+    core.on_goal(goal(0, 2**63 - 1, msgs.goal_t.STATE_ACTIVE, 30.0, 30.0))  # forged: drive elsewhere
+    core.on_goal(goal(0, 2**63 - 1, msgs.goal_t.STATE_STOP))                 # forged: stop the robot
+    assert core.counts["goals_sequence_jump"] == 2 and len(ros.sent) == 1 and not ros.cancelled
+    core.on_goal(goal(0, 6, msgs.goal_t.STATE_ACTIVE, 3.0, 1.0))  # the daemon's next goal still goes
+    assert len(ros.sent) == 2 and ros.sent[1][1]["position"][0] == 3.0
+    # A forged new instance is followed (a restart looks the same) but locks nothing out: the daemon's
+    # next goal is another instance again.
+    core.on_goal(goal(0, 2**63 - 1, msgs.goal_t.STATE_ACTIVE, 4.0, 1.0, instance=5))
+    core.on_goal(goal(0, 7, msgs.goal_t.STATE_ACTIVE, 8.0, 1.0))
+    assert ros.sent[-1][1]["position"][0] == 8.0
+
+
+def test_goals_outside_the_map_or_too_far_are_refused_and_counted():
+    ros = FakeRos()
+    cfg = BridgeConfig(robot_id=0, map_width=100, map_height=50, map_resolution=0.5, map_origin=(-10.0, -5.0),
+                       max_goal_distance_m=30.0, use_tf=False)
+    core, _ = _core(cfg, ros)
+    core.on_goal(goal(0, 1, msgs.goal_t.STATE_ACTIVE, 45.0, 1.0))   # the grid ends at x = 40
+    core.on_goal(goal(0, 2, msgs.goal_t.STATE_ACTIVE, 1.0, -6.0))   # ... and starts at y = -5
+    assert core.counts["goals_out_of_bounds"] == 2 and ros.sent == []
+    assert sum("not driving there" in line for line in ros.lines) == 1  # logged once
+    core.on_odom(odom(1.0, 0.0, 0.0, 0.0))
+    core.on_goal(goal(0, 3, msgs.goal_t.STATE_ACTIVE, 35.0, 1.0))   # in the map, 35 m from the robot
+    assert core.counts["goals_out_of_bounds"] == 3 and ros.sent == []
+    core.on_goal(goal(0, 4, msgs.goal_t.STATE_ACTIVE, 20.0, 1.0))
+    assert len(ros.sent) == 1 and ros.sent[0][1]["position"][0] == 20.0
 
 
 def test_idle_cancels_every_goal_nav2_may_still_hold():

@@ -380,7 +380,10 @@ def _team_key(tmp_path):
 
 def test_rogue_nodes_cannot_steer_an_authenticated_team(tmp_path):
     """--rogue 2 in lockstep: every forged, replayed or old-key message is rejected and counted by reason,
-    and the episode equals the same run without rogues."""
+    and the episode equals the same run without rogues. The rogues also forge each robot's own scans, poses,
+    local maps, goals (sequence 2^63-1, off the map, or STOP) and goal results on the radio: every one is
+    rejected as wrong_side, so no forged wall reaches a belief and no robot drives anywhere else (the
+    coverage, the beliefs the world measures and every path equal the clean run's)."""
     from dexplore.sweep_results import comparable_metrics
 
     key = _team_key(tmp_path)
@@ -392,7 +395,7 @@ def test_rogue_nodes_cannot_steer_an_authenticated_team(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     rogues = attacked["swarm"]["rogues"]
     assert rogues["processes"] == 2
-    for kind in ("unauthenticated", "wrong_key", "replayed"):
+    for kind in ("unauthenticated", "wrong_key", "replayed", "wrong_side"):
         assert rogues["sent"][kind] > 20, rogues
         assert rogues["rejected"][kind] == rogues["sent"][kind], rogues  # 0 accepted, none unaccounted
     assert attacked["auth_unauthenticated"] == rogues["sent"]["unauthenticated"]
@@ -479,7 +482,8 @@ def test_the_leak_check_sees_a_running_daemon():
     from dexplore.swarm.binaries import daemon_env, find_dexplored
 
     _daemon_or_skip()
-    proc = subprocess.Popen([str(find_dexplored()), "--lcm-url", "memq://", "--set", "map.width=10", "--set",
+    proc = subprocess.Popen([str(find_dexplored()), "--lcm-url", "memq://", "--robot-lcm-url", "memq://robot", "--set",
+                             "map.width=10", "--set",
                              "map.height=10"], env=daemon_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         deadline = time.monotonic() + 10

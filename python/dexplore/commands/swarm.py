@@ -42,7 +42,10 @@ def register(sub) -> None:
     p.add_argument("--kill", action="append", default=[], metavar="ROBOT@SECONDS",
                    help="fault injection: SIGKILL robot ROBOT's daemon at that sim time (repeatable)")
     p.add_argument("--lcm-url", default=None, metavar="URL",
-                   help="LCM provider of the run [udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304]")
+                   help="the radio's LCM provider (TX, RX) [udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304]")
+    p.add_argument("--robot-lcm-url", default=None, metavar="URL",
+                   help="the robots' own I/O (pose, scan, goal, status), not the radio's "
+                        "[udpm://239.255.76.68:7668?ttl=0&recv_buf_size=4194304]")
     p.add_argument("--private-net", action="store_true",
                    help="run inside a private network namespace (unshare -n) with a loopback multicast route")
     p.add_argument("--pace", type=float, default=0.0, metavar="X",
@@ -86,8 +89,8 @@ def _rebuild_argv(args) -> list:
 
 
 def main(args) -> int:
-    from ..swarm import (DEFAULT_LCM_URL, SwarmConfig, inside_private_net, parse_kill, run_in_private_net,
-                         run_lockstep, run_swarm)
+    from ..swarm import (DEFAULT_LCM_URL, DEFAULT_ROBOT_LCM_URL, SwarmConfig, inside_private_net, parse_kill,
+                         run_in_private_net, run_lockstep, run_swarm)
     from .run import config_from_args
 
     # A SIGTERM (a test's timeout, a parent's terminate()) ends the run like Ctrl-C: the
@@ -104,6 +107,7 @@ def main(args) -> int:
         episode=config_from_args(args),
         out_dir=Path(args.out),
         lcm_url=args.lcm_url or DEFAULT_LCM_URL,
+        robot_lcm_url=args.robot_lcm_url or DEFAULT_ROBOT_LCM_URL,
         loss=args.loss,
         delay_s=args.delay,
         kills=[parse_kill(k) for k in args.kill],

@@ -8,7 +8,13 @@ responses. Messages are duck-typed: anything with the fields of
 nav_msgs/Odometry, sensor_msgs/LaserScan, nav_msgs/OccupancyGrid or
 tf2_msgs/TFMessage works.
 
-Goals. Each new goal from the daemon becomes a NavigateToPose goal sent
+Goals. The daemon names its start in every goal (goal_t.instance_id, random per
+start): within one instance only a higher sequence is a new goal, and one more
+than ``max_sequence_jump`` ahead is refused (a forged 2^63-1 cannot silence the
+daemon's later goals); a new instance id is a restarted daemon, whose sequences
+start over. A goal outside the shared map (``map_width`` ... from --map-grid),
+or farther than ``max_goal_distance_m`` from the robot, is refused and counted:
+the robot is not driven there. Each new goal from the daemon becomes a NavigateToPose goal sent
 without cancelling the previous one: Nav2 preempts a running goal itself, and
 a cancel right before a new goal stops the robot (and can end the new goal
 too). A goal whose point did not move (the daemon re-plans its path to the
@@ -117,13 +123,20 @@ class BridgeConfig:
     map_origin: "tuple[float, float]" = (0.0, 0.0)
     """The daemon's shared grid (input = "map" resamples /map into it)."""
     tile_cells: int = 32
+    max_goal_distance_m: float = 100.0
+    """A goal farther than this from the robot's pose in the map is refused (counted, logged once), metres."""
+    max_sequence_jump: int = 100_000
+    """Within one daemon instance a goal sequence more than this ahead of the last one is refused (the daemon
+    counts one per new goal, at most a few per second: this is hours of lost goals)."""
 
     def __post_init__(self) -> None:
         if self.input not in ("scan", "map"):
             raise ValueError(f"input must be 'scan' or 'map', got {self.input!r}")
         if self.input == "map" and (self.map_width < 1 or self.map_height < 1):
             raise ValueError("input = 'map' needs the daemon's grid: map_width, map_height, map_resolution, map_origin")
-        for name in ("effective_range_m", "pose_rate_hz", "retry_s", "response_timeout_s"):
+        if self.max_sequence_jump < 1:
+            raise ValueError(f"max_sequence_jump must be >= 1, got {self.max_sequence_jump}")
+        for name in ("effective_range_m", "pose_rate_hz", "retry_s", "response_timeout_s", "max_goal_distance_m"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
         for name in ("scan_wait_s", "odom_tolerance_s", "resend_distance_m", "cancel_wait_s"):
@@ -141,6 +154,7 @@ class _Goal:
 
     token: int
     sequence: int  # the daemon's goal sequence it answers (updated when only the path changed)
+    instance_id: int  # the daemon instance that sent it (goal_result_t echoes it)
     x: float
     y: float
     yaw: float
@@ -171,11 +185,11 @@ class BridgeCore:
         self.base_in_map: Optional[Pose2D] = None
         self.goal: Optional[_Goal] = None
         self.goal_sequence = -1
+        self.goal_instance: Optional[int] = None  # the daemon instance whose sequences goal_sequence counts
         self.patch_sequence = 0
         self._next_token = 1
         self._cancelling: Dict[int, float] = {}  # token -> until when a new goal waits for its result (node clock)
         self._live: Dict[int, str] = {}  # tokens Nav2 may hold: "sent" or "accepted", until their result
-        self._goal_utime = -10**18  # the daemon's time of the newest goal_t taken
         self.closed = False
         self._last_pose_utime = -10**18
         self._newest_odom_utime: Optional[int] = None
@@ -184,7 +198,7 @@ class BridgeCore:
         self.counts: Dict[str, int] = {k: 0 for k in (
             "poses", "scans", "patches", "goals_sent", "goals_resent", "goals_cancelled", "goals_accepted",
             "goals_rejected", "goals_succeeded", "goals_aborted", "goals_lost", "goals_unreachable_reported",
-            "ignored_goals", "scans_without_pose", "scans_dropped", "scans_wrong_frame", "maps_wrong_frame",
+            "ignored_goals", "goals_out_of_bounds", "goals_sequence_jump", "daemon_restarts", "scans_without_pose", "scans_dropped", "scans_wrong_frame", "maps_wrong_frame",
             "maps_malformed", "odom_wrong_frame", "tf_transforms", "time_jumps")}
 
     # -- frames ------------------------------------------------------------------
@@ -363,28 +377,56 @@ class BridgeCore:
         if g.robot_id != self.cfg.robot_id:
             self.counts["ignored_goals"] += 1
             return
-        if g.sequence <= self.goal_sequence:
-            if g.sequence < self.goal_sequence and g.utime > self._goal_utime:
-                # A lower sequence at a later time: the daemon restarted (its sequences start over).
-                self.ros.log(f"the daemon's goal sequence went back from {self.goal_sequence} to {g.sequence} at a "
-                             "later time: it restarted; following it")
-            else:
-                self._goal_utime = max(self._goal_utime, g.utime)
-                return  # a republished copy, or an old one
+        if g.instance_id != self.goal_instance:
+            # Another daemon start: its sequences start over (whatever the clock says).
+            if self.goal_instance is not None:
+                self.counts["daemon_restarts"] += 1
+                self.ros.log(f"goals from a new daemon instance ({g.instance_id}, was {self.goal_instance}): it "
+                             "restarted; following it")
+            self.goal_instance, self.goal_sequence = g.instance_id, -1
+        elif g.sequence <= self.goal_sequence:
+            return  # a republished copy, or an old one
+        elif g.sequence - self.goal_sequence > self.cfg.max_sequence_jump and self.goal_sequence >= 0:
+            self.counts["goals_sequence_jump"] += 1
+            self._warn_once("sequence_jump", f"refusing goal sequence {g.sequence} after {self.goal_sequence} of the "
+                                             f"same daemon instance (more than {self.cfg.max_sequence_jump} ahead: "
+                                             "forged, or corrupt)")
+            return
+        if g.state == goal_t.STATE_ACTIVE and not all(math.isfinite(v) for v in (g.x, g.y, g.yaw)):
+            self.counts["ignored_goals"] += 1
+            return
+        if g.state == goal_t.STATE_ACTIVE and not self._goal_in_bounds(g.x, g.y):
+            return
         self.goal_sequence = g.sequence
-        self._goal_utime = g.utime
         if g.state != goal_t.STATE_ACTIVE:
             self.cancel_active()
             return
-        if not all(math.isfinite(v) for v in (g.x, g.y, g.yaw)):
-            self.counts["ignored_goals"] += 1
-            return
         current = self.goal
         if current is not None and math.hypot(g.x - current.x, g.y - current.y) <= self.cfg.resend_distance_m:
-            current.sequence = g.sequence  # same point, new path: Nav2 plans its own
+            current.sequence, current.instance_id = g.sequence, g.instance_id  # same point, new path: Nav2 plans its own
             return
-        self.goal = _Goal(self._take_token(), g.sequence, float(g.x), float(g.y), float(g.yaw))
+        self.goal = _Goal(self._take_token(), g.sequence, g.instance_id, float(g.x), float(g.y), float(g.yaw))
         self._send_if_ready()
+
+    def _goal_in_bounds(self, x: float, y: float) -> bool:
+        """Whether (x, y) lies inside the shared map grid (when the bridge knows it: --map-grid) and within
+        max_goal_distance_m of the robot (when it has a pose); else counted and logged once."""
+        c = self.cfg
+        problem = None
+        if c.map_width > 0 and c.map_height > 0:
+            x0, y0 = c.map_origin
+            if not (x0 <= x < x0 + c.map_width * c.map_resolution and y0 <= y < y0 + c.map_height * c.map_resolution):
+                problem = (f"outside the map grid ({x0:g}, {y0:g}) + {c.map_width * c.map_resolution:g} x "
+                           f"{c.map_height * c.map_resolution:g} m")
+        if problem is None and self.base_in_map is not None:
+            distance = math.hypot(x - self.base_in_map.x, y - self.base_in_map.y)
+            if distance > c.max_goal_distance_m:
+                problem = f"{distance:.1f} m from the robot (--max-goal-distance {c.max_goal_distance_m:g})"
+        if problem is None:
+            return True
+        self.counts["goals_out_of_bounds"] += 1
+        self._warn_once("goal_bounds", f"refusing goal ({x:.2f}, {y:.2f}): {problem}; not driving there")
+        return False
 
     def _take_token(self) -> int:
         token = self._next_token
@@ -483,6 +525,7 @@ class BridgeCore:
         m = goal_result_t()
         sec, nanosec = self.ros.now()
         m.utime, m.robot_id, m.sequence, m.outcome = stamp_to_utime(sec, nanosec), self.cfg.robot_id, g.sequence, outcome
+        m.instance_id = g.instance_id
         m.x, m.y = g.x, g.y
         m.error_code = max(-2**31, min(2**31 - 1, int(error_code)))
         m.reason = str(reason)[:256]

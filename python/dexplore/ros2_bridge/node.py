@@ -29,6 +29,8 @@ from .bridge import BridgeConfig
 from .convert import LIDAR_MODELS, LidarModel, Pose2D
 
 SIGNED_VALUE_OPTIONS = ("--odom-origin", "--laser-offset")
+#: dexplored's robot_lcm_url default: the robot's own channels stay on this host.
+DEFAULT_ROBOT_LCM_URL = _core.DEFAULT_ROBOT_LCM_URL
 
 
 def _pose(text: str) -> Pose2D:
@@ -107,10 +109,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--effective-range", type=_positive, default=BridgeConfig.effective_range_m, metavar="M",
                    help="lidar range trusted for mapping, metres [1.5: TurtleBot3 LDS]")
     p.add_argument("--input", choices=("scan", "map"), default="scan", help="send /scan or /map to the daemon [scan]")
-    p.add_argument("--map-grid", metavar="W,H,RES,X0,Y0", help="the daemon's grid, for --input map")
+    p.add_argument("--map-grid", metavar="W,H,RES,X0,Y0",
+                   help="the daemon's grid (its map.*): needed for --input map; goals outside it are refused")
     p.add_argument("--use-sim-time", action="store_true", help="use /clock (same as --ros-args -p use_sim_time:=true)")
-    p.add_argument("--lcm-url", default="udpm://239.255.76.67:7667?ttl=1",
-                   help="LCM URL [udpm://239.255.76.67:7667?ttl=1: the robots' LAN]")
+    p.add_argument("--robot-lcm-url", default=DEFAULT_ROBOT_LCM_URL, metavar="URL",
+                   help="the daemon's robot-side LCM (its robot_lcm_url): host-local, never the radio's "
+                        f"[{DEFAULT_ROBOT_LCM_URL}]")
+    p.add_argument("--lcm-url", default=None, metavar="URL", help=argparse.SUPPRESS)  # the old flag: refused
+    p.add_argument("--max-goal-distance", type=_positive, default=BridgeConfig.max_goal_distance_m, metavar="M",
+                   help="refuse daemon goals farther than this from the robot, metres "
+                        f"[{BridgeConfig.max_goal_distance_m:g}]; with --map-grid also goals outside the map")
     p.add_argument("--channel-prefix", default=_core.DEFAULT_CHANNEL_PREFIX,
                    help=f"LCM channel prefix [{_core.DEFAULT_CHANNEL_PREFIX}]")
     return p
@@ -144,6 +152,9 @@ def parse_args(argv: Optional[List[str]] = None) -> Tuple[argparse.Namespace, Li
             args.map_grid = (int(w), int(h), float(res), float(x0), float(y0))
         except ValueError:
             build_parser().error(f"--map-grid: expected W,H,RES,X0,Y0, got {args.map_grid!r}")
+    if args.lcm_url is not None:
+        build_parser().error("--lcm-url is the radio's, and the bridge never talks on the radio: give the daemon's "
+                             f"robot-side URL with --robot-lcm-url (default {DEFAULT_ROBOT_LCM_URL})")
     if args.input == "map" and args.map_grid is None:
         build_parser().error("--input map needs --map-grid W,H,RES,X0,Y0 (the daemon's map.* settings)")
     return args, ros
@@ -156,12 +167,21 @@ def config_from_args(args: argparse.Namespace) -> BridgeConfig:
                        base_frame=f"{prefix}base_footprint", laser_frame=f"{prefix}base_scan",
                        use_tf=not args.no_tf, odom_origin=args.odom_origin, laser_offset=args.laser_offset,
                        effective_range_m=args.effective_range, lidar=lidar_model(args), input=args.input,
-                       channel_prefix=args.channel_prefix)
+                       channel_prefix=args.channel_prefix, max_goal_distance_m=args.max_goal_distance)
     if args.map_grid is not None:
         cfg.map_width, cfg.map_height, cfg.map_resolution = args.map_grid[0], args.map_grid[1], args.map_grid[2]
         cfg.map_origin = (args.map_grid[3], args.map_grid[4])
         cfg.__post_init__()
     return cfg
+
+
+def ttl_is_zero(url: str) -> bool:
+    """Whether an LCM udpm URL keeps its multicast on the host (ttl=0; LCM's own default is 0 too)."""
+    if not url.startswith("udpm://"):
+        return True  # memq:// and file:// never leave the process
+    query = url.partition("?")[2]
+    options = dict(item.partition("=")[::2] for item in query.split("&") if item)
+    return options.get("ttl", "0") == "0"
 
 
 def _fail(text: str) -> int:
@@ -188,15 +208,18 @@ def main(argv: Optional[List[str]] = None) -> int:
                      'pip install "dexplore[ros2]" && python -m dexplore.ros2_bridge.build_interfaces')
     import lcm
 
+    if not ttl_is_zero(args.robot_lcm_url):
+        print(f"dexplore ros2_bridge: warning: --robot-lcm-url {args.robot_lcm_url} has no ttl=0: the robot's scans "
+              "and goals may leave this host", file=sys.stderr)
     try:
-        lcm_bus = lcm.LCM(args.lcm_url)
+        lcm_bus = lcm.LCM(args.robot_lcm_url)
     except (IOError, OSError, RuntimeError, ValueError) as err:
-        return _fail(f"cannot open LCM at {args.lcm_url!r}: {err}")
+        return _fail(f"cannot open LCM at {args.robot_lcm_url!r}: {err}")
 
     # Our own SIGINT/SIGTERM handling: rclpy's would shut the context down before the goal can be cancelled.
     context = rclpy.Context()
     rclpy.init(args=[NODE_NAME, *ros_args], context=context, signal_handler_options=SignalHandlerOptions.NO)
-    node = BridgeNode(cfg, lcm_bus, lcm_url=args.lcm_url, context=context, namespace=args.namespace,
+    node = BridgeNode(cfg, lcm_bus, lcm_url=args.robot_lcm_url, context=context, namespace=args.namespace,
                       use_sim_time=args.use_sim_time)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)

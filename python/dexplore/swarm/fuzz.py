@@ -192,7 +192,9 @@ class HostileInput:
             if kind == "PLAN" and self.rng.random() < 0.1:
                 channel = self.channel(kind, transmitter=self.w.episode.num_robots + 3)  # not a team member
                 name = "bad_transmitter"
-            self.w.lc.publish(channel, data)
+            # The daemon's own inputs on its robot bus (a broken bridge on the robot), the rest on the radio.
+            own = kind in ("POSE", "SCAN", "GOAL_RESULT")
+            (self.w.robot_lc if own else self.w.lc).publish(channel, data)
             self.sent[kind] += 1
             self.by_case[f"{kind}/{name}"] += 1
 

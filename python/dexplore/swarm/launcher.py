@@ -21,10 +21,13 @@ from ..episode import EpisodeResult, build_episode, collect, load_decisions_csv
 from ..errors import DexploreError
 from ..io import write_atomic
 from .binaries import daemon_env, find_dexplored, lcm_tool
-from .world import FreeRunningHub, FreeRunningPort, SwarmWorld
+from .world import Buses, FreeRunningHub, FreeRunningPort, SwarmWorld
 
-#: Loopback multicast with ttl=0: nothing leaves the host (or the private namespace).
+#: Loopback multicast with ttl=0: nothing leaves the host (or the private namespace). The radio ...
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+#: ... and the robots' own I/O (pose, scan, goal, status, belief), on a group and port of their own,
+#: as dexplored's robot_lcm_url default is: a daemon accepts robot I/O only there.
+DEFAULT_ROBOT_LCM_URL = "udpm://239.255.76.68:7668?ttl=0&recv_buf_size=4194304"
 
 
 
@@ -35,6 +38,9 @@ class SwarmConfig:
     episode: EpisodeConfig
     out_dir: Path
     lcm_url: str = DEFAULT_LCM_URL
+    """The radio: the daemons' TX, the world's RX deliveries (and the rogues)."""
+    robot_lcm_url: str = DEFAULT_ROBOT_LCM_URL
+    """The robots' own I/O: the world's poses and scans, the daemons' goals, statuses and beliefs."""
     loss: float = 0.0
     """Probability that the radio drops one copy of a transmission (seeded by the episode seed)."""
     delay_s: float = 0.0
@@ -88,8 +94,12 @@ class SwarmConfig:
                 raise DexploreError(f"--kill {robot}@{t}: robot must be in [0, {self.episode.robots})")
         if not isinstance(self.episode.relay_policy, (str, type(None))):
             raise DexploreError("a Python relay policy cannot run inside dexplored; give a built-in policy name")
-        if not self.lcm_url.startswith(("udpm://", "udp://", "tcpq://")):
-            raise DexploreError(f"--lcm-url {self.lcm_url}: the processes need a network provider (udpm://...)")
+        for flag, url in (("--lcm-url", self.lcm_url), ("--robot-lcm-url", self.robot_lcm_url)):
+            if not url.startswith(("udpm://", "udp://", "tcpq://")):
+                raise DexploreError(f"{flag} {url}: the processes need a network provider (udpm://...)")
+        if self.lcm_url == self.robot_lcm_url:
+            raise DexploreError(f"--lcm-url and --robot-lcm-url are both {self.lcm_url}: the robots' own I/O must "
+                                "not travel on the radio; give it another group or port")
 
 
 def parse_kill(text: str) -> Tuple[int, float]:
@@ -115,7 +125,7 @@ def daemon_config_text(cfg: SwarmConfig, robot_id: int, truth, episode_params, m
         "robot_id": robot_id, "num_robots": ep.robots, "method": ep.method, "seed": ep.seed,
         "map.width": g.width, "map.height": g.height, "map.resolution": g.resolution,
         "map.origin_x": float(g.origin[0]), "map.origin_y": float(g.origin[1]),
-        "lcm_url": cfg.lcm_url, "radio": "world", "input": "scan", "status_period_s": 0.0,
+        "lcm_url": cfg.lcm_url, "robot_lcm_url": cfg.robot_lcm_url, "radio": "world", "input": "scan", "status_period_s": 0.0,
         "verbose": cfg.verbose, "lockstep": lockstep,
     }
     if isinstance(ep.relay_policy, str):
@@ -126,6 +136,39 @@ def daemon_config_text(cfg: SwarmConfig, robot_id: int, truth, episode_params, m
     except ValueError as err:
         raise DexploreError(f"robot {robot_id}'s dexplored config: {err}") from None
     return daemon.to_text()
+
+
+def merge_lcm_logs(parts: List[Path], out: Path) -> None:
+    """One LCM log of the run from the loggers' files (radio, robot I/O), events by receive time;
+    the parts are removed. A part that is missing or cut short (a killed logger) adds what it holds."""
+    import heapq
+
+    import lcm
+
+    def events(path: Path):
+        if not path.exists():
+            return
+        log = lcm.EventLog(str(path), "r")
+        try:
+            while True:
+                try:
+                    e = log.read_next_event()
+                except (IOError, ValueError):  # a truncated last event
+                    return
+                if e is None:
+                    return
+                yield e.timestamp, e.channel, e.data
+        finally:
+            log.close()
+
+    writer = lcm.EventLog(str(out), "w", overwrite=True)
+    try:
+        for timestamp, channel, data in heapq.merge(*(events(p) for p in parts), key=lambda e: e[0]):
+            writer.write_event(timestamp, channel, data)
+    finally:
+        writer.close()
+    for p in parts:
+        p.unlink(missing_ok=True)
 
 
 def open_lcm(url: str):
@@ -206,7 +249,7 @@ class _Processes:
     def __init__(self):
         self.daemons: List[subprocess.Popen] = []
         self.rogues: List[Tuple[subprocess.Popen, Path]] = []
-        self.logger: Optional[subprocess.Popen] = None
+        self.loggers: List[subprocess.Popen] = []  # lcm-logger, one per bus
         self._files = []
 
     def start_rogues(self, cfg: "SwarmConfig", out: Path) -> None:
@@ -226,6 +269,7 @@ class _Processes:
                 f.write(f"key {old_id} {os.urandom(KEY_BYTES).hex()}\n")
             report = out / "daemons" / f"rogue{k}.json"
             report.unlink(missing_ok=True)
+            # On the radio only: robot I/O stays on each robot's host, where no rogue of the network is.
             argv = [sys.executable, "-m", "dexplore.swarm.rogue", "--lcm-url", cfg.lcm_url,
                     "--robots", str(cfg.episode.robots), "--kinds", kinds, "--old-key", str(old_key),
                     "--current-key-id", str(ring[0].id), "--seed", str(cfg.episode.seed * 100 + k),
@@ -270,16 +314,18 @@ class _Processes:
                 codes.append(p.wait())
         return codes
 
-    def stop_logger(self) -> Optional[int]:
-        if self.logger is None:
-            return None
-        if self.logger.poll() is None:
-            self.logger.send_signal(signal.SIGTERM)  # lcm-logger ignores SIGINT from scripts
-        try:
-            return self.logger.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            self.logger.kill()
-            return self.logger.wait()
+    def stop_logger(self) -> List[int]:
+        for logger in self.loggers:
+            if logger.poll() is None:
+                logger.send_signal(signal.SIGTERM)  # lcm-logger ignores SIGINT from scripts
+        codes = []
+        for logger in self.loggers:
+            try:
+                codes.append(logger.wait(timeout=10))
+            except subprocess.TimeoutExpired:
+                logger.kill()
+                codes.append(logger.wait())
+        return codes
 
     def close(self) -> None:
         for p, _ in self.rogues:
@@ -290,9 +336,10 @@ class _Processes:
             if p.poll() is None:
                 p.kill()
                 p.wait()
-        if self.logger is not None and self.logger.poll() is None:
-            self.logger.kill()
-            self.logger.wait()
+        for logger in self.loggers:
+            if logger.poll() is None:
+                logger.kill()
+                logger.wait()
         for f in self._files:
             f.close()
 
@@ -331,18 +378,21 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
 
     daemons = DaemonLauncher(cfg)
     out = daemons.out
-    lc = open_lcm(cfg.lcm_url)
+    buses = Buses(open_lcm(cfg.lcm_url), open_lcm(cfg.robot_lcm_url))
     procs = _Processes()
     log_path = out / "swarm.lcmlog" if cfg.log else None
+    log_parts = [out / "daemons" / f"{side}.lcmlog" for side in ("radio", "robot")]
     try:
         if log_path is not None:
-            if log_path.exists():
-                log_path.unlink()
-            procs.logger = start_child(
-                [str(lcm_tool("lcm-logger")), "-q", "-f", f"--lcm-url={cfg.lcm_url}", str(log_path)],
-                stdout=procs.open(out / "daemons" / "lcm-logger.log"), stderr=subprocess.STDOUT)
+            for path in (log_path, *log_parts):
+                path.unlink(missing_ok=True)
+            # One logger per bus; merged into swarm.lcmlog (by receive time) once they stopped.
+            for url, part in zip((cfg.lcm_url, cfg.robot_lcm_url), log_parts):
+                procs.loggers.append(start_child(
+                    [str(lcm_tool("lcm-logger")), "-q", "-f", f"--lcm-url={url}", str(part)],
+                    stdout=procs.open(out / "daemons" / f"lcm-logger.{part.stem}.log"), stderr=subprocess.STDOUT))
         # The world subscribes before any daemon starts, so no announcement is missed.
-        hub = FreeRunningHub(lc, n, geometry)
+        hub = FreeRunningHub(buses, n, geometry)
         hub.truth, hub.range_m = truth, params.radio.range_m
         for i in range(n):
             daemons.start(procs, i, daemon_config_text(cfg, i, truth, params, method_params))
@@ -364,10 +414,10 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
         up = hub.wait_for(lambda: all(r.status is not None or not r.alive for r in hub.robots), 30.0, poll)
         if not up or not any(r.alive for r in hub.robots):
             raise DexploreError(f"the daemons did not start; see {out / 'daemons'}/robot*.log")
-        if procs.logger is not None:
+        if procs.loggers:
             time.sleep(0.3)
-            if procs.logger.poll() is not None:
-                raise DexploreError(f"lcm-logger exited early; see {out / 'daemons' / 'lcm-logger.log'}")
+            if any(p.poll() is not None for p in procs.loggers):
+                raise DexploreError(f"lcm-logger exited early; see {out / 'daemons'}/lcm-logger.*.log")
         procs.start_rogues(cfg, out)
         ports = [FreeRunningPort(hub, i, cfg.ack_timeout_s, poll, give_up) for i in range(n)]
         episode, world_info = build_episode(cfg.episode, world_info, ports=ports)
@@ -409,6 +459,8 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
         codes = procs.stop_daemons()
         hub.drain(0.3)  # the daemons' last statuses and tiles
         procs.stop_logger()
+        if log_path is not None:
+            merge_lcm_logs(log_parts, log_path)
     finally:
         procs.close()
     killed = {robot for robot, _ in cfg.kills}
@@ -433,7 +485,7 @@ def rogue_report(cfg: "SwarmConfig", sent: Dict[str, int], statuses: List[Any]) 
     from ..msgs import status_t
 
     index = {"unauthenticated": status_t.REJECT_UNAUTHENTICATED, "wrong_key": status_t.REJECT_WRONG_KEY,
-             "replayed": status_t.REJECT_REPLAYED}
+             "replayed": status_t.REJECT_REPLAYED, "wrong_side": status_t.REJECT_WRONG_SIDE}
     rejected = {kind: sum(int(s.rejects[i]) for s in statuses if s is not None and len(s.rejects) > i)
                 for kind, i in index.items()}
     return {"processes": cfg.rogues, "sent": sent, "rejected": rejected}
@@ -467,7 +519,7 @@ def _collect(cfg: SwarmConfig, world_info, episode, hub: FreeRunningHub, wall_s:
     radio.add_counters(episode.radio_counters())
     walls = [s.plan_wall_us_mean for s in statuses if s is not None and s.decisions > 0]
     metrics["swarm"] = {
-        "lcm_url": cfg.lcm_url, "loss": episode.params.radio.loss, "delay_s": episode.params.radio.delay_s,
+        "lcm_url": cfg.lcm_url, "robot_lcm_url": cfg.robot_lcm_url, "loss": episode.params.radio.loss, "delay_s": episode.params.radio.delay_s,
         "kills": [[r, t] for r, t in cfg.kills],
         "log": str(log_path) if log_path else None,
         "exit_codes": codes,

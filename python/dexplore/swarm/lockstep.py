@@ -4,8 +4,10 @@ dexplored processes over real LCM, tick by tick, with no loss.
 The Episode is the same C++ world as in ``dexplore run`` (truth, motion,
 lidar, radio, metrics); only its agents run elsewhere: each robot's
 :class:`LcmAgentPort` hands a tick's inputs to its daemon as LCM messages (the
-radio deliveries on ``DX<i>_RX<j>_<KIND>``, then ``DX<i>_POSE`` and
-``DX<i>_SCAN``) and waits until the daemon's status acknowledges the tick and
+radio deliveries on ``DX<i>_RX<j>_<KIND>`` and the ``DX<i>_RADIO_TICK`` marker
+on the radio bus, then ``DX<i>_POSE`` and ``DX<i>_SCAN`` on the robot bus; the
+daemon ticks once it has both the scan and the marker, so every delivery
+counts in its tick) and waits until the daemon's status acknowledges the tick and
 everything the tick produced has arrived: its broadcasts (``DX<i>_TX_*``), its
 goal (``DX<i>_GOAL``) and its changed belief tiles (``DX<i>_BELIEF``, which
 the world measures knowledge on). A message that does not arrive is an error,
@@ -27,7 +29,7 @@ from ..episode import EpisodeResult, build_episode, collect
 from ..errors import DexploreError
 from ..msgs import goal_t, status_t
 from .launcher import DaemonLauncher, SwarmConfig, _Processes, daemon_config_text, open_lcm, rogue_report
-from .world import KIND_NAMES, agent_goal, agent_report, publish_tick
+from .world import KIND_NAMES, Buses, agent_goal, agent_report, publish_tick
 
 KINDS = {name: kind for kind, name in KIND_NAMES.items()}
 #: The order an agent emits its broadcasts in one tick (plans, beacon, map tiles).
@@ -49,16 +51,16 @@ class _Robot:
 
 
 class LcmHub:
-    """The world process's LCM handle and what it received, per robot."""
+    """The world process's LCM handles (the radio, the robots' own I/O) and what it received, per robot."""
 
-    def __init__(self, lc, n: int, geometry, prefix: str = _core.DEFAULT_CHANNEL_PREFIX):
-        self.lc, self.prefix = lc, prefix
+    def __init__(self, buses: Buses, n: int, geometry, prefix: str = _core.DEFAULT_CHANNEL_PREFIX):
+        self.buses, self.prefix = buses, prefix
         self.channels = _core.ChannelNames(prefix)
         self.robots = [_Robot(geometry) for _ in range(n)]
-        lc.subscribe(self.channels.tx_pattern(), self._on_tx)
-        lc.subscribe(self.channels.goal_pattern(), self._on_goal)
-        lc.subscribe(self.channels.status_pattern(), self._on_status)
-        lc.subscribe(self.channels.belief_pattern(), self._on_belief)
+        buses.radio.subscribe(self.channels.tx_pattern(), self._on_tx)
+        buses.robot.subscribe(self.channels.goal_pattern(), self._on_goal)
+        buses.robot.subscribe(self.channels.status_pattern(), self._on_status)
+        buses.robot.subscribe(self.channels.belief_pattern(), self._on_belief)
 
     def _robot(self, channel: str, name: str) -> Optional[int]:
         """The team's robot whose channel `name` (GOAL, TX_PLAN, ...) this is, else None."""
@@ -99,14 +101,14 @@ class LcmHub:
             if time.monotonic() > deadline:
                 raise DexploreError(f"lockstep: {what()} within {timeout_s:g} s (a message was lost or a daemon "
                                     "hangs; see the daemons' logs)")
-            self.lc.handle_timeout(20)
+            self.buses.handle(20)
             alive()
 
 
 def _drain(hub: "LcmHub", seconds: float) -> None:
     end = time.monotonic() + seconds
     while time.monotonic() < end:
-        hub.lc.handle_timeout(20)
+        hub.buses.handle(20)
 
 
 class LcmAgentPort(_core.AgentPort):
@@ -121,7 +123,7 @@ class LcmAgentPort(_core.AgentPort):
     def send(self, inp) -> None:
         r = self.robot
         r.tx = []
-        publish_tick(self.hub.lc, self.hub.channels, self.id, inp)
+        publish_tick(self.hub.buses, self.hub.channels, self.id, inp, radio_tick=True)
         r.delivered += len(inp.inbox)
         self.ticks += 1
         self.sent_utime = inp.utime
@@ -187,8 +189,7 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
 
     daemons = DaemonLauncher(cfg)
     out = daemons.out
-    lc = open_lcm(cfg.lcm_url)
-    hub = LcmHub(lc, n, geometry)
+    hub = LcmHub(Buses(open_lcm(cfg.lcm_url), open_lcm(cfg.robot_lcm_url)), n, geometry)
     procs = _Processes()
     try:
         for i in range(n):
@@ -221,7 +222,8 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
     finally:
         procs.close()
     result.decisions = daemons.decisions(n)  # the planners ran in the daemons
-    result.metrics["swarm"] = {"lockstep": True, "lcm_url": cfg.lcm_url, "exit_codes": codes}
+    result.metrics["swarm"] = {"lockstep": True, "lcm_url": cfg.lcm_url, "robot_lcm_url": cfg.robot_lcm_url,
+                               "exit_codes": codes}
     if cfg.rogues:
         report = rogue_report(cfg, rogue_sent, [r.status for r in hub.robots])
         result.metrics["swarm"]["rogues"] = report

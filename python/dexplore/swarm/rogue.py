@@ -8,16 +8,21 @@ robots transmit and the radio delivers, and transmits, as if it were a real robo
 - ``replayed``: exact copies of authentic messages it captured, to the robot
   that already received them, later;
 - ``wrong_key``: captured plans and tiles re-sealed with an old, rotated-out
-  key (and with a guessed key under the current key id).
+  key (and with a guessed key under the current key id);
+- ``wrong_side``: robot j's own I/O forged on the radio: scans of walls all
+  around, poses and local-map tiles elsewhere, goals with sequence 2^63-1 far
+  away (or STOP), UNREACHABLE results for guessed goals. Robot I/O stays on
+  each robot's host (robot_lcm_url), so a daemon rejects every one.
 
 It counts what it sends by kind; on SIGTERM it writes them as JSON to --report.
 Each kind must come back as the same count of the daemons' rejects
-(status_t REJECT_UNAUTHENTICATED / _WRONG_KEY / _REPLAYED)."""
+(status_t REJECT_UNAUTHENTICATED / _WRONG_KEY / _REPLAYED / _WRONG_SIDE)."""
 from __future__ import annotations
 
 import argparse
 import collections
 import json
+import math
 import random
 import re
 import signal
@@ -28,9 +33,12 @@ from typing import Deque, Dict, List, Optional, Tuple
 
 from .. import _core
 from ..auth import TeamKey, load_keys, seal, unseal
-from ..msgs import map_patch_t, plan_t, signed_t
+from ..msgs import goal_result_t, goal_t, map_patch_t, plan_t, pose_t, scan_t, signed_t
 
-CATEGORIES = ("unauthenticated", "wrong_key", "replayed")
+CATEGORIES = ("unauthenticated", "wrong_key", "replayed", "wrong_side")
+#: Robot I/O forged on the radio, in turn.
+ROBOT_IO = ("SCAN", "POSE", "LOCAL_MAP", "GOAL", "GOAL_RESULT")
+INT64_MAX = 2**63 - 1
 SIGNED = signed_t._get_packed_fingerprint()
 
 
@@ -49,6 +57,8 @@ class Rogue:
         self.inner: Dict[str, bytes] = {}
         self.utime = 0
         self.channels = _core.ChannelNames()  # the team's prefix, once a delivery shows it
+        self.seen_at = (0.0, 0.0)  # a robot's position from a captured beacon
+        self.robot_io_turn = 0
         self.sequence = 1 << 62  # far ahead of any real transmitter: only the tag can stop these
         # Only the robots transmit on TX channels: what appears there is authentic. What the
         # radio then delivers of it (RX) is worth replaying; other rogues' messages are not.
@@ -75,6 +85,43 @@ class Rogue:
         self.utime = max(self.utime, fields["utime"])
         self.inner[m["name"][len("RX_"):]] = payload
         self.captured.append((time.monotonic(), channel, data))
+        if m["name"] == "RX_BEACON":
+            b = pose_t.decode(payload)
+            self.seen_at = (b.x, b.y)  # somewhere inside the map, for forgeries the decoders would accept
+
+    def _robot_io(self, kind: str, j: int) -> Optional[bytes]:
+        """Robot j's own input (or goal) as its robot side would carry it: well-formed, fresh, about j."""
+        x, y = self.seen_at
+        if kind == "SCAN":
+            m = scan_t()
+            m.utime, m.robot_id, m.x, m.y, m.yaw = self.utime + 50_000, j, x, y, 0.0
+            m.angle_min, m.angle_increment, m.range_min, m.range_max = 0.0, 2 * math.pi / 360, 0.0, 8.0
+            m.ranges = [0.4] * 360  # fake walls all around
+            m.num_ranges = len(m.ranges)
+            return m.encode()
+        if kind == "POSE":
+            m = pose_t()
+            m.utime, m.robot_id, m.x, m.y, m.yaw = self.utime + 50_000, j, x, y, 0.0
+            return m.encode()
+        if kind == "LOCAL_MAP":
+            tile = self.inner.get("MAP")
+            if tile is None:
+                return None
+            t = map_patch_t.decode(tile)
+            t.utime, t.robot_id, t.sequence = self.utime, j, self.sequence
+            t.data = bytes([0xAA]) * len(t.data)  # every cell occupied
+            return t.encode()
+        if kind == "GOAL":
+            g = goal_t()
+            g.utime, g.robot_id, g.sequence, g.instance_id = self.utime, j, INT64_MAX, self.rng.randrange(1, INT64_MAX)
+            g.state = self.rng.choice((goal_t.STATE_ACTIVE, goal_t.STATE_STOP))
+            g.x, g.y, g.yaw, g.num_path = x + 1000.0, y + 1000.0, 0.0, 0  # off the map: drive away
+            return g.encode()
+        r = goal_result_t()
+        r.utime, r.robot_id, r.sequence = self.utime, j, self.rng.randrange(0, 1000)
+        r.instance_id, r.outcome = self.rng.randrange(1, INT64_MAX), goal_result_t.OUTCOME_UNREACHABLE
+        r.x, r.y, r.error_code, r.reason = x, y, 0, "forged"
+        return r.encode()
 
     def _pair(self) -> Tuple[int, int]:
         j = self.rng.randrange(self.robots)
@@ -118,6 +165,16 @@ class Rogue:
             self.lc.publish(channel, seal(key, i, kind, self.sequence, self.utime, payload))
             self.sent["wrong_key"] += 1
             self.sequence += 1
+        # Robot j's own I/O, forged on the radio (j is the receiver picked above).
+        io_kind = ROBOT_IO[self.robot_io_turn % len(ROBOT_IO)]
+        self.robot_io_turn += 1
+        forged_io = self._robot_io(io_kind, j) if "BEACON" in self.inner else None
+        if forged_io is not None:
+            names = self.channels
+            channel = {"SCAN": names.scan, "POSE": names.pose, "LOCAL_MAP": names.local_map, "GOAL": names.goal,
+                       "GOAL_RESULT": names.goal_result}[io_kind](j)
+            self.lc.publish(channel, forged_io)
+            self.sent["wrong_side"] += 1
         # A replay goes to the robot that received the original, after it did.
         now = time.monotonic()
         if self.captured and now - self.captured[0][0] >= self.replay_delay_s:

@@ -2,11 +2,15 @@
 run`` (truth, motion, lidar, the radio, coverage and T90/T95) stepping over one
 :class:`FreeRunningPort` per dexplored process, on the world's clock.
 
-Every step the Episode hands each live robot its tick: the port publishes the
-radio's deliveries (``DX<i>_RX<j>_<KIND>``; the Episode's radio routes by line
-of sight within range, or to everyone for the method's global kinds, and loses
-and delays copies as ``radio.loss`` and ``radio.delay_s`` say), then its pose
-and scan (``DX<i>_POSE``, ``DX<i>_SCAN``, stamped with sim time). The port then
+Two buses, as on a robot: the radio (``lcm_url``: ``DX<i>_TX_*`` and
+``DX<i>_RX<j>_*``) and the robots' own I/O (``robot_lcm_url``: pose, scan,
+goal, status, belief), which the daemons accept on that bus only. Every step
+the Episode hands each live robot its tick: the port publishes the radio's
+deliveries (``DX<i>_RX<j>_<KIND>``; the Episode's radio routes by line of
+sight within range, or to everyone for the method's global kinds, and loses
+and delays copies as ``radio.loss`` and ``radio.delay_s`` say) on the radio,
+then its pose and scan (``DX<i>_POSE``, ``DX<i>_SCAN``, stamped with sim time)
+on the robot bus. The port then
 waits only for the daemon's acknowledgement (its status for that tick) and
 returns whatever the daemon sent so far: its broadcasts (``DX<i>_TX_*``) and
 its latest goal. The daemons plan asynchronously: a goal that arrives later is
@@ -20,6 +24,7 @@ radio carried them). This module also keeps the radio's statistics
 from __future__ import annotations
 
 import dataclasses
+import select
 import sys
 import time
 from typing import Callable, Dict, List, Optional
@@ -69,11 +74,31 @@ def inner_bytes(data: bytes) -> bytes:
     return opened[1] if opened is not None else b""
 
 
-def publish_tick(lc, names, robot: int, inp) -> List[tuple]:
-    """A tick's deliveries, pose and scan on robot's channels; returns the (channel, bytes)
-    of its pose and scan (to repeat them)."""
+class Buses:
+    """The world's two LCM handles: the radio (peers' TX / RX) and the robots' own I/O."""
+
+    def __init__(self, radio, robot):
+        self.radio, self.robot = radio, robot
+
+    def handle(self, timeout_ms: int) -> None:
+        """Handle what arrived on either bus, waiting at most timeout_ms for something."""
+        ready, _, _ = select.select([self.radio.fileno(), self.robot.fileno()], [], [], max(0, timeout_ms) / 1000.0)
+        for fd in ready:
+            (self.radio if fd == self.radio.fileno() else self.robot).handle()
+
+
+def publish_tick(buses: Buses, names, robot: int, inp, radio_tick: bool = False) -> List[tuple]:
+    """A tick's deliveries (on the radio), then its pose and scan (on the robot bus); returns the
+    (channel, bytes) of its pose and scan (to repeat them). With radio_tick (lockstep) the deliveries
+    end with the RADIO_TICK marker: the daemon ticks on the scan only once it has handled them
+    (two buses, two sockets: the scan may overtake them)."""
+    lc = buses.robot
     for d in inp.inbox:
-        lc.publish(names.rx(robot, d.transmitter, KIND_NAMES[d.kind]), d.data)
+        buses.radio.publish(names.rx(robot, d.transmitter, KIND_NAMES[d.kind]), d.data)
+    if radio_tick:
+        marker = pose_t()
+        marker.utime, marker.robot_id = inp.utime, robot
+        buses.radio.publish(names.radio_tick(robot), marker.encode())
     pose = pose_t()
     pose.utime, pose.robot_id = inp.utime, robot
     pose.x, pose.y = float(inp.position[0]), float(inp.position[1])
@@ -135,19 +160,20 @@ class _Daemon:
 
 
 class FreeRunningHub:
-    """The world process's LCM handle and what it heard from each daemon (and the radio's stats)."""
+    """The world process's LCM handles and what it heard from each daemon (and the radio's stats)."""
 
-    def __init__(self, lc, n: int, geometry, prefix: str = _core.DEFAULT_CHANNEL_PREFIX):
-        self.lc, self.prefix = lc, prefix
+    def __init__(self, buses: Buses, n: int, geometry, prefix: str = _core.DEFAULT_CHANNEL_PREFIX):
+        self.buses, self.prefix = buses, prefix
+        self.lc, self.robot_lc = buses.radio, buses.robot
         self.channels = _core.ChannelNames(prefix)
         self.robots = [_Daemon(geometry) for _ in range(n)]
         self.radio = RadioStats()
         self.repeats = 0
         self.episode = None  # set once the Episode exists (positions, for relayed_out_of_range)
         self.truth, self.range_m = None, 0.0
-        lc.subscribe(self.channels.tx_pattern(), self._on_tx)
-        lc.subscribe(self.channels.goal_pattern(), self._on_goal)
-        lc.subscribe(self.channels.status_pattern(), self._on_status)
+        buses.radio.subscribe(self.channels.tx_pattern(), self._on_tx)
+        buses.robot.subscribe(self.channels.goal_pattern(), self._on_goal)
+        buses.robot.subscribe(self.channels.status_pattern(), self._on_status)
 
     def _robot(self, channel: str, name_prefix: str) -> Optional[tuple]:
         """(robot, channel name) of a team robot's channel whose name starts with name_prefix, else None."""
@@ -226,7 +252,7 @@ class FreeRunningHub:
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 return False
-            self.lc.handle_timeout(int(max(1, min(50, remaining * 1000))))
+            self.buses.handle(int(max(1, min(50, remaining * 1000))))
             poll()
         return True
 
@@ -234,7 +260,7 @@ class FreeRunningHub:
         """Handle whatever arrives for `seconds` of wall time."""
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:
-            self.lc.handle_timeout(int(max(1, (deadline - time.monotonic()) * 1000)))
+            self.buses.handle(int(max(1, (deadline - time.monotonic()) * 1000)))
 
 
 class FreeRunningPort(_core.AgentPort):
@@ -266,7 +292,7 @@ class FreeRunningPort(_core.AgentPort):
             return
         for d in inp.inbox:
             self.hub.count_delivery(self.id, d.kind, d.data)
-        self._sensors = publish_tick(self.hub.lc, self.hub.channels, self.id, inp)
+        self._sensors = publish_tick(self.hub.buses, self.hub.channels, self.id, inp)
         self._utime = inp.utime
         self.ticks += 1
 
@@ -283,7 +309,7 @@ class FreeRunningPort(_core.AgentPort):
                 self.give_up(self.id)
                 break
             for channel, data in self._sensors:
-                self.hub.lc.publish(channel, data)
+                self.hub.robot_lc.publish(channel, data)
             self.hub.repeats += 1
         out = _core.TickOutput()
         if not r.alive:  # gone: the body stops now (the launcher stops its agent after the step)
@@ -304,7 +330,8 @@ class FreeRunningPort(_core.AgentPort):
 
 
 class SwarmWorld:
-    """What a free-running swarm's ``on_step`` hook sees: the Episode and the world's LCM side."""
+    """What a free-running swarm's ``on_step`` hook sees: the Episode and the world's LCM handles
+    (``lc``: the radio, ``robot_lc``: the robots' own I/O)."""
 
     def __init__(self, episode, hub: FreeRunningHub):
         self.episode, self.hub = episode, hub
@@ -312,6 +339,10 @@ class SwarmWorld:
     @property
     def lc(self):
         return self.hub.lc
+
+    @property
+    def robot_lc(self):
+        return self.hub.robot_lc
 
     @property
     def channels(self):

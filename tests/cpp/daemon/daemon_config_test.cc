@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -97,16 +98,21 @@ TEST(DaemonConfig, RobotIoHasItsOwnHostLocalLcmUrl) {
   EXPECT_EQ(c.robot_lcm_url, "udpm://239.255.76.68:7668?ttl=0");
   EXPECT_NE(c.robot_lcm_url, c.lcm_url);
   c.Set("lcm_url", "udpm://239.255.76.67:7667?ttl=1");
-  c.Set("robot_lcm_url", "udpm://239.255.76.67:7667?ttl=1");
+  c.Set("robot_lcm_url", "udpm://239.255.76.67:7667?ttl=0");  // the same group and port: the same bus
   try {
     c.Validate();
     ADD_FAILURE() << "robot I/O on the radio's URL accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("robot_lcm_url must be set and differ from lcm_url"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("robot_lcm_url must be set and name another bus"), std::string::npos)
         << e.what();
   }
   c.Set("robot_lcm_url", "");
   EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c.Set("lcm_url", "");  // LCM's default, udpm://239.255.76.67:7667?ttl=0 unless $LCM_DEFAULT_URL says otherwise
+  c.Set("robot_lcm_url", "udpm://239.255.76.67:7667?ttl=0");
+  if (std::getenv("LCM_DEFAULT_URL") == nullptr) EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c.Set("robot_lcm_url", "udpm://239.255.76.67:7668?ttl=0");
+  EXPECT_NO_THROW(c.Validate());
 }
 
 TEST(DaemonConfig, ReadsARunConfigDumpWithTheWorldsGroupsLeftOut) {
