@@ -232,7 +232,7 @@ void RobotNode::HandleRadioTick(const uint8_t* data, size_t size) {
   // Lockstep only: everything the radio delivered for the tick at utime was
   // sent before this marker on the same bus, so it has all been handled now.
   // The tick's scan (robot side, another socket) may have overtaken it.
-  dexplore_msgs::pose_t tick;
+  dexplore_msgs::pose_t tick{};
   if (tick.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size) || tick.robot_id != config_.robot_id) {
     ++counters_.ignored;
     return;

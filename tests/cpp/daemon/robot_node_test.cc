@@ -744,7 +744,9 @@ TEST(RobotNode, RobotIoArrivingThroughTheRadioIsRejectedAndChangesNothing) {
   };
   // Every one of these would be accepted on the robot side: a well-formed scan of
   // walls all around, a pose, a local map tile, a goal and an answer to the current goal.
-  dexplore_msgs::scan_t scan;
+  dexplore_msgs::scan_t scan{};
+  scan.yaw = scan.angle_min = 0.0;
+  scan.range_min = 0.0f;
   scan.utime = static_cast<int64_t>(std::llround((node.time_s() + 0.05) * 1e6));
   scan.robot_id = 0;
   scan.x = 10.0;
@@ -781,7 +783,7 @@ TEST(RobotNode, RobotIoArrivingThroughTheRadioIsRejectedAndChangesNothing) {
   // The radio side's subscriptions are the only ones naming peers' broadcasts; the robot side's only our own.
   for (const std::string& s : node.RobotSubscriptions()) EXPECT_EQ(s.find("_RX"), std::string::npos) << s;
   const std::vector<std::string> radio_subs = node.RadioSubscriptions();
-  EXPECT_NE(std::find(radio_subs.begin(), radio_subs.end(), "DX0_RX[0-9]+_(PLAN|MAP|BEACON)"), radio_subs.end());
+  EXPECT_NE(std::find(radio_subs.begin(), radio_subs.end(), "DX0_RX[0-9]+_(MAP|BEACON)"), radio_subs.end());
 }
 
 TEST(RobotNode, GoalsNameTheDaemonInstanceAndResultsForAnotherInstanceAreStale) {
@@ -839,38 +841,43 @@ TEST(RobotNode, LockstepTicksOnlyOnceTheRadioDeliveredEverythingForTheTick) {
   node.SetLogSink(nullptr);
   ChannelNames ch;
   const int64_t utime = 2000000;
-  // The tick's scan overtakes the radio's deliveries (two sockets): it waits.
-  Feed(node, ch.Pose(0), EncodePose(utime, 0, {3.0, 8.0}, 0.0));
-  dexplore_msgs::scan_t scan;
-  scan.utime = utime;
+  dexplore_msgs::scan_t scan{};
   scan.robot_id = 0;
+  scan.yaw = scan.angle_min = 0.0;
+  scan.range_min = 0.0f;
   scan.x = 3.0;
   scan.y = 8.0;
   scan.angle_increment = 2.0 * M_PI / 90;
   scan.range_max = 8.0f;
   scan.num_ranges = 90;
   scan.ranges.assign(90, 2.0f);
+  const auto marker = [&](int64_t t) {
+    const std::vector<uint8_t> b = EncodePose(t, 0, {0.0, 0.0}, 0.0);
+    node.OnMessage(Side::kRadio, ch.RadioTick(0), b.data(), b.size());
+  };
+  // Marker first (the usual order): the scan ticks at once.
+  marker(utime);
+  Feed(node, ch.Pose(0), EncodePose(utime, 0, {3.0, 8.0}, 0.0));
+  scan.utime = utime;
+  Feed(node, ch.Scan(0), Bytes(scan));
+  EXPECT_EQ(node.agent().counters().ticks, 1);
+  // The next tick's scan overtakes the radio's deliveries (two sockets): it waits.
+  const int64_t next = utime + 100000;
+  Feed(node, ch.Pose(0), EncodePose(next, 0, {3.0, 8.0}, 0.0));
+  scan.utime = next;
   Feed(node, ch.Scan(0), Bytes(scan));
   EXPECT_TRUE(node.scan_waiting_for_radio());
-  EXPECT_EQ(node.agent().counters().ticks, 0);
-  // A delivery for the tick, then the marker: the delivery counts in that tick.
+  EXPECT_EQ(node.agent().counters().ticks, 1);
+  // A delivery for that tick (the peer's beacon of the tick before), then the marker: it counts in the tick.
   const std::vector<uint8_t> beacon = EncodePose(utime, 1, peer.position(), 0.0);
   node.OnMessage(Side::kRadio, ch.Rx(0, 1, RadioKind::kBeacon), beacon.data(), beacon.size());
-  const std::vector<uint8_t> early = EncodePose(utime - 100000, 0, {0.0, 0.0}, 0.0);
-  node.OnMessage(Side::kRadio, ch.RadioTick(0), early.data(), early.size());
+  marker(utime);
   EXPECT_TRUE(node.scan_waiting_for_radio()) << "a marker of an earlier tick releases nothing";
-  const std::vector<uint8_t> marker = EncodePose(utime, 0, {0.0, 0.0}, 0.0);
-  node.OnMessage(Side::kRadio, ch.RadioTick(0), marker.data(), marker.size());
+  marker(next);
   EXPECT_FALSE(node.scan_waiting_for_radio());
-  EXPECT_EQ(node.agent().counters().ticks, 1);
+  EXPECT_EQ(node.agent().counters().ticks, 2);
   EXPECT_EQ(node.agent().counters().radio_received, 1);
   EXPECT_EQ(node.Neighbors(), std::vector<int>{1});
-  // Marker first (the usual order): the scan ticks at once.
-  const std::vector<uint8_t> next = EncodePose(utime + 100000, 0, {0.0, 0.0}, 0.0);
-  node.OnMessage(Side::kRadio, ch.RadioTick(0), next.data(), next.size());
-  scan.utime = utime + 100000;
-  Feed(node, ch.Scan(0), Bytes(scan));
-  EXPECT_EQ(node.agent().counters().ticks, 2);
   EXPECT_EQ(node.counters().rejected_total(), 0);
 }
 
