@@ -51,8 +51,8 @@ COMMANDS = {
     "--private-net --out runs/lockstep": ("exempt", "test_lockstep runs it and compares it with dexplore run"),
     ".venv/bin/dexplore log runs/swarm/swarm.lcmlog": ("exempt", "needs a swarm's LCM log; test_swarm reads one"),
     "lcm-logplayer runs/swarm/swarm.lcmlog": ("exempt", "test_swarm replays a swarm log with lcm-logplayer"),
-    "python -m dexplore.ros2_bridge.node --robot-id 1 --namespace tb3_1 --lidar lds-02 --lcm-url "
-    "'udpm://239.255.76.67:7667?ttl=1' [--no-tf --odom-origin -1.5,2,0] [--ros-args -r /tf:=tf ...]":
+    "python -m dexplore.ros2_bridge.node --robot-id 1 --namespace tb3_1 --lidar lds-02 "
+    "--map-grid 200,200,0.1,-10,-10 [--no-tf --odom-origin -1.5,2,0] [--ros-args -r /tf:=tf ...]":
         ("exempt", "a TurtleBot3 with Nav2; test_ros2_e2e runs the bridge against a simulated Nav2"),
 }
 
