@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
+__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
 class LidarParams:
     """
     Planar 360-degree lidar: beam count and range (m)
@@ -958,6 +958,14 @@ class ChannelNames:
         ...
     def pose(self, robot: typing.SupportsInt | typing.SupportsIndex) -> str:
         ...
+    def radio_tick(self, receiver: typing.SupportsInt | typing.SupportsIndex) -> str:
+        """
+        <prefix><receiver>_RADIO_TICK: lockstep, the radio delivered everything for the receiver's tick
+        """
+    def robot_io_pattern(self) -> str:
+        """
+        every robot's own POSE, SCAN, LOCAL_MAP, GOAL and GOAL_RESULT (robot side only)
+        """
     def rx(self, receiver: typing.SupportsInt | typing.SupportsIndex, transmitter: typing.SupportsInt | typing.SupportsIndex, kind: str) -> str:
         """
         <prefix><receiver>_RX<transmitter>_<KIND>: the transmission as the receiver got it
@@ -2864,5 +2872,6 @@ def world_kinds() -> list[str]:
 ANY_CHANNEL_PREFIX: str = '[A-Za-z]+'
 DECISIONS_CSV_HEADER: str = 'robot,time_s,kind,reason,gain_m2,goal_x,goal_y,goal_distance_m,penalty_m2,best_gain_m2,best_penalty_m2,ppi_changed'
 DEFAULT_CHANNEL_PREFIX: str = 'DX'
+DEFAULT_ROBOT_LCM_URL: str = 'udpm://239.255.76.68:7668?ttl=0'
 __version__: str = '0.1.0'
 viewpoint_feature_names: list = ['gain', 'path_distance', 'frontier', 'teammate_distance', 'peer_plan_distance', 'own_trajectory', 'current_goal', 'heading_alignment', 'utility']
