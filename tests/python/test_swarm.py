@@ -399,8 +399,9 @@ def test_rogue_nodes_cannot_steer_an_authenticated_team(tmp_path):
         assert rogues["sent"][kind] > 20, rogues
         assert rogues["rejected"][kind] == rogues["sent"][kind], rogues  # 0 accepted, none unaccounted
     assert attacked["auth_unauthenticated"] == rogues["sent"]["unauthenticated"]
+    assert attacked["auth_wrong_side"] == rogues["sent"]["wrong_side"]
     a, b = comparable_metrics(clean), comparable_metrics(attacked)
-    for k in ("auth_unauthenticated", "auth_wrong_key", "auth_replayed", "swarm"):  # the counts of the attack
+    for k in ("auth_unauthenticated", "auth_wrong_key", "auth_replayed", "auth_wrong_side", "swarm"):  # the attack's
         a.pop(k, None), b.pop(k, None)
     assert a == b
     assert a["decisions"] > 10 and a["coverage_final"] > 0.3
