@@ -41,8 +41,9 @@ enum class Reject : int8_t {
   kWrongKey,         ///< sealed with an unknown key, or a tag that does not match
   kReplayed,         ///< authentic, but from an earlier boot epoch or a sequence seen before
   kImplausible,      ///< authentic, but its sequence or epoch ran ahead faster than a robot sends
+  kWrongSide,        ///< a robot channel (pose, scan, local map, goal, goal result) that came through the radio
 };
-constexpr int kNumRejects = 14;
+constexpr int kNumRejects = 15;
 
 /// Short name, e.g. "malformed", "bad_geometry".
 const char* RejectName(Reject reason);
@@ -75,6 +76,7 @@ struct GoalResultInput {
   int64_t utime = 0;
   int robot_id = -1;
   int64_t sequence = 0;  ///< the goal_t sequence it answers
+  int64_t instance_id = 0;  ///< the goal_t instance_id of that goal (the daemon instance that sent it)
   GoalOutcome outcome = GoalOutcome::kReached;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();  ///< metres, map frame, as the daemon sent it
   int32_t error_code = 0;                          ///< the navigation stack's own code, 0 if none
