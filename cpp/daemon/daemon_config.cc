@@ -35,6 +35,8 @@ ParamTable DaemonConfig::Table() {
   t.Add("", "input", input, "", "scan (pose + scan_t) or map (pose + map_patch_t)");
   t.Add("", "verbose", verbose, "", "0: warnings, 1: decisions, 2: every message");
   t.Add("", "decisions_csv", decisions_csv, "", "append every decision to this CSV file (\"\" = none)");
+  t.Add("test", "throw_at_decision", test_throw_at_decision, "",
+        "TEST ONLY: the planner's n-th decision throws (0 = off); never set it on a robot");
   t.Add("map", "width", map.width, "cells", "the team's shared map grid: width");
   t.Add("map", "height", map.height, "cells", "the team's shared map grid: height");
   t.Add("map", "resolution", map.resolution, "metres", "the team's shared map grid: cell size");
@@ -94,6 +96,7 @@ void DaemonConfig::Validate() const {
   Require(input == "scan" || input == "map", "input must be 'scan' (pose + scan_t) or 'map' (pose + map_patch_t)");
   method_params.gossip.Validate();
   method_params.marvel.Validate();
+  Require(test_throw_at_decision >= 0, "test.throw_at_decision must be >= 0 (0 = off)");
 }
 
 }  // namespace dexplore

@@ -2,6 +2,8 @@
 // logic and channels.h for the channels; `dexplored --help` for usage.
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
+#include <exception>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -54,10 +56,30 @@ class LcmTransport final : public dexplore::Transport {
 
 struct Handler {
   dexplore::RobotNode* node;
-  void Handle(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  // OnMessage contains its own errors (counted in status_t.errors); nothing may
+  // unwind through liblcm's C frames, which would end the process.
+  void Handle(const lcm::ReceiveBuffer* rbuf, const std::string& channel) noexcept {
     node->OnMessage(channel, static_cast<const uint8_t*>(rbuf->data), rbuf->data_size);
   }
 };
+
+// The node, for the last words of a dying daemon (StopOnTerminate).
+dexplore::RobotNode* g_node = nullptr;
+
+// An exception nothing caught, or a noexcept broken: the robot must not drive
+// on to its last goal, so the STOP goal goes out before the abort.
+[[noreturn]] void StopOnTerminate() {
+  static volatile std::sig_atomic_t once = 0;
+  if (!once && g_node != nullptr) {
+    once = 1;
+    std::cerr << "dexplored: fatal error: stopping the robot" << std::endl;
+    try {
+      g_node->Shutdown();
+    } catch (...) {
+    }
+  }
+  std::abort();
+}
 
 const char* kUsage = R"(usage: dexplored [--config FILE] [--set KEY=VALUE]... [options]
 
@@ -189,21 +211,36 @@ int main(int argc, char** argv) {
             << ", map " << config.map.width << "x" << config.map.height << " cells at " << config.map.resolution
             << " m, lcm '" << config.lcm_url << "'" << std::endl;
   int status = 0;
-  node->Announce();
-  auto last_announce = std::chrono::steady_clock::now();
+  g_node = node.get();
+  std::set_terminate(StopOnTerminate);
+  auto last_announce = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   while (!g_stop) {
-    if (!node->started() && std::chrono::steady_clock::now() - last_announce > std::chrono::milliseconds(500)) {
-      node->Announce();
-      last_announce = std::chrono::steady_clock::now();
-    }
-    const int r = lcm.handleTimeout(100);
-    if (r < 0) {
-      if (g_stop) break;  // interrupted by the signal
-      std::cerr << "dexplored: error: LCM handle failed" << std::endl;
-      status = 1;
-      break;
+    try {
+      // Announcements until the first tick, then a heartbeat: a status at least
+      // every 0.5 s of wall time, so a bridge's watchdog (daemon_timeout_s) sees a
+      // live daemon while no sensor tick comes.
+      if (std::chrono::steady_clock::now() - last_announce > std::chrono::milliseconds(500)) {
+        if (node->started()) node->Heartbeat();
+        else node->Announce();
+        last_announce = std::chrono::steady_clock::now();
+      }
+      const int r = lcm.handleTimeout(100);
+      if (r < 0) {
+        if (g_stop) break;  // interrupted by the signal
+        std::cerr << "dexplored: error: LCM handle failed" << std::endl;
+        status = 1;
+        break;
+      }
+    } catch (const std::exception& e) {
+      node->ReportError("the main loop", e.what());  // counted in status_t.errors; the loop runs on
     }
   }
-  node->Shutdown();
+  try {
+    node->Shutdown();  // the STOP goal, on a signal or a fatal LCM error alike
+  } catch (const std::exception& e) {
+    std::cerr << "dexplored: error while stopping: " << e.what() << std::endl;
+    status = 1;
+  }
+  g_node = nullptr;
   return status;
 }

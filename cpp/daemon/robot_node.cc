@@ -32,6 +32,41 @@ int64_t WallMicros(std::chrono::steady_clock::time_point a, std::chrono::steady_
   return std::chrono::duration_cast<std::chrono::microseconds>(b - a).count();
 }
 
+// test.throw_at_decision (test-only): the planner, except that its n-th
+// Decide() throws, as a planner bug would, so tests can hold the daemon's
+// containment and the bridge's watchdog against a real process.
+class ThrowingPlanner final : public Planner {
+ public:
+  ThrowingPlanner(std::unique_ptr<Planner> inner, int throw_at) : inner_(std::move(inner)), throw_at_(throw_at) {}
+  std::string name() const override { return inner_->name(); }
+  void Think(const PlannerContext& ctx, int iterations) override { inner_->Think(ctx, iterations); }
+  double think_period_s() const override { return inner_->think_period_s(); }
+  Decision Decide(const PlannerContext& ctx) override {
+    if (++calls_ == throw_at_)
+      throw std::runtime_error("test.throw_at_decision: planner exception injected at decision " +
+                               std::to_string(throw_at_));
+    return inner_->Decide(ctx);
+  }
+  std::vector<Eigen::Vector2d> CurrentPlan() const override { return inner_->CurrentPlan(); }
+  void OnGoalUnreachable(const Eigen::Vector2d& goal) override { inner_->OnGoalUnreachable(goal); }
+  bool GoalExhausted(const PlannerContext& ctx) override { return inner_->GoalExhausted(ctx); }
+  double replan_period_s() const override { return inner_->replan_period_s(); }
+  const std::vector<DecisionRecord>& DecisionLog() const override { return inner_->DecisionLog(); }
+  const std::vector<RolloutRecord>& RolloutLog() const override { return inner_->RolloutLog(); }
+  std::map<std::string, double> Diagnostics() const override { return inner_->Diagnostics(); }
+
+ private:
+  std::unique_ptr<Planner> inner_;
+  int throw_at_;
+  int calls_ = 0;
+};
+
+std::unique_ptr<Planner> MakeDaemonPlanner(const DaemonConfig& c) {
+  std::unique_ptr<Planner> planner = MakePlanner(c.method, c.method_params, c.robot, c.robot_id);
+  if (c.test_throw_at_decision > 0) planner = std::make_unique<ThrowingPlanner>(std::move(planner), c.test_throw_at_decision);
+  return planner;
+}
+
 template <typename Msg>
 std::vector<uint8_t> Encode(const Msg& msg) {
   std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
@@ -56,7 +91,7 @@ RobotNode::RobotNode(const DaemonConfig& config, Transport* transport)
   log_ = [](const std::string& line) { std::cerr << line << std::endl; };
   agent_ = std::make_unique<RobotAgent>(
       config_.robot_id, config_.num_robots, config_.method, config_.method_params, config_.robot, config_.agent,
-      config_.map, MakePlanner(config_.method, config_.method_params, config_.robot, config_.robot_id), config_.seed);
+      config_.map, MakeDaemonPlanner(config_), config_.seed);
   if (Authenticator* auth = agent_->authenticator()) {
     // Sequences continue from the wall clock, so a restarted daemon's messages are still new to its peers.
     const auto now = std::chrono::system_clock::now().time_since_epoch();
@@ -112,7 +147,43 @@ void RobotNode::Rejected(Input input, Reject reason, const std::string& channel)
         std::to_string(counters_.rejects[r]) + " so far)");
 }
 
-void RobotNode::OnMessage(const std::string& channel, const uint8_t* data, size_t size) {
+void RobotNode::OnMessage(const std::string& channel, const uint8_t* data, size_t size) noexcept {
+  try {
+    Dispatch(channel, data, size);
+    return;
+  } catch (const std::exception& e) {
+    ReportError(channel.substr(0, 63), e.what());
+  } catch (...) {
+    ReportError(channel.substr(0, 63), "unknown exception");
+  }
+  // The failed tick is still answered (a world waits for it; the count shows the failure).
+  try {
+    if (started())
+      PublishStatus(agent_->counters().decisions > 0 ? dexplore_msgs::status_t::STATE_EXPLORING
+                                                     : dexplore_msgs::status_t::STATE_WAITING);
+  } catch (...) {
+    ++counters_.errors;
+  }
+}
+
+void RobotNode::ReportError(const std::string& where, const char* what) noexcept {
+  const int64_t n = ++counters_.errors;
+  if (n > 5 && n % 1000 != 0) return;  // a planner failing every tick cannot fill the log
+  try {
+    Log("error handling " + where + ": " + (what != nullptr ? std::string(what).substr(0, 200) : "?") + " (" +
+        std::to_string(n) + " so far; running on)");
+  } catch (...) {
+  }
+}
+
+void RobotNode::Heartbeat() {
+  transport_->Publish(channels_.Status(config_.robot_id),
+                      EncodeStatus(started() && agent_->counters().decisions > 0
+                                       ? dexplore_msgs::status_t::STATE_EXPLORING
+                                       : dexplore_msgs::status_t::STATE_WAITING));
+}
+
+void RobotNode::Dispatch(const std::string& channel, const uint8_t* data, size_t size) {
   ++counters_.messages_received;
   const int me = config_.robot_id;
   Input input;
@@ -432,6 +503,7 @@ std::vector<uint8_t> RobotNode::EncodeStatus(int8_t state) const {
   msg.plans_rejected = g.rejects.total();
   msg.belief_patches_sent = counters_.belief_patches_sent;
   msg.kernel_drops = transport_->KernelDrops();
+  msg.errors = counters_.errors;
   const Authenticator* auth = agent_->authenticator();
   msg.authenticate = auth != nullptr ? 1 : 0;
   msg.key_id = auth != nullptr ? auth->keys().current().id : -1;

@@ -1,5 +1,6 @@
 #include "dexplore/gossip/messages.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <dexplore_msgs/goal_result_t.hpp>
@@ -171,6 +172,11 @@ std::vector<uint8_t> EncodePose(int64_t utime, int robot_id, const Eigen::Vector
   return out;
 }
 
+double MaxScanRangeM(const GridGeometry& map) noexcept {
+  return std::hypot(static_cast<double>(map.width), static_cast<double>(map.height)) * map.resolution +
+         2.0 * map.resolution;
+}
+
 Reject DecodeScan(const uint8_t* data, size_t size, const GridGeometry& map, int max_beams, ScanInput* out) noexcept {
   if (data == nullptr || !FingerprintMatches<dexplore_msgs::scan_t>(data, size) || size < kScanHeader)
     return Reject::kMalformed;
@@ -197,7 +203,10 @@ Reject DecodeScan(const uint8_t* data, size_t size, const GridGeometry& map, int
   out->scan.angle_min = msg.angle_min;
   out->scan.angle_increment = msg.angle_increment;
   out->scan.range_min = msg.range_min;
-  out->scan.range_max = msg.range_max;
+  // No beam from inside the map travels farther than its diagonal within it, so
+  // a longer range_max (up to FLT_MAX on the wire) says nothing more: clamped
+  // to it, insertion marks the same cells and its cell arithmetic stays bounded.
+  out->scan.range_max = std::min(static_cast<double>(msg.range_max), MaxScanRangeM(map));
   out->scan.ranges = out->ranges.data();
   out->scan.num_ranges = out->ranges.size();
   return Reject::kNone;

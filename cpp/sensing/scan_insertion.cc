@@ -122,7 +122,9 @@ ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::ve
     return stats;
   }
   const Marker mark{belief, changed, &stats};
-  const double max_cells = scan.range_max / g.resolution;
+  // A beam from inside the grid leaves it within its diagonal, so a longer
+  // range changes nothing; bounded, the cell counts below fit an int for any finite range_max.
+  const double max_cells = std::min(scan.range_max / g.resolution, std::hypot(g.width, g.height) + 2.0);
   BeamDirections& dir = tl_directions;
   dir.Update(scan);
   // Observe() only raises a cell (unknown < free < occupied). Where every cell a beam

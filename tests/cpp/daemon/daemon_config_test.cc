@@ -64,11 +64,30 @@ TEST(DaemonConfig, EveryListedFieldIsAKeyThatSetsItsMember) {
   ExpectGroupKeys<RrtParams>("rrt", [](C c) -> RrtParams& { return c.method_params.rrt; }, &listed);
   ExpectGroupKeys<MmpfParams>("mmpf", [](C c) -> MmpfParams& { return c.method_params.mmpf; }, &listed);
   ExpectGroupKeys<MarvelParams>("marvel", [](C c) -> MarvelParams& { return c.method_params.marvel; }, &listed);
-  // Every dotted key other than map.* is one of the listed fields.
+  // Every dotted key other than map.* and the test hooks (test.*, below) is one of the listed fields.
   for (const std::string& key : DaemonConfig::Keys()) {
-    if (key.find('.') == std::string::npos || key.rfind("map.", 0) == 0) continue;
+    if (key.find('.') == std::string::npos || key.rfind("map.", 0) == 0 || key.rfind("test.", 0) == 0) continue;
     EXPECT_NE(std::find(listed.begin(), listed.end(), key), listed.end()) << key << " is not in a member list";
   }
+}
+
+TEST(DaemonConfig, TheTestHooksAreOffByDefaultAndSetTheirMembers) {
+  DaemonConfig c;
+  EXPECT_EQ(c.test_throw_at_decision, 0);
+  c.Set("test.throw_at_decision", "4");
+  EXPECT_EQ(c.test_throw_at_decision, 4);
+  c.num_robots = 1;
+  c.map.width = c.map.height = 10;
+  c.Validate();
+  c.test_throw_at_decision = -1;
+  try {
+    c.Validate();
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("test.throw_at_decision"), std::string::npos) << e.what();
+  }
+  const std::vector<std::string> keys = DaemonConfig::Keys();
+  EXPECT_TRUE(std::binary_search(keys.begin(), keys.end(), "test.throw_at_decision"));
 }
 
 TEST(DaemonConfig, SetAndValidateNameTheKeyOfAListedField) {

@@ -219,6 +219,61 @@ TEST(RobotNode, OneRobotMapsDecidesAndDrives) {
   EXPECT_GT(node.agent().counters().patches_sent, 0);
 }
 
+TEST(RobotNode, APlannerExceptionIsContainedCountedAndTheDaemonRunsOn) {
+  for (const int throw_at : {1, 3}) {
+    MiniWorld world(1, "frontier", {{3.0, 3.0}});
+    world.config(0).test_throw_at_decision = throw_at;  // the test hook: that Decide() throws
+    world.Start();
+    world.Run(40.0);
+    const RobotNode& node = *world.nodes_[0];
+    EXPECT_EQ(node.counters().errors, 1) << throw_at;
+    ASSERT_EQ(world.last_status_.count(0), 1u);
+    const status_t& s = world.last_status_[0];
+    EXPECT_EQ(s.errors, 1);
+    EXPECT_EQ(s.utime, 39900000);  // every tick answered, the failed one included
+    EXPECT_EQ(s.state, status_t::STATE_EXPLORING);
+    EXPECT_GT(node.agent().counters().decisions, 3);  // it decided again after the failure ...
+    EXPECT_GT((world.positions_[0] - Eigen::Vector2d(3.0, 3.0)).norm(), 3.0);  // ... and drove
+    const auto logged = std::count_if(world.log_.begin(), world.log_.end(), [](const std::string& line) {
+      return line.find("error handling DX0_SCAN: test.throw_at_decision") != std::string::npos;
+    });
+    EXPECT_EQ(logged, 1);
+  }
+  // Without the hook nothing fails.
+  MiniWorld world(1, "frontier", {{3.0, 3.0}});
+  world.Start();
+  world.Run(5.0);
+  EXPECT_EQ(world.nodes_[0]->counters().errors, 0);
+  EXPECT_EQ(world.last_status_[0].errors, 0);
+}
+
+TEST(RobotNode, ContainedErrorsAreLoggedRateLimited) {
+  MiniWorld world(1, "frontier", {{3.0, 3.0}});
+  world.Start();
+  RobotNode& node = *world.nodes_[0];
+  for (int k = 0; k < 2500; ++k) node.ReportError("a test", "boom");
+  EXPECT_EQ(node.counters().errors, 2500);
+  const auto logged = std::count_if(world.log_.begin(), world.log_.end(), [](const std::string& line) {
+    return line.find("error handling a test: boom") != std::string::npos;
+  });
+  EXPECT_EQ(logged, 5 + 2);  // the first five, the 1000th and the 2000th
+}
+
+TEST(RobotNode, AHeartbeatReportsWithoutTicking) {
+  MiniWorld world(1, "frontier", {{3.0, 3.0}});
+  world.Start();
+  world.Run(2.0);
+  RobotNode& node = *world.nodes_[0];
+  const int64_t ticks = node.agent().counters().ticks;
+  world.last_status_.clear();
+  node.Heartbeat();
+  world.bus_.Deliver();
+  ASSERT_EQ(world.last_status_.count(0), 1u);
+  EXPECT_EQ(world.last_status_[0].ticks, ticks);
+  EXPECT_EQ(world.last_status_[0].utime, 1900000);
+  EXPECT_EQ(node.agent().counters().ticks, ticks);
+}
+
 TEST(RobotNode, WritesEveryDecisionToItsDecisionsCsvAsItIsMade) {
   const std::string path = ::testing::TempDir() + "robot_node_decisions.csv";
   MiniWorld world(1, "dmce", {{3.0, 3.0}});

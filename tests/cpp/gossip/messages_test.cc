@@ -297,6 +297,28 @@ TEST(Messages, PoseAndScanValidation) {
   EXPECT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kBadCount);
 }
 
+TEST(Messages, AScanRangeMaxBeyondTheMapIsClampedToItsDiagonal) {
+  // 50 x 40 cells at 0.5 m: diagonal 32.0 m, plus two cells.
+  const double bound = std::hypot(25.0, 20.0) + 1.0;
+  EXPECT_DOUBLE_EQ(MaxScanRangeM(Map()), bound);
+  ScanInput scan;
+  for (const float range_max : {std::numeric_limits<float>::max(), 3e38f, 1e9f, 40.0f}) {
+    auto msg = Scan(8);
+    msg.range_max = range_max;
+    msg.ranges[1] = range_max;                            // "no return" at the sender's range_max
+    msg.ranges[2] = std::numeric_limits<float>::max();    // a reading past the map
+    const std::vector<uint8_t> s = Bytes(msg);
+    ASSERT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kNone) << range_max;
+    EXPECT_DOUBLE_EQ(scan.scan.range_max, bound) << range_max;
+    EXPECT_GE(scan.ranges[1], scan.scan.range_max);  // still no return after the clamp
+    EXPECT_GE(scan.ranges[2], scan.scan.range_max);
+  }
+  // A range inside the bound is kept as sent.
+  const std::vector<uint8_t> s = Bytes(Scan(8));
+  ASSERT_EQ(DecodeScan(s.data(), s.size(), Map(), 1000, &scan), Reject::kNone);
+  EXPECT_DOUBLE_EQ(scan.scan.range_max, 8.0);
+}
+
 TEST(Messages, GoalResultValidation) {
   GoalResultInput result;
   std::vector<uint8_t> b = Bytes(GoalResult());

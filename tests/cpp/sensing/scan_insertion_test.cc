@@ -57,6 +57,36 @@ TEST(ScanInsertion, InvalidAndNoReturnReadings) {
   EXPECT_EQ(belief.known_count(), 7);
 }
 
+TEST(ScanInsertion, AnyFiniteRangeMaxIsSafeAndBeyondTheGridChangesNothing) {
+  // A range_max of FLT_MAX or DBL_MAX (a hostile or broken sender) once overflowed an int cast. Any
+  // range longer than the grid's diagonal marks what a range just past it marks: the beams leave the grid.
+  Rng rng(7);
+  const OccupancyGrid truth = RandomTruth(rng, 0.05);
+  const GridGeometry& g = truth.geometry();
+  std::vector<float> ranges(64);
+  for (size_t i = 0; i < ranges.size(); ++i)
+    ranges[i] = i % 3 == 0 ? std::numeric_limits<float>::infinity() : i % 3 == 1 ? 3.0f : 1e30f;
+  RangeScan scan;
+  scan.origin = g.CellCenter(30, 25);
+  scan.angle_increment = 2.0 * M_PI / static_cast<double>(ranges.size());
+  scan.ranges = ranges.data();
+  scan.num_ranges = ranges.size();
+  const double diagonal_m = std::hypot(g.width, g.height) * g.resolution;
+  scan.range_max = diagonal_m + 1.0;
+  OccupancyGrid reference(g);
+  const ScanInsertStats expected = InsertScan(scan, &reference);
+  ASSERT_GT(expected.newly_known, 100);
+  for (const double range_max : {1e6, 3e38, static_cast<double>(std::numeric_limits<float>::max()),
+                                 std::numeric_limits<double>::max()}) {
+    scan.range_max = range_max;
+    OccupancyGrid belief(g);
+    const ScanInsertStats stats = InsertScan(scan, &belief);
+    EXPECT_EQ(stats.newly_known, expected.newly_known) << range_max;
+    EXPECT_EQ(stats.beams_used, expected.beams_used) << range_max;
+    EXPECT_TRUE(belief.cells() == reference.cells()) << range_max;
+  }
+}
+
 TEST(ScanInsertion, SensorOutsideTheGridOrNonFiniteObservesNothing) {
   OccupancyGrid belief(Geometry(10, 10, 1.0));
   const float range = 3.0f;

@@ -65,6 +65,11 @@ struct DaemonConfig {
   /// whole up to its last decision); "" = none.
   std::string decisions_csv;
 
+  // -- test hooks ------------------------------------------------------------------
+  /// Test only (key test.throw_at_decision): > 0 makes the planner's n-th
+  /// Decide() throw, to exercise the daemon's error containment. 0 = off.
+  int test_throw_at_decision = 0;
+
   /// @throws std::invalid_argument naming the first invalid field and the fix.
   void Validate() const;
 

@@ -51,6 +51,7 @@ struct NodeCounters {
   int64_t goal_results = 0;       ///< goal results accepted (any outcome): valid, about a recent active goal
   int64_t goals_unreachable = 0;  ///< of those, UNREACHABLE: blacklisted (status_t.goals_unreachable)
   int64_t belief_patches_sent = 0;  ///< lockstep only
+  int64_t errors = 0;  ///< exceptions contained (a message or tick that failed; status_t.errors)
   std::array<int64_t, kNumRejects> rejects{};        ///< own inputs and radio, by reason
   std::array<int64_t, kNumInputs> rejects_by_input{};
   int64_t plan_wall_us_last = 0, plan_wall_us_max = 0, plan_wall_us_sum = 0;
@@ -75,8 +76,18 @@ class RobotNode {
   /// LCM subscription patterns (regexes matching whole channel names).
   std::vector<std::string> Subscriptions() const;
   /// Handles one received message. Never throws on bad bytes: they are
-  /// counted by reason and input, and logged (rate limited).
-  void OnMessage(const std::string& channel, const uint8_t* data, size_t size);
+  /// counted by reason and input, and logged (rate limited). Never throws at
+  /// all: an exception while handling it (a planner's, say) is contained,
+  /// counted in counters().errors and logged (ReportError), and a status goes
+  /// out, so the daemon runs on and a world waiting for the tick is answered.
+  void OnMessage(const std::string& channel, const uint8_t* data, size_t size) noexcept;
+  /// Counts and logs (rate limited: the first 5, then every 1000th) an error
+  /// contained at `where`. Never throws.
+  void ReportError(const std::string& where, const char* what) noexcept;
+  /// Publishes the current status without changing anything (dexplored's
+  /// wall-clock heartbeat, so a bridge can tell a live daemon from a dead one
+  /// while no sensor tick comes).
+  void Heartbeat();
   /// Publishes a WAITING status: "subscribed and ready" (dexplored repeats it
   /// until the first sensor tick, so a world or bridge knows the daemon is up).
   void Announce();
@@ -110,6 +121,7 @@ class RobotNode {
   static int64_t ProcessRssKb();
 
  private:
+  void Dispatch(const std::string& channel, const uint8_t* data, size_t size);
   void HandlePose(const uint8_t* data, size_t size);
   void HandleScan(const uint8_t* data, size_t size);
   void HandleLocalMap(const uint8_t* data, size_t size);

@@ -92,8 +92,12 @@ struct ScanInput {
   RangeScan scan;
   std::vector<float> ranges;
 };
+/// The longest range_max a decoded scan keeps: the map's diagonal plus two
+/// cells, metres (no beam from inside the map travels farther within it).
+double MaxScanRangeM(const GridGeometry& map) noexcept;
 /// Size consistent with num_ranges in [1, max_beams], finite pose and
 /// angles, angle_increment != 0 unless one beam, range_max > 0, origin inside `map`.
+/// range_max is clamped to MaxScanRangeM(map) (readings at or above it: no return).
 Reject DecodeScan(const uint8_t* data, size_t size, const GridGeometry& map, int max_beams, ScanInput* out) noexcept;
 
 /// A decoded map_patch_t: cells row by row, values 0/1/2.
