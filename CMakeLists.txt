@@ -9,6 +9,7 @@ project(dexplore VERSION ${DEXPLORE_VERSION} LANGUAGES CXX)
 option(DEXPLORE_BUILD_PYTHON "Build the pybind11 extension dexplore._core" OFF)
 option(DEXPLORE_BUILD_TESTS "Build the GoogleTest unit tests" OFF)
 option(DEXPLORE_BUILD_DAEMON "Build the onboard daemon dexplored (links liblcm)" OFF)
+option(DEXPLORE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer, every report fatal (scripts/sanitize.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -17,6 +18,12 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+if(DEXPLORE_SANITIZE)
+  # Every target, the generated message code included: a report anywhere fails the run.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(DexploreFlags)

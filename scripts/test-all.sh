@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every test: check the C++ layering (every #include against the areas' declared
 # DEPS), set everything up (with the test and ros2 extras), build the C++ core with its GoogleTest suites
-# (plain CMake, no Python) and run ctest, then run pytest on the installed package.
+# (plain CMake, no Python) and run ctest, the hostile-input tests under ASan + UBSan, then run pytest on the installed package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 .ci/check-layering  # first: it needs no build and fails fast
@@ -14,6 +14,8 @@ jobs="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
 cmake -S . -B build/cpp -DCMAKE_BUILD_TYPE=Release -DDEXPLORE_BUILD_TESTS=ON -DDEXPLORE_BUILD_DAEMON=ON -DCMAKE_PREFIX_PATH="$site" >/dev/null
 cmake --build build/cpp -j "$jobs"
 ctest --test-dir build/cpp --output-on-failure -j "$jobs"
+# The decoders and the daemon's hostile-input tests again under ASan + UBSan (build/asan).
+scripts/sanitize.sh
 # pytest runs against the installed package, from a neutral directory. The installed
 # package ships dexplored: its swarm tests must run, not skip (they use unshare -n).
 # Likewise lcm-spy on a virtual screen (setup installed Java, Xvfb and xdotool), and

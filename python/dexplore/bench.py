@@ -71,6 +71,7 @@ def bench_fuzz(per_step: int = 400, duration_s: float = 265.0) -> Dict[str, floa
     sent = r["sent_total"]
     return {
         "fuzz_sent": sent, "fuzz_rejected": r["rejected_total"], "fuzz_kernel_drops": r["kernel_drops"],
+        "fuzz_errors": r["errors"],
         "fuzz_accounted_fraction": r["accounted_total"] / sent if sent else 0.0,
         "fuzz_handled_per_s": r["handled_per_s"], "fuzz_inject_wall_s": r["inject_wall_s"],
         "fuzz_rss_mb": r["rss_kb"] / 1024.0,

@@ -315,7 +315,7 @@ def main():
         [str(find_dexplored()), "--lcm-url", url, "--set", f"map.width={g.width}", "--set", f"map.height={g.height}",
          "--set", f"map.resolution={g.resolution}", "--set", f"map.origin_x={-offset[0]}",
          "--set", f"map.origin_y={-offset[1]}", "--set", "radio=direct", "--set", "method=dmce+ppi+mh",
-         "--set", "robot.speed_mps=0.22", "--set", "robot.diameter_m=0.3"],
+         "--set", "robot.speed_mps=0.22", "--set", "robot.diameter_m=0.3", *cfg.get("daemon_args", [])],
         env=daemon_env(env), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     lc = lcm.LCM(url)
     seen = {"status": [], "goals": [], "results": [], "poses": [], "scans": []}
@@ -333,7 +333,7 @@ def main():
 
     def on_status(channel, data):
         s = status_t.decode(data)
-        seen["status"].append({"ticks": s.ticks, "known": s.known_cells, "decisions": s.decisions,
+        seen["status"].append({"ticks": s.ticks, "known": s.known_cells, "decisions": s.decisions, "errors": s.errors,
                                "unreachable": s.goals_unreachable, "rejects": list(s.rejects), "utime": s.utime})
 
     lc.subscribe("DX0_STATUS", on_status)
@@ -364,7 +364,31 @@ def main():
     executor.add_node(nav)
     spinner = threading.Thread(target=executor.spin, daemon=True)
     spinner.start()
-    time.sleep(cfg["duration_s"])
+    died = {}
+    if "kill_daemon_at_s" in cfg:
+        # The daemon dies without a word (SIGKILL) while Nav2 drives to its goal: the bridge's watchdog must stop
+        # the robot. Killed once a goal is active (waiting at most 10 s more for one).
+        begin = time.monotonic()
+        time.sleep(cfg["kill_daemon_at_s"])
+        deadline = time.monotonic() + 10.0
+        while time.monotonic() < deadline:
+            with nav.lock:
+                if nav.active is not None:
+                    break
+            time.sleep(0.05)
+        with nav.lock:
+            died["active_at_kill"] = nav.active
+        died["kill_t"] = time.monotonic()
+        daemon.kill()
+        time.sleep(max(0.0, cfg["duration_s"] - (time.monotonic() - begin) - 1.0))
+        with robot.lock:
+            pose_before = robot.pose.copy()
+        time.sleep(1.0)
+        with robot.lock:
+            died["target_at_end"] = robot.target
+            died["moved_last_s"] = float(np.hypot(*(robot.pose[:2] - pose_before[:2])))
+    else:
+        time.sleep(cfg["duration_s"])
     with nav.lock:
         cancels_before_shutdown = list(nav.cancels)
         active_at_shutdown = nav.active
@@ -391,7 +415,7 @@ def main():
             "scan_errors": errors(seen["scans"], bot.truth_laser),
             "status": seen["status"], "daemon_goals": seen["goals"], "results": seen["results"],
             "bridge_rc": bridge.returncode, "bridge_out": bridge_out[-4000:], "daemon_err": daemon_err[-4000:],
-            "sim_start_s": cfg["sim_start_s"], "sim_end_s": bot.sim_t,
+            "sim_start_s": cfg["sim_start_s"], "sim_end_s": bot.sim_t, "daemon_rc": daemon.returncode, **died,
         }
     executor.shutdown()
     rclpy.try_shutdown()

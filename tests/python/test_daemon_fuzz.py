@@ -35,6 +35,8 @@ def test_daemon_rejects_and_counts_every_hostile_message_and_keeps_planning(tmp_
     # ... and every one is accounted for: rejected and counted in the daemon's status, or dropped by the
     # kernel before the daemon could read it (its socket's drop counter, in status_t.kernel_drops).
     assert r["kernel_drops"] >= 0  # known on Linux
+    # No hostile message makes the daemon throw: each is a reject (errors would count the contained ones).
+    assert r["errors"] == 0
     assert r["rejected_total"] + r["kernel_drops"] == r["sent_total"] == r["accounted_total"]
     if r["kernel_drops"] == 0:
         assert r["rejected_by_input"] == r["sent"]

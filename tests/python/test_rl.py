@@ -273,6 +273,34 @@ def test_resume_refuses_other_settings(tmp_path):
     assert len(_curve(tmp_path / "learning_curve.csv")) == 2
 
 
+class _Planted:
+    """A pickled object that would create a file when unpickled."""
+
+    def __init__(self, path):
+        self.path = path
+
+    def __reduce__(self):
+        import pathlib
+
+        return (pathlib.Path.touch, (pathlib.Path(self.path),))
+
+
+def test_resume_reads_the_checkpoint_without_unpickling_objects(tmp_path):
+    Trainer(tmp_path, _tiny(steps=300), progress=False).run()
+    # What resume reads is all weights_only accepts: the run continues from it.
+    state = torch.load(tmp_path / "checkpoint.pt", weights_only=True)
+    assert state["iteration"] == 1 and isinstance(state["rng"], dict)
+    Trainer(tmp_path, _tiny(steps=600), resume=True, progress=False).run()
+    assert len(_curve(tmp_path / "learning_curve.csv")) == 2
+    # A checkpoint carrying a pickled object is refused, and the object is never built.
+    marker = tmp_path / "planted"
+    state["config"] = _Planted(str(marker))
+    torch.save(state, tmp_path / "checkpoint.pt")
+    with pytest.raises(DexploreError, match="unreadable"):
+        Trainer(tmp_path, _tiny(steps=900), resume=True, progress=False)
+    assert not marker.exists()
+
+
 def test_results_name_their_policy(tmp_path):
     from dexplore.study.spec import trial_id
 

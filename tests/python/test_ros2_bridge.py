@@ -653,3 +653,78 @@ def test_malformed_maps_and_scans_are_dropped_and_said_once():
     scans.on_scan(wrong)
     assert not any(ch == "DX0_SCAN" for ch, _ in out2) and scans.counts["scans_dropped"] == 2
     assert scans.counts["scans_wrong_frame"] == 1
+
+
+def status(robot, ticks=1):
+    s = msgs.status_t()
+    s.robot_id, s.ticks, s.state, s.method = robot, ticks, msgs.status_t.STATE_EXPLORING, "frontier"
+    return s.encode()
+
+
+def test_a_silent_daemon_stops_the_robot_once_and_its_return_resumes_its_goals():
+    ros = FakeRos()
+    core, _ = _core(BridgeConfig(robot_id=1, daemon_timeout_s=2.0), ros)
+    core.on_status(status(1))                     # t = 100: the daemon is heard
+    core.on_goal(goal(1, 4, msgs.goal_t.STATE_ACTIVE, 3.0, 1.0))
+    (token, _), = ros.sent
+    core.on_goal_response(token, True)
+    ros.time = (101, 500_000_000)
+    core.on_goal(goal(1, 4, msgs.goal_t.STATE_ACTIVE, 3.0, 1.0))  # its repeat: alive
+    ros.time = (103, 400_000_000)                 # 1.9 s after the repeat: still within the timeout
+    core.on_timer()
+    assert ros.cancelled == [] and not core.daemon_silent
+    # Statuses of another robot or undecodable bytes are no sign of this daemon's life.
+    core.on_status(status(2))
+    core.on_status(b"\x00garbage")
+    assert core.counts["ignored_statuses"] == 2
+    ros.time = (103, 600_000_000)                 # 2.1 s of silence: Nav2's goal is cancelled, the robot stops
+    core.on_timer()
+    assert ros.cancelled == [token] and core.daemon_silent and core.goal is None
+    assert core.counts["daemon_timeouts"] == 1
+    assert sum("no status or goal from the daemon" in line for line in ros.lines) == 1
+    ros.time = (110, 0)                           # silence goes on: logged and cancelled once
+    core.on_timer()
+    assert ros.cancelled == [token] and core.counts["daemon_timeouts"] == 1
+    assert sum("no status or goal from the daemon" in line for line in ros.lines) == 1
+    core.on_goal_result(token, 5)                 # the cancel completes (CANCELED): nothing to report
+    # The daemon is back: its heartbeat first, then its goal repeat (same sequence) is followed again.
+    core.on_status(status(1))
+    assert not core.daemon_silent and any("daemon is back" in line for line in ros.lines)
+    core.on_goal(goal(1, 4, msgs.goal_t.STATE_ACTIVE, 3.0, 1.0))
+    assert len(ros.sent) == 2 and ros.sent[1][0] != token
+    assert ros.sent[1][1]["position"][0] == pytest.approx(3.0)
+    # A second silence fires again.
+    ros.time = (113, 0)
+    core.on_timer()
+    assert core.counts["daemon_timeouts"] == 2 and ros.cancelled == [token, ros.sent[1][0]]
+
+
+def test_the_watchdog_waits_for_the_daemon_and_can_be_turned_off():
+    ros = FakeRos()
+    core, _ = _core(BridgeConfig(robot_id=1), ros)
+    assert core.cfg.daemon_timeout_s == 2.0       # the documented default
+    ros.time = (1000, 0)                          # never heard: nothing to stop yet
+    core.on_timer()
+    assert core.counts["daemon_timeouts"] == 0
+    off = FakeRos()
+    core, _ = _core(BridgeConfig(robot_id=1, daemon_timeout_s=0.0), off)
+    core.on_goal(goal(1, 1, msgs.goal_t.STATE_ACTIVE))
+    off.time = (1000, 0)
+    core.on_timer()
+    assert off.cancelled == [] and core.counts["daemon_timeouts"] == 0
+    with pytest.raises(ValueError, match="daemon_timeout_s"):
+        BridgeConfig(robot_id=1, daemon_timeout_s=-1.0)
+
+
+def test_the_watchdog_counts_from_now_when_the_clock_goes_back():
+    ros = FakeRos()
+    core, _ = _core(BridgeConfig(robot_id=1, daemon_timeout_s=2.0), ros)
+    ros.time = (500, 0)
+    core.on_status(status(1))
+    core.on_goal(goal(1, 1, msgs.goal_t.STATE_ACTIVE))
+    ros.time = (10, 0)                            # a simulator reset: not 490 s of silence
+    core.on_timer()
+    assert core.counts["daemon_timeouts"] == 0
+    ros.time = (12, 500_000_000)                  # 2.5 s after the reset with nothing heard
+    core.on_timer()
+    assert core.counts["daemon_timeouts"] == 1

@@ -82,6 +82,32 @@ def no_tf():
         "bridge_args": ["--no-tf", "--odom-origin", "{odom_origin}", "--lidar", "lds-01"]})
 
 
+@pytest.fixture(scope="module")
+def daemon_dies():
+    """The daemon's planner throws at its second decision (the test hook); later the daemon is killed (SIGKILL)
+    while Nav2 drives to its goal."""
+    return _run("daemon_dies", 44, {
+        "namespace": "tb3_3", "tf_topic": "/tf", "tf_static_topic": "/tf_static", "localisation": False,
+        "duration_s": 20, "kill_daemon_at_s": 12,
+        "daemon_args": ["--set", "test.throw_at_decision=2"],
+        "bridge_args": ["--no-tf", "--odom-origin", "{odom_origin}", "--lidar", "lds-01"]})
+
+
+def test_a_planner_exception_is_contained_and_a_killed_daemon_stops_the_robot(daemon_dies):
+    r = daemon_dies
+    # The planner's exception: counted, and the daemon kept deciding and sending goals.
+    assert max(s["errors"] for s in r["status"]) == 1, _explain(r)
+    assert max(s["decisions"] for s in r["status"]) >= 2, _explain(r)
+    assert "test.throw_at_decision" in r["daemon_err"], r["daemon_err"]
+    # Killed while Nav2 drove to its goal: within the watchdog's 2 s (+ its 0.2 s timer) Nav2's goal is
+    # cancelled, so the robot stands still instead of driving on.
+    assert r["daemon_rc"] == -9 and r["active_at_kill"] is not None, _explain(r)
+    after = [c for c in r["cancels"] if r["kill_t"] <= c["t"] < r["shutdown_t"]]
+    assert after and after[0]["t"] - r["kill_t"] < 3.5, _explain(r)
+    assert r["target_at_end"] is None and r["moved_last_s"] == 0.0, _explain(r)
+    assert "no status or goal from the daemon" in r["bridge_out"], r["bridge_out"]
+
+
 def _explain(report):
     return (f"bridge rc {report['bridge_rc']}\nbridge:\n{report['bridge_out']}\ndaemon:\n{report['daemon_err']}\n"
             f"nav goals {report['nav_goals']}\ncancels {report['cancels']}")

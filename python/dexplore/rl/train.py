@@ -188,6 +188,7 @@ class Trainer:
 
     # -- persistence --------------------------------------------------------------------------
     def _save(self) -> None:
+        # Only what torch.load(weights_only=True) reads back: tensors, dicts, lists, numbers and strings.
         state = {"model": self.model.state_dict(), "optim": self.optim.state_dict(), "iteration": self.iteration,
                  "steps": self.steps, "wall_s": self.wall_s, "rng": self.rng.bit_generator.state,
                  "torch_rng": torch.get_rng_state(), "config": dataclasses.asdict(self.cfg)}
@@ -199,7 +200,9 @@ class Trainer:
 
     def _load(self) -> None:
         try:
-            state = torch.load(self.checkpoint, weights_only=False)
+            # weights_only: tensors and plain containers only (what _save writes), so a checkpoint cannot run
+            # code when it is read; a pickled object in it is refused as unreadable.
+            state = torch.load(self.checkpoint, weights_only=True)
         except Exception as err:  # noqa: BLE001 - any unreadable checkpoint gets the same advice
             raise DexploreError(f"{self.checkpoint} is unreadable ({err}); remove it to start over") from None
         saved = dict(state.get("config", {}))

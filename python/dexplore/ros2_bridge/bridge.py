@@ -31,6 +31,13 @@ newer than the newest odometry waits for it (`scan_wait_s` of message time),
 then is dropped. Time going back (a simulator reset, a looping bag) clears the
 pose history instead of silencing the bridge.
 
+Watchdog. The daemon publishes a status at least every 0.5 s (DX<i>_STATUS;
+dexplored's heartbeat) and its goal every second. If neither has come for
+`daemon_timeout_s` (node clock) after the daemon was first heard, it is taken
+for dead or hung: the bridge cancels every goal Nav2 holds, so the robot stops
+instead of driving on to a goal nobody stands behind, and logs it once. When
+the daemon is heard again its next goal (a repeat included) is followed.
+
 Bad input never stops the bridge: an undecodable goal, a malformed map, a
 scan with unusable limits or a wrong frame is counted and logged once.
 """
@@ -41,7 +48,7 @@ import math
 from typing import Any, Callable, Dict, List, Optional, Protocol, Tuple
 
 from .. import _core
-from ..msgs import goal_result_t, goal_t
+from ..msgs import goal_result_t, goal_t, status_t
 from .convert import (
     EFFECTIVE_LIDAR_RANGE_M, LidarModel, Pose2D, compose, goal_to_nav2_pose, laserscan_to_scan_t,
     occupancy_grid_to_patches, pose_to_pose_t, stamp_to_utime, yaw_from_quaternion,
@@ -117,6 +124,9 @@ class BridgeConfig:
     map_origin: "tuple[float, float]" = (0.0, 0.0)
     """The daemon's shared grid (input = "map" resamples /map into it)."""
     tile_cells: int = 32
+    daemon_timeout_s: float = 2.0
+    """No status or goal from the daemon for this long (node clock) after it was first heard: cancel Nav2's
+    goals (the robot stops) until it is back, seconds; 0 = no watchdog."""
 
     def __post_init__(self) -> None:
         if self.input not in ("scan", "map"):
@@ -126,7 +136,7 @@ class BridgeConfig:
         for name in ("effective_range_m", "pose_rate_hz", "retry_s", "response_timeout_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
-        for name in ("scan_wait_s", "odom_tolerance_s", "resend_distance_m", "cancel_wait_s"):
+        for name in ("scan_wait_s", "odom_tolerance_s", "resend_distance_m", "cancel_wait_s", "daemon_timeout_s"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
         if not all(math.isfinite(v) for p in (self.odom_origin, self.laser_offset) for v in (p.x, p.y, p.yaw)):
@@ -163,7 +173,7 @@ class BridgeCore:
         self.publish = publish
         names, me = _core.ChannelNames(config.channel_prefix), config.robot_id
         self.channels = {"pose": names.pose(me), "scan": names.scan(me), "map": names.local_map(me),
-                         "goal": names.goal(me), "goal_result": names.goal_result(me)}
+                         "goal": names.goal(me), "goal_result": names.goal_result(me), "status": names.status(me)}
         self.tf = TfBuffer()
         if not config.use_tf:
             self.tf.set_transform(config.map_frame, config.odom_frame, 0, config.odom_origin, static=True)
@@ -181,11 +191,14 @@ class BridgeCore:
         self._newest_odom_utime: Optional[int] = None
         self._pending_scans: List[Any] = []
         self._warned: set = set()
+        self._daemon_heard_s: Optional[float] = None  # node clock of the daemon's last status or goal
+        self.daemon_silent = False  # the watchdog fired and the daemon has not been heard since
         self.counts: Dict[str, int] = {k: 0 for k in (
             "poses", "scans", "patches", "goals_sent", "goals_resent", "goals_cancelled", "goals_accepted",
             "goals_rejected", "goals_succeeded", "goals_aborted", "goals_lost", "goals_unreachable_reported",
             "ignored_goals", "scans_without_pose", "scans_dropped", "scans_wrong_frame", "maps_wrong_frame",
-            "maps_malformed", "odom_wrong_frame", "tf_transforms", "time_jumps")}
+            "maps_malformed", "odom_wrong_frame", "tf_transforms", "time_jumps", "ignored_statuses",
+            "daemon_timeouts")}
 
     # -- frames ------------------------------------------------------------------
     def static_transforms(self) -> List[Tuple[str, str, Pose2D]]:
@@ -363,6 +376,7 @@ class BridgeCore:
         if g.robot_id != self.cfg.robot_id:
             self.counts["ignored_goals"] += 1
             return
+        self._daemon_heard()
         if g.sequence <= self.goal_sequence:
             if g.sequence < self.goal_sequence and g.utime > self._goal_utime:
                 # A lower sequence at a later time: the daemon restarted (its sequences start over).
@@ -385,6 +399,45 @@ class BridgeCore:
             return
         self.goal = _Goal(self._take_token(), g.sequence, float(g.x), float(g.y), float(g.yaw))
         self._send_if_ready()
+
+    def on_status(self, data: bytes) -> None:
+        """DX<i>_STATUS: the daemon's heartbeat (for the watchdog only)."""
+        if self.closed:
+            return
+        try:
+            s = status_t.decode(data)
+        except Exception:  # noqa: BLE001 - as on_goal: any undecodable bytes
+            self.counts["ignored_statuses"] += 1
+            return
+        if s.robot_id != self.cfg.robot_id:
+            self.counts["ignored_statuses"] += 1
+            return
+        self._daemon_heard()
+
+    def _daemon_heard(self) -> None:
+        self._daemon_heard_s = self._now_s()
+        if self.daemon_silent:
+            self.daemon_silent = False
+            # Its goals are followed again from the next one, even a repeat of the goal cancelled.
+            self.goal_sequence = -1
+            self.ros.log("the daemon is back: following its goals again")
+
+    def _check_daemon(self) -> None:
+        """The watchdog (see the module docstring)."""
+        timeout, heard = self.cfg.daemon_timeout_s, self._daemon_heard_s
+        if timeout <= 0 or heard is None or self.daemon_silent:
+            return
+        now = self._now_s()
+        if now < heard:  # the clock went back (a simulator reset): count from now
+            self._daemon_heard_s = now
+            return
+        if now - heard <= timeout:
+            return
+        self.daemon_silent = True
+        self.counts["daemon_timeouts"] += 1
+        self.ros.log(f"no status or goal from the daemon for {now - heard:.1f} s (daemon_timeout_s "
+                     f"{timeout:g}): cancelling navigation, the robot stops until the daemon is back")
+        self.cancel_active()
 
     def _take_token(self) -> int:
         token = self._next_token
@@ -492,9 +545,12 @@ class BridgeCore:
 
     def on_timer(self) -> None:
         """Periodic (the node calls it at a few Hz): a goal waiting for the server or a retry goes out; a goal
-        whose response never came, or whose server went away, is sent again."""
+        whose response never came, or whose server went away, is sent again; a silent daemon stops the robot."""
+        if self.closed:
+            return
+        self._check_daemon()
         g = self.goal
-        if self.closed or g is None:
+        if g is None:
             return
         now = self._now_s()
         if g.state == "sent" and now - g.sent_at_s > self.cfg.response_timeout_s:

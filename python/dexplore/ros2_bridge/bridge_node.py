@@ -8,7 +8,7 @@ from __future__ import annotations
 import collections
 import threading
 import time
-from typing import TYPE_CHECKING, Any, Callable, Dict, List, Set, Tuple
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Set, Tuple
 
 from geometry_msgs.msg import TransformStamped
 from nav2_msgs.action import NavigateToPose
@@ -67,6 +67,9 @@ class BridgeNode(Node):
         self._queued_goals: "collections.deque[bytes]" = collections.deque(maxlen=MAX_QUEUED_GOALS)
         self._goals_waiting = self.create_guard_condition(self._logging_errors("goal", self._take_queued_goals))
         lcm_bus.subscribe(self._core.channels["goal"], self._on_lcm_goal)
+        # The daemon's heartbeat, for the core's watchdog: only the newest matters.
+        self._latest_status: Optional[bytes] = None
+        lcm_bus.subscribe(self._core.channels["status"], self._on_lcm_status)
         self._stop = threading.Event()
         self._lcm_thread = threading.Thread(target=self._receive_lcm, name="lcm", daemon=True)
 
@@ -192,7 +195,14 @@ class BridgeNode(Node):
         self._queued_goals.append(data)
         self._goals_waiting.trigger()
 
+    def _on_lcm_status(self, channel: str, data: bytes) -> None:  # noqa: ARG002 - on the LCM thread
+        self._latest_status = data
+        self._goals_waiting.trigger()
+
     def _take_queued_goals(self) -> None:
+        status, self._latest_status = self._latest_status, None
+        if status is not None:
+            self._core.on_status(status)
         while self._queued_goals:
             self._core.on_goal(self._queued_goals.popleft())
 

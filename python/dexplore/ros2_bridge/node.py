@@ -111,6 +111,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--use-sim-time", action="store_true", help="use /clock (same as --ros-args -p use_sim_time:=true)")
     p.add_argument("--lcm-url", default="udpm://239.255.76.67:7667?ttl=1",
                    help="LCM URL [udpm://239.255.76.67:7667?ttl=1: the robots' LAN]")
+    p.add_argument("--daemon-timeout", type=_non_negative, default=BridgeConfig.daemon_timeout_s, metavar="S",
+                   help="no status or goal from the daemon for S seconds (node clock): cancel navigation, the "
+                        f"robot stops until the daemon is back; 0 = never [{BridgeConfig.daemon_timeout_s:g}]")
     p.add_argument("--channel-prefix", default=_core.DEFAULT_CHANNEL_PREFIX,
                    help=f"LCM channel prefix [{_core.DEFAULT_CHANNEL_PREFIX}]")
     return p
@@ -156,7 +159,7 @@ def config_from_args(args: argparse.Namespace) -> BridgeConfig:
                        base_frame=f"{prefix}base_footprint", laser_frame=f"{prefix}base_scan",
                        use_tf=not args.no_tf, odom_origin=args.odom_origin, laser_offset=args.laser_offset,
                        effective_range_m=args.effective_range, lidar=lidar_model(args), input=args.input,
-                       channel_prefix=args.channel_prefix)
+                       channel_prefix=args.channel_prefix, daemon_timeout_s=args.daemon_timeout)
     if args.map_grid is not None:
         cfg.map_width, cfg.map_height, cfg.map_resolution = args.map_grid[0], args.map_grid[1], args.map_grid[2]
         cfg.map_origin = (args.map_grid[3], args.map_grid[4])

@@ -203,7 +203,8 @@ def fuzz_swarm(out_dir: "str | Path", duration_s: float = 40.0, per_step: int = 
     """A 2-robot swarm run whose robot 0 receives `per_step` hostile messages every step
     from `start_s` until `stop_margin_s` before the end (so it has handled them all when it
     stops). Returns what was sent and what robot 0 reported: every message is either
-    rejected and counted, or dropped by the kernel (its socket's drop counter)."""
+    rejected and counted, counted as an error (its handling threw and was contained), or
+    dropped by the kernel (its socket's drop counter)."""
     episode = EpisodeConfig(env="forest", robots=2, method=method, seed=1, duration_s=duration_s)
     cfg = SwarmConfig(episode=episode, out_dir=Path(out_dir), log=False, picture=False, daemon=daemon)
     if lcm_url:
@@ -230,11 +231,14 @@ def fuzz_swarm(out_dir: "str | Path", duration_s: float = 40.0, per_step: int = 
     rejected_total = int(sum(final.rejects))
     wall = state.get("wall_end", time.perf_counter()) - state.get("wall_start", time.perf_counter())
     drops = int(final.kernel_drops)
+    # A message whose handling threw is contained and counted as an error, not a reject (none should be).
+    errors = int(final.errors)
     return {
         "sent": dict(hostile.sent),
         "sent_total": sent_total,
         "kernel_drops": drops,
-        "accounted_total": rejected_total + max(drops, 0),
+        "errors": errors,
+        "accounted_total": rejected_total + errors + max(drops, 0),
         "inject_wall_s": wall,
         "handled_per_s": rejected_total / wall if wall > 0 else 0.0,
         "rss_kb": int(final.rss_kb),

@@ -342,7 +342,9 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
                 [str(lcm_tool("lcm-logger")), "-q", "-f", f"--lcm-url={cfg.lcm_url}", str(log_path)],
                 stdout=procs.open(out / "daemons" / "lcm-logger.log"), stderr=subprocess.STDOUT)
         # The world subscribes before any daemon starts, so no announcement is missed.
-        hub = FreeRunningHub(lc, n, geometry)
+        from ..auth import load_keys
+
+        hub = FreeRunningHub(lc, n, geometry, keys=load_keys(cfg.key_file) if cfg.key_file is not None else None)
         hub.truth, hub.range_m = truth, params.radio.range_m
         for i in range(n):
             daemons.start(procs, i, daemon_config_text(cfg, i, truth, params, method_params))

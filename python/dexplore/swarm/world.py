@@ -27,7 +27,7 @@ from typing import Callable, Dict, List, Optional
 import numpy as np
 
 from .. import _core
-from ..auth import unseal
+from ..auth import KINDS as SEALED_KINDS, TeamKey, unseal, verify
 from ..msgs import goal_t, plan_t, pose_t, scan_t, signed_t, status_t
 
 SIGNED_FINGERPRINT = signed_t._get_packed_fingerprint()
@@ -52,6 +52,9 @@ class RadioStats:
     """... of which reached a robot that could not talk to the plan's source at that moment."""
     max_hop_count: int = 0
     malformed: int = 0
+    unauthentic: int = 0
+    """Authenticated team: TX messages the world dropped unread, not sealed by the team key for their channel's
+    robot and kind (forged or unsealed; the radio carries none of them)."""
 
     def add_counters(self, counters: Dict[str, object]) -> None:
         """The Episode's radio_counters() (transmissions, copies, bytes, lost, delivered)."""
@@ -137,8 +140,12 @@ class _Daemon:
 class FreeRunningHub:
     """The world process's LCM handle and what it heard from each daemon (and the radio's stats)."""
 
-    def __init__(self, lc, n: int, geometry, prefix: str = _core.DEFAULT_CHANNEL_PREFIX):
+    def __init__(self, lc, n: int, geometry, prefix: str = _core.DEFAULT_CHANNEL_PREFIX,
+                 keys: Optional[List[TeamKey]] = None):
+        """`keys`: the team's key ring when it authenticates (gossip.authenticate): TX messages are then
+        forwarded and read only if their tag verifies."""
         self.lc, self.prefix = lc, prefix
+        self.keys = keys
         self.channels = _core.ChannelNames(prefix)
         self.robots = [_Daemon(geometry) for _ in range(n)]
         self.radio = RadioStats()
@@ -166,6 +173,11 @@ class FreeRunningHub:
         r = self.robots[found[0]]
         if not r.alive:
             return
+        if self.keys is not None and not self._authentic(found[0], kind, data):
+            # Anyone on the network can publish on a robot's TX channel: only the team key's tag shows it
+            # is the robot's, before the radio carries it or the world reads it as that robot's map.
+            self.radio.unauthentic += 1
+            return
         r.tx.append((RADIO_KINDS[kind], data))
         if kind == "MAP":
             try:
@@ -177,6 +189,14 @@ class FreeRunningHub:
                 plan_t.decode(inner_bytes(data))
             except ValueError:
                 self.radio.malformed += 1
+
+    def _authentic(self, robot: int, kind: str, data: bytes) -> bool:
+        """True if `data` is a signed_t from `robot` of `kind` whose tag a team key made."""
+        opened = unseal(data)
+        if opened is None:
+            return False
+        fields, _ = opened
+        return fields["sender_id"] == robot and fields["kind"] == SEALED_KINDS[kind] and verify(self.keys, data)
 
     def _on_goal(self, channel: str, data: bytes) -> None:
         found = self._robot(channel, "GOAL")

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# ASan + UBSan over what hostile bytes reach: the message decoders and codecs
+# (every GoogleTest of tests/cpp/gossip, their fuzz tests included), the
+# daemon's hostile-message battery and floods, its contained planner exception,
+# and scan insertion at any finite range_max. A separate build (build/asan) of
+# only these test targets; any report fails (halt_on_error, no recovery).
+# Called by scripts/test-all.sh; run it alone after a C++ change to a decoder.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+python="${PYTHON:-.venv/bin/python}"
+site=$("$python" -c 'import site; print(site.getsitepackages()[0])')
+jobs="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
+start=$(date +%s)
+# -O1 -g1: quick to compile, stack traces with lines; no daemon executable or bindings.
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DDEXPLORE_SANITIZE=ON \
+  -DDEXPLORE_BUILD_TESTS=ON -DCMAKE_PREFIX_PATH="$site" >/dev/null
+cmake --build build/asan -j "$jobs" --target dexplore_gossip_test dexplore_sensing_test dexplore_daemon_test
+built=$(date +%s)
+export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+tests=build/asan/tests/cpp
+"$tests/dexplore_gossip_test" --gtest_brief=1
+"$tests/dexplore_sensing_test" --gtest_brief=1 --gtest_filter='ScanInsertion.AnyFiniteRangeMax*'
+"$tests/dexplore_daemon_test" --gtest_brief=1 --gtest_filter='RobotNode.HostileInputs*:RobotNode.RandomFlood*:RobotNode.AForgedSensorTime*:RobotNode.InvalidGoalResults*:RobotNode.APlannerException*'
+echo "sanitize: ASan + UBSan clean; build $((built - start)) s, tests $(($(date +%s) - built)) s"
