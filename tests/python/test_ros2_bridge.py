@@ -353,7 +353,8 @@ def _results(out):
 def test_a_rejected_goal_is_re_sent_with_back_off_and_never_reported_unreachable():
     # Nav2 rejects every goal until it is active: that says nothing about the goal.
     ros = FakeRos()
-    core, out = _core(BridgeConfig(robot_id=0, retry_s=1.0), ros)
+    # Seconds pass without the daemon's statuses (not modelled here): the watchdog is off.
+    core, out = _core(BridgeConfig(robot_id=0, retry_s=1.0, daemon_timeout_s=0.0), ros)
     core.on_goal(goal(0, 7, msgs.goal_t.STATE_ACTIVE, 3.0, 1.0))
     waits = []
     for attempt in range(5):
@@ -526,7 +527,8 @@ def test_bridge_drives_a_real_dexplored_to_send_nav2_goals(tmp_path):
 def test_a_goal_after_a_cancel_waits_for_the_cancelled_goals_result():
     # Nav2 ends every goal it holds when a cancel completes (terminate_all): a goal sent in between would die.
     ros = FakeRos()
-    core, _ = _core(BridgeConfig(robot_id=0, cancel_wait_s=2.0), ros)
+    # Seconds pass without the daemon's statuses (not modelled here): the watchdog is off.
+    core, _ = _core(BridgeConfig(robot_id=0, cancel_wait_s=2.0, daemon_timeout_s=0.0), ros)
     core.on_goal(goal(0, 1, msgs.goal_t.STATE_ACTIVE, 3.0, 1.0))
     first = ros.sent[0][0]
     core.on_goal_response(first, True)
@@ -587,7 +589,8 @@ def test_idle_cancels_every_goal_nav2_may_still_hold():
 
 def test_lost_results_missing_responses_and_a_vanished_server_re_send_the_goal():
     ros = FakeRos()
-    core, out = _core(BridgeConfig(robot_id=0, retry_s=1.0, response_timeout_s=5.0), ros)
+    # Seconds pass without the daemon's statuses (not modelled here): the watchdog is off.
+    core, out = _core(BridgeConfig(robot_id=0, retry_s=1.0, response_timeout_s=5.0, daemon_timeout_s=0.0), ros)
     core.on_goal(goal(0, 1, msgs.goal_t.STATE_ACTIVE, 3.0, 1.0))
     core.on_goal_response(ros.sent[-1][0], True)
     core.on_goal_result(ros.sent[-1][0], 0)  # the result request failed: unknown, so sent again
