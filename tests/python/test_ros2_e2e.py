@@ -84,20 +84,20 @@ def no_tf():
 
 @pytest.fixture(scope="module")
 def daemon_dies():
-    """The daemon's planner throws at its second decision (the test hook); later the daemon is killed (SIGKILL)
+    """The daemon's planner throws at its first decision (the test hook); later the daemon is killed (SIGKILL)
     while Nav2 drives to its goal."""
     return _run("daemon_dies", 44, {
         "namespace": "tb3_3", "tf_topic": "/tf", "tf_static_topic": "/tf_static", "localisation": False,
         "duration_s": 20, "kill_daemon_at_s": 12,
-        "daemon_args": ["--set", "test.throw_at_decision=2"],
+        "daemon_args": ["--set", "test.throw_at_decision=1"],
         "bridge_args": ["--no-tf", "--odom-origin", "{odom_origin}", "--lidar", "lds-01"]})
 
 
 def test_a_planner_exception_is_contained_and_a_killed_daemon_stops_the_robot(daemon_dies):
     r = daemon_dies
-    # The planner's exception: counted, and the daemon kept deciding and sending goals.
+    # The planner's exception: counted, and the daemon decided again on a later tick and Nav2 got that goal.
     assert max(s["errors"] for s in r["status"]) == 1, _explain(r)
-    assert max(s["decisions"] for s in r["status"]) >= 2, _explain(r)
+    assert max(s["decisions"] for s in r["status"]) >= 1 and r["nav_goals"], _explain(r)
     assert "test.throw_at_decision" in r["daemon_err"], r["daemon_err"]
     # Killed while Nav2 drove to its goal: within the watchdog's 2 s (+ its 0.2 s timer) Nav2's goal is
     # cancelled, so the robot stands still instead of driving on.
