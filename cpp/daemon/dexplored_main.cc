@@ -2,10 +2,10 @@
 // logic and channels.h for the channels; `dexplored --help` for usage.
 #include <chrono>
 #include <csignal>
-#include <cstdlib>
-#include <exception>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
@@ -214,6 +214,7 @@ int main(int argc, char** argv) {
   g_node = node.get();
   std::set_terminate(StopOnTerminate);
   auto last_announce = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  int failed_passes = 0;  // consecutive loop passes that threw
   while (!g_stop) {
     try {
       // Announcements until the first tick, then a heartbeat: a status at least
@@ -231,8 +232,14 @@ int main(int argc, char** argv) {
         status = 1;
         break;
       }
+      failed_passes = 0;
     } catch (const std::exception& e) {
-      node->ReportError("the main loop", e.what());  // counted in status_t.errors; the loop runs on
+      node->ReportError("the main loop", e.what());  // counted in status_t.errors; the loop runs on ...
+      if (++failed_passes >= 100) {                  // ... unless it cannot get through a single pass any more
+        std::cerr << "dexplored: error: the main loop failed 100 times in a row; stopping" << std::endl;
+        status = 1;
+        break;
+      }
     }
   }
   try {
