@@ -119,6 +119,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-goal-distance", type=_positive, default=BridgeConfig.max_goal_distance_m, metavar="M",
                    help="refuse daemon goals farther than this from the robot, metres "
                         f"[{BridgeConfig.max_goal_distance_m:g}]; with --map-grid also goals outside the map")
+    p.add_argument("--daemon-timeout", type=_non_negative, default=BridgeConfig.daemon_timeout_s, metavar="S",
+                   help="no status or goal from the daemon for S seconds (node clock): cancel navigation, the "
+                        f"robot stops until the daemon is back; 0 = never [{BridgeConfig.daemon_timeout_s:g}]")
     p.add_argument("--channel-prefix", default=_core.DEFAULT_CHANNEL_PREFIX,
                    help=f"LCM channel prefix [{_core.DEFAULT_CHANNEL_PREFIX}]")
     return p
@@ -167,7 +170,8 @@ def config_from_args(args: argparse.Namespace) -> BridgeConfig:
                        base_frame=f"{prefix}base_footprint", laser_frame=f"{prefix}base_scan",
                        use_tf=not args.no_tf, odom_origin=args.odom_origin, laser_offset=args.laser_offset,
                        effective_range_m=args.effective_range, lidar=lidar_model(args), input=args.input,
-                       channel_prefix=args.channel_prefix, max_goal_distance_m=args.max_goal_distance)
+                       channel_prefix=args.channel_prefix, max_goal_distance_m=args.max_goal_distance,
+                       daemon_timeout_s=args.daemon_timeout)
     if args.map_grid is not None:
         cfg.map_width, cfg.map_height, cfg.map_resolution = args.map_grid[0], args.map_grid[1], args.map_grid[2]
         cfg.map_origin = (args.map_grid[3], args.map_grid[4])
