@@ -54,15 +54,21 @@ std::array<uint8_t, kTagBytes> HmacSha256(const std::array<uint8_t, kKeyBytes>& 
 
 // -- keys -------------------------------------------------------------------------------------
 
-KeyRing::KeyRing(TeamKey current, std::optional<TeamKey> previous)
-    : current_(current), previous_(previous) {
-  if (previous_ && previous_->id == current_.id)
-    throw std::invalid_argument("the previous key must have another id than the current one");
+KeyRing::KeyRing(TeamKey current, std::vector<TeamKey> accepted)
+    : current_(current), accepted_(std::move(accepted)) {
+  if (accepted_.size() > kMaxAccepted)
+    throw std::invalid_argument("a key ring holds the current key and at most two accepted ones");
+  for (size_t i = 0; i < accepted_.size(); ++i) {
+    if (accepted_[i].id == current_.id) throw std::invalid_argument("an accepted key must have another id than the current one");
+    for (size_t j = 0; j < i; ++j)
+      if (accepted_[j].id == accepted_[i].id) throw std::invalid_argument("two accepted keys have the same id");
+  }
 }
 
 const TeamKey* KeyRing::Find(int32_t id) const {
   if (id == current_.id) return &current_;
-  if (previous_ && id == previous_->id) return &*previous_;
+  for (const TeamKey& k : accepted_)
+    if (k.id == id) return &k;
   return nullptr;
 }
 
@@ -93,6 +99,7 @@ KeyRing KeyRing::Load(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read key file " + path);
   std::vector<TeamKey> keys;
+  int current = -1;  // index of the current key in keys
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
@@ -103,8 +110,9 @@ KeyRing KeyRing::Load(const std::string& path) {
     std::string word, id_text, hex, extra;
     if (!(words >> word)) continue;
     const std::string where = "key file " + path + " line " + std::to_string(number) + ": ";
-    if (word != "key" || !(words >> id_text >> hex) || (words >> extra))
-      throw std::runtime_error(where + "expected `key ID HEX` (64 hex digits); regenerate with dexplore keygen");
+    if ((word != "key" && word != "accept") || !(words >> id_text >> hex) || (words >> extra))
+      throw std::runtime_error(where + "expected `key ID HEX` or `accept ID HEX` (64 hex digits); regenerate "
+                               "with dexplore keygen");
     TeamKey key;
     try {
       if (id_text.empty() || id_text.size() > 10 ||
@@ -126,13 +134,22 @@ KeyRing KeyRing::Load(const std::string& path) {
     }
     for (const TeamKey& k : keys)
       if (k.id == key.id) throw std::runtime_error(where + "key id " + id_text + " appears twice");
+    // The first `key` line is the current key; every other key only opens.
+    if (word == "key" && current < 0) {
+      current = static_cast<int>(keys.size());
+    }
     keys.push_back(key);
   }
-  if (keys.empty()) throw std::runtime_error("key file " + path + " holds no key; create one with dexplore keygen");
-  if (keys.size() > 2)
+  if (current < 0)
+    throw std::runtime_error("key file " + path + " holds no `key` line (the current key); create one with "
+                             "dexplore keygen");
+  if (keys.size() > 1 + KeyRing::kMaxAccepted)
     throw std::runtime_error("key file " + path + " holds " + std::to_string(keys.size()) +
-                             " keys; at most two (the current and the previous one)");
-  return keys.size() == 2 ? KeyRing(keys[0], keys[1]) : KeyRing(keys[0]);
+                             " keys; at most three (the current one, a staged next one and the previous one)");
+  std::vector<TeamKey> accepted;
+  for (size_t i = 0; i < keys.size(); ++i)
+    if (static_cast<int>(i) != current) accepted.push_back(keys[i]);
+  return KeyRing(keys[static_cast<size_t>(current)], std::move(accepted));
 }
 
 // -- replay ------------------------------------------------------------------------------------

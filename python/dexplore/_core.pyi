@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
+__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'SOURCE_DIGEST', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_auth', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
 class LidarParams:
     """
     Planar 360-degree lidar: beam count and range (m)
@@ -101,20 +101,20 @@ class GossipParams:
         raises ValueError naming the first out-of-range field
         """
     @property
-    def auth_future_s(self) -> float:
+    def auth_max_burst(self) -> int:
         """
-        authenticate: reject messages sent later than now + this (clock skew), seconds; must be >= 0
+        authenticate: how far a sender's sequence may run ahead at once, count; must be >= 0
         """
-    @auth_future_s.setter
-    def auth_future_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    @auth_max_burst.setter
+    def auth_max_burst(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def auth_window_s(self) -> float:
+    def auth_max_rate_hz(self) -> float:
         """
-        authenticate: reject messages sent longer ago, seconds; must be positive
+        authenticate: a sender's sequence may run ahead at most this fast (plus auth_max_burst), 1/s; must be positive
         """
-    @auth_window_s.setter
-    def auth_window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    @auth_max_rate_hz.setter
+    def auth_max_rate_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def authenticate(self) -> bool:
@@ -147,14 +147,6 @@ class GossipParams:
         """
     @fresh_s.setter
     def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def future_tolerance_s(self) -> float:
-        """
-        decoder rejects generation times beyond now + this, seconds; must be >= 0
-        """
-    @future_tolerance_s.setter
-    def future_tolerance_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def hop_limit(self) -> int:
@@ -223,7 +215,7 @@ class PeerPlan:
     @property
     def generation_time_s(self) -> float:
         """
-        source's sim time at generation, seconds
+        generation time on the holder's clock, seconds (a peer's: reception time minus its age)
         """
     @generation_time_s.setter
     def generation_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -239,7 +231,7 @@ class PeerPlan:
     @property
     def received_time_s(self) -> float:
         """
-        receiver's sim time at reception, seconds
+        the holder's clock at reception, seconds
         """
     @received_time_s.setter
     def received_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -267,6 +259,14 @@ class PeerPlan:
         """
     @source_id.setter
     def source_id(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def source_utime(self) -> int:
+        """
+        generation time on the source's clock, microseconds (with source_id and sequence: its identity)
+        """
+    @source_utime.setter
+    def source_utime(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def waypoints(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -2745,6 +2745,10 @@ def belief_geometry(params: EpisodeParams, truth: GridGeometry) -> GridGeometry:
     """
     the geometry of every robot's belief for a truth geometry
     """
+def bench_auth(seconds: typing.SupportsFloat | typing.SupportsIndex = 2.0) -> dict[str, float]:
+    """
+    authenticating a plan message: the team key's HMAC-SHA256 vs per-robot Ed25519 (dict of figures)
+    """
 def bench_mcts(seconds: typing.SupportsFloat | typing.SupportsIndex = 2.0) -> dict[str, float]:
     """
     DMCE MCTS iterations per second (0.5 m forest, 90 beams, depth 5, 4 peers, PPI on; dict of figures)
@@ -2773,13 +2777,13 @@ def default_resolution(kind: str) -> float:
     """
     default planning resolution for a kind, metres (0.25 urban, else 0.5)
     """
-def encode_plan(plan: PeerPlan) -> bytes:
+def encode_plan(plan: PeerPlan, now_s: typing.SupportsFloat | typing.SupportsIndex) -> bytes:
     """
-    LCM plan_t bytes of a plan (utime in microseconds, float metres)
+    LCM plan_t bytes of a plan sent at now_s (the sender's clock, s): utime = source_utime, age_us = now_s - generation_time_s, float metres
     """
 def encoded_plan_size(num_waypoints: typing.SupportsInt | typing.SupportsIndex) -> int:
     """
-    LCM-encoded size of a plan_t with that many waypoints, bytes (40 + 8 n)
+    LCM-encoded size of a plan_t with that many waypoints, bytes (48 + 8 n)
     """
 def episode_threads() -> int:
     """
@@ -2873,5 +2877,6 @@ ANY_CHANNEL_PREFIX: str = '[A-Za-z]+'
 DECISIONS_CSV_HEADER: str = 'robot,time_s,kind,reason,gain_m2,goal_x,goal_y,goal_distance_m,penalty_m2,best_gain_m2,best_penalty_m2,ppi_changed'
 DEFAULT_CHANNEL_PREFIX: str = 'DX'
 DEFAULT_ROBOT_LCM_URL: str = 'udpm://239.255.76.68:7668?ttl=0'
+SOURCE_DIGEST: str
 __version__: str = '0.1.0'
 viewpoint_feature_names: list = ['gain', 'path_distance', 'frontier', 'teammate_distance', 'peer_plan_distance', 'own_trajectory', 'current_goal', 'heading_alignment', 'utility']

@@ -4,9 +4,12 @@ authenticated team. The robots themselves seal and open in C++
 (cpp/gossip/auth.h, OpenSSL); this module follows the same rules with the
 standard library's ``hmac`` and ``hashlib``.
 
-Key file: lines ``key ID HEX`` (32 bytes as 64 hex digits), ``#`` comments; the
-first key is the current one, an optional second the previous one (still
-accepted, so a team can switch keys robot by robot). Mode 0600."""
+Key file: a line ``key ID HEX`` (32 bytes as 64 hex digits) for the current
+key, which seals and opens; lines ``accept ID HEX`` for keys that only open
+(at most two: a staged next key and the previous one; a second ``key`` line,
+as older files have, counts as accepted); ``#`` comments. Mode 0600.
+Rotation is two-phase (``dexplore keygen --stage``, then ``--activate``, then
+``--retire``), so the team never splits (docs/robots.md, "Rotation")."""
 from __future__ import annotations
 
 import dataclasses
@@ -36,17 +39,21 @@ class TeamKey:
 
 
 def _parse(text: str, path: str) -> List[TeamKey]:
+    """[current, *accepted] of a key file's text (the daemon's rules)."""
     keys: List[TeamKey] = []
+    current = -1
     for number, raw in enumerate(text.splitlines(), 1):
         words = raw.split("#", 1)[0].split()
         if not words:
             continue
         where = f"key file {path} line {number}"
-        if len(words) != 3 or words[0] != "key":
-            raise DexploreError(f"{where}: expected `key ID HEX` (64 hex digits); regenerate with dexplore keygen")
+        if len(words) != 3 or words[0] not in ("key", "accept"):
+            raise DexploreError(f"{where}: expected `key ID HEX` or `accept ID HEX` (64 hex digits); regenerate "
+                                "with dexplore keygen")
         # ASCII digits only, as the daemon reads them (int() would also take "1_0" or other scripts' digits).
-        if not re.fullmatch(r"[0-9]{1,10}", words[1]) or int(words[1]) > MAX_KEY_ID:
-            raise DexploreError(f"{where}: key id must be an integer in 0..{MAX_KEY_ID}, got '{words[1]}'")
+        if not re.fullmatch(r"[0-9]{1,10}", words[1]) or not 1 <= int(words[1]) <= MAX_KEY_ID:
+            raise DexploreError(f"{where}: key id must be an integer in 1..{MAX_KEY_ID} (0 is the public "
+                                f"simulation key's), got '{words[1]}'")
         key_id = int(words[1])
         if len(words[2]) != 2 * KEY_BYTES:
             raise DexploreError(f"{where}: a key is 64 hex digits (32 bytes), got {len(words[2])}")
@@ -56,12 +63,15 @@ def _parse(text: str, path: str) -> List[TeamKey]:
             raise DexploreError(f"{where}: the key has a character that is not a hex digit") from None
         if any(k.id == key_id for k in keys):
             raise DexploreError(f"{where}: key id {key_id} appears twice")
+        if words[0] == "key" and current < 0:
+            current = len(keys)
         keys.append(TeamKey(key_id, secret))
-    if not keys:
-        raise DexploreError(f"key file {path} holds no key; create one with dexplore keygen")
-    if len(keys) > 2:
-        raise DexploreError(f"key file {path} holds {len(keys)} keys; at most two (the current and the previous one)")
-    return keys
+    if current < 0:
+        raise DexploreError(f"key file {path} holds no `key` line (the current key); create one with dexplore keygen")
+    if len(keys) > 3:
+        raise DexploreError(f"key file {path} holds {len(keys)} keys; at most three (the current one, a staged next "
+                            "one and the previous one)")
+    return [keys[current]] + [k for i, k in enumerate(keys) if i != current]
 
 
 def load_keys(path: "str | Path") -> List[TeamKey]:
@@ -85,26 +95,53 @@ def load_keys(path: "str | Path") -> List[TeamKey]:
     return _parse(text, str(p))
 
 
-def write_key_file(path: "str | Path", rotate: bool = False) -> List[TeamKey]:
-    """A new key file, or with ``rotate`` a new current key that keeps the old current one as previous.
+#: write_key_file's steps: a new file, then the two phases of a rotation and the retirement of the old key.
+KEY_FILE_STEPS = ("new", "stage", "activate", "retire")
+
+
+def write_key_file(path: "str | Path", step: str = "new") -> List[TeamKey]:
+    """Writes a key file, or one step of a rotation; returns [current, *accepted] as written.
+
+    - ``new``: a new file with key id 1;
+    - ``stage``: adds a new key that robots accept but do not seal with yet (phase 1: give every robot
+      this file, one by one; the team talks on the old key throughout);
+    - ``activate``: the staged key becomes the current one, the old current one is still accepted
+      (phase 2: give every robot this file, one by one; robots on either file understand each other);
+    - ``retire``: drops every key but the current one (once every robot has the activated file).
 
     Written 0600 beside the target and renamed over it, so a crash leaves the old file whole."""
     p = Path(path)
+    if step not in KEY_FILE_STEPS:
+        raise DexploreError(f"unknown key file step {step!r}; one of {', '.join(KEY_FILE_STEPS)}")
     if not p.parent.is_dir():
         raise DexploreError(f"{p}: directory {p.parent} does not exist; create it first")
-    if rotate:
-        old = load_keys(p)
-        newest = max(k.id for k in old)
-        if newest >= MAX_KEY_ID:
-            raise DexploreError(f"{p}: key id {newest} is the largest there is; start a new file with dexplore keygen")
-        keys = [TeamKey(newest + 1, secrets.token_bytes(KEY_BYTES)), old[0]]
-    else:
+    if step == "new":
         if p.exists():
-            raise DexploreError(f"{p} exists; rotate its key with `dexplore keygen --rotate {p}`, or remove it first")
-        keys = [TeamKey(1, secrets.token_bytes(KEY_BYTES))]
+            raise DexploreError(f"{p} exists; rotate its key with `dexplore keygen --stage {p}` (then --activate), "
+                                "or remove it first")
+        current, accepted = TeamKey(1, secrets.token_bytes(KEY_BYTES)), []
+    else:
+        old = load_keys(p)
+        current, accepted = old[0], old[1:]
+        staged = [k for k in accepted if k.id > current.id]
+        if step == "stage":
+            if staged:
+                raise DexploreError(f"{p}: key id {staged[0].id} is staged already; `dexplore keygen --activate {p}` "
+                                    "once every robot has this file")
+            newest = max(k.id for k in old)
+            if newest >= MAX_KEY_ID:
+                raise DexploreError(f"{p}: key id {newest} is the largest there is; start a new file with "
+                                    "dexplore keygen")
+            accepted = [TeamKey(newest + 1, secrets.token_bytes(KEY_BYTES))] + [k for k in accepted if k.id < current.id]
+        elif step == "activate":
+            if not staged:
+                raise DexploreError(f"{p}: no staged key to activate; `dexplore keygen --stage {p}` first")
+            current, accepted = staged[0], [current]
+        else:  # retire
+            accepted = []
     lines = ["# dexplore team key: keep it secret (mode 0600); give every robot of the team the same file.",
-             "# First line: the current key (seals and opens); second: the previous one (still opens)."]
-    lines += [f"key {k.id} {k.secret.hex()}" for k in keys]
+             "# key: the current key (seals and opens); accept: keys that only open (a staged or a previous one)."]
+    lines += [f"key {current.id} {current.secret.hex()}"] + [f"accept {k.id} {k.secret.hex()}" for k in accepted]
     tmp = p.with_name(f".{p.name}.tmp-{os.getpid()}")
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
     try:
@@ -116,7 +153,7 @@ def write_key_file(path: "str | Path", rotate: bool = False) -> List[TeamKey]:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
-    return keys
+    return [current] + accepted
 
 
 def fingerprint() -> bytes:

@@ -8,7 +8,7 @@ from . import _core
 
 
 #: Every benchmark ``--only`` can name; daemon and fuzz run only when named.
-BENCHMARKS = ("scan", "mcts", "episode", "teams", "rl", "record", "daemon", "fuzz")
+BENCHMARKS = ("scan", "mcts", "auth", "episode", "teams", "rl", "record", "daemon", "fuzz")
 
 
 def run_benchmarks(seconds: float = 2.0, only: Optional[Set[str]] = None) -> Dict[str, float]:
@@ -22,6 +22,8 @@ def run_benchmarks(seconds: float = 2.0, only: Optional[Set[str]] = None) -> Dic
         figures.update(_core.bench_scan(seconds))
     if (only is None or "mcts" in only) and hasattr(_core, "bench_mcts"):
         figures.update(_core.bench_mcts(seconds))
+    if only is None or "auth" in only:
+        figures.update(_core.bench_auth(seconds))
     if only is None or "episode" in only:
         figures.update(bench_episode())
     if (only is None and _rl_installed()) or (only is not None and "rl" in only):

@@ -19,7 +19,7 @@ def cli(*args, timeout=300):
                           timeout=timeout)
 
 
-def test_keygen_writes_a_private_file_and_rotates(tmp_path):
+def test_keygen_writes_a_private_file_and_rotates_in_two_phases(tmp_path):
     path = tmp_path / "team.key"
     proc = cli("keygen", str(path))
     assert proc.returncode == 0, proc.stderr
@@ -27,19 +27,31 @@ def test_keygen_writes_a_private_file_and_rotates(tmp_path):
     (first,) = load_keys(path)
     assert first.id == 1 and len(first.secret) == KEY_BYTES
     again = cli("keygen", str(path))
-    assert again.returncode == 2 and "--rotate" in again.stderr  # never overwrites a key
-    assert cli("keygen", "--rotate", str(path)).returncode == 0
-    current, previous = load_keys(path)
-    assert (current.id, previous) == (2, first) and current.secret != first.secret
-    assert cli("keygen", "--rotate", str(path)).returncode == 0
-    assert [k.id for k in load_keys(path)] == [3, 2]  # key 1 is retired
+    assert again.returncode == 2 and "--stage" in again.stderr  # never overwrites a key
+    assert cli("keygen", "--activate", str(path)).returncode == 2  # nothing staged yet
+    # Phase 1: the new key is accepted, the old one still seals.
+    assert cli("keygen", "--stage", str(path)).returncode == 0
+    current, staged = load_keys(path)
+    assert (current, staged.id) == (first, 2) and staged.secret != first.secret
+    assert "accept 2 " in path.read_text()
+    assert cli("keygen", "--stage", str(path)).returncode == 2  # one staged key at a time
+    # Phase 2: the new key seals, the old one is still accepted.
+    assert cli("keygen", "--activate", str(path)).returncode == 0
+    assert load_keys(path) == [staged, first]
+    assert cli("keygen", "--retire", str(path)).returncode == 0
+    assert load_keys(path) == [staged]
+    # The one-step rotation that split the team is gone, with a message saying why.
+    gone = cli("keygen", "--rotate", str(path))
+    assert gone.returncode == 2 and "two phases" in gone.stderr
 
 
 @pytest.mark.parametrize("text, mode, message", [
     ("key 1 " + "ab" * 32 + "\n", 0o644, "chmod 600"),
     ("key 1 " + "ab" * 31 + "\n", 0o600, "64 hex digits"),
     ("key one " + "ab" * 32 + "\n", 0o600, "key id"),
-    ("# empty\n", 0o600, "no key"),
+    ("# empty\n", 0o600, "no `key` line"),
+    ("accept 2 " + "ab" * 32 + "\n", 0o600, "no `key` line"),
+    ("key 0 " + "ab" * 32 + "\n", 0o600, "0 is the public simulation key"),
     ("secret\n", 0o600, "expected `key ID HEX`"),
 ])
 def test_bad_key_files_say_what_is_wrong(tmp_path, text, mode, message):
@@ -113,7 +125,7 @@ def test_keygen_edge_cases(tmp_path):
     path.write_text(f"key 2147483647 {'ab' * 32}\n")
     os.chmod(path, 0o600)
     with pytest.raises(DexploreError, match="largest"):
-        write_key_file(path, rotate=True)
+        write_key_file(path, step="stage")
 
 
 def test_an_authenticated_swarm_takes_any_radio_delay(tmp_path):

@@ -602,6 +602,56 @@ TEST(RobotNode, ARestartedRobotWhoseClockSteppedBackRejoinsWithinTwoSeconds) {
   std::remove((dir + "/boot_epoch.robot1").c_str());
 }
 
+// Two-phase key rotation (docs/robots.md): the robots accept the new key one by one, then seal with
+// it one by one, then drop the old one; at every step every robot still takes every peer's plans.
+TEST(RobotNode, TheTeamKeepsExchangingPlansWhileRobotsTakeTheNewKeyOneByOne) {
+  const std::string dir = ::testing::TempDir() + "dexplore_rotation_" + std::to_string(::getpid());
+  const std::string a = "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff";
+  const std::string b = "ffeeddccbbaa99887766554433221100ffeeddccbbaa99887766554433221100";
+  const auto key_file = [&](const std::string& name, const std::string& text) {
+    const std::string path = dir + "." + name + ".key";
+    std::ofstream(path) << text;
+    ::chmod(path.c_str(), 0600);
+    return path;
+  };
+  const std::string old_key = key_file("old", "key 1 " + a + "\n");
+  const std::string staged = key_file("staged", "key 1 " + a + "\naccept 2 " + b + "\n");
+  const std::string active = key_file("active", "key 2 " + b + "\naccept 1 " + a + "\n");
+  const std::string retired = key_file("retired", "key 2 " + b + "\n");
+  MiniWorld world(3, "dmce+ppi+mh", {{3.0, 8.0}, {6.0, 8.0}, {9.0, 8.0}});
+  for (int i = 0; i < 3; ++i) {
+    world.config(i).method_params.gossip.authenticate = true;
+    world.config(i).method_params.gossip.key_file = old_key;
+    world.config(i).state_dir = dir;
+  }
+  world.move_ = false;  // all in radio range
+  world.Start();
+  world.Run(5.0);
+  int steps = 0;
+  for (const std::string& phase : {staged, active, retired}) {
+    for (int i = 0; i < 3; ++i) {
+      world.config(i).method_params.gossip.key_file = phase;
+      world.Restart(i);
+      world.Run(3.0);
+      ++steps;
+      for (int r = 0; r < 3; ++r) {
+        const RobotNode& node = *world.nodes_[static_cast<size_t>(r)];
+        EXPECT_EQ(node.counters().rejects[static_cast<size_t>(Reject::kWrongKey)], 0) << "step " << steps << " robot " << r;
+        for (int peer = 0; peer < 3; ++peer) {
+          if (peer == r) continue;
+          const PeerPlan* p = node.store()->NewestFrom(peer);
+          ASSERT_NE(p, nullptr) << "step " << steps << ": robot " << r << " holds no plan of " << peer;
+          EXPECT_GE(p->generation_time_s, node.time_s() - 2.0) << "step " << steps << " robot " << r << " peer " << peer;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(steps, 9);
+  EXPECT_EQ(world.nodes_[0]->agent().authenticator()->keys().current().id, 2);
+  for (const std::string& f : {old_key, staged, active, retired}) std::remove(f.c_str());
+  for (int i = 0; i < 3; ++i) std::remove((dir + "/boot_epoch.robot" + std::to_string(i)).c_str());
+}
+
 TEST(SensorClock, OnTheWallClockTheFirstStampMustBeNearItAndVotesMustSpanMonotonicTime) {
   SensorClock clock(true, 5.0, 1.0);
   bool resynced = false;

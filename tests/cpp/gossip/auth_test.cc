@@ -94,7 +94,7 @@ TEST(Authenticator, ForgeriesReplaysAndOldKeysAreRejected) {
 TEST(Authenticator, RotationAcceptsThePreviousKeyOnly) {
   Authenticator old_tx(0, 2, KeyRing(Key(1, 0x11)), AuthParams{});
   Authenticator older_tx(0, 2, KeyRing(Key(5, 0x22)), AuthParams{}, 100);
-  Authenticator rx(1, 2, KeyRing(Key(2, 0x33), Key(1, 0x11)), AuthParams{});
+  Authenticator rx(1, 2, KeyRing(Key(2, 0x33), {Key(1, 0x11)}), AuthParams{});
   std::vector<uint8_t> m;
   old_tx.Seal(RadioKind::kMap, Payload(), &m);
   EXPECT_EQ(OpenAt(&rx, m, 0.0, 0, RadioKind::kMap).verdict, Reject::kNone);
@@ -184,6 +184,19 @@ TEST_F(KeyFile, LoadsCurrentAndPrevious) {
   EXPECT_EQ(ring.Find(2), nullptr);
 }
 
+TEST_F(KeyFile, AStagedKeyOnlyOpensWhileTheCurrentOneSeals) {
+  Write(std::string("key 4 ") + kHexA + "\naccept 5 " + kHexB + "  # staged\n");
+  const KeyRing ring = KeyRing::Load(path);
+  EXPECT_EQ(ring.current().id, 4);
+  ASSERT_EQ(ring.accepted().size(), 1u);
+  EXPECT_EQ(ring.accepted()[0].id, 5);
+  ASSERT_NE(ring.Find(5), nullptr);
+  // The staged key may come first in the file: the `key` line is the current one wherever it is.
+  Write(std::string("accept 5 ") + kHexB + "\nkey 4 " + kHexA + "\naccept 3 " + kHexA + "\n");
+  EXPECT_EQ(KeyRing::Load(path).current().id, 4);
+  EXPECT_EQ(KeyRing::Load(path).accepted().size(), 2u);
+}
+
 TEST_F(KeyFile, BadFilesSayWhatIsWrong) {
   Write(std::string("key 1 ") + kHexA + "\n", 0644);
   EXPECT_NE(ErrorOf().find("chmod 600"), std::string::npos) << ErrorOf();
@@ -196,9 +209,11 @@ TEST_F(KeyFile, BadFilesSayWhatIsWrong) {
   Write(std::string("key 0 ") + kHexA + "\n");
   EXPECT_NE(ErrorOf().find("0 is the public simulation key"), std::string::npos) << ErrorOf();
   Write("# nothing\n");
-  EXPECT_NE(ErrorOf().find("no key"), std::string::npos);
-  Write(std::string("key 1 ") + kHexA + "\nkey 2 " + kHexB + "\nkey 3 " + kHexA + "\n");
-  EXPECT_NE(ErrorOf().find("at most two"), std::string::npos);
+  EXPECT_NE(ErrorOf().find("no `key` line"), std::string::npos);
+  Write(std::string("accept 2 ") + kHexB + "\n");
+  EXPECT_NE(ErrorOf().find("no `key` line"), std::string::npos);
+  Write(std::string("key 1 ") + kHexA + "\naccept 2 " + kHexB + "\naccept 3 " + kHexA + "\naccept 4 " + kHexB + "\n");
+  EXPECT_NE(ErrorOf().find("at most three"), std::string::npos);
   std::string hex = kHexA;
   hex[5] = 'g';
   Write("key 1 " + hex + "\n");

@@ -21,4 +21,11 @@ std::map<std::string, double> BenchScan(double seconds = 2.0);
 /// `seconds` of wall time.
 std::map<std::string, double> BenchMcts(double seconds = 2.0);
 
+/// What authenticating a 16-waypoint plan message costs: auth_hmac_* (the
+/// team key's HMAC-SHA256, seal and open, as the robots do) and
+/// auth_ed25519_* (per-robot Ed25519 signatures via OpenSSL, sign and verify:
+/// what per-robot keys would cost), with each one's bytes on the wire and
+/// auth_ed25519_vs_hmac_time. Runs roughly `seconds` of wall time.
+std::map<std::string, double> BenchAuth(double seconds = 2.0);
+
 }  // namespace dexplore

@@ -32,30 +32,36 @@ struct TeamKey {
   std::array<uint8_t, kKeyBytes> bytes{};
 };
 
-/// The keys a robot holds: the current one seals and opens; after a rotation
-/// the previous one still opens, so robots can switch keys one at a time.
+/// The keys a robot holds: the current one seals and opens; up to two more
+/// only open (accepted). Rotation is two-phase, so the team never splits:
+/// every robot first accepts the new key (staged), then robots seal with it
+/// one by one while still accepting the old one (docs/robots.md, "Rotation").
 class KeyRing {
  public:
+  static constexpr size_t kMaxAccepted = 2;
   KeyRing() = default;
-  explicit KeyRing(TeamKey current, std::optional<TeamKey> previous = std::nullopt);
+  /// @throws std::invalid_argument for a repeated id or more than kMaxAccepted accepted keys.
+  explicit KeyRing(TeamKey current, std::vector<TeamKey> accepted = {});
 
-  /// Reads a key file (`dexplore keygen`): lines `key ID HEX` (64 hex digits),
-  /// `#` comments; the first key is the current one, an optional second the
-  /// previous one. @throws std::runtime_error naming the problem and the fix:
+  /// Reads a key file (`dexplore keygen`): a line `key ID HEX` (64 hex
+  /// digits) for the current key, lines `accept ID HEX` for keys that only
+  /// open (a second `key` line, as older files have, is accepted too), `#`
+  /// comments. @throws std::runtime_error naming the problem and the fix:
   /// missing or unreadable file, readable or writable by group or others,
-  /// malformed line, duplicate id, no key, more than two keys.
+  /// malformed line, duplicate or reserved id, no current key, more than three keys.
   static KeyRing Load(const std::string& path);
   /// The fixed, public key of simulations without a key file: it measures
   /// what authentication costs; it keeps nothing secret.
   static KeyRing ForSimulation();
 
   const TeamKey& current() const { return current_; }
+  const std::vector<TeamKey>& accepted() const { return accepted_; }
   /// The key with this id, or nullptr.
   const TeamKey* Find(int32_t id) const;
 
  private:
   TeamKey current_;
-  std::optional<TeamKey> previous_;
+  std::vector<TeamKey> accepted_;
 };
 
 struct AuthParams {
