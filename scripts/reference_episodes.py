@@ -3,7 +3,7 @@
 
     scripts/reference_episodes.py                 # check the fast subset (what CI runs)
     scripts/reference_episodes.py --full          # check every reference episode (a benchmark, minutes)
-    scripts/reference_episodes.py --update --full # rewrite the goldens (only when behaviour changes on purpose)
+    scripts/reference_episodes.py --update [--full] # rewrite the chosen set's goldens (only when behaviour changes on purpose; run both)
 
 The full set is every method in every generated world at 5 robots, plus teams of
 12, 25 and 50; the fast subset is every method once, on a shorter clock. Each

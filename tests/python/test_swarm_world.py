@@ -3,7 +3,7 @@ from types import SimpleNamespace as NS
 
 from dexplore.auth import TeamKey, seal
 from dexplore.msgs import pose_t
-from dexplore.swarm.world import FreeRunningHub
+from dexplore.swarm.world import Buses, FreeRunningHub
 
 
 class _Lcm:
@@ -12,7 +12,8 @@ class _Lcm:
 
 
 def _hub(keys):
-    return FreeRunningHub(_Lcm(), 2, NS(width=8, height=8, resolution=0.5, origin=(0.0, 0.0)), keys=keys)
+    return FreeRunningHub(Buses(_Lcm(), _Lcm()), 2, NS(width=8, height=8, resolution=0.5, origin=(0.0, 0.0)),
+                          keys=keys)
 
 
 def _beacon(robot):
