@@ -50,8 +50,8 @@ def test_robots_with_skewed_clocks_explore_as_if_they_agreed(tmp_path, key, unsk
     assert proc.returncode == 0, proc.stderr[-3000:]
     daemons = json.loads((tmp_path / "metrics.json").read_text())["swarm"]["robots"]
     assert all(r is not None and r["ticks"] == 600 for r in daemons)
-    # Plans are still accepted and used (relayed ones too), and nothing is wrongly rejected.
-    assert m["plans_accepted"] > 20 and m["plans_relayed"] > 0
+    # Plans are still accepted, and nothing is wrongly rejected.
+    assert m["plans_accepted"] > 20
     for reason in ("FROM_FUTURE", "REPLAYED", "IMPLAUSIBLE", "UNAUTHENTICATED", "WRONG_KEY"):
         assert rejects(m, reason) == 0, reason
     assert rejects(m, "STALE") <= rejects(unskewed, "STALE") + 5

@@ -374,7 +374,8 @@ def _team_key(tmp_path):
 
     path = tmp_path / "team.key"
     write_key_file(path)
-    write_key_file(path, rotate=True)  # a current and a previous key, as after a rotation
+    write_key_file(path, step="stage")
+    write_key_file(path, step="activate")  # a current and a previous key, as after a rotation
     return path
 
 

@@ -131,7 +131,7 @@ class HostileInput:
         out["SCAN"].append(("huge_count", bytes(huge)))
         out["PLAN"] = self._generic(self._plan().encode(), pose.encode())
         for name, field, value in (("nan", "x", [float("nan")] * 3), ("out_of_map", "y", [big] * 3),
-                                   ("future", "utime", self._now() + 10**8), ("bad_hop", "hop_count", -1),
+                                   ("future", "age_us", -10**8), ("bad_hop", "hop_count", -1),
                                    ("wrong_sender", "sender_id", self.target), ("bad_source", "source_id", 99)):
             m = self._plan()
             setattr(m, field, value)
@@ -141,14 +141,14 @@ class HostileInput:
         out["PLAN"].append(("no_waypoints", m.encode()))
         out["MAP"] = self._generic(self._patch().encode(), pose.encode())
         for name, field, value in (("bad_geometry", "resolution", g.resolution * 2), ("out_of_map", "ix0", g.width - 2),
-                                   ("wrong_robot", "robot_id", self.target), ("future", "utime", self._now() + 10**8),
-                                   ("bad_value", "data", bytes([0xFF] * 16))):
+                                   ("wrong_robot", "robot_id", self.target), ("bad_value", "data", bytes([0xFF] * 16))):
             m = self._patch()
             setattr(m, field, value)
             out["MAP"].append((name, m.encode()))
         out["BEACON"] = self._generic(self._pose(self.peer).encode(), self._plan().encode())
-        for name, field, value in (("nan", "yaw", float("inf")), ("out_of_map", "x", big), ("wrong_robot", "robot_id", self.target),
-                                   ("future", "utime", self._now() + 10**8)):
+        # (A peer's tile or beacon stamp is its own clock's, not judged: no "future" variant of them.)
+        for name, field, value in (("nan", "yaw", float("inf")), ("out_of_map", "x", big),
+                                   ("wrong_robot", "robot_id", self.target)):
             m = self._pose(self.peer)
             setattr(m, field, value)
             out["BEACON"].append((name, m.encode()))

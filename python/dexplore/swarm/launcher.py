@@ -289,7 +289,7 @@ class _Processes:
 
         ring = load_keys(cfg.key_file)
         ids = {k.id for k in ring}
-        old_id = min(ids) - 1 if min(ids) > 0 else max(ids) + 1000
+        old_id = min(ids) - 1 if min(ids) > 1 else max(ids) + 1000  # never 0: the simulation key's
         kinds = "PLAN,MAP" if _core.method_traits(cfg.episode.method).shares_plans else "MAP"
         for k in range(cfg.rogues):
             old_key = out / "daemons" / f"rogue{k}.oldkey"
