@@ -315,6 +315,7 @@ def main():
         [str(find_dexplored()), "--robot-lcm-url", url, "--set", f"map.width={g.width}", "--set", f"map.height={g.height}",
          "--set", f"map.resolution={g.resolution}", "--set", f"map.origin_x={-offset[0]}",
          "--set", f"map.origin_y={-offset[1]}", "--set", "radio=direct", "--set", "method=dmce+ppi+mh",
+         "--set", "clock=sim",  # the scenario's ROS clock is a simulator's (use_sim_time), from 1000 s
          "--set", "robot.speed_mps=0.22", "--set", "robot.diameter_m=0.3", *cfg.get("daemon_args", [])],
         env=daemon_env(env), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     lc = lcm.LCM(url)

@@ -35,7 +35,7 @@ def test_lcm_spy_shows_a_decoded_plan(tmp_path):
     found = json.loads(proc.stdout.strip().splitlines()[-1])
     # The window check: lcm-spy opened a viewer window named after the plan channel.
     assert found["viewer_window"]
-    assert found["channels"] >= 30  # 3 robots: pose, scan, goal, status, TX and RX channels
+    assert found["channels"] >= 27  # the radio of 3 robots: 9 TX and 18 RX channels (robot I/O is host-local)
     # The image check: the viewer is a light panel with text on it (an empty screen is black).
     assert found["viewer_mean_gray"] > 150
     assert 0.005 < found["viewer_text_fraction"] < 0.5

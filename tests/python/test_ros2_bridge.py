@@ -490,7 +490,7 @@ def test_bridge_drives_a_real_dexplored_to_send_nav2_goals(tmp_path):
         world = make_world("forest", seed=1)
         g = world.truth.geometry
         d = subprocess.Popen([{str(daemon)!r}, "--set", "map.width=%d" % g.width, "--set", "map.height=%d" % g.height,
-                              "--set", "map.resolution=%g" % g.resolution, "--set", "radio=direct",
+                              "--set", "map.resolution=%g" % g.resolution, "--set", "radio=direct", "--set", "clock=sim",
                               "--set", "robot.speed_mps=0.26", "--set", "robot.diameter_m=0.3", "--robot-lcm-url", url,
                               "--set", "method=dmce+ppi+mh"], env=daemon_env(), stderr=subprocess.DEVNULL)
         lc = lcm.LCM(url)

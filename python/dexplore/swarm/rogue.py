@@ -56,6 +56,7 @@ class Rogue:
         self.captured: Deque[Tuple[float, str, bytes]] = collections.deque(maxlen=2000)
         self.inner: Dict[str, bytes] = {}
         self.epoch = 1  # the highest boot epoch seen sealed: the forgeries claim the same
+        self.utime = 0  # the latest robot time seen (beacons' stamps): forged robot I/O claims about it
         self.channels = _core.ChannelNames()  # the team's prefix, once a delivery shows it
         self.seen_at = (0.0, 0.0)  # a robot's position from a captured beacon
         self.robot_io_turn = 0
@@ -88,6 +89,7 @@ class Rogue:
         if m["name"] == "RX_BEACON":
             b = pose_t.decode(payload)
             self.seen_at = (b.x, b.y)  # somewhere inside the map, for forgeries the decoders would accept
+            self.utime = max(self.utime, int(b.utime))
 
     def _robot_io(self, kind: str, j: int) -> Optional[bytes]:
         """Robot j's own input (or goal) as its robot side would carry it: well-formed, fresh, about j."""
