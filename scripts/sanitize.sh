@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ASan + UBSan over what hostile bytes reach: the message decoders and codecs
 # (every GoogleTest of tests/cpp/gossip, their fuzz tests included), the
-# daemon's hostile-message battery and floods, its contained planner exception,
+# daemon's hostile-message battery and floods, robot I/O forged on the radio, the
+# sensor clock rule, restarts and key rotation (the replay guard), its contained planner exception,
 # and scan insertion at any finite range_max. A separate build (build/asan) of
 # only these test targets; any report fails (halt_on_error, no recovery).
 # Called by scripts/test-all.sh; run it alone after a C++ change to a decoder.
@@ -20,5 +21,5 @@ export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1
 tests=build/asan/tests/cpp
 "$tests/dexplore_gossip_test" --gtest_brief=1
 "$tests/dexplore_sensing_test" --gtest_brief=1 --gtest_filter='ScanInsertion.AnyFiniteRangeMax*'
-"$tests/dexplore_daemon_test" --gtest_brief=1 --gtest_filter='RobotNode.HostileInputs*:RobotNode.RandomFlood*:RobotNode.AForgedSensorTime*:RobotNode.InvalidGoalResults*:RobotNode.APlannerException*'
+"$tests/dexplore_daemon_test" --gtest_brief=1 --gtest_filter='RobotNode.HostileInputs*:RobotNode.RandomFlood*:RobotNode.AForgedSensorTime*:RobotNode.InvalidGoalResults*:RobotNode.APlannerException*:RobotNode.RobotIoArrivingThroughTheRadio*:RobotNode.ARestartedRobot*:RobotNode.TheTeamKeepsExchanging*:SensorClock.*'
 echo "sanitize: ASan + UBSan clean; build $((built - start)) s, tests $(($(date +%s) - built)) s"
