@@ -78,3 +78,29 @@ if __name__ == "__main__":  # measures SPREAD (inside a private network namespac
     for metric in SPREAD:
         values = [r[metric] for r in runs]
         print(f"{metric}: {values} -> spread {max(values) - min(values):.4g}")
+
+
+def test_a_restarted_robot_whose_clock_stepped_back_a_minute_rejoins_within_two_seconds(tmp_path, key):
+    """Robot 1's dexplored is killed at 65 s and started again with its clock set back 60 s (its stamps
+    and its faketime'd process): its boot epoch, kept on disk, makes it new to the team, and its plans'
+    ages place them on the others' clocks, so they hold its new plans within 2 s, rejecting nothing."""
+    from test_swarm import statuses
+
+    restart_s = 65.0  # after a minute, so robot 1's clock set back 60 s still reads a positive time
+    # An open world and a long radio range: the robots hear each other throughout.
+    proc, m = swarm(tmp_path, "--robots", "3", "--env", "open", "--method", "dmce+ppi+mh", "--duration", "75",
+                    "--seed", "1", "--set", "radio.range_m=500", "--key", key, "--restart", f"1@{restart_s:g}:-60",
+                    "--no-picture")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    st = statuses(tmp_path / "swarm.lcmlog")
+    assert {int(s.boot_epoch) for r, _, s in st if r == 1} == {1, 2}
+    # Robots 0 and 2 (clocks unchanged: their stamps are the world's time) hold a plan of robot 1 made
+    # after its restart (younger than the time since) within 2 s of it.
+    rejoined = [t for r, t, s in st if r in (0, 2) and t > restart_s and 0 <= s.plan_age_s[1] < t - restart_s]
+    assert rejoined and min(rejoined) <= restart_s + 2.0, rejoined[:5]
+    for robot in (0, 2):
+        for reason in ("REPLAYED", "IMPLAUSIBLE", "FROM_FUTURE", "WRONG_KEY"):
+            from dexplore.msgs import status_t
+
+            assert m["swarm"]["robots"][robot]["rejects"][getattr(status_t, f"REJECT_{reason}")] == 0, (robot, reason)
+    assert m["swarm"]["robots"][1]["ticks"] == 100  # the new process ran every tick of the last 10 s

@@ -39,6 +39,9 @@ def register(sub) -> None:
     p.add_argument("--loss", type=float, default=0.0, metavar="P",
                    help="probability that the radio drops a copy of a transmission, [0, 1)")
     p.add_argument("--delay", type=float, default=0.0, metavar="SECONDS", help="radio latency, sim seconds")
+    p.add_argument("--restart", action="append", default=[], metavar="ROBOT@SECONDS[:CLOCK_STEP]",
+                   help="kill that robot's daemon then and start it again, its clock stepped by CLOCK_STEP seconds "
+                        "(e.g. 1@30:-60); needs --key (repeatable)")
     p.add_argument("--kill", action="append", default=[], metavar="ROBOT@SECONDS",
                    help="fault injection: SIGKILL robot ROBOT's daemon at that sim time (repeatable)")
     p.add_argument("--lcm-url", default=None, metavar="URL",
@@ -93,6 +96,7 @@ def _rebuild_argv(args) -> list:
 
 def main(args) -> int:
     from ..swarm import (DEFAULT_LCM_URL, DEFAULT_ROBOT_LCM_URL, SwarmConfig, inside_private_net, parse_kill,
+                         parse_restart,
                          run_in_private_net, run_lockstep, run_swarm)
     from .run import config_from_args
 
@@ -114,6 +118,7 @@ def main(args) -> int:
         loss=args.loss,
         delay_s=args.delay,
         kills=[parse_kill(k) for k in args.kill],
+        restarts=[parse_restart(r) for r in args.restart],
         log=not args.no_log,
         pace=args.pace,
         daemon=args.daemon,

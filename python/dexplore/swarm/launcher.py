@@ -4,7 +4,9 @@ process (this one) on real LCM. Writes the same files as ``dexplore run``
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import json
+import math
 import os
 import signal
 import subprocess
@@ -63,6 +65,10 @@ class SwarmConfig:
     """Team key file: every daemon authenticates its radio messages with it (gossip.authenticate)."""
     rogues: int = 0
     """Extra processes without the key that forge, replay and re-seal messages with an old key."""
+    restarts: List[Tuple[int, float, float]] = dataclasses.field(default_factory=list)
+    """(robot, sim time s, clock step s): SIGKILL that robot's daemon then and start it again at once, its
+    clock stepped by the step (e.g. -60: set back a minute); needs key_file (the boot epoch tells the new
+    daemon's statuses from the old one's)."""
     clock_skew_s: float = 0.0
     """Robots whose clocks disagree: robot i's clock reads the world's plus clock_offset_s(i), spread evenly
     over [-skew, +skew] (plus skew, so no stamp is negative). The world stamps its scans and poses with it,
@@ -98,6 +104,16 @@ class SwarmConfig:
         for robot, t in self.kills:
             if not 0 <= robot < self.episode.robots:
                 raise DexploreError(f"--kill {robot}@{t}: robot must be in [0, {self.episode.robots})")
+        for robot, t, step in self.restarts:
+            if not 0 <= robot < self.episode.robots:
+                raise DexploreError(f"--restart {robot}@{t}: robot must be in [0, {self.episode.robots})")
+            if robot in {k for k, _ in self.kills}:
+                raise DexploreError(f"--restart {robot}@{t}: robot {robot} is also killed (--kill); choose one")
+            if not math.isfinite(step) or abs(step) > 1e6:
+                raise DexploreError(f"--restart {robot}@{t}:{step}: the clock step must be within +-1e6 s")
+        if self.restarts and self.key_file is None:
+            raise DexploreError("--restart needs --key FILE: a restarted robot rejoins by its boot epoch, which only "
+                                "authenticated daemons keep (create a key with dexplore keygen FILE)")
         if not isinstance(self.episode.relay_policy, (str, type(None))):
             raise DexploreError("a Python relay policy cannot run inside dexplored; give a built-in policy name")
         for flag, url in (("--lcm-url", self.lcm_url), ("--robot-lcm-url", self.robot_lcm_url)):
@@ -106,6 +122,16 @@ class SwarmConfig:
         if self.lcm_url == self.robot_lcm_url:
             raise DexploreError(f"--lcm-url and --robot-lcm-url are both {self.lcm_url}: the robots' own I/O must "
                                 "not travel on the radio; give it another group or port")
+
+
+def parse_restart(text: str) -> Tuple[int, float, float]:
+    """"ROBOT@SECONDS[:CLOCK_STEP]" -> (robot, seconds, clock step seconds)."""
+    try:
+        robot, rest = text.split("@")
+        t, _, step = rest.partition(":")
+        return int(robot), float(t), float(step) if step else 0.0
+    except ValueError:
+        raise DexploreError(f"--restart {text}: expected ROBOT@SECONDS[:CLOCK_STEP], e.g. 1@30:-60") from None
 
 
 def parse_kill(text: str) -> Tuple[int, float]:
@@ -207,39 +233,49 @@ class DaemonLauncher:
         if cfg.clock_skew_s > 0:
             self.faketime = find_libfaketime()
 
-    def start(self, procs: "_Processes", robot: int, config_text: str) -> None:
+    def start(self, procs: "_Processes", robot: int, config_text: str, clock_offset_s: Optional[float] = None,
+              start: int = 0) -> None:
+        """Starts robot's daemon (its `start`-th start: a restart replaces the process and keeps the
+        decisions so far), on its own clock when clock_offset_s (default: the swarm's skew) is not 0."""
         conf = self.out / "daemons" / f"robot{robot}.toml"
         write_atomic(conf, config_text)
-        argv = [str(self.daemon), "--config", str(conf), "--set", f"decisions_csv={self.decisions_csv(robot)}",
+        argv = [str(self.daemon), "--config", str(conf), "--set", f"decisions_csv={self.decisions_csv(robot, start)}",
                 "--set", f"state_dir={self.out / 'daemons'}"]  # the boot epoch, kept across restarts
 
         for item in self.cfg.daemon_sets:
             argv += ["--set", item]
         env = self.env
-        if self.cfg.clock_skew_s > 0:
+        offset = self.cfg.clock_offset_s(robot) if clock_offset_s is None else clock_offset_s
+        if offset != 0.0:
             # This robot's whole process runs on its own clock. The library, not the faketime
             # wrapper, which would fork: the daemon would not end with the launcher (start_child).
-            env = dict(env, LD_PRELOAD=self.faketime, FAKETIME=f"{self.cfg.clock_offset_s(robot):+.6f}s")
-        procs.daemons.append(start_child(argv, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                         stderr=procs.open(self.out / "daemons" / f"robot{robot}.log")))
+            env = dict(env, LD_PRELOAD=self.faketime or find_libfaketime(), FAKETIME=f"{offset:+.6f}s")
+        log = procs.open(self.out / "daemons" / (f"robot{robot}.log" if start == 0 else f"robot{robot}.{start}.log"))
+        child = start_child(argv, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=log)
+        if start == 0:
+            procs.daemons.append(child)
+        else:
+            procs.daemons[robot] = child
 
 
-    def decisions_csv(self, robot: int) -> Path:
-        """Where robot's daemon appends its decisions."""
-        return self.out / "daemons" / f"robot{robot}.decisions.csv"
+    def decisions_csv(self, robot: int, start: int = 0) -> Path:
+        """Where robot's daemon (its `start`-th start) appends its decisions."""
+        return self.out / "daemons" / (f"robot{robot}.decisions.csv" if start == 0 else
+                                       f"robot{robot}.{start}.decisions.csv")
 
     def decisions(self, robots: int) -> List[Dict[str, Any]]:
         """Every robot's decisions, robot by robot as `dexplore run` lists them (a daemon that wrote
         none, or a file that cannot be read, is said on stderr and skipped)."""
         out: List[Dict[str, Any]] = []
         for robot in range(robots):
-            path = self.decisions_csv(robot)
-            if not path.exists():
-                continue
-            try:
-                out += load_decisions_csv(path)
-            except DexploreError as err:
-                print(f"dexplore swarm: robot {robot}'s decisions left out: {err}", file=sys.stderr)
+            for start in itertools.count():  # a restarted daemon's decisions after its earlier ones
+                path = self.decisions_csv(robot, start)
+                if not path.exists():
+                    break
+                try:
+                    out += load_decisions_csv(path)
+                except DexploreError as err:
+                    print(f"dexplore swarm: robot {robot}'s decisions left out: {err}", file=sys.stderr)
         return out
 
 
@@ -425,8 +461,9 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
 
         hub = FreeRunningHub(buses, n, geometry, keys=load_keys(cfg.key_file) if cfg.key_file is not None else None)
         hub.truth, hub.range_m = truth, params.radio.range_m
+        configs = [daemon_config_text(cfg, i, truth, params, method_params) for i in range(n)]
         for i in range(n):
-            daemons.start(procs, i, daemon_config_text(cfg, i, truth, params, method_params))
+            daemons.start(procs, i, configs[i])
         episode = None
 
         def poll() -> None:
@@ -456,6 +493,24 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
         hub.episode = episode
         world = SwarmWorld(episode, hub)
         kills = sorted(cfg.kills, key=lambda k: k[1])
+        restarts = sorted(cfg.restarts, key=lambda r: r[1])
+        starts = [0] * n
+
+        def restart(robot: int, clock_step_s: float) -> None:
+            """The robot's daemon dies (SIGKILL) and starts again, its clock stepped; the world waits for it."""
+            procs.daemons[robot].kill()
+            procs.daemons[robot].wait()
+            r, port = hub.robots[robot], ports[robot]
+            r.min_boot_epoch = int(r.status.boot_epoch) + 1 if r.status is not None else 1
+            r.status, r.goal, r.tx = None, None, []
+            port.clock_offset_us += int(round(clock_step_s * 1e6))
+            port.ticks = 0
+            starts[robot] += 1
+            daemons.start(procs, robot, configs[robot], clock_offset_s=port.clock_offset_us * 1e-6,
+                          start=starts[robot])
+            if not hub.wait_for(lambda: r.status is not None, 30.0, poll):
+                raise DexploreError(f"robot {robot}'s daemon did not come back after its restart; see "
+                                    f"{out / 'daemons'}/robot{robot}.{starts[robot]}.log")
         next_progress = 0.0
         sim_wall0 = time.monotonic()
         core_s = 0.0
@@ -466,6 +521,10 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
                     procs.daemons[robot].kill()
                     procs.daemons[robot].wait()
                     hub.robots[robot].alive = False
+            while restarts and episode.time_s + 1e-9 >= restarts[0][1]:
+                robot, _, clock_step_s = restarts.pop(0)
+                if hub.robots[robot].alive:
+                    restart(robot, clock_step_s)
             for i in range(n):
                 if not hub.robots[i].alive and not episode.agent_stopped(i):
                     episode.stop_agent(i)

@@ -173,9 +173,9 @@ class LcmAgentPort(_core.AgentPort):
 def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None]] = None) -> EpisodeResult:
     """Run cfg in lockstep; write and return the result like ``dexplore run``."""
     cfg.validate()
-    if cfg.loss > 0 or cfg.delay_s > 0 or cfg.kills or cfg.pace > 0 or cfg.clock_skew_s > 0:
+    if cfg.loss > 0 or cfg.delay_s > 0 or cfg.kills or cfg.restarts or cfg.pace > 0 or cfg.clock_skew_s > 0:
         raise DexploreError("--lockstep runs the exact episode of `dexplore run`: it takes no --loss, --delay, "
-                            "--kill, --pace or --clock-skew (drop them, or run without --lockstep)")
+                            "--kill, --restart, --pace or --clock-skew (drop them, or run without --lockstep)")
     wall0 = time.perf_counter()
     probe, world = build_episode(cfg.episode)  # validates the config; the starts and geometry of the run
     params = probe.params

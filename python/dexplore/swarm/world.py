@@ -155,6 +155,7 @@ class _Daemon:
         self.status: Optional[status_t] = None
         self.goal: Optional[goal_t] = None
         self.tx: List[tuple] = []  # (RadioKind, bytes) since the last collect
+        self.min_boot_epoch = 0  # after a restart: statuses of the old process (a lower epoch) are ignored
         # The map it broadcast, as the radio carried it: its knowledge.
         self.belief = _core.OccupancyGrid(np.zeros((geometry.height, geometry.width), np.uint8),
                                           geometry.resolution, geometry.origin)
@@ -244,6 +245,8 @@ class FreeRunningHub:
         except ValueError:
             return
         r = self.robots[found[0]]
+        if s.boot_epoch < r.min_boot_epoch:
+            return  # the killed process's, still on the way
         if r.status is None or s.ticks >= r.status.ticks:  # a late repeat's status never goes back
             r.status = s
 
