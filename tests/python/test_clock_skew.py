@@ -104,3 +104,41 @@ def test_a_restarted_robot_whose_clock_stepped_back_a_minute_rejoins_within_two_
 
             assert m["swarm"]["robots"][robot]["rejects"][getattr(status_t, f"REJECT_{reason}")] == 0, (robot, reason)
     assert m["swarm"]["robots"][1]["ticks"] == 100  # the new process ran every tick of the last 10 s
+
+
+def test_the_team_keeps_exchanging_plans_while_robots_take_the_new_key_one_by_one(tmp_path, key):
+    """Two-phase key rotation with real processes: every robot restarts on the staged file (the new key
+    accepted), then on the activated one (sealing with it), then on the retired one, one robot at a time.
+    Through all nine restarts nothing is rejected as WRONG_KEY and every robot keeps taking its peers' plans."""
+    import os
+    import shutil
+
+    from dexplore.auth import write_key_file
+    from dexplore.msgs import status_t
+    from test_swarm import statuses
+
+    files = {}
+    for step in ("stage", "activate", "retire"):
+        files[step] = tmp_path / f"{step}.key"
+        shutil.copy(files.get({"stage": None, "activate": "stage", "retire": "activate"}[step], key), files[step])
+        os.chmod(files[step], 0o600)
+        write_key_file(files[step], step=step)
+    restarts = []
+    for phase, step in enumerate(("stage", "activate", "retire")):
+        for robot in range(3):
+            restarts += ["--restart", f"{robot}@{10 + 15 * phase + 5 * robot}:0:{files[step]}"]
+    proc, m = swarm(tmp_path / "run", "--robots", "3", "--env", "open", "--method", "dmce+ppi+mh", "--duration", "60",
+                    "--seed", "1", "--set", "radio.range_m=500", "--key", key, *restarts, "--no-picture")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    st = statuses(tmp_path / "run" / "swarm.lcmlog")
+    assert {int(s.boot_epoch) for r, _, s in st} == {1, 2, 3, 4}  # every robot restarted three times
+    assert max(s.rejects[status_t.REJECT_WRONG_KEY] for _, _, s in st) == 0
+    assert {int(s.key_id) for r, _, s in st if r == 0} == {1, 2}  # sealed with the old key, then the new one
+    # After each restart (5 s apart) every robot holds a fresh plan of each peer again.
+    for start in range(10, 55, 5):
+        for robot in range(3):
+            later = [s for r, t, s in st if r == robot and start + 3.0 <= t < start + 5.0]
+            assert later, (start, robot)
+            for peer in range(3):
+                if peer != robot:
+                    assert 0 <= later[-1].plan_age_s[peer] < 2.0, (start, robot, peer, list(later[-1].plan_age_s))

@@ -39,9 +39,10 @@ def register(sub) -> None:
     p.add_argument("--loss", type=float, default=0.0, metavar="P",
                    help="probability that the radio drops a copy of a transmission, [0, 1)")
     p.add_argument("--delay", type=float, default=0.0, metavar="SECONDS", help="radio latency, sim seconds")
-    p.add_argument("--restart", action="append", default=[], metavar="ROBOT@SECONDS[:CLOCK_STEP]",
+    p.add_argument("--restart", action="append", default=[], metavar="ROBOT@SECONDS[:CLOCK_STEP[:KEY_FILE]]",
                    help="kill that robot's daemon then and start it again, its clock stepped by CLOCK_STEP seconds "
-                        "(e.g. 1@30:-60); needs --key (repeatable)")
+                        "(e.g. 1@30:-60), with KEY_FILE as its team key if given (a rotation step, e.g. "
+                        "0@20:0:staged.key); needs --key (repeatable)")
     p.add_argument("--kill", action="append", default=[], metavar="ROBOT@SECONDS",
                    help="fault injection: SIGKILL robot ROBOT's daemon at that sim time (repeatable)")
     p.add_argument("--lcm-url", default=None, metavar="URL",

@@ -65,10 +65,11 @@ class SwarmConfig:
     """Team key file: every daemon authenticates its radio messages with it (gossip.authenticate)."""
     rogues: int = 0
     """Extra processes without the key that forge, replay and re-seal messages with an old key."""
-    restarts: List[Tuple[int, float, float]] = dataclasses.field(default_factory=list)
-    """(robot, sim time s, clock step s): SIGKILL that robot's daemon then and start it again at once, its
-    clock stepped by the step (e.g. -60: set back a minute); needs key_file (the boot epoch tells the new
-    daemon's statuses from the old one's)."""
+    restarts: List[Tuple[int, float, float, Optional[str]]] = dataclasses.field(default_factory=list)
+    """(robot, sim time s, clock step s, key file or None): SIGKILL that robot's daemon then and start it
+    again at once, its clock stepped by the step (e.g. -60: set back a minute), with that key file if one
+    is given (a robot taking a rotated key); needs key_file (the boot epoch tells the new daemon's
+    statuses from the old one's)."""
     clock_skew_s: float = 0.0
     """Robots whose clocks disagree: robot i's clock reads the world's plus clock_offset_s(i), spread evenly
     over [-skew, +skew] (plus skew, so no stamp is negative). The world stamps its scans and poses with it,
@@ -104,7 +105,11 @@ class SwarmConfig:
         for robot, t in self.kills:
             if not 0 <= robot < self.episode.robots:
                 raise DexploreError(f"--kill {robot}@{t}: robot must be in [0, {self.episode.robots})")
-        for robot, t, step in self.restarts:
+        for robot, t, step, restart_key in self.restarts:
+            if restart_key is not None:
+                from ..auth import load_keys
+
+                load_keys(restart_key)
             if not 0 <= robot < self.episode.robots:
                 raise DexploreError(f"--restart {robot}@{t}: robot must be in [0, {self.episode.robots})")
             if robot in {k for k, _ in self.kills}:
@@ -124,14 +129,16 @@ class SwarmConfig:
                                 "not travel on the radio; give it another group or port")
 
 
-def parse_restart(text: str) -> Tuple[int, float, float]:
-    """"ROBOT@SECONDS[:CLOCK_STEP]" -> (robot, seconds, clock step seconds)."""
+def parse_restart(text: str) -> Tuple[int, float, float, Optional[str]]:
+    """"ROBOT@SECONDS[:CLOCK_STEP[:KEY_FILE]]" -> (robot, seconds, clock step seconds, key file or None)."""
     try:
-        robot, rest = text.split("@")
-        t, _, step = rest.partition(":")
-        return int(robot), float(t), float(step) if step else 0.0
+        robot, rest = text.split("@", 1)
+        t, _, rest = rest.partition(":")
+        step, _, key = rest.partition(":")
+        return int(robot), float(t), float(step) if step else 0.0, key or None
     except ValueError:
-        raise DexploreError(f"--restart {text}: expected ROBOT@SECONDS[:CLOCK_STEP], e.g. 1@30:-60") from None
+        raise DexploreError(f"--restart {text}: expected ROBOT@SECONDS[:CLOCK_STEP[:KEY_FILE]], e.g. 1@30:-60 or "
+                            "0@20:0:staged.key") from None
 
 
 def parse_kill(text: str) -> Tuple[int, float]:
@@ -234,7 +241,7 @@ class DaemonLauncher:
             self.faketime = find_libfaketime()
 
     def start(self, procs: "_Processes", robot: int, config_text: str, clock_offset_s: Optional[float] = None,
-              start: int = 0) -> None:
+              start: int = 0, key_file: Optional[str] = None) -> None:
         """Starts robot's daemon (its `start`-th start: a restart replaces the process and keeps the
         decisions so far), on its own clock when clock_offset_s (default: the swarm's skew) is not 0."""
         conf = self.out / "daemons" / f"robot{robot}.toml"
@@ -242,6 +249,8 @@ class DaemonLauncher:
         argv = [str(self.daemon), "--config", str(conf), "--set", f"decisions_csv={self.decisions_csv(robot, start)}",
                 "--set", f"state_dir={self.out / 'daemons'}"]  # the boot epoch, kept across restarts
 
+        if key_file is not None:  # a restart with another team key file (a rotation step)
+            argv += ["--set", f"gossip.key_file={Path(key_file).resolve()}"]
         for item in self.cfg.daemon_sets:
             argv += ["--set", item]
         env = self.env
@@ -459,7 +468,13 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
         # The world subscribes before any daemon starts, so no announcement is missed.
         from ..auth import load_keys
 
-        hub = FreeRunningHub(buses, n, geometry, keys=load_keys(cfg.key_file) if cfg.key_file is not None else None)
+        keys = None
+        if cfg.key_file is not None:  # every key the team will hold (restarts may bring rotated ones)
+            keys = {k.id: k for k in load_keys(cfg.key_file)}
+            for *_, restart_key in cfg.restarts:
+                keys.update({k.id: k for k in load_keys(restart_key)} if restart_key else {})
+            keys = list(keys.values())
+        hub = FreeRunningHub(buses, n, geometry, keys=keys)
         hub.truth, hub.range_m = truth, params.radio.range_m
         configs = [daemon_config_text(cfg, i, truth, params, method_params) for i in range(n)]
         for i in range(n):
@@ -496,7 +511,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
         restarts = sorted(cfg.restarts, key=lambda r: r[1])
         starts = [0] * n
 
-        def restart(robot: int, clock_step_s: float) -> None:
+        def restart(robot: int, clock_step_s: float, key_file: Optional[str]) -> None:
             """The robot's daemon dies (SIGKILL) and starts again, its clock stepped; the world waits for it."""
             procs.daemons[robot].kill()
             procs.daemons[robot].wait()
@@ -507,7 +522,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
             port.ticks = 0
             starts[robot] += 1
             daemons.start(procs, robot, configs[robot], clock_offset_s=port.clock_offset_us * 1e-6,
-                          start=starts[robot])
+                          start=starts[robot], key_file=key_file)
             if not hub.wait_for(lambda: r.status is not None, 30.0, poll):
                 raise DexploreError(f"robot {robot}'s daemon did not come back after its restart; see "
                                     f"{out / 'daemons'}/robot{robot}.{starts[robot]}.log")
@@ -522,9 +537,9 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
                     procs.daemons[robot].wait()
                     hub.robots[robot].alive = False
             while restarts and episode.time_s + 1e-9 >= restarts[0][1]:
-                robot, _, clock_step_s = restarts.pop(0)
+                robot, _, clock_step_s, key_file = restarts.pop(0)
                 if hub.robots[robot].alive:
-                    restart(robot, clock_step_s)
+                    restart(robot, clock_step_s, key_file)
             for i in range(n):
                 if not hub.robots[i].alive and not episode.agent_stopped(i):
                     episode.stop_agent(i)
