@@ -239,8 +239,7 @@ void RobotNode::OnMessage(Side side, const std::string& channel, const uint8_t* 
   // The failed tick is still answered (a world waits for it; the count shows the failure).
   try {
     if (started())
-      PublishStatus(agent_->counters().decisions > 0 ? dexplore_msgs::status_t::STATE_EXPLORING
-                                                     : dexplore_msgs::status_t::STATE_WAITING);
+      PublishStatus(RunningState());
   } catch (...) {
     ++counters_.errors;
   }
@@ -256,11 +255,11 @@ void RobotNode::ReportError(const std::string& where, const char* what) noexcept
   }
 }
 
-void RobotNode::Heartbeat() {
-  robot_->Publish(channels_.Status(config_.robot_id),
-                      EncodeStatus(started() && agent_->counters().decisions > 0
-                                       ? dexplore_msgs::status_t::STATE_EXPLORING
-                                       : dexplore_msgs::status_t::STATE_WAITING));
+void RobotNode::Heartbeat() { robot_->Publish(channels_.Status(config_.robot_id), EncodeStatus(RunningState())); }
+
+int8_t RobotNode::RunningState() const {
+  return agent_->counters().decisions > 0 ? dexplore_msgs::status_t::STATE_EXPLORING
+                                          : dexplore_msgs::status_t::STATE_WAITING;
 }
 
 void RobotNode::Dispatch(Side side, const std::string& channel, const uint8_t* data, size_t size) {
@@ -407,8 +406,7 @@ void RobotNode::HandleScan(const uint8_t* data, size_t size) {
   if (r == Reject::kNone && started() && scan_.utime == last_utime_) {
     // A repeat of the last scan (a simulator re-sending a tick it saw no status for): acknowledge only.
     ++counters_.duplicates;
-    PublishStatus(agent_->counters().decisions > 0 ? dexplore_msgs::status_t::STATE_EXPLORING
-                                                   : dexplore_msgs::status_t::STATE_WAITING);
+    PublishStatus(RunningState());
     return;
   }
   if (r == Reject::kNone) r = CheckOwnTime(&scan_clock_, scan_.utime, true);
@@ -519,8 +517,7 @@ void RobotNode::Tick(int64_t utime) {
   if (config_.lockstep) PublishBelief();
   if (config_.status_period_s <= 0.0 || now + 1e-9 >= next_status_s_) {
     next_status_s_ = now + config_.status_period_s;
-    PublishStatus(agent_->counters().decisions > 0 ? dexplore_msgs::status_t::STATE_EXPLORING
-                                                   : dexplore_msgs::status_t::STATE_WAITING);
+    PublishStatus(RunningState());
   }
 }
 

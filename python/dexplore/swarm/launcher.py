@@ -470,10 +470,11 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
 
         keys = None
         if cfg.key_file is not None:  # every key the team will hold (restarts may bring rotated ones)
-            keys = {k.id: k for k in load_keys(cfg.key_file)}
+            ring = {k.id: k for k in load_keys(cfg.key_file)}
             for *_, restart_key in cfg.restarts:
-                keys.update({k.id: k for k in load_keys(restart_key)} if restart_key else {})
-            keys = list(keys.values())
+                if restart_key:
+                    ring.update((k.id, k) for k in load_keys(restart_key))
+            keys = list(ring.values())
         hub = FreeRunningHub(buses, n, geometry, keys=keys)
         hub.truth, hub.range_m = truth, params.radio.range_m
         configs = [daemon_config_text(cfg, i, truth, params, method_params) for i in range(n)]

@@ -42,6 +42,22 @@ Msg Decode(const std::vector<uint8_t>& b) {
   return m;
 }
 
+// Robot 0's 360-degree scan at `at`: `beams` beams, every one `range` metres (8 m lidar).
+dexplore_msgs::scan_t RingScan(int64_t utime, const Eigen::Vector2d& at, int beams, float range) {
+  dexplore_msgs::scan_t scan{};
+  scan.utime = utime;
+  scan.robot_id = 0;
+  scan.x = at.x();
+  scan.y = at.y();
+  scan.yaw = scan.angle_min = 0.0;
+  scan.angle_increment = 2.0 * M_PI / beams;
+  scan.range_min = 0.0f;
+  scan.range_max = 8.0f;
+  scan.num_ranges = beams;
+  scan.ranges.assign(static_cast<size_t>(beams), range);
+  return scan;
+}
+
 // A 30 x 20 m room at 0.5 m with a few pillars.
 OccupancyGrid Room() {
   GridGeometry g;
@@ -936,17 +952,8 @@ TEST(RobotNode, RobotIoArrivingThroughTheRadioIsRejectedAndChangesNothing) {
   };
   // Every one of these would be accepted on the robot side: a well-formed scan of
   // walls all around, a pose, a local map tile, a goal and an answer to the current goal.
-  dexplore_msgs::scan_t scan{};
-  scan.yaw = scan.angle_min = 0.0;
-  scan.range_min = 0.0f;
-  scan.utime = static_cast<int64_t>(std::llround((node.time_s() + 0.05) * 1e6));
-  scan.robot_id = 0;
-  scan.x = 10.0;
-  scan.y = 10.0;
-  scan.angle_increment = 2.0 * M_PI / 180;
-  scan.range_max = 8.0f;
-  scan.num_ranges = 180;
-  scan.ranges.assign(180, 1.0f);
+  const dexplore_msgs::scan_t scan =
+      RingScan(static_cast<int64_t>(std::llround((node.time_s() + 0.05) * 1e6)), {10.0, 10.0}, 180, 1.0f);
   radio(ch.Scan(0), Bytes(scan));
   radio(ch.Pose(0), EncodePose(scan.utime, 0, {10.0, 10.0}, 0.0));
   std::vector<uint8_t> tile;
@@ -1033,16 +1040,7 @@ TEST(RobotNode, LockstepTicksOnlyOnceTheRadioDeliveredEverythingForTheTick) {
   node.SetLogSink(nullptr);
   ChannelNames ch;
   const int64_t utime = 2000000;
-  dexplore_msgs::scan_t scan{};
-  scan.robot_id = 0;
-  scan.yaw = scan.angle_min = 0.0;
-  scan.range_min = 0.0f;
-  scan.x = 3.0;
-  scan.y = 8.0;
-  scan.angle_increment = 2.0 * M_PI / 90;
-  scan.range_max = 8.0f;
-  scan.num_ranges = 90;
-  scan.ranges.assign(90, 2.0f);
+  dexplore_msgs::scan_t scan = RingScan(0, {3.0, 8.0}, 90, 2.0f);
   const auto marker = [&](int64_t t) {
     const std::vector<uint8_t> b = EncodePose(t, 0, {0.0, 0.0}, 0.0);
     node.OnMessage(Side::kRadio, ch.RadioTick(0), b.data(), b.size());

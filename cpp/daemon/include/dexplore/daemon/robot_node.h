@@ -184,6 +184,8 @@ class RobotNode {
   Eigen::Vector2d InsideMap(const Eigen::Vector2d& p) const;
   void PublishBelief();
   void PublishStatus(int8_t state);
+  /// WAITING until the first decision, then EXPLORING (the state of every status while running).
+  int8_t RunningState() const;
   void WriteNewDecisions();
   void Rejected(Input input, Reject reason, const std::string& channel);
   void Log(const std::string& line) const;
