@@ -38,12 +38,21 @@ namespace dexplore::bindings {
 namespace {
 
 void AddEpisodeParamsBindings(py::module_& m) {
+  py::class_<BaseParams> base(m, "BaseParams", "the simulated base: an ideal point or a differential drive");
+  BindFields(base.def(py::init<>()));
+  py::class_<LocalizationParams> localization(m, "LocalizationParams", "wheel odometry drift and SLAM-like correction");
+  BindFields(localization.def(py::init<>()));
   py::class_<EpisodeParams> episode(m, "EpisodeParams", "episode loop parameters");
   episode.def(py::init<>());
   BindFields(episode)
       .def_readwrite("radio", &EpisodeParams::radio, "radio model")
       .def_readwrite("robot", &EpisodeParams::robot, "robot model")
       .def_readwrite("agent", &EpisodeParams::agent, "every robot's decision loop and exchange (AgentParams)")
+      .def_readwrite("base", &EpisodeParams::base, "the simulated base (BaseParams; default an ideal point)")
+      .def_readwrite("localization", &EpisodeParams::localization,
+                     "odometry drift and correction (LocalizationParams; default the true pose)")
+      .def("realistic", &EpisodeParams::realistic,
+           "True iff the robot is a real one in any respect (differential base, drift, imperfect lidar)")
       .def("validate", &EpisodeParams::Validate, "raise ValueError naming the first out-of-range field");
 }
 
@@ -106,7 +115,9 @@ void AddAgentPortBindings(py::module_& m) {
       .def_readonly("position", &TickInput::position, "metres")
       .def_readonly("heading_rad", &TickInput::heading_rad, "radians")
       .def_readonly("scan_origin", &TickInput::scan_origin, "lidar origin, metres")
+      .def_readonly("scan_yaw", &TickInput::scan_yaw, "radians: beam i at scan_yaw + i x angle_increment")
       .def_readonly("angle_increment", &TickInput::angle_increment, "radians between beams")
+      .def_readonly("range_min", &TickInput::range_min, "metres: shorter readings are no reading")
       .def_readonly("range_max", &TickInput::range_max, "metres")
       .def_readonly("ranges", &TickInput::ranges, "metres per beam (empty: no scan)")
       .def_readonly("inbox", &TickInput::inbox, "list of Delivery, in delivery order");
@@ -187,6 +198,14 @@ void AddEpisodeRobotBindings(py::class_<Episode>& episode) {
            "current position, metres")
       .def("heading", [](const Episode& e, int id) { return e.robot(id).heading_rad; }, py::arg("robot"),
            "current heading, radians (counter-clockwise from +x)")
+      .def("estimated_position", [](const Episode& e, int id) {
+             const RobotState& r = e.robot(id);
+             return e.params().realistic() ? r.motion.estimate.position : r.position;
+           }, py::arg("robot"), "the robot's own estimate of its position, metres (the truth unless it drifts)")
+      .def("estimated_heading", [](const Episode& e, int id) {
+             const RobotState& r = e.robot(id);
+             return e.params().realistic() ? r.motion.estimate.heading_rad : r.heading_rad;
+           }, py::arg("robot"), "the robot's own estimate of its heading, radians")
       .def("radio_links", [](const Episode& e) {
              // The pairs the episode's radio connects now (its Route, e.g. range and line of sight).
              const int n = e.num_robots();
@@ -248,6 +267,9 @@ void AddEpisodeRobotBindings(py::class_<Episode>& episode) {
            "start position, metres")
       .def("trajectory", [](const Episode& e, int id) { return PointsArray(e.robot(id).trajectory); },
            py::arg("robot"), "sampled positions (n, 2), metres")
+      .def("estimated_trajectory", [](const Episode& e, int id) {
+             return PointsArray(e.robot(id).estimated_trajectory);
+           }, py::arg("robot"), "the robot's estimates at the trajectory's times (n, 2), metres; empty for the ideal robot")
       .def("last_plan", [](const Episode& e, int id) { return PointsArray(e.robot(id).last_plan); },
            py::arg("robot"), "latest shared plan (n, 2), metres; empty if the method shares none")
       .def("current_plan", [](const Episode& e, int id) {

@@ -28,7 +28,9 @@ void LocalAgentPort::Send(const TickInput& input) {
   if (!input.ranges.empty()) {
     RangeScan scan;
     scan.origin = input.scan_origin;
+    scan.yaw = input.scan_yaw;
     scan.angle_increment = input.angle_increment;
+    scan.range_min = input.range_min;
     scan.range_max = input.range_max;
     scan.ranges = input.ranges.data();
     scan.num_ranges = input.ranges.size();

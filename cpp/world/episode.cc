@@ -1,5 +1,6 @@
 #include "dexplore/world/episode.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -19,6 +20,9 @@ void Require(bool ok, const std::string& message) {
 }
 // The radio's loss draws: one stream per receiver, derived from the episode seed.
 constexpr uint64_t kRadioLossStream = 0x524144494F4C4F53ULL;
+// A realistic robot's odometry and lidar draws: one stream each per robot.
+constexpr uint64_t kOdometryStream = 0x4F444F4D45545259ULL;
+constexpr uint64_t kLidarNoiseStream = 0x4C494441524E5345ULL;
 std::string Num(double v) {  // shortest readable form, e.g. "450" or "0.25", not "450.000000"
   std::ostringstream out;
   out << v;
@@ -31,6 +35,10 @@ void EpisodeParams::Validate() const {
   agent.Validate();
   ValidateFields(radio, "radio");
   robot.Validate();
+  ValidateFields(base, "base");
+  ValidateFields(localization, "localization");
+  if (robot.lidar.motion_distortion && robot.lidar.rate_hz <= 0.0)
+    throw std::invalid_argument("lidar.motion_distortion needs lidar.rate_hz > 0 (a scan takes 1 / rate_hz)");
 }
 
 Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const EpisodeParams& params,
@@ -100,11 +108,35 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
   for (int i = 0; i < n; ++i)
     receivers_[static_cast<size_t>(i)].loss_rng = Rng::Derive(seed ^ kRadioLossStream, static_cast<uint64_t>(i));
   knowledge_series_.assign(static_cast<size_t>(n), {});
+  realistic_ = params_.realistic();
+  noise_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    BodyNoise& b = noise_[static_cast<size_t>(i)];
+    b.odometry = Rng::Derive(seed ^ kOdometryStream, static_cast<uint64_t>(i));
+    b.lidar = Rng::Derive(seed ^ kLidarNoiseStream, static_cast<uint64_t>(i));
+    b.next_correction_s = params_.localization.correction_period_s;
+  }
+  // The truth each belief cell is judged by (map_error).
+  truth_at_belief_.assign(static_cast<size_t>(belief_geometry_.size()), 0);
+  for (int t = 0; t < tg.size(); ++t) {
+    if (!truth_.IsOccupied(t)) continue;
+    const Eigen::Vector2i b = belief_geometry_.WorldToCell(tg.CellCenter(t));
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (belief_geometry_.InBounds(b.x() + dx, b.y() + dy))
+          truth_at_belief_[static_cast<size_t>(belief_geometry_.Index(b.x() + dx, b.y() + dy))] |= 2;
+  }
+  for (int b = 0; b < belief_geometry_.size(); ++b) {
+    const Eigen::Vector2i t = tg.WorldToCell(belief_geometry_.CellCenter(b));
+    if (tg.InBounds(t.x(), t.y()) && truth_.IsOccupied(tg.Index(t.x(), t.y()))) truth_at_belief_[static_cast<size_t>(b)] |= 1;
+  }
   for (int i = 0; i < n; ++i) {
     RobotState r;
     r.id = i;
     r.position = r.start = starts[static_cast<size_t>(i)];
+    r.motion.truth.position = r.motion.estimate.position = r.position;
     r.trajectory.push_back(r.position);
+    if (realistic_) r.estimated_trajectory.push_back(r.position);
     bodies_.push_back(std::move(r));
   }
   next_trajectory_s_ = params_.trajectory_period_s;
@@ -194,8 +226,8 @@ void Episode::SenseAll() {
         const RobotState& r = bodies_[static_cast<size_t>(i)];
         TickInput& in = inputs_[static_cast<size_t>(i)].value;
         in.utime = utime;
-        in.position = r.position;
-        in.heading_rad = r.heading_rad;
+        in.position = realistic_ ? r.motion.estimate.position : r.position;
+        in.heading_rad = realistic_ ? r.motion.estimate.heading_rad : r.heading_rad;
         const Eigen::Vector2i c = tg.WorldToCell(r.position);
         int32_t& scanned = scan_cell_[static_cast<size_t>(i)];
         if (!tg.InBounds(c.x(), c.y())) {  // outside the truth the lidar sees nothing
@@ -204,7 +236,17 @@ void Episode::SenseAll() {
           return;
         }
         const int32_t cell = tg.Index(c.x(), c.y());
-        if (cell == scanned) return;
+        if (realistic_) {  // a real lidar scans at its rate, and every scan is new (noise)
+          BodyNoise& noise = noise_[static_cast<size_t>(i)];
+          const double rate = params_.robot.lidar.rate_hz;
+          if (rate > 0.0 && time_s_ + 1e-9 < noise.next_scan_s) {
+            in.ranges.clear();
+            return;
+          }
+          if (rate > 0.0) noise.next_scan_s = std::max(noise.next_scan_s + 1.0 / rate, time_s_ + 0.5 / rate);
+        } else if (cell == scanned) {
+          return;
+        }
         scanned = cell;
         std::vector<int32_t>& observed = observed_[static_cast<size_t>(i)].value;
         observed.clear();
@@ -228,6 +270,7 @@ void Episode::SenseAll() {
         in.scan_origin = tg.CellCenter(c.x(), c.y());
         in.angle_increment = 2.0 * M_PI / params_.robot.lidar.beams;
         in.range_max = static_cast<float>(params_.robot.lidar.range_m);  // scan_t carries it as float
+        if (realistic_) SenseRealistic(i, &in);
         rescanned_[static_cast<size_t>(i)] = 1;
       },
       false);
@@ -341,7 +384,83 @@ void Episode::OwnPlanOf(int robot, const std::vector<RadioMessage>& outbox) {
   }
 }
 
+void Episode::SenseRealistic(int i, TickInput* in) {
+  const LidarParams& lidar = params_.robot.lidar;
+  const RobotState& r = bodies_[static_cast<size_t>(i)];
+  BodyNoise& noise = noise_[static_cast<size_t>(i)];
+  // The scan in the robot's estimated frame: a truth point q lies, for the robot, at
+  // estimate + R(heading error) (q - truth). Beams keep their world-frame order (beam j
+  // along j x increment in the truth), so the heading error is the scan's yaw.
+  const Pose2& est = r.motion.estimate;
+  const Pose2& truth = r.motion.truth;
+  const double yaw_error = WrapAngle(est.heading_rad - truth.heading_rad);
+  const Eigen::Rotation2Dd rotate(yaw_error);
+  in->scan_origin = est.position + rotate * (in->scan_origin - truth.position);
+  in->scan_yaw = yaw_error;
+  // Dropouts read 0, which must not count as a return: a minimum range rejects it.
+  in->range_min = lidar.range_min_m > 0.0 ? lidar.range_min_m : (lidar.dropout > 0.0 ? 1e-3 : 0.0);
+  const int beams = static_cast<int>(in->ranges.size());
+  const float range_max = in->range_max;
+  // Motion distortion: beam k (of the robot's sweep, from its heading) is taken at k / beams
+  // of the scan time, the scan is stamped at its end, so a robot turning at w measured it
+  // w (T - t_k) behind where its end pose says. De-skewing by odometry leaves the odometry's error.
+  if (lidar.motion_distortion) {
+    const double w = noise.turn_true_rps - (lidar.deskew ? noise.turn_measured_rps : 0.0);
+    const double period = 1.0 / lidar.rate_hz;
+    if (w != 0.0) {
+      std::vector<float>& skewed = noise.scratch;
+      skewed.resize(static_cast<size_t>(beams));
+      const double increment = in->angle_increment;
+      const double heading_beams = truth.heading_rad / increment;
+      for (int j = 0; j < beams; ++j) {
+        double k = std::fmod(j - heading_beams, beams);
+        if (k < 0) k += beams;
+        const double behind = w * period * (1.0 - k / beams);  // radians the sweep lags at beam k
+        int from = j - static_cast<int>(std::lround(behind / increment));
+        from %= beams;
+        if (from < 0) from += beams;
+        skewed[static_cast<size_t>(j)] = in->ranges[static_cast<size_t>(from)];
+      }
+      in->ranges.swap(skewed);
+    }
+  }
+  for (float& range : in->ranges) {
+    if (lidar.dropout > 0.0 && noise.lidar.Uniform() < lidar.dropout) {
+      range = 0.0f;
+      continue;
+    }
+    if (!(range < range_max)) continue;  // no return: nothing to be noisy about
+    double measured = range;
+    if (lidar.noise_sigma_m > 0.0) measured += noise.lidar.Normal() * lidar.noise_sigma_m;
+    if (measured < lidar.range_min_m || measured < 0.0) measured = 0.0;  // too close: the LDS-01 reads 0
+    range = static_cast<float>(std::min<double>(measured, std::nextafter(range_max, 0.0f)));
+  }
+}
+
+void Episode::MoveRealistic(int id) {
+  RobotState& r = bodies_[static_cast<size_t>(id)];
+  BodyNoise& noise = noise_[static_cast<size_t>(id)];
+  static const std::vector<Eigen::Vector2d> kNoPath;
+  if (!r.goal.active) r.idle_s += params_.dt_s;
+  const double heading_before = r.motion.estimate.heading_rad;
+  // Without a goal a differential base still brakes; the ideal point just stands.
+  const DriveStep step = Drive(truth_, r.goal.active ? r.goal.path : kNoPath, &r.path_next, params_.base,
+                               params_.robot.speed_mps, params_.robot.diameter_m, params_.dt_s, params_.localization,
+                               noise.odometry, &r.motion);
+  r.distance_m += step.distance_m;
+  noise.turn_true_rps = step.turn_rad / params_.dt_s;
+  noise.turn_measured_rps = WrapAngle(r.motion.estimate.heading_rad - heading_before) / params_.dt_s;
+  const double period = params_.localization.correction_period_s;
+  if (period > 0.0 && time_s_ + params_.dt_s + 1e-9 >= noise.next_correction_s) {
+    r.motion.estimate = CorrectedEstimate(r.motion.truth, params_.localization, noise.odometry);
+    noise.next_correction_s += period;
+  }
+  r.position = r.motion.truth.position;
+  r.heading_rad = r.motion.truth.heading_rad;
+}
+
 void Episode::Move(int id) {
+  if (realistic_) return MoveRealistic(id);
   RobotState& r = bodies_[static_cast<size_t>(id)];
   if (!r.goal.active) {
     r.idle_s += params_.dt_s;
@@ -428,7 +547,10 @@ void Episode::Step() {
   }
   prev_coverage_ = cov;
   if (time_s_ + 1e-9 >= next_trajectory_s_) {
-    for (RobotState& r : bodies_) r.trajectory.push_back(r.position);
+    for (RobotState& r : bodies_) {
+      r.trajectory.push_back(r.position);
+      if (realistic_) r.estimated_trajectory.push_back(r.motion.estimate.position);
+    }
     next_trajectory_s_ = time_s_ + params_.trajectory_period_s;
   }
   if (time_s_ + 1e-9 >= next_sample_s_ || done()) Sample();
@@ -453,6 +575,22 @@ double Episode::OverlapMapped() const {
     if (by >= 2) twice += w;
   }
   return once > 0 ? static_cast<double>(twice) / static_cast<double>(once) : 0.0;
+}
+
+double Episode::MapErrorOf(int robot) const {
+  // A known cell is wrong if the robot thinks it free while the truth at its centre is
+  // occupied, or occupied with no occupied truth cell within one belief cell (the lidar marks
+  // the cell a beam enters a wall in, which may hold only the wall's edge). Cells beyond the
+  // truth's extent (walls of the initial belief) are not counted.
+  const OccupancyGrid& b = belief(robot);
+  int64_t known = 0, wrong = 0;
+  for (int c = 0; c < b.geometry().size(); ++c) {
+    if (!b.IsKnown(c) || initial_belief_.IsKnown(c)) continue;
+    ++known;
+    const uint8_t t = truth_at_belief_[static_cast<size_t>(c)];
+    wrong += b.IsOccupied(c) ? (t & 2) == 0 : (t & 1) != 0;
+  }
+  return known > 0 ? static_cast<double>(wrong) / static_cast<double>(known) : 0.0;
 }
 
 OccupancyGrid Episode::TeamMap() const {
@@ -497,6 +635,10 @@ std::map<std::string, double> Episode::Metrics() const {
     idle += r.idle_s;
   }
   m["distance_mean_m"] = distance / num_robots();
+  // Map quality: of what each robot's belief knows, the fraction that is wrong (mean over robots).
+  double map_error = 0.0;
+  for (int i = 0; i < num_robots(); ++i) map_error += MapErrorOf(i);
+  m["map_error"] = map_error / num_robots();
   // Share of robot-time spent waiting for a goal (the rest is travel): how much deciding costs.
   m["idle_fraction"] = time_s_ > 0 ? idle / (time_s_ * num_robots()) : 0.0;
   int64_t decisions = 0, accepted = 0, relayed = 0, rejected = 0;

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'SOURCE_DIGEST', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_auth', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
+__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'BaseParams', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'LocalizationParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'SOURCE_DIGEST', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_auth', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
 class LidarParams:
     """
     Planar 360-degree lidar: beam count and range (m)
@@ -31,12 +31,60 @@ class LidarParams:
     def beams(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def deskew(self) -> bool:
+        """
+        undo motion distortion with odometry, leaving odometry's own error; simulation, bool
+        """
+    @deskew.setter
+    def deskew(self, arg0: bool) -> None:
+        ...
+    @property
+    def dropout(self) -> float:
+        """
+        probability that a beam returns nothing (reads 0, as an LDS-01 does); simulation, probability; must be in [0, 1)
+        """
+    @dropout.setter
+    def dropout(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def motion_distortion(self) -> bool:
+        """
+        a scan takes 1 / rate_hz and a turning robot rotates during it (needs rate_hz > 0); simulation, bool
+        """
+    @motion_distortion.setter
+    def motion_distortion(self, arg0: bool) -> None:
+        ...
+    @property
+    def noise_sigma_m(self) -> float:
+        """
+        Gaussian range noise on every return; simulation, metres; must be in [0, 1]
+        """
+    @noise_sigma_m.setter
+    def noise_sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def range_m(self) -> float:
         """
         maximum range, metres; must be positive
         """
     @range_m.setter
     def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_min_m(self) -> float:
+        """
+        returns closer than this read 0 (no reading); simulation, metres; must be >= 0
+        """
+    @range_min_m.setter
+    def range_min_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rate_hz(self) -> float:
+        """
+        scans per second; 0 = one per time step; simulation, Hz; must be in [0, 1000]
+        """
+    @rate_hz.setter
+    def rate_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class RobotParams:
     """
@@ -2190,6 +2238,116 @@ class AgentGoal:
     @sequence.setter
     def sequence(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+class BaseParams:
+    """
+    the simulated base: an ideal point or a differential drive
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self) -> None:
+        ...
+    @property
+    def lookahead_m(self) -> float:
+        """
+        pure pursuit look-ahead distance along the path; 0 = two robot diameters, metres; must be >= 0
+        """
+    @lookahead_m.setter
+    def lookahead_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_angular_accel_rps2(self) -> float:
+        """
+        largest angular acceleration; 0 = no limit (differential drive only), rad/s^2; must be >= 0
+        """
+    @max_angular_accel_rps2.setter
+    def max_angular_accel_rps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_angular_speed_rps(self) -> float:
+        """
+        largest turn rate; 0 = an ideal point that turns instantly, > 0 = a differential drive with pure pursuit, rad/s; must be >= 0
+        """
+    @max_angular_speed_rps.setter
+    def max_angular_speed_rps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_linear_accel_mps2(self) -> float:
+        """
+        largest linear acceleration and deceleration; 0 = no limit (differential drive only), m/s^2; must be >= 0
+        """
+    @max_linear_accel_mps2.setter
+    def max_linear_accel_mps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rotate_in_place_rad(self) -> float:
+        """
+        heading error above which the base turns on the spot before driving, rad; must be in [0, 3.15]
+        """
+    @rotate_in_place_rad.setter
+    def rotate_in_place_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class LocalizationParams:
+    """
+    wheel odometry drift and SLAM-like correction
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self) -> None:
+        ...
+    @property
+    def correction_period_s(self) -> float:
+        """
+        a SLAM-like correction (loop closure) resets the estimate to the truth plus a residual this often; 0 = never, seconds; must be >= 0
+        """
+    @correction_period_s.setter
+    def correction_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def correction_residual_m(self) -> float:
+        """
+        std of the position error each correction leaves, metres; must be in [0, 10]
+        """
+    @correction_residual_m.setter
+    def correction_residual_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def correction_residual_rad(self) -> float:
+        """
+        std of the heading error each correction leaves, rad; must be in [0, 3.15]
+        """
+    @correction_residual_rad.setter
+    def correction_residual_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def odom_distance_noise(self) -> float:
+        """
+        wheel odometry: std of the distance error per sqrt(metre) driven, m/sqrt(m); must be in [0, 1]
+        """
+    @odom_distance_noise.setter
+    def odom_distance_noise(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def odom_heading_drift(self) -> float:
+        """
+        wheel odometry: std of the heading error per sqrt(metre) driven, rad/sqrt(m); must be in [0, 1]
+        """
+    @odom_heading_drift.setter
+    def odom_heading_drift(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def odom_turn_noise(self) -> float:
+        """
+        wheel odometry: std of the heading error per sqrt(radian) turned, rad/sqrt(rad); must be in [0, 1]
+        """
+    @odom_turn_noise.setter
+    def odom_turn_noise(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class EpisodeParams:
     """
     episode loop parameters
@@ -2201,6 +2359,10 @@ class EpisodeParams:
         """
     def __init__(self) -> None:
         ...
+    def realistic(self) -> bool:
+        """
+        True iff the robot is a real one in any respect (differential base, drift, imperfect lidar)
+        """
     def validate(self) -> None:
         """
         raise ValueError naming the first out-of-range field
@@ -2212,6 +2374,14 @@ class EpisodeParams:
         """
     @agent.setter
     def agent(self, arg0: AgentParams) -> None:
+        ...
+    @property
+    def base(self) -> BaseParams:
+        """
+        the simulated base (BaseParams; default an ideal point)
+        """
+    @base.setter
+    def base(self, arg0: BaseParams) -> None:
         ...
     @property
     def dt_s(self) -> float:
@@ -2228,6 +2398,14 @@ class EpisodeParams:
         """
     @duration_s.setter
     def duration_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def localization(self) -> LocalizationParams:
+        """
+        odometry drift and correction (LocalizationParams; default the true pose)
+        """
+    @localization.setter
+    def localization(self, arg0: LocalizationParams) -> None:
         ...
     @property
     def planning_resolution_m(self) -> float:
@@ -2396,6 +2574,11 @@ class TickInput:
         metres
         """
     @property
+    def range_min(self) -> float:
+        """
+        metres: shorter readings are no reading
+        """
+    @property
     def ranges(self) -> list[float]:
         """
         metres per beam (empty: no scan)
@@ -2404,6 +2587,11 @@ class TickInput:
     def scan_origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
         """
         lidar origin, metres
+        """
+    @property
+    def scan_yaw(self) -> float:
+        """
+        radians: beam i at scan_yaw + i x angle_increment
         """
     @property
     def utime(self) -> int:
@@ -2514,6 +2702,18 @@ class Episode:
     def decision_log(self, robot: typing.SupportsInt | typing.SupportsIndex) -> list[DecisionRecord]:
         """
         every decision of the robot's planner with its reasons (DecisionRecord); empty for methods that keep none
+        """
+    def estimated_heading(self, robot: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        the robot's own estimate of its heading, radians
+        """
+    def estimated_position(self, robot: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        the robot's own estimate of its position, metres (the truth unless it drifts)
+        """
+    def estimated_trajectory(self, robot: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        the robot's estimates at the trajectory's times (n, 2), metres; empty for the ideal robot
         """
     def explorable(self) -> numpy.typing.NDArray[numpy.uint8]:
         """

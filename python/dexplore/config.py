@@ -38,7 +38,14 @@ except ModuleNotFoundError:  # pragma: no cover
 
 #: Fields at the top level of a config file.
 TOP_LEVEL = ("env", "robots", "method", "seed", "duration_s", "start", "resolution_m", "height_band_m",
-             "relay_policy")
+             "relay_policy", "profile")
+
+#: Robot profiles shipped with the package (python/dexplore/profiles/<name>.toml): robot,
+#: base and lidar parameters of a real robot.
+PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
+
+#: The profile a generated world kind uses unless the config names one ("none": no profile).
+WORLD_PROFILES: Dict[str, str] = {"indoor": "turtlebot3"}
 
 #: Map files sliced to a 2-D grid over a height band (height_band_m).
 OCTOMAP_SUFFIXES = (".bt", ".ot")
@@ -98,6 +105,9 @@ class EpisodeConfig:
     height_band_m: Optional[Tuple[float, float]] = None
     """OctoMap maps (.bt/.ot): the band (z_min, z_max), metres, whose occupied voxels are obstacles;
     None: 0.1 to 1.0 m (a ground robot's body)."""
+    profile: Optional[str] = None
+    """A robot profile: a shipped name (``turtlebot3``), a .toml file of parameter groups, or
+    ``none``; None: the world kind's (WORLD_PROFILES), else none."""
     relay_policy: Any = None
     """Multi-hop relay policy: a name or a Python object (see dexplore.relay); None: the method's own."""
     params: Dict[str, Dict[str, Any]] = dataclasses.field(default_factory=dict)
@@ -147,6 +157,8 @@ class EpisodeConfig:
             out["resolution_m"] = self.resolution_m
         if self.height_band_m is not None:
             out["height_band_m"] = list(self.height_band_m)
+        if self.profile is not None:
+            out["profile"] = self.profile
         if isinstance(self.relay_policy, str):
             out["relay_policy"] = self.relay_policy
         elif self.relay_policy is not None:
@@ -205,19 +217,25 @@ class EpisodeConfig:
             if not self.env.lower().endswith(OCTOMAP_SUFFIXES):
                 raise DexploreError(f"height_band_m slices an OctoMap map (.bt/.ot); env {self.env!r} is not "
                                     "one: drop --height-band")
+        if self.profile is not None:
+            load_profile(self.profile)  # a one-line error for an unknown name or a bad file
         self.lower(world_kind=None)  # checks every override against the C++ structs
 
     def lower(self, world_kind: Optional[str], world_defaults: Optional[Dict[str, Dict[str, Any]]] = None):
         """The C++ (EpisodeParams, MethodParams) for this config and world kind.
 
         Precedence: C++ defaults, then the kind's WORLD_DEFAULTS, then the
-        world's own defaults (e.g. a DMCE scenario's), then the config's values."""
+        world's own defaults (e.g. a DMCE scenario's), then the robot profile
+        (the config's, else the kind's WORLD_PROFILES), then the config's values."""
         params = _core.RunParams()
         params.set("episode.duration_s", float(self.duration_s))
         merged: Dict[str, Dict[str, Any]] = {}
         for group, values in WORLD_DEFAULTS.get(world_kind or "", {}).items():
             merged.setdefault(group, {}).update({k: v for k, v in values.items() if params.has(f"{group}.{k}")})
         for group, values in (world_defaults or {}).items():
+            merged.setdefault(group, {}).update(values)
+        profile = self.profile if self.profile is not None else WORLD_PROFILES.get(world_kind or "")
+        for group, values in (load_profile(profile) if profile else {}).items():
             merged.setdefault(group, {}).update(values)
         for group, values in self.params.items():
             merged.setdefault(group, {}).update(values)
@@ -242,6 +260,32 @@ class EpisodeConfig:
         except ValueError as err:
             raise DexploreError(str(err)) from None
         return episode, params.method
+
+
+def profile_names() -> List[str]:
+    """The robot profiles shipped with the package."""
+    return sorted(p.stem for p in PROFILES_DIR.glob("*.toml"))
+
+
+def load_profile(profile: str) -> Dict[str, Dict[str, Any]]:
+    """A robot profile's parameter groups: a shipped name, a .toml/.yaml file, or "none" ({})."""
+    if not isinstance(profile, str) or not profile:
+        raise DexploreError(f"profile must be a name ({', '.join(profile_names())}), a .toml file or 'none', "
+                            f"got {profile!r}")
+    if profile == "none":
+        return {}
+    shipped = PROFILES_DIR / f"{profile}.toml"
+    path = shipped if shipped.is_file() else Path(profile)
+    if not path.is_file():
+        raise DexploreError(f"unknown profile '{profile}'; use one of {', '.join(profile_names())}, a .toml file "
+                            "of parameter groups, or 'none'")
+    table = load_table(path)
+    groups = known_groups()
+    for group, values in table.items():
+        if group not in groups or not isinstance(values, dict):
+            raise DexploreError(f"{path}: a profile holds parameter tables ([robot], [base], [lidar], ...); "
+                                f"'{group}' is not one (known groups: {', '.join(groups)})")
+    return table
 
 
 def _is_number(v: Any) -> bool:

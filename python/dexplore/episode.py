@@ -21,7 +21,7 @@ from .worlds import World, make_world
 METRIC_KEYS = (
     "method", "env", "robots", "seed", "duration_s", "t90_s", "t95_s", "coverage_final", "overlap", "overlap_t95",
     "overlap_mapped", "overlap_mapped_t95", "tail_s",
-    "knowledge_mean", "knowledge_worst", "knowledge_gap", "payload_kBps", "payload_kBps_per_robot", "relay_fraction",
+    "knowledge_mean", "knowledge_worst", "knowledge_gap", "map_error", "payload_kBps", "payload_kBps_per_robot", "relay_fraction",
     "relay_fraction_used", "wall_s", "sim_s",
 )
 
@@ -69,6 +69,9 @@ class EpisodeResult:
     snapshots: Dict[str, Any] = dataclasses.field(default_factory=dict)
     belief_resolution_m: float = 0.0
     """Cell size of team_map and of every belief map, metres (the planning resolution)."""
+    estimated_trajectories: List[np.ndarray] = dataclasses.field(default_factory=list)
+    """Per robot, its own pose estimates at the trajectory's times (n, 2), metres; empty unless the
+    robot is realistic (EpisodeParams.realistic(): its odometry may drift from the truth)."""
     decisions: List[Dict[str, Any]] = dataclasses.field(default_factory=list)
     """Every planner decision with its reasons (MCTS methods): robot, time_s, kind, reason, gain_m2, goal."""
     episode_params: Any = None
@@ -271,6 +274,8 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         "knowledge_mean": raw["knowledge_mean"],
         "knowledge_worst": raw["knowledge_worst"],
         "knowledge_gap": raw["knowledge_gap"],
+        # Map quality: of the cells each robot's belief knows, the fraction that is wrong (mean over robots).
+        "map_error": raw["map_error"],
         "payload_kBps": raw["payload_kBps"],
         "payload_kBps_per_robot": raw["payload_kBps_per_robot"],
         "relay_fraction": raw["relay_fraction"],
@@ -314,6 +319,9 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         coverage=np.asarray(episode.coverage_series, dtype=float),
         knowledge=knowledge,
         trajectories=[np.vstack([episode.trajectory(i), episode.position(i)[None, :]]) for i in range(n)],
+        estimated_trajectories=[
+            np.vstack([episode.estimated_trajectory(i), episode.estimated_position(i)[None, :]])
+            if episode.params.realistic() else np.zeros((0, 2)) for i in range(n)],
         starts=np.asarray([episode.start(i) for i in range(n)], dtype=float),
         plans=[last_shared_plan(episode, i) for i in range(n)],
         team_map=episode.team_map().cells(),

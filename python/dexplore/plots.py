@@ -83,10 +83,16 @@ def plot_episode(result: "EpisodeResult", path: "str | Path") -> Path:
             ax.plot(traj[:, 0], traj[:, 1], "-", color=color, lw=1.0, alpha=0.9)
             ax.plot(result.starts[i, 0], result.starts[i, 1], "o", color=color, ms=5, mec="black", mew=0.5)
             ax.plot(traj[-1, 0], traj[-1, 1], "^", color=color, ms=6, mec="black", mew=0.5)
+        estimated = result.estimated_trajectories[i] if result.estimated_trajectories else []
+        if len(estimated) > 1 and not np.array_equal(estimated, traj):  # the robot's own belief of its path
+            ax_team.plot(estimated[:, 0], estimated[:, 1], ":", color=color, lw=1.0,
+                         label="estimated trajectory" if i == 0 else None)
         plan = result.plans[i]
         if len(plan) > 1:
             ax_team.plot(plan[:, 0], plan[:, 1], "--", color=color, lw=1.6)
             ax_team.plot(plan[1:, 0], plan[1:, 1], "x", color=color, ms=5)
+    if ax_team.get_legend_handles_labels()[0]:
+        ax_team.legend(loc="upper right", fontsize=7)
     ax_cov.plot(result.times, result.coverage, color="black", lw=2, label="team coverage")
     for i, color in enumerate(colors):
         ax_cov.plot(result.times, result.knowledge[:, i], color=color, lw=0.8, alpha=0.8,

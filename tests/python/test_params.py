@@ -21,6 +21,8 @@ GROUPS = {
     "robot": _core.RobotParams,
     "lidar": _core.LidarParams,
     "radio": _core.RadioParams,
+    "base": _core.BaseParams,
+    "localization": _core.LocalizationParams,
     "frontier": _core.FrontierParams,
     "mcts": _core.MctsParams,
     "ppi": _core.PpiParams,
@@ -30,7 +32,7 @@ GROUPS = {
     "marvel": _core.MarvelParams,
 }
 #: Groups that belong to the world, not to a robot: dexplored has no keys for them.
-WORLD_ONLY = ("episode", "radio")
+WORLD_ONLY = ("episode", "radio", "base", "localization")
 
 FIELDS = [(g, f) for g, cls in GROUPS.items() for f in cls.param_fields()]
 IDS = [f"{g}.{f['name']}" for g, f in FIELDS]
@@ -39,7 +41,8 @@ IDS = [f"{g}.{f['name']}" for g, f in FIELDS]
 def _value(group, name):
     episode, method = EpisodeConfig(method="frontier").lower(world_kind=None)
     obj = {"episode": episode, "agent": episode.agent, "robot": episode.robot, "lidar": episode.robot.lidar,
-           "radio": episode.radio}.get(group) or getattr(method, group)
+           "radio": episode.radio, "base": episode.base, "localization": episode.localization}.get(group) \
+        or getattr(method, group)
     return obj, getattr(obj, name)
 
 
@@ -70,7 +73,7 @@ def _bad_value(check: str, default):
 
 def test_every_group_of_the_config_has_a_member_list():
     assert set(method_groups()) == {"frontier", "mcts", "ppi", "gossip", "rrt", "mmpf", "marvel"}
-    assert set(GROUPS) == set(("episode", "agent", "robot", "lidar", "radio")) | set(method_groups())
+    assert set(GROUPS) == set(("episode", "agent", "robot", "lidar", "radio", "base", "localization")) | set(method_groups())
     for group, cls in GROUPS.items():
         assert cls.param_fields(), group
 

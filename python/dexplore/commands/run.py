@@ -35,6 +35,9 @@ def register(sub) -> None:
     p.add_argument("--relay-policy", metavar="SPEC",
                    help="multi-hop relay policy: one-hop, flood-latest, hop-limited[:K], byte-budget[:BYTES_PER_S] "
                         "or adaptive-gossip[:RELAYERS] [the method's own]")
+    p.add_argument("--profile", metavar="NAME|FILE",
+                   help="robot profile: turtlebot3 (Burger, LDS-01), a .toml file of parameter groups, or none "
+                        "[the world's: indoor = turtlebot3, else none]")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.KEY=VALUE",
                    help="override a parameter, e.g. --set robot.speed_mps=1.5 --set mcts.gamma=0.8 (repeatable)")
     p.add_argument("--out", default="runs/latest", metavar="DIR", help="output directory")
@@ -84,6 +87,8 @@ def config_from_args(args) -> EpisodeConfig:
         cfg.height_band_m = parse_height_band(args.height_band)
     if getattr(args, "relay_policy", None):
         cfg.relay_policy = args.relay_policy
+    if getattr(args, "profile", None):
+        cfg.profile = args.profile
     for item in args.set:
         if "=" not in item:
             raise DexploreError(f"--set {item}: expected GROUP.KEY=VALUE")

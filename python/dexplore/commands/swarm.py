@@ -33,6 +33,7 @@ def register(sub) -> None:
     p.add_argument("--start", metavar="X,Y", help="centre of the start area, metres in the map frame")
     p.add_argument("--resolution", type=float, metavar="M", help="grid resolution, metres")
     p.add_argument("--height-band", metavar="Z_MIN,Z_MAX", help="OctoMap maps: the obstacle height band, metres")
+    p.add_argument("--profile", metavar="NAME|FILE", help="robot profile, as for dexplore run")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.KEY=VALUE",
                    help="override a parameter, as for dexplore run (repeatable)")
     p.add_argument("--out", default="runs/swarm", metavar="DIR", help="output directory")

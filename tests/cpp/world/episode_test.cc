@@ -210,5 +210,86 @@ TEST(Episode, DmceGlobalMergesEveryMapWhileDmceGlobalPlansMergesOnlyInRange) {
   }
 }
 
+// A TurtleBot3 team in the cluttered world scaled to 0.1 m cells (8 x 8 m).
+EpisodeParams RealisticParams() {
+  EpisodeParams params;
+  params.duration_s = 60.0;
+  params.stop_coverage = 1.0;
+  params.robot.speed_mps = 0.22;
+  params.robot.diameter_m = 0.21;
+  params.robot.lidar.range_m = 1.5;
+  params.robot.lidar.rate_hz = 5.0;
+  params.robot.lidar.range_min_m = 0.12;
+  params.base.max_angular_speed_rps = 2.84;
+  params.base.max_linear_accel_mps2 = 2.5;
+  params.base.max_angular_accel_rps2 = 3.2;
+  return params;
+}
+
+std::unique_ptr<Episode> MakeRealistic(uint64_t seed, const EpisodeParams& params, const std::string& method = "frontier") {
+  OccupancyGrid coarse = ClutteredWorld(seed);
+  GridGeometry g = coarse.geometry();
+  g.resolution = 0.1;
+  OccupancyGrid truth(g);
+  for (int i = 0; i < g.size(); ++i) truth.Set(i, coarse.at(i));
+  Rng rng(seed);
+  auto starts = SampleStarts(truth, g.CellCenter(40, 40), 1.0, 3, 0.21, rng);
+  return MakeEpisode(std::move(truth), std::move(starts), params, method, MethodParams{}, seed);
+}
+
+TEST(Episode, RealisticRobotsStayOnFreeCellsAndMapTruthfullyWithoutDrift) {
+  auto episode = MakeRealistic(2, RealisticParams());
+  double turned = 0.0;
+  while (!episode->done()) {
+    const double before = episode->robot(0).heading_rad;
+    episode->Step();
+    turned = std::max(turned, std::fabs(WrapAngle(episode->robot(0).heading_rad - before)));
+    for (int i = 0; i < episode->num_robots(); ++i) {
+      const Eigen::Vector2i c = episode->truth().geometry().WorldToCell(episode->robot(i).position);
+      ASSERT_EQ(episode->truth().at(c.x(), c.y()), Cell::kFree);
+      ASSERT_EQ(episode->robot(i).motion.estimate.position, episode->robot(i).position);  // no drift
+    }
+  }
+  EXPECT_LE(turned, 2.84 * 0.1 + 1e-9);  // turning takes time
+  const auto m = episode->Metrics();
+  EXPECT_GT(m.at("coverage_final"), 0.2);
+  EXPECT_LT(m.at("map_error"), 0.01);  // the belief agrees with the truth
+}
+
+TEST(Episode, DriftMisplacesTheMapAndNoiseIsSeeded) {
+  EpisodeParams params = RealisticParams();
+  params.localization.odom_distance_noise = 0.05;
+  params.localization.odom_heading_drift = 0.05;
+  params.localization.odom_turn_noise = 0.05;
+  params.robot.lidar.noise_sigma_m = 0.02;
+  params.robot.lidar.dropout = 0.05;
+  params.robot.lidar.motion_distortion = true;
+  auto a = MakeRealistic(2, params), b = MakeRealistic(2, params);
+  a->RunUntil(60.0);
+  b->RunUntil(60.0);
+  EXPECT_EQ(a->Metrics(), b->Metrics());  // same seed, same episode
+  double error = 0.0;
+  for (int i = 0; i < a->num_robots(); ++i)
+    error = std::max(error, (a->robot(i).motion.estimate.position - a->robot(i).position).norm());
+  EXPECT_GT(error, 0.02);
+  auto ideal = MakeRealistic(2, RealisticParams());
+  ideal->RunUntil(60.0);
+  EXPECT_GT(a->Metrics().at("map_error"), ideal->Metrics().at("map_error"));
+  // A correction every 5 s with no residual: the estimate is the truth again after it.
+  params.localization.correction_period_s = 5.0;
+  auto corrected = MakeRealistic(2, params);
+  corrected->RunUntil(10.0);
+  for (int i = 0; i < corrected->num_robots(); ++i)
+    EXPECT_LT((corrected->robot(i).motion.estimate.position - corrected->robot(i).position).norm(), 0.01);
+}
+
+TEST(EpisodeParams, MotionDistortionNeedsAScanRate) {
+  EpisodeParams params;
+  params.robot.lidar.motion_distortion = true;
+  EXPECT_THROW(params.Validate(), std::invalid_argument);
+  params.robot.lidar.rate_hz = 5.0;
+  EXPECT_NO_THROW(params.Validate());
+}
+
 }  // namespace
 }  // namespace dexplore

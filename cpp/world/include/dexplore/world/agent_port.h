@@ -37,7 +37,9 @@ struct TickInput {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();      ///< metres
   double heading_rad = 0.0;
   Eigen::Vector2d scan_origin = Eigen::Vector2d::Zero();   ///< lidar origin, metres
-  double angle_increment = 0.0;                            ///< beam i at i x angle_increment, radians
+  double scan_yaw = 0.0;                                   ///< beam i at scan_yaw + i x angle_increment, radians
+  double angle_increment = 0.0;                            ///< radians
+  double range_min = 0.0;                                  ///< shorter readings are no reading, metres
   double range_max = 0.0;                                  ///< metres
   std::vector<float> ranges;                               ///< empty: no scan (outside the map)
   std::vector<Delivery> inbox;

@@ -22,6 +22,7 @@
 #include "dexplore/sensing/lidar.h"
 #include "dexplore/sensing/radio.h"
 #include "dexplore/world/agent_port.h"
+#include "dexplore/world/body_model.h"
 #include "dexplore/world/radio_model.h"
 #include "dexplore/world/tick_pool.h"
 
@@ -42,6 +43,13 @@ struct EpisodeParams {
   RadioParams radio;
   RobotParams robot;
   AgentParams agent;                 ///< every robot's decision loop and exchange
+  BaseParams base;                   ///< the simulated base (default: an ideal point)
+  LocalizationParams localization;   ///< odometry drift and correction (default: the true pose)
+
+  /// True iff the simulated robot is a real one in any respect: a differential base, drifting
+  /// odometry or an imperfect lidar. Off, the episode runs the ideal point (motion.h) on the
+  /// true pose with the ideal lidar, exactly as before these existed.
+  bool realistic() const { return base.differential() || localization.drifts() || robot.lidar.imperfect(); }
 
   /// The member list (common/param_list.h); config group "episode". The
   /// nested radio, robot (with lidar) and agent are groups of their own.
@@ -68,8 +76,10 @@ struct EpisodeParams {
     v("robot", robot);
     v("lidar", robot.lidar);
     v("radio", radio);
+    v("base", base);
+    v("localization", localization);
   }
-  /// Every group: episode, agent, radio, robot, lidar.
+  /// Every group: episode, agent, radio, robot, lidar, base, localization.
   /// @throws std::invalid_argument naming the first out-of-range field.
   void Validate() const;
 };
@@ -101,14 +111,18 @@ GridGeometry BeliefGeometry(const GridGeometry& truth, double resolution_m);
 /// One robot's body as the world keeps it (its mind is the agent).
 struct RobotState {
   int id = 0;
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< metres
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< metres (the truth)
   Eigen::Vector2d start = Eigen::Vector2d::Zero();     ///< metres
   double heading_rad = 0.0;
+  /// The robot's own estimate of its pose (what it maps and plans with) and its speeds;
+  /// equal to the truth unless the localisation drifts.
+  BodyMotion motion;
   AgentGoal goal;                      ///< the agent's latest goal output (what the body drives)
   size_t path_next = 0;                ///< index of the next point of goal.path
   double distance_m = 0.0;             ///< travelled so far
   double idle_s = 0.0;                 ///< time spent without a goal (waiting for a decision), seconds
-  std::vector<Eigen::Vector2d> trajectory;  ///< sampled every trajectory_period_s
+  std::vector<Eigen::Vector2d> trajectory;  ///< sampled every trajectory_period_s (the truth)
+  std::vector<Eigen::Vector2d> estimated_trajectory;  ///< the estimate, at the same times (realistic robots only)
   std::vector<Eigen::Vector2d> last_plan;   ///< latest own plan broadcast (for pictures)
 };
 
@@ -212,7 +226,13 @@ class Episode {
   void Deliver(int receiver);  // every sender's on_air it hears (and its due delayed copies), into its inbox
   void OwnPlanOf(int robot, const std::vector<RadioMessage>& outbox);  // its hop-0 plan into last_plan
   void Move(int id);
+  void MoveRealistic(int id);
+  /// Robot `i`'s scan for its next tick from its true pose, as a real lidar delivers it
+  /// (noise, dropouts, minimum range, motion distortion), placed at its estimated pose.
+  void SenseRealistic(int i, TickInput* in);
   void Sample();
+  /// Of the cells robot `robot`'s belief knows, the fraction whose state is wrong (MapError).
+  double MapErrorOf(int robot) const;
   double KnowledgeOf(int robot) const;
 
   OccupancyGrid truth_;
@@ -230,6 +250,19 @@ class Episode {
   std::vector<CacheAligned<TickInput>> inputs_;  // per robot: the next tick's input (sensors and inbox)
   /// Per belief cell: explorable truth cells whose centre lies in it (knowledge weights).
   std::vector<uint32_t> knowledge_weights_;
+  /// Per belief cell, the truth it is judged by (map_error): bit 0 = the truth cell at its
+  /// centre is occupied, bit 1 = an occupied truth cell lies within one belief cell of it.
+  std::vector<uint8_t> truth_at_belief_;
+  bool realistic_ = false;               // params_.realistic()
+  struct alignas(kCacheLineBytes) BodyNoise {  // one robot's draws (written by its thread)
+    Rng odometry;
+    Rng lidar;
+    double next_scan_s = 0.0;
+    double next_correction_s = 0.0;
+    double turn_true_rps = 0.0, turn_measured_rps = 0.0;  // the last step's (motion distortion)
+    std::vector<float> scratch;
+  };
+  std::vector<BodyNoise> noise_;
   std::vector<CacheAligned<std::vector<int32_t>>> observed_;  // per robot: the truth cells its last scan observed first
   std::vector<int32_t> scan_cell_;       // truth cell each robot's current scan (inputs_[i].ranges) is from; -1: none
   std::vector<uint8_t> rescanned_;       // per robot: scanned anew this step (its observed_ counts for coverage)
