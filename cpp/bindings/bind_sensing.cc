@@ -1,13 +1,16 @@
-// Sensing (cpp/sensing): the lidar and the line-of-sight radio. LidarParams is
-// a common type (bind_common.cc).
+// Sensing (cpp/sensing): the lidar, range-scan insertion and the line-of-sight
+// radio. LidarParams is a common type (bind_common.cc).
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+
+#include <stdexcept>
 
 #include "bind_fields.h"
 #include "bindings.h"
 #include "dexplore/sensing/lidar.h"
 #include "dexplore/sensing/radio.h"
+#include "dexplore/sensing/scan_insertion.h"
 
 namespace dexplore::bindings {
 
@@ -48,6 +51,39 @@ void AddLidarBindings(py::module_& m) {
           "per-beam distance (m) from the sensor cell centre to the first occupied cell, range_m if none");
 }
 
+void AddScanInsertionBindings(py::module_& m) {
+  py::class_<ScanInsertStats>(m, "ScanInsertStats", "What insert_scan did")
+      .def_readonly("newly_known", &ScanInsertStats::newly_known, "cells that were unknown before")
+      .def_readonly("changed", &ScanInsertStats::changed, "cells whose state changed (newly known, or free -> occupied)")
+      .def_readonly("beams_used", &ScanInsertStats::beams_used, "beams that contributed")
+      .def_readonly("beams_skipped", &ScanInsertStats::beams_skipped, "NaN, below range_min, or negative readings");
+
+  // The robots' own insertion (RobotAgent::InsertScan, dexplored's scan_t), for scans that come from
+  // elsewhere: real laser logs (dexplore replay). Ranges go through float, as scan_t carries them.
+  m.def(
+      "insert_scan",
+      [](OccupancyGrid& belief, const py::array_t<float, py::array::c_style | py::array::forcecast>& ranges,
+         const Eigen::Vector2d& origin, double yaw, double angle_min, double angle_increment, double range_min,
+         double range_max) {
+        if (ranges.ndim() != 1) throw std::invalid_argument("insert_scan: ranges must be a 1-D array");
+        RangeScan scan;
+        scan.origin = origin;
+        scan.yaw = yaw;
+        scan.angle_min = angle_min;
+        scan.angle_increment = angle_increment;
+        scan.range_min = range_min;
+        scan.range_max = range_max;
+        scan.ranges = ranges.data();
+        scan.num_ranges = static_cast<size_t>(ranges.size());
+        return InsertScan(scan, &belief);
+      },
+      py::arg("belief"), py::arg("ranges"), py::arg("origin"), py::arg("yaw"), py::arg("angle_min"),
+      py::arg("angle_increment"), py::arg("range_min") = 0.0, py::arg("range_max") = 8.0,
+      "insert one planar scan into belief (in place), as the robots do: beam i along yaw + angle_min + "
+      "i * angle_increment (rad) from origin (m); ranges in m, NaN = no reading, >= range_max or +inf = no return "
+      "(free up to range_max), below range_min skipped; returns ScanInsertStats");
+}
+
 void AddRadioBindings(py::module_& m) {
   py::class_<RadioParams> radio(m, "RadioParams", "Line-of-sight radio: maximum link distance (m)");
   radio.def(py::init([](double range_m) { return RadioParams{range_m}; }), py::arg("range_m") = 15.0,
@@ -66,6 +102,7 @@ void AddRadioBindings(py::module_& m) {
 
 void AddSensingBindings(py::module_& m) {
   AddLidarBindings(m);
+  AddScanInsertionBindings(m);
   AddRadioBindings(m);
 }
 
