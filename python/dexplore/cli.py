@@ -13,7 +13,7 @@ from typing import List, Optional, Sequence
 from .errors import DexploreError
 
 #: Subcommand modules under dexplore.commands, in --help order.
-COMMANDS = ("run", "bench", "sweep", "report", "swarm", "log", "keygen", "train")
+COMMANDS = ("run", "bench", "sweep", "report", "swarm", "log", "replay", "keygen", "train")
 
 
 def build_parser() -> argparse.ArgumentParser:

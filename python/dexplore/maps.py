@@ -268,3 +268,33 @@ def _threshold(v: Any, name: str, p: Path) -> float:
 
 def _one_line(err: BaseException) -> str:
     return " ".join(str(err).split()) or type(err).__name__
+
+
+#: The grey levels map_saver writes (Nav2's saved maps): free, occupied, unknown.
+SAVED_FREE, SAVED_OCCUPIED, SAVED_UNKNOWN = 254, 0, 205
+
+
+def write_map_yaml(yaml_path: PathLike, cells: np.ndarray, resolution: float,
+                   origin: Sequence[float]) -> Tuple[Path, Path]:
+    """Writes a 0/1/2 (unknown/free/occupied) grid, row 0 = lowest y, as a map_server map: the YAML and,
+    beside it, its image (PNG, same stem), in the grey levels map_saver uses (254 free, 0 occupied, 205
+    unknown; trinary, negate 0, the default thresholds), so load_map_yaml and Nav2 read it back.
+    Returns (yaml path, image path)."""
+    from io import BytesIO
+
+    from PIL import Image
+
+    from .io import write_atomic
+
+    y = Path(yaml_path)
+    image = y.with_suffix(".png")
+    grey = np.full(cells.shape, SAVED_UNKNOWN, dtype=np.uint8)
+    grey[cells == _FREE] = SAVED_FREE
+    grey[cells == _OCCUPIED] = SAVED_OCCUPIED
+    buf = BytesIO()
+    Image.fromarray(np.ascontiguousarray(np.flipud(grey)), mode="L").save(buf, format="PNG")
+    write_atomic(image, buf.getvalue())
+    write_atomic(y, (f"image: {image.name}\nmode: trinary\nresolution: {float(resolution)!r}\n"
+                     f"origin: [{float(origin[0])!r}, {float(origin[1])!r}, 0.0]\nnegate: 0\n"
+                     f"occupied_thresh: {DEFAULT_OCCUPIED_THRESH}\nfree_thresh: {DEFAULT_FREE_THRESH}\n"))
+    return y, image

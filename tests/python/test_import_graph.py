@@ -32,10 +32,10 @@ DESIGN = Path(__file__).resolve().parents[2] / "docs" / "design.md"
 #: of lower floors, never of a higher one; units never import each other in a circle.
 FLOORS: Tuple[Tuple[str, Tuple[str, ...]], ...] = (
     ("core", ("_core", "errors", "io", "msgs")),
-    ("files and helpers", ("maps", "dmce_scenario", "auth", "lcmlog", "relay", "policy_file", "code_id")),
+    ("files and helpers", ("maps", "dmce_scenario", "auth", "lcmlog", "logs", "relay", "policy_file", "code_id")),
     ("episode inputs", ("config", "worlds")),
     ("episode", ("episode",)),
-    ("around an episode", ("__init__", "plots", "viz", "rl", "swarm", "sweep_dir", "sweep_results")),
+    ("around an episode", ("__init__", "plots", "viz", "rl", "swarm", "replay", "sweep_dir", "sweep_results")),
     ("sweeps and benchmarks", ("report", "study", "bench")),
     ("front ends", ("commands", "cli", "ros2_bridge")),
 )
