@@ -51,6 +51,12 @@ COMMANDS = {
     "--private-net --out runs/lockstep": ("exempt", "test_lockstep runs it and compares it with dexplore run"),
     ".venv/bin/dexplore log runs/swarm/swarm.lcmlog": ("exempt", "needs a swarm's LCM log; test_swarm reads one"),
     "lcm-logplayer runs/swarm/swarm.lcmlog": ("exempt", "test_swarm replays a swarm log with lcm-logplayer"),
+    "python scripts/replay_example.py": ("exempt", "draws docs/images/replay_example.png; test_replay writes and "
+                                         "replays its own logs and bags"),
+    ".venv/bin/dexplore replay intel.log --max-range 50 --out runs/intel":
+        ("exempt", "needs a dataset's log; test_replay replays CARMEN logs written from a simulated robot"),
+    "sudo .venv/bin/dexplore replay my_bag --daemon --private-net --rate 5 --out runs/bag":
+        ("exempt", "needs a bag and real LCM; test_replay plays a bag into dexplored in a private namespace"),
     "python -m dexplore.ros2_bridge.node --robot-id 1 --namespace tb3_1 --lidar lds-02 "
     "--map-grid 200,200,0.1,-10,-10 [--no-tf --odom-origin -1.5,2,0] [--ros-args -r /tf:=tf ...]":
         ("exempt", "a TurtleBot3 with Nav2; test_ros2_e2e runs the bridge against a simulated Nav2"),

@@ -182,6 +182,23 @@ def test_a_log_cut_off_mid_line_is_read_to_its_last_whole_line(sim, tmp_path):
     assert "10 scans" in proc.stdout
 
 
+def test_a_gzipped_log_reads_as_the_text_and_a_cut_off_one_to_its_last_whole_line(sim, tmp_path):
+    import gzip
+
+    text, _, _ = _carmen_text(sim[:12])
+    plain, packed = tmp_path / "robot.log", tmp_path / "robot.log.gz"
+    plain.write_text(text)
+    packed.write_bytes(gzip.compress(text.encode()))
+    a, b = read_log(plain, max_range=RANGE_M), read_log(packed, max_range=RANGE_M)
+    assert len(b.scans) == 12 and b.warnings == []
+    assert all(x.sensor == y.sensor and np.array_equal(x.ranges, y.ranges) for x, y in zip(a.scans, b.scans))
+    data = packed.read_bytes()
+    cut = tmp_path / "cut.log.gz"
+    cut.write_bytes(data[: int(len(data) * 0.7)])
+    log = read_log(cut, max_range=RANGE_M)
+    assert 0 < len(log.scans) < 12 and log.skipped.get("cut-off last line") == 1
+
+
 def test_a_malformed_line_inside_the_log_names_file_and_line(sim, tmp_path):
     text, _, _ = _carmen_text(sim[:6])
     lines = text.splitlines()
@@ -406,8 +423,7 @@ def test_bad_bags_are_one_line_errors(sim, tmp_path):
     _write_bag(noscan, sim[:5], "mcap", topics={"scan": "/front/scan", "odom": "/odom"})
     _one_line_error(_cli(noscan, "--out", tmp_path / "o", "--scan-topic", "/scan"), "no topic '/scan'",
                     "/front/scan [sensor_msgs/msg/LaserScan]")
-    _one_line_error(_cli(bag / "bag.db3", "--out", tmp_path / "o", "--max-range", "3", "--scan-topic", "/x"),
-                    "no topic '/x'")
+    _one_line_error(_cli(bag / "bag.db3", "--out", tmp_path / "o", "--max-range", "3"), "--max-range is for CARMEN")
     carmen = tmp_path / "c.log"
     carmen.write_text("FLASER 1 1.0 0 0 0 0 0 0 1.0 h 1.0\n")
     _one_line_error(_cli(carmen, "--out", tmp_path / "o", "--scan-topic", "/scan"), "for ROS 2 bags")
@@ -418,8 +434,7 @@ def test_bad_bags_are_one_line_errors(sim, tmp_path):
         cut = tmp_path / f"cut.{src.suffix[1:]}"
         data = src.read_bytes()
         cut.write_bytes(data[: len(data) // 2])
-        line = _one_line_error(_cli(cut, "--out", tmp_path / "o"), str(cut))
-        assert "truncated or damaged" in line or "no " in line, line
+        _one_line_error(_cli(cut, "--out", tmp_path / "o"), str(cut), "truncated or damaged")
 
 
 # ------------------------------------------------------------------ --daemon

@@ -19,6 +19,8 @@ __all__ = ["LaserLog", "LaserScan", "LogError", "Pose2D", "compose", "detect_for
 #: The first bytes of an SQLite 3 database (rosbag2's sqlite3 storage) and of an MCAP file.
 SQLITE_MAGIC = b"SQLite format 3\x00"
 MCAP_MAGIC = b"\x89MCAP0\r\n"
+#: ... and of a gzip file (the Radish datasets ship their CARMEN logs as .log.gz).
+GZIP_MAGIC = b"\x1f\x8b"
 
 
 def read_log(path: "str | Path", *, max_range: Optional[float] = None, scan_topic: Optional[str] = None,
@@ -36,13 +38,15 @@ def read_log(path: "str | Path", *, max_range: Optional[float] = None, scan_topi
         from .carmen import DEFAULT_FLASER_MAX_RANGE_M, read_carmen
 
         return read_carmen(p, flaser_max_range=DEFAULT_FLASER_MAX_RANGE_M if max_range is None else max_range)
+    if max_range is not None:
+        raise LogError(f"{p}: --max-range is for CARMEN FLASER lines; a bag's LaserScan carries its own range_max")
     from .rosbag import read_bag
 
     return read_bag(p, storage=kind, scan_topic=scan_topic, odom_topic=odom_topic)
 
 
 def detect_format(p: Path) -> str:
-    """"carmen", "bagdir", "sqlite3" or "mcap", by content; a LogError for anything else."""
+    """"carmen" (text, or gzipped text), "bagdir", "sqlite3" or "mcap", by content; a LogError for anything else."""
     if p.is_dir():
         if (p / "metadata.yaml").is_file():
             return "bagdir"
@@ -56,7 +60,7 @@ def detect_format(p: Path) -> str:
         return "sqlite3"
     if head.startswith(MCAP_MAGIC):
         return "mcap"
-    if _looks_like_text(head):
+    if head.startswith(GZIP_MAGIC) or _looks_like_text(head):
         return "carmen"
     raise LogError(f"{p}: unknown log format (neither text nor an SQLite or MCAP file); give a CARMEN log, "
                    "a rosbag2 directory, or its .db3 / .mcap file")

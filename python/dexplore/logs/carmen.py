@@ -16,7 +16,7 @@ caller's (``flaser_max_range``; DEFAULT_FLASER_MAX_RANGE_M). ROBOTLASER1 carries
 angles, and the laser pose beside the robot's (the laser's offset on the base). Readings at or beyond the
 limit are "no return". Ranges, angles and distances are metres and radians.
 
-Tolerated: blank lines, ``#`` comments, and every other message type (PARAM, SYNC, RLASER, RAWLASER1,
+A gzipped log (``.log.gz``, as the Radish datasets ship them) is read as it is. Tolerated: blank lines, ``#`` comments, and every other message type (PARAM, SYNC, RLASER, RAWLASER1,
 TRUEPOS, old LASER lines, ...), which are skipped and counted by type; a malformed *last* line (a log cut
 off mid-write) is skipped with a warning. A malformed line anywhere else is a LogError naming the file and
 line number.
@@ -24,12 +24,16 @@ line number.
 from __future__ import annotations
 
 import math
+import zlib
 from pathlib import Path
 from typing import Callable, Dict, List, Tuple
 
 import numpy as np
 
 from .types import LaserLog, LaserScan, LogError, Pose2D
+
+#: The first bytes of a gzip file.
+GZIP_MAGIC = b"\x1f\x8b"
 
 #: FLASER lines carry no range limit: a SICK LMS 2xx (the scanner of the classic datasets) in its 80 m
 #: mode. Readings at or beyond it are no return; lower it (--max-range) for logs of its 8 m mode.
@@ -146,9 +150,17 @@ def read_carmen(path: "str | Path", flaser_max_range: float = DEFAULT_FLASER_MAX
     if not (math.isfinite(flaser_max_range) and flaser_max_range > 0):
         raise LogError(f"--max-range must be a positive number of metres, got {flaser_max_range}")
     try:
-        text = p.read_bytes().decode("utf-8", errors="replace")  # hostnames may be in any encoding
+        data = p.read_bytes()
     except OSError as err:
         raise LogError(f"{p}: cannot read the log ({err.strerror or err}); check the path and permissions") from None
+    if data[:2] == GZIP_MAGIC:
+        # What a cut-off .gz holds is read, to its last whole line (the last-line rule below).
+        unzip = zlib.decompressobj(16 + zlib.MAX_WBITS)
+        try:
+            data = unzip.decompress(data)
+        except zlib.error as err:
+            raise LogError(f"{p}: the gzip stream is damaged ({err}); gunzip it to see how much is readable") from None
+    text = data.decode("utf-8", errors="replace")  # hostnames may be in any encoding
     lines = text.split("\n")
     last = max((i for i, line in enumerate(lines) if line.strip()), default=-1)
     scans: List[LaserScan] = []

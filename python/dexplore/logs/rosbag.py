@@ -58,8 +58,9 @@ def _one_line(err: BaseException) -> str:
 
 
 def _damaged(p: Path, err: BaseException) -> LogError:
-    return LogError(f"{p}: cannot read the bag ({_one_line(err)}); it is truncated or damaged "
-                    "(a recording cut off: re-record it, or reindex it with `ros2 bag reindex`)")
+    why = _one_line(err).replace(f"{p}: ", "").replace(str(p), "the file")
+    return LogError(f"{p}: cannot read the bag ({why}); it is truncated or damaged (a recording cut off "
+                    "mid-write: recover what it holds with `mcap recover` or sqlite3's .recover, or re-record it)")
 
 
 @contextlib.contextmanager
