@@ -280,10 +280,11 @@ def _ros():
     return get_typestore(Stores.ROS2_JAZZY)
 
 
-def _write_bag(path, sim, storage, *, pose_via="odom", offset=0.0, topics=None, noise_seed=5):
+def _write_bag(path, sim, storage, *, pose_via="odom", offset=0.0, topics=None, noise_seed=5, upside_down=False):
     """A rosbag2 of the simulated scans written with rosbags' writer: /scan (LaserScan in frame laser, Gaussian
     range noise from a seeded Generator, no returns as range_max or +inf, a NaN and a -inf), the base's pose
-    as /odom (Odometry odom -> base_link) or on /tf, and /tf_static base_link -> laser (`offset` metres ahead).
+    as /odom (Odometry odom -> base_link) or on /tf, and /tf_static base_link -> laser (`offset` metres ahead;
+    `upside_down`: rolled by 180 degrees, so its scans run clockwise in the base's plane).
     Odometry also comes between the scans. Returns the inserts of the reference belief."""
     from rosbags.rosbag2 import StoragePlugin, Writer
 
@@ -315,7 +316,9 @@ def _write_bag(path, sim, storage, *, pose_via="odom", offset=0.0, topics=None, 
                   w.add_connection("/tf", TFMessage.__msgtype__, typestore=ts) if pose_via == "tf" else None)
         st, ns0 = stamp(0.0)
         mount = TransformStamped(header=Header(stamp=st, frame_id="base_link"), child_frame_id="laser",
-                                 transform=Transform(translation=Vector3(x=offset, y=0.0, z=0.1), rotation=quat(0.0)))
+                                 transform=Transform(translation=Vector3(x=offset, y=0.0, z=0.1),
+                                                     rotation=(Quaternion(x=1.0, y=0.0, z=0.0, w=0.0) if upside_down
+                                                               else quat(0.0))))
         w.write(c_static, ns0, ts.serialize_cdr(TFMessage(transforms=[mount]), TFMessage.__msgtype__))
 
         def write_pose(t, base, yaw):
@@ -344,10 +347,12 @@ def _write_bag(path, sim, storage, *, pose_via="odom", offset=0.0, topics=None, 
             r[(k + 180) % 360] = -np.inf
             st, ns = stamp(t)
             amin = -h  # beam i at i degrees in the map frame
-            msg = LaserScan(header=Header(stamp=st, frame_id="laser"), angle_min=amin,
-                            angle_max=amin + 2 * math.pi * 359 / 360, angle_increment=2 * math.pi / 360,
-                            time_increment=0.0, scan_time=0.1, range_min=0.05, range_max=RANGE_M, ranges=r,
-                            intensities=np.zeros(0, np.float32))
+            # upside down, the laser's beam i points where the upright one's beam 359 - i does
+            lmin = -(amin + 2 * math.pi * 359 / 360) if upside_down else amin
+            msg = LaserScan(header=Header(stamp=st, frame_id="laser"), angle_min=lmin,
+                            angle_max=lmin + 2 * math.pi * 359 / 360, angle_increment=2 * math.pi / 360,
+                            time_increment=0.0, scan_time=0.1, range_min=0.05, range_max=RANGE_M,
+                            ranges=r[::-1].copy() if upside_down else r, intensities=np.zeros(0, np.float32))
             w.write(c_scan, ns + 1, ts.serialize_cdr(msg, LaserScan.__msgtype__))
             # the scan as the bag carries it: LaserScan's angles and limits are float32, the heading a quaternion
             q = quat(h)
@@ -395,6 +400,27 @@ def test_a_bag_with_tf_and_a_mounted_laser(sim, tmp_path):
     rmap = build_map(log, 0.05)
     want = _reference(rmap.box, inserts)
     assert int((rmap.belief.cells() != want).sum()) <= 2e-3 * int((want != 0).sum())
+
+
+def test_a_laser_mounted_upside_down_scans_clockwise(sim, tmp_path):
+    """/tf_static rolls the laser by 180 degrees: its scans, reversed, map as the upright laser's do (but
+    where float32 angle rounding moves a beam off an exact cell corner: measured 0.1 % of the known cells)."""
+    import dataclasses
+
+    upright = _write_bag(tmp_path / "upright", sim, "sqlite3")
+    _write_bag(tmp_path / "flipped", sim, "sqlite3", upside_down=True)
+    log = read_log(tmp_path / "flipped")
+    assert log.source.endswith("(upside down)")
+    assert all(s.angle_increment < 0 for s in log.scans)
+    rmap = build_map(log, 0.05)
+    want = _reference(rmap.box, upright)
+    known = int((want != 0).sum())
+    differ = int((rmap.belief.cells() != want).sum())
+    assert differ <= 2e-3 * known, f"{differ} of {known}"
+    # read as if upright, the same scans make another map
+    log.scans[:] = [dataclasses.replace(s, angle_min=-s.angle_min, angle_increment=-s.angle_increment)
+                    for s in log.scans]
+    assert int((build_map(log, 0.05).belief.cells() != want).sum()) > 0.1 * known
 
 
 def test_poses_are_interpolated_to_the_scan_stamp():

@@ -10,8 +10,9 @@ Topics, by message type unless named (--scan-topic, --odom-topic):
 - the robot's pose: a ``nav_msgs/msg/Odometry`` topic (its header frame -> child frame, e.g. odom ->
   base_link), else the ``tf2_msgs/msg/TFMessage`` ``/tf``: the dynamic transform onto the laser's frame or
   the frame it is mounted on (odom -> base_link, or odom -> base_footprint).
-- the laser's mounting: ``/tf_static`` (base_link -> laser, chains of them too); without it the laser is
-  taken to sit at the base, with a warning.
+- the laser's mounting: ``/tf_static`` (base_link -> laser, chains of them too, composed in 3-D: a laser
+  mounted upside down scans clockwise in the base's plane); without it the laser is taken to sit at the
+  base, with a warning.
 
 The pose of a scan is the odometry **interpolated linearly** to the scan's header stamp (yaw along the
 shorter arc), exact at a stamp the odometry has. A scan more than POSE_TOLERANCE_S outside the odometry's
@@ -120,6 +121,19 @@ def _pose_of(translation, rotation) -> Pose2D:
                   math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))
 
 
+def _matrix(translation, rotation) -> np.ndarray:
+    """The 4x4 homogeneous transform of a translation and a unit quaternion."""
+    x, y, z, w = rotation.x, rotation.y, rotation.z, rotation.w
+    n = math.sqrt(x * x + y * y + z * z + w * w) or 1.0
+    x, y, z, w = x / n, y / n, z / n, w / n
+    m = np.eye(4)
+    m[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                 [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                 [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+    m[:3, 3] = [translation.x, translation.y, translation.z]
+    return m
+
+
 def _stamp_s(stamp) -> float:
     return int(stamp.sec) + int(stamp.nanosec) * 1e-9
 
@@ -180,7 +194,7 @@ def read_bag(path: "str | Path", storage: str, scan_topic: Optional[str] = None,
         odometry: List[Tuple[float, Pose2D]] = []
         odom_frames: Dict[Tuple[str, str], int] = {}
         dynamic: Dict[Tuple[str, str], List[Tuple[float, Pose2D]]] = {}
-        static: Dict[str, Tuple[str, Pose2D]] = {}
+        static: Dict[str, Tuple[str, np.ndarray]] = {}
         index = {t: 0 for t in wanted}
         try:
             for conn, _, data in _messages(reader, use):
@@ -200,11 +214,11 @@ def read_bag(path: "str | Path", storage: str, scan_topic: Optional[str] = None,
                 else:
                     for tr in msg.transforms:
                         parent, child = _frame(tr.header.frame_id), _frame(tr.child_frame_id)
-                        pose = _pose_of(tr.transform.translation, tr.transform.rotation)
                         if conn.topic == odom_t:
+                            pose = _pose_of(tr.transform.translation, tr.transform.rotation)
                             dynamic.setdefault((parent, child), []).append((_stamp_s(tr.header.stamp), pose))
                         else:
-                            static[child] = (parent, pose)
+                            static[child] = (parent, _matrix(tr.transform.translation, tr.transform.rotation))
         except LogError:
             raise
         except Exception as err:
@@ -232,15 +246,20 @@ def read_bag(path: "str | Path", storage: str, scan_topic: Optional[str] = None,
         odom_frame = pair[0]
         series = _Series(dynamic[pair])
         source = f"{scan_t} [LaserScan] + {odom_t} [TF {odom_frame} -> {base}]"
-    base_T_laser = Pose2D()
+    mount = np.eye(4)  # base_T_laser, in 3-D: a laser may be mounted upside down
     if base in chain:
         for frame in reversed(chain[:chain.index(base)]):
-            base_T_laser = compose(base_T_laser, static[frame][1])
+            mount = mount @ static[frame][1]
         if chain.index(base) > 0:
             source += f" + /tf_static {base} -> {laser_frame}"
     else:
         warnings.append(f"{p}: no /tf_static transform from {base} to the laser frame {laser_frame!r}; "
                         "taking the laser to sit at the base")
+    base_T_laser = Pose2D(float(mount[0, 3]), float(mount[1, 3]), math.atan2(mount[1, 0], mount[0, 0]))
+    # Upside down (its z axis points down), the laser's counter-clockwise is the base's clockwise.
+    mirrored = mount[2, 2] < 0.0
+    if mirrored:
+        source += " (upside down)"
     scans: List[LaserScan] = []
     other_frames = 0
     for stamp, frame, msg in raw_scans:
@@ -251,8 +270,10 @@ def read_bag(path: "str | Path", storage: str, scan_topic: Optional[str] = None,
         if pose is None:
             skipped["scans without pose"] = skipped.get("scans without pose", 0) + 1
             continue
+        sign = -1.0 if mirrored else 1.0
         scans.append(LaserScan(stamp_s=stamp, sensor=compose(pose, base_T_laser) if base_T_laser != Pose2D() else pose,
-                               base=pose, angle_min=float(msg.angle_min), angle_increment=float(msg.angle_increment),
+                               base=pose, angle_min=sign * float(msg.angle_min),
+                               angle_increment=sign * float(msg.angle_increment),
                                range_min=float(msg.range_min), range_max=float(msg.range_max),
                                ranges=np.asarray(msg.ranges, dtype=np.float32)))
     if other_frames:
