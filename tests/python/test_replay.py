@@ -291,11 +291,13 @@ def _write_bag(path, sim, storage, *, pose_via="odom", offset=0.0, topics=None, 
     ts = _ros()
     T = ts.types
     Time, Header = T["builtin_interfaces/msg/Time"], T["std_msgs/msg/Header"]
-    Vector3, Quaternion, Point = T["geometry_msgs/msg/Vector3"], T["geometry_msgs/msg/Quaternion"], T["geometry_msgs/msg/Point"]
+    Vector3, Quaternion = T["geometry_msgs/msg/Vector3"], T["geometry_msgs/msg/Quaternion"]
+    Point = T["geometry_msgs/msg/Point"]
     Pose, Transform = T["geometry_msgs/msg/Pose"], T["geometry_msgs/msg/Transform"]
     TransformStamped, TFMessage = T["geometry_msgs/msg/TransformStamped"], T["tf2_msgs/msg/TFMessage"]
     Odometry, LaserScan = T["nav_msgs/msg/Odometry"], T["sensor_msgs/msg/LaserScan"]
-    PoseWithCovariance, TwistWithCovariance = T["geometry_msgs/msg/PoseWithCovariance"], T["geometry_msgs/msg/TwistWithCovariance"]
+    PoseWithCovariance = T["geometry_msgs/msg/PoseWithCovariance"]
+    TwistWithCovariance = T["geometry_msgs/msg/TwistWithCovariance"]
     Twist = T["geometry_msgs/msg/Twist"]
 
     def stamp(t):

@@ -16,10 +16,10 @@ caller's (``flaser_max_range``; DEFAULT_FLASER_MAX_RANGE_M). ROBOTLASER1 carries
 angles, and the laser pose beside the robot's (the laser's offset on the base). Readings at or beyond the
 limit are "no return". Ranges, angles and distances are metres and radians.
 
-A gzipped log (``.log.gz``, as the Radish datasets ship them) is read as it is. Tolerated: blank lines, ``#`` comments, and every other message type (PARAM, SYNC, RLASER, RAWLASER1,
-TRUEPOS, old LASER lines, ...), which are skipped and counted by type; a malformed *last* line (a log cut
-off mid-write) is skipped with a warning. A malformed line anywhere else is a LogError naming the file and
-line number.
+A gzipped log (``.log.gz``, as the Radish datasets ship them) is read as it is. Tolerated: blank lines,
+``#`` comments, and every other message type (PARAM, SYNC, RLASER, RAWLASER1, TRUEPOS, old LASER lines,
+...), which are skipped and counted by type; a malformed *last* line (a log cut off mid-write) is skipped
+with a warning. A malformed line anywhere else is a LogError naming the file and line number.
 """
 from __future__ import annotations
 
