@@ -368,13 +368,16 @@ void AddEpisodeBindings(py::module_& m) {
 
 void AddGeneratedWorldBindings(py::module_& m) {
   py::class_<GeneratedWorld>(m, "GeneratedWorld", "A generated ground truth with the defaults that suit it")
-      .def_readonly("kind", &GeneratedWorld::kind, "'open', 'forest', 'urban' or 'tunnel'")
+      .def_readonly("kind", &GeneratedWorld::kind, "'open', 'forest', 'urban', 'tunnel' or 'indoor'")
       .def_readonly("truth", &GeneratedWorld::truth, "ground-truth OccupancyGrid (free/occupied only, border occupied)")
       .def_readonly("default_start", &GeneratedWorld::default_start, "centre of the default start area, metres")
       .def_readonly("suggested_speed_mps", &GeneratedWorld::suggested_speed_mps, "robot speed, m/s")
       .def_readonly("suggested_diameter_m", &GeneratedWorld::suggested_diameter_m, "robot diameter, metres")
+      .def_readonly("suggested_duration_s", &GeneratedWorld::suggested_duration_s,
+                    "episode length that suits the world, seconds (suggested_duration_s(kind, size_m))")
       .def_readonly("stats", &GeneratedWorld::stats, "what the generator built, by name (tunnel: junctions, "
-                    "tunnels, loops, caverns), counts")
+                    "tunnels, loops, caverns; indoor: free_area_m2, rooms, doors, door_width_min_m, "
+                    "door_width_max_m, loops, corridors, corridor_length_m, dead_ends, furniture), counts and metres")
       .def("__repr__", [](const GeneratedWorld& w) {
         std::ostringstream os;
         os << "<GeneratedWorld " << w.kind << " " << w.truth.width() << "x" << w.truth.height() << " cells at "
@@ -383,10 +386,17 @@ void AddGeneratedWorldBindings(py::module_& m) {
       });
 
   m.def("generate_world", &GenerateWorld, py::arg("kind"), py::arg("seed"), py::arg("resolution_m") = 0.0,
-        "deterministic procedural world; resolution_m in metres (<= 0: default_resolution(kind))");
+        py::arg("size_m") = Eigen::Vector2d(0.0, 0.0),
+        "deterministic procedural world; resolution_m in metres (<= 0: default_resolution(kind)); size_m "
+        "(width, height) in metres, indoor only ((0, 0): default_world_size(kind))");
+  m.def("default_world_size", &DefaultWorldSize, py::arg("kind"), "a kind's (width, height), metres");
+  m.def("check_world_size", &CheckWorldSize, py::arg("kind"), py::arg("size_m"),
+        "raise ValueError unless size_m (width, height, metres; (0, 0): the default) suits the kind");
+  m.def("suggested_duration_s", &SuggestedDurationS, py::arg("kind"), py::arg("size_m") = Eigen::Vector2d(0.0, 0.0),
+        "episode length that suits a generated world, seconds (450; indoor: from its size)");
   m.def("world_kinds", &WorldKinds, "names accepted by generate_world");
   m.def("default_resolution", &DefaultResolution, py::arg("kind"),
-        "default planning resolution for a kind, metres (0.25 urban, else 0.5)");
+        "default planning resolution for a kind, metres (0.25 urban, 0.05 indoor, else 0.5)");
 }
 
 void AddEpisodePpiBindings(py::module_& m) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -21,7 +22,7 @@ constexpr double kMinResolutionM = 0.05;
 constexpr double kMaxResolutionM = 1.0;
 
 const std::vector<std::string>& Kinds() {
-  static const std::vector<std::string> kinds{"open", "forest", "urban", "tunnel"};
+  static const std::vector<std::string> kinds{"open", "forest", "urban", "tunnel", "indoor"};
   return kinds;
 }
 
@@ -112,12 +113,13 @@ class Canvas {
                 return (p - (a + t * ab)).squaredNorm() <= r2;
               });
   }
-  void DrawBorder() {
+  // A wall of `wall_m` along the map edge, and at least its outermost cells.
+  void DrawBorder(double wall_m = kBorderWallM) {
     const double w = width_m(), h = height_m();
-    FillRect({0, 0, w, kBorderWallM}, kOccV);
-    FillRect({0, h - kBorderWallM, w, h}, kOccV);
-    FillRect({0, 0, kBorderWallM, h}, kOccV);
-    FillRect({w - kBorderWallM, 0, w, h}, kOccV);
+    FillRect({0, 0, w, wall_m}, kOccV);
+    FillRect({0, h - wall_m, w, h}, kOccV);
+    FillRect({0, 0, wall_m, h}, kOccV);
+    FillRect({w - wall_m, 0, w, h}, kOccV);
     for (int ix = 0; ix < width_; ++ix) {
       SetCell(ix, kOccV);
       SetCell((height_ - 1) * width_ + ix, kOccV);
@@ -199,11 +201,12 @@ void RemoveSmallIslands(Canvas& cv, double max_area_m2) {
   }
 }
 
-// Start square free, border occupied, unreachable free pockets filled.
-void Finalize(Canvas& cv, const Vector2d& start) {
-  const double h = 0.5 * kStartAreaM;
-  cv.FillRect({start.x() - h, start.y() - h, start.x() + h, start.y() + h}, kFreeV);
-  cv.DrawBorder();
+// Start square (side start_clear_m, 0 = none) free, border occupied,
+// unreachable free pockets filled.
+void Finalize(Canvas& cv, const Vector2d& start, double start_clear_m = kStartAreaM, double border_m = kBorderWallM) {
+  const double h = 0.5 * start_clear_m;
+  if (h > 0) cv.FillRect({start.x() - h, start.y() - h, start.x() + h, start.y() + h}, kFreeV);
+  cv.DrawBorder(border_m);
   std::vector<uint8_t> mark;
   cv.Reach(cv.IndexOf(start), mark);
   const auto& cells = cv.cells();
@@ -661,16 +664,417 @@ void GenerateTunnel(Canvas& cv, Rng& rng, const Vector2d& start, std::map<std::s
   (*stats)["caverns"] = static_cast<double>(next_cavern);
 }
 
+
+// ---------------------------------------------------------------- indoor
+
+// A building floor: free rectangles (corridors, rooms, the hall) separated by
+// walls of one thickness, carved out of a solid canvas.
+constexpr double kIndoorExteriorWallM = 0.2;
+constexpr double kIndoorMinWallM = 0.12;  // thicker than the coarsest indoor cell (0.1 m): no holes
+constexpr double kIndoorMaxWallM = 0.2;
+constexpr double kIndoorMaxResolutionM = 0.1;
+constexpr double kIndoorMinSideM = 10.0, kIndoorMaxSideM = 200.0;
+constexpr double kDoorMinM = 0.8, kDoorMaxM = 1.2;
+constexpr double kDoorMarginM = 0.2;        // door jamb to the nearest wall corner
+constexpr double kMinBlockM = 3.5;          // a block between corridors, either side (>= the hall)
+constexpr double kMaxBlockM = 16.0;         // longer blocks are split by another corridor
+constexpr double kHallMinM = 3.5;           // the start hall, either side
+constexpr double kMinRoomM = 2.5, kMaxRoomM = 6.0, kBigRoomM = 9.0;
+constexpr double kFurnitureGapM = 0.6;      // clear gap around furniture: ~3 TurtleBot3 diameters
+constexpr double kDoorZoneDepthM = 1.0;     // kept clear of furniture inside a door
+
+// The indoor team the suggested duration is sized for: five TurtleBot3 Burgers.
+constexpr double kIndoorRobots = 5.0, kIndoorSpeedMps = 0.22, kIndoorDiameterM = 0.21, kIndoorLidarRangeM = 1.5;
+// Travel per unit of ideal sweep (docs/worlds.md): x2 because rooms and dead
+// ends are left the way they were entered (a depth-first walk drives every
+// passage twice), x1.5 because walls cut the 2 x range swath down to the
+// corridor or room in view.
+constexpr double kIndoorTravelFactor = 3.0;
+
+struct Space {
+  enum Kind { kCorridor, kRoom, kHall };
+  Rect r;
+  Kind kind;
+  bool reached = false;
+};
+
+// A region still to be split, and which corridor (index into spaces, -1:
+// the exterior wall) lies beyond each of its sides, one wall away.
+struct Region {
+  Rect r;
+  int left, right, bottom, top;
+};
+
+struct IndoorPlan {
+  double t = 0.15;  // wall thickness
+  std::vector<Space> spaces;
+  std::vector<Rect> carve;       // free: corridor joins and doors
+  std::vector<Rect> blocks;      // leaves of the corridor split, to fill with rooms
+  int corridor_joins = 0, dead_ends = 0;
+};
+
+// Splits a region by a corridor across its long side (or, if that corridor
+// would meet no other corridor, across the short side) until blocks are at
+// most kMaxBlockM long; `force` splits the whole floor at least once.
+void SplitFloor(const Region& reg, Rng& rng, IndoorPlan& plan, bool force) {
+  const double t = plan.t;
+  const double roll = rng.Uniform();
+  const double cw = rng.Uniform(1.2, 1.8);
+  const double frac = rng.Uniform(0.35, 0.65);
+  const Rect& r = reg.r;
+  const bool first = plan.spaces.empty();
+  // A vertical corridor (cut at x) meets reg.bottom / reg.top at its ends.
+  auto can_cut = [&](bool vertical) {
+    const double len = vertical ? r.w() : r.h();
+    const bool meets = vertical ? (reg.bottom >= 0 || reg.top >= 0) : (reg.left >= 0 || reg.right >= 0);
+    return len >= 2 * kMinBlockM + cw + 2 * t && (meets || first);
+  };
+  const bool long_x = r.w() >= r.h();
+  int cut = -1;  // 1: vertical corridor, 0: horizontal
+  if (can_cut(long_x)) cut = long_x ? 1 : 0;
+  else if (can_cut(!long_x)) cut = long_x ? 0 : 1;
+  const double len = std::max(r.w(), r.h());
+  const bool want = force || len > kMaxBlockM || (len > 2 * kMinBlockM + cw + 2 * t + 2.0 && roll < 0.25);
+  if (cut < 0 || !want) {
+    plan.blocks.push_back(r);
+    return;
+  }
+  const bool vertical = cut == 1;
+  const double lo = vertical ? r.x0 : r.y0, hi = vertical ? r.x1 : r.y1;
+  const double span = hi - lo;
+  const double pos = std::clamp(lo + span * frac, lo + kMinBlockM + t + 0.5 * cw, hi - kMinBlockM - t - 0.5 * cw);
+  const double a = pos - 0.5 * cw, b = pos + 0.5 * cw;
+  const int id = static_cast<int>(plan.spaces.size());
+  constexpr double e = 0.01;  // overlap into the spaces a cut joins
+  if (vertical) {
+    plan.spaces.push_back({{a, r.y0, b, r.y1}, Space::kCorridor});
+    for (int end : {reg.bottom, reg.top}) {
+      if (end < 0) {
+        ++plan.dead_ends;
+        continue;
+      }
+      ++plan.corridor_joins;
+      plan.carve.push_back(end == reg.bottom ? Rect{a, r.y0 - t - e, b, r.y0 + e} : Rect{a, r.y1 - e, b, r.y1 + t + e});
+    }
+    SplitFloor({{r.x0, r.y0, a - t, r.y1}, reg.left, id, reg.bottom, reg.top}, rng, plan, false);
+    SplitFloor({{b + t, r.y0, r.x1, r.y1}, id, reg.right, reg.bottom, reg.top}, rng, plan, false);
+  } else {
+    plan.spaces.push_back({{r.x0, a, r.x1, b}, Space::kCorridor});
+    for (int end : {reg.left, reg.right}) {
+      if (end < 0) {
+        ++plan.dead_ends;
+        continue;
+      }
+      ++plan.corridor_joins;
+      plan.carve.push_back(end == reg.left ? Rect{r.x0 - t - e, a, r.x0 + e, b} : Rect{r.x1 - e, a, r.x1 + t + e, b});
+    }
+    SplitFloor({{r.x0, r.y0, r.x1, a - t}, reg.left, reg.right, reg.bottom, id}, rng, plan, false);
+    SplitFloor({{r.x0, b + t, r.x1, r.y1}, reg.left, reg.right, id, reg.top}, rng, plan, false);
+  }
+}
+
+// Splits a block into rooms 2.5-6 m a side, with now and then a big one (up to 9 m).
+void SplitRooms(const Rect& r, Rng& rng, double t, std::vector<Rect>& rooms) {
+  const double roll = rng.Uniform();
+  const double frac = rng.Uniform(0.3, 0.7);
+  const bool split_x = r.w() >= r.h();
+  const double len = split_x ? r.w() : r.h();
+  const double lo = split_x ? r.x0 : r.y0;
+  const bool can = len >= 2 * kMinRoomM + t;
+  const bool big = roll < 0.12 && len <= kBigRoomM;
+  if (!can || big || (len <= kMaxRoomM && roll >= 0.45)) {
+    rooms.push_back(r);
+    return;
+  }
+  const double pos = std::clamp(lo + len * frac, lo + kMinRoomM, lo + len - kMinRoomM - t);
+  if (split_x) {
+    SplitRooms({r.x0, r.y0, pos, r.y1}, rng, t, rooms);
+    SplitRooms({pos + t, r.y0, r.x1, r.y1}, rng, t, rooms);
+  } else {
+    SplitRooms({r.x0, r.y0, r.x1, pos}, rng, t, rooms);
+    SplitRooms({r.x0, pos + t, r.x1, r.y1}, rng, t, rooms);
+  }
+}
+
+// The wall two free rectangles share (one wall thickness apart): the span
+// along it and the cut that opens it over [a, b].
+struct SharedWall {
+  bool vertical;   // the wall runs along y
+  double lo, hi;   // its extent along the wall, shared by both sides
+  double w0, w1;   // its extent across
+};
+
+bool FindSharedWall(const Rect& p, const Rect& q, double t, SharedWall* out) {
+  constexpr double kTol = 1e-6;
+  auto overlap = [](double a0, double a1, double b0, double b1) { return std::make_pair(std::max(a0, b0), std::min(a1, b1)); };
+  if (std::abs(p.x1 + t - q.x0) < kTol || std::abs(q.x1 + t - p.x0) < kTol) {
+    const auto [lo, hi] = overlap(p.y0, p.y1, q.y0, q.y1);
+    const double w0 = std::abs(p.x1 + t - q.x0) < kTol ? p.x1 : q.x1;
+    *out = {true, lo, hi, w0, w0 + t};
+    return hi > lo;
+  }
+  if (std::abs(p.y1 + t - q.y0) < kTol || std::abs(q.y1 + t - p.y0) < kTol) {
+    const auto [lo, hi] = overlap(p.x0, p.x1, q.x0, q.x1);
+    const double w0 = std::abs(p.y1 + t - q.y0) < kTol ? p.y1 : q.y1;
+    *out = {false, lo, hi, w0, w0 + t};
+    return hi > lo;
+  }
+  return false;
+}
+
+struct Door {
+  int a, b;       // the spaces it joins
+  double width;   // metres
+  Rect cut;       // the wall cells it clears (a little into both spaces)
+};
+
+void GenerateIndoor(Canvas& cv, Rng& rng, Vector2d* start, std::map<std::string, double>* stats) {
+  const double w = cv.width_m(), h = cv.height_m();
+  IndoorPlan plan;
+  plan.t = rng.Uniform(kIndoorMinWallM, kIndoorMaxWallM);
+  const double t = plan.t;
+  const double x = kIndoorExteriorWallM;
+  // Streams of their own, so the furniture of one room does not move the next.
+  Rng floor_rng(rng.NextU64()), room_rng(rng.NextU64()), door_rng(rng.NextU64());
+  const uint64_t furniture_seed = rng.NextU64();
+
+  SplitFloor({{x, x, w - x, h - x}, -1, -1, -1, -1}, floor_rng, plan, true);
+  const int corridors = static_cast<int>(plan.spaces.size());
+
+  // The hall: a corner of a block on a corridor (on two, where a block has
+  // such a corner), furniture-free, where the team starts.
+  struct Corner {
+    size_t block;
+    int cx, cy;  // 0: the low side, 1: the high side
+  };
+  auto borders_corridor = [&](const Rect& r, int side) {  // side: 0 left, 1 right, 2 bottom, 3 top
+    for (int c = 0; c < corridors; ++c) {
+      SharedWall sw;
+      const Rect& q = plan.spaces[c].r;
+      if (!FindSharedWall(r, q, t, &sw)) continue;
+      const bool on_side = sw.vertical ? (side == 0 ? q.x1 < r.x0 : side == 1 && q.x0 > r.x1)
+                                       : (side == 2 ? q.y1 < r.y0 : side == 3 && q.y0 > r.y1);
+      if (on_side) return true;
+    }
+    return false;
+  };
+  std::vector<Corner> two, one;
+  for (size_t i = 0; i < plan.blocks.size(); ++i) {
+    const Rect& b = plan.blocks[i];
+    if (b.w() < kHallMinM || b.h() < kHallMinM) continue;
+    for (int cx : {0, 1})
+      for (int cy : {0, 1}) {
+        const int n = borders_corridor(b, cx) + borders_corridor(b, 2 + cy);
+        if (n == 2) two.push_back({i, cx, cy});
+        if (n >= 1) one.push_back({i, cx, cy});
+      }
+  }
+  const std::vector<Corner>& pool = two.empty() ? one : two;
+  if (pool.empty()) throw std::logic_error("indoor generator: no block fits the start hall");
+  const Corner hc = pool[room_rng.UniformInt(pool.size())];
+  const Rect hb = plan.blocks[hc.block];
+  double hw = std::min(hb.w(), room_rng.Uniform(4.0, 6.5)), hh = std::min(hb.h(), room_rng.Uniform(4.0, 6.5));
+  if (hb.w() - hw - t < kMinRoomM) hw = hb.w();
+  if (hb.h() - hh - t < kMinRoomM) hh = hb.h();
+  const Rect hall{hc.cx == 0 ? hb.x0 : hb.x1 - hw, hc.cy == 0 ? hb.y0 : hb.y1 - hh,
+                  hc.cx == 0 ? hb.x0 + hw : hb.x1, hc.cy == 0 ? hb.y0 + hh : hb.y1};
+  std::vector<Rect> room_blocks;
+  for (size_t i = 0; i < plan.blocks.size(); ++i)
+    if (i != hc.block) room_blocks.push_back(plan.blocks[i]);
+  if (hw < hb.w())  // beside the hall, the block's full height
+    room_blocks.push_back(hc.cx == 0 ? Rect{hall.x1 + t, hb.y0, hb.x1, hb.y1} : Rect{hb.x0, hb.y0, hall.x0 - t, hb.y1});
+  if (hh < hb.h())  // above or below it, the hall's width
+    room_blocks.push_back(hc.cy == 0 ? Rect{hall.x0, hall.y1 + t, hall.x1, hb.y1} : Rect{hall.x0, hb.y0, hall.x1, hall.y0 - t});
+  const int hall_id = static_cast<int>(plan.spaces.size());
+  plan.spaces.push_back({hall, Space::kHall});
+  for (const Rect& b : room_blocks) {
+    std::vector<Rect> rooms;
+    SplitRooms(b, room_rng, t, rooms);
+    for (const Rect& r : rooms) plan.spaces.push_back({r, Space::kRoom});
+  }
+  const int n = static_cast<int>(plan.spaces.size());
+
+  // Doors: every room opens onto a corridor where it borders one, else onto a
+  // neighbour already reached; the hall onto every corridor it borders; then
+  // some rooms get a second door (the loops).
+  std::vector<std::vector<std::pair<int, SharedWall>>> walls(static_cast<size_t>(n));
+  for (int i = corridors; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      SharedWall sw;
+      if (j != i && FindSharedWall(plan.spaces[i].r, plan.spaces[j].r, t, &sw) &&
+          sw.hi - sw.lo >= kDoorMaxM + 2 * kDoorMarginM)
+        walls[i].push_back({j, sw});
+    }
+  std::vector<Door> doors;
+  auto has_door = [&](int i, int j) {
+    for (const Door& d : doors)
+      if ((d.a == i && d.b == j) || (d.a == j && d.b == i)) return true;
+    return false;
+  };
+  auto add_door = [&](int i, const std::pair<int, SharedWall>& wall) {
+    const SharedWall& sw = wall.second;
+    const double dw = door_rng.Uniform(kDoorMinM, kDoorMaxM);
+    const double a = door_rng.Uniform(sw.lo + kDoorMarginM, sw.hi - kDoorMarginM - dw);
+    constexpr double e = 0.01;
+    const Rect cut = sw.vertical ? Rect{sw.w0 - e, a, sw.w1 + e, a + dw} : Rect{a, sw.w0 - e, a + dw, sw.w1 + e};
+    doors.push_back({i, wall.first, dw, cut});
+    plan.spaces[i].reached = true;
+  };
+  auto pick = [&](int i, auto accept) {
+    std::vector<size_t> options;
+    for (size_t k = 0; k < walls[i].size(); ++k)
+      if (accept(walls[i][k].first)) options.push_back(k);
+    if (options.empty()) return false;
+    add_door(i, walls[i][options[door_rng.UniformInt(options.size())]]);
+    return true;
+  };
+  for (int c = 0; c < corridors; ++c) plan.spaces[c].reached = true;
+  for (const auto& wall : walls[hall_id])
+    if (wall.first < corridors) add_door(hall_id, wall);
+  for (int i = corridors; i < n; ++i)
+    if (i != hall_id) pick(i, [&](int j) { return j < corridors; });
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int i = corridors; i < n; ++i)
+      if (!plan.spaces[i].reached)
+        changed |= pick(i, [&](int j) { return plan.spaces[j].reached; });
+  }
+  for (int i = corridors; i < n; ++i) {
+    const double p = i == hall_id ? 0.5 : 0.3;
+    if (!plan.spaces[i].reached || door_rng.Uniform() >= p) continue;
+    pick(i, [&](int j) { return plan.spaces[j].reached && !has_door(i, j); });
+  }
+
+  // Carve: corridors, their joins, rooms, doors; then furniture.
+  for (const Space& s : plan.spaces)
+    if (s.reached || s.kind == Space::kCorridor) cv.FillRect(s.r, kFreeV);
+  for (const Rect& r : plan.carve) cv.FillRect(r, kFreeV);
+  for (const Door& d : doors) cv.FillRect(d.cut, kFreeV);
+
+  int furniture = 0;
+  for (int i = corridors; i < n; ++i) {
+    const Space& s = plan.spaces[i];
+    if (s.kind != Space::kRoom || !s.reached) continue;
+    const Rect& r = s.r;
+    std::vector<Rect> keep_out;  // inside each door
+    for (const Door& d : doors) {
+      if (d.a != i && d.b != i) continue;
+      const bool vertical = d.cut.h() > d.cut.w();
+      const Rect& c = d.cut;
+      keep_out.push_back(vertical ? Rect{c.x0 - kDoorZoneDepthM, c.y0 - 0.3, c.x1 + kDoorZoneDepthM, c.y1 + 0.3}
+                                  : Rect{c.x0 - 0.3, c.y0 - kDoorZoneDepthM, c.x1 + 0.3, c.y1 + kDoorZoneDepthM});
+    }
+    Rng frng = Rng::Derive(furniture_seed, static_cast<uint64_t>(i));
+    const double g = kFurnitureGapM;
+    const int wanted = static_cast<int>(r.w() * r.h() / 5.0) + static_cast<int>(frng.UniformInt(2));
+    std::vector<Rect> placed;
+    for (int attempt = 0; attempt < 40 && static_cast<int>(placed.size()) < wanted; ++attempt) {
+      Rect f;
+      if (frng.Uniform() < 0.5) {  // a shelf against one wall, clear of the walls beside it
+        const int side = static_cast<int>(frng.UniformInt(4));
+        const double depth = frng.Uniform(0.3, 0.5);
+        const double along = side < 2 ? r.h() : r.w();
+        const double length = frng.Uniform(0.8, 2.0);
+        if (along - 2 * g < length) continue;
+        const double p = frng.Uniform(g, along - g - length);
+        if (side == 0) f = {r.x0, r.y0 + p, r.x0 + depth, r.y0 + p + length};
+        else if (side == 1) f = {r.x1 - depth, r.y0 + p, r.x1, r.y0 + p + length};
+        else if (side == 2) f = {r.x0 + p, r.y0, r.x0 + p + length, r.y0 + depth};
+        else f = {r.x0 + p, r.y1 - depth, r.x0 + p + length, r.y1};
+      } else {  // a table, clear of every wall
+        double fw = frng.Uniform(0.6, 1.6), fh = frng.Uniform(0.6, 1.2);
+        if (frng.Uniform() < 0.5) std::swap(fw, fh);
+        if (r.w() - 2 * g < fw || r.h() - 2 * g < fh) continue;
+        const double fx = frng.Uniform(r.x0 + g, r.x1 - g - fw), fy = frng.Uniform(r.y0 + g, r.y1 - g - fh);
+        f = {fx, fy, fx + fw, fy + fh};
+      }
+      const Rect grown{f.x0 - g, f.y0 - g, f.x1 + g, f.y1 + g};
+      bool ok = true;
+      for (const Rect& k : keep_out) ok = ok && !f.Intersects(k);
+      for (const Rect& o : placed) ok = ok && !grown.Intersects(o);
+      if (!ok) continue;
+      placed.push_back(f);
+    }
+    for (const Rect& f : placed) cv.FillRect(f, kOccV);
+    furniture += static_cast<int>(placed.size());
+  }
+
+  *start = Vector2d(0.5 * (hall.x0 + hall.x1), 0.5 * (hall.y0 + hall.y1));
+  int rooms = 0;
+  for (int i = corridors; i < n; ++i) rooms += plan.spaces[i].reached;
+  double corridor_length = 0.0, dmin = kDoorMaxM, dmax = kDoorMinM;
+  for (int c = 0; c < corridors; ++c) corridor_length += std::max(plan.spaces[c].r.w(), plan.spaces[c].r.h());
+  for (const Door& d : doors) {
+    dmin = std::min(dmin, d.width);
+    dmax = std::max(dmax, d.width);
+  }
+  // Independent cycles of the graph of spaces (corridors, reached rooms)
+  // joined by doors and corridor joins: edges - nodes + 1 (it is connected).
+  const int edges = static_cast<int>(doors.size()) + plan.corridor_joins;
+  (*stats)["rooms"] = rooms;
+  (*stats)["doors"] = static_cast<double>(doors.size());
+  (*stats)["door_width_min_m"] = dmin;
+  (*stats)["door_width_max_m"] = dmax;
+  (*stats)["loops"] = edges - (corridors + rooms) + 1;
+  (*stats)["corridors"] = corridors;
+  (*stats)["corridor_length_m"] = corridor_length;
+  (*stats)["dead_ends"] = plan.dead_ends;
+  (*stats)["furniture"] = furniture;
+  (*stats)["wall_thickness_m"] = t;
+  (*stats)["hall_area_m2"] = hall.w() * hall.h();
+}
+
 }  // namespace
 
 std::vector<std::string> WorldKinds() { return Kinds(); }
 
 double DefaultResolution(const std::string& kind) {
   KindIndex(kind);
+  if (kind == "indoor") return 0.05;
   return kind == "urban" ? 0.25 : 0.5;
 }
 
-GeneratedWorld GenerateWorld(const std::string& kind, uint64_t seed, double resolution_m) {
+Eigen::Vector2d DefaultWorldSize(const std::string& kind) {
+  KindIndex(kind);
+  if (kind == "forest") return {60.0, 60.0};
+  if (kind == "urban") return {75.0, 50.0};
+  if (kind == "indoor") return {30.0, 20.0};
+  return {100.0, 100.0};
+}
+
+namespace {
+std::string Metres(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+void CheckWorldSize(const std::string& kind, const Eigen::Vector2d& size_m) {
+  KindIndex(kind);
+  if (size_m.x() == 0.0 && size_m.y() == 0.0) return;
+  const std::string given = Metres(size_m.x()) + "x" + Metres(size_m.y()) + " m";
+  if (kind != "indoor")
+    throw std::invalid_argument("world size " + given + ": only indoor worlds take a size, " + kind +
+                                " is " + Metres(DefaultWorldSize(kind).x()) + "x" +
+                                Metres(DefaultWorldSize(kind).y()) + " m; drop the size (--world-size, world_size_m)");
+  for (double side : {size_m.x(), size_m.y()})
+    if (!std::isfinite(side) || side < kIndoorMinSideM || side > kIndoorMaxSideM)
+      throw std::invalid_argument("world size " + given + " is out of range; give each side " +
+                                  Metres(kIndoorMinSideM) + ".." + Metres(kIndoorMaxSideM) +
+                                  " m, e.g. 15x10 (an apartment) to 60x40 (an office floor)");
+}
+
+double SuggestedDurationS(const std::string& kind, const Eigen::Vector2d& size_m) {
+  CheckWorldSize(kind, size_m);
+  if (kind != "indoor") return 450.0;
+  const Eigen::Vector2d size = size_m.x() > 0.0 ? size_m : DefaultWorldSize(kind);
+  const double sweep_m2_per_s = kIndoorRobots * kIndoorSpeedMps * 2.0 * kIndoorLidarRangeM;
+  const double t = kIndoorTravelFactor * size.x() * size.y() / sweep_m2_per_s;
+  return std::max(450.0, 50.0 * std::ceil(t / 50.0 - 1e-9));
+}
+
+GeneratedWorld GenerateWorld(const std::string& kind, uint64_t seed, double resolution_m, const Eigen::Vector2d& size_m) {
   const uint64_t k = KindIndex(kind);
   if (!std::isfinite(resolution_m))
     throw std::invalid_argument("GenerateWorld: resolution_m must be a finite number of metres (<= 0 for the default)");
@@ -679,17 +1083,23 @@ GeneratedWorld GenerateWorld(const std::string& kind, uint64_t seed, double reso
     throw std::invalid_argument("GenerateWorld: resolution " + std::to_string(res) + " m is out of range; use " +
                                 std::to_string(kMinResolutionM) + ".." + std::to_string(kMaxResolutionM) +
                                 " m (or <= 0 for the default)");
+  if (kind == "indoor" && res > kIndoorMaxResolutionM + 1e-12)
+    throw std::invalid_argument("GenerateWorld: resolution " + Metres(res) + " m is too coarse for an indoor world "
+                                "(walls 0.12-0.2 m thick); use " + Metres(kMinResolutionM) + ".." +
+                                Metres(kIndoorMaxResolutionM) + " m (or <= 0 for the default 0.05 m)");
+  CheckWorldSize(kind, size_m);
   Rng rng = Rng::Derive(seed, k);
   GeneratedWorld world;
   world.kind = kind;
+  world.suggested_duration_s = SuggestedDurationS(kind, size_m);
   Vector2d start(8.0, 8.0);
-  Canvas cv = [&] {
-    if (kind == "open") return Canvas(100.0, 100.0, res, kFreeV);
-    if (kind == "forest") return Canvas(60.0, 60.0, res, kFreeV);
-    if (kind == "urban") return Canvas(75.0, 50.0, res, kOccV);
-    return Canvas(100.0, 100.0, res, kOccV);
-  }();
-  if (kind == "open") {
+  const Eigen::Vector2d size = size_m.x() > 0.0 ? size_m : DefaultWorldSize(kind);
+  Canvas cv(size.x(), size.y(), res, kind == "open" || kind == "forest" ? kFreeV : kOccV);
+  if (kind == "indoor") {
+    GenerateIndoor(cv, rng, &start, &world.stats);
+    world.suggested_speed_mps = kIndoorSpeedMps;
+    world.suggested_diameter_m = kIndoorDiameterM;
+  } else if (kind == "open") {
     world.suggested_speed_mps = 2.0;
   } else if (kind == "forest") {
     GenerateForest(cv, rng, start);
@@ -699,7 +1109,15 @@ GeneratedWorld GenerateWorld(const std::string& kind, uint64_t seed, double reso
   } else {
     GenerateTunnel(cv, rng, start, &world.stats);
   }
-  Finalize(cv, start);
+  if (kind == "indoor") {
+    // The hall is the start area; the outer wall is the building's own.
+    Finalize(cv, start, 0.0, kIndoorExteriorWallM);
+    int64_t free_cells = 0;
+    for (uint8_t v : cv.cells()) free_cells += v == kFreeV;
+    world.stats["free_area_m2"] = static_cast<double>(free_cells) * res * res;
+  } else {
+    Finalize(cv, start);
+  }
 
   GridGeometry g;
   g.width = cv.width();

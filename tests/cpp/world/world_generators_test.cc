@@ -2,16 +2,23 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "dexplore/common/rng.h"
+#include "dexplore/world/episode.h"
+
 namespace dexplore {
 namespace {
 
 const std::vector<std::string> kGenerated{"forest", "urban", "tunnel"};
+// The kinds with a 5 m start square and planning cells of 0.25-0.5 m (indoor: its hall, 0.05-0.1 m).
+const std::vector<std::string> kOutdoor{"open", "forest", "urban", "tunnel"};
 
 double OccupiedFraction(const OccupancyGrid& g) {
   int64_t occ = 0;
@@ -57,8 +64,13 @@ int StartIndex(const GeneratedWorld& w) {
 }
 
 TEST(WorldGenerators, KindsAndDefaults) {
-  EXPECT_EQ(WorldKinds(), (std::vector<std::string>{"open", "forest", "urban", "tunnel"}));
+  EXPECT_EQ(WorldKinds(), (std::vector<std::string>{"open", "forest", "urban", "tunnel", "indoor"}));
   EXPECT_DOUBLE_EQ(DefaultResolution("urban"), 0.25);
+  EXPECT_DOUBLE_EQ(DefaultResolution("indoor"), 0.05);
+  const GeneratedWorld indoor = GenerateWorld("indoor", 1);
+  EXPECT_DOUBLE_EQ(indoor.suggested_speed_mps, 0.22);
+  EXPECT_DOUBLE_EQ(indoor.suggested_diameter_m, 0.21);
+  for (const auto& k : kOutdoor) EXPECT_DOUBLE_EQ(SuggestedDurationS(k), 450.0) << k;
   for (const char* k : {"open", "forest", "tunnel"}) EXPECT_DOUBLE_EQ(DefaultResolution(k), 0.5);
   EXPECT_DOUBLE_EQ(GenerateWorld("open", 1).suggested_speed_mps, 2.0);
   EXPECT_DOUBLE_EQ(GenerateWorld("forest", 1).suggested_speed_mps, 1.0);
@@ -117,7 +129,7 @@ TEST(WorldGenerators, SizesAndOccupiedFractions) {
 }
 
 TEST(WorldGenerators, BorderOccupiedNoUnknownStartAreaFree) {
-  for (const auto& kind : WorldKinds()) {
+  for (const auto& kind : kOutdoor) {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
       const GeneratedWorld w = GenerateWorld(kind, seed);
       const OccupancyGrid& t = w.truth;
@@ -176,7 +188,7 @@ TEST(WorldGenerators, PassableForTheSuggestedRobot) {
 }
 
 TEST(WorldGenerators, ResolutionIndependent) {
-  for (const auto& kind : WorldKinds()) {
+  for (const auto& kind : kOutdoor) {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
       const GeneratedWorld fine = GenerateWorld(kind, seed, 0.25), coarse = GenerateWorld(kind, seed, 0.5);
       EXPECT_EQ(fine.truth.width(), 2 * coarse.truth.width());
@@ -240,6 +252,166 @@ TEST(WorldGenerators, TunnelNetworkHasLoops) {
     int64_t islands = 0;
     for (size_t i = 0; i < rock.size(); ++i) islands += rock[i] && !attached[i];
     EXPECT_GT(islands, 0) << "seed " << seed;
+  }
+}
+
+
+// ---------------------------------------------------------------- indoor
+
+std::string ThrowMessage(void (*call)()) {
+  try {
+    call();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(IndoorWorld, DeterministicPerSeedAndSize) {
+  const GeneratedWorld a = GenerateWorld("indoor", 3, 0.0, {40.0, 25.0}), b = GenerateWorld("indoor", 3, 0.0, {40.0, 25.0});
+  EXPECT_EQ(a.truth.cells(), b.truth.cells());
+  EXPECT_EQ(a.default_start, b.default_start);
+  EXPECT_EQ(a.stats, b.stats);
+  EXPECT_NE(a.truth.cells(), GenerateWorld("indoor", 4, 0.0, {40.0, 25.0}).truth.cells());
+  // The default size is 30 x 20 m, given or not.
+  EXPECT_EQ(GenerateWorld("indoor", 3).truth.cells(), GenerateWorld("indoor", 3, 0.0, {30.0, 20.0}).truth.cells());
+}
+
+TEST(IndoorWorld, SizeHonouredAndDurationFromIt) {
+  struct Case {
+    double w, h, duration;
+  };
+  // max(450, 3 W H / (5 x 0.22 x 2 x 1.5)) rounded up to 50 s.
+  for (const Case& c : {Case{15, 10, 450}, Case{30, 20, 550}, Case{60, 40, 2200}, Case{37.5, 12.25, 450},
+                        Case{200, 200, 36400}}) {
+    EXPECT_DOUBLE_EQ(SuggestedDurationS("indoor", {c.w, c.h}), c.duration) << c.w << "x" << c.h;
+    if (c.w > 100) continue;  // generating the largest floor takes a while; its size rule is the same
+    const GeneratedWorld w = GenerateWorld("indoor", 2, 0.0, {c.w, c.h});
+    EXPECT_NEAR(w.truth.width() * w.truth.resolution(), c.w, w.truth.resolution()) << c.w;
+    EXPECT_NEAR(w.truth.height() * w.truth.resolution(), c.h, w.truth.resolution()) << c.h;
+    EXPECT_DOUBLE_EQ(w.truth.resolution(), 0.05);
+    EXPECT_DOUBLE_EQ(w.suggested_duration_s, c.duration);
+    EXPECT_GE(w.stats.at("rooms"), 3) << c.w << "x" << c.h;
+  }
+  EXPECT_DOUBLE_EQ(SuggestedDurationS("indoor"), 550.0);
+}
+
+TEST(IndoorWorld, BadSizeOrResolutionThrows) {
+  const std::string other = ThrowMessage(+[] { GenerateWorld("forest", 1, 0.0, {30.0, 20.0}); });
+  EXPECT_NE(other.find("only indoor worlds take a size"), std::string::npos) << other;
+  EXPECT_NE(other.find("drop the size"), std::string::npos) << other;
+  for (auto call : {+[] { GenerateWorld("indoor", 1, 0.0, {5.0, 20.0}); },
+                    +[] { GenerateWorld("indoor", 1, 0.0, {30.0, 250.0}); },
+                    +[] { GenerateWorld("indoor", 1, 0.0, {30.0, 0.0}); },
+                    +[] { GenerateWorld("indoor", 1, 0.0, {std::numeric_limits<double>::quiet_NaN(), 20.0}); }}) {
+    const std::string msg = ThrowMessage(call);
+    EXPECT_NE(msg.find("out of range"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("10..200 m"), std::string::npos) << msg;
+  }
+  EXPECT_THROW(CheckWorldSize("urban", {75.0, 50.0}), std::invalid_argument);  // the kind's own size, still not its to take
+  EXPECT_NO_THROW(CheckWorldSize("urban", {0.0, 0.0}));
+  const std::string coarse = ThrowMessage(+[] { GenerateWorld("indoor", 1, 0.25); });
+  EXPECT_NE(coarse.find("too coarse for an indoor world"), std::string::npos) << coarse;
+  EXPECT_NO_THROW(GenerateWorld("indoor", 1, 0.1, {15.0, 10.0}));
+}
+
+TEST(IndoorWorld, RoomsDoorsLoopsAndDeadEnds) {
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    const GeneratedWorld w = GenerateWorld("indoor", seed);
+    const auto& s = w.stats;
+    EXPECT_GE(s.at("door_width_min_m"), 0.8) << seed;
+    EXPECT_LE(s.at("door_width_max_m"), 1.2) << seed;
+    EXPECT_GE(s.at("doors"), s.at("rooms")) << seed << ": every room has a door";
+    EXPECT_GE(s.at("rooms"), 15) << seed;
+    EXPECT_GE(s.at("loops"), 1) << seed;
+    EXPECT_GE(s.at("dead_ends"), 1) << seed;
+    EXPECT_GE(s.at("furniture"), s.at("rooms")) << seed;
+    EXPECT_GE(s.at("wall_thickness_m"), 0.1) << seed;
+    EXPECT_LE(s.at("wall_thickness_m"), 0.2) << seed;
+    // Walls and furniture take 10-30 % of the floor.
+    const double floor_m2 = w.truth.width() * w.truth.height() * w.truth.resolution() * w.truth.resolution();
+    EXPECT_NEAR(s.at("free_area_m2") / floor_m2, 1.0 - OccupiedFraction(w.truth), 1e-9);
+    EXPECT_NEAR(OccupiedFraction(w.truth), 0.2, 0.1) << seed;
+  }
+}
+
+// Openings in horizontal walls (doors, and corridors joining corridors):
+// in a row through a wall, a run of free cells whose ends are wall, i.e.
+// occupied for one wall thickness across with free cells beyond. No opening
+// is narrower than a door (0.8 m, less a cell at either jamb).
+TEST(IndoorWorld, DoorOpeningsAtLeastADoorWide) {
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const GeneratedWorld w = GenerateWorld("indoor", seed);
+    const OccupancyGrid& g = w.truth;
+    const double res = g.resolution();
+    EXPECT_GT(ThinWallCells(g), 2000) << "seed " << seed << ": no interior walls";
+    const int wall = static_cast<int>(std::lround(w.stats.at("wall_thickness_m") / res));
+    // Occupied extent across (along y) at column x through row y, or -1 if it does not end in free cells.
+    auto across = [&](int x, int y) {
+      int lo = y, hi = y;
+      while (lo > 0 && g.at(x, lo - 1) == Cell::kOccupied) --lo;
+      while (hi < g.height() - 1 && g.at(x, hi + 1) == Cell::kOccupied) ++hi;
+      if (lo == 0 || hi == g.height() - 1) return -1;
+      return hi - lo + 1;
+    };
+    auto is_wall = [&](int x, int y) {
+      const int n = across(x, y);
+      return n >= wall - 1 && n <= wall + 1;
+    };
+    int doors = 0, narrow = 0;
+    for (int iy = 1; iy < g.height() - 1; ++iy)
+      for (int ix = 1; ix < g.width() - 1;) {
+        if (g.at(ix, iy) != Cell::kFree || g.at(ix - 1, iy) != Cell::kOccupied || !is_wall(ix - 1, iy)) {
+          ++ix;
+          continue;
+        }
+        int end = ix;
+        while (end < g.width() && g.at(end, iy) == Cell::kFree) ++end;
+        if (end < g.width() && is_wall(end, iy)) {
+          const double len = (end - ix) * res;
+          narrow += len < 0.8 - 2 * res;
+          doors += len >= 0.8 - 2 * res && len <= 1.2 + 2 * res;
+        }
+        ix = end;
+      }
+    EXPECT_GT(doors, 10) << "seed " << seed;
+    EXPECT_EQ(narrow, 0) << "seed " << seed << ": an opening narrower than a door";
+  }
+}
+
+TEST(IndoorWorld, PassableForATurtleBot) {
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    for (double res : {0.0, 0.1}) {
+      const GeneratedWorld w = GenerateWorld("indoor", seed, res);
+      const std::vector<uint8_t> inflated = InflateObstacles(w.truth, 0.75 * w.suggested_diameter_m);
+      std::vector<uint8_t> ok = FreeMask(w.truth);
+      int64_t total = 0;
+      for (size_t i = 0; i < ok.size(); ++i) total += ok[i] = ok[i] && !inflated[i];
+      const std::vector<uint8_t> seen = Reachable(w.truth.geometry(), ok, StartIndex(w));
+      int64_t reached = 0;
+      for (uint8_t v : seen) reached += v;
+      EXPECT_GT(static_cast<double>(reached) / static_cast<double>(total), 0.99) << "seed " << seed << " res " << res;
+    }
+  }
+}
+
+// The team starts in a furniture-free hall: five TurtleBot3s fit in the
+// indoor start area (3 m, python/dexplore/config.py WORLD_DEFAULTS), all in
+// the hall, and the hall is at least 3.5 m a side.
+TEST(IndoorWorld, StartHallHoldsTheTeam) {
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    for (const Eigen::Vector2d size : {Eigen::Vector2d(30, 20), Eigen::Vector2d(15, 10), Eigen::Vector2d(10, 10)}) {
+      const GeneratedWorld w = GenerateWorld("indoor", seed, 0.0, size);
+      const OccupancyGrid& t = w.truth;
+      for (int i = 0; i < t.size(); ++i)
+        if ((t.geometry().CellCenter(i) - w.default_start).cwiseAbs().maxCoeff() < 1.7)
+          ASSERT_EQ(t.at(i), Cell::kFree) << "seed " << seed << " size " << size.transpose();
+      EXPECT_GE(w.stats.at("hall_area_m2"), 3.5 * 3.5);
+      Rng rng(seed);
+      const std::vector<Eigen::Vector2d> starts = SampleStarts(t, w.default_start, 3.0, 5, 0.21, rng);
+      ASSERT_EQ(starts.size(), 5u);
+      for (const auto& p : starts) EXPECT_LE((p - w.default_start).cwiseAbs().maxCoeff(), 1.5 + 1e-9);
+    }
   }
 }
 
