@@ -1,7 +1,7 @@
 """Typed episode configuration: load from TOML/YAML, dump, override, validate.
 
 A config has top-level fields (``env``, ``robots``, ``method``, ``seed``,
-``duration_s``, ``start``, ``resolution_m``) and parameter groups that map one
+``duration_s``, ``start``, ``resolution_m``, ``world_size_m``, ...) and parameter groups that map one
 to one onto the C++ parameter structs::
 
     [episode]   EpisodeParams (dt_s, stop_coverage, iterations_per_s, ...)
@@ -38,17 +38,32 @@ except ModuleNotFoundError:  # pragma: no cover
 
 #: Fields at the top level of a config file.
 TOP_LEVEL = ("env", "robots", "method", "seed", "duration_s", "start", "resolution_m", "height_band_m",
-             "relay_policy")
+             "relay_policy", "world_size_m")
 
 #: Map files sliced to a 2-D grid over a height band (height_band_m).
 OCTOMAP_SUFFIXES = (".bt", ".ot")
 
 #: Defaults that suit a generated world kind (docs/design.md: 2 m/s in open worlds;
-#: a 0.5 m robot and 3 m displacement actions in urban worlds). User values win.
+#: a 0.5 m robot and 3 m displacement actions in urban worlds; indoors a TurtleBot3
+#: Burger: 0.21 m, 0.22 m/s, its lidar's effective 1.5 m, starting in the world's hall,
+#: docs/worlds.md). User values win.
 WORLD_DEFAULTS: Dict[str, Dict[str, Dict[str, Any]]] = {
     "open": {"robot": {"speed_mps": 2.0}},
     "urban": {"robot": {"diameter_m": 0.5}, "mcts": {"action_length_m": 3.0}},
+    "indoor": {"robot": {"speed_mps": 0.22, "diameter_m": 0.21}, "lidar": {"range_m": 1.5},
+               "episode": {"start_area_m": 3.0}},
 }
+
+#: The duration of a config that gives none: 450 s, or what the generated world suggests.
+DEFAULT_DURATION_S = 450.0
+
+
+class WorldDuration(float):
+    """A duration the config did not choose: the world's suggestion (``_core.suggested_duration_s``:
+    450 s, indoor worlds from their size). ``EpisodeConfig.validate`` re-derives it from the env,
+    so a duration given in a config or by ``--duration`` (a plain number) always wins."""
+
+    __slots__ = ()
 
 
 def default_method() -> str:
@@ -86,11 +101,12 @@ class EpisodeConfig:
     """Everything that defines an episode. Same config and seed, same episode."""
 
     env: str = "forest"
-    """A generated world kind (open, forest, urban, tunnel) or a map file path (.yaml, .png, .pgm, .bt, .ot)."""
+    """A generated world kind (open, forest, urban, tunnel, indoor) or a map file path (.yaml, .png, .pgm, .bt, .ot)."""
     robots: int = 5
     method: str = dataclasses.field(default_factory=default_method)
     seed: int = 1
-    duration_s: float = 450.0
+    duration_s: float = WorldDuration(DEFAULT_DURATION_S)
+    """Simulated time limit, seconds; None or left out: the world's (450 s; indoor worlds: from their size)."""
     start: Optional[Tuple[float, float]] = None
     """Centre of the start area, metres in the map frame; None: the world's default."""
     resolution_m: Optional[float] = None
@@ -100,6 +116,8 @@ class EpisodeConfig:
     None: 0.1 to 1.0 m (a ground robot's body)."""
     relay_policy: Any = None
     """Multi-hop relay policy: a name or a Python object (see dexplore.relay); None: the method's own."""
+    world_size_m: Optional[Tuple[float, float]] = None
+    """(width, height) of a generated indoor world, metres (10..200 a side); None: the kind's size (30 x 20)."""
     params: Dict[str, Dict[str, Any]] = dataclasses.field(default_factory=dict)
     """Parameter overrides by group, e.g. {"mcts": {"gamma": 0.8}, "robot": {"speed_mps": 1.0}}."""
 
@@ -126,6 +144,8 @@ class EpisodeConfig:
             cfg.start = parse_start(cfg.start)
         if cfg.height_band_m is not None:
             cfg.height_band_m = parse_height_band(cfg.height_band_m)
+        if cfg.world_size_m is not None:
+            cfg.world_size_m = parse_world_size(cfg.world_size_m)
         cfg.validate()
         return cfg
 
@@ -147,6 +167,8 @@ class EpisodeConfig:
             out["resolution_m"] = self.resolution_m
         if self.height_band_m is not None:
             out["height_band_m"] = list(self.height_band_m)
+        if self.world_size_m is not None:
+            out["world_size_m"] = list(self.world_size_m)
         if isinstance(self.relay_policy, str):
             out["relay_policy"] = self.relay_policy
         elif self.relay_policy is not None:
@@ -190,14 +212,25 @@ class EpisodeConfig:
             raise DexploreError(f"robots must be at most {MAX_ROBOTS}, got {self.robots}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise DexploreError(f"seed must be a non-negative integer, got {self.seed!r}")
+        if not isinstance(self.env, str) or not self.env:
+            raise DexploreError("env must be a world kind or a map file path")
+        if self.world_size_m is not None:
+            self.world_size_m = parse_world_size(self.world_size_m)
+            if self.env not in _core.world_kinds():
+                raise DexploreError(f"world_size_m (--world-size) sizes a generated indoor world; env {self.env!r} is "
+                                    "a map file: drop the size")
+            try:
+                _core.check_world_size(self.env, self.world_size_m)
+            except ValueError as err:
+                raise DexploreError(str(err)) from None
+        if self.duration_s is None or isinstance(self.duration_s, WorldDuration):
+            self.duration_s = WorldDuration(world_duration_s(self.env, self.world_size_m))
         if not _is_number(self.duration_s) or not self.duration_s > 0 or not math.isfinite(self.duration_s):
             raise DexploreError(f"duration must be a positive number of seconds, got {self.duration_s!r}")
         if self.method not in _core.method_names():
             raise DexploreError(
                 f"unknown method '{self.method}'; choose one of: {', '.join(_core.method_names())}"
             )
-        if not isinstance(self.env, str) or not self.env:
-            raise DexploreError("env must be a world kind or a map file path")
         if self.resolution_m is not None and (not _is_number(self.resolution_m) or not self.resolution_m > 0):
             raise DexploreError(f"resolution_m must be a positive number of metres, got {self.resolution_m!r}")
         if self.height_band_m is not None:
@@ -259,6 +292,25 @@ def parse_start(value: Any) -> Tuple[float, float]:
             raise ValueError
     except (TypeError, ValueError):
         raise DexploreError(f"start must be X,Y in metres (e.g. --start 10,12.5), got {value!r}") from None
+    return parts[0], parts[1]
+
+
+def world_duration_s(env: str, world_size_m: Optional[Tuple[float, float]] = None) -> float:
+    """The duration a world suggests, seconds: the generator's (450 s; indoor: from its size), 450 s for map files."""
+    if env in _core.world_kinds():
+        return float(_core.suggested_duration_s(env, world_size_m or (0.0, 0.0)))
+    return DEFAULT_DURATION_S
+
+
+def parse_world_size(value: Any) -> Tuple[float, float]:
+    """'WxH' or [W, H] (metres) -> (width, height)."""
+    try:
+        parts = [float(p) for p in (value.lower().split("x") if isinstance(value, str) else value)]
+        if len(parts) != 2 or not all(math.isfinite(p) and p > 0 for p in parts):
+            raise ValueError
+    except (TypeError, ValueError, AttributeError):
+        raise DexploreError(f"world size must be WIDTHxHEIGHT in metres (e.g. --world-size 30x20, or world_size_m = "
+                            f"[30, 20]), got {value!r}") from None
     return parts[0], parts[1]
 
 

@@ -129,7 +129,7 @@ def build_episode(config: EpisodeConfig, world: Optional[World] = None, ports: O
     config.validate()
     if world is None:
         world = make_world(config.env, seed=config.seed, resolution_m=config.resolution_m,
-                           height_band_m=config.height_band_m)
+                           height_band_m=config.height_band_m, size_m=config.world_size_m)
     episode_params, method_params = config.lower(world.kind, world.defaults)
     if _core.method_traits(config.method).planner == _core.PlannerKind.MARVEL:
         marvel = method_params.marvel

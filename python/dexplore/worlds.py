@@ -19,13 +19,17 @@ class World:
     """A ground truth and what suits it."""
 
     kind: str
-    """Generated kind ("open", "forest", "urban", "tunnel") or "file"."""
+    """Generated kind ("open", "forest", "urban", "tunnel", "indoor") or "file"."""
     truth: "_core.OccupancyGrid"
     default_start: Tuple[float, float]
     source: str
     """Where the map came from: "generated:<kind>:<seed>" or the file path."""
     defaults: Dict[str, Dict[str, Any]] = dataclasses.field(default_factory=dict)
     """Parameter defaults the map comes with (a DMCE scenario's robot and planner settings), by group."""
+    stats: Dict[str, float] = dataclasses.field(default_factory=dict)
+    """What a generator built (GeneratedWorld.stats: e.g. indoor rooms, doors, loops), by name."""
+    suggested_duration_s: float = 450.0
+    """The episode length that suits the world, seconds (a config's duration_s, when it gives none)."""
 
 
 def world_kinds():
@@ -33,15 +37,28 @@ def world_kinds():
 
 
 def make_world(env: str, seed: int = 1, resolution_m: Optional[float] = None,
-               height_band_m: Optional[Tuple[float, float]] = None) -> World:
-    """A generated world (``env`` is a kind) or a map loaded from a file (``env`` is a path)."""
+               height_band_m: Optional[Tuple[float, float]] = None,
+               size_m: Optional[Tuple[float, float]] = None) -> World:
+    """A generated world (``env`` is a kind) or a map loaded from a file (``env`` is a path).
+
+    ``size_m`` (width, height, metres) sizes an indoor world (None: the kind's own size)."""
     if env in world_kinds():
+        size = (0.0, 0.0) if size_m is None else (float(size_m[0]), float(size_m[1]))
         try:
-            gen = _core.generate_world(env, int(seed), float(resolution_m or 0.0))
+            _core.check_world_size(env, size)
+        except ValueError as err:
+            raise DexploreError(str(err)) from None
+        try:
+            gen = _core.generate_world(env, int(seed), float(resolution_m or 0.0), size)
         except ValueError as err:
             raise DexploreError(f"{err} (--resolution)") from None
         start = (float(gen.default_start[0]), float(gen.default_start[1]))
-        return World(kind=env, truth=gen.truth, default_start=start, source=f"generated:{env}:{seed}")
+        source = f"generated:{env}:{seed}" if size_m is None else f"generated:{env}:{seed}:{size[0]:g}x{size[1]:g}"
+        return World(kind=env, truth=gen.truth, default_start=start, source=source, stats=dict(gen.stats),
+                     suggested_duration_s=float(gen.suggested_duration_s))
+    if size_m is not None:
+        raise DexploreError(f"world_size_m (--world-size) sizes a generated indoor world; {env!r} is a map file: "
+                            "drop the size")
     path = Path(env)
     if path.suffix.lower() not in MAP_SUFFIXES:
         raise DexploreError(

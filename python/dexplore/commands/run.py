@@ -6,7 +6,7 @@ import json
 import sys
 
 from . import HelpFormatter
-from ..config import EpisodeConfig, param_fields, parse_height_band, parse_start, parse_value
+from ..config import EpisodeConfig, param_fields, parse_height_band, parse_start, parse_value, parse_world_size
 from ..errors import DexploreError
 
 
@@ -19,16 +19,19 @@ def register(sub) -> None:
         formatter_class=HelpFormatter,
     )
     p.add_argument("--config", metavar="FILE", help="TOML or YAML episode config; flags below override it")
-    p.add_argument("--env", help="world: open, forest, urban, tunnel, or a map file "
+    p.add_argument("--env", help="world: open, forest, urban, tunnel, indoor, or a map file "
                                  "(ROS map_server .yaml, .png/.pgm with --resolution, OctoMap .bt/.ot) [forest]")
     p.add_argument("--robots", type=int, help="team size [5]")
     p.add_argument("--method", help="exploration method, see `dexplore run --list-methods` [dmce+ppi+mh]")
     p.add_argument("--seed", type=int, help="seed of the world, the starts and every planner [1]")
-    p.add_argument("--duration", type=float, metavar="SECONDS", help="simulated time limit, seconds [450]")
+    p.add_argument("--duration", type=float, metavar="SECONDS",
+                   help="simulated time limit, seconds [the world's: 450; indoor: from its size, docs/worlds.md]")
     p.add_argument("--start", metavar="X,Y", help="centre of the start area, metres in the map frame "
                                                   "[world default; a loaded map: free spot near its centre]")
     p.add_argument("--resolution", type=float, metavar="M",
-                   help="grid resolution in metres (generated worlds: 0.5, urban 0.25; required for bare PNG maps)")
+                   help="grid resolution in metres (generated worlds: 0.5, urban 0.25, indoor 0.05; required for bare "
+                        "PNG maps)")
+    add_world_size_argument(p)
     p.add_argument("--height-band", metavar="Z_MIN,Z_MAX",
                    help="OctoMap maps (.bt/.ot): the height band, metres, whose occupied voxels are obstacles "
                         "[0.1,1.0]")
@@ -71,6 +74,11 @@ def register(sub) -> None:
     p.set_defaults(func=main)
 
 
+def add_world_size_argument(p) -> None:
+    p.add_argument("--world-size", metavar="WxH",
+                   help="size of a generated indoor world, metres, each side 10..200 (e.g. 15x10, 60x40) [30x20]")
+
+
 def config_from_args(args) -> EpisodeConfig:
     cfg = EpisodeConfig.load(args.config) if args.config else EpisodeConfig()
     for flag, field in (("env", "env"), ("robots", "robots"), ("method", "method"), ("seed", "seed"),
@@ -82,6 +90,8 @@ def config_from_args(args) -> EpisodeConfig:
         cfg.start = parse_start(args.start)
     if getattr(args, "height_band", None) is not None:
         cfg.height_band_m = parse_height_band(args.height_band)
+    if getattr(args, "world_size", None) is not None:
+        cfg.world_size_m = parse_world_size(args.world_size)
     if getattr(args, "relay_policy", None):
         cfg.relay_policy = args.relay_policy
     for item in args.set:

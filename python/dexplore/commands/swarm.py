@@ -13,6 +13,8 @@ from ..errors import DexploreError
 
 
 def register(sub) -> None:
+    from .run import add_world_size_argument
+
     p = sub.add_parser(
         "swarm",
         help="run one episode as one dexplored process per robot on real LCM",
@@ -25,13 +27,15 @@ def register(sub) -> None:
         formatter_class=HelpFormatter,
     )
     p.add_argument("--config", metavar="FILE", help="TOML or YAML episode config; flags below override it")
-    p.add_argument("--env", help="world: open, forest, urban, tunnel, or a map file [forest]")
+    p.add_argument("--env", help="world: open, forest, urban, tunnel, indoor, or a map file [forest]")
     p.add_argument("--robots", type=int, help="team size: number of dexplored processes [5]")
     p.add_argument("--method", help="exploration method, see `dexplore run --list-methods` [dmce+ppi+mh]")
     p.add_argument("--seed", type=int, help="seed of the world, the starts, the planners and radio loss [1]")
-    p.add_argument("--duration", type=float, metavar="SECONDS", help="simulated time limit, seconds [450]")
+    p.add_argument("--duration", type=float, metavar="SECONDS",
+                   help="simulated time limit, seconds [the world's: 450; indoor: from its size]")
     p.add_argument("--start", metavar="X,Y", help="centre of the start area, metres in the map frame")
     p.add_argument("--resolution", type=float, metavar="M", help="grid resolution, metres")
+    add_world_size_argument(p)
     p.add_argument("--height-band", metavar="Z_MIN,Z_MAX", help="OctoMap maps: the obstacle height band, metres")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.KEY=VALUE",
                    help="override a parameter, as for dexplore run (repeatable)")

@@ -137,7 +137,7 @@ class MarvelParallelEnv(ParallelEnv):
         cfg = dataclasses.replace(self.config, seed=self._next_seed)
         self._next_seed += 1
         world = make_world(cfg.env, seed=cfg.seed, resolution_m=cfg.resolution_m,
-                           height_band_m=cfg.height_band_m)
+                           height_band_m=cfg.height_band_m, size_m=cfg.world_size_m)
         self._episode, self.world = build_episode(cfg, world, policy=False)
         ep = self._episode
         self.seed_used = cfg.seed

@@ -58,6 +58,9 @@ REPORT_KEYS = ("tables", "figures")
 #: Grid keys that are aliases of episode fields.
 ALIASES = {"world": "env"}
 
+#: Keys whose one value is a pair of numbers: in a grid, a list of pairs sweeps them.
+PAIR_KEYS = ("start", "world_size_m")
+
 
 @dataclasses.dataclass
 class SweepSpec:
@@ -273,7 +276,7 @@ def _normalize_base(base: Dict[str, Any], source: str) -> Dict[str, Any]:
         key = ALIASES.get(key, key)
         if key in out:
             raise DexploreError(f"{source}: [base] sets '{key}' twice (as '{key}' and as an alias); keep one")
-        if isinstance(value, list) and key != "start":
+        if isinstance(value, list) and key not in PAIR_KEYS:
             raise DexploreError(f"{source}: [base] '{key}' is a list; put swept values under [grid]")
         if isinstance(value, dict):
             for name, v in value.items():
@@ -315,8 +318,8 @@ def _parse_grid(raw: Any, where: str) -> Dict[str, List[Any]]:
         if key in out:
             raise DexploreError(f"{where}: '{key}' is given twice (e.g. as \"group.field\" and as a sub-table, "
                                 f"or as an alias); keep one")
-        values = value if isinstance(value, list) and key != "start" else [value]
-        if key == "start" and isinstance(value, list) and value and isinstance(value[0], list):
+        values = value if isinstance(value, list) and key not in PAIR_KEYS else [value]
+        if key in PAIR_KEYS and isinstance(value, list) and value and isinstance(value[0], list):
             values = value
         if not values:
             raise DexploreError(f"{where}: '{key}' is an empty list; give at least one value")
@@ -391,6 +394,8 @@ def _normalized_dict(cfg: EpisodeConfig) -> Dict[str, Any]:
     out["duration_s"] = float(out["duration_s"])
     if "resolution_m" in out:
         out["resolution_m"] = float(out["resolution_m"])
+    if "world_size_m" in out:
+        out["world_size_m"] = [float(v) for v in out["world_size_m"]]
     defaults = _structs(cfg)
     for group, values in list(out.items()):
         if not isinstance(values, dict):
