@@ -8,7 +8,7 @@ from . import _core
 
 
 #: Every benchmark ``--only`` can name; daemon and fuzz run only when named.
-BENCHMARKS = ("scan", "mcts", "auth", "episode", "teams", "rl", "record", "daemon", "fuzz")
+BENCHMARKS = ("scan", "mcts", "auth", "episode", "realistic", "teams", "rl", "record", "daemon", "fuzz")
 
 
 def run_benchmarks(seconds: float = 2.0, only: Optional[Set[str]] = None) -> Dict[str, float]:
@@ -26,6 +26,8 @@ def run_benchmarks(seconds: float = 2.0, only: Optional[Set[str]] = None) -> Dic
         figures.update(_core.bench_auth(seconds))
     if only is None or "episode" in only:
         figures.update(bench_episode())
+    if only is None or "realistic" in only:
+        figures.update(bench_realistic())
     if (only is None and _rl_installed()) or (only is not None and "rl" in only):
         figures.update(bench_rl())
     if only is None or "teams" in only:
@@ -166,6 +168,32 @@ def bench_episode(method: Optional[str] = None) -> Dict[str, float]:
     figures["episode_auth_rt_ratio"] = figures["episode_auth_realtime_factor"] / (result.metrics["sim_s"] / min(plain_walls))
     figures["episode_auth_payload_ratio"] = auth.metrics["payload_kBps"] / result.metrics["payload_kBps"]
     return figures
+
+
+def bench_realistic(repeats: int = 2) -> Dict[str, float]:
+    """The realistic robot's cost: the 5-robot indoor episode (dmce+ppi+mh, seed 1, its 550 s run to the end)
+    with TurtleBot3s, every imperfection on (profile turtlebot3-imperfect: lidar noise, dropouts, motion
+    distortion, drifting odometry with corrections) and with none (profile turtlebot3), interleaved; the
+    fastest of each (this machine's noise only ever adds time)."""
+    from .config import EpisodeConfig
+    from .episode import run_episode
+
+    walls: Dict[str, list] = {"turtlebot3": [], "turtlebot3-imperfect": []}
+    sim: Dict[str, float] = {}
+    for _ in range(repeats):
+        for profile in walls:
+            cfg = EpisodeConfig(env="indoor", robots=5, seed=1, method="dmce+ppi+mh", profile=profile)
+            cfg.set("episode.stop_coverage", 1.0)
+            t0 = time.perf_counter()
+            result = run_episode(cfg)
+            walls[profile].append(time.perf_counter() - t0)
+            sim[profile] = result.metrics["sim_s"]
+    realistic = sim["turtlebot3-imperfect"] / min(walls["turtlebot3-imperfect"])
+    ideal = sim["turtlebot3"] / min(walls["turtlebot3"])
+    return {"episode_realistic_sim_s": sim["turtlebot3-imperfect"],
+            "episode_realistic_realtime_factor": realistic,
+            "episode_turtlebot3_realtime_factor": ideal,
+            "episode_realistic_rt_ratio": realistic / ideal}
 
 
 def bench_teams(sizes=(50, 100)) -> Dict[str, float]:

@@ -85,3 +85,12 @@ def test_the_agent_maps_and_plans_on_its_estimate():
     assert result.estimated_trajectories[0].shape == result.trajectories[0].shape
     ideal = run_episode(EpisodeConfig(env="forest", robots=2, duration_s=10.0, method="frontier"))
     assert all(len(t) == 0 for t in ideal.estimated_trajectories)
+
+
+def test_the_indoor_world_has_turtlebot3s_unless_the_config_says_none():
+    episode, _ = EpisodeConfig(env="indoor").lower("indoor")
+    assert episode.base.max_angular_speed_rps == pytest.approx(2.84)
+    assert episode.robot.lidar.rate_hz == pytest.approx(5.0)
+    episode, _ = EpisodeConfig(env="indoor", profile="none").lower("indoor")
+    assert episode.base.max_angular_speed_rps == 0.0
+    assert episode.robot.diameter_m == pytest.approx(0.21)  # the world's own robot stays

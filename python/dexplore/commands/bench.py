@@ -17,7 +17,8 @@ def register(sub) -> None:
     )
     p.add_argument("--seconds", type=float, default=2.0, help="wall time per measurement, seconds")
     p.add_argument("--only", default=None,
-                   help="comma-separated subset: scan, mcts, auth (HMAC vs Ed25519 per message), episode, teams "
+                   help="comma-separated subset: scan, mcts, auth (HMAC vs Ed25519 per message), episode, realistic "
+                        "(the indoor TurtleBot3 episode with every imperfection on), teams "
                         "(50 and 100 robots), rl (the RL "
                         "environment's decisions/s; "
                         "needs the rl extra), record (what --record adds to a 450 s episode's wall time, and the "
