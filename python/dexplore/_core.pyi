@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'BaseParams', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'LocalizationParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'SOURCE_DIGEST', 'ScanInsertStats', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_auth', 'bench_mcts', 'bench_scan', 'can_talk', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'insert_scan', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'viewpoint_feature_names', 'world_kinds']
+__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'BaseParams', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'LocalizationParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'SOURCE_DIGEST', 'ScanInsertStats', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_auth', 'bench_mcts', 'bench_scan', 'can_talk', 'check_world_size', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'default_world_size', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'insert_scan', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'suggested_duration_s', 'viewpoint_feature_names', 'world_kinds']
 class LidarParams:
     """
     Planar 360-degree lidar: beam count and range (m)
@@ -2893,17 +2893,22 @@ class GeneratedWorld:
     @property
     def kind(self) -> str:
         """
-        'open', 'forest', 'urban' or 'tunnel'
+        'open', 'forest', 'urban', 'tunnel' or 'indoor'
         """
     @property
     def stats(self) -> dict[str, float]:
         """
-        what the generator built, by name (tunnel: junctions, tunnels, loops, caverns), counts
+        what the generator built, by name (tunnel: junctions, tunnels, loops, caverns; indoor: free_area_m2, rooms, doors, door_width_min_m, door_width_max_m, loops, corridors, corridor_length_m, dead_ends, furniture), counts and metres
         """
     @property
     def suggested_diameter_m(self) -> float:
         """
         robot diameter, metres
+        """
+    @property
+    def suggested_duration_s(self) -> float:
+        """
+        episode length that suits the world, seconds (suggested_duration_s(kind, size_m))
         """
     @property
     def suggested_speed_mps(self) -> float:
@@ -2985,6 +2990,10 @@ def can_talk(truth: OccupancyGrid, a: typing.Annotated[numpy.typing.ArrayLike, n
     """
     True iff points a, b (m) are within range_m (m) and their segment crosses no occupied truth cell
     """
+def check_world_size(kind: str, size_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> None:
+    """
+    raise ValueError unless size_m (width, height, metres; (0, 0): the default) suits the kind
+    """
 def cluster_frontiers(belief: OccupancyGrid, frontier_cells: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], min_size: typing.SupportsInt | typing.SupportsIndex = 1) -> list[FrontierCluster]:
     """
     8-connected clusters of frontier cells ordered by smallest index; drops clusters under min_size cells
@@ -2999,7 +3008,11 @@ def decode_plan(data: bytes, num_robots: typing.SupportsInt | typing.SupportsInd
     """
 def default_resolution(kind: str) -> float:
     """
-    default planning resolution for a kind, metres (0.25 urban, else 0.5)
+    default planning resolution for a kind, metres (0.25 urban, 0.05 indoor, else 0.5)
+    """
+def default_world_size(kind: str) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+    """
+    a kind's (width, height), metres
     """
 def encode_plan(plan: PeerPlan, now_s: typing.SupportsFloat | typing.SupportsIndex) -> bytes:
     """
@@ -3029,9 +3042,9 @@ def follow_path(truth: OccupancyGrid, path: collections.abc.Sequence[typing.Anno
     """
     the simulated robots' motion: (position, heading, next, moved_m) after driving path[next..] for at most budget_m metres
     """
-def generate_world(kind: str, seed: typing.SupportsInt | typing.SupportsIndex, resolution_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> GeneratedWorld:
+def generate_world(kind: str, seed: typing.SupportsInt | typing.SupportsIndex, resolution_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, size_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> GeneratedWorld:
     """
-    deterministic procedural world; resolution_m in metres (<= 0: default_resolution(kind))
+    deterministic procedural world; resolution_m in metres (<= 0: default_resolution(kind)); size_m (width, height) in metres, indoor only ((0, 0): default_world_size(kind))
     """
 def import_octomap(path: str, slice: OctomapSlice = ...) -> OccupancyGrid:
     """
@@ -3096,6 +3109,10 @@ def set_episode_threads(threads: typing.SupportsInt | typing.SupportsIndex) -> N
 def set_relay_policy(episode: Episode, relay: RelayPolicy) -> None:
     """
     install a relay policy (C++ built-in or Python RelayPolicy subclass) in every robot of a DMCE episode
+    """
+def suggested_duration_s(kind: str, size_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> float:
+    """
+    episode length that suits a generated world, seconds (450; indoor: from its size)
     """
 def world_kinds() -> list[str]:
     """
