@@ -60,7 +60,7 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
           static_cast<int>(starts.size())) {
   const int n = static_cast<int>(starts.size());
   const MethodTraits& traits = TraitsOf(method_);
-  radio_ = std::make_shared<LineOfSightRadio>(params_.radio, traits.global_plans, traits.global_maps);
+  radio_ = MakeRadio(params_.radio, traits.global_plans, traits.global_maps);
   const GridGeometry& tg = truth_.geometry();
   belief_geometry_ = BeliefGeometry(tg, PlanningResolution(params_, tg.resolution));
   // Coverage is exact on truth cells; a robot knows a truth cell when it knows
@@ -97,8 +97,10 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
   inputs_.assign(static_cast<size_t>(n), CacheAligned<TickInput>{});
   stopped_.assign(static_cast<size_t>(n), 0);
   receivers_.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
     receivers_[static_cast<size_t>(i)].loss_rng = Rng::Derive(seed ^ kRadioLossStream, static_cast<uint64_t>(i));
+    receivers_[static_cast<size_t>(i)].links.resize(static_cast<size_t>(n));
+  }
   knowledge_series_.assign(static_cast<size_t>(n), {});
   for (int i = 0; i < n; ++i) {
     RobotState r;
@@ -305,7 +307,8 @@ void Episode::Deliver(int receiver) {
       if (!b.global && !in_range) continue;
       Delivery d{static_cast<int>(i), b.kind, b.data, b.size, b.bytes};  // an owner only for agents elsewhere
       if (!perfect) {
-        const CopyFate fate = radio_->Fate(static_cast<int>(i), receiver, b.kind, rx.loss_rng);
+        const CopyFate fate =
+            radio_->Fate(truth_, positions_, static_cast<int>(i), receiver, b.kind, rx.links[i], rx.loss_rng);
         if (fate.lost) {
           ++rx.lost;
           continue;

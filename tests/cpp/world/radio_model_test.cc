@@ -70,14 +70,17 @@ Team MakeTeam(int robots, double spacing_m, const RadioParams& radio, const std:
 TEST(LineOfSightRadio, DrawsNothingWithoutLossAndOneNumberPerCopyWithIt) {
   RadioParams params;
   Rng rng(7), reference(7);
+  const OccupancyGrid truth(GridGeometry{10, 10, 1.0, Eigen::Vector2d(0.0, 0.0)}, Cell::kFree);
+  const std::vector<Eigen::Vector2d> at{{2.5, 2.5}, {5.5, 2.5}};
+  LinkState link;
   const LineOfSightRadio perfect(params, false, false);
   EXPECT_TRUE(perfect.Perfect());
-  for (int i = 0; i < 10; ++i) EXPECT_FALSE(perfect.Fate(0, 1, RadioKind::kPlan, rng).lost);
+  for (int i = 0; i < 10; ++i) EXPECT_FALSE(perfect.Fate(truth, at, 0, 1, RadioKind::kPlan, link, rng).lost);
   EXPECT_EQ(rng.NextU64(), reference.NextU64());  // the stream did not move
   params.loss = 0.5;
   const LineOfSightRadio lossy(params, false, false);
   EXPECT_FALSE(lossy.Perfect());
-  const bool lost = lossy.Fate(0, 1, RadioKind::kPlan, rng).lost;
+  const bool lost = lossy.Fate(truth, at, 0, 1, RadioKind::kPlan, link, rng).lost;
   EXPECT_EQ(lost, reference.Uniform() < 0.5);
   EXPECT_EQ(rng.NextU64(), reference.NextU64());  // exactly one draw
 }

@@ -126,7 +126,7 @@ struct RadioCounters {
 /// robot through an AgentPort, tick by tick:
 ///   1. each agent gets what the radio delivered since the last tick, its
 ///      pose and its scan, and ticks (robots in id order);
-///   2. the radio (a Radio, default LineOfSightRadio) carries each broadcast
+///   2. the radio (a Radio, the one radio.model names) carries each broadcast
 ///      to every robot in range now (or to all, for the method's global
 ///      kinds), for delivery at the next tick or, delayed, a later one;
 ///   3. bodies drive along their agents' paths for dt; time advances; the
@@ -177,7 +177,7 @@ class Episode {
   /// Installs a relay policy in every in-process agent. @throws std::invalid_argument
   /// if the method shares no plans.
   void SetRelayPolicy(std::shared_ptr<RelayPolicy> relay);
-  /// Replaces the radio (default: LineOfSightRadio over params.radio and the
+  /// Replaces the radio (default: MakeRadio(params.radio) over the
   /// method's global kinds). @throws std::invalid_argument if null.
   void SetRadio(std::shared_ptr<const Radio> radio);
   const Radio& radio() const { return *radio_; }
@@ -264,6 +264,7 @@ class Episode {
   };
   struct alignas(kCacheLineBytes) ReceiverLog {  // one receiver's side of the radio (written by its thread)
     Rng loss_rng;  // the receiver's own stream: draws do not depend on threads
+    std::vector<LinkState> links;  // per sender: the link to this receiver (Radio::Fate)
     std::vector<PendingCopy> pending;
     int64_t next_order = 0, lost = 0, delivered = 0;
   };
