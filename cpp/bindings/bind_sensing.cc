@@ -1,4 +1,4 @@
-// Sensing (cpp/sensing): the lidar and the line-of-sight radio. LidarParams is
+// Sensing (cpp/sensing): the lidar, the line-of-sight radio and the Wi-Fi link budget. LidarParams is
 // a common type (bind_common.cc).
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -49,7 +49,7 @@ void AddLidarBindings(py::module_& m) {
 }
 
 void AddRadioBindings(py::module_& m) {
-  py::class_<RadioParams> radio(m, "RadioParams", "Line-of-sight radio: maximum link distance (m)");
+  py::class_<RadioParams> radio(m, "RadioParams", "The radio: its model (disk: line of sight within range_m; wifi: the link budget of the wifi_* fields), loss and delay");
   radio.def(py::init([](double range_m) { return RadioParams{range_m}; }), py::arg("range_m") = 15.0,
             "maximum link distance, metres");
   BindFields(radio);
@@ -61,6 +61,30 @@ void AddRadioBindings(py::module_& m) {
       },
       py::arg("truth"), py::arg("a"), py::arg("b"), py::arg("range_m") = 15.0,
       "True iff points a, b (m) are within range_m (m) and their segment crosses no occupied truth cell");
+
+  py::class_<WifiLink>(m, "WifiLink", "one Wi-Fi link's budget on the ground truth (radio.model = wifi)")
+      .def_readonly("distance_m", &WifiLink::distance_m, "link distance, metres")
+      .def_readonly("walls", &WifiLink::walls,
+                    "runs of occupied truth cells on the straight ray (counted while the link could still be "
+                    "routed: 0 out of reach, at most one more than it can take)")
+      .def_readonly("path_loss_db", &WifiLink::path_loss_db, "log-distance path loss plus the walls, dB")
+      .def_readonly("snr_db", &WifiLink::snr_db, "transmit power - path loss - noise floor, dB")
+      .def_readonly("loss", &WifiLink::loss, "probability that a copy is lost, from the SNR")
+      .def_readonly("routed", &WifiLink::routed, "on the grid, within wifi_max_range_m and loss < wifi_cutoff_loss")
+      .def("__repr__", [](const WifiLink& l) {
+        return "WifiLink(distance_m=" + std::to_string(l.distance_m) + ", walls=" + std::to_string(l.walls) +
+               ", snr_db=" + std::to_string(l.snr_db) + ", loss=" + std::to_string(l.loss) +
+               ", routed=" + (l.routed ? "True" : "False") + ")";
+      });
+  m.def("wifi_link", &WifiLinkBudget, py::arg("truth"), py::arg("a"), py::arg("b"), py::arg("params") = RadioParams{},
+        "the Wi-Fi link budget between points a, b (m) on truth, by the radio.wifi_* parameters of params");
+  m.def(
+      "walls_crossed",
+      [](const OccupancyGrid& truth, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        return WallsCrossed(truth, a, b);
+      },
+      py::arg("truth"), py::arg("a"), py::arg("b"),
+      "runs of consecutive occupied truth cells the segment a-b (m) crosses, each counted as one wall");
 }
 }  // namespace
 

@@ -7,7 +7,7 @@ to one onto the C++ parameter structs::
     [episode]   EpisodeParams (dt_s, stop_coverage, iterations_per_s, ...)
     [robot]     RobotParams   (speed_mps, diameter_m, inflation_factor)
     [lidar]     LidarParams   (beams, range_m)
-    [radio]     RadioParams   (range_m)
+    [radio]     RadioParams   (model, range_m, loss, delay_s, wifi_*)
     [<method group>]          MethodParams.<group>, e.g. [frontier], [mcts], [ppi]
 
 This module is file I/O over the C++ parameter table (``_core.RunParams``,

@@ -64,8 +64,8 @@ struct RadioParams {
       "wifi: path loss PL(d0) at the reference distance; 40 dB = free space (Friis) at 1 m and 2.4 GHz",
       InRange(0, 200));
     v("wifi_path_loss_exponent", &RadioParams::wifi_path_loss_exponent, "unitless",
-      "wifi: n of PL(d) = PL(d0) + 10 n log10(d/d0); 3 for offices (Rappaport, Wireless Communications, "
-      "Table 4.2; ITU-R P.1238's N = 30 at 2.4 GHz)",
+      "wifi: n of PL(d) = PL(d0) + 10 n log10(d/d0); ~3 for offices (Rappaport, Wireless Communications, "
+      "indoor propagation; ITU-R P.1238's N = 30 for offices at 2.4 GHz)",
       InRange(1, 6));
     v("wifi_wall_loss_db", &RadioParams::wifi_wall_loss_db, "dB",
       "wifi: attenuation per wall (run of occupied truth cells) on the straight ray; 3-6 dB per interior wall "
@@ -75,8 +75,9 @@ struct RadioParams {
       "wifi: receiver noise floor; -90 dBm = thermal noise over 20 MHz (-101 dBm) plus a ~10 dB noise figure",
       InRange(-150, 0));
     v("wifi_snr_threshold_db", &RadioParams::wifi_snr_threshold_db, "dB",
-      "wifi: SNR at which half the copies are lost (the logistic loss curve's centre; the lowest 802.11 rates "
-      "need ~5-10 dB)",
+      "wifi: SNR at which half the copies are lost, the logistic loss curve's centre (the lowest 802.11 rates "
+      "need ~5-10 dB: 6 Mbit/s OFDM's -82 dBm sensitivity at 10 % packet error is 8 dB over a -90 dBm floor, "
+      "where the default curve loses 12 %)",
       Finite());
     v("wifi_snr_width_db", &RadioParams::wifi_snr_width_db, "dB",
       "wifi: width of the logistic loss curve, loss = 1 / (1 + exp((SNR - threshold) / width)) (a model choice)",
