@@ -141,6 +141,7 @@ void Episode::SetRelayPolicy(std::shared_ptr<RelayPolicy> relay) {
 void Episode::SetRadio(std::shared_ptr<const Radio> radio) {
   Require(radio != nullptr, "the radio is null");
   radio_ = std::move(radio);
+  for (ReceiverLog& rx : receivers_) rx.links.assign(rx.links.size(), LinkState{});  // the old radio's memory
 }
 
 void Episode::StopAgent(int id) {

@@ -734,7 +734,7 @@ class RadioParams:
     @property
     def wifi_path_loss_exponent(self) -> float:
         """
-        wifi: n of PL(d) = PL(d0) + 10 n log10(d/d0); 3 for offices (Rappaport, Wireless Communications, Table 4.2; ITU-R P.1238's N = 30 at 2.4 GHz), unitless; must be in [1, 6]
+        wifi: n of PL(d) = PL(d0) + 10 n log10(d/d0); ~3 for offices (Rappaport, Wireless Communications, indoor propagation; ITU-R P.1238's N = 30 for offices at 2.4 GHz), unitless; must be in [1, 6]
         """
     @wifi_path_loss_exponent.setter
     def wifi_path_loss_exponent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -758,7 +758,7 @@ class RadioParams:
     @property
     def wifi_snr_threshold_db(self) -> float:
         """
-        wifi: SNR at which half the copies are lost (the logistic loss curve's centre; the lowest 802.11 rates need ~5-10 dB), dB; must be finite
+        wifi: SNR at which half the copies are lost, the logistic loss curve's centre (the lowest 802.11 rates need ~5-10 dB: 6 Mbit/s OFDM's -82 dBm sensitivity at 10 % packet error is 8 dB over a -90 dBm floor, where the default curve loses 12 %), dB; must be finite
         """
     @wifi_snr_threshold_db.setter
     def wifi_snr_threshold_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
