@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'BaseParams', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'LocalizationParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'SOURCE_DIGEST', 'ScanInsertStats', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'belief_geometry', 'bench_auth', 'bench_mcts', 'bench_scan', 'can_talk', 'check_world_size', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'default_world_size', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'insert_scan', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'suggested_duration_s', 'viewpoint_feature_names', 'world_kinds']
+__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'BaseParams', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'LocalizationParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'SOURCE_DIGEST', 'ScanInsertStats', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'WifiLink', 'belief_geometry', 'bench_auth', 'bench_mcts', 'bench_scan', 'can_talk', 'check_world_size', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'default_world_size', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'insert_scan', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'suggested_duration_s', 'viewpoint_feature_names', 'walls_crossed', 'wifi_link', 'world_kinds']
 class LidarParams:
     """
     Planar 360-degree lidar: beam count and range (m)
@@ -712,7 +712,7 @@ class ScanInsertStats:
         """
 class RadioParams:
     """
-    Line-of-sight radio: maximum link distance (m)
+    The radio: its model (disk: line of sight within range_m; wifi: the link budget of the wifi_* fields), loss and delay
     """
     @staticmethod
     def param_fields() -> list:
@@ -734,19 +734,167 @@ class RadioParams:
     @property
     def loss(self) -> float:
         """
-        probability that one copy of a broadcast (one receiver) is lost, drawn from a seeded stream per receiver, probability; must be in [0, 1)
+        probability that one copy of a broadcast (one receiver) is lost, drawn from a seeded stream per receiver (wifi: on top of the link's own loss), probability; must be in [0, 1)
         """
     @loss.setter
     def loss(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def model(self) -> str:
+        """
+        radio model: disk = line of sight within range_m; wifi = indoor Wi-Fi link budget (log-distance path loss, walls on the straight ray, loss from SNR; range_m does not apply); must be one of disk or wifi
+        """
+    @model.setter
+    def model(self, arg0: str) -> None:
+        ...
+    @property
     def range_m(self) -> float:
         """
-        maximum link distance, metres; must be positive
+        maximum link distance (disk model), metres; must be positive
         """
     @range_m.setter
     def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def wifi_burst_end(self) -> float:
+        """
+        wifi: Gilbert-Elliott, per copy, probability that a link in the bad state turns good (mean burst 1 / this copies), probability; must be in (0, 1]
+        """
+    @wifi_burst_end.setter
+    def wifi_burst_end(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_burst_loss(self) -> float:
+        """
+        wifi: Gilbert-Elliott, loss probability of a copy while its link is bad (on top of the SNR's), probability; must be in [0, 1]
+        """
+    @wifi_burst_loss.setter
+    def wifi_burst_loss(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_burst_start(self) -> float:
+        """
+        wifi: Gilbert-Elliott, per copy, probability that a link in the good state turns bad; 0 = no bursts, probability; must be in [0, 1]
+        """
+    @wifi_burst_start.setter
+    def wifi_burst_start(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_cutoff_loss(self) -> float:
+        """
+        wifi: links whose loss from the SNR is at least this are not routed (no copy, no draw), probability; must be in (0, 1)
+        """
+    @wifi_cutoff_loss.setter
+    def wifi_cutoff_loss(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_max_range_m(self) -> float:
+        """
+        wifi: hard cap on the link distance, only to bound the wall walk (the default budget loses half the copies at ~136 m and reaches the cutoff at ~193 m in the clear), metres; must be positive
+        """
+    @wifi_max_range_m.setter
+    def wifi_max_range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_noise_floor_dbm(self) -> float:
+        """
+        wifi: receiver noise floor; -90 dBm = thermal noise over 20 MHz (-101 dBm) plus a ~10 dB noise figure, dBm; must be in [-150, 0]
+        """
+    @wifi_noise_floor_dbm.setter
+    def wifi_noise_floor_dbm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_path_loss_exponent(self) -> float:
+        """
+        wifi: n of PL(d) = PL(d0) + 10 n log10(d/d0); ~3 for offices (Rappaport, Wireless Communications, indoor propagation; ITU-R P.1238's N = 30 for offices at 2.4 GHz), unitless; must be in [1, 6]
+        """
+    @wifi_path_loss_exponent.setter
+    def wifi_path_loss_exponent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_ref_distance_m(self) -> float:
+        """
+        wifi: reference distance d0 of the log-distance path loss, metres; must be positive
+        """
+    @wifi_ref_distance_m.setter
+    def wifi_ref_distance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_ref_loss_db(self) -> float:
+        """
+        wifi: path loss PL(d0) at the reference distance; 40 dB = free space (Friis) at 1 m and 2.4 GHz, dB; must be in [0, 200]
+        """
+    @wifi_ref_loss_db.setter
+    def wifi_ref_loss_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_snr_threshold_db(self) -> float:
+        """
+        wifi: SNR at which half the copies are lost, the logistic loss curve's centre (the lowest 802.11 rates need ~5-10 dB: 6 Mbit/s OFDM's -82 dBm sensitivity at 10 % packet error is 8 dB over a -90 dBm floor, where the default curve loses 12 %), dB; must be finite
+        """
+    @wifi_snr_threshold_db.setter
+    def wifi_snr_threshold_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_snr_width_db(self) -> float:
+        """
+        wifi: width of the logistic loss curve, loss = 1 / (1 + exp((SNR - threshold) / width)) (a model choice), dB; must be positive
+        """
+    @wifi_snr_width_db.setter
+    def wifi_snr_width_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_tx_power_dbm(self) -> float:
+        """
+        wifi: transmit power; 20 dBm = 100 mW, the 2.4 GHz EIRP limit of ETSI EN 300 328 and the order of a TurtleBot3's Raspberry Pi Wi-Fi, dBm; must be in [-30, 40]
+        """
+    @wifi_tx_power_dbm.setter
+    def wifi_tx_power_dbm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wifi_wall_loss_db(self) -> float:
+        """
+        wifi: attenuation per wall (run of occupied truth cells) on the straight ray; 3-6 dB per interior wall (Seidel & Rappaport 1992; ITU-R P.1238), dB; must be in [0, 100]
+        """
+    @wifi_wall_loss_db.setter
+    def wifi_wall_loss_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class WifiLink:
+    """
+    one Wi-Fi link's budget on the ground truth (radio.model = wifi)
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def distance_m(self) -> float:
+        """
+        link distance, metres
+        """
+    @property
+    def loss(self) -> float:
+        """
+        probability that a copy is lost, from the SNR
+        """
+    @property
+    def path_loss_db(self) -> float:
+        """
+        log-distance path loss plus the walls, dB
+        """
+    @property
+    def routed(self) -> bool:
+        """
+        on the grid, within wifi_max_range_m and loss < wifi_cutoff_loss
+        """
+    @property
+    def snr_db(self) -> float:
+        """
+        transmit power - path loss - noise floor, dB
+        """
+    @property
+    def walls(self) -> int:
+        """
+        runs of occupied truth cells on the straight ray (counted while the link could still be routed: 0 out of reach, at most one more than it can take)
+        """
 class PathOptions:
     """
     Traversability options for path search
@@ -3113,6 +3261,14 @@ def set_relay_policy(episode: Episode, relay: RelayPolicy) -> None:
 def suggested_duration_s(kind: str, size_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> float:
     """
     episode length that suits a generated world, seconds (450; indoor: from its size)
+    """
+def walls_crossed(truth: OccupancyGrid, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> int:
+    """
+    runs of consecutive occupied truth cells the segment a-b (m) crosses, each counted as one wall
+    """
+def wifi_link(truth: OccupancyGrid, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], params: RadioParams = ...) -> WifiLink:
+    """
+    the Wi-Fi link budget between points a, b (m) on truth, by the radio.wifi_* parameters of params
     """
 def world_kinds() -> list[str]:
     """
