@@ -67,7 +67,8 @@ ParamTable DaemonConfig::Table() {
   // is num_robots, and what only the world uses is not the robot's.
   t.AddAlias("robots", "num_robots");
   t.AddAlias("relay_policy", "gossip.relay_policy");
-  for (const char* world_side : {"env", "duration_s", "start", "resolution_m", "height_band_m", "episode", "radio"})
+  for (const char* world_side : {"env", "duration_s", "start", "resolution_m", "height_band_m", "world_size_m",
+                                 "profile", "episode", "radio", "base", "localization"})
     t.Ignore(world_side);
   return t;
 }

@@ -94,3 +94,16 @@ def test_the_indoor_world_has_turtlebot3s_unless_the_config_says_none():
     episode, _ = EpisodeConfig(env="indoor", profile="none").lower("indoor")
     assert episode.base.max_angular_speed_rps == 0.0
     assert episode.robot.diameter_m == pytest.approx(0.21)  # the world's own robot stays
+
+
+def test_sweeps_cross_the_realistic_robot_groups(tmp_path):
+    from dexplore.study.spec import load_sweep
+
+    path = tmp_path / "s.toml"
+    path.write_text('[base]\nenv = "indoor"\nprofile = "turtlebot3"\n[grid]\nseed = [1]\n'
+                    '"localization.odom_distance_noise" = [0.0, 0.03]\n"base.lookahead_m" = [0.0, 0.5]\n'
+                    '"radio.model" = ["disk", "wifi"]\n')
+    trials = load_sweep(path).expand()
+    assert len(trials) == 8 and len({t.id for t in trials}) == 8
+    drifting = [t for t in trials if t.fields.get("localization.odom_distance_noise") == 0.03]
+    assert len(drifting) == 4

@@ -378,7 +378,8 @@ def _structs(cfg: EpisodeConfig):
 
 def _field(structs, group: str, name: str) -> Any:
     episode, method = structs
-    obj = {"episode": episode, "robot": getattr(episode, "robot", None), "radio": getattr(episode, "radio", None)}
+    obj = {g: getattr(episode, g, None) for g in ("robot", "radio", "agent", "base", "localization")}
+    obj["episode"] = episode
     if group == "lidar":
         target = episode.robot.lidar
     elif group in obj:
