@@ -688,8 +688,10 @@ constexpr double kIndoorRobots = 5.0, kIndoorSpeedMps = 0.22, kIndoorDiameterM =
 // Travel per unit of ideal sweep (docs/worlds.md): x2 because rooms and dead
 // ends are left the way they were entered (a depth-first walk drives every
 // passage twice), x1.5 because walls cut the 2 x range swath down to the
-// corridor or room in view.
-constexpr double kIndoorTravelFactor = 3.0;
+// corridor or room in view: 3 from the floor plan. That proved short (at 550 s
+// only 3-5 of 10 runs of the best methods reached 95 %, any method), and the
+// default must let the team finish: 5 (950 s at the default 30 x 20 m).
+constexpr double kIndoorTravelFactor = 5.0;
 
 struct Space {
   enum Kind { kCorridor, kRoom, kHall };

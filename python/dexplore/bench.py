@@ -171,7 +171,7 @@ def bench_episode(method: Optional[str] = None) -> Dict[str, float]:
 
 
 def bench_realistic(repeats: int = 2) -> Dict[str, float]:
-    """The realistic robot's cost: the 5-robot indoor episode (dmce+ppi+mh, seed 1, its 550 s run to the end)
+    """The realistic robot's cost: the 5-robot indoor episode (dmce+ppi+mh, seed 1, its 950 s run to the end)
     with TurtleBot3s, every imperfection on (profile turtlebot3-imperfect: lidar noise, dropouts, motion
     distortion, drifting odometry with corrections) and with none (profile turtlebot3), interleaved; the
     fastest of each (this machine's noise only ever adds time)."""

@@ -22,7 +22,7 @@ def test_make_world_indoor_default_and_sized():
     world = dexplore.make_world("indoor", seed=1)
     assert world.kind == "indoor" and world.truth.resolution == 0.05
     assert world.truth.cells().shape == (400, 600)  # 30 x 20 m
-    assert world.suggested_duration_s == 550.0
+    assert world.suggested_duration_s == 950.0
     for key in ("free_area_m2", "rooms", "doors", "door_width_min_m", "door_width_max_m", "loops",
                 "corridor_length_m", "dead_ends"):
         assert key in world.stats, key
@@ -48,13 +48,13 @@ def test_make_world_rejects_bad_sizes(env, size, needle):
 def test_indoor_config_defaults_and_duration_rule():
     cfg = EpisodeConfig(env="indoor", method="frontier")
     cfg.validate()
-    assert cfg.duration_s == 550.0
+    assert cfg.duration_s == 950.0
     episode, _ = cfg.lower("indoor")
     assert (episode.robot.speed_mps, episode.robot.diameter_m, episode.robot.lidar.range_m) == (0.22, 0.21, 1.5)
-    assert episode.start_area_m == 3.0 and episode.duration_s == 550.0
+    assert episode.start_area_m == 3.0 and episode.duration_s == 950.0
     cfg.world_size_m = "60x40"
     cfg.validate()
-    assert cfg.duration_s == 2200.0 == _core.suggested_duration_s("indoor", (60, 40))
+    assert cfg.duration_s == 3650.0 == _core.suggested_duration_s("indoor", (60, 40))
     cfg.env = "forest"  # the world's duration follows the world
     cfg.world_size_m = None
     cfg.validate()
@@ -94,7 +94,7 @@ def test_sweep_grid_of_world_sizes():
     trials = spec.expand()
     assert len(trials) == 4
     sizes = {(tuple(t.config["world_size_m"]), t.config["duration_s"]) for t in trials}
-    assert sizes == {((15.0, 10.0), 450.0), ((60.0, 40.0), 2200.0)}
+    assert sizes == {((15.0, 10.0), 450.0), ((60.0, 40.0), 3650.0)}
     single = SweepSpec.from_dict({"base": {"env": "indoor", "method": "frontier", "world_size_m": [15, 10]},
                                   "grid": {"seed": [1, 2]}}).expand()
     assert [t.config["world_size_m"] for t in single] == [[15.0, 10.0]] * 2
@@ -122,4 +122,4 @@ def test_cli_world_size_errors_and_default_duration():
     assert p.returncode == 2 and "WIDTHxHEIGHT" in p.stderr
     p = run_cli("run", "--env", "indoor", "--method", "frontier", "--print-config")
     assert p.returncode == 0, p.stderr
-    assert "duration_s = 550.0" in p.stdout.splitlines()
+    assert "duration_s = 950.0" in p.stdout.splitlines()

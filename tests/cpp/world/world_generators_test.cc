@@ -281,9 +281,9 @@ TEST(IndoorWorld, SizeHonouredAndDurationFromIt) {
   struct Case {
     double w, h, duration;
   };
-  // max(450, 3 W H / (5 x 0.22 x 2 x 1.5)) rounded up to 50 s.
-  for (const Case& c : {Case{15, 10, 450}, Case{30, 20, 550}, Case{60, 40, 2200}, Case{37.5, 12.25, 450},
-                        Case{200, 200, 36400}}) {
+  // max(450, 5 W H / (5 x 0.22 x 2 x 1.5)) rounded up to 50 s.
+  for (const Case& c : {Case{15, 10, 450}, Case{30, 20, 950}, Case{60, 40, 3650}, Case{37.5, 12.25, 700},
+                        Case{200, 200, 60650}}) {
     EXPECT_DOUBLE_EQ(SuggestedDurationS("indoor", {c.w, c.h}), c.duration) << c.w << "x" << c.h;
     if (c.w > 100) continue;  // generating the largest floor takes a while; its size rule is the same
     const GeneratedWorld w = GenerateWorld("indoor", 2, 0.0, {c.w, c.h});
@@ -293,7 +293,7 @@ TEST(IndoorWorld, SizeHonouredAndDurationFromIt) {
     EXPECT_DOUBLE_EQ(w.suggested_duration_s, c.duration);
     EXPECT_GE(w.stats.at("rooms"), 3) << c.w << "x" << c.h;
   }
-  EXPECT_DOUBLE_EQ(SuggestedDurationS("indoor"), 550.0);
+  EXPECT_DOUBLE_EQ(SuggestedDurationS("indoor"), 950.0);
 }
 
 TEST(IndoorWorld, BadSizeOrResolutionThrows) {
