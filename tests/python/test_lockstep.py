@@ -46,6 +46,23 @@ def test_lockstep_swarm_equals_run(tmp_path, method):
         assert got["plan_messages"] > 0 and got["plans_relayed"] > 0
 
 
+def test_lockstep_swarm_equals_run_with_the_realistic_robot(tmp_path):
+    # TurtleBot3s with a 5 Hz lidar (ticks without a new scan), noise, dropouts, motion distortion and
+    # drifting odometry with corrections: the daemons map on the same estimated poses as run's agents.
+    args = ["--env", "indoor", "--robots", "2", "--method", "dmce+ppi+mh", "--seed", "1", "--duration", "40",
+            "--profile", "turtlebot3", "--set", "episode.planning_resolution_m=0.1",
+            "--set", "lidar.noise_sigma_m=0.03", "--set", "lidar.dropout=0.02", "--set", "lidar.motion_distortion=true",
+            "--set", "localization.odom_distance_noise=0.03", "--set", "localization.odom_heading_drift=0.03",
+            "--set", "localization.correction_period_s=15", "--set", "localization.correction_residual_m=0.05"]
+    expected = run(tmp_path / "run", *args)
+    proc, got = swarm(tmp_path / "swarm", "--lockstep", "--no-picture", "--no-log", *args, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    differ = {k: (expected.get(k), got.get(k)) for k in set(expected) | set(got)
+              if k not in WALL_CLOCK and expected.get(k) != got.get(k)}
+    assert not differ, f"lockstep swarm and run differ: {differ}"
+    assert expected["map_error"] > 0 and expected["decisions"] > 3
+
+
 def test_lockstep_refuses_the_realistic_options(tmp_path):
     proc, got = swarm(tmp_path / "s", "--lockstep", "--loss", "0.1", "--robots", "2", "--duration", "5")
     assert proc.returncode != 0 and got is None

@@ -2,10 +2,9 @@
 a real dexplored."""
 from __future__ import annotations
 
-import argparse
 import sys
 
-from . import HelpFormatter
+from . import HelpFormatter, rebuild_argv
 
 
 def register(sub) -> None:
@@ -64,25 +63,6 @@ def _parse_size(text):
     return w, h
 
 
-def _rebuild_argv(args) -> list:
-    """The command line of these parsed args (to re-run them in a private namespace)."""
-    argv = ["replay", args.log]
-    for action in args._parser._actions:
-        if not action.option_strings or action.dest in ("help", "private_net"):
-            continue
-        value = getattr(args, action.dest, None)
-        flag = action.option_strings[-1]
-        if isinstance(action, argparse._StoreTrueAction):
-            if value:
-                argv.append(flag)
-        elif isinstance(action, argparse._AppendAction):
-            for item in value or []:
-                argv += [flag, str(item)]
-        elif value is not None and value != action.default:
-            argv += [flag, str(value)]
-    return argv
-
-
 def main(args) -> int:
     from ..errors import DexploreError
 
@@ -92,7 +72,8 @@ def main(args) -> int:
         if not args.daemon:
             raise DexploreError("--private-net is for --daemon (LCM multicast); drop it or add --daemon")
         if not inside_private_net():
-            return run_in_private_net([sys.executable, "-m", "dexplore.cli", *_rebuild_argv(args)]).returncode
+            argv = rebuild_argv(args, "replay", [args.log])
+            return run_in_private_net([sys.executable, "-m", "dexplore.cli", *argv]).returncode
     import json
 
     from ..io import write_atomic

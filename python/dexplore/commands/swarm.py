@@ -2,13 +2,12 @@
 files of ``dexplore run`` plus an LCM log of the run."""
 from __future__ import annotations
 
-import argparse
 import json
 import signal
 import sys
 from pathlib import Path
 
-from . import HelpFormatter
+from . import HelpFormatter, rebuild_argv
 from ..errors import DexploreError
 
 
@@ -81,25 +80,6 @@ def register(sub) -> None:
     p.set_defaults(func=main, _parser=p)
 
 
-def _rebuild_argv(args) -> list:
-    """The command line of these parsed args (to re-run them in a private namespace)."""
-    argv = ["swarm"]
-    for action in args._parser._actions:
-        if not action.option_strings or action.dest in ("help", "private_net"):
-            continue
-        value = getattr(args, action.dest, None)
-        flag = action.option_strings[-1]
-        if isinstance(action, argparse._StoreTrueAction):
-            if value:
-                argv.append(flag)
-        elif isinstance(action, argparse._AppendAction):
-            for item in value or []:
-                argv += [flag, str(item)]
-        elif value is not None and value != action.default:
-            argv += [flag, str(value)]
-    return argv
-
-
 def main(args) -> int:
     from ..swarm import (DEFAULT_LCM_URL, DEFAULT_ROBOT_LCM_URL, SwarmConfig, inside_private_net, parse_kill,
                          parse_restart,
@@ -114,7 +94,7 @@ def main(args) -> int:
 
     signal.signal(signal.SIGTERM, terminated)
     if args.private_net and not inside_private_net():
-        proc = run_in_private_net([sys.executable, "-m", "dexplore.cli", *_rebuild_argv(args)])
+        proc = run_in_private_net([sys.executable, "-m", "dexplore.cli", *rebuild_argv(args, "swarm", ())])
         return proc.returncode
     cfg = SwarmConfig(
         episode=config_from_args(args),

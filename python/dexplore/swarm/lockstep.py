@@ -119,11 +119,13 @@ class LcmAgentPort(_core.AgentPort):
         self.hub, self.id, self.timeout_s, self.alive = hub, robot_id, timeout_s, alive
         self.robot = hub.robots[robot_id]
         self.ticks = 0
+        self._scan = None  # the last scan sent (repeated on ticks without a new one)
 
     def send(self, inp) -> None:
         r = self.robot
         r.tx = []
-        publish_tick(self.hub.buses, self.hub.channels, self.id, inp, radio_tick=True)
+        _, self._scan = publish_tick(self.hub.buses, self.hub.channels, self.id, inp, radio_tick=True,
+                                     previous_scan=self._scan)
         r.delivered += len(inp.inbox)
         self.ticks += 1
         self.sent_utime = inp.utime

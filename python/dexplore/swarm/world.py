@@ -27,7 +27,7 @@ import dataclasses
 import select
 import sys
 import time
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -91,12 +91,15 @@ class Buses:
 
 
 def publish_tick(buses: Buses, names, robot: int, inp, radio_tick: bool = False,
-                 clock_offset_us: int = 0) -> List[tuple]:
+                 clock_offset_us: int = 0, previous_scan: Optional[scan_t] = None) -> Tuple[List[tuple], scan_t]:
     """A tick's deliveries (on the radio), then its pose and scan (on the robot bus, stamped on the
     robot's clock: the world's plus clock_offset_us); returns the (channel, bytes) of its pose and
     scan (to repeat them). With radio_tick (lockstep) the deliveries
     end with the RADIO_TICK marker: the daemon ticks on the scan only once it has handled them
-    (two buses, two sockets: the scan may overtake them)."""
+    (two buses, two sockets: the scan may overtake them). A tick without a new scan (a lidar slower
+    than the world's step: ``inp.ranges`` empty) repeats ``previous_scan``'s content with the tick's
+    stamp: the daemon ticks on scans, and its agent inserts a scan identical to the last one only once.
+    Returns the sensors and the scan sent."""
     lc = buses.robot
     for d in inp.inbox:
         buses.radio.publish(names.rx(robot, d.transmitter, KIND_NAMES[d.kind]), d.data)
@@ -108,17 +111,20 @@ def publish_tick(buses: Buses, names, robot: int, inp, radio_tick: bool = False,
     pose.utime, pose.robot_id = inp.utime + clock_offset_us, robot
     pose.x, pose.y = float(inp.position[0]), float(inp.position[1])
     pose.yaw = inp.heading_rad
-    scan = scan_t()
+    if len(inp.ranges) == 0 and previous_scan is not None:
+        scan = scan_t.decode(previous_scan.encode())
+    else:
+        scan = scan_t()
+        scan.x, scan.y = float(inp.scan_origin[0]), float(inp.scan_origin[1])
+        scan.yaw, scan.angle_min, scan.angle_increment = inp.scan_yaw, 0.0, inp.angle_increment
+        scan.range_min, scan.range_max = inp.range_min, inp.range_max
+        scan.ranges = list(inp.ranges)
+        scan.num_ranges = len(scan.ranges)
     scan.utime, scan.robot_id = inp.utime + clock_offset_us, robot
-    scan.x, scan.y = float(inp.scan_origin[0]), float(inp.scan_origin[1])
-    scan.yaw, scan.angle_min, scan.angle_increment = inp.scan_yaw, 0.0, inp.angle_increment
-    scan.range_min, scan.range_max = inp.range_min, inp.range_max
-    scan.ranges = list(inp.ranges)
-    scan.num_ranges = len(scan.ranges)
     sensors = [(names.pose(robot), pose.encode()), (names.scan(robot), scan.encode())]
     for channel, data in sensors:
         lc.publish(channel, data)
-    return sensors
+    return sensors, scan
 
 
 def agent_goal(goal: Optional[goal_t]) -> "_core.AgentGoal":
@@ -303,6 +309,7 @@ class FreeRunningPort(_core.AgentPort):
         self.daemon = hub.robots[robot_id]
         self.ticks = 0
         self._sensors: List[tuple] = []
+        self._scan: Optional[scan_t] = None  # the last scan sent (repeated on ticks without a new one)
         self._utime = 0
 
     def deliver(self, inbox) -> None:
@@ -318,8 +325,8 @@ class FreeRunningPort(_core.AgentPort):
             return
         for d in inp.inbox:
             self.hub.count_delivery(self.id, d.kind, d.data)
-        self._sensors = publish_tick(self.hub.buses, self.hub.channels, self.id, inp,
-                                     clock_offset_us=self.clock_offset_us)
+        self._sensors, self._scan = publish_tick(self.hub.buses, self.hub.channels, self.id, inp,
+                                                 clock_offset_us=self.clock_offset_us, previous_scan=self._scan)
         self._utime = inp.utime
         self.ticks += 1
 
