@@ -56,6 +56,12 @@ def main(argv=None) -> int:
     rows, groups = load(args.sweep / "results.csv")
     envs = sorted({r["env"] for r in rows}, key=lambda e: (e != "indoor", e))
     methods = list(dict.fromkeys(r["method"] for r in rows))
+    manifest = args.sweep / "sweep.json"
+    if manifest.is_file():  # the sweep file's order
+        import json
+
+        order = json.loads(manifest.read_text())["sweep"]["grid"].get("method", [])
+        methods = [m for m in order if m in methods] + [m for m in methods if m not in order]
     args.out.mkdir(parents=True, exist_ok=True)
 
     with (args.out / "summary.csv").open("w", newline="") as f:
