@@ -24,9 +24,9 @@ CONFIGS = REPO / "configs"
 SMOKE = CONFIGS / "smoke.toml"
 
 #: Trials each shipped config expands to (ppi_sensitivity: the (1, 1) point is shared by both variants).
-EXPECTED_TRIALS = {"smoke": 12, "main": 440, "team_size": 360, "communication": 80, "ppi_sensitivity": 120,
+EXPECTED_TRIALS = {"smoke": 12, "main": 550, "team_size": 360, "communication": 80, "ppi_sensitivity": 120,
                    "ablation": 160, "seed_claims": 720, "seed_fidelity": 560,
-                   "diagnostics": 20, "scale": 720, "gossip": 180}
+                   "diagnostics": 20, "scale": 720, "gossip": 180, "robustness": 840}
 
 
 def run_cli(*args, timeout=300):
@@ -79,9 +79,12 @@ def test_main_config_is_the_standard_study():
     spec = load_sweep(CONFIGS / "main.toml")
     assert spec.methods == ["mcts", "frontier", "rrt", "mmpf", "marvel", "dmce", "dmce-global", "dmce-global-plans", "dmce+ppi",
                             "dmce+mh", "dmce+ppi+mh"]
-    assert spec.grid["env"] == ["open", "forest", "urban", "tunnel"]
+    assert spec.grid["env"] == ["open", "forest", "urban", "tunnel", "indoor"]
     assert spec.grid["seed"] == list(range(1, 11))
-    assert spec.base["robots"] == 5 and spec.base["duration_s"] == 450
+    # Each world's own duration: 450 s, and the indoor world's from its size (950 s at 30 x 20 m).
+    assert spec.base["robots"] == 5 and "duration_s" not in spec.base
+    durations = {(t.fields["env"], t.fields["duration_s"]) for t in spec.expand()}
+    assert durations == {("open", 450.0), ("forest", 450.0), ("urban", 450.0), ("tunnel", 450.0), ("indoor", 950.0)}
 
 
 def test_ppi_sensitivity_variants_share_the_reference_point():
