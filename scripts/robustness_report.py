@@ -109,7 +109,16 @@ def main(argv=None) -> int:
              "10 seeds. Drift levels are odometry noise with no correction; lidar on = 3 cm noise, 2 % dropouts, "
              "motion distortion de-skewed by odometry. Mean ± sd over seeds; T95 not reached counts as the "
              "duration, and `reached` says for how many seeds it was reached.", "",
-             "![drift](drift.png)", ""]
+             "![drift](drift.png)", "",
+             "Trials finished per world and condition (of 60: 6 methods x 10 seeds); a missing condition "
+             "has not run yet (`dexplore sweep configs/robustness.toml` resumes):", "",
+             "| world | " + " | ".join(ENDS[:1] + DRIFT + ENDS[2:3] + ENDS[4:]) + " |",
+             "|---|" + "---|" * (len(DRIFT) + 3)]
+    for env in envs:
+        counts = [sum(len(groups.get((env, m, v), [])) for m in methods)
+                  for v in ENDS[:1] + DRIFT + ENDS[2:3] + ENDS[4:]]
+        lines.append(f"| {env} | " + " | ".join(str(c) for c in counts) + " |")
+    lines.append("")
     for env in envs:
         for title, conditions in (("against drift (lidar on, Wi-Fi)", DRIFT),
                                   ("lidar noise and radio model", ENDS)):
