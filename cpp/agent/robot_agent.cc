@@ -31,6 +31,15 @@ double RemainingLength(const Eigen::Vector2d& position, const std::vector<Eigen:
   }
   return length;
 }
+
+/// The point of the grid nearest to p, at least half a cell inside its edge.
+Eigen::Vector2d HeldOnMap(const GridGeometry& map, const Eigen::Vector2d& p) {
+  const double half = 0.5 * map.resolution;
+  const Eigen::Vector2d lo = map.origin + Eigen::Vector2d(half, half);
+  const Eigen::Vector2d hi = map.origin + Eigen::Vector2d(map.width * map.resolution - half,
+                                                          map.height * map.resolution - half);
+  return p.cwiseMax(lo).cwiseMin(hi);
+}
 }  // namespace
 
 RobotAgent::RobotAgent(int robot_id, int num_robots, const std::string& method, const MethodParams& method_params,
@@ -243,7 +252,10 @@ void RobotAgent::Tick(int64_t utime, const Eigen::Vector2d& position, double hea
   const double dt = counters_.ticks == 0 ? 0.0 : static_cast<double>(utime - utime_) * 1e-6;
   utime_ = utime;
   time_s_ = static_cast<double>(utime) * 1e-6;
-  position_ = position;
+  // The belief map's bounds are fixed. A pose estimate past them (odometry drift at the
+  // border, or a robot driven off its map) is held on the map's edge, where a real
+  // robot's map would grow instead: planners start from a cell of their map.
+  position_ = map_.Contains(position) || !position.allFinite() ? position : HeldOnMap(map_, position);
   heading_ = heading_rad;
   if (counters_.ticks == 0) last_progress_s_ = time_s_;
   ++counters_.ticks;

@@ -198,14 +198,8 @@ void AddEpisodeRobotBindings(py::class_<Episode>& episode) {
            "current position, metres")
       .def("heading", [](const Episode& e, int id) { return e.robot(id).heading_rad; }, py::arg("robot"),
            "current heading, radians (counter-clockwise from +x)")
-      .def("estimated_position", [](const Episode& e, int id) {
-             const RobotState& r = e.robot(id);
-             return e.params().realistic() ? r.motion.estimate.position : r.position;
-           }, py::arg("robot"), "the robot's own estimate of its position, metres (the truth unless it drifts)")
-      .def("estimated_heading", [](const Episode& e, int id) {
-             const RobotState& r = e.robot(id);
-             return e.params().realistic() ? r.motion.estimate.heading_rad : r.heading_rad;
-           }, py::arg("robot"), "the robot's own estimate of its heading, radians")
+      .def("estimated_position", [](const Episode& e, int id) { return e.EstimatedPose(id).position; }, py::arg("robot"), "the robot's own estimate of its position, metres (the truth unless it drifts)")
+      .def("estimated_heading", [](const Episode& e, int id) { return e.EstimatedPose(id).heading_rad; }, py::arg("robot"), "the robot's own estimate of its heading, radians")
       .def("radio_links", [](const Episode& e) {
              // The pairs the episode's radio connects now (its Route, e.g. range and line of sight).
              const int n = e.num_robots();

@@ -229,8 +229,9 @@ void Episode::SenseAll() {
         const RobotState& r = bodies_[static_cast<size_t>(i)];
         TickInput& in = inputs_[static_cast<size_t>(i)].value;
         in.utime = utime;
-        in.position = realistic_ ? r.motion.estimate.position : r.position;
-        in.heading_rad = realistic_ ? r.motion.estimate.heading_rad : r.heading_rad;
+        const Pose2 pose = EstimatedPose(i);
+        in.position = pose.position;
+        in.heading_rad = pose.heading_rad;
         const Eigen::Vector2i c = tg.WorldToCell(r.position);
         int32_t& scanned = scan_cell_[static_cast<size_t>(i)];
         if (!tg.InBounds(c.x(), c.y())) {  // outside the truth the lidar sees nothing
@@ -386,6 +387,11 @@ void Episode::OwnPlanOf(int robot, const std::vector<RadioMessage>& outbox) {
     if (DecodePlan(data, size, limits, 1e300, &own) == PlanReject::kNone && own.hop_count == 0)
       bodies_[static_cast<size_t>(robot)].last_plan = own.waypoints;
   }
+}
+
+Pose2 Episode::EstimatedPose(int id) const {
+  const RobotState& r = robot(id);
+  return realistic_ ? r.motion.estimate : Pose2{r.position, r.heading_rad};
 }
 
 void Episode::SenseRealistic(int i, TickInput* in) {

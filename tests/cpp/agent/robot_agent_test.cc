@@ -393,5 +393,27 @@ TEST(RobotAgent, AnUnreachableReportReachesARealPlannersBlacklist) {
   EXPECT_EQ(mcts->root(), nullptr);
 }
 
+// A pose estimate that drifted past the map's edge (realistic robots near a border) is
+// held on the edge: every planner still decides, from a cell of its map, instead of
+// failing its path search (PathPlanner, mmpf) on a start outside the grid.
+TEST(RobotAgent, APoseOffTheMapIsHeldOnItsEdge) {
+  const struct {
+    Eigen::Vector2d pose, held;
+  } cases[] = {{{-0.02, 5.25}, {0.25, 5.25}},   // 2 cm past x = 0
+               {{30.0, -4.0}, {19.75, 0.25}},   // far past a corner of the 20 x 10 m map
+               {{2.25, 5.25}, {2.25, 5.25}}};   // on the map: kept as it is
+  for (const char* method : {"frontier", "rrt", "mmpf", "dmce", "dmce+ppi+mh"}) {
+    for (const auto& c : cases) {
+      SCOPED_TRACE(std::string(method) + " at " + std::to_string(c.pose.x()) + ", " + std::to_string(c.pose.y()));
+      auto a = Agent(method, 0, 1);
+      std::vector<float> ranges;
+      a->InsertScan(Scan(&ranges, 8.0f));
+      ASSERT_NO_THROW(a->Tick(0, c.pose, 0.0));  // the first tick decides
+      EXPECT_EQ(a->position(), c.held);
+      EXPECT_EQ(a->counters().decisions, 1);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dexplore

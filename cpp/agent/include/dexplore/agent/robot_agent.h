@@ -140,7 +140,8 @@ class RobotAgent {
   /// One tick of the loop at sensor time `utime` (microseconds) with the
   /// robot at `position` (metres) heading `heading_rad`: follow the path
   /// (reached? blocked: replan), think, decide if due, and queue the
-  /// broadcasts that are due. `utime` must not decrease.
+  /// broadcasts that are due. `utime` must not decrease. A position off the
+  /// map is held on the map's edge (position()).
   void Tick(int64_t utime, const Eigen::Vector2d& position, double heading_rad);
   /// The navigation stack found no way to `goal` (e.g. Nav2 aborted it). The
   /// planner blacklists it in any case (OnGoalUnreachable): a late report

@@ -179,6 +179,9 @@ class Episode {
   OccupancyGrid TeamMap() const;
   /// @throws std::out_of_range naming the team's ids if `id` is not one of them.
   const RobotState& robot(int id) const { return bodies_[CheckedRobot(id)]; }
+  /// The robot's own estimate of its pose, what it maps and plans with: the truth
+  /// unless the episode's robots are realistic (then their odometry's estimate).
+  Pose2 EstimatedPose(int id) const;
   /// `id` as an index into the robots, or std::out_of_range ("no robot 7: the team is robots 0-2").
   size_t CheckedRobot(int id) const;
   const CoverageTracker& coverage() const { return coverage_; }
