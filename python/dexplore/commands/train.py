@@ -10,7 +10,7 @@ def register(sub) -> None:
         "train",
         help="train the learned baseline (marvel) with PPO",
         description="Train the MARVEL-style policy in the simulator (PPO, one policy shared by every robot, "
-                    "a curriculum over open, forest, urban and tunnel worlds). OUT gets train_config.json, "
+                    "a curriculum over open, forest, urban, tunnel and indoor worlds, TurtleBot3s indoors). OUT gets train_config.json, "
                     "checkpoint.pt after every iteration, policy.npz (use it with --set marvel.weights=...), "
                     "learning_curve.csv and learning_curve.png. Needs PyTorch: pip install 'dexplore[learn]'.",
     )

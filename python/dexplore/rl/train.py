@@ -8,8 +8,10 @@ decision is what the agent earned until its next decision (summed), and the
 next decision's value is discounted by gamma_per_s ** (elapsed seconds). An
 episode's end, the time limit included, is terminal (value 0): the
 observation has no clock, so a truncation bootstrap would guess anyway. Curriculum: open worlds with small teams
-first, then forest, urban and tunnel, with team sizes up to 5, on random
-world seeds >= 1000 (evaluation uses seeds 1-10, never seen in training).
+first, then forest, urban, tunnel and indoor, with team sizes up to 5, on random
+world seeds >= 1000 (evaluation uses seeds 1-10, never seen in training). Each
+world kind brings its own defaults, so indoor episodes have TurtleBot3s (the
+indoor world's profile: 0.22 m/s, a 1.5 m lidar).
 
 Everything lands in OUT: train_config.json, checkpoint.pt (after every
 iteration, written atomically), policy.npz (the latest policy),
@@ -45,8 +47,8 @@ from .model import MarvelNet, export_npz
 CURRICULUM = (
     (0.00, ("open",), (1, 3)),
     (0.10, ("open", "forest"), (2, 4)),
-    (0.25, ("forest", "urban", "tunnel"), (2, 5)),
-    (0.55, ("open", "forest", "urban", "tunnel"), (3, 5)),
+    (0.25, ("forest", "urban", "tunnel", "indoor"), (2, 5)),
+    (0.55, ("open", "forest", "urban", "tunnel", "indoor"), (3, 5)),
 )
 CURVE_FIELDS = ("iteration", "steps", "wall_s", "stage", "episodes", "episode_return", "decision_reward",
                 "coverage", "t95_reached", "policy_loss", "value_loss", "entropy", "approx_kl")
