@@ -1,28 +1,19 @@
 """Hostile input against a live dexplored on real LCM: random, truncated,
 wrong-fingerprint, oversized and invalid messages on every subscribed channel."""
 import json
-import os
 import sys
 
 import pytest
 
-from dexplore.errors import DexploreError
-from dexplore.swarm import find_dexplored, private_net_unavailable, run_in_private_net
+from dexplore.swarm import run_in_private_net
 from dexplore.swarm.fuzz import INPUTS
+from live_lcm import require_private_net_and_dexplored
 
 pytestmark = pytest.mark.multicast
 
 
 def test_daemon_rejects_and_counts_every_hostile_message_and_keeps_planning(tmp_path):
-    why = private_net_unavailable()
-    if why is not None:
-        pytest.skip(f"no private network namespace for LCM multicast: {why}")
-    try:
-        find_dexplored()
-    except DexploreError as err:
-        if os.environ.get("DEXPLORE_REQUIRE_DAEMON") == "1":
-            raise
-        pytest.skip(f"dexplored is not built here: {err}")
+    require_private_net_and_dexplored()
     proc = run_in_private_net([sys.executable, "-m", "dexplore.swarm.fuzz", str(tmp_path), "--duration", "40",
                                "--per-step", "30"], capture_output=True, text=True, timeout=240)
     assert proc.returncode == 0, proc.stderr[-3000:]

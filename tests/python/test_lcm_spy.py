@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from dexplore.swarm import private_net_unavailable
+from live_lcm import require_private_net
 
 pytestmark = pytest.mark.multicast
 ROOT = Path(__file__).resolve().parents[2]
@@ -20,9 +20,7 @@ def _tools_or_skip():
         if os.environ.get("DEXPLORE_REQUIRE_GUI") == "1":
             pytest.fail(f"missing {', '.join(missing)} (scripts/test-all.sh installs them)")
         pytest.skip(f"missing {', '.join(missing)}")
-    why = private_net_unavailable()
-    if why is not None:
-        pytest.skip(f"no private network namespace: {why}")
+    require_private_net()
 
 
 def test_lcm_spy_shows_a_decoded_plan(tmp_path):

@@ -2,7 +2,6 @@
 through the robots' scan insertion, against the belief built directly from the same scans."""
 import json
 import math
-import os
 import subprocess
 import sys
 
@@ -14,6 +13,7 @@ from dexplore import _core
 from dexplore.errors import DexploreError
 from dexplore.logs import LogError, Pose2D, read_log
 from dexplore.replay import build_map, grid_box
+from live_lcm import require_private_net_and_dexplored
 
 RANGE_M = 8.0
 EPOCH_S = 1_700_000_000  # stamps of a real recording
@@ -468,24 +468,10 @@ def test_bad_bags_are_one_line_errors(sim, tmp_path):
 # ------------------------------------------------------------------ --daemon
 
 
-def _netns_or_skip():
-    from dexplore.swarm import find_dexplored, private_net_unavailable
-
-    why = private_net_unavailable()
-    if why is not None:
-        pytest.skip(f"no private network namespace for LCM multicast: {why}")
-    try:
-        find_dexplored()
-    except DexploreError as err:
-        if os.environ.get("DEXPLORE_REQUIRE_DAEMON") == "1":
-            raise
-        pytest.skip(f"dexplored is not built here: {err}")
-
-
 @pytest.mark.multicast
 def test_daemon_mode_plays_a_bag_into_dexplored_and_records_its_goals(sim, tmp_path):
     _ros()
-    _netns_or_skip()
+    require_private_net_and_dexplored()
     bag = tmp_path / "bag"
     _write_bag(bag, sim[:41], "sqlite3")  # 20 s of log
     out = tmp_path / "out"

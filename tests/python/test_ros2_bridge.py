@@ -464,18 +464,10 @@ def test_node_talks_on_the_robot_side_only(capsys):
 @pytest.mark.multicast
 def test_bridge_drives_a_real_dexplored_to_send_nav2_goals(tmp_path):
     """Fake TurtleBot (odometry + scans from a simulated world) -> bridge -> LCM -> dexplored -> goals -> bridge -> fake Nav2."""
-    from dexplore.errors import DexploreError
-    from dexplore.swarm import find_dexplored, private_net_unavailable, run_in_private_net
+    from dexplore.swarm import run_in_private_net
+    from live_lcm import require_private_net_and_dexplored
 
-    why = private_net_unavailable()
-    if why is not None:
-        pytest.skip(f"no private network namespace for LCM multicast: {why}")
-    try:
-        daemon = find_dexplored()
-    except DexploreError as err:
-        if os.environ.get("DEXPLORE_REQUIRE_DAEMON") == "1":
-            raise
-        pytest.skip(str(err))
+    daemon = require_private_net_and_dexplored()
     script = textwrap.dedent(f"""
         import math, subprocess, sys, time
         from types import SimpleNamespace as NS

@@ -11,30 +11,15 @@ import pytest
 
 from dexplore.episode import METRIC_KEYS
 from dexplore.errors import DexploreError
-from dexplore.swarm import find_dexplored, lcm_tool, private_net_unavailable, run_in_private_net
+from dexplore.swarm import lcm_tool, run_in_private_net
+from live_lcm import require_dexplored, require_private_net_and_dexplored
 
 pytestmark = pytest.mark.multicast
 
 
-def _daemon_or_skip():
-    try:
-        return find_dexplored()
-    except DexploreError as err:
-        if os.environ.get("DEXPLORE_REQUIRE_DAEMON") == "1":
-            raise
-        pytest.skip(f"dexplored is not built here: {err}")
-
-
-def _netns_or_skip():
-    why = private_net_unavailable()
-    if why is not None:
-        pytest.skip(f"no private network namespace for LCM multicast: {why}")
-
-
 def swarm(out, *args, timeout=240):
     """Run `dexplore swarm` in a private network namespace; returns (process, metrics or None)."""
-    _netns_or_skip()
-    _daemon_or_skip()
+    require_private_net_and_dexplored()
     proc = run_in_private_net([sys.executable, "-m", "dexplore.cli", "swarm", "--out", str(out), "--quiet", *args],
                               capture_output=True, text=True, timeout=timeout)
     metrics_path = out / "metrics.json"
@@ -278,7 +263,7 @@ def test_the_launchers_robot_config_is_what_dexplored_reads_and_prints(tmp_path)
     from dexplore.swarm.binaries import daemon_env
     from dexplore.swarm.launcher import SwarmConfig, daemon_config_text
 
-    daemon = _daemon_or_skip()
+    daemon = require_dexplored()
     cfg = SwarmConfig(episode=EpisodeConfig(env="urban", robots=2, method="dmce+ppi+mh", duration_s=10,
                                             params={"mcts": {"min_root_visits": 20}, "episode": {"dt_s": 0.2}}),
                       out_dir=tmp_path)
@@ -307,7 +292,7 @@ def test_dexplored_reads_what_run_print_config_writes(tmp_path):
     from dexplore.config import EpisodeConfig
     from dexplore.swarm.binaries import daemon_env
 
-    daemon = _daemon_or_skip()
+    daemon = require_dexplored()
     dump = tmp_path / "run.toml"
     proc = subprocess.run([sys.executable, "-m", "dexplore.cli", "run", "--env", "urban", "--method", "dmce+mh",
                            "--robots", "3", "--set", "mcts.gamma=0.7", "--print-config"],
@@ -449,8 +434,7 @@ def test_a_swarm_ended_by_a_signal_leaves_no_daemon_behind(tmp_path, how):
 
     from dexplore.swarm.netns import INSIDE_ENV, private_net_command
 
-    _netns_or_skip()
-    _daemon_or_skip()
+    require_private_net_and_dexplored()
     out = tmp_path / "swarm"
     # unshare and sh exec into the launcher, so the process here is the launcher itself.
     proc = subprocess.Popen(private_net_command([sys.executable, "-m", "dexplore.cli", "swarm", "--out", str(out),
@@ -483,7 +467,7 @@ def test_the_leak_check_sees_a_running_daemon():
     from conftest import running_daemons
     from dexplore.swarm.binaries import daemon_env, find_dexplored
 
-    _daemon_or_skip()
+    require_dexplored()
     proc = subprocess.Popen([str(find_dexplored()), "--lcm-url", "memq://", "--robot-lcm-url", "memq://robot", "--set",
                              "map.width=10", "--set",
                              "map.height=10"], env=daemon_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
