@@ -6,6 +6,7 @@ set(DEXPLORE_LCM_TYPES
   goal_result_t
   map_patch_t
   plan_t
+  plan_intent_t
   pose_t
   scan_t
   signed_t

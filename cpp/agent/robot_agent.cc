@@ -441,7 +441,12 @@ void RobotAgent::PublishPlans() {
       if (IsNeighbor(j)) recipients_.push_back(j);
   }
   plan_bytes_.clear();
-  endpoint_->Publish(time_s_, planner_->CurrentPlan(), recipients_, &plan_bytes_);
+  if (planner_->SharesIntent()) {
+    const GoalIntent intent = planner_->CurrentIntent();
+    endpoint_->Publish(time_s_, planner_->CurrentPlan(), recipients_, &plan_bytes_, &intent);
+  } else {
+    endpoint_->Publish(time_s_, planner_->CurrentPlan(), recipients_, &plan_bytes_);
+  }
   for (std::vector<uint8_t>& bytes : plan_bytes_) outbox_.push_back({RadioKind::kPlan, std::move(bytes)});
 }
 

@@ -9,7 +9,8 @@ namespace {
 using P = PlannerKind;
 using U = PeerPlanUse;
 
-// name, planner, peer plans, ppi, shares plans, latest per source, default relay, global plans, global maps
+// name, planner, peer plans, ppi, shares plans, latest per source, default relay, global plans, global maps,
+// goal intent
 constexpr MethodTraits kMethods[] = {
     {"frontier", P::kFrontier, U::kNone, false, false, false, "", false, false},
     {"rrt", P::kRrt, U::kNone, false, false, false, "", false, false},
@@ -27,6 +28,9 @@ constexpr MethodTraits kMethods[] = {
     // MH retains "only the most recent received plan" per source, stale ones dropped by T_c (the seed).
     {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "adaptive-gossip", false, false},
     {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "adaptive-gossip", false, false},
+    // Goal-level intent (beyond the seed): DMCE's replay plus peers' claimed regions; +mh as dmce+mh.
+    {"dmce+gi", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", false, false, true},
+    {"dmce+gi+mh", P::kMcts, U::kFreshest, false, true, true, "adaptive-gossip", false, false, true},
 };
 }  // namespace
 

@@ -1,7 +1,7 @@
 #include "dexplore/gossip/gossip_endpoint.h"
 
+#include <algorithm>
 #include <cstring>
-#include <dexplore_msgs/plan_t.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -31,7 +31,8 @@ void GossipEndpoint::SetRelayPolicy(std::shared_ptr<RelayPolicy> relay) {
 }
 
 void GossipEndpoint::Publish(double time_s, const std::vector<Eigen::Vector2d>& own_plan,
-                             const std::vector<int>& recipients, std::vector<std::vector<uint8_t>>* out) {
+                             const std::vector<int>& recipients, std::vector<std::vector<uint8_t>>* out,
+                             const GoalIntent* own_intent) {
   ctx_.robot_id = robot_id_;
   ctx_.time_s = time_s;
   ctx_.publish_period_s = params_.publish_period_s;
@@ -46,6 +47,15 @@ void GossipEndpoint::Publish(double time_s, const std::vector<Eigen::Vector2d>& 
     own.received_time_s = time_s;
     const size_t count = std::min(own_plan.size(), static_cast<size_t>(params_.max_waypoints));
     own.waypoints.assign(own_plan.begin(), own_plan.begin() + static_cast<std::ptrdiff_t>(count));
+    own.has_intent = own_intent != nullptr;
+    own.intent.points.clear();
+    own.intent.radius_m = 0.0;
+    if (own_intent != nullptr) {
+      const size_t claims = std::min(own_intent->points.size(), static_cast<size_t>(limits_.max_claims));
+      own.intent.points.assign(own_intent->points.begin(),
+                               own_intent->points.begin() + static_cast<std::ptrdiff_t>(claims));
+      own.intent.radius_m = own_intent->radius_m;
+    }
   }
   if (recipients.empty()) return;  // nobody to hear it: the own plan's sequence still advances
   ctx_.neighbors = recipients;
@@ -110,7 +120,7 @@ PlanReject GossipEndpoint::Receive(int transmitter, const uint8_t* data, size_t 
   // A wrong type is "malformed" whatever its bytes would mean as a plan header.
   PlanReject verdict = PlanReject::kMalformed;
   const PeerPlan* plan = &decoded_;
-  if (FingerprintIs(data, size, dexplore_msgs::plan_t::getHash())) {
+  if (IsPlanMessage(data, size)) {
     if (const PeerPlan* known = DecodeKnownCopy(transmitter, data, size, time_s)) {
       verdict = PlanReject::kNone;
       plan = known;

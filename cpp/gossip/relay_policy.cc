@@ -68,7 +68,7 @@ RelayChoice ByteBudgetRelay::Select(const RelayContext& ctx) {
   const double refill = bytes_per_s_ * std::max(ctx.publish_period_s, 0.0);
   tokens = std::min(tokens + refill, 2.0 * refill);
   RelayChoice choice{false, {}};
-  const auto size_of = [](const PeerPlan& p) { return static_cast<double>(EncodedPlanSize(static_cast<int>(p.waypoints.size()))); };
+  const auto size_of = [](const PeerPlan& p) { return static_cast<double>(EncodedSizeOf(p)); };
   if (ctx.has_own_plan && size_of(ctx.own_plan) <= tokens) {
     choice.send_own = true;
     tokens -= size_of(ctx.own_plan);

@@ -28,10 +28,11 @@ constexpr double kBlacklistRadiusM = 1.0;
 }  // namespace
 
 MctsPlanner::MctsPlanner(const MctsParams& params, const PpiParams& ppi, PeerPlanUse peers, const RobotParams& robot,
-                         int robot_id, std::string name)
+                         int robot_id, std::string name, const GoalIntentParams& gi)
     : params_(params), ppi_params_(ppi), peers_(peers), robot_(robot), robot_id_(robot_id), name_(std::move(name)),
-      ppi_(ppi) {
+      ppi_(ppi), gi_params_(gi) {
   params_.Validate();
+  gi_params_.Validate();
   exposure_on_descent_ = ppi_params_.exposure_steps != "rollout";
   Require(robot.speed_mps > 0.0 && Finite(robot.speed_mps), "robot speed_mps must be positive (m/s)");
   Require(robot_id >= 0, "robot id must be >= 0");
@@ -46,6 +47,9 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
     const double lidar_range = ctx.robot != nullptr ? ctx.robot->lidar.range_m : robot_.lidar.range_m;
     const double range = params_.rollout_range_m > 0.0 ? params_.rollout_range_m : lidar_range;
     predicted_ = std::make_unique<PredictedMap>(g, params_.rollout_beams, range);
+    sensor_range_m_ = lidar_range;
+    claims_.clear();  // their marks went with the old map
+    claims_signature_.clear();
     action_length_ = params_.action_length_m > 0.0 ? params_.action_length_m : 12.0 * g.resolution;
     root_.reset();
     replays_.clear();
@@ -115,6 +119,108 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
       ppi_built_ = true;
     }
   }
+  if (gi_params_.enabled) SyncClaims(plans, ctx);
+}
+
+// -- goal-level intent ------------------------------------------------------------------------
+
+void MctsPlanner::UpdateOwnIntent() {
+  own_intent_ = GoalIntent{};
+  if (!gi_params_.enabled || current_plan_.empty() || belief_ == nullptr) return;
+  const double radius = gi_params_.claim_radius_m > 0.0 ? gi_params_.claim_radius_m : sensor_range_m_;
+  const double reach = gi_params_.reach_m > 0.0 ? gi_params_.reach_m : sensor_range_m_;
+  const GridGeometry& g = belief_->geometry();
+  const std::vector<int>& cells = FrontierCells();
+  const std::vector<FrontierCluster>& clusters = Clusters();
+  std::vector<int> cluster_of(cells.size(), -1);
+  for (size_t k = 0; k < clusters.size(); ++k)
+    for (int c : clusters[k].cells) {
+      const auto at = std::lower_bound(cells.begin(), cells.end(), c);  // cells are in index order
+      if (at != cells.end() && *at == c) cluster_of[static_cast<size_t>(at - cells.begin())] = static_cast<int>(k);
+    }
+  own_intent_ = MakeGoalIntent(g, cells, cluster_of, current_plan_.back(), reach, radius,
+                               std::max(0.5 * radius, 2.0 * g.resolution), gi_params_.max_points);
+}
+
+void MctsPlanner::DropClaims() {
+  for (const Claim& c : claims_)
+    if (c.probability >= 1.0 && !c.cells.empty()) predicted_->RemovePeerScan(c.cells);
+  claims_.clear();
+  claims_signature_.clear();
+  claimed_area_m2_ = 0.0;
+}
+
+void MctsPlanner::SyncClaims(const std::vector<PeerPlan>& plans, const PlannerContext& ctx) {
+  const std::vector<const PeerPlan*> fresh = FreshestPeerPlans(plans, robot_id_, ctx.time_s, gi_params_.fresh_s);
+  std::vector<std::tuple<int, int64_t, int>> signature;
+  for (const PeerPlan* p : fresh)
+    if (p->has_intent && !p->intent.empty() && !p->waypoints.empty())
+      signature.emplace_back(p->source_id, p->sequence, p->hop_count >= 1 ? 1 : 0);
+  if (signature == claims_signature_) return;
+  DropClaims();
+  claims_signature_ = signature;
+  const bool yield = gi_params_.yield_rule == "closer";
+  const bool disc = gi_params_.region == "disc";
+  const GridGeometry& g = belief_->geometry();
+  for (const PeerPlan* p : fresh) {
+    if (!p->has_intent || p->intent.empty() || p->waypoints.empty()) continue;
+    Claim c;
+    c.source = p->source_id;
+    c.probability = ClaimProbability(gi_params_, p->hop_count);
+    if (c.probability <= 0.0) continue;
+    // The nearer robot keeps a contested point: the peer's plan ends nearer to it than this robot is.
+    const Eigen::Vector2d end = p->waypoints.back();
+    for (const Eigen::Vector2d& q : p->intent.points)
+      if (!yield || (end - q).squaredNorm() < (ctx.position - q).squaredNorm()) c.points.push_back(q);
+    if (c.points.empty()) continue;
+    const double radius = p->intent.radius_m > 0.0 ? p->intent.radius_m : sensor_range_m_;
+    if (!disc) {
+      c.frontier_radius_m = 0.5 * radius;  // the sender's thinning: its cluster's cells lie this close to a point
+    } else {
+      GoalIntent kept;
+      kept.points = c.points;
+      kept.radius_m = radius;
+      claim_cells_.clear();
+      if (++claim_stamp_ == 0) {
+        std::fill(claim_scratch_.begin(), claim_scratch_.end(), 0u);
+        claim_stamp_ = 1;
+      }
+      ::dexplore::ClaimedCells(*belief_, kept, end, nullptr, &claim_scratch_, claim_stamp_, &claim_cells_);
+      c.cells.reserve(claim_cells_.size());
+      for (const int32_t i : claim_cells_) c.cells.push_back(predicted_->IdOf(i));
+      if (c.probability >= 1.0) predicted_->AddPeerScan(c.cells);  // in every rollout: marked once
+      claimed_area_m2_ += static_cast<double>(c.cells.size()) * g.resolution * g.resolution;
+    }
+    claims_.push_back(std::move(c));
+  }
+}
+
+void MctsPlanner::ApplyClaims(bool sample) {
+  for (const Claim& c : claims_) {
+    if (c.cells.empty() || c.probability >= 1.0) continue;  // probability 1: marked already (SyncClaims)
+    // A decision without sampling (the fallback) counts a claim more likely than not.
+    const bool holds = sample ? rng_->Uniform() < c.probability : c.probability >= 0.5;
+    if (holds) predicted_->MarkKnown(c.cells);
+  }
+}
+
+bool MctsPlanner::FrontierClaimed(const Eigen::Vector2d& p) const {
+  for (const Claim& c : claims_) {
+    if (c.frontier_radius_m <= 0.0) continue;
+    const double r2 = c.frontier_radius_m * c.frontier_radius_m;
+    for (const Eigen::Vector2d& q : c.points)
+      if ((p - q).squaredNorm() <= r2) return true;
+  }
+  return false;
+}
+
+std::vector<int> MctsPlanner::ClaimedCells() const {
+  std::vector<int> out;
+  for (const Claim& c : claims_)
+    for (const int32_t id : c.cells) out.push_back(predicted_->GridIndexOf(id));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 int MctsPlanner::ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous) {
@@ -269,6 +375,10 @@ void MctsPlanner::AddFrontierActions(MctsNode* root) {
       }
       if (!std::isfinite(d) || (target - root->position).norm() < 0.5 * g.resolution + 1e-9 || Blacklisted(target))
         continue;
+      if (FrontierClaimed(target)) {
+        ++gi_frontier_skips_;
+        continue;
+      }
       targets.emplace_back(d, target);
       continue;
     }
@@ -283,6 +393,10 @@ void MctsPlanner::AddFrontierActions(MctsNode* root) {
       target = member;
     const double d = (target - root->position).norm();
     if (d < 0.5 * g.resolution + 1e-9 || Blacklisted(target)) continue;
+    if (FrontierClaimed(target)) {
+      ++gi_frontier_skips_;
+      continue;
+    }
     targets.emplace_back(d, target);
   }
   std::stable_sort(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -390,6 +504,11 @@ void MctsPlanner::Iterate() {
   ++iterations_;
   predicted_->BeginRollout();
   ReplayPeers(true);
+  if (!claims_.empty()) {
+    ApplyClaims(true);
+    gi_claims_sum_ += static_cast<double>(claims_.size());
+    gi_claimed_area_sum_m2_ += claimed_area_m2_;
+  }
   fresh_sum_ += fresh_peers_;
   fresh_relayed_sum_ += fresh_relayed_;
 
@@ -455,6 +574,7 @@ void MctsPlanner::Think(const PlannerContext& ctx, int iterations) {
   if (!root_) NewRoot(ctx.position, ctx.heading_rad);
   for (int i = 0; i < iterations; ++i) Iterate();
   UpdateCurrentPlan(ctx.position);
+  UpdateOwnIntent();
 }
 
 Decision MctsPlanner::Decide(const PlannerContext& ctx) {
@@ -541,6 +661,7 @@ void MctsPlanner::RecordRootBranches(const MctsNode* chosen) {
 
 Decision MctsPlanner::Logged(const PlannerContext& ctx, Decision d, const char* kind, const char* reason,
                              double gain_m2) {
+  UpdateOwnIntent();  // every decision ends here: the intent follows the new plan
   DecisionRecord r = pending_;
   pending_ = DecisionRecord{};
   r.time_s = ctx.time_s;
@@ -581,11 +702,12 @@ Decision MctsPlanner::Fallback(const PlannerContext& ctx) {
   // when the tree finds nothing); the nearest of all if peers cover them all.
   predicted_->BeginRollout();
   ReplayPeers(false);
+  ApplyClaims(false);
   FallbackFrontierQuery query;
   query.min_distance_m = params_.fallback_min_distance_m;
   query.first_radius_m = kFallbackFirstRadiusM;
   query.excluded = [&](int c) { return Blacklisted(g.CellCenter(c)); };
-  query.claimed = [&](int c) { return ClaimedByPeers(c); };
+  query.claimed = [&](int c) { return ClaimedByPeers(c) || FrontierClaimed(g.CellCenter(c)); };
   const int best = NearestFallbackFrontier(&paths_, *belief_, inflated, ctx.position, PathOptions{}, frontier, query,
                                            &frontier_rank_);
   if (best < 0) {
@@ -633,7 +755,7 @@ void MctsPlanner::OnGoalUnreachable(const Eigen::Vector2d& goal) {
 }
 
 std::map<std::string, double> MctsPlanner::Diagnostics() const {
-  return {
+  std::map<std::string, double> out = {
       {"iterations", static_cast<double>(iterations_)},
       {"fresh_peer_plans_sum", fresh_sum_},
       {"fresh_relayed_plans_sum", fresh_relayed_sum_},
@@ -655,6 +777,12 @@ std::map<std::string, double> MctsPlanner::Diagnostics() const {
       {"chosen_gain_sum_m2", chosen_gain_sum_m2_},
       {"goal_distance_sum_m", goal_distance_sum_},
   };
+  if (gi_params_.enabled) {
+    out["gi_claims_sum"] = gi_claims_sum_;
+    out["gi_claimed_area_sum_m2"] = gi_claimed_area_sum_m2_;
+    out["gi_frontier_skips"] = static_cast<double>(gi_frontier_skips_);
+  }
+  return out;
 }
 
 }  // namespace dexplore

@@ -19,11 +19,13 @@ std::unique_ptr<Planner> MakePlanner(const std::string& method, const MethodPara
     case PlannerKind::kMarvel:
       return std::make_unique<MarvelPlanner>(params.marvel, robot, robot_id);
     case PlannerKind::kMcts: {
-      // The DMCE family: one planner, differing in peer-plan use and the PPI penalty.
+      // The DMCE family: one planner, differing in peer-plan use, the PPI penalty and goal intent.
       PpiParams ppi = params.ppi;
       ppi.enabled = traits.ppi;
+      GoalIntentParams gi = params.gi;
+      gi.enabled = traits.goal_intent;
       return std::make_unique<MctsPlanner>(params.mcts, ppi, PeerReplayOf(traits, params.mcts.peer_replay), robot, robot_id,
-                                           std::string(traits.name));
+                                           std::string(traits.name), gi);
     }
   }
   throw std::logic_error("MakePlanner: no planner for kind of method '" + method + "'");

@@ -410,7 +410,7 @@ void Episode::SenseRealistic(int i, TickInput* in) {
   // Dropouts read 0, which must not count as a return: a minimum range rejects it.
   in->range_min = lidar.range_min_m > 0.0 ? lidar.range_min_m : (lidar.dropout > 0.0 ? 1e-3 : 0.0);
   const int beams = static_cast<int>(in->ranges.size());
-  const float range_max = in->range_max;
+  const float range_max = static_cast<float>(in->range_max);  // the ranges are floats
   // Motion distortion: beam k (of the robot's sweep, from its heading) is taken at k / beams
   // of the scan time, the scan is stamped at its end, so a robot turning at w measured it
   // w (T - t_k) behind where its end pose says. De-skewing by odometry leaves the odometry's error.

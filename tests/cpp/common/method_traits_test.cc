@@ -20,9 +20,12 @@ TEST(MethodTraits, EveryMethodAndItsRules) {
     bool ppi, shares, latest;
     const char* relay;
     bool global_plans, global_maps;
+    bool goal_intent = false;
   };
   const Want want[] = {
       {"dmce", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", false, false},
+      {"dmce+gi", P::kMcts, U::kSampleBuffer, false, true, false, "one-hop", false, false, true},
+      {"dmce+gi+mh", P::kMcts, U::kFreshest, false, true, true, "adaptive-gossip", false, false, true},
       {"dmce+mh", P::kMcts, U::kFreshest, false, true, true, "adaptive-gossip", false, false},
       {"dmce+ppi", P::kMcts, U::kSampleBuffer, true, true, false, "one-hop", false, false},
       {"dmce+ppi+mh", P::kMcts, U::kFreshest, true, true, true, "adaptive-gossip", false, false},
@@ -47,8 +50,14 @@ TEST(MethodTraits, EveryMethodAndItsRules) {
     EXPECT_EQ(t.default_relay, w.relay) << w.name;
     EXPECT_EQ(t.global_plans, w.global_plans) << w.name;
     EXPECT_EQ(t.global_maps, w.global_maps) << w.name;
+    EXPECT_EQ(t.goal_intent, w.goal_intent) << w.name;
     // An MCTS method replays peer plans iff it exchanges them (marvel reads them as node features).
-    if (t.planner == PlannerKind::kMcts) EXPECT_EQ(t.shares_plans, t.peer_plans != PeerPlanUse::kNone) << w.name;
+    if (t.planner == PlannerKind::kMcts) {
+      EXPECT_EQ(t.shares_plans, t.peer_plans != PeerPlanUse::kNone) << w.name;
+    }
+    if (t.goal_intent) {
+      EXPECT_EQ(t.planner, PlannerKind::kMcts) << w.name << ": goal intent is an MCTS planner's";
+    }
   }
   EXPECT_EQ(MethodNames(), names);  // every method, sorted
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
@@ -78,7 +87,7 @@ TEST(MethodTraits, UnknownMethodListsTheKnownOnes) {
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()),
-              "unknown method 'dmce+magic'; choose one of: dmce, dmce+mh, dmce+ppi, dmce+ppi+mh, dmce-global, "
+              "unknown method 'dmce+magic'; choose one of: dmce, dmce+gi, dmce+gi+mh, dmce+mh, dmce+ppi, dmce+ppi+mh, dmce-global, "
               "dmce-global-plans, frontier, marvel, mcts, mmpf, rrt");
   }
   EXPECT_THROW(TraitsOf(""), std::invalid_argument);

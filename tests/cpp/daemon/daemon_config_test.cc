@@ -61,6 +61,7 @@ TEST(DaemonConfig, EveryListedFieldIsAKeyThatSetsItsMember) {
                                   &listed);
   ExpectGroupKeys<MctsParams>("mcts", [](C c) -> MctsParams& { return c.method_params.mcts; }, &listed);
   ExpectGroupKeys<PpiParams>("ppi", [](C c) -> PpiParams& { return c.method_params.ppi; }, &listed);
+  ExpectGroupKeys<GoalIntentParams>("gi", [](C c) -> GoalIntentParams& { return c.method_params.gi; }, &listed);
   ExpectGroupKeys<GossipParams>("gossip", [](C c) -> GossipParams& { return c.method_params.gossip; }, &listed);
   ExpectGroupKeys<RrtParams>("rrt", [](C c) -> RrtParams& { return c.method_params.rrt; }, &listed);
   ExpectGroupKeys<MmpfParams>("mmpf", [](C c) -> MmpfParams& { return c.method_params.mmpf; }, &listed);
@@ -129,7 +130,9 @@ TEST(DaemonConfig, RobotIoHasItsOwnHostLocalLcmUrl) {
   EXPECT_THROW(c.Validate(), std::invalid_argument);
   c.Set("lcm_url", "");  // LCM's default, udpm://239.255.76.67:7667?ttl=0 unless $LCM_DEFAULT_URL says otherwise
   c.Set("robot_lcm_url", "udpm://239.255.76.67:7667?ttl=0");
-  if (std::getenv("LCM_DEFAULT_URL") == nullptr) EXPECT_THROW(c.Validate(), std::invalid_argument);
+  if (std::getenv("LCM_DEFAULT_URL") == nullptr) {
+    EXPECT_THROW(c.Validate(), std::invalid_argument);
+  }
   c.Set("robot_lcm_url", "udpm://239.255.76.67:7668?ttl=0");
   EXPECT_NO_THROW(c.Validate());
 }

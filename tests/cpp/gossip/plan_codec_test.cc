@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <dexplore_msgs/plan_intent_t.hpp>
 #include <dexplore_msgs/plan_t.hpp>
 #include <limits>
 
@@ -322,6 +323,177 @@ TEST(PlanCodecFuzz, RandomAndMutatedMessagesAreRejectedAndCounted) {
   for (int r = 0; r < 5; ++r)
     for (const PeerPlan& p : gossip.PlansFor(r, 20.0 + 0.01 * 30000))
       for (const auto& w : p.waypoints) EXPECT_TRUE(limits.map.Contains(w));
+}
+
+// ---------------------------------------------------------------- plan_intent_t
+
+PeerPlan WithIntent(PeerPlan p) {
+  p.has_intent = true;
+  p.intent.radius_m = 6.0;
+  p.intent.points = {{9.0, 8.5}, {12.0, 8.5}};
+  return p;
+}
+
+std::vector<uint8_t> RawIntent(const dexplore_msgs::plan_intent_t& msg) {
+  std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
+  msg.encode(out.data(), 0, static_cast<int>(out.size()));
+  return out;
+}
+
+dexplore_msgs::plan_intent_t IntentMsg() {
+  dexplore_msgs::plan_intent_t m;
+  m.utime = 12300000;
+  m.source_id = 2;
+  m.sender_id = 2;
+  m.hop_count = 0;
+  m.age_us = 0;
+  m.sequence = 41;
+  m.num_waypoints = 2;
+  m.x = {1.0f, 2.0f};
+  m.y = {3.0f, 4.0f};
+  m.claim_radius_m = 4.0f;
+  m.num_claims = 2;
+  m.claim_x = {5.0f, 6.0f};
+  m.claim_y = {7.0f, 8.0f};
+  return m;
+}
+
+// A plan with an intent goes as a plan_intent_t that the generated type reads, and
+// decodes back whole; its size is what EncodedSizeOf (the byte-budget relay) says.
+TEST(PlanIntentCodec, RoundTripIsRealLcm) {
+  const PeerPlan p = WithIntent(Sample());
+  const std::vector<uint8_t> bytes = EncodePlan(p, 12.8);
+  EXPECT_EQ(bytes.size(), static_cast<size_t>(EncodedPlanIntentSize(3, 2)));
+  EXPECT_EQ(EncodedPlanIntentSize(3, 2), 72 + 8 + 16);
+  EXPECT_EQ(EncodedSizeOf(p), EncodedPlanIntentSize(3, 2));
+  EXPECT_EQ(EncodedSizeOf(Sample()), EncodedPlanSize(3));
+  EXPECT_TRUE(IsPlanMessage(bytes.data(), bytes.size()));
+  dexplore_msgs::plan_intent_t msg;
+  ASSERT_EQ(msg.decode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  EXPECT_EQ(msg.age_us, 500000);
+  EXPECT_EQ(msg.num_claims, 2);
+  EXPECT_FLOAT_EQ(msg.claim_radius_m, 6.0f);
+  EXPECT_FLOAT_EQ(msg.claim_x[1], 12.0f);
+  PeerPlan out;
+  ASSERT_EQ(DecodePlan(bytes.data(), bytes.size(), Limits(), 13.0, &out), PlanReject::kNone);
+  EXPECT_TRUE(out.has_intent);
+  EXPECT_EQ(out.intent, p.intent);
+  EXPECT_EQ(out.waypoints, p.waypoints);
+  EXPECT_EQ(out.sequence, 41);
+  // The same header layout as plan_t: offsets and the hop peek hold for both types.
+  int32_t hop = -1;
+  ASSERT_TRUE(PeekPlanHop(bytes.data(), bytes.size(), &hop));
+  EXPECT_EQ(hop, 0);
+  // An empty intent is still a plan_intent_t ("no claim now"), and a plan_t has none.
+  PeerPlan none = Sample();
+  none.has_intent = true;
+  const std::vector<uint8_t> empty = EncodePlan(none, 12.8);
+  EXPECT_EQ(empty.size(), static_cast<size_t>(EncodedPlanIntentSize(3, 0)));
+  ASSERT_EQ(DecodePlan(empty.data(), empty.size(), Limits(), 13.0, &out), PlanReject::kNone);
+  EXPECT_TRUE(out.has_intent);
+  EXPECT_TRUE(out.intent.empty());
+  const std::vector<uint8_t> old = EncodePlan(Sample(), 12.8);
+  ASSERT_EQ(DecodePlan(old.data(), old.size(), Limits(), 13.0, &out), PlanReject::kNone);
+  EXPECT_FALSE(out.has_intent);
+  EXPECT_TRUE(out.intent.empty()) << "a plan_t after a plan_intent_t leaves no intent behind";
+}
+
+TEST(PlanIntentCodec, ARelayedCopyKeepsTheIntentAndItsType) {
+  GossipParams params;
+  PlanGossip gossip(params, StoreMode::kLatestPerSource, false, 3, std::make_shared<FloodLatestRelay>());
+  gossip.SetMapGeometry(Limits().map);
+  const PeerPlan p = WithIntent(Sample(0, 0, 0, 20.0));
+  const std::vector<uint8_t> bytes = EncodePlan(p, 20.0);
+  ASSERT_EQ(gossip.Receive(1, 0, bytes.data(), bytes.size(), 20.0), PlanReject::kNone);
+  // Robot 1 relays what it holds to robot 2: a plan_intent_t with hop 1 and the same claims.
+  gossip.Exchange(20.5, {{}, {2}, {1}}, {{}, {}, {}});
+  const std::vector<PeerPlan>& held = gossip.PlansFor(2, 20.5);
+  ASSERT_EQ(held.size(), 1u);
+  EXPECT_EQ(held[0].source_id, 0);
+  EXPECT_EQ(held[0].hop_count, 1);
+  EXPECT_TRUE(held[0].has_intent);
+  EXPECT_EQ(held[0].intent, p.intent);
+}
+
+TEST(PlanIntentCodec, RejectsEachKindOfBadIntent) {
+  const auto decode = [](const dexplore_msgs::plan_intent_t& m) {
+    const std::vector<uint8_t> b = RawIntent(m);
+    PeerPlan out;
+    return DecodePlan(b.data(), b.size(), Limits(), 20.0, &out);
+  };
+  EXPECT_EQ(decode(IntentMsg()), PlanReject::kNone);
+  auto m = IntentMsg();
+  m.claim_radius_m = -1.0f;
+  EXPECT_EQ(decode(m), PlanReject::kBadCount);
+  m = IntentMsg();
+  m.claim_radius_m = 1000.0f;
+  EXPECT_EQ(decode(m), PlanReject::kBadCount);
+  m = IntentMsg();
+  m.claim_radius_m = std::nanf("");
+  EXPECT_EQ(decode(m), PlanReject::kNonFinite);
+  m = IntentMsg();
+  m.claim_y[1] = INFINITY;
+  EXPECT_EQ(decode(m), PlanReject::kNonFinite);
+  m = IntentMsg();
+  m.claim_x[0] = 75.0f;  // the map is [0, 50) m
+  EXPECT_EQ(decode(m), PlanReject::kOutOfMap);
+  m = IntentMsg();
+  m.num_claims = 65;
+  m.claim_x.assign(65, 1.0f);
+  m.claim_y.assign(65, 1.0f);
+  EXPECT_EQ(decode(m), PlanReject::kBadCount);
+  // A hostile count never allocates: a huge or negative num_claims in short bytes.
+  std::vector<uint8_t> b = RawIntent(IntentMsg());
+  const size_t count_at = static_cast<size_t>(EncodedPlanSize(2)) + 4;
+  for (const uint32_t hostile : {0x7FFFFFFFu, 0xFFFFFFFFu, 3u}) {
+    std::vector<uint8_t> h = b;
+    for (int k = 0; k < 4; ++k) h[count_at + static_cast<size_t>(k)] = static_cast<uint8_t>(hostile >> (24 - 8 * k));
+    PeerPlan out;
+    const PlanReject r = DecodePlan(h.data(), h.size(), Limits(), 20.0, &out);
+    EXPECT_TRUE(r == PlanReject::kBadCount || r == PlanReject::kMalformed) << PlanRejectName(r);
+  }
+  // Truncated anywhere, or with trailing bytes: malformed.
+  for (size_t cut = 0; cut < b.size(); ++cut) {
+    PeerPlan out;
+    EXPECT_NE(DecodePlan(b.data(), cut, Limits(), 20.0, &out), PlanReject::kNone) << cut;
+  }
+  b.push_back(0);
+  PeerPlan out;
+  EXPECT_EQ(DecodePlan(b.data(), b.size(), Limits(), 20.0, &out), PlanReject::kMalformed);
+}
+
+TEST(PlanIntentCodecFuzz, MutatedIntentMessagesNeverGetAnythingInvalidIn) {
+  Rng rng(404);
+  const PlanLimits limits = Limits();
+  int accepted = 0, rejected = 0;
+  for (int i = 0; i < 20000; ++i) {
+    dexplore_msgs::plan_intent_t m = IntentMsg();
+    m.num_claims = static_cast<int32_t>(rng.UniformInt(70));
+    m.claim_x.clear();
+    m.claim_y.clear();
+    for (int k = 0; k < m.num_claims; ++k) {
+      m.claim_x.push_back(static_cast<float>(rng.Uniform(-1.0, 51.0)));
+      m.claim_y.push_back(static_cast<float>(rng.Uniform(0.0, 50.0)));
+    }
+    m.claim_radius_m = static_cast<float>(rng.Uniform(-2.0, 120.0));
+    std::vector<uint8_t> bytes = RawIntent(m);
+    for (int f = 0; f < static_cast<int>(rng.UniformInt(3)); ++f)
+      bytes[rng.UniformInt(bytes.size())] ^= static_cast<uint8_t>(1u << rng.UniformInt(8));
+    if (rng.Uniform() < 0.2) bytes.resize(rng.UniformInt(bytes.size()));
+    PeerPlan out;
+    if (DecodePlan(bytes.data(), bytes.size(), limits, 20.0, &out) != PlanReject::kNone) {
+      ++rejected;
+      continue;
+    }
+    ++accepted;
+    ASSERT_TRUE(out.has_intent);
+    EXPECT_LE(out.intent.points.size(), 64u);
+    EXPECT_GE(out.intent.radius_m, 0.0);
+    EXPECT_LE(out.intent.radius_m, limits.max_claim_radius_m);
+    for (const auto& q : out.intent.points) EXPECT_TRUE(limits.map.Contains(q));
+  }
+  EXPECT_GT(accepted, 1000);
+  EXPECT_GT(rejected, 1000);
 }
 
 }  // namespace

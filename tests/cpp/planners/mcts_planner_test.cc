@@ -472,5 +472,154 @@ TEST(MctsPlanner, FactoryBuildsTheDmceFamily) {
   EXPECT_THROW(MakePlanner("dmce", params, robot, 0), std::invalid_argument);
 }
 
+// ---------------------------------------------------------------- goal-level intent (dmce+gi)
+
+GoalIntentParams Gi(const char* region = "disc", const char* yield = "always") {
+  GoalIntentParams gi;
+  gi.enabled = true;
+  gi.region = region;
+  gi.yield_rule = yield;
+  return gi;
+}
+
+PeerPlan WithClaims(PeerPlan p, std::vector<Eigen::Vector2d> points, double radius_m) {
+  p.has_intent = true;
+  p.intent.points = std::move(points);
+  p.intent.radius_m = radius_m;
+  return p;
+}
+
+// A peer stands far east; its plan's replay covers only its own surroundings, but it
+// claims the region between it and the robot. Plan replay alone leaves the choice
+// unbiased; the claim steers the robot west. Under the "closer" yield rule the robot,
+// nearer to the claimed points than the peer, keeps them: no claim counts.
+TEST(MctsPlanner, GoalIntentSteersAwayFromTheRegionAPeerClaimsBeyondItsPlan) {
+  const std::vector<Eigen::Vector2d> claimed = {{35, 25}, {35, 17}, {35, 33}};
+  int west_plan_only = 0, west_claimed = 0;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    for (int with_intent = 0; with_intent < 2; ++with_intent) {
+      Fixture f(/*blocks=*/false);
+      f.rng = Rng(seed);
+      PeerPlan peer = Plan(3, 9.5, {{47, 25}, {47.5, 26}});
+      if (with_intent) peer = WithClaims(peer, claimed, 8.0);
+      f.plans = {peer};
+      MctsPlanner p(Params(), PpiParams{}, PeerPlanUse::kSampleBuffer, f.robot, 0, "dmce+gi", Gi());
+      p.Think(f.Context(), 400);
+      const Decision d = p.Decide(f.Context());
+      ASSERT_TRUE(d.has_goal);
+      (with_intent ? west_claimed : west_plan_only) += d.goal.x() < f.position.x() - 1.0;
+      const auto diag = p.Diagnostics();
+      if (with_intent) {
+        EXPECT_EQ(diag.at("gi_claims_sum"), diag.at("iterations"));  // one claim in force in every rollout
+        EXPECT_GT(diag.at("gi_claimed_area_sum_m2"), 0.0);
+        // Claimed: unknown cells within 8 m of a point, none known to the robot.
+        const std::vector<int> cells = p.ClaimedCells();
+        ASSERT_FALSE(cells.empty());
+        for (int c : cells) {
+          EXPECT_FALSE(f.belief.IsKnown(c));
+          double nearest = 1e9;
+          for (const auto& q : claimed) nearest = std::min(nearest, (f.truth.geometry().CellCenter(c) - q).norm());
+          EXPECT_LE(nearest, 8.0 + 1e-9);
+        }
+      } else {
+        EXPECT_EQ(diag.at("gi_claims_sum"), 0.0);
+      }
+    }
+  }
+  EXPECT_LE(west_plan_only, 7) << "the peer's plan alone does not bias the choice";
+  EXPECT_GE(west_claimed, 9) << "the claimed region does";
+
+  Fixture f(/*blocks=*/false);
+  f.plans = {WithClaims(Plan(3, 9.5, {{47, 25}, {47.5, 26}}), claimed, 8.0)};
+  MctsPlanner closer(Params(), PpiParams{}, PeerPlanUse::kSampleBuffer, f.robot, 0, "dmce+gi", Gi("disc", "closer"));
+  closer.Think(f.Context(), 50);
+  EXPECT_TRUE(closer.ClaimedCells().empty()) << "the robot is nearer to every claimed point than the peer";
+  // Stale intents (older than gi.fresh_s) count for nothing.
+  f.plans = {WithClaims(Plan(3, 1.0, {{47, 25}, {47.5, 26}}), claimed, 8.0)};
+  MctsPlanner stale(Params(), PpiParams{}, PeerPlanUse::kSampleBuffer, f.robot, 0, "dmce+gi", Gi());
+  stale.Think(f.Context(), 50);
+  EXPECT_TRUE(stale.ClaimedCells().empty());
+  EXPECT_EQ(stale.Diagnostics().at("gi_claims_sum"), 0.0);
+}
+
+// Region "frontier": a claim takes the claimed frontier out of the fallback's (and the
+// root's frontier actions') choice, and discounts no rollout gain.
+TEST(MctsPlanner, AFrontierClaimTakesTheClaimedPocketOutOfTheFallback) {
+  Fixture f(false);
+  const GridGeometry& g = f.truth.geometry();
+  for (int i = 0; i < g.size(); ++i) f.belief.Set(i, f.truth.at(i));
+  const Eigen::Vector2i here = g.WorldToCell(f.position);
+  const auto pocket = [&](int cx) {
+    for (int y = here.y() - 1; y <= here.y() + 1; ++y)
+      for (int x = cx - 1; x <= cx + 1; ++x) f.belief.Set(g.Index(x, y), Cell::kUnknown);
+  };
+  const int west = here.x() - 16, east = here.x() + 30;
+  pocket(west);
+  pocket(east);
+  f.Inflate();
+  const Eigen::Vector2d west_point = g.CellCenter(west + 2, here.y());  // a frontier cell of the pocket
+  const auto goal_x = [&](bool claimed) {
+    Fixture run = f;
+    // The peer is far from both pockets: its plan's replay sees neither, only its claim counts.
+    PeerPlan peer = Plan(1, run.time_s, {{5.25, 25.25}, {8.25, 25.25}});
+    if (claimed) peer = WithClaims(peer, {west_point}, 8.0);
+    run.plans = {peer};
+    MctsPlanner p(Params(), PpiParams{}, PeerPlanUse::kFreshest, run.robot, 0, "dmce+gi+mh", Gi("frontier"));
+    const Decision d = p.Decide(run.Context());
+    EXPECT_EQ(p.Diagnostics().at("fallbacks"), 1.0);
+    EXPECT_TRUE(p.ClaimedCells().empty()) << "region frontier claims no cells for the rollouts";
+    EXPECT_TRUE(d.has_goal);
+    return g.WorldToCell(d.goal).x();
+  };
+  EXPECT_LT(goal_x(false), here.x());  // unclaimed: the nearer, western pocket
+  EXPECT_GT(goal_x(true), here.x());   // claimed by the peer: go east
+}
+
+// The robot's own intent: the frontier cluster(s) its plan ends at, thinned to half a
+// radius apart; none unless the method shares intent.
+TEST(MctsPlanner, TheOwnIntentIsTheFrontierThePlanEndsAt) {
+  Fixture f(false);
+  MctsPlanner gi(Params(), PpiParams{}, PeerPlanUse::kSampleBuffer, f.robot, 0, "dmce+gi", Gi());
+  EXPECT_TRUE(gi.SharesIntent());
+  const Decision d = gi.Decide(f.Context());
+  ASSERT_TRUE(d.has_goal);
+  const GoalIntent intent = gi.CurrentIntent();
+  ASSERT_FALSE(intent.empty());
+  EXPECT_EQ(intent.radius_m, f.robot.lidar.range_m);  // gi.claim_radius_m = 0: the lidar's range
+  EXPECT_LE(intent.points.size(), 16u);
+  const GridGeometry& g = f.belief.geometry();
+  const std::vector<Eigen::Vector2d> plan = gi.CurrentPlan();
+  ASSERT_FALSE(plan.empty());
+  for (size_t i = 0; i < intent.points.size(); ++i) {
+    const Eigen::Vector2i c = g.WorldToCell(intent.points[i]);
+    const int index = g.Index(c.x(), c.y());
+    EXPECT_EQ(f.belief.at(index), Cell::kFree) << "a frontier cell";
+    for (size_t j = 0; j < i; ++j) EXPECT_GE((intent.points[i] - intent.points[j]).norm(), 0.5 * intent.radius_m - 1e-9);
+  }
+  // The nearest point lies within reach (the lidar's range) of the plan's end.
+  double nearest = 1e9;
+  for (const auto& q : intent.points) nearest = std::min(nearest, (q - plan.back()).norm());
+  EXPECT_LE(nearest, f.robot.lidar.range_m + 1e-9);
+  MctsPlanner plain(Params(), PpiParams{}, PeerPlanUse::kSampleBuffer, f.robot, 0, "dmce");
+  EXPECT_FALSE(plain.SharesIntent());
+  plain.Decide(f.Context());
+  EXPECT_TRUE(plain.CurrentIntent().empty());
+}
+
+TEST(GoalIntent, ClaimProbabilityFollowsModeAndRelay) {
+  GoalIntentParams gi = Gi();
+  EXPECT_EQ(ClaimProbability(gi, 0), 1.0);
+  EXPECT_EQ(ClaimProbability(gi, 2), 1.0);
+  gi.relayed_weight = 0.0;
+  EXPECT_EQ(ClaimProbability(gi, 1), 0.0);  // direct intents only
+  gi.mode = "soft";
+  gi.weight = 0.4;
+  gi.relayed_weight = 0.5;
+  EXPECT_DOUBLE_EQ(ClaimProbability(gi, 0), 0.4);
+  EXPECT_DOUBLE_EQ(ClaimProbability(gi, 1), 0.2);
+  gi.mode = "medium";
+  EXPECT_THROW(gi.Validate(), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace dexplore

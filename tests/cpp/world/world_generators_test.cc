@@ -400,12 +400,14 @@ TEST(IndoorWorld, PassableForATurtleBot) {
 // the hall, and the hall is at least 3.5 m a side.
 TEST(IndoorWorld, StartHallHoldsTheTeam) {
   for (uint64_t seed = 1; seed <= 10; ++seed) {
-    for (const Eigen::Vector2d size : {Eigen::Vector2d(30, 20), Eigen::Vector2d(15, 10), Eigen::Vector2d(10, 10)}) {
+    for (const Eigen::Vector2d& size : {Eigen::Vector2d(30, 20), Eigen::Vector2d(15, 10), Eigen::Vector2d(10, 10)}) {
       const GeneratedWorld w = GenerateWorld("indoor", seed, 0.0, size);
       const OccupancyGrid& t = w.truth;
-      for (int i = 0; i < t.size(); ++i)
-        if ((t.geometry().CellCenter(i) - w.default_start).cwiseAbs().maxCoeff() < 1.7)
+      for (int i = 0; i < t.size(); ++i) {
+        if ((t.geometry().CellCenter(i) - w.default_start).cwiseAbs().maxCoeff() < 1.7) {
           ASSERT_EQ(t.at(i), Cell::kFree) << "seed " << seed << " size " << size.transpose();
+        }
+      }
       EXPECT_GE(w.stats.at("hall_area_m2"), 3.5 * 3.5);
       Rng rng(seed);
       const std::vector<Eigen::Vector2d> starts = SampleStarts(t, w.default_start, 3.0, 5, 0.21, rng);

@@ -41,6 +41,9 @@ struct MethodTraits {
   std::string_view default_relay;
   bool global_plans = false;       ///< every publish reaches every robot, in range or not
   bool global_maps = false;        ///< every robot's map merges with every other's, in range or not
+  /// MCTS only: shares goal-level intent with its plans and discounts peers' claims
+  /// (GoalIntentParams::enabled; plans travel as plan_intent_t).
+  bool goal_intent = false;
 };
 
 /// The traits of `method`. @throws std::invalid_argument for an unknown

@@ -9,7 +9,17 @@
 
 namespace dexplore {
 
-/// A peer's plan as a receiving robot holds it (decoded from a plan_t).
+/// A robot's goal-level intent: what it expects to explore after its plan ends
+/// (docs/design.md, "Goal-level intent"): discs of `radius_m` around `points`
+/// (frontier cells of the cluster(s) its plan ends at). Empty: no intent.
+struct GoalIntent {
+  std::vector<Eigen::Vector2d> points;  ///< metres, map frame
+  double radius_m = 0.0;                ///< 0: the points' frontier cells only
+  bool empty() const { return points.empty(); }
+  bool operator==(const GoalIntent& o) const { return radius_m == o.radius_m && points == o.points; }
+};
+
+/// A peer's plan as a receiving robot holds it (decoded from a plan_t or plan_intent_t).
 struct PeerPlan {
   int source_id = -1;               ///< robot that generated the plan
   int sender_id = -1;               ///< robot that transmitted this copy
@@ -24,6 +34,9 @@ struct PeerPlan {
   /// source_id and sequence the plan's identity, kept by every relay.
   int64_t source_utime = 0;
   std::vector<Eigen::Vector2d> waypoints;  ///< metres, map frame; [0] = source position
+  /// Sent as a plan_intent_t (goal-intent methods; kept by relays), else a plan_t.
+  bool has_intent = false;
+  GoalIntent intent;  ///< the source's goal intent (has_intent; may be empty)
 };
 
 }  // namespace dexplore

@@ -2,7 +2,7 @@
 /// @file gossip_endpoint.h
 /// One robot's end of the plan gossip: its plan store, its relay policy and
 /// the codec. It decides what the robot broadcasts at a publish (its own plan
-/// and the relays its policy chooses, as encoded plan_t bytes) and validates
+/// and the relays its policy chooses, as encoded plan_t or plan_intent_t bytes) and validates
 /// and stores what it receives. The robot agent owns one; PlanGossip wires N
 /// of them to a fixed neighbour graph for relay-policy studies.
 
@@ -39,10 +39,13 @@ class GossipEndpoint {
   /// One publish at `time_s`: the own plan (if `own_plan` is non-empty; cut
   /// to gossip.max_waypoints, a new sequence number) and the relays the
   /// policy chooses from the store as it is now, for `recipients` (nothing
-  /// is sent if there are none). Appends one encoded plan_t per message.
+  /// is sent if there are none). Appends one encoded message per plan: with
+  /// `own_intent` (goal-intent methods; its points cut to the decoder's
+  /// max_claims) the own plan goes as a plan_intent_t, else as a plan_t;
+  /// relays keep the type they received.
   /// @throws std::runtime_error if the relay policy returns an invalid index.
   void Publish(double time_s, const std::vector<Eigen::Vector2d>& own_plan, const std::vector<int>& recipients,
-               std::vector<std::vector<uint8_t>>* out);
+               std::vector<std::vector<uint8_t>>* out, const GoalIntent* own_intent = nullptr);
 
   /// Decodes, validates and stores bytes `transmitter` sent, received at
   /// `time_s`. Returns kNone for a valid plan (new or already known). Never

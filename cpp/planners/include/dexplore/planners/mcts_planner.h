@@ -7,12 +7,14 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <unordered_map>
 #include <vector>
 
 #include "dexplore/common/param_list.h"
 #include "dexplore/common/method_traits.h"
+#include "dexplore/intent/goal_intent.h"
 #include "dexplore/intent/ppi_field.h"
 #include "dexplore/navigation/frontiers.h"
 #include "dexplore/navigation/path_planner.h"
@@ -162,13 +164,16 @@ class MctsPlanner final : public Planner {
  public:
   /// @throws std::invalid_argument on invalid parameters.
   MctsPlanner(const MctsParams& params, const PpiParams& ppi, PeerPlanUse peers, const RobotParams& robot,
-              int robot_id, std::string name = "mcts");
+              int robot_id, std::string name = "mcts", const GoalIntentParams& gi = {});
 
   std::string name() const override { return name_; }
   void Think(const PlannerContext& ctx, int iterations) override;
   double think_period_s() const override { return params_.think_period_s; }
   Decision Decide(const PlannerContext& ctx) override;
   std::vector<Eigen::Vector2d> CurrentPlan() const override { return current_plan_; }
+  bool SharesIntent() const override { return gi_params_.enabled; }
+  /// gi.enabled: the frontier clusters the current plan ends at (goal_intent.h MakeGoalIntent).
+  GoalIntent CurrentIntent() const override { return own_intent_; }
   /// Blacklists `goal` (1 m around it; the last 32 reports are kept). Gives up
   /// the last decision's goal and the tree only if that goal is within the 1 m:
   /// a late report about an earlier goal changes nothing else.
@@ -184,6 +189,9 @@ class MctsPlanner final : public Planner {
 
   const MctsParams& params() const { return params_; }
   const PpiParams& ppi_params() const { return ppi_params_; }
+  const GoalIntentParams& gi_params() const { return gi_params_; }
+  /// The grid cells of the peers' claims in force since the last Think/Decide (gi.enabled).
+  std::vector<int> ClaimedCells() const;
   PeerPlanUse peer_plan_use() const { return peers_; }
   /// The tree (null before the first Think/Decide or after a reset).
   const MctsNode* root() const { return root_.get(); }
@@ -215,6 +223,13 @@ class MctsPlanner final : public Planner {
   /// The root branches' gains and penalties for the decision record (and "best" fallback rule).
   void RecordRootBranches(const MctsNode* chosen);
   void UpdateCurrentPlan(const Eigen::Vector2d& position);
+  // Goal intent: this robot's, from its current plan; and the fresh peers' claims, rebuilt
+  // when their plans change, marked in the predicted map (ApplyClaims: those below 1 per rollout).
+  void UpdateOwnIntent();
+  void SyncClaims(const std::vector<PeerPlan>& plans, const PlannerContext& ctx);
+  void DropClaims();
+  void ApplyClaims(bool sample);
+  bool FrontierClaimed(const Eigen::Vector2d& p) const;
   Decision Fallback(const PlannerContext& ctx);
   Decision Logged(const PlannerContext& ctx, Decision d, const char* kind, const char* reason, double gain_m2);
   std::vector<DecisionRecord> log_;
@@ -292,6 +307,25 @@ class MctsPlanner final : public Planner {
   double fresh_sum_ = 0.0, fresh_relayed_sum_ = 0.0, exposure_sum_ = 0.0, penalty_chosen_sum_m2_ = 0.0;
   int64_t ppi_changed_ = 0;
   int64_t ppi_rollouts_ = 0, ppi_nonzero_ = 0;
+
+  GoalIntentParams gi_params_;
+  double sensor_range_m_ = 8.0;  // the lidar's range (gi's 0 = lidar range rules)
+  GoalIntent own_intent_;
+  struct Claim {
+    int source = -1;
+    double probability = 1.0;        // share of rollouts it holds in (ClaimProbability)
+    std::vector<int32_t> cells;      // region disc: predicted-map ids of its unknown cells
+    std::vector<Eigen::Vector2d> points;  // the points that count (after the yield rule)
+    double frontier_radius_m = 0.0;  // region frontier: frontier cells this close to a point are claimed
+  };
+  std::vector<Claim> claims_;
+  std::vector<std::tuple<int, int64_t, int>> claims_signature_;  // (source, sequence, hop_count >= 1)
+  std::vector<uint32_t> claim_scratch_;
+  uint32_t claim_stamp_ = 0;
+  std::vector<int32_t> claim_cells_;  // scratch (grid indices)
+  double claimed_area_m2_ = 0.0;  // of the claims in force (region disc)
+  double gi_claims_sum_ = 0.0, gi_claimed_area_sum_m2_ = 0.0;
+  int64_t gi_frontier_skips_ = 0;
 };
 
 }  // namespace dexplore

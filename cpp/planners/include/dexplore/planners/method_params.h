@@ -4,6 +4,7 @@
 /// "<group>.<field>" (e.g. "mcts.gamma"). Each group is declared with its method.
 
 #include "dexplore/common/gossip_params.h"
+#include "dexplore/intent/goal_intent.h"
 #include "dexplore/intent/ppi_field.h"
 #include "dexplore/planners/frontier_planner.h"
 #include "dexplore/planners/marvel_params.h"
@@ -19,6 +20,7 @@ struct MethodParams {
   MmpfParams mmpf;
   MctsParams mcts;      ///< MCTS / DMCE planner (every DMCE method)
   PpiParams ppi;        ///< PPI penalty (enabled by the +ppi methods; ppi.enabled is set by the method)
+  GoalIntentParams gi;  ///< goal-level intent (enabled by the +gi methods)
   MarvelParams marvel;  ///< learned baseline (policy file, candidate graph)
   GossipParams gossip;  ///< plan exchange of the DMCE methods
 
@@ -26,6 +28,7 @@ struct MethodParams {
   template <class V>
   void Groups(V&& v) {
     v("frontier", frontier);
+    v("gi", gi);
     v("gossip", gossip);
     v("marvel", marvel);
     v("mcts", mcts);

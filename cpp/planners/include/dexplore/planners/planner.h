@@ -99,6 +99,10 @@ class Planner {
   virtual Decision Decide(const PlannerContext& ctx) = 0;
   /// The plan to publish now (may change between decisions). Default: none.
   virtual std::vector<Eigen::Vector2d> CurrentPlan() const { return {}; }
+  /// Whether plans go out with a goal intent (CurrentIntent(); plan_intent_t). Default: no.
+  virtual bool SharesIntent() const { return false; }
+  /// The goal intent to publish with CurrentPlan() (may be empty). Default: none.
+  virtual GoalIntent CurrentIntent() const { return {}; }
   /// `goal` cannot be reached: the world found no path to the goal of the
   /// last decision, or the robot's navigation stack gave up on a goal, maybe
   /// an earlier one the robot has moved on from. Decide() will be called
