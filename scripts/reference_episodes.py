@@ -29,8 +29,9 @@ import numpy as np
 
 GOLDEN = Path(__file__).resolve().parents[1] / "tests" / "python" / "golden" / "reference_episodes.json"
 
+# New methods go at the end: the fast subset gives method k the world k % 4.
 METHODS = ("dmce", "dmce+mh", "dmce+ppi", "dmce+ppi+mh", "dmce-global", "dmce-global-plans", "frontier",
-           "marvel", "mcts", "mmpf", "rrt")
+           "marvel", "mcts", "mmpf", "rrt", "dmce+gi", "dmce+gi+mh")
 WORLDS = ("open", "forest", "urban", "tunnel")
 
 #: Metrics that depend on the machine's clock, not on the episode.

@@ -49,7 +49,19 @@ void AddParamsBindings(py::module_& m) {
 }
 
 void AddPeerPlanBindings(py::module_& m) {
-  py::class_<PeerPlan>(m, "PeerPlan", "a peer's plan as a receiver holds it (decoded from an LCM plan_t)")
+  py::class_<GoalIntent>(m, "GoalIntent", "a robot's goal-level intent: discs of radius_m around points")
+      .def(py::init<>())
+      .def_property(
+          "points", [](const GoalIntent& g) { return PointsArray(g.points); },
+          [](GoalIntent& g, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+            g.points = PointsFromArray(a);
+          },
+          "(m, 2) array of claimed points, metres, map frame")
+      .def_readwrite("radius_m", &GoalIntent::radius_m, "disc radius, metres (0: the points' frontier cells)")
+      .def("empty", &GoalIntent::empty, "no claimed point")
+      .def("__eq__", [](const GoalIntent& a, const GoalIntent& b) { return a == b; });
+
+  py::class_<PeerPlan>(m, "PeerPlan", "a peer's plan as a receiver holds it (decoded from an LCM plan_t or plan_intent_t)")
       .def(py::init<>())
       .def_readwrite("source_id", &PeerPlan::source_id, "robot that generated the plan")
       .def_readwrite("sender_id", &PeerPlan::sender_id, "robot that transmitted this copy")
@@ -66,6 +78,8 @@ void AddPeerPlanBindings(py::module_& m) {
             p.waypoints = PointsFromArray(a);
           },
           "(n, 2) array of waypoints, metres, map frame; row 0 = the source's position")
+      .def_readwrite("has_intent", &PeerPlan::has_intent, "sent as a plan_intent_t (goal-intent methods), bool")
+      .def_readwrite("intent", &PeerPlan::intent, "the source's goal intent (GoalIntent; if has_intent)")
       .def("__repr__", [](const PeerPlan& p) {
         return "PeerPlan(source_id=" + std::to_string(p.source_id) + ", sender_id=" + std::to_string(p.sender_id) +
                ", hop_count=" + std::to_string(p.hop_count) + ", sequence=" + std::to_string(p.sequence) +
@@ -98,6 +112,7 @@ void AddMethodTableBindings(py::module_& m) {
                              "relay policy when gossip.relay_policy is empty (\"\" if it shares no plans)")
       .def_readonly("global_plans", &MethodTraits::global_plans, "every publish reaches every robot")
       .def_readonly("global_maps", &MethodTraits::global_maps, "every map merges with every other's")
+      .def_readonly("goal_intent", &MethodTraits::goal_intent, "plans go with a goal intent (plan_intent_t)")
       .def("__repr__", [](const MethodTraits& t) { return "MethodTraits('" + std::string(t.name) + "')"; });
   m.def("method_traits", [](const std::string& method) { return TraitsOf(method); }, py::arg("method"),
         "the traits of a method; raises ValueError for an unknown one");

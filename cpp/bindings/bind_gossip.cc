@@ -39,12 +39,14 @@ void AddRadioMessageBindings(py::module_& m) {
 void AddPlanCodecBindings(py::module_& m) {
   m.def("encoded_plan_size", &EncodedPlanSize, py::arg("num_waypoints"),
         "LCM-encoded size of a plan_t with that many waypoints, bytes (48 + 8 n)");
+  m.def("encoded_plan_intent_size", &EncodedPlanIntentSize, py::arg("num_waypoints"), py::arg("num_claims"),
+        "LCM-encoded size of a plan_intent_t, bytes (56 + 8 n + 8 m)");
   m.def("encode_plan", [](const PeerPlan& plan, double now_s) {
           const std::vector<uint8_t> b = EncodePlan(plan, now_s);
           return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
         }, py::arg("plan"), py::arg("now_s"),
-        "LCM plan_t bytes of a plan sent at now_s (the sender's clock, s): utime = source_utime, "
-        "age_us = now_s - generation_time_s, float metres");
+        "LCM bytes of a plan sent at now_s (the sender's clock, s): a plan_intent_t if plan.has_intent, else a "
+        "plan_t; utime = source_utime, age_us = now_s - generation_time_s, float metres");
   m.def("decode_plan", [](const py::bytes& data, int num_robots, double now_s, const GridGeometry* map,
                           int max_waypoints, int max_hop_count, int transmitter) -> py::tuple {
           const std::string s = data;
@@ -63,7 +65,8 @@ void AddPlanCodecBindings(py::module_& m) {
           return py::make_tuple("none", plan);
         }, py::arg("data"), py::arg("num_robots"), py::arg("now_s"), py::arg("map") = nullptr,
         py::arg("max_waypoints") = 64, py::arg("max_hop_count") = 64, py::arg("transmitter") = -1,
-        "validate and decode plan_t bytes received at now_s (s): (\"none\", PeerPlan) or (reason, None); never raises");
+        "validate and decode plan_t or plan_intent_t bytes received at now_s (s): (\"none\", PeerPlan) or "
+        "(reason, None); never raises");
   m.def("relay_copy", &RelayCopy, py::arg("plan"), py::arg("relayer"),
         "the copy `relayer` forwards: same source, sequence and time; hop_count + 1");
 }

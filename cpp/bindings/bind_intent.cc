@@ -7,6 +7,7 @@
 #include "bind_arrays.h"
 #include "bind_fields.h"
 #include "bindings.h"
+#include "dexplore/intent/goal_intent.h"
 #include "dexplore/intent/ppi_field.h"
 
 namespace dexplore::bindings {
@@ -25,6 +26,15 @@ void AddIntentBindings(py::module_& m) {
       .def("values", [](const PpiField& f) { return FieldArray(f.geometry(), f.values()); },
            "the field as a (height, width) float32 array, row 0 = lowest y")
       .def_property_readonly("plans_used", &PpiField::plans_used, "fresh peer plans in the field");
+  py::class_<GoalIntentParams> gi(m, "GoalIntentParams",
+                                  "goal-level intent: what a robot claims and how it counts peers' claims "
+                                  "(docs/design.md, \"Goal-level intent\")");
+  gi.def(py::init<>())
+      .def_readwrite("enabled", &GoalIntentParams::enabled, "share and count intents (set by the +gi methods), bool");
+  BindFields(gi).def("validate", &GoalIntentParams::Validate, "raises ValueError naming the first out-of-range field");
+  m.def("claim_probability", &ClaimProbability, py::arg("params"), py::arg("hop_count"),
+        "share of rollouts a received intent holds in after hop_count relays");
+
   m.def("evaluate_ppi", &EvaluatePpi, py::arg("plans"), py::arg("self_id"), py::arg("now_s"), py::arg("params"),
         py::arg("x"), "exact P(x) at a point x (m) from the fresh peer plans at now_s (s)");
 }

@@ -55,7 +55,7 @@ void AddDecisionRecordBindings(py::module_& m) {
   m.attr("DECISIONS_CSV_HEADER") = DecisionCsvHeader();  // dexplored's decisions_csv files start with it too
 }
 
-// The method groups of MethodParams; PpiParams (intent) and GossipParams
+// The method groups of MethodParams; PpiParams and GoalIntentParams (intent) and GossipParams
 // (common) are bound with their areas.
 void AddMethodGroupBindings(py::module_& m) {
   py::class_<FrontierParams> frontier(m, "FrontierParams", "greedy nearest-frontier baseline");
@@ -87,6 +87,7 @@ void AddMethodParamsBindings(py::module_& m) {
       .def_readwrite("frontier", &MethodParams::frontier, "frontier baseline")
       .def_readwrite("mcts", &MethodParams::mcts, "MCTS / DMCE planner (MctsParams)")
       .def_readwrite("ppi", &MethodParams::ppi, "PPI penalty (PpiParams; enabled by the method)")
+      .def_readwrite("gi", &MethodParams::gi, "goal-level intent (GoalIntentParams; enabled by the method)")
       .def_readwrite("gossip", &MethodParams::gossip, "plan exchange (GossipParams)")
       .def_readwrite("rrt", &MethodParams::rrt, "rrt baseline (RrtParams)")
       .def_readwrite("mmpf", &MethodParams::mmpf, "mmpf baseline (MmpfParams)")

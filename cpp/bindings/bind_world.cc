@@ -424,6 +424,15 @@ void AddEpisodePpiBindings(py::module_& m) {
           return FieldArray(g, f.geometry() == g ? f.values() : std::vector<float>{});
         }, py::arg("episode"), py::arg("robot"),
         "the PPI field robot last planned with, (height, width) float32 (zeros unless the method uses PPI)");
+  m.def("goal_intent", [](const Episode& episode, int robot) {
+          return episode.planner(robot).SharesIntent() ? episode.planner(robot).CurrentIntent() : GoalIntent{};
+        }, py::arg("episode"), py::arg("robot"),
+        "the goal intent robot sends with its plan now (GoalIntent; empty unless the method shares intent)");
+  m.def("claimed_cells", [](const Episode& episode, int robot) {
+          const auto* planner = dynamic_cast<const MctsPlanner*>(&episode.planner(robot));
+          return planner != nullptr ? planner->ClaimedCells() : std::vector<int>{};
+        }, py::arg("episode"), py::arg("robot"),
+        "grid indices of the belief cells robot last counted as claimed by peers (goal-intent methods, region disc)");
 }
 
 void AddEpisodeGossipBindings(py::module_& m) {

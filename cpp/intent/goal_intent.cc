@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace dexplore {
@@ -11,25 +12,31 @@ double ClaimProbability(const GoalIntentParams& params, int hop_count) {
   return hop_count >= 1 ? base * params.relayed_weight : base;
 }
 
+double DistanceToPlan(const std::vector<Eigen::Vector2d>& plan, const Eigen::Vector2d& p) {
+  double best2 = std::numeric_limits<double>::infinity();
+  for (size_t k = plan.size() > 1 ? 1 : 0; k < plan.size(); ++k) best2 = std::min(best2, (plan[k] - p).squaredNorm());
+  return std::sqrt(best2);
+}
+
 GoalIntent MakeGoalIntent(const GridGeometry& geometry, const std::vector<int>& frontier_cells,
-                          const std::vector<int>& cluster_of, const Eigen::Vector2d& plan_end, double reach_m,
-                          double radius_m, double spacing_m, int max_points) {
+                          const std::vector<int>& cluster_of, const std::vector<Eigen::Vector2d>& plan,
+                          double reach_m, double radius_m, double spacing_m, int max_points) {
   GoalIntent intent;
   intent.radius_m = radius_m;
-  if (frontier_cells.empty() || max_points <= 0) return intent;
+  if (frontier_cells.empty() || plan.empty() || max_points <= 0) return intent;
   int clusters = 0;
   for (int c : cluster_of) clusters = std::max(clusters, c + 1);
   std::vector<uint8_t> claimed(static_cast<size_t>(clusters), 0);
-  std::vector<std::pair<double, int>> by_distance;  // (squared distance to the plan's end, cell)
+  std::vector<std::pair<double, int>> by_distance;  // (distance to the plan, cell)
   by_distance.reserve(frontier_cells.size());
   for (size_t k = 0; k < frontier_cells.size(); ++k) {
-    const double d2 = (geometry.CellCenter(frontier_cells[k]) - plan_end).squaredNorm();
-    if (d2 <= reach_m * reach_m && cluster_of[k] >= 0) claimed[static_cast<size_t>(cluster_of[k])] = 1;
-    by_distance.emplace_back(d2, static_cast<int>(k));
+    const double d = DistanceToPlan(plan, geometry.CellCenter(frontier_cells[k]));
+    if (d <= reach_m && cluster_of[k] >= 0) claimed[static_cast<size_t>(cluster_of[k])] = 1;
+    by_distance.emplace_back(d, static_cast<int>(k));
   }
   std::sort(by_distance.begin(), by_distance.end());  // ties by index: deterministic
   const double spacing2 = spacing_m * spacing_m;
-  for (const auto& [d2, k] : by_distance) {
+  for (const auto& [d, k] : by_distance) {
     const int cluster = cluster_of[static_cast<size_t>(k)];
     if (cluster < 0 || !claimed[static_cast<size_t>(cluster)]) continue;
     const Eigen::Vector2d p = geometry.CellCenter(frontier_cells[static_cast<size_t>(k)]);
@@ -42,9 +49,8 @@ GoalIntent MakeGoalIntent(const GridGeometry& geometry, const std::vector<int>& 
   return intent;
 }
 
-void ClaimedCells(const OccupancyGrid& belief, const GoalIntent& intent, const Eigen::Vector2d& claimant_end,
-                  const Eigen::Vector2d* yield_to, std::vector<uint32_t>* scratch, uint32_t stamp,
-                  std::vector<int32_t>* cells) {
+void ClaimedCells(const OccupancyGrid& belief, const GoalIntent& intent, std::vector<uint32_t>* scratch,
+                  uint32_t stamp, std::vector<int32_t>* cells) {
   const GridGeometry& g = belief.geometry();
   if (scratch->size() != static_cast<size_t>(g.size())) scratch->assign(static_cast<size_t>(g.size()), 0u);
   uint32_t* seen = scratch->data();
@@ -54,7 +60,6 @@ void ClaimedCells(const OccupancyGrid& belief, const GoalIntent& intent, const E
   const double r2 = radius * radius;
   for (const Eigen::Vector2d& p : intent.points) {
     if (!g.Contains(p)) continue;
-    if (yield_to != nullptr && (claimant_end - p).squaredNorm() >= (*yield_to - p).squaredNorm()) continue;
     const Eigen::Vector2i c = g.WorldToCell(p);
     for (int y = std::max(0, c.y() - reach); y <= std::min(g.height - 1, c.y() + reach); ++y) {
       for (int x = std::max(0, c.x() - reach); x <= std::min(g.width - 1, c.x() + reach); ++x) {

@@ -138,7 +138,7 @@ void MctsPlanner::UpdateOwnIntent() {
       const auto at = std::lower_bound(cells.begin(), cells.end(), c);  // cells are in index order
       if (at != cells.end() && *at == c) cluster_of[static_cast<size_t>(at - cells.begin())] = static_cast<int>(k);
     }
-  own_intent_ = MakeGoalIntent(g, cells, cluster_of, current_plan_.back(), reach, radius,
+  own_intent_ = MakeGoalIntent(g, cells, cluster_of, current_plan_, reach, radius,
                                std::max(0.5 * radius, 2.0 * g.resolution), gi_params_.max_points);
 }
 
@@ -168,10 +168,9 @@ void MctsPlanner::SyncClaims(const std::vector<PeerPlan>& plans, const PlannerCo
     c.source = p->source_id;
     c.probability = ClaimProbability(gi_params_, p->hop_count);
     if (c.probability <= 0.0) continue;
-    // The nearer robot keeps a contested point: the peer's plan ends nearer to it than this robot is.
-    const Eigen::Vector2d end = p->waypoints.back();
+    // The nearer robot keeps a contested point: the peer's plan passes nearer to it than this robot is.
     for (const Eigen::Vector2d& q : p->intent.points)
-      if (!yield || (end - q).squaredNorm() < (ctx.position - q).squaredNorm()) c.points.push_back(q);
+      if (!yield || DistanceToPlan(p->waypoints, q) < (ctx.position - q).norm()) c.points.push_back(q);
     if (c.points.empty()) continue;
     const double radius = p->intent.radius_m > 0.0 ? p->intent.radius_m : sensor_range_m_;
     if (!disc) {
@@ -185,7 +184,7 @@ void MctsPlanner::SyncClaims(const std::vector<PeerPlan>& plans, const PlannerCo
         std::fill(claim_scratch_.begin(), claim_scratch_.end(), 0u);
         claim_stamp_ = 1;
       }
-      ::dexplore::ClaimedCells(*belief_, kept, end, nullptr, &claim_scratch_, claim_stamp_, &claim_cells_);
+      ::dexplore::ClaimedCells(*belief_, kept, &claim_scratch_, claim_stamp_, &claim_cells_);
       c.cells.reserve(claim_cells_.size());
       for (const int32_t i : claim_cells_) c.cells.push_back(predicted_->IdOf(i));
       if (c.probability >= 1.0) predicted_->AddPeerScan(c.cells);  // in every rollout: marked once

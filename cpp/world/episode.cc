@@ -574,6 +574,24 @@ bool Episode::done() const {
   return time_s_ + 1e-9 >= params_.duration_s || coverage_.coverage() >= params_.stop_coverage;
 }
 
+std::pair<double, double> Episode::TransitShares() const {
+  if (transit_.empty()) transit_ = TransitCells(truth_, params_.transit_width_m);
+  const std::vector<uint8_t>& explorable = coverage_.explorable();
+  const int words = coverage_.words_per_cell();
+  const uint64_t* masks = coverage_.masks().data();
+  int64_t cells = 0, transit = 0, overlapped = 0, overlapped_transit = 0;
+  for (size_t c = 0; c < explorable.size(); ++c) {
+    if (!explorable[c]) continue;
+    ++cells;
+    transit += transit_[c];
+    if (ObserversUpToTwo(masks + c * static_cast<size_t>(words), words) < 2) continue;
+    ++overlapped;
+    overlapped_transit += transit_[c];
+  }
+  return {cells > 0 ? static_cast<double>(transit) / static_cast<double>(cells) : 0.0,
+          overlapped > 0 ? static_cast<double>(overlapped_transit) / static_cast<double>(overlapped) : 0.0};
+}
+
 double Episode::OverlapMapped() const {
   const size_t words = static_cast<size_t>(coverage_.words_per_cell());
   uint64_t once = 0, twice = 0;
@@ -626,6 +644,11 @@ std::map<std::string, double> Episode::Metrics() const {
   m["overlap_mapped"] = OverlapMapped();
   m["overlap_mapped_t95"] = overlap_mapped_t95_;
   m["tail_s"] = t95_.reached() ? time_s_ - t95_.time_s() : -1.0;
+  // Where the overlap is: passages narrower than 3 m (corridors, doors, junctions; metrics/transit.h)
+  // are where robots must pass each other, the rest is where they explore the same ground.
+  const auto [transit_share, overlap_transit_share] = TransitShares();
+  m["transit_share"] = transit_share;
+  m["overlap_transit_share"] = overlap_transit_share;
   m["explorable_cells"] = static_cast<double>(coverage_.explorable_count());
   std::vector<double> knowledge = knowledge_at_t95_;
   if (knowledge.empty())

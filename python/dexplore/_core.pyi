@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'BaseParams', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'LocalizationParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'SOURCE_DIGEST', 'ScanInsertStats', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'WifiLink', 'belief_geometry', 'bench_auth', 'bench_mcts', 'bench_scan', 'can_talk', 'check_world_size', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'default_world_size', 'encode_plan', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'import_octomap', 'insert_scan', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'suggested_duration_s', 'viewpoint_feature_names', 'walls_crossed', 'wifi_link', 'world_kinds']
+__all__: list[str] = ['ANY_CHANNEL_PREFIX', 'AdaptiveGossipRelay', 'AgentGoal', 'AgentParams', 'AgentPort', 'AgentReport', 'BaseParams', 'ByteBudgetRelay', 'Cell', 'ChannelNames', 'CoverageTracker', 'DECISIONS_CSV_HEADER', 'DEFAULT_CHANNEL_PREFIX', 'DEFAULT_ROBOT_LCM_URL', 'DaemonConfig', 'DecisionRecord', 'Delivery', 'Episode', 'EpisodeParams', 'FloodLatestRelay', 'FrontierCluster', 'FrontierParams', 'GeneratedWorld', 'GoalIntent', 'GoalIntentParams', 'GossipParams', 'GridGeometry', 'HopLimitedRelay', 'Lidar', 'LidarParams', 'LocalizationParams', 'MarvelParams', 'MarvelPlanner', 'MarvelPolicy', 'MctsParams', 'MethodParams', 'MethodTraits', 'MmpfParams', 'OccupancyGrid', 'OctomapSlice', 'OneHopRelay', 'PathOptions', 'PathPlanner', 'PeerPlan', 'PeerPlanUse', 'PlanGossip', 'PlannerKind', 'PpiField', 'PpiParams', 'RadioKind', 'RadioParams', 'RelayChoice', 'RelayContext', 'RelayPolicy', 'RobotParams', 'RolloutRecord', 'RrtParams', 'RunParams', 'SOURCE_DIGEST', 'ScanInsertStats', 'StoreMode', 'ThresholdCrossing', 'TickInput', 'TickOutput', 'WifiLink', 'belief_geometry', 'bench_auth', 'bench_mcts', 'bench_scan', 'can_talk', 'check_world_size', 'claim_probability', 'claimed_cells', 'cluster_frontiers', 'comms_stats', 'decode_plan', 'default_resolution', 'default_world_size', 'encode_plan', 'encoded_plan_intent_size', 'encoded_plan_size', 'episode_threads', 'evaluate_ppi', 'export_octomap', 'find_frontier_cells', 'follow_path', 'generate_world', 'goal_intent', 'import_octomap', 'insert_scan', 'make_episode', 'make_relay_policy', 'marvel_planner', 'marvel_step_until_waiting', 'merge_map_patch', 'method_names', 'method_param_groups', 'method_traits', 'ppi_field', 'relay_copy', 'relay_policy_names', 'sample_starts', 'set_episode_threads', 'set_relay_policy', 'suggested_duration_s', 'viewpoint_feature_names', 'walls_crossed', 'wifi_link', 'world_kinds']
 class LidarParams:
     """
     Planar 360-degree lidar: beam count and range (m)
@@ -252,9 +252,38 @@ class GossipParams:
     @relayers.setter
     def relayers(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class GoalIntent:
+    """
+    a robot's goal-level intent: discs of radius_m around points
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: GoalIntent) -> bool:
+        ...
+    def __init__(self) -> None:
+        ...
+    def empty(self) -> bool:
+        """
+        no claimed point
+        """
+    @property
+    def points(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (m, 2) array of claimed points, metres, map frame
+        """
+    @points.setter
+    def points(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    @property
+    def radius_m(self) -> float:
+        """
+        disc radius, metres (0: the points' frontier cells)
+        """
+    @radius_m.setter
+    def radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class PeerPlan:
     """
-    a peer's plan as a receiver holds it (decoded from an LCM plan_t)
+    a peer's plan as a receiver holds it (decoded from an LCM plan_t or plan_intent_t)
     """
     def __init__(self) -> None:
         ...
@@ -269,12 +298,28 @@ class PeerPlan:
     def generation_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def has_intent(self) -> bool:
+        """
+        sent as a plan_intent_t (goal-intent methods), bool
+        """
+    @has_intent.setter
+    def has_intent(self, arg0: bool) -> None:
+        ...
+    @property
     def hop_count(self) -> int:
         """
         relays so far (0 = direct from the source)
         """
     @hop_count.setter
     def hop_count(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def intent(self) -> GoalIntent:
+        """
+        the source's goal intent (GoalIntent; if has_intent)
+        """
+    @intent.setter
+    def intent(self, arg0: GoalIntent) -> None:
         ...
     @property
     def received_time_s(self) -> float:
@@ -450,6 +495,11 @@ class MethodTraits:
     def global_plans(self) -> bool:
         """
         every publish reaches every robot
+        """
+    @property
+    def goal_intent(self) -> bool:
+        """
+        plans go with a goal intent (plan_intent_t)
         """
     @property
     def latest_per_source(self) -> bool:
@@ -1153,6 +1203,101 @@ class PpiField:
         """
         fresh peer plans in the field
         """
+class GoalIntentParams:
+    """
+    goal-level intent: what a robot claims and how it counts peers' claims (docs/design.md, "Goal-level intent")
+    """
+    @staticmethod
+    def param_fields() -> list:
+        """
+        the listed fields, in order: [{name, unit, doc, check}] (one member list drives the attributes, validation and the dexplored keys)
+        """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        raises ValueError naming the first out-of-range field
+        """
+    @property
+    def claim_radius_m(self) -> float:
+        """
+        region disc: radius around each point; 0 = lidar range, metres; must be in [0, 100]
+        """
+    @claim_radius_m.setter
+    def claim_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def enabled(self) -> bool:
+        """
+        share and count intents (set by the +gi methods), bool
+        """
+    @enabled.setter
+    def enabled(self, arg0: bool) -> None:
+        ...
+    @property
+    def fresh_s(self) -> float:
+        """
+        intents of plans older than this (T_c) are ignored, seconds; must be >= 0
+        """
+    @fresh_s.setter
+    def fresh_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_points(self) -> int:
+        """
+        claimed points sent at most, count; must be in [1, 64]
+        """
+    @max_points.setter
+    def max_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def mode(self) -> str:
+        """
+        hard (a claim holds in every rollout) or soft (in a fraction weight of them); must be one of hard or soft
+        """
+    @mode.setter
+    def mode(self, arg0: str) -> None:
+        ...
+    @property
+    def reach_m(self) -> float:
+        """
+        clusters with a cell this close to a waypoint of the plan are claimed; 0 = lidar range, metres; must be in [0, 100]
+        """
+    @reach_m.setter
+    def reach_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def region(self) -> str:
+        """
+        disc (unknown cells within claim_radius_m of the points) or frontier (the frontier cells and their unknown neighbours); must be one of disc or frontier
+        """
+    @region.setter
+    def region(self, arg0: str) -> None:
+        ...
+    @property
+    def relayed_weight(self) -> float:
+        """
+        a relayed intent counts with this factor of a direct one (0: direct only), unitless; must be in [0, 1]
+        """
+    @relayed_weight.setter
+    def relayed_weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def weight(self) -> float:
+        """
+        soft claims: share of rollouts a claim holds in, unitless; must be in (0, 1]
+        """
+    @weight.setter
+    def weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def yield_rule(self) -> str:
+        """
+        closer (a point counts if the claimant's plan passes nearer to it than this robot is) or always; must be one of closer or always
+        """
+    @yield_rule.setter
+    def yield_rule(self, arg0: str) -> None:
+        ...
 class ChannelNames:
     """
     a team's LCM channel names, <prefix><robot>_<NAME>
@@ -2174,6 +2319,14 @@ class MethodParams:
     def frontier(self, arg0: FrontierParams) -> None:
         ...
     @property
+    def gi(self) -> GoalIntentParams:
+        """
+        goal-level intent (GoalIntentParams; enabled by the method)
+        """
+    @gi.setter
+    def gi(self, arg0: GoalIntentParams) -> None:
+        ...
+    @property
     def gossip(self) -> GossipParams:
         """
         plan exchange (GossipParams)
@@ -2634,6 +2787,14 @@ class EpisodeParams:
         """
     @trajectory_period_s.setter
     def trajectory_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def transit_width_m(self) -> float:
+        """
+        metrics: free space in no free disc of this diameter is transit (overlap_transit_share), metres; must be in [0.1, 100]
+        """
+    @transit_width_m.setter
+    def transit_width_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class RunParams:
     """
@@ -3142,6 +3303,14 @@ def check_world_size(kind: str, size_m: typing.Annotated[numpy.typing.ArrayLike,
     """
     raise ValueError unless size_m (width, height, metres; (0, 0): the default) suits the kind
     """
+def claim_probability(params: GoalIntentParams, hop_count: typing.SupportsInt | typing.SupportsIndex) -> float:
+    """
+    share of rollouts a received intent holds in after hop_count relays
+    """
+def claimed_cells(episode: Episode, robot: typing.SupportsInt | typing.SupportsIndex) -> list[int]:
+    """
+    grid indices of the belief cells robot last counted as claimed by peers (goal-intent methods, region disc)
+    """
 def cluster_frontiers(belief: OccupancyGrid, frontier_cells: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], min_size: typing.SupportsInt | typing.SupportsIndex = 1) -> list[FrontierCluster]:
     """
     8-connected clusters of frontier cells ordered by smallest index; drops clusters under min_size cells
@@ -3152,7 +3321,7 @@ def comms_stats(episode: Episode) -> typing.Any:
     """
 def decode_plan(data: bytes, num_robots: typing.SupportsInt | typing.SupportsIndex, now_s: typing.SupportsFloat | typing.SupportsIndex, map: GridGeometry = None, max_waypoints: typing.SupportsInt | typing.SupportsIndex = 64, max_hop_count: typing.SupportsInt | typing.SupportsIndex = 64, transmitter: typing.SupportsInt | typing.SupportsIndex = -1) -> tuple:
     """
-    validate and decode plan_t bytes received at now_s (s): ("none", PeerPlan) or (reason, None); never raises
+    validate and decode plan_t or plan_intent_t bytes received at now_s (s): ("none", PeerPlan) or (reason, None); never raises
     """
 def default_resolution(kind: str) -> float:
     """
@@ -3164,7 +3333,11 @@ def default_world_size(kind: str) -> typing.Annotated[numpy.typing.NDArray[numpy
     """
 def encode_plan(plan: PeerPlan, now_s: typing.SupportsFloat | typing.SupportsIndex) -> bytes:
     """
-    LCM plan_t bytes of a plan sent at now_s (the sender's clock, s): utime = source_utime, age_us = now_s - generation_time_s, float metres
+    LCM bytes of a plan sent at now_s (the sender's clock, s): a plan_intent_t if plan.has_intent, else a plan_t; utime = source_utime, age_us = now_s - generation_time_s, float metres
+    """
+def encoded_plan_intent_size(num_waypoints: typing.SupportsInt | typing.SupportsIndex, num_claims: typing.SupportsInt | typing.SupportsIndex) -> int:
+    """
+    LCM-encoded size of a plan_intent_t, bytes (56 + 8 n + 8 m)
     """
 def encoded_plan_size(num_waypoints: typing.SupportsInt | typing.SupportsIndex) -> int:
     """
@@ -3193,6 +3366,10 @@ def follow_path(truth: OccupancyGrid, path: collections.abc.Sequence[typing.Anno
 def generate_world(kind: str, seed: typing.SupportsInt | typing.SupportsIndex, resolution_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, size_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> GeneratedWorld:
     """
     deterministic procedural world; resolution_m in metres (<= 0: default_resolution(kind)); size_m (width, height) in metres, indoor only ((0, 0): default_world_size(kind))
+    """
+def goal_intent(episode: Episode, robot: typing.SupportsInt | typing.SupportsIndex) -> GoalIntent:
+    """
+    the goal intent robot sends with its plan now (GoalIntent; empty unless the method shares intent)
     """
 def import_octomap(path: str, slice: OctomapSlice = ...) -> OccupancyGrid:
     """

@@ -57,6 +57,9 @@ OCTOMAP_SUFFIXES = (".bt", ".ot")
 WORLD_DEFAULTS: Dict[str, Dict[str, Dict[str, Any]]] = {
     "open": {"robot": {"speed_mps": 2.0}},
     "urban": {"robot": {"diameter_m": 0.5}, "mcts": {"action_length_m": 3.0}},
+    # Transit (the overlap_transit_share metric) is a passage narrower than 3 m; the tunnel
+    # world's galleries are 3.5-5 m wide (docs/worlds.md), so there it is 5 m.
+    "tunnel": {"episode": {"transit_width_m": 5.0}},
     "indoor": {"robot": {"speed_mps": 0.22, "diameter_m": 0.21}, "lidar": {"range_m": 1.5},
                "episode": {"start_area_m": 3.0}},
 }

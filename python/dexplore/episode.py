@@ -20,7 +20,7 @@ from .worlds import World, make_world
 #: Keys every metrics.json has (see docs/design.md section 4 for the definitions).
 METRIC_KEYS = (
     "method", "env", "robots", "seed", "duration_s", "t90_s", "t95_s", "coverage_final", "overlap", "overlap_t95",
-    "overlap_mapped", "overlap_mapped_t95", "tail_s",
+    "overlap_mapped", "overlap_mapped_t95", "overlap_transit_share", "transit_share", "tail_s",
     "knowledge_mean", "knowledge_worst", "knowledge_gap", "map_error", "payload_kBps", "payload_kBps_per_robot", "relay_fraction",
     "relay_fraction_used", "wall_s", "sim_s",
 )
@@ -271,6 +271,10 @@ def collect(config: EpisodeConfig, world: World, episode, wall_s: float, core_s:
         # it known in its own belief (None if robots run in other processes).
         "overlap_mapped": raw["overlap_mapped"] if raw["overlap_mapped"] >= 0 else None,
         "overlap_mapped_t95": raw["overlap_mapped_t95"] if raw["overlap_mapped_t95"] >= 0 else None,
+        # Where the overlap is: of the cells two or more robots observed, the share in passages
+        # narrower than 3 m (transit: corridors, doors, junctions); and that share of the world.
+        "overlap_transit_share": raw["overlap_transit_share"],
+        "transit_share": raw["transit_share"],
         "knowledge_mean": raw["knowledge_mean"],
         "knowledge_worst": raw["knowledge_worst"],
         "knowledge_gap": raw["knowledge_gap"],
@@ -358,6 +362,11 @@ def planner_diagnostics(raw: Dict[str, float]) -> Dict[str, Any]:
 
     iterations = raw.get("diag_iterations", 0.0)
     decisions = raw.get("decisions", 0.0)
+    goal_intent = {}
+    if "diag_gi_claims_sum" in raw:  # goal-intent methods only
+        goal_intent = {"gi_claims_mean": ratio("gi_claims_sum", "iterations"),
+                       "gi_claimed_area_mean_m2": ratio("gi_claimed_area_sum_m2", "iterations"),
+                       "gi_frontier_skips": int(raw.get("diag_gi_frontier_skips", 0.0))}
     return {
         "mcts_iterations": int(iterations),
         "mcts_iterations_per_decision": iterations / decisions if decisions > 0 and iterations > 0 else 0.0,
@@ -369,4 +378,5 @@ def planner_diagnostics(raw: Dict[str, float]) -> Dict[str, Any]:
         "fallback_fraction": ratio("fallbacks", "decisions"),
         "frontier_action_fraction": ratio("decisions_frontier", "decisions"),
         "goals_unreachable": int(raw.get("diag_goals_unreachable", 0.0)),
+        **goal_intent,
     }

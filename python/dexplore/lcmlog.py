@@ -120,7 +120,7 @@ def summarize(path: "str | Path") -> LogSummary:
             if cls is None:
                 out.undecodable += 1
                 continue
-            if cls is msgs.plan_t:
+            if cls in msgs.PLAN_TYPES:
                 try:
                     plan = cls.decode(data)
                 except ValueError:

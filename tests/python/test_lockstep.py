@@ -22,7 +22,7 @@ def run(out, *args):
     return json.loads((out / "metrics.json").read_text())
 
 
-@pytest.mark.parametrize("method", ["dmce+ppi+mh", "frontier", "marvel"])
+@pytest.mark.parametrize("method", ["dmce+ppi+mh", "dmce+gi+mh", "frontier", "marvel"])
 def test_lockstep_swarm_equals_run(tmp_path, method):
     args = ["--env", "forest", "--robots", "3", "--method", method, "--seed", "1", "--duration", "120"]
     expected = run(tmp_path / "run", *args)

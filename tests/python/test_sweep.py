@@ -26,7 +26,8 @@ SMOKE = CONFIGS / "smoke.toml"
 #: Trials each shipped config expands to (ppi_sensitivity: the (1, 1) point is shared by both variants).
 EXPECTED_TRIALS = {"smoke": 12, "main": 550, "team_size": 360, "communication": 80, "ppi_sensitivity": 120,
                    "ablation": 160, "seed_claims": 720, "seed_fidelity": 560,
-                   "diagnostics": 20, "scale": 720, "gossip": 180, "robustness": 840}
+                   "diagnostics": 20, "scale": 720, "gossip": 180, "robustness": 840,
+                   "intent_selection": 500, "intent": 1400}
 
 
 def run_cli(*args, timeout=300):

@@ -15,4 +15,16 @@ TYPE_NAMES = sorted(
 for _name in TYPE_NAMES:
     globals()[_name] = getattr(_importlib.import_module(f"{__name__}.dexplore_msgs.{_name}"), _name)
 
-__all__ = ["TYPE_NAMES", *TYPE_NAMES]
+#: The types a plan travels as: plan_t, or plan_intent_t (a plan with its goal intent).
+PLAN_TYPES = (globals()["plan_t"], globals()["plan_intent_t"])
+
+
+def decode_plan(data: bytes):
+    """A plan_t or plan_intent_t, by the bytes' fingerprint; ValueError for anything else."""
+    for cls in PLAN_TYPES:
+        if bytes(data[:8]) == cls._get_packed_fingerprint():
+            return cls.decode(data)
+    raise ValueError("not a plan_t or plan_intent_t (fingerprint)")
+
+
+__all__ = ["TYPE_NAMES", "PLAN_TYPES", "decode_plan", *TYPE_NAMES]

@@ -33,7 +33,7 @@ from typing import Deque, Dict, List, Optional, Tuple
 
 from .. import _core
 from ..auth import TeamKey, load_keys, seal, unseal
-from ..msgs import goal_result_t, goal_t, map_patch_t, plan_t, pose_t, scan_t, signed_t
+from ..msgs import decode_plan, goal_result_t, goal_t, map_patch_t, plan_t, pose_t, scan_t, signed_t
 
 CATEGORIES = ("unauthenticated", "wrong_key", "replayed", "wrong_side")
 #: Robot I/O forged on the radio, in turn.
@@ -136,7 +136,7 @@ class Rogue:
         if payload is None:
             return None
         if kind == "PLAN":
-            p = plan_t.decode(payload)
+            p = decode_plan(payload)  # a plan_t, or a goal-intent team's plan_intent_t
             p.utime, p.source_id, p.sender_id, p.hop_count, p.age_us = time.monotonic_ns() // 1000, i, i, 0, 0
             p.sequence = self.sequence
             p.x = [x + self.rng.uniform(-20, 20) for x in p.x]  # herd the team somewhere else

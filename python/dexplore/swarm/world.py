@@ -33,7 +33,7 @@ import numpy as np
 
 from .. import _core
 from ..auth import KINDS as SEALED_KINDS, TeamKey, unseal, verify
-from ..msgs import goal_t, plan_t, pose_t, scan_t, signed_t, status_t
+from ..msgs import decode_plan, goal_t, pose_t, scan_t, signed_t, status_t
 
 SIGNED_FINGERPRINT = signed_t._get_packed_fingerprint()
 
@@ -221,7 +221,7 @@ class FreeRunningHub:
                 self.radio.malformed += 1
         elif kind == "PLAN":
             try:
-                plan_t.decode(inner_bytes(data))
+                decode_plan(inner_bytes(data))
             except ValueError:
                 self.radio.malformed += 1
 
@@ -262,7 +262,7 @@ class FreeRunningHub:
         if kind != _core.RadioKind.PLAN:
             return
         try:
-            plan = plan_t.decode(inner_bytes(data))
+            plan = decode_plan(inner_bytes(data))
         except ValueError:
             return
         if plan.hop_count < 1:

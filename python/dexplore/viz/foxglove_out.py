@@ -185,11 +185,20 @@ class FoxglovePublisher:
 
     def _plan_entity(self, t_s: float, entity_id: str, plan: PlanView, z: float, alpha: float):
         fm = self._fm
+        lines = [self._line(plan.waypoints, self._color(plan.source, alpha), 3.0, z)]
+        extra = {}
+        if plan.intent is not None:  # goal intent: the claimed discs, dashed-thin in the source's colour
+            extra = {"intent_points": len(plan.intent), "intent_radius_m": f"{plan.intent_radius_m:.2f}"}
+            ring = np.linspace(0.0, 2.0 * np.pi, 25)
+            radius = max(plan.intent_radius_m, 0.1)
+            for x, y in np.asarray(plan.intent, dtype=float).tolist():
+                circle = np.column_stack([x + radius * np.cos(ring), y + radius * np.sin(ring)])
+                lines.append(self._line(circle, self._color(plan.source, 0.5 * alpha), 1.0, z))
         return fm.SceneEntity(
             timestamp=self._stamp(t_s), frame_id=MAP_FRAME, id=entity_id,
             metadata=self._kv(source=plan.source, hop_count=plan.hop_count, age_s=f"{plan.age_s:.2f}",
-                              waypoints=len(plan.waypoints)),
-            lines=[self._line(plan.waypoints, self._color(plan.source, alpha), 3.0, z)])
+                              waypoints=len(plan.waypoints), **extra),
+            lines=lines)
 
     # -- publishing ----------------------------------------------------------------------
     def publish_header(self, t_s: float = 0.0) -> None:

@@ -26,6 +26,13 @@ def episode_header(episode, config=None, world=None) -> SceneHeader:
                        title=title, metadata=meta)
 
 
+def _intent_of(intent) -> dict:
+    """PlanView's intent fields from a GoalIntent (or None: no intent)."""
+    if intent is None:
+        return {}
+    return {"intent": np.asarray(intent.points, dtype=float).reshape(-1, 2), "intent_radius_m": float(intent.radius_m)}
+
+
 class EpisodeSampler:
     """Turns the live episode into frames; remembers what it saw so events are what changed in between.
 
@@ -44,6 +51,7 @@ class EpisodeSampler:
         self._counters: List[Dict[str, int]] = [{} for _ in range(n)]
         self._held_keys: List[Set[Tuple[int, int]]] = [set() for _ in range(n)]
         self._shares_plans = _core.method_traits(episode.method).shares_plans
+        self._shares_intent = _core.method_traits(episode.method).goal_intent
 
     def frame(self, full: bool) -> SceneFrame:
         """The state now; ``full = False``: poses only."""
@@ -62,7 +70,8 @@ class EpisodeSampler:
             frame.trajectories[i] = np.vstack([traj, [[x, y]]]) if len(traj) else np.array([[x, y]])
             plan = ep.current_plan(i)
             if len(plan):
-                frame.own_plans[i] = PlanView(source=i, hop_count=0, age_s=0.0, waypoints=plan)
+                frame.own_plans[i] = PlanView(source=i, hop_count=0, age_s=0.0, waypoints=plan,
+                                              **_intent_of(_core.goal_intent(ep, i) if self._shares_intent else None))
             self._sample_plans(i, now, frame)
             self._sample_decisions(i, frame)
             self._sample_counters(i, frame)
@@ -81,7 +90,8 @@ class EpisodeSampler:
         keys = set()
         for p in self.episode.peer_plans(i):
             held.append(PlanView(source=int(p.source_id), hop_count=int(p.hop_count),
-                                 age_s=max(0.0, now - float(p.generation_time_s)), waypoints=np.asarray(p.waypoints)))
+                                 age_s=max(0.0, now - float(p.generation_time_s)), waypoints=np.asarray(p.waypoints),
+                                 **_intent_of(p.intent if p.has_intent else None)))
             key = (int(p.source_id), int(p.sequence))
             keys.add(key)
             if p.hop_count >= 1 and key not in self._held_keys[i]:

@@ -14,6 +14,7 @@ Times are the messages' own ``utime`` (the robots' clock). Unknown channels and
 types are skipped; a file that is not an LCM log is an error."""
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 from typing import Dict, Iterator, List, Optional, Tuple
 
@@ -43,6 +44,19 @@ MAX_GAP_S = 60.0
 MAX_TOTAL_CELLS = 1 << 28
 JUMP_CONFIRMATIONS = 20
 
+
+
+def _plan_view(msg) -> PlanView:
+    """A plan_t or plan_intent_t as a PlanView (age 0: the caller ages it)."""
+    def points(xs, ys, count):
+        return np.column_stack([xs, ys]).astype(float) if count else np.zeros((0, 2))
+
+    intent = {}
+    if isinstance(msg, msgs.plan_intent_t):
+        intent = {"intent": points(msg.claim_x, msg.claim_y, msg.num_claims),
+                  "intent_radius_m": float(msg.claim_radius_m)}
+    return PlanView(source=int(msg.source_id), hop_count=int(msg.hop_count), age_s=0.0,
+                    waypoints=points(msg.x, msg.y, msg.num_waypoints), **intent)
 
 class _Robot:
     def __init__(self) -> None:
@@ -212,7 +226,7 @@ class LcmLogScene:
             self._robot(receiver)
             self._robot(transmitter)
             self.links[(min(receiver, transmitter), max(receiver, transmitter))] = t
-            if kind == "PLAN" and isinstance(msg, msgs.plan_t):
+            if kind == "PLAN" and isinstance(msg, msgs.PLAN_TYPES):
                 self.plan_rx_bytes += len(msg.encode())  # the plan itself (tags of a sealed team not counted)
                 self._heard(receiver, msg, t)
             elif kind == "MAP" and isinstance(msg, msgs.map_patch_t):
@@ -228,10 +242,8 @@ class LcmLogScene:
             self._pose(robot, msg)
         elif what in ("TX_MAP", "BELIEF") and isinstance(msg, msgs.map_patch_t):
             self._tile(robot, msg)
-        elif what == "TX_PLAN" and isinstance(msg, msgs.plan_t):
-            plan = PlanView(source=int(msg.source_id), hop_count=int(msg.hop_count), age_s=0.0,
-                            waypoints=np.column_stack([msg.x, msg.y]).astype(float) if msg.num_waypoints else
-                            np.zeros((0, 2)))
+        elif what == "TX_PLAN" and isinstance(msg, msgs.PLAN_TYPES):
+            plan = _plan_view(msg)
             if msg.hop_count == 0 and msg.source_id == rid:
                 robot.own_plan = (t, plan)
             elif msg.hop_count >= 1:
@@ -271,9 +283,7 @@ class LcmLogScene:
             return
         old = robot.heard.get(source)
         if old is None or msg.sequence > old[0]:
-            robot.heard[source] = (int(msg.sequence), msg.utime / 1e6, PlanView(
-                source=source, hop_count=int(msg.hop_count), age_s=0.0,
-                waypoints=np.column_stack([msg.x, msg.y]).astype(float) if msg.num_waypoints else np.zeros((0, 2))))
+            robot.heard[source] = (int(msg.sequence), msg.utime / 1e6, _plan_view(msg))
 
     def _status(self, rid: int, robot: _Robot, msg, t: float) -> None:
         robot.knowledge = float(msg.known_fraction)
@@ -305,8 +315,8 @@ class LcmLogScene:
                 frame.trajectories[rid] = np.asarray(r.trajectory, dtype=float)
             if r.own_plan is not None:
                 t_plan, plan = r.own_plan
-                frame.own_plans[rid] = PlanView(plan.source, plan.hop_count, max(0.0, t - t_plan), plan.waypoints)
-            frame.held_plans[rid] = [PlanView(p.source, p.hop_count, max(0.0, t - gen), p.waypoints)
+                frame.own_plans[rid] = dataclasses.replace(plan, age_s=max(0.0, t - t_plan))
+            frame.held_plans[rid] = [dataclasses.replace(p, age_s=max(0.0, t - gen))
                                      for _, gen, p in (r.heard[s] for s in sorted(r.heard))]
         frame.links = sorted(k for k, last in self.links.items() if t - last <= LINK_TIMEOUT_S
                              and k[0] in frame.poses and k[1] in frame.poses)

@@ -29,6 +29,10 @@ class PlanView:
     age_s: float
     waypoints: np.ndarray
     """(n, 2) metres."""
+    intent: Optional[np.ndarray] = None
+    """Goal-intent methods: (m, 2) claimed points, metres (None: the plan carries no intent)."""
+    intent_radius_m: float = 0.0
+    """Radius of each claimed disc, metres."""
 
 
 @dataclasses.dataclass

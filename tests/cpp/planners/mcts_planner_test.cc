@@ -492,7 +492,7 @@ PeerPlan WithClaims(PeerPlan p, std::vector<Eigen::Vector2d> points, double radi
 // A peer stands far east; its plan's replay covers only its own surroundings, but it
 // claims the region between it and the robot. Plan replay alone leaves the choice
 // unbiased; the claim steers the robot west. Under the "closer" yield rule the robot,
-// nearer to the claimed points than the peer, keeps them: no claim counts.
+// nearer to the claimed points than the peer's plan passes, keeps them: no claim counts.
 TEST(MctsPlanner, GoalIntentSteersAwayFromTheRegionAPeerClaimsBeyondItsPlan) {
   const std::vector<Eigen::Vector2d> claimed = {{35, 25}, {35, 17}, {35, 33}};
   int west_plan_only = 0, west_claimed = 0;
@@ -575,7 +575,7 @@ TEST(MctsPlanner, AFrontierClaimTakesTheClaimedPocketOutOfTheFallback) {
   EXPECT_GT(goal_x(true), here.x());   // claimed by the peer: go east
 }
 
-// The robot's own intent: the frontier cluster(s) its plan ends at, thinned to half a
+// The robot's own intent: the frontier cluster(s) its plan heads into, thinned to half a
 // radius apart; none unless the method shares intent.
 TEST(MctsPlanner, TheOwnIntentIsTheFrontierThePlanEndsAt) {
   Fixture f(false);
@@ -596,9 +596,9 @@ TEST(MctsPlanner, TheOwnIntentIsTheFrontierThePlanEndsAt) {
     EXPECT_EQ(f.belief.at(index), Cell::kFree) << "a frontier cell";
     for (size_t j = 0; j < i; ++j) EXPECT_GE((intent.points[i] - intent.points[j]).norm(), 0.5 * intent.radius_m - 1e-9);
   }
-  // The nearest point lies within reach (the lidar's range) of the plan's end.
+  // The nearest point lies within reach (the lidar's range) of the plan.
   double nearest = 1e9;
-  for (const auto& q : intent.points) nearest = std::min(nearest, (q - plan.back()).norm());
+  for (const auto& q : intent.points) nearest = std::min(nearest, DistanceToPlan(plan, q));
   EXPECT_LE(nearest, f.robot.lidar.range_m + 1e-9);
   MctsPlanner plain(Params(), PpiParams{}, PeerPlanUse::kSampleBuffer, f.robot, 0, "dmce");
   EXPECT_FALSE(plain.SharesIntent());

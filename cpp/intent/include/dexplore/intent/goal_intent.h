@@ -36,11 +36,11 @@ struct GoalIntentParams {
   /// "frontier": the claimed frontier cells and their unknown neighbours only.
   std::string region = "disc";
   double claim_radius_m = 0.0;  ///< region "disc": radius, metres; 0 = the robot's lidar range
-  /// The frontier clusters claimed: those with a cell within this of the
-  /// plan's end, metres; 0 = the robot's lidar range.
+  /// The frontier clusters claimed: those with a cell within this of a waypoint
+  /// of the plan (after the robot's position), metres; 0 = the robot's lidar range.
   double reach_m = 0.0;
   int max_points = 16;  ///< claimed points sent at most (thinned to half a radius apart)
-  /// "closer": a peer's claimed point counts only if the peer's plan ends
+  /// "closer": a peer's claimed point counts only if the peer's plan passes
   /// closer to it than this robot is (the nearer robot keeps a contested
   /// region); "always": every claimed point counts.
   std::string yield_rule = "closer";
@@ -59,11 +59,11 @@ struct GoalIntentParams {
     v("claim_radius_m", &P::claim_radius_m, "metres", "region disc: radius around each point; 0 = lidar range",
       InRange(0, 100).Because("0 = lidar range"));
     v("reach_m", &P::reach_m, "metres",
-      "clusters with a cell this close to the plan's end are claimed; 0 = lidar range",
+      "clusters with a cell this close to a waypoint of the plan are claimed; 0 = lidar range",
       InRange(0, 100).Because("0 = lidar range"));
     v("max_points", &P::max_points, "count", "claimed points sent at most", InRange(1, 64));
     v("yield_rule", &P::yield_rule, "",
-      "closer (a point counts if the claimant's plan ends nearer to it than this robot is) or always",
+      "closer (a point counts if the claimant's plan passes nearer to it than this robot is) or always",
       OneOf({"closer", "always"}, "closer or always"));
     v("fresh_s", &P::fresh_s, "seconds", "intents of plans older than this (T_c) are ignored", AtLeast(0));
   }
@@ -76,24 +76,29 @@ struct GoalIntentParams {
 /// if relayed.
 double ClaimProbability(const GoalIntentParams& params, int hop_count);
 
-/// The intent a robot sends for its plan ending at `plan_end`: the cells of
-/// `frontier_cells` (grid indices of its belief) that belong to a claimed
-/// cluster, i.e. `cluster_of[k]` is the cluster of frontier_cells[k] and a
-/// cluster is claimed if any of its cells lies within `reach_m` of plan_end.
-/// Points are taken nearest to plan_end first, each at least `spacing_m` from
-/// the points before it, up to `max_points`. Radius: `radius_m`.
+/// Distance from `p` to the nearest waypoint of `plan` after waypoint 0 (the
+/// robot's position; a plan of one point: that point), metres; infinite for
+/// an empty plan.
+double DistanceToPlan(const std::vector<Eigen::Vector2d>& plan, const Eigen::Vector2d& p);
+
+/// The intent a robot sends with `plan`: the cells of `frontier_cells` (grid
+/// indices of its belief) that belong to a claimed cluster, i.e.
+/// `cluster_of[k]` is the cluster of frontier_cells[k], and a cluster is
+/// claimed if any of its cells lies within `reach_m` of the plan
+/// (DistanceToPlan): the frontier the plan heads into, all of it, also
+/// where the plan's own scans will not reach. Points are taken nearest to the
+/// plan first, each at least `spacing_m` from the points before it, up to
+/// `max_points`. Radius: `radius_m`.
 GoalIntent MakeGoalIntent(const GridGeometry& geometry, const std::vector<int>& frontier_cells,
-                          const std::vector<int>& cluster_of, const Eigen::Vector2d& plan_end, double reach_m,
-                          double radius_m, double spacing_m, int max_points);
+                          const std::vector<int>& cluster_of, const std::vector<Eigen::Vector2d>& plan,
+                          double reach_m, double radius_m, double spacing_m, int max_points);
 
 /// The cells a received intent claims in `belief`, appended to `cells` as grid
 /// indices (each at most once per call; `scratch` is a per-cell stamp the
 /// caller keeps, resized as needed): cells unknown in `belief` within
 /// intent.radius_m of a claimed point (radius 0: the point's cell and its 8
-/// neighbours). With `yield_to` (this robot's position), a point counts only
-/// if `claimant_end` is nearer to it than *yield_to is.
-void ClaimedCells(const OccupancyGrid& belief, const GoalIntent& intent, const Eigen::Vector2d& claimant_end,
-                  const Eigen::Vector2d* yield_to, std::vector<uint32_t>* scratch, uint32_t stamp,
-                  std::vector<int32_t>* cells);
+/// neighbours).
+void ClaimedCells(const OccupancyGrid& belief, const GoalIntent& intent, std::vector<uint32_t>* scratch,
+                  uint32_t stamp, std::vector<int32_t>* cells);
 
 }  // namespace dexplore

@@ -172,7 +172,7 @@ class MctsPlanner final : public Planner {
   Decision Decide(const PlannerContext& ctx) override;
   std::vector<Eigen::Vector2d> CurrentPlan() const override { return current_plan_; }
   bool SharesIntent() const override { return gi_params_.enabled; }
-  /// gi.enabled: the frontier clusters the current plan ends at (goal_intent.h MakeGoalIntent).
+  /// gi.enabled: the frontier clusters the current plan heads into (goal_intent.h MakeGoalIntent).
   GoalIntent CurrentIntent() const override { return own_intent_; }
   /// Blacklists `goal` (1 m around it; the last 32 reports are kept). Gives up
   /// the last decision's goal and the tree only if that goal is within the 1 m:

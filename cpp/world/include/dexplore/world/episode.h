@@ -18,6 +18,7 @@
 #include "dexplore/common/param_table.h"
 #include "dexplore/metrics/coverage_tracker.h"
 #include "dexplore/metrics/threshold_crossing.h"
+#include "dexplore/metrics/transit.h"
 #include "dexplore/planners/method_params.h"
 #include "dexplore/sensing/lidar.h"
 #include "dexplore/sensing/radio.h"
@@ -40,6 +41,8 @@ struct EpisodeParams {
   /// diameter, at most 0.5 m (0.5 m for the default 1 m robot, 0.25 m for the
   /// 0.5 m urban robot), never finer than the ground truth.
   double planning_resolution_m = 0.0;
+  /// Metrics: passages narrower than this are transit (metrics/transit.h), metres.
+  double transit_width_m = kTransitPassageWidthM;
   RadioParams radio;
   RobotParams robot;
   AgentParams agent;                 ///< every robot's decision loop and exchange
@@ -67,6 +70,8 @@ struct EpisodeParams {
       "belief-map resolution (planning, scan insertion); 0 = automatic (half the robot diameter, at most 0.5 m, "
       "never finer than the map)",
       Custom([](double r) { return r == 0.0 || (r >= 0.01 && r <= 5.0); }, "0 (automatic) or in [0.01, 5]"));
+    v("transit_width_m", &EpisodeParams::transit_width_m, "metres",
+      "metrics: free space in no free disc of this diameter is transit (overlap_transit_share)", InRange(0.1, 100));
   }
   /// Every group, as a config addresses it (common/param_table.h): v(name, params).
   template <class V>
@@ -323,6 +328,10 @@ class Episode {
   /// their explorable truth cells; a robot maps a cell when its lidar observes it
   /// while its belief does not know it yet), the fraction two or more robots mapped.
   double OverlapMapped() const;
+  /// Of the explorable cells, the transit share; of those two or more robots observed, the
+  /// transit share (metrics/transit.h; the mask is computed at the first call).
+  std::pair<double, double> TransitShares() const;
+  mutable std::vector<uint8_t> transit_;
   double prev_coverage_ = 0.0;
   std::vector<double> knowledge_at_t95_;
 };

@@ -1,0 +1,95 @@
+"""Goal-level intent (dmce+gi, dmce+gi+mh): plans travel as plan_intent_t with the
+frontier region their source will explore next, receivers hold the intent, and the
+episode stays deterministic. The planner's rules are tested in C++
+(tests/cpp/planners/mcts_planner_test.cc, tests/cpp/intent/goal_intent_test.cc)."""
+import numpy as np
+import pytest
+
+import dexplore
+from dexplore import _core, msgs
+from dexplore.episode import build_episode
+
+
+def config(method="dmce+gi", **kw):
+    base = dict(env="forest", robots=3, method=method, seed=2, duration_s=60.0)
+    base.update(kw)
+    return dexplore.EpisodeConfig(**base)
+
+
+def strip_wall(metrics):
+    return {k: v for k, v in metrics.items() if k not in ("wall_s", "python_share")}
+
+
+def test_the_goal_intent_methods_are_dmce_with_intent():
+    for method, replay in (("dmce+gi", _core.PeerPlanUse.SAMPLE_BUFFER), ("dmce+gi+mh", _core.PeerPlanUse.FRESHEST)):
+        t = _core.method_traits(method)
+        assert t.goal_intent and t.shares_plans and t.peer_plans == replay
+        assert t.planner == _core.PlannerKind.MCTS and not t.ppi
+    assert not any(_core.method_traits(m).goal_intent for m in _core.method_names() if "+gi" not in m)
+    assert "gi" in _core.method_param_groups()
+
+
+def test_robots_send_and_hold_intents_and_the_episode_is_deterministic():
+    episode, _ = build_episode(config())
+    held_with_intent, own_intents = 0, 0
+    for _ in range(40):
+        episode.run_until(episode.time_s + 1.0)
+        for i in range(3):
+            intent = _core.goal_intent(episode, i)
+            if not intent.empty():
+                own_intents += 1
+                assert intent.radius_m == pytest.approx(8.0)  # the default lidar's range
+                assert 1 <= len(intent.points) <= 16
+            for p in episode.peer_plans(i):
+                assert p.has_intent, "every plan of a goal-intent team travels as a plan_intent_t"
+                held_with_intent += not p.intent.empty()
+    assert own_intents > 20 and held_with_intent > 20
+    a = dexplore.run_episode(config())
+    b = dexplore.run_episode(config())
+    assert strip_wall(a.metrics) == strip_wall(b.metrics)
+    assert a.metrics["plan_messages"] > 0
+    # The true encoding is measured: each copy is at least the plan_intent_t header.
+    assert a.metrics["plan_bytes"] >= a.metrics["plan_messages"] * _core.encoded_plan_intent_size(1, 0)
+    # Claims were in force in the robots' rollouts; a method without intent reports none.
+    assert a.metrics["gi_claims_mean"] > 0 and a.metrics["gi_claimed_area_mean_m2"] > 0
+    assert "gi_claims_mean" not in dexplore.run_episode(config("dmce")).metrics
+
+
+def test_the_codec_reads_both_plan_types_and_rejects_bad_intents():
+    plan = _core.PeerPlan()
+    plan.source_id = plan.sender_id = 1
+    plan.sequence = 3
+    plan.waypoints = np.array([[1.0, 2.0], [3.0, 4.0]])
+    old = _core.encode_plan(plan, 0.0)
+    assert isinstance(msgs.decode_plan(old), msgs.plan_t)
+    plan.has_intent = True
+    intent = _core.GoalIntent()
+    intent.points = np.array([[5.0, 5.0], [6.0, 5.5]])
+    intent.radius_m = 4.0
+    plan.intent = intent
+    new = _core.encode_plan(plan, 0.0)
+    assert len(new) == _core.encoded_plan_intent_size(2, 2)
+    decoded = msgs.decode_plan(new)
+    assert isinstance(decoded, msgs.plan_intent_t) and decoded.num_claims == 2
+    assert decoded.claim_radius_m == pytest.approx(4.0)
+    reason, got = _core.decode_plan(new, 3, 1.0)
+    assert reason == "none" and got.has_intent and got.intent == intent
+    reason, got = _core.decode_plan(old, 3, 1.0)
+    assert reason == "none" and not got.has_intent
+    decoded.claim_radius_m = float("nan")
+    assert _core.decode_plan(decoded.encode(), 3, 1.0)[0] == "non_finite"
+    with pytest.raises(ValueError):
+        msgs.decode_plan(b"\x00" * 60)
+
+
+def test_the_recording_scene_carries_the_intent():
+    from dexplore.viz.from_episode import EpisodeSampler
+
+    episode, _ = build_episode(config("dmce+gi+mh"))
+    sampler = EpisodeSampler(episode)
+    episode.run_until(20.0)
+    frame = sampler.frame(full=True)
+    intents = [p for p in frame.own_plans.values() if p.intent is not None and len(p.intent)]
+    assert intents and all(p.intent_radius_m > 0 for p in intents)
+    held = [p for plans in frame.held_plans.values() for p in plans]
+    assert held and all(p.intent is not None for p in held)
