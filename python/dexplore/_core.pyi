@@ -1221,7 +1221,7 @@ class GoalIntentParams:
     @property
     def claim_radius_m(self) -> float:
         """
-        region disc: radius around each point; 0 = lidar range, metres; must be in [0, 100]
+        radius of the disc each claimed point claims; 0 = lidar range, metres; must be in [0, 100]
         """
     @claim_radius_m.setter
     def claim_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1269,7 +1269,7 @@ class GoalIntentParams:
     @property
     def region(self) -> str:
         """
-        disc (unknown cells within claim_radius_m of the points) or frontier (the frontier cells and their unknown neighbours); must be one of disc or frontier
+        disc (unknown cells within claim_radius_m of the points count as seen) or frontier (claimed frontier cells are struck from frontier actions and the fallback); must be one of disc or frontier
         """
     @region.setter
     def region(self, arg0: str) -> None:

@@ -26,6 +26,7 @@ GROUPS = {
     "frontier": _core.FrontierParams,
     "mcts": _core.MctsParams,
     "ppi": _core.PpiParams,
+    "gi": _core.GoalIntentParams,
     "gossip": _core.GossipParams,
     "rrt": _core.RrtParams,
     "mmpf": _core.MmpfParams,
@@ -72,7 +73,7 @@ def _bad_value(check: str, default):
 
 
 def test_every_group_of_the_config_has_a_member_list():
-    assert set(method_groups()) == {"frontier", "mcts", "ppi", "gossip", "rrt", "mmpf", "marvel"}
+    assert set(method_groups()) == {"frontier", "mcts", "ppi", "gi", "gossip", "rrt", "mmpf", "marvel"}
     assert set(GROUPS) == set(("episode", "agent", "robot", "lidar", "radio", "base", "localization")) | set(method_groups())
     for group, cls in GROUPS.items():
         assert cls.param_fields(), group

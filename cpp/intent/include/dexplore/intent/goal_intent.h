@@ -20,9 +20,9 @@
 namespace dexplore {
 
 /// Parameters of goal-level intent, config group "gi". The sender's fields
-/// (region, claim_radius_m, reach_m, max_points) shape the intent it sends;
-/// the receiver's (mode, weight, relayed_weight, yield_rule, fresh_s) how it
-/// counts what it receives. `enabled` is set by the method.
+/// (claim_radius_m, reach_m, max_points) shape the intent it sends; the
+/// receiver's (mode, weight, relayed_weight, region, yield_rule, fresh_s) how
+/// it counts what it receives. `enabled` is set by the method.
 struct GoalIntentParams {
   bool enabled = false;
   /// "hard": a claimed cell is seen by its claimant in every rollout; "soft":
@@ -32,10 +32,12 @@ struct GoalIntentParams {
   /// A relayed intent (hop_count >= 1) counts with this factor of a direct one's
   /// probability (1: as much as direct; 0: direct intents only).
   double relayed_weight = 1.0;
-  /// "disc": the unknown cells within claim_radius_m of the claimed points;
-  /// "frontier": the claimed frontier cells and their unknown neighbours only.
+  /// "disc": the unknown cells within claim_radius_m of the claimed points count
+  /// as seen in rollouts; "frontier": no cell is claimed for the rollouts, the
+  /// claimed frontier cells (within half a radius of a point) are struck from
+  /// the robot's frontier root actions and its fallback (frontier bidding).
   std::string region = "disc";
-  double claim_radius_m = 0.0;  ///< region "disc": radius, metres; 0 = the robot's lidar range
+  double claim_radius_m = 0.0;  ///< radius of each claimed disc, metres; 0 = the robot's lidar range
   /// The frontier clusters claimed: those with a cell within this of a waypoint
   /// of the plan (after the robot's position), metres; 0 = the robot's lidar range.
   double reach_m = 0.0;
@@ -54,9 +56,10 @@ struct GoalIntentParams {
     v("weight", &P::weight, "unitless", "soft claims: share of rollouts a claim holds in", InRange(0, 1, "(]"));
     v("relayed_weight", &P::relayed_weight, "unitless",
       "a relayed intent counts with this factor of a direct one (0: direct only)", InRange(0, 1));
-    v("region", &P::region, "", "disc (unknown cells within claim_radius_m of the points) or frontier (the "
-      "frontier cells and their unknown neighbours)", OneOf({"disc", "frontier"}, "disc or frontier"));
-    v("claim_radius_m", &P::claim_radius_m, "metres", "region disc: radius around each point; 0 = lidar range",
+    v("region", &P::region, "", "disc (unknown cells within claim_radius_m of the points count as seen) or "
+      "frontier (claimed frontier cells are struck from frontier actions and the fallback)",
+      OneOf({"disc", "frontier"}, "disc or frontier"));
+    v("claim_radius_m", &P::claim_radius_m, "metres", "radius of the disc each claimed point claims; 0 = lidar range",
       InRange(0, 100).Because("0 = lidar range"));
     v("reach_m", &P::reach_m, "metres",
       "clusters with a cell this close to a waypoint of the plan are claimed; 0 = lidar range",
