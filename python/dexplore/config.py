@@ -284,12 +284,14 @@ class EpisodeConfig:
                     params.set(f"{group}.{name}", value)
                 except ValueError as err:
                     raise DexploreError(str(err)) from None
-        if not params.get("marvel.weights"):  # "" = the policy shipped with the package, where there is one
-            from .policy_file import shipped_policy_path
+        from .policy_file import resolve_weights, shipped_policy_path
 
+        if not params.get("marvel.weights"):  # "" = the policy shipped with the package, where there is one
             shipped = shipped_policy_path()
             if shipped.is_file():
                 params.set("marvel.weights", str(shipped))
+        else:  # a shipped policy's name (e.g. "turtlebot3") is its file
+            params.set("marvel.weights", resolve_weights(params.get("marvel.weights")))
         episode = params.episode
         try:
             episode.validate()

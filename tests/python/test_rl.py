@@ -311,6 +311,24 @@ def test_results_name_their_policy(tmp_path):
     assert trial_id(EpisodeConfig(method="frontier")) == trial_id(EpisodeConfig(method="frontier"))
 
 
+def test_the_turtlebot3_policy_ships_beside_the_default_and_is_chosen_by_name():
+    from dexplore.policy_file import SHIPPED_POLICIES, effective_policy_path, policy_digest
+
+    assert set(SHIPPED_POLICIES) == {"turtlebot3"}
+    tb3 = shipped_policy_path("turtlebot3")
+    assert tb3.is_file() and tb3 != shipped_policy_path()
+    assert load_policy(tb3).hidden == load_policy().hidden  # the same network, other weights
+    named = EpisodeConfig(env="indoor", method="marvel", robots=2, duration_s=20.0,
+                          params={"marvel": {"weights": "turtlebot3"}})
+    assert effective_policy_path(named) == tb3
+    assert effective_policy_path(EpisodeConfig(env="indoor", method="marvel")) == shipped_policy_path()
+    # The robots load the file the name stands for, and the results say which one it was.
+    assert dexplore.run_episode(named).metrics["marvel_policy"] == policy_digest(tb3) != policy_digest(
+        shipped_policy_path())
+    with pytest.raises(DexploreError, match="turtlebot3"):
+        dexplore.run_episode(EpisodeConfig(method="marvel", params={"marvel": {"weights": "turtlebot4"}}))
+
+
 def test_train_cli_needs_an_empty_out_or_resume(tmp_path):
     (tmp_path / "checkpoint.pt").write_bytes(b"x")
     p = _cli("train", "marvel", "--out", str(tmp_path), "--steps", "10", "--quiet")
