@@ -36,8 +36,9 @@ PlanLimits Limits(int robots = 5) {
   return l;
 }
 
-// Re-encodes a real plan_t with one field changed (bypassing EncodePlan's checks).
-std::vector<uint8_t> Raw(const dexplore_msgs::plan_t& msg) {
+// Re-encodes a real plan_t (or plan_intent_t) with one field changed (bypassing EncodePlan's checks).
+template <typename Message>
+std::vector<uint8_t> Raw(const Message& msg) {
   std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
   msg.encode(out.data(), 0, static_cast<int>(out.size()));
   return out;
@@ -334,23 +335,19 @@ PeerPlan WithIntent(PeerPlan p) {
   return p;
 }
 
-std::vector<uint8_t> RawIntent(const dexplore_msgs::plan_intent_t& msg) {
-  std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
-  msg.encode(out.data(), 0, static_cast<int>(out.size()));
-  return out;
-}
-
+// Msg()'s plan with two claimed points (plan_t's fields, then the intent).
 dexplore_msgs::plan_intent_t IntentMsg() {
+  const dexplore_msgs::plan_t p = Msg();
   dexplore_msgs::plan_intent_t m;
-  m.utime = 12300000;
-  m.source_id = 2;
-  m.sender_id = 2;
-  m.hop_count = 0;
-  m.age_us = 0;
-  m.sequence = 41;
-  m.num_waypoints = 2;
-  m.x = {1.0f, 2.0f};
-  m.y = {3.0f, 4.0f};
+  m.utime = p.utime;
+  m.source_id = p.source_id;
+  m.sender_id = p.sender_id;
+  m.hop_count = p.hop_count;
+  m.age_us = p.age_us;
+  m.sequence = p.sequence;
+  m.num_waypoints = p.num_waypoints;
+  m.x = p.x;
+  m.y = p.y;
   m.claim_radius_m = 4.0f;
   m.num_claims = 2;
   m.claim_x = {5.0f, 6.0f};
@@ -417,7 +414,7 @@ TEST(PlanIntentCodec, ARelayedCopyKeepsTheIntentAndItsType) {
 
 TEST(PlanIntentCodec, RejectsEachKindOfBadIntent) {
   const auto decode = [](const dexplore_msgs::plan_intent_t& m) {
-    const std::vector<uint8_t> b = RawIntent(m);
+    const std::vector<uint8_t> b = Raw(m);
     PeerPlan out;
     return DecodePlan(b.data(), b.size(), Limits(), 20.0, &out);
   };
@@ -443,7 +440,7 @@ TEST(PlanIntentCodec, RejectsEachKindOfBadIntent) {
   m.claim_y.assign(65, 1.0f);
   EXPECT_EQ(decode(m), PlanReject::kBadCount);
   // A hostile count never allocates: a huge or negative num_claims in short bytes.
-  std::vector<uint8_t> b = RawIntent(IntentMsg());
+  std::vector<uint8_t> b = Raw(IntentMsg());
   const size_t count_at = static_cast<size_t>(EncodedPlanSize(2)) + 4;
   for (const uint32_t hostile : {0x7FFFFFFFu, 0xFFFFFFFFu, 3u}) {
     std::vector<uint8_t> h = b;
@@ -476,7 +473,7 @@ TEST(PlanIntentCodecFuzz, MutatedIntentMessagesNeverGetAnythingInvalidIn) {
       m.claim_y.push_back(static_cast<float>(rng.Uniform(0.0, 50.0)));
     }
     m.claim_radius_m = static_cast<float>(rng.Uniform(-2.0, 120.0));
-    std::vector<uint8_t> bytes = RawIntent(m);
+    std::vector<uint8_t> bytes = Raw(m);
     for (int f = 0; f < static_cast<int>(rng.UniformInt(3)); ++f)
       bytes[rng.UniformInt(bytes.size())] ^= static_cast<uint8_t>(1u << rng.UniformInt(8));
     if (rng.Uniform() < 0.2) bytes.resize(rng.UniformInt(bytes.size()));

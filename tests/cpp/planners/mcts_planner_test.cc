@@ -158,20 +158,26 @@ TEST(MctsPlanner, AGoalWhoseSurroundingsBecameKnownIsExhausted) {
   }
 }
 
-TEST(MctsPlanner, FallbackSkipsTheFrontierAPeersPlanWillSee) {
-  // Everything is known but two small pockets: one 8 m west of the robot, one 15 m east.
+// Everything is known but two 3 x 3 cell pockets on the robot's row: one 8 m west
+// (kWestPocketCells), one 15 m east.
+constexpr int kWestPocketCells = 16, kEastPocketCells = 30;
+Fixture TwoPockets() {
   Fixture f(false);
   const GridGeometry& g = f.truth.geometry();
   for (int i = 0; i < g.size(); ++i) f.belief.Set(i, f.truth.at(i));
   const Eigen::Vector2i here = g.WorldToCell(f.position);
-  const auto pocket = [&](int cx) {
+  for (const int cx : {here.x() - kWestPocketCells, here.x() + kEastPocketCells})
     for (int y = here.y() - 1; y <= here.y() + 1; ++y)
       for (int x = cx - 1; x <= cx + 1; ++x) f.belief.Set(g.Index(x, y), Cell::kUnknown);
-  };
-  const int west = here.x() - 16, east = here.x() + 30;
-  pocket(west);
-  pocket(east);
   f.Inflate();
+  return f;
+}
+
+TEST(MctsPlanner, FallbackSkipsTheFrontierAPeersPlanWillSee) {
+  const Fixture f = TwoPockets();
+  const GridGeometry& g = f.truth.geometry();
+  const Eigen::Vector2i here = g.WorldToCell(f.position);
+  const int west = here.x() - kWestPocketCells;
   const auto goal_x = [&](bool peer) {
     Fixture run = f;
     if (peer) run.plans = {Plan(1, run.time_s, {g.CellCenter(west, here.y()), g.CellCenter(west, here.y() + 2)})};
@@ -545,18 +551,10 @@ TEST(MctsPlanner, GoalIntentSteersAwayFromTheRegionAPeerClaimsBeyondItsPlan) {
 // Region "frontier": a claim takes the claimed frontier out of the fallback's (and the
 // root's frontier actions') choice, and discounts no rollout gain.
 TEST(MctsPlanner, AFrontierClaimTakesTheClaimedPocketOutOfTheFallback) {
-  Fixture f(false);
+  const Fixture f = TwoPockets();
   const GridGeometry& g = f.truth.geometry();
-  for (int i = 0; i < g.size(); ++i) f.belief.Set(i, f.truth.at(i));
   const Eigen::Vector2i here = g.WorldToCell(f.position);
-  const auto pocket = [&](int cx) {
-    for (int y = here.y() - 1; y <= here.y() + 1; ++y)
-      for (int x = cx - 1; x <= cx + 1; ++x) f.belief.Set(g.Index(x, y), Cell::kUnknown);
-  };
-  const int west = here.x() - 16, east = here.x() + 30;
-  pocket(west);
-  pocket(east);
-  f.Inflate();
+  const int west = here.x() - kWestPocketCells;
   const Eigen::Vector2d west_point = g.CellCenter(west + 2, here.y());  // a frontier cell of the pocket
   const auto goal_x = [&](bool claimed) {
     Fixture run = f;
