@@ -350,3 +350,18 @@ def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def test_a_goal_intent_recording_draws_the_claimed_discs(tmp_path):
+    path = tmp_path / "gi.mcap"
+    run_episode(small_config(method="dmce+gi+mh"), observers=[EpisodeRecorder(path)])
+    for topic in (fo.TOPIC_PLANS, fo.held_plans_topic(0)):
+        entities = [e for _, u in decoded(path, topic) for e in u.entities]
+        with_intent = [e for e in entities if any(kv.key == "intent_points" for kv in e.metadata)]
+        assert with_intent, topic
+        for e in with_intent:
+            meta = {kv.key: kv.value for kv in e.metadata}
+            # the plan's line, then one closed ring per claimed point
+            assert len(e.lines) == 1 + int(meta["intent_points"]) and float(meta["intent_radius_m"]) > 0
+            ring = e.lines[1].points
+            assert (ring[0].x, ring[0].y) == pytest.approx((ring[-1].x, ring[-1].y))
