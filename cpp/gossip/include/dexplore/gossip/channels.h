@@ -9,7 +9,8 @@
 ///   DX<i>_GOAL_RESULT goal_result_t robot -> daemon  (what the navigation stack made of a goal)
 ///   DX<i>_STATUS      status_t     daemon -> anyone  (heartbeat, counters)
 ///   DX<i>_BELIEF      map_patch_t  daemon -> world   (lockstep only: changed belief tiles)
-///   DX<i>_TX_PLAN     plan_t       daemon -> radio   (own and relayed plans)
+///   DX<i>_TX_PLAN     plan_t       daemon -> radio   (own and relayed plans; plan_intent_t
+///                                                    for the goal-intent methods)
 ///   DX<i>_TX_MAP      map_patch_t  daemon -> radio   (belief tiles)
 ///   DX<i>_TX_BEACON   pose_t       daemon -> radio   (who is in range)
 ///   DX<j>_RX<i>_PLAN / _MAP / _BEACON   radio -> daemon j: robot i's
