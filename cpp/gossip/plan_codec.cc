@@ -7,17 +7,9 @@
 #include <dexplore_msgs/plan_t.hpp>
 #include <stdexcept>
 
-namespace dexplore {
+#include "dexplore/gossip/messages.h"
 
-namespace {
-/// The LCM fingerprint an encoding starts with (0 if it is too short to hold one).
-uint64_t FingerprintOf(const uint8_t* data, size_t size) noexcept {
-  if (data == nullptr || size < 8) return 0;
-  uint64_t fingerprint = 0;
-  for (int i = 0; i < 8; ++i) fingerprint = (fingerprint << 8) | data[i];
-  return fingerprint;
-}
-}  // namespace
+namespace dexplore {
 
 const char* PlanRejectName(PlanReject reason) {
   switch (reason) {
@@ -104,8 +96,8 @@ std::vector<uint8_t> EncodePlan(const PeerPlan& plan, double now_s) {
 }
 
 bool IsPlanMessage(const uint8_t* data, size_t size) noexcept {
-  return FingerprintOf(data, size) == static_cast<uint64_t>(dexplore_msgs::plan_t::getHash()) ||
-         FingerprintOf(data, size) == static_cast<uint64_t>(dexplore_msgs::plan_intent_t::getHash());
+  return FingerprintIs(data, size, dexplore_msgs::plan_t::getHash()) ||
+         FingerprintIs(data, size, dexplore_msgs::plan_intent_t::getHash());
 }
 
 PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits, double now_s, PeerPlan* out,
@@ -113,10 +105,8 @@ PlanReject DecodePlan(const uint8_t* data, size_t size, const PlanLimits& limits
   constexpr size_t kHeader = static_cast<size_t>(EncodedPlanSize(0));
   if (data == nullptr || size < kHeader || size > (size_t{1} << 24)) return PlanReject::kMalformed;
   // A message of another type is malformed, whatever its bytes at the count's offset say.
-  const uint64_t fingerprint = FingerprintOf(data, size);
-  const bool with_intent = fingerprint == static_cast<uint64_t>(dexplore_msgs::plan_intent_t::getHash());
-  if (!with_intent && fingerprint != static_cast<uint64_t>(dexplore_msgs::plan_t::getHash()))
-    return PlanReject::kMalformed;
+  const bool with_intent = FingerprintIs(data, size, dexplore_msgs::plan_intent_t::getHash());
+  if (!with_intent && !FingerprintIs(data, size, dexplore_msgs::plan_t::getHash())) return PlanReject::kMalformed;
   // Every field is read in place (what LCM's decoder reads: big-endian, floats as IEEE 754
   // bits), each count checked against the limits and the size before anything is allocated:
   // lcm-gen resizes its arrays to a count before it checks the length.
