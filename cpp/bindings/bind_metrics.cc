@@ -2,12 +2,15 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bindings.h"
 #include "dexplore/metrics/coverage_tracker.h"
 #include "dexplore/metrics/threshold_crossing.h"
+#include "dexplore/metrics/transit.h"
 
 namespace dexplore::bindings {
 
@@ -64,11 +67,26 @@ void AddThresholdCrossingBindings(py::module_& m) {
              return c.reached() ? py::cast(c.time_s()) : py::none();
            }, "the crossing instant, seconds, or None");
 }
+
+void AddTransitBindings(py::module_& m) {
+  m.def("transit_cells", [](const OccupancyGrid& truth, double passage_width_m) {
+          if (!(passage_width_m > 0.0))
+            throw std::invalid_argument("passage_width_m must be > 0 (metres), got " + std::to_string(passage_width_m));
+          const std::vector<uint8_t> transit = TransitCells(truth, passage_width_m);
+          const GridGeometry& g = truth.geometry();
+          py::array_t<uint8_t> out({g.height, g.width});
+          std::copy(transit.begin(), transit.end(), out.mutable_data());
+          return out;
+        }, py::arg("truth"), py::arg("passage_width_m") = kTransitPassageWidthM,
+        "transit cells of a ground truth (free cells in no free disc of diameter passage_width_m, metres): "
+        "(height, width) uint8 mask, 1 = transit, row 0 = lowest y (metrics/transit.h)");
+}
 }  // namespace
 
 void AddMetricsBindings(py::module_& m) {
   AddCoverageTrackerBindings(m);
   AddThresholdCrossingBindings(m);
+  AddTransitBindings(m);
 }
 
 }  // namespace dexplore::bindings

@@ -93,3 +93,21 @@ def test_the_recording_scene_carries_the_intent():
     assert intents and all(p.intent_radius_m > 0 for p in intents)
     held = [p for plans in frame.held_plans.values() for p in plans]
     assert held and all(p.intent is not None for p in held)
+
+
+def test_transit_cells_are_the_narrow_passages_not_the_rooms():
+    # Two 10 m x 10 m rooms joined by a 2 m wide, 6 m long corridor (0.25 m cells; 1 free, 2 occupied).
+    res = 0.25
+    cells = np.full((48, 112), 2, np.uint8)
+    cells[4:44, 4:44] = 1  # room A: x 1-11 m
+    cells[4:44, 68:108] = 1  # room B: x 17-27 m
+    cells[20:28, 44:68] = 1  # corridor: y 5-7 m
+    transit = _core.transit_cells(_core.OccupancyGrid(cells, res), 3.0)
+    assert transit.shape == cells.shape and transit.dtype == np.uint8
+    assert transit[20:28, 48:64].all()  # the corridor, away from its mouths
+    assert not transit[10:38, 10:38].any() and not transit[10:38, 74:102].any()  # the rooms' insides
+    assert not transit[cells == 2].any()  # walls are never transit
+    # A 1.5 m passage width leaves the 2 m corridor out: a 1.5 m disc fits in it.
+    assert not _core.transit_cells(_core.OccupancyGrid(cells, res), 1.5)[20:28, 48:64].any()
+    with pytest.raises(ValueError, match="passage_width_m"):
+        _core.transit_cells(_core.OccupancyGrid(cells, res), 0.0)
