@@ -5,6 +5,7 @@
 #   with the test extra also Java, Xvfb, xdotool, ffmpeg and faketime (tools the tests drive).
 #   PyPI (into .venv): the package and its deps (lcm, numpy, matplotlib, ...);
 #   pass extras as arguments, e.g. `scripts/setup.sh test`.
+#   DEXPLORE_CPP_TESTS=1: build the C++ GoogleTest suites with the package, in build/python.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -32,6 +33,16 @@ extras=""
 if [ $# -gt 0 ]; then extras="[$(IFS=,; echo "$*")]"; fi
 export CMAKE_BUILD_PARALLEL_LEVEL="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q ".${extras}"
+build_args=()
+if [ "${DEXPLORE_CPP_TESTS:-0}" = 1 ]; then
+  # The GoogleTest suites build in the package's own build (build/python), so the C++ core compiles
+  # once for both (scripts/test-all.sh runs ctest there). That build must outlive pip, so it runs
+  # in .venv, not in an isolated environment: first the build requirements pyproject.toml names.
+  # shellcheck disable=SC2046
+  .venv/bin/python -m pip install -q $(.venv/bin/python -c \
+    'import tomllib; print(" ".join(tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
+  build_args=(--no-build-isolation -C build-dir=build/python -C cmake.define.DEXPLORE_BUILD_TESTS=ON)
+fi
+.venv/bin/python -m pip install -q "${build_args[@]}" ".${extras}"
 version=$(.venv/bin/dexplore --version)
 echo "setup: dexplore ${version} installed in .venv"
