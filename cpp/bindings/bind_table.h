@@ -65,7 +65,8 @@ py::class_<Owner, Options...>& BindTable(py::class_<Owner, Options...>& cls) {
           "keys",
           [](Owner& self) {
             std::vector<std::string> out;
-            for (const ParamTable::Entry& e : self.Table().entries())
+            const ParamTable table = self.Table();  // named: a range-for over a temporary's member would dangle
+            for (const ParamTable::Entry& e : table.entries())
               if (!e.alias) out.push_back(e.Key());
             return out;
           },

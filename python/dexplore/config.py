@@ -19,7 +19,9 @@ prints it.
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
+import functools
 import json
 import math
 from pathlib import Path
@@ -317,6 +319,14 @@ def load_profile(profile: str) -> Dict[str, Dict[str, Any]]:
     if not path.is_file():
         raise DexploreError(f"unknown profile '{profile}'; use one of {', '.join(profile_names())}, a .toml file "
                             "of parameter groups, or 'none'")
+    stat = path.stat()
+    return copy.deepcopy(_checked_profile(str(path.resolve()), stat.st_mtime_ns, stat.st_size))
+
+
+@functools.lru_cache(maxsize=32)
+def _checked_profile(path: str, mtime_ns: int, size: int) -> Dict[str, Dict[str, Any]]:
+    """A profile file's checked tables, read once per version of the file (a sweep lowers
+    thousands of configs; mtime and size in the key re-read an edited file)."""
     table = load_table(path)
     groups = known_groups()
     for group, values in table.items():

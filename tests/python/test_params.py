@@ -137,3 +137,11 @@ def test_list_params_prints_every_field(capsys):
     assert [line.split(" = ")[0] for line in out] == [f"{f['group']}.{f['name']}" for f in fields]
     assert "mcts.gamma = 0.8 [unitless]  discount of the UCT statistics per visit; must be in (0, 1]" in out
     assert len(fields) == len(FIELDS)
+
+
+def test_keys_name_every_field_in_table_order():
+    # keys() once iterated a temporary table's entries (dangling); many calls make garbage likely.
+    params = _core.RunParams()
+    expected = [f"{f['group']}.{f['name']}" if f["group"] else f["name"] for f in params.fields()]
+    for _ in range(200):
+        assert params.keys() == expected

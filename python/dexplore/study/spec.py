@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 import hashlib
 import itertools
 import json
@@ -370,9 +371,16 @@ def _apply(cfg: EpisodeConfig, key: str, value: Any) -> None:
 # Canonical configs and trial ids
 # ---------------------------------------------------------------------------
 def _structs(cfg: EpisodeConfig):
-    """(EpisodeParams, MethodParams) with defaults for cfg's world kind and no user overrides."""
-    bare = EpisodeConfig(env=cfg.env, method=cfg.method)
-    kind = cfg.env if cfg.env in world_kinds() else None
+    """(EpisodeParams, MethodParams) with defaults for cfg's world kind and no user overrides.
+    Shared between calls: read them, never change them."""
+    return _default_structs(cfg.env, cfg.method)
+
+
+@functools.lru_cache(maxsize=64)
+def _default_structs(env: str, method: str):
+    # They depend on the world kind and the method only; a sweep asks for them per trial and key.
+    bare = EpisodeConfig(env=env, method=method)
+    kind = env if env in world_kinds() else None
     return bare.lower(kind)
 
 
