@@ -265,6 +265,28 @@ def test_a_tiny_training_run_improves_reward(tmp_path):
     assert last - first > 0.25 * abs(first) + 0.1, (first, last)
 
 
+def test_two_rollout_workers_train_the_same_policy_as_one(tmp_path):
+    cfg = _tiny(steps=900, robots=[1, 3])
+    Trainer(tmp_path / "one", cfg, progress=False).run()
+    p = _cli("train", "marvel", "--out", str(tmp_path / "two"), "--config", str(_config_file(tmp_path, cfg)),
+             "--workers", "2", "--quiet")
+    assert p.returncode == 0, p.stderr
+    one, two = _curve(tmp_path / "one" / "learning_curve.csv"), _curve(tmp_path / "two" / "learning_curve.csv")
+    assert len(one) == len(two) >= 3
+    for row in one + two:
+        row.pop("wall_s")
+    assert one == two
+    assert (tmp_path / "one" / "policy.npz").read_bytes() == (tmp_path / "two" / "policy.npz").read_bytes()
+    bad = _cli("train", "marvel", "--out", str(tmp_path / "bad"), "--workers", "0", "--quiet")
+    assert bad.returncode == 2 and "--workers" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def _config_file(tmp_path, cfg):
+    path = tmp_path / "cfg.json"
+    path.write_text(json.dumps({k: getattr(cfg, k) for k in cfg.__dataclass_fields__}))
+    return path
+
+
 def test_resume_refuses_other_settings(tmp_path):
     Trainer(tmp_path, _tiny(steps=300), progress=False).run()
     with pytest.raises(DexploreError, match="hidden"):

@@ -22,6 +22,8 @@ def register(sub) -> None:
     p.add_argument("--resume", action="store_true", help="continue the run in DIR from its checkpoint")
     p.add_argument("--seed", type=int, metavar="S", help="training seed [0]")
     p.add_argument("--config", metavar="FILE", help="JSON file of TrainConfig fields (e.g. a train_config.json)")
+    p.add_argument("--workers", type=int, default=1, metavar="N",
+                   help="rollout processes (the update stays in this one); the run is the same for any N [1]")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=main)
 
@@ -58,6 +60,6 @@ def main(args) -> int:
     if args.seed is not None:
         values["seed"] = args.seed
     cfg = TrainConfig(**values)
-    policy = Trainer(args.out, cfg, resume=args.resume, progress=not args.quiet).run()
+    policy = Trainer(args.out, cfg, resume=args.resume, progress=not args.quiet, workers=args.workers).run()
     print(f"policy: {policy}", file=sys.stderr)
     return 0

@@ -17,7 +17,9 @@ Everything lands in OUT: train_config.json, checkpoint.pt (after every
 iteration, written atomically), policy.npz (the latest policy),
 learning_curve.csv and learning_curve.png. --resume continues from the
 checkpoint; the random streams are saved with it, so a resumed run equals an
-uninterrupted one."""
+uninterrupted one. --workers N runs the rollouts in N processes (rl/rollout.py:
+each episode is fixed by the iteration's seed and its index), and the run is
+the same for any N."""
 from __future__ import annotations
 
 import csv
@@ -36,11 +38,10 @@ try:
 except ImportError as err:  # pragma: no cover - exercised only without the extra
     raise ImportError("dexplore train needs PyTorch: pip install 'dexplore[learn]'") from err
 
-from ..config import EpisodeConfig
 from ..errors import DexploreError
 from ..io import write_atomic
 from ..policy_file import FEATURE_NAMES, load_policy
-from .marvel_env import MarvelParallelEnv, RewardParams
+from .rollout import Rollouts
 from .model import MarvelNet, export_npz
 
 #: World kinds and team sizes by stage; a stage starts at this fraction of the steps.
@@ -102,52 +103,6 @@ def stage_of(progress: float, cfg: TrainConfig):
     return index, worlds, robots
 
 
-def _softmax_sample(logits: np.ndarray, count: int, rng: np.random.Generator):
-    z = logits[:count].astype(np.float64)
-    z = z - z.max()
-    p = np.exp(z)
-    p /= p.sum()
-    a = int(rng.choice(count, p=p))
-    return a, float(np.log(p[a]))
-
-
-def collect(env: MarvelParallelEnv, policy, rng: np.random.Generator, seed: int) -> Dict[str, Any]:
-    """One episode with the sampled policy: per-decision arrays and episode stats."""
-    obs, _ = env.reset(seed=seed)
-    n = len(env.possible_agents)
-    traj: List[Dict[str, list]] = [{"x": [], "m": [], "a": [], "logp": [], "t": [], "r": []} for _ in range(n)]
-    episode_return = 0.0
-    while env.agents:
-        actions = {}
-        for i, agent in enumerate(env.possible_agents):
-            if agent not in obs or not obs[agent]["needs_action"]:
-                continue
-            o = obs[agent]
-            count = int(o["action_mask"].sum())
-            logits = policy.logits(o["features"], o["action_mask"].astype(np.uint8))
-            a, logp = _softmax_sample(logits, count, rng)
-            tr = traj[i]
-            tr["x"].append(o["features"])
-            tr["m"].append(o["action_mask"].astype(bool))
-            tr["a"].append(a)
-            tr["logp"].append(logp)
-            tr["t"].append(env.episode.time_s)
-            tr["r"].append(0.0)
-            actions[agent] = a
-        for agent in env.agents:
-            actions.setdefault(agent, 0)
-        obs, rewards, _, _, _ = env.step(actions)
-        for i, agent in enumerate(env.possible_agents):
-            r = rewards.get(agent, 0.0)
-            episode_return += r / n
-            if traj[i]["r"]:
-                traj[i]["r"][-1] += r
-    metrics = env.episode.metrics()
-    end_t = env.episode.time_s
-    return {"traj": traj, "end_t": end_t, "return": episode_return, "coverage": metrics["coverage_final"],
-            "t95": metrics["t95_s"]}
-
-
 def advantages(values: np.ndarray, rewards: np.ndarray, times: np.ndarray, end_t: float, cfg: TrainConfig):
     """GAE over one agent's decisions; the last one ends the trajectory (bootstrap 0)."""
     k = len(rewards)
@@ -164,8 +119,12 @@ def advantages(values: np.ndarray, rewards: np.ndarray, times: np.ndarray, end_t
 
 
 class Trainer:
-    def __init__(self, out: "str | Path", cfg: TrainConfig, resume: bool = False, progress: bool = True):
+    def __init__(self, out: "str | Path", cfg: TrainConfig, resume: bool = False, progress: bool = True,
+                 workers: int = 1):
         cfg.validate()
+        if not isinstance(workers, int) or workers < 1:
+            raise DexploreError(f"train --workers must be a positive integer, got {workers!r}")
+        self.workers = workers  # rollout processes; the run is the same for any count (rl/rollout.py)
         self.out = Path(out)
         self.cfg = cfg
         self.progress = progress
@@ -241,6 +200,7 @@ class Trainer:
     def run(self) -> Path:
         cfg = self.cfg
         bar = None
+        self.rollouts = Rollouts(self.workers)
         if self.progress:
             from tqdm import tqdm
 
@@ -261,6 +221,7 @@ class Trainer:
                     bar.set_postfix(stage=row["stage"], ret=f"{row['episode_return']:.2f}",
                                     cov=f"{row['coverage']:.2f}")
         finally:
+            self.rollouts.close()
             if bar is not None:
                 bar.close()
         plot_curve(self.out / "learning_curve.csv", self.out / "learning_curve.png")
@@ -270,17 +231,14 @@ class Trainer:
         cfg = self.cfg
         stage, worlds, robots = stage_of(self.steps / cfg.steps, cfg)
         policy_path = export_npz(self.model, self.out / ".rollout_policy.npz")
-        policy = load_policy(policy_path)
+        load_policy(policy_path)  # a one-line error here, not in a worker
+        iteration_seed = int(self.rng.integers(2**63 - 1))  # decides every episode of the batch
+        batch = self.rollouts.batch(iteration_seed, worlds, robots, cfg.steps_per_iteration, policy_path,
+                                    cfg.duration_s, cfg.params)
         xs, ms, acts, logps, advs, rets = [], [], [], [], [], []
         episodes, returns, coverages, reached, decision_rewards = 0, [], [], [], []
         collected = 0
-        while collected < cfg.steps_per_iteration:
-            world = str(self.rng.choice(worlds))
-            team = int(self.rng.integers(robots[0], robots[1] + 1))
-            seed = int(self.rng.integers(1000, 2**31 - 1))
-            env = MarvelParallelEnv(EpisodeConfig(env=world, robots=team, duration_s=cfg.duration_s,
-                                                  params=json.loads(json.dumps(cfg.params))))
-            ep = collect(env, policy, self.rng, seed)
+        for ep in batch:
             episodes += 1
             returns.append(ep["return"])
             coverages.append(ep["coverage"])

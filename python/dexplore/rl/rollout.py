@@ -1,0 +1,156 @@
+"""Training rollouts: episodes of the sampled policy, in this process or in worker processes.
+
+A PPO batch is a run of whole episodes. Episode k of an iteration is fixed by
+(the iteration's seed, k) alone: its world, team size, world seed and the
+stream its actions are sampled from. So a batch is the same whether one
+process runs its episodes in turn or N workers run them at once and
+the batch takes the first episodes, in order, that reach the step target
+(a worker's episode past them is dropped). No PyTorch here: workers only
+run the C++ episode and its Eigen inference.
+"""
+from __future__ import annotations
+
+import concurrent.futures
+import dataclasses
+import json
+import multiprocessing
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from ..config import EpisodeConfig
+from ..policy_file import load_policy
+from .marvel_env import MarvelParallelEnv
+
+
+@dataclasses.dataclass(frozen=True)
+class EpisodeSpec:
+    """What decides one training episode."""
+
+    world: str
+    robots: int
+    seed: int         # the world's and the episode's seed (>= 1000: evaluation uses 1-10)
+    sample_seed: int  # the policy's action sampling
+
+
+def episode_spec(iteration_seed: int, index: int, worlds: Sequence[str], robots: Tuple[int, int]) -> EpisodeSpec:
+    """Episode `index` of the iteration seeded `iteration_seed`."""
+    rng = np.random.default_rng([iteration_seed, index])
+    return EpisodeSpec(world=str(rng.choice(list(worlds))), robots=int(rng.integers(robots[0], robots[1] + 1)),
+                       seed=int(rng.integers(1000, 2**31 - 1)), sample_seed=int(rng.integers(2**63 - 1)))
+
+
+def _softmax_sample(logits: np.ndarray, count: int, rng: np.random.Generator):
+    z = logits[:count].astype(np.float64)
+    z = z - z.max()
+    p = np.exp(z)
+    p /= p.sum()
+    a = int(rng.choice(count, p=p))
+    return a, float(np.log(p[a]))
+
+
+def collect(env: MarvelParallelEnv, policy, rng: np.random.Generator, seed: int) -> Dict[str, Any]:
+    """One episode with the sampled policy: per-decision arrays and episode stats."""
+    obs, _ = env.reset(seed=seed)
+    n = len(env.possible_agents)
+    traj: List[Dict[str, list]] = [{"x": [], "m": [], "a": [], "logp": [], "t": [], "r": []} for _ in range(n)]
+    episode_return = 0.0
+    while env.agents:
+        actions = {}
+        for i, agent in enumerate(env.possible_agents):
+            if agent not in obs or not obs[agent]["needs_action"]:
+                continue
+            o = obs[agent]
+            count = int(o["action_mask"].sum())
+            logits = policy.logits(o["features"], o["action_mask"].astype(np.uint8))
+            a, logp = _softmax_sample(logits, count, rng)
+            tr = traj[i]
+            tr["x"].append(o["features"])
+            tr["m"].append(o["action_mask"].astype(bool))
+            tr["a"].append(a)
+            tr["logp"].append(logp)
+            tr["t"].append(env.episode.time_s)
+            tr["r"].append(0.0)
+            actions[agent] = a
+        for agent in env.agents:
+            actions.setdefault(agent, 0)
+        obs, rewards, _, _, _ = env.step(actions)
+        for i, agent in enumerate(env.possible_agents):
+            r = rewards.get(agent, 0.0)
+            episode_return += r / n
+            if traj[i]["r"]:
+                traj[i]["r"][-1] += r
+    metrics = env.episode.metrics()
+    return {"traj": traj, "end_t": env.episode.time_s, "return": episode_return,
+            "coverage": metrics["coverage_final"], "t95": metrics["t95_s"]}
+
+
+def steps_of(episode: Dict[str, Any]) -> int:
+    """The decisions an episode adds to a batch."""
+    return sum(len(tr["a"]) for tr in episode["traj"])
+
+
+_POLICY_CACHE: Dict[str, Tuple[bytes, Any]] = {}
+
+
+def _policy(policy_path: str, policy_bytes: bytes):
+    # A worker reads the iteration's policy once: the bytes travel with each task, so a new
+    # iteration's policy (same path, new content) is never a stale cache hit.
+    cached = _POLICY_CACHE.get(policy_path)
+    if cached is None or cached[0] != policy_bytes:
+        _POLICY_CACHE[policy_path] = (policy_bytes, load_policy(policy_path))
+    return _POLICY_CACHE[policy_path][1]
+
+
+def run_episode_spec(spec: EpisodeSpec, policy_path: str, policy_bytes: bytes, duration_s: float,
+                     params: Dict[str, Dict[str, Any]]) -> Dict[str, Any]:
+    """One training episode (a worker's task)."""
+    env = MarvelParallelEnv(EpisodeConfig(env=spec.world, robots=spec.robots, duration_s=duration_s,
+                                          params=json.loads(json.dumps(params))))
+    return collect(env, _policy(policy_path, policy_bytes), np.random.default_rng(spec.sample_seed), spec.seed)
+
+
+class Rollouts:
+    """Runs a batch's episodes on `workers` processes (1: in this one)."""
+
+    def __init__(self, workers: int = 1):
+        if not isinstance(workers, int) or workers < 1:
+            raise ValueError(f"workers must be a positive integer, got {workers!r}")
+        self.workers = workers
+        self._pool: Optional[concurrent.futures.ProcessPoolExecutor] = None
+        if workers > 1:
+            # spawn: the trainer holds PyTorch threads, which a fork would copy mid-state.
+            self._pool = concurrent.futures.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(cancel_futures=True)
+            self._pool = None
+
+    def batch(self, iteration_seed: int, worlds: Sequence[str], robots: Tuple[int, int], target_steps: int,
+              policy_path: Path, duration_s: float, params: Dict[str, Dict[str, Any]]) -> List[Dict[str, Any]]:
+        """Episodes 0, 1, ... of the iteration until their decisions reach target_steps, in order."""
+        policy_bytes = Path(policy_path).read_bytes()
+        task = (str(policy_path), policy_bytes, duration_s, params)
+        done: List[Dict[str, Any]] = []
+        collected = 0
+        if self._pool is None:
+            while collected < target_steps:
+                done.append(run_episode_spec(episode_spec(iteration_seed, len(done), worlds, robots), *task))
+                collected += steps_of(done[-1])
+            return done
+        running: Dict[int, concurrent.futures.Future] = {}
+        next_index = 0
+        while collected < target_steps:
+            while len(running) < self.workers:  # keep every worker busy, ahead of the batch's end
+                spec = episode_spec(iteration_seed, next_index, worlds, robots)
+                running[next_index] = self._pool.submit(run_episode_spec, spec, *task)
+                next_index += 1
+            episode = running.pop(len(done)).result()  # in order: the batch never depends on timing
+            done.append(episode)
+            collected += steps_of(episode)
+        for future in running.values():  # episodes past the batch's end are dropped
+            future.cancel()
+        concurrent.futures.wait(list(running.values()))
+        return done
