@@ -1,6 +1,8 @@
 #include "dexplore/navigation/frontiers.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -18,20 +20,45 @@ std::vector<int> FindFrontierCells(const OccupancyGrid& belief) {
   const uint8_t* cells = belief.cells().data();
   constexpr uint8_t kFreeValue = static_cast<uint8_t>(Cell::kFree);
   constexpr uint8_t kUnknownValue = static_cast<uint8_t>(Cell::kUnknown);
+  // A cell at the border: only its neighbours inside the grid count.
+  auto border_cell = [&](int ix, int iy) {
+    for (int k = 0; k < 8; ++k) {
+      const int nx = ix + kDx[k];
+      const int ny = iy + kDy[k];
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+      if (cells[ny * w + nx] == kUnknownValue) return true;
+    }
+    return false;
+  };
   for (int iy = 0; iy < h; ++iy) {
-    for (int ix = 0; ix < w; ++ix) {
-      const int i = iy * w + ix;
-      if (cells[i] != kFreeValue) continue;
-      for (int k = 0; k < 8; ++k) {
-        const int nx = ix + kDx[k];
-        const int ny = iy + kDy[k];
-        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-        if (cells[ny * w + nx] == kUnknownValue) {
-          out.push_back(i);
-          break;
+    const uint8_t* row = cells + static_cast<ptrdiff_t>(iy) * w;
+    if (iy == 0 || iy == h - 1 || w < 3) {
+      for (int ix = 0; ix < w; ++ix)
+        if (row[ix] == kFreeValue && border_cell(ix, iy)) out.push_back(iy * w + ix);
+      continue;
+    }
+    const uint8_t* below = row - w;
+    const uint8_t* above = row + w;
+    if (row[0] == kFreeValue && border_cell(0, iy)) out.push_back(iy * w);
+    for (int ix = 1; ix < w - 1;) {
+      // Skip eight cells at once where none is free (unexplored or walls), in index order still.
+      if (ix + 8 <= w - 1) {
+        uint64_t word;
+        std::memcpy(&word, row + ix, sizeof word);
+        const uint64_t x = word ^ 0x0101010101010101ull;  // a free byte becomes zero
+        if (((x - 0x0101010101010101ull) & ~x & 0x8080808080808080ull) == 0) {
+          ix += 8;
+          continue;
         }
       }
+      if (row[ix] == kFreeValue &&
+          (row[ix - 1] == kUnknownValue || row[ix + 1] == kUnknownValue || below[ix - 1] == kUnknownValue ||
+           below[ix] == kUnknownValue || below[ix + 1] == kUnknownValue || above[ix - 1] == kUnknownValue ||
+           above[ix] == kUnknownValue || above[ix + 1] == kUnknownValue))
+        out.push_back(iy * w + ix);
+      ++ix;
     }
+    if (w - 1 > 0 && row[w - 1] == kFreeValue && border_cell(w - 1, iy)) out.push_back(iy * w + w - 1);
   }
   return out;
 }

@@ -56,6 +56,46 @@ TEST(FrontiersTest, GridBorderIsNotUnknownAndDiagonalUnknownCounts) {
   EXPECT_EQ(FindFrontierCells(FromRows({".#", "#?"})), (std::vector<int>{0}));
 }
 
+// The definition, cell by cell with bounds checks: what the word-skipping scan must equal.
+std::vector<int> FrontierCellsByDefinition(const OccupancyGrid& grid) {
+  std::vector<int> out;
+  const GridGeometry& g = grid.geometry();
+  for (int iy = 0; iy < g.height; ++iy)
+    for (int ix = 0; ix < g.width; ++ix) {
+      if (grid.at(ix, iy) != Cell::kFree) continue;
+      bool frontier = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = ix + dx, ny = iy + dy;
+          if ((dx != 0 || dy != 0) && nx >= 0 && ny >= 0 && nx < g.width && ny < g.height &&
+              grid.at(nx, ny) == Cell::kUnknown)
+            frontier = true;
+        }
+      if (frontier) out.push_back(g.Index(ix, iy));
+    }
+  return out;
+}
+
+TEST(FrontiersTest, TheFastScanEqualsTheDefinitionOnRandomGridsOfEverySmallSize) {
+  Rng rng(7);
+  for (int w = 1; w <= 37; ++w)
+    for (int h = 1; h <= 9; ++h)
+      for (int trial = 0; trial < 6; ++trial) {
+        GridGeometry g;
+        g.width = w;
+        g.height = h;
+        g.resolution = 1.0;
+        OccupancyGrid grid(g);
+        // Long free runs as well as mixed ones: the scan skips eight cells at a time.
+        const double p_free = trial % 3 == 0 ? 0.95 : (trial % 3 == 1 ? 0.5 : 0.05);
+        for (int i = 0; i < g.width * g.height; ++i) {
+          const double u = rng.Uniform();
+          grid.Set(i, u < p_free ? Cell::kFree : (u < p_free + (1.0 - p_free) / 2 ? Cell::kUnknown : Cell::kOccupied));
+        }
+        ASSERT_EQ(FindFrontierCells(grid), FrontierCellsByDefinition(grid)) << w << " x " << h << ", trial " << trial;
+      }
+}
+
 TEST(FrontiersTest, ClustersOnAHandMadeMap) {
   const OccupancyGrid grid = FromRows({
       "?......?",
