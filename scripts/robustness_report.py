@@ -83,8 +83,12 @@ def main(argv=None) -> int:
     fig, axes = plt.subplots(len(envs), len(METRICS), figsize=(4.2 * len(METRICS), 3.4 * len(envs)), squeeze=False)
     x = list(range(len(DRIFT)))
     for row, env in enumerate(envs):
+        env_rows = [r for r in rows if r["env"] == env]
         for col, (key, label) in enumerate(METRICS):
             ax = axes[row][col]
+            if key == "t95_s" and not any(r["t95_s"] not in ("", "None") for r in env_rows):
+                # No run reached T95 here: a flat line at the duration says nothing; coverage does.
+                key, label = "coverage_final", "coverage at the end (no run reached T95)"
             for method in methods:
                 pts = [stats(groups[(env, method, v)], key) if groups.get((env, method, v)) else None for v in DRIFT]
                 xs = [i for i, p in zip(x, pts) if p]
