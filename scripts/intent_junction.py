@@ -154,14 +154,14 @@ def main() -> None:
     key = (round(time_s, 3), robot)
     gi_key = key if key in gi["snapshots"] else min(
         gi["snapshots"], key=lambda kk: (kk[1] != robot, abs(kk[0] - time_s)))
-    fig, axes = plt.subplots(1, 2, figsize=(15, 7.5))
+    fig, axes = plt.subplots(1, 2, figsize=(16, 7.8))
     draw(axes[0], ppi, ppi["snapshots"][key], robot,
          f"dmce+ppi, robot {robot} at t = {time_s:.0f} s: its PPI field (dark = strong penalty) over the transit "
          f"cells (blue tint)\n{100 * ppi['samples'][k, 2]:.0f} % of this field is on transit; over the episode "
          f"{share(ppi):.0f} % on transit, {known(ppi):.0f} % on transit it knows is free", field=True)
     draw(axes[1], gi, gi["snapshots"][gi_key], gi_key[1],
-         f"dmce+gi+mh, robot {gi_key[1]} at t = {gi_key[0]:.0f} s: unknown cells it counts as claimed by peers "
-         f"(orange), the claims it holds (rings)\nover the episode {share(gi):.0f} % of claimed cells on transit, "
+         f"dmce+gi+mh, robot {gi_key[1]} at t = {gi_key[0]:.0f} s: unknown cells counted as claimed (orange), "
+         f"claims held (rings)\nover the episode {share(gi):.0f} % of claimed cells on transit, "
          f"{known(gi):.0f} % on transit it knows is free", field=False)
     fig.suptitle(f"{args.env} world, seed {args.seed}, {args.robots} robots: transit = free cells in no free disc "
                  f"{ppi['width']:g} m across ({100 * ppi['world_transit_share']:.0f} % of the free cells); dashed: "
