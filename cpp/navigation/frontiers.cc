@@ -11,6 +11,18 @@ namespace dexplore {
 namespace {
 constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+
+uint64_t Load8(const uint8_t* p) {
+  uint64_t word;
+  std::memcpy(&word, p, sizeof word);
+  return word;
+}
+
+// Whether any of the eight bytes equals `value` (the classic zero-byte test on word ^ value).
+bool HasByte(uint64_t word, uint8_t value) {
+  const uint64_t x = word ^ (0x0101010101010101ull * value);
+  return ((x - 0x0101010101010101ull) & ~x & 0x8080808080808080ull) != 0;
+}
 }  // namespace
 
 std::vector<int> FindFrontierCells(const OccupancyGrid& belief) {
@@ -41,12 +53,18 @@ std::vector<int> FindFrontierCells(const OccupancyGrid& belief) {
     const uint8_t* above = row + w;
     if (row[0] == kFreeValue && border_cell(0, iy)) out.push_back(iy * w);
     for (int ix = 1; ix < w - 1;) {
-      // Skip eight cells at once where none is free (unexplored or walls), in index order still.
-      if (ix + 8 <= w - 1) {
-        uint64_t word;
-        std::memcpy(&word, row + ix, sizeof word);
-        const uint64_t x = word ^ 0x0101010101010101ull;  // a free byte becomes zero
-        if (((x - 0x0101010101010101ull) & ~x & 0x8080808080808080ull) == 0) {
+      // Skip eight cells at once where none can be a frontier cell: none is free (unexplored
+      // space, walls), or no unknown cell touches any of them (explored space).
+      if (ix + 9 <= w) {
+        if (!HasByte(Load8(row + ix), kFreeValue)) {
+          ix += 8;
+          continue;
+        }
+        bool unknown_near = false;
+        for (const uint8_t* r : {below, row, above})
+          unknown_near = unknown_near || HasByte(Load8(r + ix - 1), kUnknownValue) ||
+                         HasByte(Load8(r + ix + 1), kUnknownValue);
+        if (!unknown_near) {
           ix += 8;
           continue;
         }
