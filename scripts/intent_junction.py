@@ -8,7 +8,9 @@ doors, tunnel junctions). This runs one episode of `dmce+ppi` and one of `dmce+g
 world and seed and, every 5 s, measures for every robot
 
 * PPI: the share of its field's mass (what it penalises) that lies on transit cells;
-* goal intent: the share of the cells it counts as claimed by peers that lie on transit cells;
+* goal intent: the share of what peers' claims take from it that lies on transit cells: the
+  frontier cells they strike (gi.region "frontier", the design selected on seeds 1-10) or the
+  unknown cells it counts as seen (--gi-region disc);
 
 next to the transit share of the world's free cells. Transit cells are metrics/transit.h's (free
 cells in no free disc of the world's transit width: 5 m in the tunnel world).
@@ -58,8 +60,10 @@ def freshest(plans, now_s: float, fresh_s: float = 5.0):
     return [p for _, p in sorted(best.items()) if now_s - p.generation_time_s <= fresh_s]
 
 
-def run(env: str, seed: int, robots: int, method: str):
+def run(env: str, seed: int, robots: int, method: str, gi_region: str = "frontier"):
     cfg = EpisodeConfig(env=env, seed=seed, method=method, robots=robots)
+    if method != "dmce+ppi":
+        cfg.set("gi.region", gi_region)
     episode, world = build_episode(cfg)
     width = cfg.lower(world.kind, world.defaults)[0].transit_width_m
     transit = _core.transit_cells(world.truth, width).ravel().astype(bool)
@@ -73,9 +77,11 @@ def run(env: str, seed: int, robots: int, method: str):
             belief = episode.belief(i).cells().ravel()
             if method == "dmce+ppi":
                 mass = _core.ppi_field(episode, i).ravel().astype(float)
-            else:
+            else:  # region disc: the unknown cells counted as seen; frontier: the frontier cells struck
                 mass = np.zeros(belief.size)
-                mass[np.asarray(_core.claimed_cells(episode, i), dtype=int)] = 1.0
+                claimed = _core.claimed_cells(episode, i) if gi_region == "disc" else \
+                    _core.claimed_frontier_cells(episode, i)
+                mass[np.asarray(claimed, dtype=int)] = 1.0
             total = float(mass.sum())
             if total <= 0.0:
                 continue
@@ -118,8 +124,13 @@ def draw(ax, result, snap, robot, title, field: bool):
               interpolation="nearest")
     h, w = snap["mass"].shape
     extent = (origin[0], origin[0] + w * g.resolution, origin[1], origin[1] + h * g.resolution)
-    ax.imshow(np.ma.masked_less_equal(snap["mass"], 1e-3), origin="lower", extent=extent,
-              cmap="inferno_r" if field else "Oranges", vmin=0, vmax=1.3, alpha=0.7, interpolation="nearest")
+    if field:
+        ax.imshow(np.ma.masked_less_equal(snap["mass"], 1e-3), origin="lower", extent=extent, cmap="inferno_r",
+                  vmin=0, vmax=1, alpha=0.7, interpolation="nearest")
+    else:  # claimed cells: a marker each, visible even when they are a few frontier cells
+        iy, ix = np.nonzero(snap["mass"] > 0)
+        ax.scatter(origin[0] + (ix + 0.5) * g.resolution, origin[1] + (iy + 0.5) * g.resolution, s=9,
+                   color="#e6550d", marker="s", linewidths=0, alpha=0.8)
     colors = distinct_colors(ep.num_robots)
     for source, wp, intent in snap["peers"]:
         if len(wp):
@@ -143,34 +154,41 @@ def main() -> None:
     ap.add_argument("--env", default="tunnel")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--robots", type=int, default=5)
+    ap.add_argument("--gi-region", default="frontier", choices=("frontier", "disc"),
+                    help="the goal-intent design drawn [frontier: the one selected on seeds 1-10]")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     ppi = run(args.env, args.seed, args.robots, "dmce+ppi")
-    gi = run(args.env, args.seed, args.robots, "dmce+gi+mh")
+    gi = run(args.env, args.seed, args.robots, "dmce+gi+mh", args.gi_region)
     # The PPI moment: the most field mass on transit cells the robot already knows to be free.
     k = int(np.argmax(ppi["samples"][:, 3]))
     time_s, robot = ppi["samples"][k, 0], int(ppi["samples"][k, 1])
     key = (round(time_s, 3), robot)
-    gi_key = key if key in gi["snapshots"] else min(
-        gi["snapshots"], key=lambda kk: (kk[1] != robot, abs(kk[0] - time_s)))
+    # The goal-intent moment: the same robot's sample with the most claimed (or struck) cells.
+    mine = gi["samples"][gi["samples"][:, 1] == robot]
+    pick = mine if len(mine) else gi["samples"]
+    j = int(np.argmax(pick[:, 4]))
+    gi_key = (round(pick[j, 0], 3), int(pick[j, 1]))
     fig, axes = plt.subplots(1, 2, figsize=(16, 7.8))
     draw(axes[0], ppi, ppi["snapshots"][key], robot,
          f"dmce+ppi, robot {robot} at t = {time_s:.0f} s: its PPI field (dark = strong penalty) over the transit "
          f"cells (blue tint)\n{100 * ppi['samples'][k, 2]:.0f} % of this field is on transit; over the episode "
          f"{share(ppi):.0f} % on transit, {known(ppi):.0f} % on transit it knows is free", field=True)
     draw(axes[1], gi, gi["snapshots"][gi_key], gi_key[1],
-         f"dmce+gi+mh, robot {gi_key[1]} at t = {gi_key[0]:.0f} s: unknown cells counted as claimed (orange), "
+         f"dmce+gi+mh (gi.region = {args.gi_region}), robot {gi_key[1]} at t = {gi_key[0]:.0f} s: "
+         f"{'unknown cells counted as claimed' if args.gi_region == 'disc' else 'frontier cells struck'} (orange), "
          f"claims held (rings)\nover the episode {share(gi):.0f} % of claimed cells on transit, "
          f"{known(gi):.0f} % on transit it knows is free", field=False)
     fig.suptitle(f"{args.env} world, seed {args.seed}, {args.robots} robots: transit = free cells in no free disc "
                  f"{ppi['width']:g} m across ({100 * ppi['world_transit_share']:.0f} % of the free cells); dashed: "
                  "peers' plans, solid: the robot's own plan", fontsize=10)
-    fig.tight_layout()
-    picture = out / f"junction_{args.env}_seed{args.seed}.png"
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    picture = out / f"junction_{args.env}_seed{args.seed}_{args.gi_region}.png"
     fig.savefig(picture, dpi=100)
     plt.close(fig)
-    numbers = dict(env=args.env, seed=args.seed, robots=args.robots, transit_width_m=ppi["width"],
+    numbers = dict(env=args.env, seed=args.seed, robots=args.robots, gi_region=args.gi_region,
+                   transit_width_m=ppi["width"],
                    world_transit_share=ppi["world_transit_share"],
                    ppi_field_share_on_transit=share(ppi) / 100, gi_claim_share_on_transit=share(gi) / 100,
                    ppi_field_share_on_known_free_transit=known(ppi) / 100,
@@ -178,7 +196,7 @@ def main() -> None:
                    ppi_picture=dict(time_s=time_s, robot=robot), gi_picture=dict(time_s=gi_key[0], robot=gi_key[1]),
                    metrics={m: {k2: r["metrics"][k2] for k2 in ("t95_s", "overlap", "overlap_transit_share")}
                             for m, r in (("dmce+ppi", ppi), ("dmce+gi+mh", gi))})
-    (out / f"junction_{args.env}_seed{args.seed}.json").write_text(json.dumps(numbers, indent=2) + "\n")
+    (out / f"junction_{args.env}_seed{args.seed}_{args.gi_region}.json").write_text(json.dumps(numbers, indent=2) + "\n")
     print("wrote", picture)
     print(json.dumps(numbers, indent=2))
 

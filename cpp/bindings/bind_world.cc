@@ -433,6 +433,12 @@ void AddEpisodePpiBindings(py::module_& m) {
           return planner != nullptr ? planner->ClaimedCells() : std::vector<int>{};
         }, py::arg("episode"), py::arg("robot"),
         "grid indices of the belief cells robot last counted as claimed by peers (goal-intent methods, region disc)");
+  m.def("claimed_frontier_cells", [](const Episode& episode, int robot) {
+          const auto* planner = dynamic_cast<const MctsPlanner*>(&episode.planner(robot));
+          return planner != nullptr ? planner->ClaimedFrontierCells() : std::vector<int>{};
+        }, py::arg("episode"), py::arg("robot"),
+        "grid indices of the frontier cells robot's peers' claims strike from its actions (goal-intent methods, "
+        "region frontier)");
 }
 
 void AddEpisodeGossipBindings(py::module_& m) {

@@ -222,6 +222,15 @@ std::vector<int> MctsPlanner::ClaimedCells() const {
   return out;
 }
 
+std::vector<int> MctsPlanner::ClaimedFrontierCells() const {
+  std::vector<int> out;
+  if (belief_ == nullptr) return out;
+  const GridGeometry& g = belief_->geometry();
+  for (const int c : FindFrontierCells(*belief_))
+    if (FrontierClaimed(g.CellCenter(c))) out.push_back(c);
+  return out;
+}
+
 int MctsPlanner::ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous) {
   const auto same = [&](const Replay& r) {
     return r.source == plan.source_id && r.sequence == plan.sequence && r.source_utime == plan.source_utime &&

@@ -111,3 +111,26 @@ def test_transit_cells_are_the_narrow_passages_not_the_rooms():
     assert not _core.transit_cells(_core.OccupancyGrid(cells, res), 1.5)[20:28, 48:64].any()
     with pytest.raises(ValueError, match="passage_width_m"):
         _core.transit_cells(_core.OccupancyGrid(cells, res), 0.0)
+
+
+@pytest.mark.parametrize("region", ["disc", "frontier"])
+def test_the_claims_a_robot_counts_are_unknown_cells_or_its_own_frontier_cells(region):
+    cfg = config("dmce+gi+mh", robots=5, duration_s=40.0)
+    cfg.set("gi.region", region)
+    episode, _ = build_episode(cfg)
+    cells_seen, frontier_seen = 0, 0
+    while not episode.done:
+        episode.run_until(episode.time_s + 2.0)
+        for i in range(episode.num_robots):
+            belief = episode.belief(i)
+            claimed = np.asarray(_core.claimed_cells(episode, i), dtype=int)
+            struck = np.asarray(_core.claimed_frontier_cells(episode, i), dtype=int)
+            cells_seen += claimed.size
+            frontier_seen += struck.size
+            # Struck cells are frontier cells of the robot's belief (and only frontier bidding strikes any).
+            assert set(struck.tolist()) <= set(_core.find_frontier_cells(belief))
+            if region == "disc":
+                assert struck.size == 0
+            else:
+                assert claimed.size == 0  # frontier bidding discounts no cell in the rollouts
+    assert (cells_seen if region == "disc" else frontier_seen) > 0

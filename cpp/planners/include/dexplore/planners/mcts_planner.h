@@ -192,6 +192,9 @@ class MctsPlanner final : public Planner {
   const GoalIntentParams& gi_params() const { return gi_params_; }
   /// The grid cells of the peers' claims in force since the last Think/Decide (gi.enabled).
   std::vector<int> ClaimedCells() const;
+  /// The frontier cells of its belief that the peers' frontier claims in force strike
+  /// (gi.region "frontier"; grid indices, ascending; empty before the first Think/Decide).
+  std::vector<int> ClaimedFrontierCells() const;
   PeerPlanUse peer_plan_use() const { return peers_; }
   /// The tree (null before the first Think/Decide or after a reset).
   const MctsNode* root() const { return root_.get(); }
