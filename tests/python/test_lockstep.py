@@ -22,9 +22,12 @@ def run(out, *args):
     return json.loads((out / "metrics.json").read_text())
 
 
-@pytest.mark.parametrize("method", ["dmce+ppi+mh", "dmce+gi+mh", "frontier", "marvel"])
-def test_lockstep_swarm_equals_run(tmp_path, method):
-    args = ["--env", "forest", "--robots", "3", "--method", method, "--seed", "1", "--duration", "120"]
+@pytest.mark.parametrize("method,extra", [
+    ("dmce+ppi+mh", []), ("dmce+gi+mh", []), ("dmce+gi+mh", ["--set", "gi.region=frontier"]), ("frontier", []),
+    ("marvel", []),
+], ids=["dmce+ppi+mh", "dmce+gi+mh", "dmce+gi+mh-frontier-claims", "frontier", "marvel"])
+def test_lockstep_swarm_equals_run(tmp_path, method, extra):
+    args = ["--env", "forest", "--robots", "3", "--method", method, "--seed", "1", "--duration", "120", *extra]
     expected = run(tmp_path / "run", *args)
     proc, got = swarm(tmp_path / "swarm", "--lockstep", "--no-picture", "--no-log", *args, timeout=600)
     assert proc.returncode == 0, proc.stderr
