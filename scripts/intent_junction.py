@@ -34,6 +34,7 @@ import numpy as np  # noqa: E402
 from dexplore import EpisodeConfig, _core  # noqa: E402
 from dexplore.episode import build_episode  # noqa: E402
 from dexplore.plots import distinct_colors, show_grid  # noqa: E402
+from ppi_investigation import freshest  # noqa: E402 - scripts/, beside this one: the fresh plans a robot holds
 
 SAMPLE_S = 5.0
 
@@ -49,15 +50,6 @@ def belief_to_truth_index(episode, truth) -> np.ndarray:
     ty = np.floor((cy - t.origin[1]) / t.resolution).astype(int)
     inside = (tx >= 0) & (tx < t.width) & (ty >= 0) & (ty < t.height)
     return np.where(inside, ty * t.width + tx, -1).ravel()
-
-
-def freshest(plans, now_s: float, fresh_s: float = 5.0):
-    """Each source's newest plan if it is at most fresh_s old (what the field and the claims use)."""
-    best = {}
-    for p in plans:
-        if p.source_id not in best or p.generation_time_s > best[p.source_id].generation_time_s:
-            best[p.source_id] = p
-    return [p for _, p in sorted(best.items()) if now_s - p.generation_time_s <= fresh_s]
 
 
 def run(env: str, seed: int, robots: int, method: str, gi_region: str = "frontier"):

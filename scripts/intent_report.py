@@ -87,6 +87,15 @@ def cells(runs):
     return sorted({(e, n) for (_, e, n) in runs}, key=lambda c: (WORLDS.index(c[0]) if c[0] in WORLDS else 99, c[1]))
 
 
+def means_table(runs, names, key, scale):
+    """One row per cell (world, team size), one column per name (variant or method): the mean."""
+    print("| world | robots | " + " | ".join(names) + " |")
+    print("| --- | ---: | " + " | ".join("---:" for _ in names) + " |")
+    for env, n in cells(runs):
+        print(f"| {env} | {n} | " + " | ".join(cell_text(runs.get((name, env, n), {}), key, scale)
+                                           for name in names) + " |")
+
+
 def pooled_t95(runs, a, b):
     """Per seed: the mean over cells of (T95_a - T95_b) / duration; then mean, SE over seeds."""
     per_seed = defaultdict(list)
@@ -103,11 +112,7 @@ def select(directory):
     print("#### Means per variant (T95: unreached = the duration)\n")
     for key, title, scale in METRICS:
         print(f"\n{title}\n")
-        print("| world | robots | " + " | ".join(variants) + " |")
-        print("| --- | ---: | " + " | ".join("---:" for _ in variants) + " |")
-        for env, n in cells(runs):
-            print(f"| {env} | {n} | " + " | ".join(cell_text(runs.get((v, env, n), {}), key, scale)
-                                               for v in variants) + " |")
+        means_table(runs, variants, key, scale)
     print("\n#### Paired against `default` (variant - default, mean ± SE over seeds)\n")
     print("| world | robots | " + " | ".join(f"{v}: T95 [s] / overlap [pp]" for v in variants[1:]) + " |")
     print("| --- | ---: | " + " | ".join("---:" for _ in variants[1:]) + " |")
@@ -134,11 +139,7 @@ def report(directory):
     methods = [m for m in REALISABLE + ("dmce-global",) if any(k[0] == m for k in runs)]
     for key, title, scale in METRICS:
         print(f"\n#### {title} (mean over seeds{'; unreached = the duration' if key == 't95_s' else ''})\n")
-        print("| world | robots | " + " | ".join(methods) + " |")
-        print("| --- | ---: | " + " | ".join("---:" for _ in methods) + " |")
-        for env, n in cells(runs):
-            print(f"| {env} | {n} | " + " | ".join(cell_text(runs.get((m, env, n), {}), key, scale)
-                                               for m in methods) + " |")
+        means_table(runs, methods, key, scale)
     print("\n#### The acceptance: the best goal-intent method against the realisable DMCE family\n")
     print("| world | robots | best gi method | T95 - best other realisable [s] | lowest T95 of the family | "
           "overlap - dmce+ppi's [pp] | lower overlap than dmce+ppi |")
