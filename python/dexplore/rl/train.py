@@ -40,7 +40,7 @@ except ImportError as err:  # pragma: no cover - exercised only without the extr
 
 from ..errors import DexploreError
 from ..io import write_atomic
-from ..policy_file import FEATURE_NAMES, load_policy
+from ..policy_file import FEATURE_NAMES
 from .rollout import Rollouts
 from .model import MarvelNet, export_npz
 
@@ -231,7 +231,6 @@ class Trainer:
         cfg = self.cfg
         stage, worlds, robots = stage_of(self.steps / cfg.steps, cfg)
         policy_path = export_npz(self.model, self.out / ".rollout_policy.npz")
-        load_policy(policy_path)  # a one-line error here, not in a worker
         iteration_seed = int(self.rng.integers(2**63 - 1))  # decides every episode of the batch
         batch = self.rollouts.batch(iteration_seed, worlds, robots, cfg.steps_per_iteration, policy_path,
                                     cfg.duration_s, cfg.params)
