@@ -6,6 +6,8 @@ pybind11_add_module(_core MODULE
   module.cc bind_common.cc bind_map.cc bind_sensing.cc bind_navigation.cc bind_metrics.cc bind_intent.cc
   bind_gossip.cc bind_planners.cc bind_agent.cc bind_world.cc bind_bench.cc bind_daemon.cc)
 target_link_libraries(_core PRIVATE dexplore::all)
+# pybind11's and Eigen's headers are half of every binding file's compile: parse them once.
+target_precompile_headers(_core PRIVATE <pybind11/pybind11.h> <pybind11/stl.h> <pybind11/numpy.h> <pybind11/eigen.h>)
 target_compile_definitions(_core PRIVATE DEXPLORE_VERSION="${PROJECT_VERSION}")
 install(TARGETS _core DESTINATION dexplore)
 

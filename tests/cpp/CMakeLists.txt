@@ -12,6 +12,15 @@ target_link_libraries(dexplore_test_fixtures INTERFACE dexplore::map)
 add_library(dexplore_planner_fixtures INTERFACE)
 target_link_libraries(dexplore_planner_fixtures INTERFACE dexplore_test_fixtures dexplore::planners)
 
+# GoogleTest's and Eigen's headers are about half of a test file's compile: every test executable
+# reuses one precompiled header, built by this (empty) executable so that its flags are a test
+# executable's (-fPIE, not a library's -fPIC, or GCC rejects the header).
+add_executable(dexplore_test_pch "${CMAKE_CURRENT_SOURCE_DIR}/testing/pch.cc")
+target_link_libraries(dexplore_test_pch PRIVATE GTest::gtest_main Eigen3::Eigen)
+target_precompile_headers(dexplore_test_pch PRIVATE
+  <gtest/gtest.h> <Eigen/Core> <algorithm> <cmath> <limits> <stdexcept> <string> <vector>)
+dexplore_set_flags(dexplore_test_pch)
+
 file(GLOB _areas LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(area IN LISTS _areas)
   if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${area}" OR area STREQUAL "testing")
@@ -34,6 +43,7 @@ foreach(area IN LISTS _areas)
   endif()
   target_link_libraries(dexplore_${area}_test PRIVATE dexplore_test_fixtures)
   dexplore_set_flags(dexplore_${area}_test)
+  target_precompile_headers(dexplore_${area}_test REUSE_FROM dexplore_test_pch)
   gtest_discover_tests(dexplore_${area}_test DISCOVERY_TIMEOUT 60)
 endforeach()
 
