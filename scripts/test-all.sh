@@ -29,5 +29,5 @@ phase_done sanitize
 # the ROS 2 bridge over real rclpy and DDS. One pytest-xdist worker per core, a test file per
 # worker (a module's shared fixtures run once).
 DEXPLORE_REQUIRE_DAEMON=1 DEXPLORE_REQUIRE_GUI=1 DEXPLORE_REQUIRE_ROS2=1 PYTHON="$PWD/.venv/bin/python" .venv/bin/python -m pytest \
-  -n "$jobs" --dist loadfile -c "$PWD/pyproject.toml" --rootdir "$PWD" "$PWD/tests/python" "$@"
+  -n "$jobs" --dist loadfile --durations=15 -c "$PWD/pyproject.toml" --rootdir "$PWD" "$PWD/tests/python" "$@"
 phase_done pytest

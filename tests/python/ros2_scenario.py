@@ -419,8 +419,12 @@ def main():
             "sim_start_s": cfg["sim_start_s"], "sim_end_s": bot.sim_t, "daemon_rc": daemon.returncode, **died,
         }
     executor.shutdown()
+    spinner.join(timeout=5.0)
     rclpy.try_shutdown()
-    print(json.dumps(report))
+    print(json.dumps(report), flush=True)
+    # No interpreter teardown: under load rclpy's executor threads can still be winding down at
+    # exit and abort the process ("terminate called without an active exception") after the report.
+    os._exit(0)
 
 
 if __name__ == "__main__":

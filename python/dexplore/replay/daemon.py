@@ -187,7 +187,9 @@ def replay_into_daemon(log: LaserLog, box: GridBox, out_dir: "str | Path", *, ra
                 exit_code = proc.wait()
         else:
             exit_code = proc.returncode
-        while robot.handle_timeout(0) > 0:  # its STOP goal and last status
+        # Its STOP goal and last status: on a loaded machine loopback delivers them a moment
+        # after the daemon exited, so drain until 0.2 s pass without a message.
+        while robot.handle_timeout(200) > 0:
             pass
         log_file.close()
     wall_s = time.monotonic() - t_start
