@@ -2,7 +2,7 @@
 """The goal-intent study's tables: the design selection (seeds 1-10) and the report (seeds 11-30).
 
     python scripts/intent_report.py select runs/sweeps/intent_selection
-    python scripts/intent_report.py report runs/sweeps/intent
+    python scripts/intent_report.py report runs/sweeps/intent [--figure docs/results/intent/t95_overlap.png]
 
 Every comparison is paired over the seeds both sides ran: the difference A - B, its mean and
 standard error over seeds. A T95 that is not reached counts as the episode's duration in a mean
@@ -96,10 +96,13 @@ def means_table(runs, names, key, scale):
                                            for name in names) + " |")
 
 
-def pooled_t95(runs, a, b):
-    """Per seed: the mean over cells of (T95_a - T95_b) / duration; then mean, SE over seeds."""
+def pooled_t95(runs, a, b, only=None):
+    """Per seed: the mean over cells (all, or those in `only`) of (T95_a - T95_b) / duration; then
+    mean, SE over seeds."""
     per_seed = defaultdict(list)
     for env, n in cells(runs):
+        if only is not None and (env, n) not in only:
+            continue
         ra, rb = runs.get((a, env, n), {}), runs.get((b, env, n), {})
         for s in set(ra) & set(rb):
             per_seed[s].append((value(ra[s], "t95_s") - value(rb[s], "t95_s")) / float(ra[s]["duration_s"]))
@@ -161,14 +164,59 @@ def report(directory):
               f"{'yes' if t95(best_gi) < t95(best_other) else 'no'} | {fmt(d_ov)} | "
               f"{'yes' if d_ov[0] < 0 else 'no'} |")
     print("\n(bold: the cells the acceptance names, structured worlds at 12 robots)")
+    structured12 = {(e, 12) for e in STRUCTURED}
+    print("\n#### Pooled T95 (the selection's statistic): goal intent - each other method [% of the duration]\n")
+    print("| goal-intent method | against | all cells | structured worlds, 12 robots |")
+    print("| --- | --- | ---: | ---: |")
+    for g in [m for m in GOAL_INTENT if m in methods]:
+        for other in [m for m in methods if m not in GOAL_INTENT]:
+            a, st = pooled_t95(runs, g, other), pooled_t95(runs, g, other, structured12)
+            print(f"| {g} | {other} | {100 * a[0]:+.2f} ± {100 * a[1]:.2f} | {100 * st[0]:+.2f} ± {100 * st[1]:.2f} |")
+
+
+def figure(directory, path):
+    """T95 and overlap per world and team size, one bar per method (mean ± SE over seeds)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    runs = load(directory, by_variant=False)
+    methods = [m for m in REALISABLE + ("dmce-global",) if any(k[0] == m for k in runs)]
+    teams = sorted({n for (_, _, n) in runs})
+    fig, axes = plt.subplots(2, len(teams), figsize=(6.5 * len(teams), 7), squeeze=False)
+    width = 0.8 / len(methods)
+    for col, n in enumerate(teams):
+        worlds = [e for e in WORLDS if any(k[1] == e and k[2] == n for k in runs)]
+        for row, (key, title, scale) in enumerate((METRICS[0], METRICS[1])):
+            ax = axes[row][col]
+            for i, m in enumerate(methods):
+                stats = [mean_se([value(r, key) * scale for r in runs.get((m, e, n), {}).values()]) for e in worlds]
+                xs = [w + (i - (len(methods) - 1) / 2) * width for w in range(len(worlds))]
+                ax.bar(xs, [s[0] for s in stats], width, yerr=[s[1] for s in stats], label=m, capsize=2,
+                       hatch="//" if m in GOAL_INTENT else None, edgecolor="black", linewidth=0.4)
+            ax.set_xticks(range(len(worlds)), worlds)
+            ax.set_ylabel(title)
+            ax.set_title(f"{title.split(' [')[0]}, {n} robots")
+            ax.grid(axis="y", alpha=0.3)
+            if key == "overlap":
+                ax.set_ylim(40, 100)
+    axes[0][0].legend(fontsize=8, ncol=2)
+    fig.suptitle("Goal-level intent against the DMCE family (seeds 11-30; mean ± SE; hatched: goal intent)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print(f"\nfigure -> {path}")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("mode", choices=("select", "report"))
     ap.add_argument("sweep", help="a sweep directory with results.csv")
+    ap.add_argument("--figure", help="report: also draw T95 and overlap per method into this PNG")
     args = ap.parse_args()
     (select if args.mode == "select" else report)(args.sweep)
+    if args.figure:
+        figure(args.sweep, args.figure)
 
 
 if __name__ == "__main__":
