@@ -50,8 +50,14 @@ def test_robots_send_and_hold_intents_and_the_episode_is_deterministic():
     assert a.metrics["plan_messages"] > 0
     # The true encoding is measured: each copy is at least the plan_intent_t header.
     assert a.metrics["plan_bytes"] >= a.metrics["plan_messages"] * _core.encoded_plan_intent_size(1, 0)
-    # Claims were in force in the robots' rollouts; a method without intent reports none.
-    assert a.metrics["gi_claims_mean"] > 0 and a.metrics["gi_claimed_area_mean_m2"] > 0
+    # Claims were in force: by default (gi.region = "frontier") claimed frontier cells were struck from
+    # the robots' choices; with disc claims, claimed cells counted as seen in their rollouts. A method
+    # without intent reports none.
+    assert a.metrics["gi_claims_mean"] > 0 and a.metrics["gi_frontier_skips"] > 0
+    disc = config()
+    disc.set("gi.region", "disc")
+    d = dexplore.run_episode(disc).metrics
+    assert d["gi_claims_mean"] > 0 and d["gi_claimed_area_mean_m2"] > 0 and d["gi_frontier_skips"] == 0
     assert "gi_claims_mean" not in dexplore.run_episode(config("dmce")).metrics
 
 
@@ -87,11 +93,13 @@ def test_the_recording_scene_carries_the_intent():
 
     episode, _ = build_episode(config("dmce+gi+mh"))
     sampler = EpisodeSampler(episode)
-    episode.run_until(20.0)
-    frame = sampler.frame(full=True)
-    intents = [p for p in frame.own_plans.values() if p.intent is not None and len(p.intent)]
+    frames = []
+    for t in range(5, 45, 5):  # robots hold peers' plans only while in range: look at several moments
+        episode.run_until(float(t))
+        frames.append(sampler.frame(full=True))
+    intents = [p for f in frames for p in f.own_plans.values() if p.intent is not None and len(p.intent)]
     assert intents and all(p.intent_radius_m > 0 for p in intents)
-    held = [p for plans in frame.held_plans.values() for p in plans]
+    held = [p for f in frames for plans in f.held_plans.values() for p in plans]
     assert held and all(p.intent is not None for p in held)
 
 

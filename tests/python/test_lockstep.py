@@ -23,9 +23,9 @@ def run(out, *args):
 
 
 @pytest.mark.parametrize("method,extra", [
-    ("dmce+ppi+mh", []), ("dmce+gi+mh", []), ("dmce+gi+mh", ["--set", "gi.region=frontier"]), ("frontier", []),
+    ("dmce+ppi+mh", []), ("dmce+gi+mh", []), ("dmce+gi+mh", ["--set", "gi.region=disc"]), ("frontier", []),
     ("marvel", []),
-], ids=["dmce+ppi+mh", "dmce+gi+mh", "dmce+gi+mh-frontier-claims", "frontier", "marvel"])
+], ids=["dmce+ppi+mh", "dmce+gi+mh", "dmce+gi+mh-disc-claims", "frontier", "marvel"])
 def test_lockstep_swarm_equals_run(tmp_path, method, extra):
     args = ["--env", "forest", "--robots", "3", "--method", method, "--seed", "1", "--duration", "120", *extra]
     expected = run(tmp_path / "run", *args)

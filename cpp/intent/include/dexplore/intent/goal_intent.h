@@ -36,7 +36,8 @@ struct GoalIntentParams {
   /// as seen in rollouts; "frontier": no cell is claimed for the rollouts, the
   /// claimed frontier cells (within half a radius of a point) are struck from
   /// the robot's frontier root actions and its fallback (frontier bidding).
-  std::string region = "disc";
+  /// "frontier" was selected on seeds 1-10 (docs/results/intent/).
+  std::string region = "frontier";
   double claim_radius_m = 0.0;  ///< radius of each claimed disc, metres; 0 = the robot's lidar range
   /// The frontier clusters claimed: those with a cell within this of a waypoint
   /// of the plan (after the robot's position), metres; 0 = the robot's lidar range.
