@@ -29,6 +29,7 @@ function(dexplore_add_library area)
       PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
     target_link_libraries(dexplore_${area} PUBLIC ${ARG_DEPS})
     dexplore_set_flags(dexplore_${area})
+    target_precompile_headers(dexplore_${area} REUSE_FROM dexplore_core_pch)  # cpp/CMakeLists.txt
   else()
     add_library(dexplore_${area} INTERFACE)
     target_include_directories(dexplore_${area} INTERFACE $<BUILD_INTERFACE:${_public}>)
