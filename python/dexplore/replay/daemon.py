@@ -188,8 +188,10 @@ def replay_into_daemon(log: LaserLog, box: GridBox, out_dir: "str | Path", *, ra
         else:
             exit_code = proc.returncode
         # Its STOP goal and last status: on a loaded machine loopback delivers them a moment
-        # after the daemon exited, so drain until 0.2 s pass without a message.
-        while robot.handle_timeout(200) > 0:
+        # after the daemon exited, so drain until 0.2 s pass without a message (at most 2 s: off
+        # a private network another node may go on publishing on these channels).
+        drain_until = time.monotonic() + 2.0
+        while time.monotonic() < drain_until and robot.handle_timeout(200) > 0:
             pass
         log_file.close()
     wall_s = time.monotonic() - t_start
