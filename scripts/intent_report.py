@@ -137,9 +137,13 @@ def select(directory):
     print(f"\nSelected: **{winner}**")
 
 
-def report(directory):
-    runs = load(directory, by_variant=False)
-    methods = [m for m in REALISABLE + ("dmce-global",) if any(k[0] == m for k in runs)]
+def methods_in(runs):
+    """The study's methods that ran, in table order."""
+    return [m for m in REALISABLE + ("dmce-global",) if any(k[0] == m for k in runs)]
+
+
+def report(runs):
+    methods = methods_in(runs)
     for key, title, scale in METRICS:
         print(f"\n#### {title} (mean over seeds{'; unreached = the duration' if key == 't95_s' else ''})\n")
         means_table(runs, methods, key, scale)
@@ -174,15 +178,14 @@ def report(directory):
             print(f"| {g} | {other} | {100 * a[0]:+.2f} ± {100 * a[1]:.2f} | {100 * st[0]:+.2f} ± {100 * st[1]:.2f} |")
 
 
-def figure(directory, path):
+def figure(runs, path):
     """T95 and overlap per world and team size, one bar per method (mean ± SE over seeds)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    runs = load(directory, by_variant=False)
-    methods = [m for m in REALISABLE + ("dmce-global",) if any(k[0] == m for k in runs)]
+    methods = methods_in(runs)
     teams = sorted({n for (_, _, n) in runs})
     fig, axes = plt.subplots(2, len(teams), figsize=(6.5 * len(teams), 7), squeeze=False)
     width = 0.8 / len(methods)
@@ -214,9 +217,13 @@ def main() -> None:
     ap.add_argument("sweep", help="a sweep directory with results.csv")
     ap.add_argument("--figure", help="report: also draw T95 and overlap per method into this PNG")
     args = ap.parse_args()
-    (select if args.mode == "select" else report)(args.sweep)
-    if args.figure:
-        figure(args.sweep, args.figure)
+    if args.mode == "select":
+        select(args.sweep)
+    else:
+        runs = load(args.sweep, by_variant=False)
+        report(runs)
+        if args.figure:
+            figure(runs, args.figure)
 
 
 if __name__ == "__main__":
