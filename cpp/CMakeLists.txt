@@ -22,7 +22,7 @@ set(DEXPLORE_AREAS
 # Eigen's and the standard library's headers are a third to most of a source file's compile: the
 # area libraries reuse one precompiled header (dexplore_add_library), built by this object
 # library with a library's flags (-fPIC; GCC rejects a header built with other flags).
-add_library(dexplore_core_pch OBJECT "${CMAKE_CURRENT_SOURCE_DIR}/pch.cc")
+add_library(dexplore_core_pch OBJECT "${PROJECT_SOURCE_DIR}/cmake/pch.cc")
 target_link_libraries(dexplore_core_pch PRIVATE Eigen3::Eigen)
 target_precompile_headers(dexplore_core_pch PRIVATE
   <Eigen/Core> <algorithm> <cmath> <cstdint> <functional> <limits> <map> <memory> <sstream> <stdexcept>

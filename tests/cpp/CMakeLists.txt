@@ -15,7 +15,7 @@ target_link_libraries(dexplore_planner_fixtures INTERFACE dexplore_test_fixtures
 # GoogleTest's and Eigen's headers are about half of a test file's compile: every test executable
 # reuses one precompiled header, built by this (empty) executable so that its flags are a test
 # executable's (-fPIE, not a library's -fPIC, or GCC rejects the header).
-add_executable(dexplore_test_pch "${CMAKE_CURRENT_SOURCE_DIR}/testing/pch.cc")
+add_executable(dexplore_test_pch "${PROJECT_SOURCE_DIR}/cmake/pch.cc")
 target_link_libraries(dexplore_test_pch PRIVATE GTest::gtest_main Eigen3::Eigen)
 target_precompile_headers(dexplore_test_pch PRIVATE
   <gtest/gtest.h> <Eigen/Core> <algorithm> <cmath> <limits> <stdexcept> <string> <vector>)

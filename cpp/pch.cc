@@ -1,2 +1,0 @@
-// Empty: the object library dexplore_core_pch exists to build the area libraries' precompiled
-// header (cpp/CMakeLists.txt).
