@@ -43,10 +43,16 @@ def statuses(log_path):
     return out
 
 
+#: The main run's team. Four, not three: with three robots in the forest a relay that alone
+#: links a source to a receiver while the source plans again is rare enough that about one
+#: free-running run in six had no plan accepted through a relay; with four every run of 12 had 26 or more.
+MAIN_ROBOTS = 4
+
+
 @pytest.fixture(scope="module")
 def main_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("swarm_main")
-    proc, metrics = swarm(out, "--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "120")
+    proc, metrics = swarm(out, "--robots", str(MAIN_ROBOTS), "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "120")
     assert proc.returncode == 0, proc.stderr[-3000:]
     return out, proc, metrics
 
@@ -55,11 +61,11 @@ def test_swarm_exits_0_and_writes_the_files_of_run(main_run):
     out, proc, m = main_run
     for key in METRIC_KEYS:
         assert key in m, key
-    assert m["method"] == "dmce+ppi+mh" and m["robots"] == 3 and m["env"] == "forest"
+    assert m["method"] == "dmce+ppi+mh" and m["robots"] == MAIN_ROBOTS and m["env"] == "forest"
     assert m["sim_s"] == pytest.approx(120.0)
-    assert m["swarm"]["exit_codes"] == [0, 0, 0]
+    assert m["swarm"]["exit_codes"] == [0] * MAIN_ROBOTS
     rows = (out / "timeseries.csv").read_text().splitlines()
-    assert rows[0].startswith("time_s,coverage,knowledge_r0,knowledge_r1,knowledge_r2")
+    assert rows[0].startswith("time_s,coverage," + ",".join(f"knowledge_r{i}" for i in range(MAIN_ROBOTS)))
     assert len(rows) > 100
     assert (out / "episode.png").stat().st_size > 10000
     assert (out / "swarm.lcmlog").stat().st_size > 100000
@@ -67,7 +73,7 @@ def test_swarm_exits_0_and_writes_the_files_of_run(main_run):
     from dexplore.episode import load_decisions_csv
 
     decisions = load_decisions_csv(out / "decisions.csv")
-    per_robot = [sum(1 for d in decisions if d["robot"] == i) for i in range(3)]
+    per_robot = [sum(1 for d in decisions if d["robot"] == i) for i in range(MAIN_ROBOTS)]
     assert per_robot == [r["decisions"] for r in m["swarm"]["robots"]]
     assert [d["robot"] for d in decisions] == sorted(d["robot"] for d in decisions)
     summary = json.loads(proc.stdout.strip().splitlines()[-1])
@@ -108,7 +114,7 @@ def test_log_command_summarises_the_run(main_run, capsys):
     assert cli.main(["log", "--json", str(out / "swarm.lcmlog")]) == 0
     s = json.loads(capsys.readouterr().out)
     ch = s["channels"]
-    for i in range(3):
+    for i in range(MAIN_ROBOTS):
         # 120 s at 10 Hz from a free-running world process: a loaded machine may lag by a few scans.
         assert ch[f"DX{i}_SCAN"]["type"] == "scan_t" and ch[f"DX{i}_SCAN"]["messages"] >= 1150
         assert ch[f"DX{i}_STATUS"]["type"] == "status_t"
@@ -125,7 +131,7 @@ def test_log_command_summarises_the_run(main_run, capsys):
     assert s["relayed_copies_delivered"] >= 1
     assert any(int(h) >= 1 for h in s["rx_hop_counts"])
     assert s["plans_published"] > 100
-    assert sorted(int(k) for k in s["last_status"]) == [0, 1, 2]
+    assert sorted(int(k) for k in s["last_status"]) == list(range(MAIN_ROBOTS))
     assert all(st["state"] == 2 for st in s["last_status"].values())
     # Compact map patches: every tile message is well under 64 kB.
     assert max(c["bytes"] / c["messages"] for name, c in ch.items() if name.endswith("_MAP")) < 2000
@@ -328,7 +334,8 @@ def test_a_swarm_log_converts_to_the_recording_layout(main_run, tmp_path):
     topics = set(rec.channels)
     same_as_sim = {fo.TOPIC_TEAM_MAP, fo.TOPIC_TF, fo.TOPIC_ROBOTS, fo.TOPIC_TRAJECTORIES, fo.TOPIC_PLANS,
                    fo.TOPIC_RADIO, fo.TOPIC_EVENTS, fo.TOPIC_DECISIONS, fo.TOPIC_DECISION_RECORDS, fo.TOPIC_METRICS,
-                   *[fo.belief_topic(i) for i in range(3)], *[fo.held_plans_topic(i) for i in range(3)]}
+                   *[fo.belief_topic(i) for i in range(MAIN_ROBOTS)],
+                   *[fo.held_plans_topic(i) for i in range(MAIN_ROBOTS)]}
     assert same_as_sim <= topics and fo.TOPIC_TRUTH not in topics  # a log has no ground truth
     assert rec.channels[fo.TOPIC_TF].messages == pytest.approx(120 / 0.5, abs=3)
     for topic, c in rec.channels.items():
@@ -343,7 +350,7 @@ def test_a_swarm_log_converts_to_the_recording_layout(main_run, tmp_path):
     # Decisions: one per decision the daemons counted after their first status.
     decisions = [d for _, d in decoded(tmp_path / "swarm.mcap", fo.TOPIC_DECISION_RECORDS)]
     total = sum(s.decisions for s in finals.values())
-    assert total - 3 * 2 <= len(decisions) <= total
+    assert total - MAIN_ROBOTS * 2 <= len(decisions) <= total
     assert {d["kind"] for d in decisions} & {"frontier", "displacement", "fallback"}
     # The maps are the tiles the daemons broadcast: a whole grid of the daemons' geometry that grew.
     grids = [g for _, g in decoded(tmp_path / "swarm.mcap", fo.TOPIC_TEAM_MAP)]
