@@ -2,7 +2,9 @@
 # bind_<area>.cc per C++ area, assembled by module.cc.
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
-pybind11_add_module(_core MODULE
+# OPT_SIZE (-Os): pybind11's advice for binding code, which only converts types; the C++ core it
+# calls keeps -O3. It compiles and links the extension in about half the time.
+pybind11_add_module(_core MODULE OPT_SIZE
   module.cc bind_common.cc bind_map.cc bind_sensing.cc bind_navigation.cc bind_metrics.cc bind_intent.cc
   bind_gossip.cc bind_planners.cc bind_agent.cc bind_world.cc bind_bench.cc bind_daemon.cc)
 target_link_libraries(_core PRIVATE dexplore::all)

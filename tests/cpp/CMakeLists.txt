@@ -12,6 +12,14 @@ target_link_libraries(dexplore_test_fixtures INTERFACE dexplore::map)
 add_library(dexplore_planner_fixtures INTERFACE)
 target_link_libraries(dexplore_planner_fixtures INTERFACE dexplore_test_fixtures dexplore::planners)
 
+# Test code compiles at -O1 (not Release's -O3): the suites run in about 5 s either way, and -O3's
+# inlining of GoogleTest's macros was most of their compile time. The libraries under test keep
+# their own flags. Debug builds keep -O0.
+function(dexplore_set_test_flags target)
+  dexplore_set_flags(${target})
+  target_compile_options(${target} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+endfunction()
+
 # GoogleTest's and Eigen's headers are about half of a test file's compile: every test executable
 # reuses one precompiled header, built by this (empty) executable so that its flags are a test
 # executable's (-fPIE, not a library's -fPIC, or GCC rejects the header).
@@ -19,7 +27,7 @@ add_executable(dexplore_test_pch "${PROJECT_SOURCE_DIR}/cmake/pch.cc")
 target_link_libraries(dexplore_test_pch PRIVATE GTest::gtest_main Eigen3::Eigen)
 target_precompile_headers(dexplore_test_pch PRIVATE
   <gtest/gtest.h> <Eigen/Core> <algorithm> <cmath> <limits> <stdexcept> <string> <vector>)
-dexplore_set_flags(dexplore_test_pch)
+dexplore_set_test_flags(dexplore_test_pch)
 
 file(GLOB _areas LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(area IN LISTS _areas)
@@ -42,7 +50,7 @@ foreach(area IN LISTS _areas)
     target_link_libraries(dexplore_${area}_test PRIVATE dexplore::all GTest::gtest_main)
   endif()
   target_link_libraries(dexplore_${area}_test PRIVATE dexplore_test_fixtures)
-  dexplore_set_flags(dexplore_${area}_test)
+  dexplore_set_test_flags(dexplore_${area}_test)
   target_precompile_headers(dexplore_${area}_test REUSE_FROM dexplore_test_pch)
   gtest_discover_tests(dexplore_${area}_test DISCOVERY_TIMEOUT 60)
 endforeach()
