@@ -6,8 +6,12 @@
 #   PyPI (into .venv): the package and its deps (lcm, numpy, matplotlib, ...);
 #   pass extras as arguments, e.g. `scripts/setup.sh test`.
 #   DEXPLORE_CPP_TESTS=1: build the C++ GoogleTest suites with the package, in build/python.
+#   --prepare (first argument): stop before the package's build, once Debian's packages, .venv and
+#   the build requirements (lcm's CMake config among them) are in place: enough for a plain CMake build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+prepare_only=0
+if [ "${1:-}" = "--prepare" ]; then prepare_only=1; shift; fi
 
 sudo_cmd=""
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
@@ -34,7 +38,7 @@ if [ $# -gt 0 ]; then extras="[$(IFS=,; echo "$*")]"; fi
 export CMAKE_BUILD_PARALLEL_LEVEL="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
 .venv/bin/python -m pip install -q --upgrade pip
 build_args=()
-if [ "${DEXPLORE_CPP_TESTS:-0}" = 1 ]; then
+if [ "${DEXPLORE_CPP_TESTS:-0}" = 1 ] || [ "$prepare_only" = 1 ]; then
   # The GoogleTest suites build in the package's own build (build/python), so the C++ core compiles
   # once for both (scripts/test-all.sh runs ctest there). That build must outlive pip, so it runs
   # in .venv, not in an isolated environment: first the build requirements pyproject.toml names.
@@ -42,6 +46,10 @@ if [ "${DEXPLORE_CPP_TESTS:-0}" = 1 ]; then
   .venv/bin/python -m pip install -q $(.venv/bin/python -c \
     'import tomllib; print(" ".join(tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
   build_args=(--no-build-isolation -C build-dir=build/python -C cmake.define.DEXPLORE_BUILD_TESTS=ON)
+fi
+if [ "$prepare_only" = 1 ]; then
+  echo "setup: prepared (Debian packages, .venv, build requirements); the package is not built yet"
+  exit 0
 fi
 .venv/bin/python -m pip install -q "${build_args[@]}" ".${extras}"
 version=$(.venv/bin/dexplore --version)
