@@ -43,7 +43,8 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
   belief_ = ctx.belief;
   rng_ = ctx.rng;
   const GridGeometry& g = belief_->geometry();
-  if (!predicted_ || !(predicted_->geometry() == g)) {
+  const bool new_map = !predicted_ || !(predicted_->geometry() == g);
+  if (new_map) {
     const double lidar_range = ctx.robot != nullptr ? ctx.robot->lidar.range_m : robot_.lidar.range_m;
     const double range = params_.rollout_range_m > 0.0 ? params_.rollout_range_m : lidar_range;
     predicted_ = std::make_unique<PredictedMap>(g, params_.rollout_beams, range);
@@ -57,6 +58,7 @@ void MctsPlanner::Sync(const PlannerContext& ctx) {
     ppi_built_ = false;
   }
   predicted_->Reset(*belief_);
+  LogNewlyOccupied(new_map);
   frontier_cells_ready_ = clusters_ready_ = false;
   value_area_ = params_.value_area_m2 > 0.0 ? params_.value_area_m2
                                             : static_cast<double>(g.width) * g.height * g.resolution * g.resolution;
@@ -465,10 +467,53 @@ void MctsPlanner::EnsurePeerScansAround(const Eigen::Vector2d& position) {
                            static_cast<int>(std::floor(fx + rc)), static_cast<int>(std::floor(fy + rc)));
 }
 
-void MctsPlanner::Accumulate(const Eigen::Vector2d& position, double duration_s, bool exposed) {
+void MctsPlanner::LogNewlyOccupied(bool new_map) {
+  // Bounds the log (and the checks of NodeScanValid): past it, older caches are recomputed.
+  constexpr size_t kOccupiedLogLimit = 1 << 14;
+  const std::vector<int32_t>& turned = predicted_->newly_occupied();
+  if (turned.empty() && !new_map) return;
+  ++occupancy_generation_;
+  if (new_map || occupied_log_.size() + turned.size() > kOccupiedLogLimit) {
+    occupied_log_.clear();
+    occupied_log_starts_.clear();
+    occupied_log_base_ = occupancy_generation_;
+    return;
+  }
+  occupied_log_starts_.push_back(occupied_log_.size());
+  occupied_log_.insert(occupied_log_.end(), turned.begin(), turned.end());
+}
+
+bool MctsPlanner::NodeScanValid(const MctsNode& node) const {
+  if (node.scan_generation == occupancy_generation_) return true;
+  if (node.scan_generation < occupied_log_base_) return false;
+  // A cell that turned occupied after the list was made shadows part of it only within reach.
+  const GridGeometry& g = predicted_->geometry();
+  const int cx = static_cast<int>(std::floor((node.position.x() - g.origin.x()) / g.resolution));
+  const int cy = static_cast<int>(std::floor((node.position.y() - g.origin.y()) / g.resolution));
+  const int reach = predicted_->reach_cells();
+  const size_t from = occupied_log_starts_[static_cast<size_t>(node.scan_generation - occupied_log_base_)];
+  for (size_t i = from; i < occupied_log_.size(); ++i) {
+    const int c = occupied_log_[i];
+    if (std::abs(c % g.width - cx) <= reach && std::abs(c / g.width - cy) <= reach) return false;
+  }
+  return true;
+}
+
+int MctsPlanner::SenseAtNode(MctsNode* node) {
+  if (!NodeScanValid(*node)) {
+    reach_scratch_.clear();
+    predicted_->BeginReach();
+    predicted_->Reach(node->position, &reach_scratch_);
+    predicted_->ToRuns(&reach_scratch_, &node->scan_runs);
+  }
+  node->scan_generation = occupancy_generation_;
+  return predicted_->MarkRuns(node->scan_runs);  // = Sense(node->position), see PredictedMap::Reach
+}
+
+void MctsPlanner::Accumulate(const Eigen::Vector2d& position, double duration_s, bool exposed, MctsNode* node) {
   t_s_ += duration_s;
   EnsurePeerScansAround(position);
-  const int gained = predicted_->Sense(position);
+  const int gained = node != nullptr ? SenseAtNode(node) : predicted_->Sense(position);
   if (gained > 0) ig_ += std::pow(params_.gain_discount, t_s_) * gained * cell_value_;
   if (ppi_params_.enabled && exposed) exposure_ += ppi_.At(position);
 }
@@ -477,6 +522,7 @@ void MctsPlanner::ComputeReplay(Replay* replay) {
   replay->cells.clear();
   predicted_->BeginReach();
   for (const Eigen::Vector2d& w : replay->waypoints) predicted_->Reach(w, &replay->cells);
+  predicted_->ToRuns(&replay->cells, &replay->runs);
   replay->valid = true;
 }
 
@@ -489,7 +535,7 @@ void MctsPlanner::ReplayPeers(bool sample) {
                          : group.back();
     Replay& replay = replays_[static_cast<size_t>(pick)];
     if (!replay.valid) ComputeReplay(&replay);
-    predicted_->MarkKnown(replay.cells);
+    predicted_->MarkRuns(replay.runs);
   }
 }
 
@@ -545,7 +591,10 @@ void MctsPlanner::Iterate() {
     node = SelectUcb(*node, params_.exploration_c);
     descent_.push_back(node);
   }
-  for (const MctsNode* n : descent_) Accumulate(n->position, n->duration_s, exposure_on_descent_);
+  // A node visited this often is likely visited again: its scan is kept as runs (SenseAtNode),
+  // which costs about three scans to make.
+  constexpr int64_t kCacheScanVisits = 8;
+  for (MctsNode* n : descent_) Accumulate(n->position, n->duration_s, exposure_on_descent_, n->visits >= kCacheScanVisits ? n : nullptr);
   Eigen::Vector2d position = node->position, end;
   double heading = node->heading_rad, angle = 0.0;
   for (int step = 0; step < params_.rollout_depth; ++step) {

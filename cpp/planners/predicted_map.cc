@@ -240,6 +240,29 @@ void PredictedMap::Reach(const Eigen::Vector2d& position, std::vector<int32_t>* 
     ReachFrom<false>(cx, cy, cells);
 }
 
+void PredictedMap::ToRuns(std::vector<int32_t>* cells, std::vector<IdRun>* runs) const {
+  // A gap of known cells longer than this costs the marks more than a new run does.
+  constexpr int32_t kMaxBridge = 16;
+  runs->clear();
+  std::sort(cells->begin(), cells->end());
+  const Stamp* const state = state_.data();
+  for (size_t i = 0; i < cells->size();) {
+    int32_t first = (*cells)[i], last = first;
+    size_t j = i + 1;
+    for (; j < cells->size(); ++j) {
+      const int32_t next = (*cells)[j];
+      if (next == last) continue;  // a repeat
+      if (next - last - 1 > kMaxBridge) break;
+      bool known = true;
+      for (int32_t c = last + 1; c < next && known; ++c) known = state[c] >= kFree;
+      if (!known) break;
+      last = next;
+    }
+    runs->push_back({first, last - first + 1});
+    i = j;
+  }
+}
+
 bool PredictedMap::ReachesUnknown(const Eigen::Vector2d& position) const {
   int cx, cy;
   if (!SensorCell(position, &cx, &cy) || FootprintKnown(cx, cy)) return false;

@@ -113,6 +113,68 @@ TEST(PredictedMap, ReachListsEqualSensing) {
   }
 }
 
+// What the planner's caches (tree nodes' scans, peers' replays) rely on: a Reach() list as
+// runs (ToRuns) marks and counts what Sense() does, with peer marks and earlier marks in the
+// overlay, and stays exact while the belief only gains known cells and no cell within
+// reach_cells() of the sensor turns occupied.
+TEST(PredictedMap, RunsOfAReachListSenseExactlyWhileNoObstacleAppearsWithinReach) {
+  const GridGeometry g = Geometry();
+  Rng rng(31);
+  int bridged = 0, stale_checked = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    OccupancyGrid belief(g);
+    for (int i = 0; i < g.size(); ++i) {
+      const double u = rng.Uniform();
+      if (u < 0.05) belief.Set(i, Cell::kOccupied);
+      else if (u < 0.5) belief.Set(i, Cell::kFree);
+    }
+    PredictedMap map(g, 90, 8.0);
+    map.Reset(belief);
+    const Eigen::Vector2d p(rng.Uniform(-4.0, 40.0), rng.Uniform(1.0, 33.0));
+    const Eigen::Vector2i sensor = g.WorldToCell(p);
+    std::vector<int32_t> cells;
+    map.BeginReach();
+    map.Reach(p, &cells);
+    std::vector<int32_t> sorted = cells;
+    std::vector<PredictedMap::IdRun> runs;
+    map.ToRuns(&sorted, &runs);
+    int32_t run_cells = 0;
+    for (const auto& r : runs) run_cells += r.length;
+    bridged += run_cells > static_cast<int32_t>(cells.size());
+    for (int change = 0; change < 4; ++change) {
+      // Peer marks and an earlier scan in the overlay, as a rollout has them.
+      std::vector<int32_t> peer;
+      for (int k = 0; k < 200; ++k) peer.push_back(map.IdOf(static_cast<int>(rng.UniformInt(g.size()))));
+      map.AddPeerScan(peer);
+      const Eigen::Vector2d earlier(rng.Uniform(-4.0, 40.0), rng.Uniform(1.0, 33.0));
+      map.BeginRollout();
+      map.Sense(earlier);
+      const int expected_gain = map.Sense(p);
+      const std::vector<int> expected_known = KnownCells(map);
+      map.BeginRollout();
+      map.Sense(earlier);
+      EXPECT_EQ(map.MarkRuns(runs), expected_gain) << "trial " << trial << " change " << change;
+      EXPECT_EQ(KnownCells(map), expected_known) << "trial " << trial << " change " << change;
+      map.BeginRollout();
+      map.Sense(earlier);
+      EXPECT_EQ(map.MarkKnown(cells), expected_gain);
+      map.RemovePeerScan(peer);
+      // The belief learns more: unknown cells turn free anywhere, occupied only beyond reach.
+      for (int k = 0; k < 300; ++k) {
+        const int i = static_cast<int>(rng.UniformInt(g.size()));
+        if (belief.IsKnown(i)) continue;
+        const bool far = std::abs(i % g.width - sensor.x()) > map.reach_cells() ||
+                         std::abs(i / g.width - sensor.y()) > map.reach_cells();
+        belief.Set(i, far && rng.Uniform() < 0.3 ? Cell::kOccupied : Cell::kFree);
+      }
+      map.Reset(belief);
+      ++stale_checked;
+    }
+  }
+  EXPECT_GT(bridged, 10);  // runs did bridge known gaps
+  EXPECT_EQ(stale_checked, 120);
+}
+
 // ReachesUnknown answers whether Reach would report anything, near the border
 // and outside the grid too, on beliefs from mostly unknown to all known.
 TEST(PredictedMap, ReachesUnknownIffReachReportsCells) {

@@ -222,7 +222,13 @@ class MctsPlanner final : public Planner {
   /// Replays one plan per peer into the predicted map (sampled from its buffer, or its newest).
   void ReplayPeers(bool sample);
   bool ClaimedByPeers(int cell);
-  void Accumulate(const Eigen::Vector2d& position, double duration_s, bool exposed);
+  // One step of a rollout's trajectory: its discounted gain (a scan from `position`, or a tree
+  // node's cached scan list when `node` is given) and its PPI exposure.
+  void Accumulate(const Eigen::Vector2d& position, double duration_s, bool exposed, MctsNode* node = nullptr);
+  // A descent's scan from a tree node, through its cached Reach() list (see MctsNode::scan_cells).
+  int SenseAtNode(MctsNode* node);
+  bool NodeScanValid(const MctsNode& node) const;
+  void LogNewlyOccupied(bool new_map);  // after each Reset of the predicted map
   /// The root branches' gains and penalties for the decision record (and "best" fallback rule).
   void RecordRootBranches(const MctsNode* chosen);
   void UpdateCurrentPlan(const Eigen::Vector2d& position);
@@ -260,7 +266,8 @@ class MctsPlanner final : public Planner {
     std::vector<Eigen::Vector2d> waypoints;
     Eigen::Vector2d lo, hi;  // bounding box of the scans, metres
     bool valid = false;
-    std::vector<int32_t> cells;
+    std::vector<int32_t> cells;             // PredictedMap::Reach of the waypoints (sorted)
+    std::vector<PredictedMap::IdRun> runs;  // the same cells as runs, to mark (ToRuns)
   };
   int ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous);
   void ComputeReplay(Replay* replay);
@@ -299,7 +306,14 @@ class MctsPlanner final : public Planner {
 
   // per-iteration accumulators
   double t_s_ = 0.0, ig_ = 0.0, exposure_ = 0.0;
-  std::vector<const MctsNode*> descent_;  // scratch: the nodes one iteration's descent passes
+  std::vector<MctsNode*> descent_;  // scratch: the nodes one iteration's descent passes
+  std::vector<int32_t> reach_scratch_;  // scratch: a node's Reach() list before ToRuns
+  // Tree nodes' cached scans stay exact until a cell within a scan's reach turns occupied (a
+  // known cell never becomes unknown, an occupied one never free): the cells that turned
+  // occupied, per Sync that had any (a generation), since generation occupied_log_base_.
+  int64_t occupancy_generation_ = 0, occupied_log_base_ = 0;
+  std::vector<int32_t> occupied_log_;         // grid indices, generation after generation
+  std::vector<size_t> occupied_log_starts_;   // [k]: where generation occupied_log_base_ + 1 + k starts
   double cell_value_ = 0.0;  // value of one newly known cell (res^2 / value_area_m2)
 
   int64_t iterations_ = 0, failed_ = 0, decisions_ = 0, fallbacks_ = 0;

@@ -9,6 +9,8 @@
 #include <memory>
 #include <vector>
 
+#include "dexplore/planners/predicted_map.h"
+
 namespace dexplore {
 
 /// A candidate action of a node, not yet expanded.
@@ -36,6 +38,11 @@ struct MctsNode {
   double gain = 0.0;    ///< discounted information-gain sum (the value without the PPI penalty)
   double penalty = 0.0; ///< discounted PPI-penalty sum (lambda_PPI C; 0 for failed iterations)
   int64_t visits = 0;   ///< undiscounted visits (the minimum-root-visits rule)
+  /// What a rollout scan from `position` reaches that is unknown in the base
+  /// (PredictedMap::Reach, as runs), kept for later descents through this node;
+  /// valid as of the planner's occupancy generation `scan_generation` (-1: none).
+  std::vector<PredictedMap::IdRun> scan_runs;
+  int64_t scan_generation = -1;
 
   /// V / N (0 if never visited).
   double Mean() const { return count > 0.0 ? value / count : 0.0; }

@@ -62,11 +62,44 @@ class PredictedMap {
   /// some cell an optimistic scan reaches is unknown in the base. Stops at the
   /// first such cell; leaves the Reach() collection alone.
   bool ReachesUnknown(const Eigen::Vector2d& position) const;
-  /// Marks cells (ids from Reach) known in the overlay (cells known in the base are left alone).
-  void MarkKnown(const std::vector<int32_t>& cells) {
+  /// Marks cells (ids from Reach) known in the overlay (cells known in the base are left alone)
+  /// and returns how many became known: with the Reach() list of one position, exactly what
+  /// Sense() there would mark and return, as long as the list is valid (see Reach).
+  int MarkKnown(const std::vector<int32_t>& cells) {
     Stamp* s = state_.data();
     const Stamp epoch = epoch_;
-    for (const int32_t c : cells) s[c] = s[c] < epoch ? epoch : s[c];
+    int gained = 0;
+    for (const int32_t c : cells) {
+      const Stamp v = s[c];
+      gained += v < epoch;
+      s[c] = v < epoch ? epoch : v;
+    }
+    return gained;
+  }
+  /// Consecutive cell ids [first, first + length), for MarkRuns.
+  struct IdRun {
+    int32_t first;
+    int32_t length;
+  };
+  /// The cells of Reach() lists (ids, any order, repeats allowed) as runs of consecutive
+  /// ids, for MarkRuns(): sorted, and bridged over short gaps of cells known in the base
+  /// (marks leave a known cell alone, and a known cell never becomes unknown again), so
+  /// that marking them vectorises as a clear scan does. Sorts `cells` in place.
+  void ToRuns(std::vector<int32_t>* cells, std::vector<IdRun>* runs) const;
+  /// MarkKnown() of the cells that ToRuns() made `runs` from: the same marks and count.
+  int MarkRuns(const std::vector<IdRun>& runs) {
+    Stamp* const s = state_.data();
+    const Stamp epoch = epoch_;
+    int gained = 0;
+    for (const IdRun& run : runs) {
+      Stamp* const cells = s + run.first;
+      for (int32_t k = 0; k < run.length; ++k) {  // branch-free, so it vectorises
+        const Stamp v = cells[k];
+        gained += v < epoch;
+        cells[k] = v < epoch ? epoch : v;
+      }
+    }
+    return gained;
   }
   /// Marks cells known for every rollout until RemovePeerScan() of the same
   /// list: a set every rollout would mark anyway (a scan of a peer's freshest
@@ -113,6 +146,9 @@ class PredictedMap {
   const GridGeometry& geometry() const { return geometry_; }
   int beams() const { return beams_; }
   double range_m() const { return range_m_; }
+  /// The farthest a scan reaches from its sensor cell along x or y, cells: only a cell
+  /// that turns occupied within this many cells of a position can change its Reach() list.
+  int reach_cells() const { return reach_; }
   /// Cells in the ray trie (distinct cells one scan can visit).
   int trie_size() const { return static_cast<int>(nodes_.size()); }
   /// Cells the rays of beam-by-beam marching would visit (for comparison).
