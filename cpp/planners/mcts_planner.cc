@@ -592,8 +592,9 @@ void MctsPlanner::Iterate() {
     descent_.push_back(node);
   }
   // A node visited this often is likely visited again: its scan is kept as runs (SenseAtNode),
-  // which costs about three scans to make.
-  constexpr int64_t kCacheScanVisits = 8;
+  // which costs about three scans to make. Measured: 1 and 3 slower than 8; 20 and 50 alike, and
+  // 7 % faster than 8 in the 5-robot episode.
+  constexpr int64_t kCacheScanVisits = 20;
   for (MctsNode* n : descent_) Accumulate(n->position, n->duration_s, exposure_on_descent_, n->visits >= kCacheScanVisits ? n : nullptr);
   Eigen::Vector2d position = node->position, end;
   double heading = node->heading_rad, angle = 0.0;
