@@ -45,7 +45,7 @@ def statuses(log_path):
 
 #: The main run's team. Four, not three: with three robots in the forest a relay that alone
 #: links a source to a receiver while the source plans again is rare enough that about one
-#: free-running run in six had no plan accepted through a relay; with four every run of 12 had 26 or more.
+#: free-running run in five had no plan accepted through a relay; with four, six of six had 26 or more.
 MAIN_ROBOTS = 4
 
 
