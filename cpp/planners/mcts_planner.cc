@@ -519,10 +519,10 @@ void MctsPlanner::Accumulate(const Eigen::Vector2d& position, double duration_s,
 }
 
 void MctsPlanner::ComputeReplay(Replay* replay) {
-  replay->cells.clear();
+  reach_scratch_.clear();
   predicted_->BeginReach();
-  for (const Eigen::Vector2d& w : replay->waypoints) predicted_->Reach(w, &replay->cells);
-  predicted_->ToRuns(&replay->cells, &replay->runs);
+  for (const Eigen::Vector2d& w : replay->waypoints) predicted_->Reach(w, &reach_scratch_);
+  predicted_->ToRuns(&reach_scratch_, &replay->runs);
   replay->valid = true;
 }
 

@@ -184,14 +184,7 @@ int PredictedMap::SenseClear(int cx, int cy) {
   Stamp* const base = state_.data() + IdOf(cy * geometry_.width + cx);
   const Stamp epoch = epoch_;
   int gained = 0;
-  for (const RowRun& run : runs_) {
-    Stamp* const cells = base + run.offset;
-    for (int32_t k = 0; k < run.length; ++k) {  // branch-free, so it vectorises
-      const Stamp v = cells[k];
-      gained += v < epoch;
-      cells[k] = v < epoch ? epoch : v;
-    }
-  }
+  for (const RowRun& run : runs_) gained += MarkSpan(base + run.offset, run.length, epoch);
   return gained;
 }
 

@@ -257,7 +257,7 @@ class MctsPlanner final : public Planner {
   // valid during one Think/Decide call
   const OccupancyGrid* belief_ = nullptr;
   Rng* rng_ = nullptr;
-  /// A peer plan's replay as the list of cells it makes known (exact while no
+  /// A peer plan's replay as the runs of cells it makes known (exact while no
   /// cell within its scans' reach turns occupied; see PredictedMap::Reach).
   struct Replay {
     int source = -1;
@@ -266,8 +266,7 @@ class MctsPlanner final : public Planner {
     std::vector<Eigen::Vector2d> waypoints;
     Eigen::Vector2d lo, hi;  // bounding box of the scans, metres
     bool valid = false;
-    std::vector<int32_t> cells;             // PredictedMap::Reach of the waypoints (sorted)
-    std::vector<PredictedMap::IdRun> runs;  // the same cells as runs, to mark (ToRuns)
+    std::vector<PredictedMap::IdRun> runs;  // PredictedMap::Reach of the waypoints, as runs (ToRuns)
   };
   int ReplayFor(const PeerPlan& plan, std::vector<Replay>* previous);
   void ComputeReplay(Replay* replay);
@@ -307,7 +306,7 @@ class MctsPlanner final : public Planner {
   // per-iteration accumulators
   double t_s_ = 0.0, ig_ = 0.0, exposure_ = 0.0;
   std::vector<MctsNode*> descent_;  // scratch: the nodes one iteration's descent passes
-  std::vector<int32_t> reach_scratch_;  // scratch: a node's Reach() list before ToRuns
+  std::vector<int32_t> reach_scratch_;  // scratch: a Reach() list (a node's, a replay's) before ToRuns
   // Tree nodes' cached scans stay exact until a cell within a scan's reach turns occupied (a
   // known cell never becomes unknown, an occupied one never free): the cells that turned
   // occupied, per Sync that had any (a generation), since generation occupied_log_base_.

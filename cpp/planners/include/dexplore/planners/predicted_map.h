@@ -88,17 +88,8 @@ class PredictedMap {
   void ToRuns(std::vector<int32_t>* cells, std::vector<IdRun>* runs) const;
   /// MarkKnown() of the cells that ToRuns() made `runs` from: the same marks and count.
   int MarkRuns(const std::vector<IdRun>& runs) {
-    Stamp* const s = state_.data();
-    const Stamp epoch = epoch_;
     int gained = 0;
-    for (const IdRun& run : runs) {
-      Stamp* const cells = s + run.first;
-      for (int32_t k = 0; k < run.length; ++k) {  // branch-free, so it vectorises
-        const Stamp v = cells[k];
-        gained += v < epoch;
-        cells[k] = v < epoch ? epoch : v;
-      }
-    }
+    for (const IdRun& run : runs) gained += MarkSpan(state_.data() + run.first, run.length, epoch_);
     return gained;
   }
   /// Marks cells known for every rollout until RemovePeerScan() of the same
@@ -161,6 +152,17 @@ class PredictedMap {
   static constexpr Stamp kOccupied = 0xFFFE;
   static constexpr Stamp kFree = 0xFFFD;
   static constexpr Stamp kPeer = 0xFFFC;  // unknown in the base, known in every rollout (AddPeerScan)
+  // Marks `length` consecutive cells seen in rollout `epoch`; returns how many were not yet
+  // (SenseClear's rows and MarkRuns' runs). Branch-free, so it vectorises.
+  static int MarkSpan(Stamp* cells, int32_t length, Stamp epoch) {
+    int gained = 0;
+    for (int32_t k = 0; k < length; ++k) {
+      const Stamp v = cells[k];
+      gained += v < epoch;
+      cells[k] = v < epoch ? epoch : v;
+    }
+    return gained;
+  }
   struct TrieNode {
     int32_t offset;  // linear index offset from the sensor cell
     int32_t skip;    // index of the first node after this node's subtree
