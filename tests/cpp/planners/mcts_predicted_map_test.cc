@@ -15,6 +15,18 @@ namespace {
 
 GridGeometry Geometry(int w = 80, int h = 60, double res = 0.5) { return fixtures::Geometry(w, h, res, {-3.0, 2.0}); }
 
+// A belief whose cells are, independently, occupied with probability p_occupied, free up to
+// p_known, else unknown (one draw per cell, in index order).
+OccupancyGrid RandomBelief(const GridGeometry& g, double p_occupied, double p_known, Rng& rng) {
+  OccupancyGrid belief(g);
+  for (int i = 0; i < g.size(); ++i) {
+    const double u = rng.Uniform();
+    if (u < p_occupied) belief.Set(i, Cell::kOccupied);
+    else if (u < p_known) belief.Set(i, Cell::kFree);
+  }
+  return belief;
+}
+
 std::vector<int> KnownCells(const PredictedMap& m) {
   std::vector<int> out;
   for (int i = 0; i < m.geometry().size(); ++i)
@@ -86,12 +98,7 @@ TEST(PredictedMap, ReachListsEqualSensing) {
   const GridGeometry g = Geometry();
   Rng rng(9);
   for (int trial = 0; trial < 20; ++trial) {
-    OccupancyGrid belief(g);
-    for (int i = 0; i < g.size(); ++i) {
-      const double u = rng.Uniform();
-      if (u < 0.08) belief.Set(i, Cell::kOccupied);
-      else if (u < 0.4) belief.Set(i, Cell::kFree);
-    }
+    OccupancyGrid belief = RandomBelief(g, 0.08, 0.4, rng);
     PredictedMap map(g, 90, 8.0);
     map.Reset(belief);
     std::vector<Eigen::Vector2d> positions;
@@ -122,12 +129,7 @@ TEST(PredictedMap, RunsOfAReachListSenseExactlyWhileNoObstacleAppearsWithinReach
   Rng rng(31);
   int bridged = 0, stale_checked = 0;
   for (int trial = 0; trial < 30; ++trial) {
-    OccupancyGrid belief(g);
-    for (int i = 0; i < g.size(); ++i) {
-      const double u = rng.Uniform();
-      if (u < 0.05) belief.Set(i, Cell::kOccupied);
-      else if (u < 0.5) belief.Set(i, Cell::kFree);
-    }
+    OccupancyGrid belief = RandomBelief(g, 0.05, 0.5, rng);
     PredictedMap map(g, 90, 8.0);
     map.Reset(belief);
     const Eigen::Vector2d p(rng.Uniform(-4.0, 40.0), rng.Uniform(1.0, 33.0));
@@ -183,12 +185,7 @@ TEST(PredictedMap, ReachesUnknownIffReachReportsCells) {
   int yes = 0, no = 0;
   for (const double known : {0.3, 0.9, 0.995, 1.0}) {
     for (int trial = 0; trial < 5; ++trial) {
-      OccupancyGrid belief(g);
-      for (int i = 0; i < g.size(); ++i) {
-        const double u = rng.Uniform();
-        if (u < 0.1 * known) belief.Set(i, Cell::kOccupied);
-        else if (u < known) belief.Set(i, Cell::kFree);
-      }
+      OccupancyGrid belief = RandomBelief(g, 0.1 * known, known, rng);
       PredictedMap map(g, 90, 3.0);
       map.Reset(belief);
       for (int k = 0; k < 40; ++k) {
