@@ -237,8 +237,11 @@ def delivery_lags(log_path):
 
 
 def test_a_radio_delay_holds_every_copy_for_that_much_sim_time(tmp_path):
+    # Lags count from the plan's own stamp, so a daemon whose transmission reaches the free-running
+    # world a tick late adds a tick. Paced at 5x (20 ms of wall time per tick) a busy machine rarely
+    # makes it late: unpaced, one run in six beside test_rl had a median lag of 0.6 s; paced, 15 of 15 had 0.5.
     proc, m = swarm(tmp_path, "--robots", "3", "--method", "dmce+ppi+mh", "--duration", "20", "--delay", "0.5",
-                    "--no-picture")
+                    "--pace", "5", "--no-picture")
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert m["swarm"]["delay_s"] == 0.5 and m["config"]["radio"]["delay_s"] == 0.5
     radio = m["swarm"]["radio"]
