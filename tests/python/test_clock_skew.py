@@ -11,8 +11,10 @@ from test_swarm import swarm
 
 pytestmark = pytest.mark.multicast
 
-ARGS = ("--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "60", "--no-log",
-        "--no-picture")
+# Paced at 5x (20 ms of wall time per tick): unpaced, a daemon starved by the other test worker missed
+# ticks and one skewed run here covered 0.43 against the unskewed 0.60, outside the spread below.
+ARGS = ("--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "60", "--pace", "5",
+        "--no-log", "--no-picture")
 
 #: max - min over seeds 1-4 of the unskewed authenticated run of ARGS (free-running, so not exact
 #: even for one seed), measured once with `python tests/python/test_clock_skew.py` on the
