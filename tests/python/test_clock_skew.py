@@ -1,26 +1,21 @@
 """Robots whose clocks disagree (docs/robots.md, "Time"): `dexplore swarm --clock-skew S` stamps
 robot i's scans and poses with its own clock, offsets spread over 2 S, and runs its dexplored
-under libfaketime at that offset. An authenticated team explores as if the clocks agreed: plans
-are accepted and relayed, nothing is rejected as from the future, replayed or implausible, and
-coverage, plans accepted and payload stay within the unskewed run's seed-to-seed spread."""
+under libfaketime at that offset. An authenticated team explores as if the clocks agreed: in
+lockstep the skewed episode is the unskewed one (metrics and decisions); free-running, plans are
+accepted and nothing is rejected as from the future, replayed or implausible."""
 import json
 
 import pytest
 
+from test_lockstep import WALL_CLOCK
 from test_swarm import swarm
 
 pytestmark = pytest.mark.multicast
 
-# Paced at 5x (20 ms of wall time per tick): unpaced, a daemon starved by the other test worker missed
-# ticks and one skewed run here covered 0.43 against the unskewed 0.60, outside the spread below.
-ARGS = ("--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "60", "--pace", "5",
+ARGS = ("--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "60", "--seed", "1",
         "--no-log", "--no-picture")
-
-#: max - min over seeds 1-4 of the unskewed authenticated run of ARGS (free-running, so not exact
-#: even for one seed), measured once with `python tests/python/test_clock_skew.py` on the
-#: 2-core CI machine; the skewed run of seed 1 must stay this close to the unskewed run of seed 1.
-#: Measured 2026-12-23: coverage_final 0.499-0.642, plans_accepted 111-212, payload_kBps 0.91-1.39.
-SPREAD = {"coverage_final": 0.143, "plans_accepted": 101, "payload_kBps": 0.485}
+#: What no clock offset may cause (the reasons a skew could be mistaken for).
+WRONG_REJECTS = ("FROM_FUTURE", "REPLAYED", "IMPLAUSIBLE", "UNAUTHENTICATED", "WRONG_KEY")
 
 
 def rejects(metrics, name):
@@ -41,45 +36,43 @@ def key(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def unskewed(tmp_path_factory, key):
-    proc, m = swarm(tmp_path_factory.mktemp("unskewed"), *ARGS, "--seed", "1", "--key", key)
+    out = tmp_path_factory.mktemp("unskewed")
+    proc, m = swarm(out, "--lockstep", *ARGS, "--key", key)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    return m
+    return out, m
 
 
 @pytest.mark.parametrize("skew_s", [2.0, 30.0])
-def test_robots_with_skewed_clocks_explore_as_if_they_agreed(tmp_path, key, unskewed, skew_s):
-    proc, m = swarm(tmp_path, *ARGS, "--seed", "1", "--key", key, "--clock-skew", str(skew_s))
+def test_robots_with_skewed_clocks_explore_in_lockstep_exactly_as_if_they_agreed(tmp_path, key, unskewed, skew_s):
+    # Lockstep, so the episode does not depend on this machine's scheduling: any difference is the skew's.
+    unskewed_out, expected = unskewed
+    proc, got = swarm(tmp_path, "--lockstep", *ARGS, "--key", key, "--clock-skew", str(skew_s))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert got["swarm"]["clock_offsets_s"] == [0.0, skew_s, 2 * skew_s]
+    # The daemons ran on their own clocks: their last statuses are stamped with them.
+    last = [r["utime"] * 1e-6 for r in got["swarm"]["robots"]]
+    assert last == pytest.approx([59.9 + offset for offset in got["swarm"]["clock_offsets_s"]], abs=1e-6)
+    differ = {k: (expected.get(k), got.get(k)) for k in set(expected) | set(got)
+              if k not in WALL_CLOCK and expected.get(k) != got.get(k)}
+    assert not differ, f"skewed and unskewed lockstep runs differ: {differ}"
+    # Decisions on the world's clock (each daemon stamps its own): the same, to the byte.
+    assert (tmp_path / "decisions.csv").read_text() == (unskewed_out / "decisions.csv").read_text()
+    assert [r["rejects"] for r in got["swarm"]["robots"]] == [r["rejects"] for r in expected["swarm"]["robots"]]
+    for reason in WRONG_REJECTS:
+        assert rejects(got, reason) == 0, reason
+    # Not a trivially equal pair: plans went round, also through relays.
+    assert got["plans_accepted"] > 20 and got["plans_relayed"] > 0
+
+
+def test_robots_with_skewed_clocks_free_running_accept_plans_and_reject_nothing_for_it(tmp_path, key):
+    # Free-running, the episode depends on scheduling, so only what no timing can excuse is checked.
+    proc, m = swarm(tmp_path, *ARGS, "--key", key, "--clock-skew", "30")
     assert proc.returncode == 0, proc.stderr[-3000:]
     daemons = json.loads((tmp_path / "metrics.json").read_text())["swarm"]["robots"]
     assert all(r is not None and r["ticks"] == 600 for r in daemons)
-    # Plans are still accepted, and nothing is wrongly rejected.
     assert m["plans_accepted"] > 20
-    for reason in ("FROM_FUTURE", "REPLAYED", "IMPLAUSIBLE", "UNAUTHENTICATED", "WRONG_KEY"):
+    for reason in WRONG_REJECTS:
         assert rejects(m, reason) == 0, reason
-    assert rejects(m, "STALE") <= rejects(unskewed, "STALE") + 5
-    for metric, spread in SPREAD.items():
-        assert abs(m[metric] - unskewed[metric]) <= spread, (metric, m[metric], unskewed[metric])
-
-
-if __name__ == "__main__":  # measures SPREAD (inside a private network namespace, as the tests run)
-    import sys
-    import tempfile
-    from pathlib import Path
-
-    from dexplore.auth import write_key_file
-    from dexplore.swarm.netns import run_in_private_net
-
-    work = Path(tempfile.mkdtemp())
-    write_key_file(work / "team.key")
-    runs = []
-    for seed in (1, 2, 3, 4):
-        out = work / f"s{seed}"
-        run_in_private_net([sys.executable, "-m", "dexplore.cli", "swarm", "--out", str(out), "--quiet", *ARGS,
-                            "--seed", str(seed), "--key", str(work / "team.key")], check=True)
-        runs.append(json.loads((out / "metrics.json").read_text()))
-    for metric in SPREAD:
-        values = [r[metric] for r in runs]
-        print(f"{metric}: {values} -> spread {max(values) - min(values):.4g}")
 
 
 def test_a_restarted_robot_whose_clock_stepped_back_a_minute_rejoins_within_two_seconds(tmp_path, key):

@@ -66,7 +66,25 @@ def test_lockstep_swarm_equals_run_with_the_realistic_robot(tmp_path):
     assert expected["map_error"] > 0 and expected["decisions"] > 3
 
 
-def test_lockstep_refuses_the_realistic_options(tmp_path):
-    proc, got = swarm(tmp_path / "s", "--lockstep", "--loss", "0.1", "--robots", "2", "--duration", "5")
+def test_lockstep_swarm_with_a_lossy_slow_radio_equals_run(tmp_path):
+    # --loss and --delay are the Episode's own seeded radio: every copy held 0.5 s of sim time, one in
+    # five lost, the same ones as in `dexplore run` (the exact hold per copy: radio_model_test.cc).
+    args = ["--env", "forest", "--robots", "3", "--method", "dmce+ppi+mh", "--seed", "1", "--duration", "60"]
+    expected = run(tmp_path / "run", *args, "--set", "radio.loss=0.2", "--set", "radio.delay_s=0.5")
+    proc, got = swarm(tmp_path / "swarm", "--lockstep", "--no-picture", "--no-log", *args,
+                      "--loss", "0.2", "--delay", "0.5", timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert got["config"]["radio"]["loss"] == 0.2 and got["config"]["radio"]["delay_s"] == 0.5
+    differ = {k: (expected.get(k), got.get(k)) for k in set(expected) | set(got)
+              if k not in WALL_CLOCK and expected.get(k) != got.get(k)}
+    assert not differ, f"lockstep swarm and run differ: {differ}"
+    assert (tmp_path / "swarm" / "decisions.csv").read_text() == (tmp_path / "run" / "decisions.csv").read_text()
+    # Not the ideal radio's episode: the faults changed what the robots heard and did.
+    ideal = run(tmp_path / "ideal", *args)
+    assert got["plans_accepted"] > 0 and got["plans_accepted"] != ideal["plans_accepted"]
+
+
+def test_lockstep_refuses_the_options_it_cannot_replay(tmp_path):
+    proc, got = swarm(tmp_path / "s", "--lockstep", "--kill", "1@2", "--robots", "2", "--duration", "5")
     assert proc.returncode != 0 and got is None
-    assert "--lockstep" in proc.stderr and "--loss" in proc.stderr
+    assert "--lockstep" in proc.stderr and "--kill" in proc.stderr

@@ -237,11 +237,12 @@ def delivery_lags(log_path):
 
 
 def test_a_radio_delay_holds_every_copy_for_that_much_sim_time(tmp_path):
-    # Lags count from the plan's own stamp, so a daemon whose transmission reaches the free-running
-    # world a tick late adds a tick. Paced at 5x (20 ms of wall time per tick) a busy machine rarely
-    # makes it late: unpaced, one run in six beside test_rl had a median lag of 0.6 s; paced, 15 of 15 had 0.5.
+    # Free-running, a plan reaches the world as soon as its daemon has made it, a tick or more after its
+    # stamp on a busy machine, so only the lower bound is timing-free here. That every copy is handed
+    # over with the first tick it is due is exact in lockstep (test_lockstep.py, with --delay) and in
+    # the Episode's radio (radio_model_test.cc).
     proc, m = swarm(tmp_path, "--robots", "3", "--method", "dmce+ppi+mh", "--duration", "20", "--delay", "0.5",
-                    "--pace", "5", "--no-picture")
+                    "--no-picture")
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert m["swarm"]["delay_s"] == 0.5 and m["config"]["radio"]["delay_s"] == 0.5
     radio = m["swarm"]["radio"]
@@ -249,8 +250,7 @@ def test_a_radio_delay_holds_every_copy_for_that_much_sim_time(tmp_path):
     assert radio["delivered"] <= sum(radio["copies"].values())  # the last half second is still on the air
     lags = delivery_lags(tmp_path / "swarm.lcmlog")
     assert len(lags) > 20
-    assert lags.min() >= 0.5 - 1e-3
-    assert np.median(lags) < 0.5 + 0.05  # handed over with the first tick it is due (without delay: 0.1 s)
+    assert lags.min() >= 0.5 - 1e-3  # without delay: 0.1 s
 
 
 def test_swarm_rejects_bad_options_with_one_line_errors(tmp_path, capsys):

@@ -81,6 +81,13 @@ class SwarmConfig:
         spread = 2.0 * robot / (n - 1) - 1.0 if n > 1 else 0.0
         return self.clock_skew_s * (1.0 + spread)
 
+    def apply_radio_faults(self) -> None:
+        """--loss and --delay as the Episode's radio.loss and radio.delay_s (its radio loses and delays copies)."""
+        if self.loss > 0:
+            self.episode.set("radio.loss", self.loss)
+        if self.delay_s > 0:
+            self.episode.set("radio.delay_s", self.delay_s)
+
     def validate(self) -> None:
         if self.key_file is not None:
             from ..auth import load_keys
@@ -239,6 +246,7 @@ class DaemonLauncher:
         self.faketime = ""
         if cfg.clock_skew_s > 0:
             self.faketime = find_libfaketime()
+        self.clock_offsets_s: Dict[Tuple[int, int], float] = {}  # (robot, start): its clock minus the world's
 
     def start(self, procs: "_Processes", robot: int, config_text: str, clock_offset_s: Optional[float] = None,
               start: int = 0, key_file: Optional[str] = None) -> None:
@@ -255,6 +263,7 @@ class DaemonLauncher:
             argv += ["--set", item]
         env = self.env
         offset = self.cfg.clock_offset_s(robot) if clock_offset_s is None else clock_offset_s
+        self.clock_offsets_s[(robot, start)] = offset
         if offset != 0.0:
             # This robot's whole process runs on its own clock. The library, not the faketime
             # wrapper, which would fork: the daemon would not end with the launcher (start_child).
@@ -273,8 +282,9 @@ class DaemonLauncher:
                                        f"robot{robot}.{start}.decisions.csv")
 
     def decisions(self, robots: int) -> List[Dict[str, Any]]:
-        """Every robot's decisions, robot by robot as `dexplore run` lists them (a daemon that wrote
-        none, or a file that cannot be read, is said on stderr and skipped)."""
+        """Every robot's decisions, robot by robot as `dexplore run` lists them, their times on the
+        world's clock (a daemon stamps them on its own); a daemon that wrote none, or a file that
+        cannot be read, is said on stderr and skipped."""
         out: List[Dict[str, Any]] = []
         for robot in range(robots):
             for start in itertools.count():  # a restarted daemon's decisions after its earlier ones
@@ -282,9 +292,14 @@ class DaemonLauncher:
                 if not path.exists():
                     break
                 try:
-                    out += load_decisions_csv(path)
+                    rows = load_decisions_csv(path)
                 except DexploreError as err:
                     print(f"dexplore swarm: robot {robot}'s decisions left out: {err}", file=sys.stderr)
+                    continue
+                offset = self.clock_offsets_s.get((robot, start), 0.0)
+                for row in rows:
+                    row["time_s"] -= offset
+                out += rows
         return out
 
 
@@ -438,10 +453,7 @@ def run_swarm(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None
     previous tick (e.g. to inject messages with world.lc)."""
     cfg.validate()
     wall0 = time.perf_counter()
-    if cfg.loss > 0:
-        cfg.episode.set("radio.loss", cfg.loss)  # the Episode's radio loses and delays copies
-    if cfg.delay_s > 0:
-        cfg.episode.set("radio.delay_s", cfg.delay_s)
+    cfg.apply_radio_faults()
     probe, world_info = build_episode(cfg.episode)  # validates the config; the starts and geometry of the run
     params = probe.params
     geometry = probe.belief_geometry

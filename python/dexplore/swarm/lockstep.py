@@ -1,5 +1,8 @@
 """``dexplore swarm --lockstep``: the C++ world of ``dexplore run`` driving N
-dexplored processes over real LCM, tick by tick, with no loss.
+dexplored processes over real LCM, tick by tick, with no message lost on the
+way (``--loss`` and ``--delay`` are the Episode's own seeded radio, as
+``radio.loss`` and ``radio.delay_s`` in ``dexplore run``; ``--clock-skew`` puts
+each daemon on its own clock, which must change nothing).
 
 The Episode is the same C++ world as in ``dexplore run`` (truth, motion,
 lidar, radio, metrics); only its agents run elsewhere: each robot's
@@ -28,7 +31,7 @@ from .. import _core
 from ..episode import EpisodeResult, build_episode, collect
 from ..errors import DexploreError
 from ..msgs import goal_t, status_t
-from .launcher import DaemonLauncher, SwarmConfig, _Processes, daemon_config_text, open_lcm, rogue_report
+from .launcher import DaemonLauncher, SwarmConfig, _Processes, _status_summary, daemon_config_text, open_lcm, rogue_report
 from .world import KIND_NAMES, Buses, agent_goal, agent_report, publish_tick
 
 KINDS = {name: kind for kind, name in KIND_NAMES.items()}
@@ -114,9 +117,11 @@ def _drain(hub: "LcmHub", seconds: float) -> None:
 class LcmAgentPort(_core.AgentPort):
     """One dexplored process as an agent of the C++ Episode (see the module docstring)."""
 
-    def __init__(self, hub: LcmHub, robot_id: int, timeout_s: float, alive: Callable[[], None]):
+    def __init__(self, hub: LcmHub, robot_id: int, timeout_s: float, alive: Callable[[], None],
+                 clock_offset_s: float = 0.0):
         super().__init__()
         self.hub, self.id, self.timeout_s, self.alive = hub, robot_id, timeout_s, alive
+        self.clock_offset_us = int(round(clock_offset_s * 1e6))  # the robot's clock minus the world's
         self.robot = hub.robots[robot_id]
         self.ticks = 0
         self._scan = None  # the last scan sent (repeated on ticks without a new one)
@@ -125,7 +130,7 @@ class LcmAgentPort(_core.AgentPort):
         r = self.robot
         r.tx = []
         _, self._scan = publish_tick(self.hub.buses, self.hub.channels, self.id, inp, radio_tick=True,
-                                     previous_scan=self._scan)
+                                     clock_offset_us=self.clock_offset_us, previous_scan=self._scan)
         r.delivered += len(inp.inbox)
         self.ticks += 1
         self.sent_utime = inp.utime
@@ -175,9 +180,10 @@ class LcmAgentPort(_core.AgentPort):
 def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], None]] = None) -> EpisodeResult:
     """Run cfg in lockstep; write and return the result like ``dexplore run``."""
     cfg.validate()
-    if cfg.loss > 0 or cfg.delay_s > 0 or cfg.kills or cfg.restarts or cfg.pace > 0 or cfg.clock_skew_s > 0:
-        raise DexploreError("--lockstep runs the exact episode of `dexplore run`: it takes no --loss, --delay, "
-                            "--kill, --restart, --pace or --clock-skew (drop them, or run without --lockstep)")
+    if cfg.kills or cfg.restarts or cfg.pace > 0:
+        raise DexploreError("--lockstep runs the exact episode of `dexplore run`: it takes no --kill, --restart "
+                            "or --pace (drop them, or run without --lockstep)")
+    cfg.apply_radio_faults()  # seeded in the Episode's radio, as radio.loss and radio.delay_s in `dexplore run`
     wall0 = time.perf_counter()
     probe, world = build_episode(cfg.episode)  # validates the config; the starts and geometry of the run
     params = probe.params
@@ -208,7 +214,8 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
         for r in hub.robots:
             r.status = None  # from now on a status acknowledges a tick
         procs.start_rogues(cfg, out)
-        ports = [LcmAgentPort(hub, i, cfg.ack_timeout_s, alive) for i in range(n)]
+        ports = [LcmAgentPort(hub, i, cfg.ack_timeout_s, alive, clock_offset_s=cfg.clock_offset_s(i))
+                 for i in range(n)]
         episode, world = build_episode(cfg.episode, world, ports=ports)
         core_s = 0.0
         while not episode.done:
@@ -225,7 +232,8 @@ def run_lockstep(cfg: SwarmConfig, progress: Optional[Callable[[float, float], N
         procs.close()
     result.decisions = daemons.decisions(n)  # the planners ran in the daemons
     result.metrics["swarm"] = {"lockstep": True, "lcm_url": cfg.lcm_url, "robot_lcm_url": cfg.robot_lcm_url,
-                               "exit_codes": codes}
+                               "exit_codes": codes, "clock_offsets_s": [cfg.clock_offset_s(i) for i in range(n)],
+                               "robots": [_status_summary(r.status) for r in hub.robots]}
     if cfg.rogues:
         report = rogue_report(cfg, rogue_sent, [r.status for r in hub.robots])
         result.metrics["swarm"]["rogues"] = report

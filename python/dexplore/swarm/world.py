@@ -105,7 +105,7 @@ def publish_tick(buses: Buses, names, robot: int, inp, radio_tick: bool = False,
         buses.radio.publish(names.rx(robot, d.transmitter, KIND_NAMES[d.kind]), d.data)
     if radio_tick:
         marker = pose_t()
-        marker.utime, marker.robot_id = inp.utime, robot
+        marker.utime, marker.robot_id = inp.utime + clock_offset_us, robot  # compared with the scan's stamp
         buses.radio.publish(names.radio_tick(robot), marker.encode())
     pose = pose_t()
     pose.utime, pose.robot_id = inp.utime + clock_offset_us, robot
