@@ -14,6 +14,10 @@ pytestmark = pytest.mark.multicast
 
 ARGS = ("--robots", "3", "--env", "forest", "--method", "dmce+ppi+mh", "--duration", "60", "--seed", "1",
         "--no-log", "--no-picture")
+#: The restart and rotation checks bound plans' ages in sim time (held within 2 s). Unpaced, a tick
+#: takes a few ms of wall time, so a daemon slowed by the other test worker makes its plans many ticks
+#: late; at --pace 5 a tick takes at least 20 ms, and 2 s of sim time at least 400 ms of wall time.
+PACE = ("--pace", "5")
 #: What no clock offset may cause (the reasons a skew could be mistaken for).
 WRONG_REJECTS = ("FROM_FUTURE", "REPLAYED", "IMPLAUSIBLE", "UNAUTHENTICATED", "WRONG_KEY")
 
@@ -85,7 +89,7 @@ def test_a_restarted_robot_whose_clock_stepped_back_a_minute_rejoins_within_two_
     # An open world and a long radio range: the robots hear each other throughout.
     proc, m = swarm(tmp_path, "--robots", "3", "--env", "open", "--method", "dmce+ppi+mh", "--duration", "75",
                     "--seed", "1", "--set", "radio.range_m=500", "--key", key, "--restart", f"1@{restart_s:g}:-60",
-                    "--no-picture")
+                    *PACE, "--no-picture")
     assert proc.returncode == 0, proc.stderr[-3000:]
     st = statuses(tmp_path / "swarm.lcmlog")
     assert {int(s.boot_epoch) for r, _, s in st if r == 1} == {1, 2}
@@ -123,7 +127,8 @@ def test_the_team_keeps_exchanging_plans_while_robots_take_the_new_key_one_by_on
         for robot in range(3):
             restarts += ["--restart", f"{robot}@{10 + 15 * phase + 5 * robot}:0:{files[step]}"]
     proc, m = swarm(tmp_path / "run", "--robots", "3", "--env", "open", "--method", "dmce+ppi+mh", "--duration", "60",
-                    "--seed", "1", "--set", "radio.range_m=500", "--key", key, *restarts, "--no-picture")
+                    "--seed", "1", "--set", "radio.range_m=500", "--key", key, *restarts, *PACE,
+                    "--no-picture")
     assert proc.returncode == 0, proc.stderr[-3000:]
     st = statuses(tmp_path / "run" / "swarm.lcmlog")
     assert {int(s.boot_epoch) for r, _, s in st} == {1, 2, 3, 4}  # every robot restarted three times
