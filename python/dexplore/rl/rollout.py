@@ -14,11 +14,13 @@ import concurrent.futures
 import dataclasses
 import json
 import multiprocessing
+import os
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from .. import _core
 from ..config import EpisodeConfig
 from ..policy_file import load_policy
 from .marvel_env import MarvelParallelEnv
@@ -50,13 +52,17 @@ def _softmax_sample(logits: np.ndarray, count: int, rng: np.random.Generator):
     return a, float(np.log(p[a]))
 
 
-def collect(env: MarvelParallelEnv, policy, rng: np.random.Generator, seed: int) -> Dict[str, Any]:
-    """One episode with the sampled policy: per-decision arrays and episode stats."""
+def collect(env: MarvelParallelEnv, policy, rng: np.random.Generator, seed: int,
+            dropped: Optional[Callable[[], bool]] = None) -> Optional[Dict[str, Any]]:
+    """One episode with the sampled policy: per-decision arrays and episode stats. None if
+    `dropped()` turned true on the way (the batch no longer needs the episode)."""
     obs, _ = env.reset(seed=seed)
     n = len(env.possible_agents)
     traj: List[Dict[str, list]] = [{"x": [], "m": [], "a": [], "logp": [], "t": [], "r": []} for _ in range(n)]
     episode_return = 0.0
     while env.agents:
+        if dropped is not None and dropped():
+            return None
         actions = {}
         for i, agent in enumerate(env.possible_agents):
             if agent not in obs or not obs[agent]["needs_action"]:
@@ -103,12 +109,26 @@ def _policy(policy_path: str, policy_bytes: bytes):
     return _POLICY_CACHE[policy_path][1]
 
 
+#: In a worker process: set by the trainer once the batch is complete, so an episode past its end
+#: stops at its next step instead of holding the worker (and the next iteration) until it ends.
+_BATCH_COMPLETE: Any = None
+
+
+def _init_worker(batch_complete, episode_threads: int) -> None:
+    global _BATCH_COMPLETE
+    _BATCH_COMPLETE = batch_complete
+    # One core per worker: the workers already fill the machine (the episode is the same on any count).
+    _core.set_episode_threads(episode_threads)
+
+
 def run_episode_spec(spec: EpisodeSpec, policy_path: str, policy_bytes: bytes, duration_s: float,
-                     params: Dict[str, Dict[str, Any]]) -> Dict[str, Any]:
-    """One training episode (a worker's task)."""
+                     params: Dict[str, Dict[str, Any]]) -> Optional[Dict[str, Any]]:
+    """One training episode (a worker's task); None if the batch was complete before it ended."""
     env = MarvelParallelEnv(EpisodeConfig(env=spec.world, robots=spec.robots, duration_s=duration_s,
                                           params=json.loads(json.dumps(params))))
-    return collect(env, _policy(policy_path, policy_bytes), np.random.default_rng(spec.sample_seed), spec.seed)
+    dropped = _BATCH_COMPLETE.is_set if _BATCH_COMPLETE is not None else None
+    return collect(env, _policy(policy_path, policy_bytes), np.random.default_rng(spec.sample_seed), spec.seed,
+                   dropped)
 
 
 class Rollouts:
@@ -121,7 +141,11 @@ class Rollouts:
         self._pool: Optional[concurrent.futures.ProcessPoolExecutor] = None
         if workers > 1:
             # spawn: the trainer holds PyTorch threads, which a fork would copy mid-state.
-            self._pool = concurrent.futures.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
+            context = multiprocessing.get_context("spawn")
+            self._batch_complete = context.Event()
+            threads = max(1, len(os.sched_getaffinity(0)) // workers)
+            self._pool = concurrent.futures.ProcessPoolExecutor(workers, mp_context=context, initializer=_init_worker,
+                                                                initargs=(self._batch_complete, threads))
 
     def close(self) -> None:
         if self._pool is not None:
@@ -150,7 +174,11 @@ class Rollouts:
             episode = running.pop(len(done)).result()  # in order: the batch never depends on timing
             done.append(episode)
             collected += steps_of(episode)
-        for future in running.values():  # episodes past the batch's end are dropped
+        # Episodes past the batch's end are dropped: those not started are cancelled, running ones
+        # stop at their next step. Every one has ended before the flag is cleared for the next batch.
+        self._batch_complete.set()
+        for future in running.values():
             future.cancel()
         concurrent.futures.wait(list(running.values()))
+        self._batch_complete.clear()
         return done

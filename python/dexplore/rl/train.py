@@ -27,6 +27,7 @@ import dataclasses
 import io
 import json
 import math
+import os
 import time
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence
@@ -120,7 +121,10 @@ def advantages(values: np.ndarray, rewards: np.ndarray, times: np.ndarray, end_t
 
 class Trainer:
     def __init__(self, out: "str | Path", cfg: TrainConfig, resume: bool = False, progress: bool = True,
-                 workers: int = 1):
+                 workers: int = 1, update_threads: Optional[int] = None):
+        """`update_threads`: PyTorch's threads for the PPO update (default: every core this process
+        may run on, idle then: the rollouts are done). The weights do not depend on it (the same
+        to the bit on 1 and 2 threads here; test_rl checks it), so neither does the run."""
         cfg.validate()
         if not isinstance(workers, int) or workers < 1:
             raise DexploreError(f"train --workers must be a positive integer, got {workers!r}")
@@ -135,7 +139,10 @@ class Trainer:
         if resume and not self.checkpoint.exists():
             raise DexploreError(f"nothing to resume: {self.checkpoint} does not exist; drop --resume to start")
         self.out.mkdir(parents=True, exist_ok=True)
-        torch.set_num_threads(1)
+        threads = len(os.sched_getaffinity(0)) if update_threads is None else update_threads
+        if not isinstance(threads, int) or threads < 1:
+            raise DexploreError(f"update_threads must be a positive integer, got {threads!r}")
+        torch.set_num_threads(threads)
         torch.manual_seed(cfg.seed)  # before the model: its initial weights come from this stream
         self.model = MarvelNet(len(FEATURE_NAMES), cfg.hidden)
         self.optim = torch.optim.Adam(self.model.parameters(), lr=cfg.lr)
