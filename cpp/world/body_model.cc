@@ -111,7 +111,8 @@ DriveStep Pursue(const OccupancyGrid& truth, const std::vector<Eigen::Vector2d>&
 }  // namespace
 
 double WrapAngle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);
+  // Within [-pi, pi] the IEEE remainder by 2 pi is `a` itself (see AngleDiff in mcts_planner.cc).
+  if (!(std::abs(a) <= M_PI)) a = std::remainder(a, 2.0 * M_PI);
   return a <= -M_PI ? a + 2.0 * M_PI : a;
 }
 
