@@ -266,7 +266,7 @@ def test_a_tiny_training_run_improves_reward(tmp_path):
 
 
 def test_two_rollout_workers_train_the_same_policy_as_one(tmp_path):
-    # ... and an update on one thread the same as on every core (the command's default).
+    # ... and an update on one thread the same as on two (the command's default with two workers).
     cfg = _tiny(steps=900, robots=[1, 3])
     Trainer(tmp_path / "one", cfg, progress=False, update_threads=1).run()
     p = _cli("train", "marvel", "--out", str(tmp_path / "two"), "--config", str(_config_file(tmp_path, cfg)),

@@ -122,9 +122,11 @@ def advantages(values: np.ndarray, rewards: np.ndarray, times: np.ndarray, end_t
 class Trainer:
     def __init__(self, out: "str | Path", cfg: TrainConfig, resume: bool = False, progress: bool = True,
                  workers: int = 1, update_threads: Optional[int] = None):
-        """`update_threads`: PyTorch's threads for the PPO update (default: every core this process
-        may run on, idle then: the rollouts are done). The weights do not depend on it (the same
-        to the bit on 1 and 2 threads here; test_rl checks it), so neither does the run."""
+        """`update_threads`: PyTorch's threads for the PPO update (default: one per rollout worker,
+        as many cores as this process may run on at most; the workers wait during the update). The
+        weights do not depend on it (the same to the bit on 1 and 2 threads here; test_rl checks
+        it), so neither does the run. One worker keeps one thread: a second would only spin
+        against whatever else the machine runs."""
         cfg.validate()
         if not isinstance(workers, int) or workers < 1:
             raise DexploreError(f"train --workers must be a positive integer, got {workers!r}")
@@ -139,7 +141,7 @@ class Trainer:
         if resume and not self.checkpoint.exists():
             raise DexploreError(f"nothing to resume: {self.checkpoint} does not exist; drop --resume to start")
         self.out.mkdir(parents=True, exist_ok=True)
-        threads = len(os.sched_getaffinity(0)) if update_threads is None else update_threads
+        threads = min(workers, len(os.sched_getaffinity(0))) if update_threads is None else update_threads
         if not isinstance(threads, int) or threads < 1:
             raise DexploreError(f"update_threads must be a positive integer, got {threads!r}")
         torch.set_num_threads(threads)
