@@ -23,17 +23,25 @@ int MctsNode::depth() const {
   return d;
 }
 
-double UcbScore(const MctsNode& parent, const MctsNode& child, double c) {
+namespace {
+double LogVisits(const MctsNode& parent) { return parent.count > 1.0 ? std::log(parent.count) : 0.0; }
+
+double UcbScoreOf(double log_n, const MctsNode& child, double c) {
   if (child.count <= 0.0) return std::numeric_limits<double>::infinity();
-  const double log_n = parent.count > 1.0 ? std::log(parent.count) : 0.0;
   return child.Mean() + c * std::sqrt(log_n / child.count);
+}
+}  // namespace
+
+double UcbScore(const MctsNode& parent, const MctsNode& child, double c) {
+  return UcbScoreOf(LogVisits(parent), child, c);
 }
 
 MctsNode* SelectUcb(const MctsNode& node, double c) {
   MctsNode* best = nullptr;
   double best_score = -std::numeric_limits<double>::infinity();
+  const double log_n = LogVisits(node);  // once per selection, not per child
   for (const auto& child : node.children) {
-    const double s = UcbScore(node, *child, c);
+    const double s = UcbScoreOf(log_n, *child, c);
     if (best == nullptr || s > best_score) {
       best = child.get();
       best_score = s;
