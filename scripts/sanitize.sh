@@ -12,8 +12,9 @@ python="${PYTHON:-.venv/bin/python}"
 site=$("$python" -c 'import site; print(site.getsitepackages()[0])')
 jobs="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
 start=$(date +%s)
-# -O1 -g1: quick to compile, stack traces with lines; no daemon executable or bindings.
-cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DDEXPLORE_SANITIZE=ON \
+# -O0 -g1: the quickest to compile, stack traces with lines; no daemon executable or bindings.
+# (Measured on 2 cores: -O0 builds in 108 s and tests in 12 s, -O1 in 149 s and 3 s.)
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O0 -g1" -DDEXPLORE_SANITIZE=ON \
   -DDEXPLORE_BUILD_TESTS=ON -DCMAKE_PREFIX_PATH="$site" >/dev/null
 cmake --build build/asan -j "$jobs" --target dexplore_gossip_test dexplore_sensing_test dexplore_daemon_test
 built=$(date +%s)
