@@ -3,7 +3,6 @@ robot i's scans and poses with its own clock, offsets spread over 2 S, and runs 
 under libfaketime at that offset. An authenticated team explores as if the clocks agreed: in
 lockstep the skewed episode is the unskewed one (metrics and decisions); free-running, plans are
 accepted and nothing is rejected as from the future, replayed or implausible."""
-import json
 
 import pytest
 
@@ -53,7 +52,7 @@ def test_robots_with_skewed_clocks_explore_in_lockstep_exactly_as_if_they_agreed
     proc, got = swarm(tmp_path, "--lockstep", *ARGS, "--key", key, "--clock-skew", str(skew_s))
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert got["swarm"]["clock_offsets_s"] == [0.0, skew_s, 2 * skew_s]
-    # The daemons ran on their own clocks: their last statuses are stamped with them.
+    # Each robot's inputs were stamped on its own clock, and its daemon's statuses with it.
     last = [r["utime"] * 1e-6 for r in got["swarm"]["robots"]]
     assert last == pytest.approx([59.9 + offset for offset in got["swarm"]["clock_offsets_s"]], abs=1e-6)
     differ = {k: (expected.get(k), got.get(k)) for k in set(expected) | set(got)
@@ -72,8 +71,7 @@ def test_robots_with_skewed_clocks_free_running_accept_plans_and_reject_nothing_
     # Free-running, the episode depends on scheduling, so only what no timing can excuse is checked.
     proc, m = swarm(tmp_path, *ARGS, "--key", key, "--clock-skew", "30")
     assert proc.returncode == 0, proc.stderr[-3000:]
-    daemons = json.loads((tmp_path / "metrics.json").read_text())["swarm"]["robots"]
-    assert all(r is not None and r["ticks"] == 600 for r in daemons)
+    assert all(r is not None and r["ticks"] == 600 for r in m["swarm"]["robots"])
     assert m["plans_accepted"] > 20
     for reason in WRONG_REJECTS:
         assert rejects(m, reason) == 0, reason

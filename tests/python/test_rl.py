@@ -288,12 +288,22 @@ def _config_file(tmp_path, cfg):
     return path
 
 
-def test_resume_refuses_other_settings(tmp_path):
-    Trainer(tmp_path, _tiny(steps=300), progress=False).run()
-    with pytest.raises(DexploreError, match="hidden"):
-        Trainer(tmp_path, _tiny(steps=600, hidden=16), resume=True, progress=False)
-    Trainer(tmp_path, _tiny(steps=600), resume=True, progress=False).run()  # only the step count changed
-    assert len(_curve(tmp_path / "learning_curve.csv")) == 2
+def test_resume_refuses_other_settings_and_keeps_the_update_threads(tmp_path):
+    import torch
+
+    try:
+        Trainer(tmp_path, _tiny(steps=300), progress=False, update_threads=2).run()
+        with pytest.raises(DexploreError, match="hidden"):
+            Trainer(tmp_path, _tiny(steps=600, hidden=16), resume=True, progress=False)
+        resumed = Trainer(tmp_path, _tiny(steps=600), resume=True, progress=False)  # only the step count changed
+        assert resumed.update_threads == 2 and torch.get_num_threads() == 2  # the checkpoint's, not 1 worker's
+        resumed.run()
+        assert len(_curve(tmp_path / "learning_curve.csv")) == 2
+        with pytest.raises(DexploreError, match="update_threads"):
+            Trainer(tmp_path / "bad", _tiny(steps=300), progress=False, update_threads=0)
+        assert not (tmp_path / "bad").exists()  # refused before anything is written
+    finally:
+        torch.set_num_threads(1)
 
 
 class _Planted:

@@ -61,7 +61,7 @@ def register(sub) -> None:
     p.add_argument("--lockstep", action="store_true",
                    help="parity mode: the C++ world of `dexplore run` steps the daemons tick by tick, losing no message "
                         "on the way; metrics.json equals `dexplore run`'s for the same config and seed (wall-clock "
-                        "fields aside; --loss/--delay are its radio.loss/delay_s; --clock-skew changes nothing)")
+                        "fields aside; --loss/--delay are its radio.loss/delay_s; --clock-skew leaves the episode unchanged)")
     p.add_argument("--key", metavar="FILE",
                    help="authenticate every radio message with this team key file (dexplore keygen FILE)")
     p.add_argument("--rogue", type=int, default=0, metavar="K",

@@ -117,13 +117,16 @@ _BATCH_COMPLETE: Any = None
 def _init_worker(batch_complete, episode_threads: int) -> None:
     global _BATCH_COMPLETE
     _BATCH_COMPLETE = batch_complete
-    # One core per worker: the workers already fill the machine (the episode is the same on any count).
+    # The worker's share of the cores: together the workers fill the machine (the episode is the
+    # same on any thread count).
     _core.set_episode_threads(episode_threads)
 
 
 def run_episode_spec(spec: EpisodeSpec, policy_path: str, policy_bytes: bytes, duration_s: float,
                      params: Dict[str, Dict[str, Any]]) -> Optional[Dict[str, Any]]:
     """One training episode (a worker's task); None if the batch was complete before it ended."""
+    if _BATCH_COMPLETE is not None and _BATCH_COMPLETE.is_set():
+        return None  # queued before the batch was complete, started after (the pool rarely cancels)
     env = MarvelParallelEnv(EpisodeConfig(env=spec.world, robots=spec.robots, duration_s=duration_s,
                                           params=json.loads(json.dumps(params))))
     dropped = _BATCH_COMPLETE.is_set if _BATCH_COMPLETE is not None else None
@@ -174,11 +177,14 @@ class Rollouts:
             episode = running.pop(len(done)).result()  # in order: the batch never depends on timing
             done.append(episode)
             collected += steps_of(episode)
-        # Episodes past the batch's end are dropped: those not started are cancelled, running ones
-        # stop at their next step. Every one has ended before the flag is cleared for the next batch.
+        # Episodes past the batch's end are dropped: each stops at its next step (or before it starts:
+        # the pool queues tasks ahead, so cancel() seldom applies). Every one has ended before the flag
+        # is cleared for the next batch, also when the wait is interrupted.
         self._batch_complete.set()
-        for future in running.values():
-            future.cancel()
-        concurrent.futures.wait(list(running.values()))
-        self._batch_complete.clear()
+        try:
+            for future in running.values():
+                future.cancel()
+            concurrent.futures.wait(list(running.values()))
+        finally:
+            self._batch_complete.clear()
         return done

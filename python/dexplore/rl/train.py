@@ -19,7 +19,8 @@ learning_curve.csv and learning_curve.png. --resume continues from the
 checkpoint; the random streams are saved with it, so a resumed run equals an
 uninterrupted one. --workers N runs the rollouts in N processes (rl/rollout.py:
 each episode is fixed by the iteration's seed and its index), and the run is
-the same for any N."""
+the same for any N (tested with 1 and 2; the update's thread count follows N,
+see Trainer)."""
 from __future__ import annotations
 
 import csv
@@ -122,14 +123,18 @@ def advantages(values: np.ndarray, rewards: np.ndarray, times: np.ndarray, end_t
 class Trainer:
     def __init__(self, out: "str | Path", cfg: TrainConfig, resume: bool = False, progress: bool = True,
                  workers: int = 1, update_threads: Optional[int] = None):
-        """`update_threads`: PyTorch's threads for the PPO update (default: one per rollout worker,
-        as many cores as this process may run on at most; the workers wait during the update). The
-        weights do not depend on it (the same to the bit on 1 and 2 threads here; test_rl checks
-        it), so neither does the run. One worker keeps one thread: a second would only spin
-        against whatever else the machine runs."""
+        """`update_threads`: PyTorch's threads for the PPO update (default: min(workers, cores this
+        process may run on); the workers wait during the update, and one worker keeps one thread,
+        since a second would only spin against whatever else the machine runs). On this machine
+        the weights were the same to the bit on 1 and 2 threads (test_rl compares them), but
+        nothing promises that for every shape and library, so a resumed run keeps the thread
+        count of its checkpoint unless one is given."""
         cfg.validate()
-        if not isinstance(workers, int) or workers < 1:
+        if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
             raise DexploreError(f"train --workers must be a positive integer, got {workers!r}")
+        if update_threads is not None and (not isinstance(update_threads, int) or isinstance(update_threads, bool)
+                                           or update_threads < 1):
+            raise DexploreError(f"update_threads must be a positive integer, got {update_threads!r}")
         self.workers = workers  # rollout processes; the run is the same for any count (rl/rollout.py)
         self.out = Path(out)
         self.cfg = cfg
@@ -141,10 +146,10 @@ class Trainer:
         if resume and not self.checkpoint.exists():
             raise DexploreError(f"nothing to resume: {self.checkpoint} does not exist; drop --resume to start")
         self.out.mkdir(parents=True, exist_ok=True)
-        threads = min(workers, len(os.sched_getaffinity(0))) if update_threads is None else update_threads
-        if not isinstance(threads, int) or threads < 1:
-            raise DexploreError(f"update_threads must be a positive integer, got {threads!r}")
-        torch.set_num_threads(threads)
+        self._threads_given = update_threads is not None
+        self.update_threads = update_threads if update_threads is not None else \
+            min(workers, len(os.sched_getaffinity(0)))
+        torch.set_num_threads(self.update_threads)
         torch.manual_seed(cfg.seed)  # before the model: its initial weights come from this stream
         self.model = MarvelNet(len(FEATURE_NAMES), cfg.hidden)
         self.optim = torch.optim.Adam(self.model.parameters(), lr=cfg.lr)
@@ -161,7 +166,8 @@ class Trainer:
         # Only what torch.load(weights_only=True) reads back: tensors, dicts, lists, numbers and strings.
         state = {"model": self.model.state_dict(), "optim": self.optim.state_dict(), "iteration": self.iteration,
                  "steps": self.steps, "wall_s": self.wall_s, "rng": self.rng.bit_generator.state,
-                 "torch_rng": torch.get_rng_state(), "config": dataclasses.asdict(self.cfg)}
+                 "torch_rng": torch.get_rng_state(), "config": dataclasses.asdict(self.cfg),
+                 "update_threads": self.update_threads}
         buffer = io.BytesIO()
         torch.save(state, buffer)
         export_npz(self.model, self.out / "policy.npz")
@@ -190,6 +196,10 @@ class Trainer:
         self.iteration, self.steps, self.wall_s = state["iteration"], state["steps"], state["wall_s"]
         self.rng.bit_generator.state = state["rng"]
         torch.set_rng_state(state["torch_rng"])
+        saved_threads = state.get("update_threads")  # absent in checkpoints from before it was kept (1 thread)
+        if not self._threads_given:
+            self.update_threads = int(saved_threads) if saved_threads else 1
+            torch.set_num_threads(self.update_threads)
         curve_path = self.out / "learning_curve.csv"
         if curve_path.exists():
             with open(curve_path, newline="") as f:

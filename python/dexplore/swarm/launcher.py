@@ -76,10 +76,11 @@ class SwarmConfig:
     and its dexplored runs under libfaketime (Debian faketime) at that offset."""
 
     def clock_offset_s(self, robot: int) -> float:
-        """Robot's clock minus the world's, seconds."""
+        """Robot's clock minus the world's, seconds, in whole milliseconds: a daemon writes its decision
+        times to the millisecond, so they map back onto the world's clock exactly."""
         n = self.episode.robots
         spread = 2.0 * robot / (n - 1) - 1.0 if n > 1 else 0.0
-        return self.clock_skew_s * (1.0 + spread)
+        return round(self.clock_skew_s * (1.0 + spread), 3)
 
     def apply_radio_faults(self) -> None:
         """--loss and --delay as the Episode's radio.loss and radio.delay_s (its radio loses and delays copies)."""
