@@ -125,11 +125,11 @@ def _init_worker(batch_complete, episode_threads: int) -> None:
 def run_episode_spec(spec: EpisodeSpec, policy_path: str, policy_bytes: bytes, duration_s: float,
                      params: Dict[str, Dict[str, Any]]) -> Optional[Dict[str, Any]]:
     """One training episode (a worker's task); None if the batch was complete before it ended."""
-    if _BATCH_COMPLETE is not None and _BATCH_COMPLETE.is_set():
+    dropped = _BATCH_COMPLETE.is_set if _BATCH_COMPLETE is not None else None
+    if dropped is not None and dropped():
         return None  # queued before the batch was complete, started after (the pool rarely cancels)
     env = MarvelParallelEnv(EpisodeConfig(env=spec.world, robots=spec.robots, duration_s=duration_s,
                                           params=json.loads(json.dumps(params))))
-    dropped = _BATCH_COMPLETE.is_set if _BATCH_COMPLETE is not None else None
     return collect(env, _policy(policy_path, policy_bytes), np.random.default_rng(spec.sample_seed), spec.seed,
                    dropped)
 
