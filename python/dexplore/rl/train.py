@@ -146,7 +146,6 @@ class Trainer:
         if resume and not self.checkpoint.exists():
             raise DexploreError(f"nothing to resume: {self.checkpoint} does not exist; drop --resume to start")
         self.out.mkdir(parents=True, exist_ok=True)
-        self._threads_given = update_threads is not None
         self.update_threads = update_threads if update_threads is not None else \
             min(workers, len(os.sched_getaffinity(0)))
         torch.set_num_threads(self.update_threads)
@@ -157,7 +156,7 @@ class Trainer:
         self.iteration, self.steps, self.wall_s = 0, 0, 0.0
         self.curve: List[Dict[str, Any]] = []
         if resume:
-            self._load()
+            self._load(threads_given=update_threads is not None)
         else:
             write_atomic(self.out / "train_config.json", json.dumps(dataclasses.asdict(cfg), indent=2) + "\n")
 
@@ -174,7 +173,7 @@ class Trainer:
         self._write_curve()
         write_atomic(self.checkpoint, buffer.getvalue())  # last: the checkpoint never runs ahead of the curve
 
-    def _load(self) -> None:
+    def _load(self, threads_given: bool) -> None:
         try:
             # weights_only: tensors and plain containers only (what _save writes), so a checkpoint cannot run
             # code when it is read; a pickled object in it is refused as unreadable.
@@ -197,7 +196,7 @@ class Trainer:
         self.rng.bit_generator.state = state["rng"]
         torch.set_rng_state(state["torch_rng"])
         saved_threads = state.get("update_threads")  # absent in checkpoints from before it was kept (1 thread)
-        if not self._threads_given:
+        if not threads_given:  # an explicit count wins over the checkpoint's
             self.update_threads = int(saved_threads) if saved_threads else 1
             torch.set_num_threads(self.update_threads)
         curve_path = self.out / "learning_curve.csv"
