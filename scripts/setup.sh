@@ -42,8 +42,10 @@ if [ "${DEXPLORE_CPP_TESTS:-0}" = 1 ] || [ "$prepare_only" = 1 ]; then
   # The GoogleTest suites build in the package's own build (build/python), so the C++ core compiles
   # once for both (scripts/test-all.sh runs ctest there). That build must outlive pip, so it runs
   # in .venv, not in an isolated environment: first the build requirements pyproject.toml names.
+  # --no-build-isolation applies to the dependencies' sdists too (empy, under the ros2 extra), and
+  # a venv's own setuptools may predate its built-in bdist_wheel (70.1): bring both up to date.
   # shellcheck disable=SC2046
-  .venv/bin/python -m pip install -q $(.venv/bin/python -c \
+  .venv/bin/python -m pip install -q --upgrade "setuptools>=70.1" wheel $(.venv/bin/python -c \
     'import tomllib; print(" ".join(tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
   build_args=(--no-build-isolation -C build-dir=build/python -C cmake.define.DEXPLORE_BUILD_TESTS=ON)
 fi
