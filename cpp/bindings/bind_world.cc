@@ -370,7 +370,7 @@ void AddEpisodeBindings(py::module_& m) {
         py::arg("budget_m"), "the simulated robots' motion: (position, heading, next, moved_m) after driving "
         "path[next..] for at most budget_m metres");
   m.def("episode_threads", &EpisodeThreads,
-        "threads episodes tick their robots on (DEXPLORE_THREADS, else the cores, at most 8); the episode is the "
+        "threads episodes tick their robots on (DEXPLORE_THREADS, else the cores this process may run on, at most 8); the episode is the "
         "same for any count");
   m.def("set_episode_threads", &SetEpisodeThreads, py::arg("threads"),
         "set the threads episodes tick their robots on (0 = automatic); sweep workers use 1");

@@ -7,10 +7,31 @@
 #include <stdexcept>
 #include <string>
 
+#ifdef __linux__
+#include <sched.h>
+#endif
+
 namespace dexplore {
 
 namespace {
 std::atomic<int> g_threads{0};
+
+// The cores this process may run on (its CPU affinity, so a process pinned to one core
+// ticks on one thread), at most 8. Read once: std::thread::hardware_concurrency() opens
+// /sys/devices/system/cpu/online on every call, and episodes ask before every robot loop.
+int AutomaticThreads() {
+  static const int threads = [] {
+    int cores = 0;
+#ifdef __linux__
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0) cores = CPU_COUNT(&set);
+#endif
+    if (cores <= 0) cores = static_cast<int>(std::thread::hardware_concurrency());
+    return std::clamp(cores, 1, 8);
+  }();
+  return threads;
+}
 }  // namespace
 
 int EpisodeThreads() {
@@ -20,8 +41,7 @@ int EpisodeThreads() {
     const int v = std::atoi(env);
     if (v > 0) return v;
   }
-  const unsigned hw = std::thread::hardware_concurrency();
-  return static_cast<int>(std::clamp(hw == 0 ? 1u : hw, 1u, 8u));
+  return AutomaticThreads();
 }
 
 void SetEpisodeThreads(int threads) {

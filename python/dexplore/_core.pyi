@@ -3349,7 +3349,7 @@ def encoded_plan_size(num_waypoints: typing.SupportsInt | typing.SupportsIndex) 
     """
 def episode_threads() -> int:
     """
-    threads episodes tick their robots on (DEXPLORE_THREADS, else the cores, at most 8); the episode is the same for any count
+    threads episodes tick their robots on (DEXPLORE_THREADS, else the cores this process may run on, at most 8); the episode is the same for any count
     """
 def evaluate_ppi(plans: collections.abc.Sequence[PeerPlan], self_id: typing.SupportsInt | typing.SupportsIndex, now_s: typing.SupportsFloat | typing.SupportsIndex, params: PpiParams, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> float:
     """

@@ -109,6 +109,24 @@ def test_fifty_robots_are_deterministic_on_any_thread_count():
     assert m["payload_kBps_per_robot"] == pytest.approx(m["payload_kBps"] / 50)
 
 
+def test_the_default_thread_count_follows_the_cores_the_process_may_run_on():
+    """A process pinned to one core ticks its robots on one thread (two threads on one core
+    only take turns); unpinned, it uses every core it may run on (at most 8)."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import os, sys; cores = sorted(os.sched_getaffinity(0));"
+            "os.sched_setaffinity(0, set(cores[:int(sys.argv[1])]));"
+            "from dexplore import _core; print(_core.episode_threads())")
+    env = {k: v for k, v in os.environ.items() if k != "DEXPLORE_THREADS"}
+    available = len(os.sched_getaffinity(0))
+    for pinned in sorted({1, available}):
+        out = subprocess.run([sys.executable, "-c", code, str(pinned)], capture_output=True, text=True, env=env,
+                             check=True)
+        assert int(out.stdout) == min(pinned, 8), out.stderr
+
+
 def test_team_size_limits_and_the_start_area():
     from dexplore.episode import start_area_for
 

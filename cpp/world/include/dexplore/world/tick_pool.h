@@ -17,9 +17,9 @@
 namespace dexplore {
 
 /// The process-wide number of threads episodes tick their robots on: 0 (the
-/// default) = DEXPLORE_THREADS from the environment if set, else the
-/// hardware's concurrency (at most 8). Sweep workers use 1 (their processes
-/// already fill the cores).
+/// default) = DEXPLORE_THREADS from the environment if set, else the cores
+/// this process may run on (its CPU affinity when first asked, at most 8).
+/// Sweep workers use 1 (their processes already fill the cores).
 int EpisodeThreads();
 /// Sets it (0 = the default above). @throws std::invalid_argument if negative.
 void SetEpisodeThreads(int threads);
