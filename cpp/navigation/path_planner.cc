@@ -185,102 +185,6 @@ bool PathPlanner::Search(const OccupancyGrid& belief, const std::vector<uint8_t>
   return false;
 }
 
-void PathPlanner::SearchField(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
-                              const PathOptions& options) {
-  const GridGeometry& geo = belief.geometry();
-  const int w = geo.width;
-  const int h = geo.height;
-  const double res = geo.resolution;
-  // The same step costs (and arithmetic) as Search().
-  const double step_len[8] = {res, res, res, res, kSqrt2 * res, kSqrt2 * res, kSqrt2 * res, kSqrt2 * res};
-  const int32_t offset[8] = {1, -1, w, -w, w + 1, w - 1, -w + 1, -w - 1};
-  const double inflated_factor = 1.0 + options.inflation_penalty;
-  const uint8_t* cells = belief.cells().data();
-  const uint8_t* infl = inflated.empty() ? nullptr : inflated.data();
-  const bool unknown_ok = options.unknown_passable;
-  auto enterable = [&](int i) {
-    const uint8_t c = cells[i];
-    return c == kFreeValue || (unknown_ok && c == kUnknownValue);
-  };
-  double* g = g_.data();
-  int32_t* parent = parent_.data();
-  uint32_t* stamp = stamp_.data();
-  const uint32_t epoch = epoch_;
-  // Relaxes the step u -> v of kind k (u at cost gu).
-  auto relax = [&](int32_t u, double gu, int32_t v, int k) {
-    const bool in_band = infl != nullptr && infl[v] != 0;
-    const double cost = in_band ? step_len[k] * inflated_factor : step_len[k];
-    const double ng = gu + cost;
-    if (stamp[v] == epoch) {
-      if (ng > g[v]) return;
-      if (ng == g[v]) {  // a tie: Search() keeps the parent it popped first, of lower (cost, index)
-        const int32_t p = parent[v];
-        if (p >= 0 && (g[p] < gu || (g[p] == gu && p < u))) return;
-        parent[v] = u;
-        return;
-      }
-    }
-    stamp[v] = epoch;
-    g[v] = ng;
-    parent[v] = u;
-    const int q = (k >= 4 ? 1 : 0) + (in_band ? 2 : 0);
-    fifo_cost_[q].push_back(ng);
-    fifo_cell_[q].push_back(v);
-  };
-  size_t head[4] = {0, 0, 0, 0};
-  for (int q = 0; q < 4; ++q) {
-    fifo_cost_[q].clear();
-    fifo_cell_[q].clear();
-  }
-  g[start] = 0.0;
-  parent[start] = -1;
-  stamp[start] = epoch;
-  fifo_cost_[0].push_back(0.0);
-  fifo_cell_[0].push_back(start);
-  for (;;) {
-    int best = -1;  // the queue with the cheapest front
-    double best_cost = 0.0;
-    for (int q = 0; q < 4; ++q)
-      if (head[q] < fifo_cost_[q].size() && (best < 0 || fifo_cost_[q][head[q]] < best_cost)) {
-        best = q;
-        best_cost = fifo_cost_[q][head[q]];
-      }
-    if (best < 0) return;
-    const int32_t u = fifo_cell_[best][head[best]++];
-    const double gu = g[u];
-    if (best_cost != gu) continue;  // stale: a cheaper entry for u came later
-    if (gu > options.max_cost_m) return;  // every cell within max_cost_m is final
-    const int iy = u / w;
-    const int ix = u - iy * w;
-    bool open_axis[4];  // E, W, N, S enterable, for the corner rule
-    if (ix > 0 && iy > 0 && ix < w - 1 && iy < h - 1) {  // all eight neighbours inside: no bounds checks
-      for (int k = 0; k < 4; ++k) {
-        const int32_t v = u + offset[k];
-        open_axis[k] = enterable(v);
-        if (open_axis[k]) relax(u, gu, v, k);
-      }
-      for (int k = 4; k < 8; ++k) {
-        const int32_t v = u + offset[k];
-        if (CutsNoCorner(open_axis, k) && enterable(v)) relax(u, gu, v, k);
-      }
-      continue;
-    }
-    for (int k = 0; k < 8; ++k) {
-      const int nx = ix + kDx[k];
-      const int ny = iy + kDy[k];
-      const bool in = nx >= 0 && ny >= 0 && nx < w && ny < h;
-      const int32_t v = ny * w + nx;
-      const bool ok = in && enterable(v);
-      if (k < 4) {
-        open_axis[k] = ok;
-      } else if (!CutsNoCorner(open_axis, k)) {
-        continue;
-      }
-      if (ok) relax(u, gu, v, k);
-    }
-  }
-}
-
 namespace {
 // FieldWithoutPaths's working arrays: the padded grid, (width + 2) x (height + 2), with
 // each cell's step class (0 blocked, 1 plain, 2 inflated) and best cost (infinity: not
@@ -299,12 +203,28 @@ FieldScratch& ThreadFieldScratch() {
   return scratch;
 }
 
-// The search of FieldWithoutPaths on the thread's scratch, calling on_settle(padded cell, cost)
-// for each cell as it is settled; on_settle returns true to stop there. Returns whether it
-// stopped so; the padded costs stay in the scratch.
+// The step costs of Search() and of the field (the same products), by queue: orthogonal,
+// diagonal, then the same into the inflation band.
+struct StepCosts {
+  double cost[4];
+  StepCosts(double res, const PathOptions& options) {
+    const double inflated_factor = 1.0 + options.inflation_penalty;
+    cost[0] = res;
+    cost[1] = kSqrt2 * res;
+    cost[2] = res * inflated_factor;
+    cost[3] = kSqrt2 * res * inflated_factor;
+  }
+};
+
+// The field's search on the padded grid: each cell's step class goes to padded_class and
+// its cost to padded_cost (the thread's scratch, or a planner's own arrays when its paths
+// are traced later), the queues are the thread's. Calls on_settle(padded cell, cost) for
+// each cell as it is settled; on_settle returns true to stop there. Returns whether it
+// stopped so.
 template <typename OnSettle>
 bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
-                       const PathOptions& options, OnSettle&& on_settle) {
+                       const PathOptions& options, std::vector<uint8_t>& padded_class,
+                       std::vector<double>& padded_cost, OnSettle&& on_settle) {
   FieldScratch& scratch = ThreadFieldScratch();
   if (scratch.busy)
     throw std::logic_error("PathPlanner: a SettleInOrder callback started another search on its thread");
@@ -312,37 +232,32 @@ bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& 
     bool& flag;
     ~Busy() { flag = false; }
   } busy{scratch.busy = true};
-  std::vector<uint8_t>& padded_class_ = scratch.padded_class;
-  std::vector<double>& padded_cost_ = scratch.padded_cost;
   std::vector<double>* const fifo_cost_ = scratch.fifo_cost;
   std::vector<int32_t>* const fifo_cell_ = scratch.fifo_cell;
   const GridGeometry& geo = belief.geometry();
   const int w = geo.width, h = geo.height;
   const int pw = w + 2;  // padded row length
   const size_t padded = static_cast<size_t>(pw) * static_cast<size_t>(h + 2);
-  padded_class_.assign(padded, 0);
-  padded_cost_.assign(padded, std::numeric_limits<double>::infinity());
+  padded_class.assign(padded, 0);
+  padded_cost.assign(padded, std::numeric_limits<double>::infinity());
   const uint8_t* cells = belief.cells().data();
   const uint8_t* infl = inflated.empty() ? nullptr : inflated.data();
   const uint8_t unknown_class = options.unknown_passable ? 1 : 0;
   for (int y = 0; y < h; ++y) {
     const uint8_t* row = cells + static_cast<size_t>(y) * w;
     const uint8_t* band = infl != nullptr ? infl + static_cast<size_t>(y) * w : nullptr;
-    uint8_t* out = padded_class_.data() + static_cast<size_t>(y + 1) * pw + 1;
+    uint8_t* out = padded_class.data() + static_cast<size_t>(y + 1) * pw + 1;
     for (int x = 0; x < w; ++x) {
       const uint8_t c = row[x];
       const uint8_t open = c == kFreeValue ? 1 : (c == kUnknownValue ? unknown_class : 0);
       out[x] = static_cast<uint8_t>(open << (band != nullptr && band[x] != 0 ? 1 : 0));
     }
   }
-  // The step costs of Search() and SearchField() (the same products), by queue:
-  // orthogonal, diagonal, then the same into the inflation band.
-  const double res = geo.resolution;
-  const double inflated_factor = 1.0 + options.inflation_penalty;
-  const double step_cost[4] = {res, kSqrt2 * res, res * inflated_factor, kSqrt2 * res * inflated_factor};
+  const StepCosts steps(geo.resolution, options);
+  const double* const step_cost = steps.cost;
   const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
-  const uint8_t* cls = padded_class_.data();
-  double* g = padded_cost_.data();
+  const uint8_t* cls = padded_class.data();
+  double* g = padded_cost.data();
   // Four FIFO queues in the vectors' storage, grown by doubling: local pointers and
   // counts stay in registers (push_back reloaded them after every store).
   double* qcost[4];
@@ -410,20 +325,28 @@ bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& 
 
 }  // namespace
 
-void PathPlanner::FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
-                                    const PathOptions& options, std::vector<float>* dist) {
-  PaddedFieldSearch(belief, inflated, start, options, [](int32_t, double) { return false; });
-  const GridGeometry& geo = belief.geometry();
+namespace {
+// A padded field's costs as DistanceField() reports them: float metres, kUnreachable beyond max_cost_m.
+void WriteDistances(const std::vector<double>& padded_cost, const GridGeometry& geo, double max_cost,
+                    std::vector<float>* dist) {
   const int w = geo.width, h = geo.height, pw = w + 2;
-  const double* g = ThreadFieldScratch().padded_cost.data();
-  const double max_cost = options.max_cost_m;
-  dist->resize(static_cast<size_t>(belief.size()));
+  const double* g = padded_cost.data();
+  dist->resize(static_cast<size_t>(geo.size()));
   float* out = dist->data();
   for (int y = 0; y < h; ++y) {
     const double* row = g + static_cast<size_t>(y + 1) * pw + 1;
     float* o = out + static_cast<size_t>(y) * w;
-    for (int x = 0; x < w; ++x) o[x] = row[x] <= max_cost ? static_cast<float>(row[x]) : kUnreachable;
+    for (int x = 0; x < w; ++x) o[x] = row[x] <= max_cost ? static_cast<float>(row[x]) : PathPlanner::kUnreachable;
   }
+}
+}  // namespace
+
+void PathPlanner::FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
+                                    const PathOptions& options, std::vector<float>* dist) {
+  FieldScratch& scratch = ThreadFieldScratch();
+  PaddedFieldSearch(belief, inflated, start, options, scratch.padded_class, scratch.padded_cost,
+                    [](int32_t, double) { return false; });
+  WriteDistances(scratch.padded_cost, belief.geometry(), options.max_cost_m, dist);
 }
 
 bool PathPlanner::Plan(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
@@ -449,19 +372,19 @@ void PathPlanner::DistanceField(const OccupancyGrid& belief, const std::vector<u
                                 std::vector<float>* dist) {
   if (dist == nullptr) throw std::invalid_argument("PathPlanner::DistanceField: dist must not be null");
   const int32_t s = Begin(belief, inflated, start, options);
-  field_max_cost_m_ = options.max_cost_m;
   if (!options.keep_paths) {
     field_start_ = -1;
     FieldWithoutPaths(belief, inflated, s, options, dist);
     return;
   }
-  SearchField(belief, inflated, s, options);
+  // The same search into this planner's own arrays, which PathInField() traces back.
+  field_start_ = -1;  // until the field is complete (the search may throw)
+  PaddedFieldSearch(belief, inflated, s, options, field_class_, field_cost_, [](int32_t, double) { return false; });
   field_start_ = s;
-  const int n = belief.size();
-  dist->assign(static_cast<size_t>(n), kUnreachable);
-  float* out = dist->data();
-  for (int i = 0; i < n; ++i)
-    if (stamp_[i] == epoch_ && g_[i] <= options.max_cost_m) out[i] = static_cast<float>(g_[i]);
+  field_geometry_ = belief.geometry();
+  field_max_cost_m_ = options.max_cost_m;
+  field_inflation_penalty_ = options.inflation_penalty;
+  WriteDistances(field_cost_, belief.geometry(), options.max_cost_m, dist);
 }
 
 bool PathPlanner::SettleInOrder(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
@@ -470,19 +393,48 @@ bool PathPlanner::SettleInOrder(const OccupancyGrid& belief, const std::vector<u
   const int32_t s = Begin(belief, inflated, start, options);
   field_start_ = -1;  // stopped early, and g_ is not a field
   const int w = belief.geometry().width, pw = w + 2;
-  return PaddedFieldSearch(belief, inflated, s, options, [&](int32_t padded, double cost) {
-    return settle((padded / pw - 1) * w + padded % pw - 1, cost);
-  });
+  FieldScratch& scratch = ThreadFieldScratch();
+  return PaddedFieldSearch(belief, inflated, s, options, scratch.padded_class, scratch.padded_cost,
+                           [&](int32_t padded, double cost) { return settle((padded / pw - 1) * w + padded % pw - 1, cost); });
 }
 
 bool PathPlanner::PathInField(const GridGeometry& geometry, const Eigen::Vector2d& goal,
                               std::vector<Eigen::Vector2d>* path) const {
   if (path == nullptr) throw std::invalid_argument("PathPlanner::PathInField: path must not be null");
-  if (field_start_ < 0 || geometry.size() != static_cast<int>(stamp_.size())) return false;
+  if (field_start_ < 0 || !(geometry == field_geometry_)) return false;
   const int32_t t = CellIndexOf(geometry, goal);
-  if (t < 0 || stamp_[static_cast<size_t>(t)] != epoch_ || g_[static_cast<size_t>(t)] > field_max_cost_m_) return false;
+  if (t < 0) return false;
+  const int w = geometry.width, pw = w + 2;
+  const auto padded = [&](int32_t i) { return (i / w + 1) * pw + i % w + 1; };
+  const double* g = field_cost_.data();
+  const uint8_t* cls = field_class_.data();
+  int32_t v = padded(t);
+  if (!(g[v] < std::numeric_limits<double>::infinity()) || g[v] > field_max_cost_m_) return false;
+  PathOptions options;
+  options.inflation_penalty = field_inflation_penalty_;
+  const StepCosts steps(geometry.resolution, options);
+  const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
+  const int32_t ps = padded(field_start_);
   path->clear();
-  for (int32_t v = t; v != field_start_; v = parent_[static_cast<size_t>(v)]) path->push_back(geometry.CellCenter(v));
+  while (v != ps) {
+    path->push_back(geometry.CellCenter((v / pw - 1) * w + v % pw - 1));
+    // The predecessor a search keeping parents would have recorded: of the neighbours u
+    // whose step reaches v at exactly v's cost (the same addition the search made), the
+    // one of lowest (cost, index). Each such u was settled before v and relaxed v, and
+    // the first of them popped wins a tie. (Padded indices order cells as grid indices do.)
+    const int band = cls[v] >> 1;
+    int32_t best = -1;
+    for (int k = 0; k < 8; ++k) {
+      const int32_t u = v - off[k];
+      const double gu = g[u];
+      if (!(gu < g[v])) continue;  // also unreached (infinite) and the border
+      if (k >= 4 && !(cls[u + off[kSideX[k]]] != 0 && cls[u + off[kSideY[k]]] != 0)) continue;  // the corner rule at u
+      if (gu + steps.cost[(k >= 4 ? 1 : 0) + 2 * band] != g[v]) continue;
+      if (best < 0 || gu < g[best] || (gu == g[best] && u < best)) best = u;
+    }
+    if (best < 0) throw std::logic_error("PathPlanner::PathInField: a settled cell has no predecessor");
+    v = best;
+  }
   std::reverse(path->begin(), path->end());
   return true;
 }

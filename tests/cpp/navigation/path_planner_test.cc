@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <queue>
 #include <stdexcept>
 #include <vector>
 
@@ -392,6 +394,129 @@ TEST(PathPlannerTest, FieldWithoutPathsHasTheSameDistances) {
     std::vector<Eigen::Vector2d> path;
     EXPECT_FALSE(without.PathInField(grid.geometry(), start + Eigen::Vector2d(1.0, 0.0), &path));
   }
+}
+
+// A plain Dijkstra with parents, written from the contract alone (path_planner.h): a heap
+// of (cost, cell), a parent replaced only by a strictly cheaper step, so of equal-cost
+// predecessors the first popped, the one of lowest (cost, index), keeps the cell.
+struct ReferenceField {
+  std::vector<double> cost;
+  std::vector<int> parent;
+};
+
+ReferenceField ReferenceDijkstra(const OccupancyGrid& grid, const std::vector<uint8_t>& inflated, int start,
+                                 const PathOptions& options) {
+  const GridGeometry& g = grid.geometry();
+  const double inf = std::numeric_limits<double>::infinity();
+  ReferenceField f{std::vector<double>(static_cast<size_t>(grid.size()), inf),
+                   std::vector<int>(static_cast<size_t>(grid.size()), -1)};
+  const auto enterable = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= g.width || y >= g.height) return false;
+    const Cell c = grid.at(g.Index(x, y));
+    return c == Cell::kFree || (options.unknown_passable && c == Cell::kUnknown);
+  };
+  const double factor = 1.0 + options.inflation_penalty;
+  std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> heap;
+  std::vector<bool> done(static_cast<size_t>(grid.size()), false);
+  f.cost[static_cast<size_t>(start)] = 0.0;
+  heap.push({0.0, start});
+  while (!heap.empty()) {
+    const auto [gu, u] = heap.top();
+    heap.pop();
+    if (done[static_cast<size_t>(u)] || gu != f.cost[static_cast<size_t>(u)]) continue;
+    done[static_cast<size_t>(u)] = true;
+    if (gu > options.max_cost_m) break;
+    const int ux = u % g.width, uy = u / g.width;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        if (!enterable(ux + dx, uy + dy)) continue;
+        const bool diagonal = dx != 0 && dy != 0;
+        if (diagonal && !(enterable(ux + dx, uy) && enterable(ux, uy + dy))) continue;  // no corner cutting
+        const int v = g.Index(ux + dx, uy + dy);
+        const bool band = !inflated.empty() && inflated[static_cast<size_t>(v)] != 0;
+        const double step = diagonal ? kSqrt2 * g.resolution : g.resolution;
+        const double ng = gu + (band ? step * factor : step);
+        if (ng < f.cost[static_cast<size_t>(v)]) {
+          f.cost[static_cast<size_t>(v)] = ng;
+          f.parent[static_cast<size_t>(v)] = u;
+          heap.push({ng, v});
+        }
+      }
+    }
+  }
+  return f;
+}
+
+// DistanceField() with paths against the reference: every distance bit for bit and, for
+// every cell within reach, PathInField() is the reference's parent chain cell by cell (its
+// ties included: uniform free space and 0 inflation penalty make many).
+TEST(PathPlannerTest, PathInFieldIsTheReferenceDijkstrasParentChain) {
+  Rng rng(41);
+  PathPlanner planner;  // reused across geometries
+  int traced = 0, tied = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const OccupancyGrid grid = RandomGrid(rng, 20 + 3 * (trial % 5), 17 + trial % 7, trial < 16 ? 0.2 : 0.03, 0.15);
+    std::vector<uint8_t> inflated;
+    if (trial % 3 == 1) inflated = InflateObstacles(grid, 0.5);
+    if (trial % 3 == 2) {
+      inflated.assign(static_cast<size_t>(grid.size()), 0);
+      for (auto& v : inflated) v = rng.Uniform() < 0.3 ? 1 : 0;
+    }
+    PathOptions options;
+    options.unknown_passable = trial % 2 == 0;
+    options.inflation_penalty = trial % 4 == 3 ? 0.0 : 4.0;
+    if (trial % 5 == 4) options.max_cost_m = 5.0;
+    // Any start: free, unknown or occupied (the search always leaves it).
+    const int s = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(grid.size())));
+    const ReferenceField ref = ReferenceDijkstra(grid, inflated, s, options);
+    std::vector<float> dist;
+    planner.DistanceField(grid, inflated, grid.geometry().CellCenter(s), options, &dist);
+    std::vector<Eigen::Vector2d> path;
+    for (int t = 0; t < grid.size(); ++t) {
+      const double c = ref.cost[static_cast<size_t>(t)];
+      const bool within = c < std::numeric_limits<double>::infinity() && c <= options.max_cost_m;
+      ASSERT_EQ(dist[static_cast<size_t>(t)], within ? static_cast<float>(c) : PathPlanner::kUnreachable)
+          << "trial " << trial << " cell " << t;
+      const bool ok = planner.PathInField(grid.geometry(), grid.geometry().CellCenter(t), &path);
+      ASSERT_EQ(ok, within) << "trial " << trial << " cell " << t;
+      if (!ok) continue;
+      std::vector<Eigen::Vector2d> expected;
+      for (int v = t; v != s; v = ref.parent[static_cast<size_t>(v)]) expected.push_back(grid.geometry().CellCenter(v));
+      std::reverse(expected.begin(), expected.end());
+      ASSERT_EQ(path, expected) << "trial " << trial << " cell " << t;
+      ++traced;
+    }
+    // Count the cells with two predecessors at exactly their cost (a tie the rule decides),
+    // so that the tie rule is known to be exercised.
+    const GridGeometry& g = grid.geometry();
+    const auto enterable = [&](int x, int y) {
+      if (x < 0 || y < 0 || x >= g.width || y >= g.height) return false;
+      const Cell c = grid.at(g.Index(x, y));
+      return c == Cell::kFree || (options.unknown_passable && c == Cell::kUnknown);
+    };
+    for (int v = 0; v < grid.size(); ++v) {
+      const double cv = ref.cost[static_cast<size_t>(v)];
+      if (v == s || !(cv < std::numeric_limits<double>::infinity() && cv <= options.max_cost_m)) continue;
+      const int vx = v % g.width, vy = v / g.width;
+      const bool band = !inflated.empty() && inflated[static_cast<size_t>(v)] != 0;
+      int at_cost = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int ux = vx - dx, uy = vy - dy;  // the step u -> v is (dx, dy)
+          if ((dx == 0 && dy == 0) || ux < 0 || uy < 0 || ux >= g.width || uy >= g.height) continue;
+          const bool diagonal = dx != 0 && dy != 0;
+          if (diagonal && !(enterable(ux + dx, uy) && enterable(ux, uy + dy))) continue;
+          const double step = diagonal ? kSqrt2 * g.resolution : g.resolution;
+          at_cost += ref.cost[static_cast<size_t>(g.Index(ux, uy))] +
+                             (band ? step * (1.0 + options.inflation_penalty) : step) == cv ? 1 : 0;
+        }
+      }
+      tied += at_cost > 1 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(traced, 3000);
+  EXPECT_GT(tied, 200);
 }
 
 TEST(PathPlannerTest, SettleInOrderReportsTheFieldInOrderAndStopsExactly) {

@@ -23,9 +23,9 @@ struct PathOptions {
   /// DistanceField only: stop once every cell within this path length is
   /// final; cells farther away are reported unreachable. Infinity: no limit.
   double max_cost_m = std::numeric_limits<double>::infinity();
-  /// DistanceField only: keep each cell's predecessor so that PathInField can
-  /// trace paths. false: the same distances, faster (less memory traffic), and
-  /// PathInField answers false.
+  /// DistanceField only: keep the field (each cell's exact cost and step class)
+  /// so that PathInField can trace paths. false: the same distances, in the
+  /// thread's scratch only, and PathInField answers false.
   bool keep_paths = true;
 };
 
@@ -94,22 +94,13 @@ class PathPlanner {
   /// popped. Uses the octile heuristic towards `goal`, or none if goal < 0.
   bool Search(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start, int32_t goal,
               const PathOptions& options);
-  /// Search() without a goal, for DistanceField(): the
-  /// same costs and parents bit for bit, in O(1) per queue operation. A step
-  /// costs one of four values (orthogonal or diagonal, inside the inflation band
-  /// or not), and cells leave the queue in nondecreasing cost, so the cells
-  /// reached by a step of one kind are queued in nondecreasing cost too: four
-  /// FIFO queues replace the heap (Dijkstra with one queue per edge length).
-  /// Equal costs from two cells keep the parent Search() would: the one of
-  /// lower (cost, index), the first it pops.
-  void SearchField(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
-                   const PathOptions& options);
-  /// DistanceField() without paths: SearchField()'s search without parents (the same costs bit
-  /// for bit: each cell's cost is the least sum `its neighbour's cost + step`, the
-  /// same additions in any correct Dijkstra order) on a padded copy of the grid.
-  /// Each cell's step class (blocked, plain, inflated) is looked up once per call
-  /// and the one-cell border of blocked cells needs no bounds checks, divisions or
-  /// epoch stamps. Writes `dist` directly. SettleInOrder() runs the same search.
+  /// DistanceField() without paths, on the thread's scratch. The field is a Dijkstra search
+  /// with one FIFO queue per step cost (a step costs one of four values, orthogonal or
+  /// diagonal, inside the inflation band or not, and cells leave the queue in nondecreasing
+  /// cost, so each queue stays sorted: O(1) per queue operation) on a padded copy of the grid.
+  /// Each cell's step class (blocked, plain, inflated) is looked up once per call and the
+  /// one-cell border of blocked cells needs no bounds checks, divisions or epoch stamps.
+  /// Writes `dist` directly. SettleInOrder() and DistanceField() with paths run the same search.
   void FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
                          const PathOptions& options, std::vector<float>* dist);
 
@@ -117,17 +108,18 @@ class PathPlanner {
   std::vector<int32_t> parent_;  ///< predecessor cell; valid iff stamp_ == epoch_
   std::vector<uint32_t> stamp_;  ///< epoch in which g_/parent_ were written
   uint32_t epoch_ = 0;
-  int32_t field_start_ = -1;     ///< start cell of the last DistanceField (-1: none since the last Plan)
+  int32_t field_start_ = -1;     ///< start cell of the last DistanceField with paths (-1: none since the last Plan)
   double field_max_cost_m_ = 0.0;  ///< its max_cost_m
+  double field_inflation_penalty_ = 0.0;  ///< its inflation_penalty
+  GridGeometry field_geometry_;           ///< its grid
+  /// Its padded grid ((width + 2) x (height + 2)): each cell's step class and exact cost
+  /// (infinity: not reached), from which PathInField() recovers each cell's predecessor.
+  std::vector<uint8_t> field_class_;
+  std::vector<double> field_cost_;
   /// Binary min-heap of packed entries: bits of the key f = g + h (metres,
   /// >= 0, so its bit pattern orders like the value), then of h (tie-break:
   /// nearer the goal first), then the cell index (deterministic ties).
   std::vector<unsigned __int128> heap_;
-  /// SearchField's queues, one per step cost: each entry's cost and cell, in two
-  /// arrays (a struct of both was built on the stack and reloaded whole, a
-  /// store-forwarding stall per push).
-  std::vector<double> fifo_cost_[4];
-  std::vector<int32_t> fifo_cell_[4];
 };
 
 }  // namespace dexplore
