@@ -192,8 +192,7 @@ namespace {
 // them: a large team's fields then start from cache, not from each robot's own copy.
 struct FieldScratch {
   bool busy = false;  // a search is running on it (a settle callback may not start another)
-  std::vector<uint8_t> padded_class;
-  std::vector<double> padded_cost;
+  PathPlanner::PaddedField field;
   std::vector<double> fifo_cost[4];
   std::vector<int32_t> fifo_cell[4];
 };
@@ -216,15 +215,17 @@ struct StepCosts {
   }
 };
 
-// The field's search on the padded grid: each cell's step class goes to padded_class and
-// its cost to padded_cost (the thread's scratch, or a planner's own arrays when its paths
-// are traced later), the queues are the thread's. Calls on_settle(padded cell, cost) for
+// The field's search on the padded grid `field` (the thread's scratch, or a planner's own
+// when its paths are traced later); the queues are the thread's. Only the box of cells a
+// search within max_cost_m can touch is (re)initialised: every step costs at least one
+// resolution, so a cell it settles lies within ceil(max_cost_m / resolution) cells of the
+// start (one more against rounding), and a cell it reaches one further. A bounded search
+// then costs its neighbourhood, not the whole grid. Calls on_settle(padded cell, cost) for
 // each cell as it is settled; on_settle returns true to stop there. Returns whether it
 // stopped so.
 template <typename OnSettle>
 bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
-                       const PathOptions& options, std::vector<uint8_t>& padded_class,
-                       std::vector<double>& padded_cost, OnSettle&& on_settle) {
+                       const PathOptions& options, PathPlanner::PaddedField& field, OnSettle&& on_settle) {
   FieldScratch& scratch = ThreadFieldScratch();
   if (scratch.busy)
     throw std::logic_error("PathPlanner: a SettleInOrder callback started another search on its thread");
@@ -237,27 +238,42 @@ bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& 
   const GridGeometry& geo = belief.geometry();
   const int w = geo.width, h = geo.height;
   const int pw = w + 2;  // padded row length
-  const size_t padded = static_cast<size_t>(pw) * static_cast<size_t>(h + 2);
-  padded_class.assign(padded, 0);
-  padded_cost.assign(padded, std::numeric_limits<double>::infinity());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (field.width != w || field.height != h) {  // a new layout: the border, and everything else, afresh
+    const size_t padded = static_cast<size_t>(pw) * static_cast<size_t>(h + 2);
+    field.step_class.assign(padded, 0);
+    field.cost.assign(padded, kInf);
+    field.width = w;
+    field.height = h;
+  }
+  const int sx = start % w, sy = start / w;
+  field.x0 = 0, field.y0 = 0, field.x1 = w - 1, field.y1 = h - 1;
+  const double reach = std::ceil(options.max_cost_m / geo.resolution) + 2.0;  // infinity: the whole grid
+  if (reach < static_cast<double>(std::max(w, h))) {
+    const int r = static_cast<int>(reach);
+    field.x0 = std::max(sx - r, 0), field.y0 = std::max(sy - r, 0);
+    field.x1 = std::min(sx + r, w - 1), field.y1 = std::min(sy + r, h - 1);
+  }
   const uint8_t* cells = belief.cells().data();
   const uint8_t* infl = inflated.empty() ? nullptr : inflated.data();
   const uint8_t unknown_class = options.unknown_passable ? 1 : 0;
-  for (int y = 0; y < h; ++y) {
+  for (int y = field.y0; y <= field.y1; ++y) {
     const uint8_t* row = cells + static_cast<size_t>(y) * w;
     const uint8_t* band = infl != nullptr ? infl + static_cast<size_t>(y) * w : nullptr;
-    uint8_t* out = padded_class.data() + static_cast<size_t>(y + 1) * pw + 1;
-    for (int x = 0; x < w; ++x) {
+    const size_t padded_row = static_cast<size_t>(y + 1) * pw + 1;
+    uint8_t* out = field.step_class.data() + padded_row;
+    for (int x = field.x0; x <= field.x1; ++x) {
       const uint8_t c = row[x];
       const uint8_t open = c == kFreeValue ? 1 : (c == kUnknownValue ? unknown_class : 0);
       out[x] = static_cast<uint8_t>(open << (band != nullptr && band[x] != 0 ? 1 : 0));
     }
+    std::fill_n(field.cost.data() + padded_row + field.x0, field.x1 - field.x0 + 1, kInf);
   }
   const StepCosts steps(geo.resolution, options);
   const double* const step_cost = steps.cost;
   const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
-  const uint8_t* cls = padded_class.data();
-  double* g = padded_cost.data();
+  const uint8_t* cls = field.step_class.data();
+  double* g = field.cost.data();
   // Four FIFO queues in the vectors' storage, grown by doubling: local pointers and
   // counts stay in registers (push_back reloaded them after every store).
   double* qcost[4];
@@ -294,7 +310,6 @@ bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& 
   g[ps] = 0.0;
   push(0, 0.0, ps);
   const double max_cost = options.max_cost_m;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   for (;;) {
     // The cheapest front, without branches (which queue wins is unpredictable).
     double front[4];
@@ -326,17 +341,18 @@ bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& 
 }  // namespace
 
 namespace {
-// A padded field's costs as DistanceField() reports them: float metres, kUnreachable beyond max_cost_m.
-void WriteDistances(const std::vector<double>& padded_cost, const GridGeometry& geo, double max_cost,
-                    std::vector<float>* dist) {
-  const int w = geo.width, h = geo.height, pw = w + 2;
-  const double* g = padded_cost.data();
-  dist->resize(static_cast<size_t>(geo.size()));
+// A padded field's costs as DistanceField() reports them: float metres, kUnreachable beyond
+// max_cost_m (and outside the search's box, where the arrays hold older searches).
+void WriteDistances(const PathPlanner::PaddedField& field, double max_cost, std::vector<float>* dist) {
+  const int w = field.width, pw = w + 2;
+  const double* g = field.cost.data();
+  dist->assign(static_cast<size_t>(w) * static_cast<size_t>(field.height), PathPlanner::kUnreachable);
   float* out = dist->data();
-  for (int y = 0; y < h; ++y) {
+  for (int y = field.y0; y <= field.y1; ++y) {
     const double* row = g + static_cast<size_t>(y + 1) * pw + 1;
     float* o = out + static_cast<size_t>(y) * w;
-    for (int x = 0; x < w; ++x) o[x] = row[x] <= max_cost ? static_cast<float>(row[x]) : PathPlanner::kUnreachable;
+    for (int x = field.x0; x <= field.x1; ++x)
+      o[x] = row[x] <= max_cost ? static_cast<float>(row[x]) : PathPlanner::kUnreachable;
   }
 }
 }  // namespace
@@ -344,9 +360,8 @@ void WriteDistances(const std::vector<double>& padded_cost, const GridGeometry& 
 void PathPlanner::FieldWithoutPaths(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
                                     const PathOptions& options, std::vector<float>* dist) {
   FieldScratch& scratch = ThreadFieldScratch();
-  PaddedFieldSearch(belief, inflated, start, options, scratch.padded_class, scratch.padded_cost,
-                    [](int32_t, double) { return false; });
-  WriteDistances(scratch.padded_cost, belief.geometry(), options.max_cost_m, dist);
+  PaddedFieldSearch(belief, inflated, start, options, scratch.field, [](int32_t, double) { return false; });
+  WriteDistances(scratch.field, options.max_cost_m, dist);
 }
 
 bool PathPlanner::Plan(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
@@ -379,12 +394,12 @@ void PathPlanner::DistanceField(const OccupancyGrid& belief, const std::vector<u
   }
   // The same search into this planner's own arrays, which PathInField() traces back.
   field_start_ = -1;  // until the field is complete (the search may throw)
-  PaddedFieldSearch(belief, inflated, s, options, field_class_, field_cost_, [](int32_t, double) { return false; });
+  PaddedFieldSearch(belief, inflated, s, options, field_, [](int32_t, double) { return false; });
   field_start_ = s;
   field_geometry_ = belief.geometry();
   field_max_cost_m_ = options.max_cost_m;
   field_inflation_penalty_ = options.inflation_penalty;
-  WriteDistances(field_cost_, belief.geometry(), options.max_cost_m, dist);
+  WriteDistances(field_, options.max_cost_m, dist);
 }
 
 bool PathPlanner::SettleInOrder(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
@@ -394,7 +409,7 @@ bool PathPlanner::SettleInOrder(const OccupancyGrid& belief, const std::vector<u
   field_start_ = -1;  // stopped early, and g_ is not a field
   const int w = belief.geometry().width, pw = w + 2;
   FieldScratch& scratch = ThreadFieldScratch();
-  return PaddedFieldSearch(belief, inflated, s, options, scratch.padded_class, scratch.padded_cost,
+  return PaddedFieldSearch(belief, inflated, s, options, scratch.field,
                            [&](int32_t padded, double cost) { return settle((padded / pw - 1) * w + padded % pw - 1, cost); });
 }
 
@@ -405,9 +420,12 @@ bool PathPlanner::PathInField(const GridGeometry& geometry, const Eigen::Vector2
   const int32_t t = CellIndexOf(geometry, goal);
   if (t < 0) return false;
   const int w = geometry.width, pw = w + 2;
+  // Outside the search's box the arrays hold older searches. Inside it, a path within reach
+  // and its cells' neighbours are the search's own.
+  if (t % w < field_.x0 || t % w > field_.x1 || t / w < field_.y0 || t / w > field_.y1) return false;
   const auto padded = [&](int32_t i) { return (i / w + 1) * pw + i % w + 1; };
-  const double* g = field_cost_.data();
-  const uint8_t* cls = field_class_.data();
+  const double* g = field_.cost.data();
+  const uint8_t* cls = field_.step_class.data();
   int32_t v = padded(t);
   if (!(g[v] < std::numeric_limits<double>::infinity()) || g[v] > field_max_cost_m_) return false;
   PathOptions options;

@@ -466,11 +466,31 @@ TEST(PathPlannerTest, PathInFieldIsTheReferenceDijkstrasParentChain) {
     PathOptions options;
     options.unknown_passable = trial % 2 == 0;
     options.inflation_penalty = trial % 4 == 3 ? 0.0 : 4.0;
-    if (trial % 5 == 4) options.max_cost_m = 5.0;
+    if (trial % 5 == 4 || trial % 7 == 3) options.max_cost_m = trial % 2 == 0 ? 5.0 : 2.2;
     // Any start: free, unknown or occupied (the search always leaves it).
     const int s = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(grid.size())));
     const ReferenceField ref = ReferenceDijkstra(grid, inflated, s, options);
     std::vector<float> dist;
+    if (options.max_cost_m < std::numeric_limits<double>::infinity()) {
+      // A bounded search rewrites only its neighbourhood: leave a whole field from elsewhere
+      // in the arrays first (in this planner's and in the thread's scratch).
+      PathOptions whole = options;
+      whole.max_cost_m = std::numeric_limits<double>::infinity();
+      const Eigen::Vector2d elsewhere = grid.geometry().CellCenter(RandomCellOfState(rng, grid, Cell::kFree));
+      planner.DistanceField(grid, inflated, elsewhere, whole, &dist);
+      whole.keep_paths = false;
+      planner.DistanceField(grid, inflated, elsewhere, whole, &dist);
+      PathOptions no_paths = options;
+      no_paths.keep_paths = false;
+      planner.DistanceField(grid, inflated, grid.geometry().CellCenter(s), no_paths, &dist);
+      for (int t = 0; t < grid.size(); ++t) {
+        const double c = ref.cost[static_cast<size_t>(t)];
+        ASSERT_EQ(dist[static_cast<size_t>(t)], c <= options.max_cost_m ? static_cast<float>(c) : PathPlanner::kUnreachable)
+            << "trial " << trial << " cell " << t << " (without paths)";
+      }
+      whole.keep_paths = true;
+      planner.DistanceField(grid, inflated, elsewhere, whole, &dist);
+    }
     planner.DistanceField(grid, inflated, grid.geometry().CellCenter(s), options, &dist);
     std::vector<Eigen::Vector2d> path;
     for (int t = 0; t < grid.size(); ++t) {

@@ -112,10 +112,21 @@ class PathPlanner {
   double field_max_cost_m_ = 0.0;  ///< its max_cost_m
   double field_inflation_penalty_ = 0.0;  ///< its inflation_penalty
   GridGeometry field_geometry_;           ///< its grid
-  /// Its padded grid ((width + 2) x (height + 2)): each cell's step class and exact cost
-  /// (infinity: not reached), from which PathInField() recovers each cell's predecessor.
-  std::vector<uint8_t> field_class_;
-  std::vector<double> field_cost_;
+ public:
+  /// A field search's grid, padded by a one-cell border of blocked cells ((width + 2) x
+  /// (height + 2)): each cell's step class (0 blocked, 1 plain, 2 inflated) and exact cost
+  /// (infinity: not reached). A search rewrites only the box of cells a path within its
+  /// max_cost_m can touch; outside it the arrays keep earlier searches' values.
+  struct PaddedField {
+    std::vector<uint8_t> step_class;
+    std::vector<double> cost;
+    int width = -1, height = -1;  // the grid the arrays are laid out for (border included)
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // the last search's box, grid cells, inclusive
+  };
+
+ private:
+  /// The last DistanceField with paths, from which PathInField() recovers each cell's predecessor.
+  PaddedField field_;
   /// Binary min-heap of packed entries: bits of the key f = g + h (metres,
   /// >= 0, so its bit pattern orders like the value), then of h (tie-break:
   /// nearer the goal first), then the cell index (deterministic ties).
