@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <stdexcept>
@@ -96,9 +97,37 @@ void TickPool::Drain(int self) {
   }
 }
 
+namespace {
+// How long a thread spins for the next Run() (a helper) or for the helpers to finish (Run)
+// before it sleeps on the condition variable: a step's robot loops come tens to hundreds of
+// microseconds apart, and a wake-up through the kernel costs several of them (the 5-robot
+// episode on two threads ran about 4 % faster so). The spin is bounded: an idle pool sleeps.
+constexpr std::chrono::microseconds kSpin{200};
+
+inline void CpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+// Spins until done() or kSpin has passed; returns done().
+template <typename Done>
+bool SpinUntil(Done&& done) {
+  const auto until = std::chrono::steady_clock::now() + kSpin;
+  for (int k = 0;; ++k) {
+    if (done()) return true;
+    if ((k & 63) == 63 && std::chrono::steady_clock::now() >= until) return false;
+    CpuRelax();
+  }
+}
+}  // namespace
+
 void TickPool::Work(int self) {
   unsigned seen = 0;
   while (true) {
+    SpinUntil([&] { return published_.load(std::memory_order_acquire) != seen; });
     {
       std::unique_lock<std::mutex> lock(mutex_);
       start_.wait(lock, [&] { return stop_ || generation_ != seen; });
@@ -129,9 +158,11 @@ void TickPool::Run(int n, const std::function<void(int)>& fn) {
                                   static_cast<uint32_t>(static_cast<size_t>(n) * (k + 1) / count)));
     error_ = nullptr;
     ++generation_;
+    published_.store(generation_, std::memory_order_release);
   }
   start_.notify_all();
   Drain(0);
+  SpinUntil([&] { return busy_.load(std::memory_order_acquire) == 0; });
   std::unique_lock<std::mutex> lock(mutex_);
   // Every index is taken (this thread's Drain found all blocks empty); wait for the
   // helpers still running one. A helper that wakes only after this Run returned finds

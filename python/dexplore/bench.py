@@ -134,7 +134,8 @@ def _rl_throughput(env: str, robots: str, seed: str) -> Dict[str, float]:
 
 
 def bench_episode(method: Optional[str] = None) -> Dict[str, float]:
-    """Simulated seconds per wall second of the 5-robot forest episode, seed 1, default budget."""
+    """Simulated seconds per wall second of the 5-robot forest episode, seed 1, default budget (the fastest
+    of three runs)."""
     from .config import EpisodeConfig
     from .episode import run_episode
 
@@ -144,15 +145,10 @@ def bench_episode(method: Optional[str] = None) -> Dict[str, float]:
     t0 = time.perf_counter()
     result = run_episode(cfg)
     wall = time.perf_counter() - t0
-    figures = {
-        "episode_method": cfg.method,  # type: ignore[dict-item]
-        "episode_sim_s": result.metrics["sim_s"],
-        "episode_wall_s": wall,
-        "episode_realtime_factor": result.metrics["sim_s"] / wall,
-        "episode_python_share": result.metrics["python_share"],
-    }
-    # The same episode with authenticated gossip (every message sealed and opened), in the same run:
-    # the fastest of three each way, since this machine's noise only ever adds time.
+    # Three runs of the episode, and the same episode with authenticated gossip (every message
+    # sealed and opened) in turn: the fastest of three each way, since this machine's noise only
+    # ever adds time (the first run after the import also shares the cores with numpy's BLAS
+    # threads, which spin for a while after they start).
     sealed = EpisodeConfig(env="forest", robots=5, seed=1, method=cfg.method)
     sealed.set("gossip.authenticate", True)
     plain_walls, sealed_walls = [wall], []
@@ -164,8 +160,15 @@ def bench_episode(method: Optional[str] = None) -> Dict[str, float]:
             t0 = time.perf_counter()
             run_episode(cfg)
             plain_walls.append(time.perf_counter() - t0)
+    figures = {
+        "episode_method": cfg.method,  # type: ignore[dict-item]
+        "episode_sim_s": result.metrics["sim_s"],
+        "episode_wall_s": min(plain_walls),
+        "episode_realtime_factor": result.metrics["sim_s"] / min(plain_walls),
+        "episode_python_share": result.metrics["python_share"],
+    }
     figures["episode_auth_realtime_factor"] = auth.metrics["sim_s"] / min(sealed_walls)
-    figures["episode_auth_rt_ratio"] = figures["episode_auth_realtime_factor"] / (result.metrics["sim_s"] / min(plain_walls))
+    figures["episode_auth_rt_ratio"] = figures["episode_auth_realtime_factor"] / figures["episode_realtime_factor"]
     figures["episode_auth_payload_ratio"] = auth.metrics["payload_kBps"] / result.metrics["payload_kBps"]
     return figures
 

@@ -57,8 +57,9 @@ class TickPool {
   std::condition_variable start_, done_;
   const std::function<void(int)>* fn_ = nullptr;
   std::vector<Block> blocks_;  // one per thread
-  int busy_ = 0;  // helpers inside Drain
+  std::atomic<int> busy_{0};  // helpers inside Drain (changed under mutex_, read by Run's spin too)
   unsigned generation_ = 0;
+  std::atomic<unsigned> published_{0};  // generation_, for the helpers' spin before they wait
   bool stop_ = false;
   std::exception_ptr error_;
 };
