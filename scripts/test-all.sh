@@ -16,11 +16,10 @@ trap 'if [ -n "$sanitize_pid" ]; then kill -- -"$sanitize_pid" 2>/dev/null || tr
 DEXPLORE_CPP_TESTS=1 scripts/setup.sh --prepare test ros2
 phase_done prepare
 # The decoders and the daemon's hostile-input tests again under ASan + UBSan (build/asan): a plain
-# CMake build without Python, as on a robot. It builds at nice 19 alongside everything below (the
-# package's build, ROS 2 interfaces, ctest and pytest), so it takes only the CPU they leave idle (pip's
-# downloads, the extension's link, tests waiting on subprocesses). pytest's checks hold under load: the
-# free-running swarm tests check nothing a scheduler can stretch (timing is exact in --lockstep), and
-# they passed beside a nice-0 busy loop on one core. Its output goes to build/sanitize.log, shown when it ends.
+# CMake build without Python, as on a robot. It builds at nice 19 alongside the package's build, ROS 2
+# interfaces and ctest below, so it takes the CPU they leave (pip's downloads and installs, the
+# extension's link); pytest starts once it is done, on a quiet machine (its free-running swarm tests
+# measure timing). Its output goes to build/sanitize.log, shown when it ends.
 mkdir -p build
 set -m  # job control: the background job gets its own process group, which the EXIT trap can stop
 nice -n 19 scripts/sanitize.sh > build/sanitize.log 2>&1 &
@@ -36,14 +35,6 @@ phase_done ros2-interfaces
 jobs="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
 ctest --test-dir build/python --output-on-failure -j "$jobs"
 phase_done ctest
-# pytest runs against the installed package, from a neutral directory. The installed
-# package ships dexplored: its swarm tests must run, not skip (they use unshare -n).
-# Likewise lcm-spy on a virtual screen (setup installed Java, Xvfb and xdotool), and
-# the ROS 2 bridge over real rclpy and DDS. One pytest-xdist worker per core, a test file per
-# worker (a module's shared fixtures run once).
-DEXPLORE_REQUIRE_DAEMON=1 DEXPLORE_REQUIRE_GUI=1 DEXPLORE_REQUIRE_ROS2=1 PYTHON="$PWD/.venv/bin/python" .venv/bin/python -m pytest \
-  -n "$jobs" --dist loadfile --durations=15 -c "$PWD/pyproject.toml" --rootdir "$PWD" "$PWD/tests/python" "$@"
-phase_done pytest
 sanitize_status=0
 wait "$sanitize_pid" || sanitize_status=$?
 sanitize_pid=""
@@ -54,3 +45,11 @@ if [ "$sanitize_status" -ne 0 ]; then
   exit "$sanitize_status"
 fi
 tail -n 1 build/sanitize.log
+# pytest runs against the installed package, from a neutral directory. The installed
+# package ships dexplored: its swarm tests must run, not skip (they use unshare -n).
+# Likewise lcm-spy on a virtual screen (setup installed Java, Xvfb and xdotool), and
+# the ROS 2 bridge over real rclpy and DDS. One pytest-xdist worker per core, a test file per
+# worker (a module's shared fixtures run once).
+DEXPLORE_REQUIRE_DAEMON=1 DEXPLORE_REQUIRE_GUI=1 DEXPLORE_REQUIRE_ROS2=1 PYTHON="$PWD/.venv/bin/python" .venv/bin/python -m pytest \
+  -n "$jobs" --dist loadfile --durations=15 -c "$PWD/pyproject.toml" --rootdir "$PWD" "$PWD/tests/python" "$@"
+phase_done pytest
