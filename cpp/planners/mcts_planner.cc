@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dexplore/common/angles.h"
 #include "dexplore/navigation/frontiers.h"
 #include "dexplore/planners/fallback_frontier.h"
 #include "dexplore/sensing/radio.h"
@@ -18,12 +19,6 @@ void Require(bool ok, const std::string& message) {
 }
 bool Finite(double v) { return std::isfinite(v); }
 constexpr double kDeg = M_PI / 180.0;
-// |a - b| wrapped to [0, pi]. Within [-pi, pi] the IEEE remainder by 2 pi is the difference
-// itself (the quotient rounds to 0, ties to even), so only larger differences pay for it.
-double AngleDiff(double a, double b) {
-  const double d = a - b;
-  return std::abs(d) <= M_PI ? std::abs(d) : std::abs(std::remainder(d, 2.0 * M_PI));
-}
 const std::vector<uint8_t> kNoInflation;
 /// The fallback's first radius, metres (see NearestFallbackFrontier).
 constexpr double kFallbackFirstRadiusM = 20.0;

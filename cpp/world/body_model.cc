@@ -110,12 +110,6 @@ DriveStep Pursue(const OccupancyGrid& truth, const std::vector<Eigen::Vector2d>&
 
 }  // namespace
 
-double WrapAngle(double a) {
-  // Within [-pi, pi] the IEEE remainder by 2 pi is `a` itself (see AngleDiff in mcts_planner.cc).
-  if (!(std::abs(a) <= M_PI)) a = std::remainder(a, 2.0 * M_PI);
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
-
 DriveStep Drive(const OccupancyGrid& truth, const std::vector<Eigen::Vector2d>& path, size_t* next,
                 const BaseParams& base, double speed_mps, double diameter_m, double dt_s,
                 const LocalizationParams& loc, Rng& rng, BodyMotion* body) {

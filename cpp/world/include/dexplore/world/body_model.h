@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "dexplore/common/angles.h"  // WrapAngle, used with the bodies' headings
 #include "dexplore/common/param_list.h"
 #include "dexplore/common/rng.h"
 #include "dexplore/map/occupancy_grid.h"
@@ -112,8 +113,5 @@ void IntegrateOdometry(const DriveStep& step, const LocalizationParams& params, 
 
 /// A SLAM-like correction: the estimate becomes the truth plus the residual error.
 Pose2 CorrectedEstimate(const Pose2& truth, const LocalizationParams& params, Rng& rng);
-
-/// `a` wrapped to (-pi, pi].
-double WrapAngle(double a);
 
 }  // namespace dexplore
