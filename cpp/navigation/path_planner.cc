@@ -206,8 +206,8 @@ FieldScratch& ThreadFieldScratch() {
 // diagonal, then the same into the inflation band.
 struct StepCosts {
   double cost[4];
-  StepCosts(double res, const PathOptions& options) {
-    const double inflated_factor = 1.0 + options.inflation_penalty;
+  StepCosts(double res, double inflation_penalty) {
+    const double inflated_factor = 1.0 + inflation_penalty;
     cost[0] = res;
     cost[1] = kSqrt2 * res;
     cost[2] = res * inflated_factor;
@@ -269,7 +269,7 @@ bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& 
     }
     std::fill_n(field.cost.data() + padded_row + field.x0, field.x1 - field.x0 + 1, kInf);
   }
-  const StepCosts steps(geo.resolution, options);
+  const StepCosts steps(geo.resolution, options.inflation_penalty);
   const double* const step_cost = steps.cost;
   const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
   const uint8_t* cls = field.step_class.data();
@@ -428,9 +428,7 @@ bool PathPlanner::PathInField(const GridGeometry& geometry, const Eigen::Vector2
   const uint8_t* cls = field_.step_class.data();
   int32_t v = padded(t);
   if (!(g[v] < std::numeric_limits<double>::infinity()) || g[v] > field_max_cost_m_) return false;
-  PathOptions options;
-  options.inflation_penalty = field_inflation_penalty_;
-  const StepCosts steps(geometry.resolution, options);
+  const StepCosts steps(geometry.resolution, field_inflation_penalty_);
   const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
   const int32_t ps = padded(field_start_);
   path->clear();
