@@ -127,7 +127,7 @@ bool SpinUntil(Done&& done) {
 void TickPool::Work(int self) {
   unsigned seen = 0;
   while (true) {
-    SpinUntil([&] { return published_.load(std::memory_order_acquire) != seen; });
+    SpinUntil([&] { return generation_.load(std::memory_order_acquire) != seen; });
     {
       std::unique_lock<std::mutex> lock(mutex_);
       start_.wait(lock, [&] { return stop_ || generation_ != seen; });
@@ -158,7 +158,6 @@ void TickPool::Run(int n, const std::function<void(int)>& fn) {
                                   static_cast<uint32_t>(static_cast<size_t>(n) * (k + 1) / count)));
     error_ = nullptr;
     ++generation_;
-    published_.store(generation_, std::memory_order_release);
   }
   start_.notify_all();
   Drain(0);

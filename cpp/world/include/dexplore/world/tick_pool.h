@@ -58,8 +58,7 @@ class TickPool {
   const std::function<void(int)>* fn_ = nullptr;
   std::vector<Block> blocks_;  // one per thread
   std::atomic<int> busy_{0};  // helpers inside Drain (changed under mutex_, read by Run's spin too)
-  unsigned generation_ = 0;
-  std::atomic<unsigned> published_{0};  // generation_, for the helpers' spin before they wait
+  std::atomic<unsigned> generation_{0};  // Runs so far (changed under mutex_, read by the helpers' spin too)
   bool stop_ = false;
   std::exception_ptr error_;
 };
