@@ -7,40 +7,23 @@
 #include <stdexcept>
 #include <string>
 
+#include "field_search.h"
+
 namespace dexplore {
 
 namespace {
 
-constexpr uint8_t kFreeValue = static_cast<uint8_t>(Cell::kFree);
-constexpr uint8_t kUnknownValue = static_cast<uint8_t>(Cell::kUnknown);
-constexpr double kSqrt2 = 1.41421356237309504880;
+using field_search::CutsNoCorner;
+using field_search::kDx;
+using field_search::kDy;
+using field_search::kFreeValue;
+using field_search::kSideX;
+using field_search::kSideY;
+using field_search::kSqrt2;
+using field_search::kUnknownValue;
+using field_search::StepCosts;
 
-// The eight steps: orthogonal first (E, W, N, S), then diagonal (NE, NW, SE, SW).
-constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
-// For diagonal step k (4..7): the orthogonal steps it passes between.
-constexpr int kSideX[8] = {0, 0, 0, 0, 0, 1, 0, 1};
-constexpr int kSideY[8] = {0, 0, 0, 0, 2, 2, 3, 3};
-constexpr bool SidesMatchSteps() {
-  for (int k = 4; k < 8; ++k)
-    if (kSideX[k] != (kDx[k] > 0 ? 0 : 1) || kSideY[k] != (kDy[k] > 0 ? 2 : 3)) return false;
-  return true;
-}
-static_assert(SidesMatchSteps(), "kSideX/kSideY must name the orthogonal steps beside each diagonal of kDx/kDy");
-
-// The corner rule: diagonal step k (4..7) may be taken only if both orthogonal
-// steps it passes between are open (open_axis: E, W, N, S enterable), so a path
-// never cuts the corner of a blocked cell.
-inline bool CutsNoCorner(const bool open_axis[4], int k) { return open_axis[kSideX[k]] && open_axis[kSideY[k]]; }
-
-// Cell index of a point, or -1 if outside. Compares in floating point before
-// casting, so NaN and huge coordinates are rejected instead of overflowing.
-int32_t CellIndexOf(const GridGeometry& g, const Eigen::Vector2d& p) {
-  const double fx = std::floor((p.x() - g.origin.x()) / g.resolution);
-  const double fy = std::floor((p.y() - g.origin.y()) / g.resolution);
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height)) return -1;
-  return g.Index(static_cast<int>(fx), static_cast<int>(fy));
-}
+using field_search::CellIndexOf;
 
 using Packed = unsigned __int128;
 
@@ -92,19 +75,8 @@ Packed HeapPop(std::vector<Packed>& heap) {
 
 int32_t PathPlanner::Begin(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
                            const Eigen::Vector2d& start, const PathOptions& options) {
+  const int32_t s = field_search::CheckedStart(belief, inflated, start, options);
   const int n = belief.size();
-  if (n <= 0) throw std::invalid_argument("PathPlanner: the belief map is empty; construct it with a geometry");
-  if (!inflated.empty() && inflated.size() != static_cast<size_t>(n))
-    throw std::invalid_argument("PathPlanner: inflated has " + std::to_string(inflated.size()) +
-                                " entries, expected one per cell (" + std::to_string(n) + ") or none");
-  if (!(options.inflation_penalty >= 0.0) || !std::isfinite(options.inflation_penalty))
-    throw std::invalid_argument("PathPlanner: inflation_penalty must be a finite number >= 0");
-  if (!(options.max_cost_m > 0.0))
-    throw std::invalid_argument("PathPlanner: max_cost_m must be > 0 metres (infinity: no limit)");
-  const int32_t s = CellIndexOf(belief.geometry(), start);
-  if (s < 0)
-    throw std::invalid_argument("PathPlanner: start (" + std::to_string(start.x()) + ", " +
-                                std::to_string(start.y()) + ") m lies outside the grid");
   if (g_.size() != static_cast<size_t>(n)) {
     g_.assign(static_cast<size_t>(n), 0.0);
     parent_.assign(static_cast<size_t>(n), -1);
@@ -193,8 +165,7 @@ namespace {
 struct FieldScratch {
   bool busy = false;  // a search is running on it (a settle callback may not start another)
   PathPlanner::PaddedField field;
-  std::vector<double> fifo_cost[4];
-  std::vector<int32_t> fifo_cell[4];
+  field_search::Queues queues;
 };
 
 FieldScratch& ThreadFieldScratch() {
@@ -202,27 +173,10 @@ FieldScratch& ThreadFieldScratch() {
   return scratch;
 }
 
-// The step costs of Search() and of the field (the same products), by queue: orthogonal,
-// diagonal, then the same into the inflation band.
-struct StepCosts {
-  double cost[4];
-  StepCosts(double res, double inflation_penalty) {
-    const double inflated_factor = 1.0 + inflation_penalty;
-    cost[0] = res;
-    cost[1] = kSqrt2 * res;
-    cost[2] = res * inflated_factor;
-    cost[3] = kSqrt2 * res * inflated_factor;
-  }
-};
-
-// The field's search on the padded grid `field` (the thread's scratch, or a planner's own
-// when its paths are traced later); the queues are the thread's. Only the box of cells a
-// search within max_cost_m can touch is (re)initialised: every step costs at least one
-// resolution, so a cell it settles lies within ceil(max_cost_m / resolution) cells of the
-// start (one more against rounding), and a cell it reaches one further. A bounded search
-// then costs its neighbourhood, not the whole grid. Calls on_settle(padded cell, cost) for
-// each cell as it is settled; on_settle returns true to stop there. Returns whether it
-// stopped so.
+// A whole field search (field_search::BeginSearch and ContinueSearch) on the padded grid
+// `field` (the thread's scratch, or a planner's own when its paths are traced later), with
+// the thread's queues. Calls on_settle(padded cell, cost) for each cell as it is settled;
+// on_settle returns true to stop there. Returns whether it stopped so.
 template <typename OnSettle>
 bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, int32_t start,
                        const PathOptions& options, PathPlanner::PaddedField& field, OnSettle&& on_settle) {
@@ -233,109 +187,9 @@ bool PaddedFieldSearch(const OccupancyGrid& belief, const std::vector<uint8_t>& 
     bool& flag;
     ~Busy() { flag = false; }
   } busy{scratch.busy = true};
-  std::vector<double>* const fifo_cost_ = scratch.fifo_cost;
-  std::vector<int32_t>* const fifo_cell_ = scratch.fifo_cell;
-  const GridGeometry& geo = belief.geometry();
-  const int w = geo.width, h = geo.height;
-  const int pw = w + 2;  // padded row length
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (field.width != w || field.height != h) {  // a new layout: the border, and everything else, afresh
-    const size_t padded = static_cast<size_t>(pw) * static_cast<size_t>(h + 2);
-    field.step_class.assign(padded, 0);
-    field.cost.assign(padded, kInf);
-    field.width = w;
-    field.height = h;
-  }
-  const int sx = start % w, sy = start / w;
-  field.x0 = 0, field.y0 = 0, field.x1 = w - 1, field.y1 = h - 1;
-  const double reach = std::ceil(options.max_cost_m / geo.resolution) + 2.0;  // infinity: the whole grid
-  if (reach < static_cast<double>(std::max(w, h))) {
-    const int r = static_cast<int>(reach);
-    field.x0 = std::max(sx - r, 0), field.y0 = std::max(sy - r, 0);
-    field.x1 = std::min(sx + r, w - 1), field.y1 = std::min(sy + r, h - 1);
-  }
-  const uint8_t* cells = belief.cells().data();
-  const uint8_t* infl = inflated.empty() ? nullptr : inflated.data();
-  const uint8_t unknown_class = options.unknown_passable ? 1 : 0;
-  for (int y = field.y0; y <= field.y1; ++y) {
-    const uint8_t* row = cells + static_cast<size_t>(y) * w;
-    const uint8_t* band = infl != nullptr ? infl + static_cast<size_t>(y) * w : nullptr;
-    const size_t padded_row = static_cast<size_t>(y + 1) * pw + 1;
-    uint8_t* out = field.step_class.data() + padded_row;
-    for (int x = field.x0; x <= field.x1; ++x) {
-      const uint8_t c = row[x];
-      const uint8_t open = c == kFreeValue ? 1 : (c == kUnknownValue ? unknown_class : 0);
-      out[x] = static_cast<uint8_t>(open << (band != nullptr && band[x] != 0 ? 1 : 0));
-    }
-    std::fill_n(field.cost.data() + padded_row + field.x0, field.x1 - field.x0 + 1, kInf);
-  }
-  const StepCosts steps(geo.resolution, options.inflation_penalty);
-  const double* const step_cost = steps.cost;
-  const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
-  const uint8_t* cls = field.step_class.data();
-  double* g = field.cost.data();
-  // Four FIFO queues in the vectors' storage, grown by doubling: local pointers and
-  // counts stay in registers (push_back reloaded them after every store).
-  double* qcost[4];
-  int32_t* qcell[4];
-  size_t head[4] = {0, 0, 0, 0}, tail[4] = {0, 0, 0, 0}, cap[4];
-  for (int q = 0; q < 4; ++q) {
-    if (fifo_cost_[q].size() < 1024) {
-      fifo_cost_[q].resize(1024);
-      fifo_cell_[q].resize(1024);
-    }
-    qcost[q] = fifo_cost_[q].data();
-    qcell[q] = fifo_cell_[q].data();
-    cap[q] = fifo_cost_[q].size();
-  }
-  auto push = [&](int q, double cost, int32_t cell) {
-    if (tail[q] == cap[q]) {
-      cap[q] *= 2;
-      fifo_cost_[q].resize(cap[q]);
-      fifo_cell_[q].resize(cap[q]);
-      qcost[q] = fifo_cost_[q].data();
-      qcell[q] = fifo_cell_[q].data();
-    }
-    qcost[q][tail[q]] = cost;
-    qcell[q][tail[q]++] = cell;
-  };
-  auto relax = [&](int32_t v, double gu, int diagonal) {
-    const int q = diagonal + 2 * (cls[v] >> 1);
-    const double ng = gu + step_cost[q];
-    if (!(ng < g[v])) return;
-    g[v] = ng;
-    push(q, ng, v);
-  };
-  const int32_t ps = (start / w + 1) * pw + start % w + 1;
-  g[ps] = 0.0;
-  push(0, 0.0, ps);
-  const double max_cost = options.max_cost_m;
-  for (;;) {
-    // The cheapest front, without branches (which queue wins is unpredictable).
-    double front[4];
-    for (int q = 0; q < 4; ++q) front[q] = head[q] < tail[q] ? qcost[q][head[q]] : kInf;
-    const int a = front[1] < front[0] ? 1 : 0;
-    const int b = front[3] < front[2] ? 3 : 2;
-    const int best = front[b] < front[a] ? b : a;
-    const double best_cost = front[best];
-    if (best_cost == kInf) break;
-    const int32_t u = qcell[best][head[best]++];
-    const double gu = g[u];
-    if (best_cost != gu) continue;  // stale: a cheaper entry for u came later
-    if (gu > max_cost) break;       // every cell within max_cost_m is final
-    if (on_settle(u, gu)) return true;
-    bool open[4];
-    for (int k = 0; k < 4; ++k) {
-      const int32_t v = u + off[k];
-      open[k] = cls[v] != 0;
-      if (open[k]) relax(v, gu, 0);
-    }
-    for (int k = 4; k < 8; ++k) {
-      const int32_t v = u + off[k];
-      if (CutsNoCorner(open, k) && cls[v] != 0) relax(v, gu, 1);
-    }
-  }
-  return false;
+  field_search::BeginSearch(belief, inflated, start, options, field, scratch.queues);
+  const StepCosts steps(belief.geometry().resolution, options.inflation_penalty);
+  return field_search::ContinueSearch(field, scratch.queues, steps, options.max_cost_m, on_settle);
 }
 
 }  // namespace

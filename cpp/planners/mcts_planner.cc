@@ -299,28 +299,35 @@ bool MctsPlanner::SampleDisplacement(const Eigen::Vector2d& from, double heading
 void MctsPlanner::RootDistances(const MctsNode* root, const std::vector<uint8_t>& inflated) {
   PathOptions options;
   options.unknown_passable = false;
-  options.keep_paths = false;  // distances only
-  paths_.DistanceField(*belief_, inflated, root->position, options, &root_dist_);
+  root_field_.Reset(*belief_, inflated, root->position, options);  // searched as far as it is asked
   root_dist_owner_ = root;
 }
 
-float MctsPlanner::RootDistance(const Eigen::Vector2d& p) const {
+float MctsPlanner::RootDistance(const Eigen::Vector2d& p) {
   const GridGeometry& g = belief_->geometry();
   const Eigen::Vector2i c = g.WorldToCell(p);
   if (!g.InBounds(c.x(), c.y())) return PathPlanner::kUnreachable;
   const int index = g.Index(c.x(), c.y());
   if (belief_->at(index) != Cell::kFree) return PathPlanner::kUnreachable;
-  return root_dist_[static_cast<size_t>(index)];
+  return root_field_.Distance(index);
 }
 
-bool MctsPlanner::RootDisplacement(const Eigen::Vector2d& from, double angle, Eigen::Vector2d* end) const {
+bool MctsPlanner::RootReachable(const Eigen::Vector2d& p) const {
+  const GridGeometry& g = belief_->geometry();
+  const Eigen::Vector2i c = g.WorldToCell(p);
+  if (!g.InBounds(c.x(), c.y())) return false;
+  const int index = g.Index(c.x(), c.y());
+  return belief_->at(index) == Cell::kFree && root_field_.Reachable(index);
+}
+
+bool MctsPlanner::RootDisplacement(const Eigen::Vector2d& from, double angle, Eigen::Vector2d* end) {
   // Walk the straight segment while it stays on reachable known-free cells;
   // the action ends at the last such point.
   const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
   const double step = 0.25 * belief_->geometry().resolution;
   double good = 0.0;
   for (double s = step; s <= action_length_ + 1e-9; s += step) {
-    if (!std::isfinite(RootDistance(from + s * dir))) break;
+    if (!RootReachable(from + s * dir)) break;
     good = s;
   }
   if (good < params_.min_displacement_fraction * action_length_) return false;
@@ -365,55 +372,112 @@ void MctsPlanner::AddFrontierActions(MctsNode* root) {
   if (reachable && root_dist_owner_ != root) RootDistances(root, kNoInflation);
   const std::vector<FrontierCluster>& clusters = Clusters();
   std::vector<std::pair<double, Eigen::Vector2d>> targets;
-  for (const FrontierCluster& c : clusters) {
-    if (reachable) {
-      // The centroid if it is reachable, else the reachable member nearest to it;
-      // ranked by path length.
+  if (reachable) {
+    ReachableFrontierTargets(root, clusters, &targets);
+  } else {
+    for (const FrontierCluster& c : clusters) {
+      // The centroid, unless it is blocked or far off its cluster (a ring of
+      // frontier around the robot has its centroid at the robot): then the
+      // member cell nearest to it.
       Eigen::Vector2d target = c.centroid;
-      double d = RootDistance(target);
-      if (!std::isfinite(d) || (target - g.CellCenter(c.nearest_cell_to_centroid)).norm() > 1.5) {
-        d = PathPlanner::kUnreachable;
-        for (int cell : c.cells) {
-          const double dc = root_dist_[static_cast<size_t>(cell)];
-          if (!std::isfinite(dc)) continue;
-          const double off = (g.CellCenter(cell) - c.centroid).squaredNorm();
-          if (!std::isfinite(d) || off < (target - c.centroid).squaredNorm()) {
-            target = g.CellCenter(cell);
-            d = dc;
-          }
-        }
-      }
-      if (!std::isfinite(d) || (target - root->position).norm() < 0.5 * g.resolution + 1e-9 || Blacklisted(target))
-        continue;
+      const Eigen::Vector2d member = g.CellCenter(c.nearest_cell_to_centroid);
+      const Eigen::Vector2i cell = g.WorldToCell(target);
+      if (!g.InBounds(cell.x(), cell.y()) || belief_->IsOccupied(g.Index(cell.x(), cell.y())) ||
+          (target - member).norm() > 1.5)
+        target = member;
+      const double d = (target - root->position).norm();
+      if (d < 0.5 * g.resolution + 1e-9 || Blacklisted(target)) continue;
       if (FrontierClaimed(target)) {
         ++gi_frontier_skips_;
         continue;
       }
       targets.emplace_back(d, target);
-      continue;
     }
-    // The centroid, unless it is blocked or far off its cluster (a ring of
-    // frontier around the robot has its centroid at the robot): then the
-    // member cell nearest to it.
-    Eigen::Vector2d target = c.centroid;
-    const Eigen::Vector2d member = g.CellCenter(c.nearest_cell_to_centroid);
-    const Eigen::Vector2i cell = g.WorldToCell(target);
-    if (!g.InBounds(cell.x(), cell.y()) || belief_->IsOccupied(g.Index(cell.x(), cell.y())) ||
-        (target - member).norm() > 1.5)
-      target = member;
-    const double d = (target - root->position).norm();
-    if (d < 0.5 * g.resolution + 1e-9 || Blacklisted(target)) continue;
-    if (FrontierClaimed(target)) {
-      ++gi_frontier_skips_;
-      continue;
-    }
-    targets.emplace_back(d, target);
   }
   std::stable_sort(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   const size_t count = std::min(targets.size(), static_cast<size_t>(params_.frontier_actions));
   for (size_t i = count; i-- > 0;) {
     const double duration = reachable ? params_.action_overhead_s + targets[i].first / robot_.speed_mps : 0.0;
     root->untried.push_back({targets[i].second, true, duration});
+  }
+}
+
+void MctsPlanner::ReachableFrontierTargets(const MctsNode* root, const std::vector<FrontierCluster>& clusters,
+                                           std::vector<std::pair<double, Eigen::Vector2d>>* targets) {
+  // Each cluster's target needs only reachability: its centroid if reachable (and near a
+  // member), else the reachable member nearest to the centroid (the first of equals).
+  struct Candidate {
+    int32_t cell;
+    Eigen::Vector2d target;
+  };
+  const GridGeometry& g = belief_->geometry();
+  std::vector<Candidate> candidates;
+  for (const FrontierCluster& c : clusters) {
+    Eigen::Vector2d target = c.centroid;
+    int32_t cell = -1;
+    if (RootReachable(target) && !((target - g.CellCenter(c.nearest_cell_to_centroid)).norm() > 1.5)) {
+      const Eigen::Vector2i xy = g.WorldToCell(target);
+      cell = g.Index(xy.x(), xy.y());
+    } else {
+      double best_off = 0.0;
+      for (int member : c.cells) {
+        if (!root_field_.Reachable(member)) continue;
+        const double off = (g.CellCenter(member) - c.centroid).squaredNorm();
+        if (cell < 0 || off < best_off) {
+          target = g.CellCenter(member);
+          cell = member;
+          best_off = off;
+        }
+      }
+    }
+    if (cell < 0 || (target - root->position).norm() < 0.5 * g.resolution + 1e-9 || Blacklisted(target)) continue;
+    if (FrontierClaimed(target)) {
+      ++gi_frontier_skips_;
+      continue;
+    }
+    candidates.push_back({cell, target});
+  }
+  // The caller keeps the nearest frontier_actions by path length (ties in cluster order).
+  // The search settles cells in order of cost, so those are the first candidates it settles:
+  // settle until that many are, and on until it passes the last one's distance as a float
+  // (a candidate settled later could round to the same float, and would tie), or until all
+  // of them are.
+  const size_t keep = static_cast<size_t>(params_.frontier_actions);
+  if (frontier_mark_.size() != static_cast<size_t>(g.size())) frontier_mark_.assign(static_cast<size_t>(g.size()), 0);
+  std::vector<float> settled_distances;
+  for (const Candidate& c : candidates) {
+    if (root_field_.Settled(c.cell))
+      settled_distances.push_back(root_field_.Distance(c.cell));
+    else
+      ++frontier_mark_[static_cast<size_t>(c.cell)];
+  }
+  size_t settled = settled_distances.size();
+  bool have_last = settled >= keep;
+  float last = 0.0f;  // the distance of the keep-th nearest candidate
+  if (have_last) {
+    std::nth_element(settled_distances.begin(), settled_distances.begin() + static_cast<std::ptrdiff_t>(keep - 1),
+                     settled_distances.end());
+    last = settled_distances[keep - 1];
+  }
+  if (settled < candidates.size()) {
+    root_field_.SettleMore([&](int32_t cell, double cost) {
+      const float d = static_cast<float>(cost);
+      if (have_last) return d > last;
+      uint16_t& mark = frontier_mark_[static_cast<size_t>(cell)];
+      if (mark == 0) return false;
+      settled += mark;
+      mark = 0;
+      if (settled == candidates.size()) return true;  // all of them: no further search needed
+      if (settled >= keep) {
+        have_last = true;
+        last = d;
+      }
+      return false;
+    });
+  }
+  for (const Candidate& c : candidates) {
+    frontier_mark_[static_cast<size_t>(c.cell)] = 0;
+    if (root_field_.Settled(c.cell)) targets->emplace_back(root_field_.Distance(c.cell), c.target);
   }
 }
 
@@ -439,7 +503,7 @@ void MctsPlanner::RefreshRoot(const PlannerContext& ctx) {
   auto& children = root_->children;
   children.erase(std::remove_if(children.begin(), children.end(),
                                 [&](const std::unique_ptr<MctsNode>& c) {
-                                  return !std::isfinite(RootDistance(c->position)) || Blacklisted(c->position);
+                                  return !RootReachable(c->position) || Blacklisted(c->position);
                                 }),
                  children.end());
   for (auto& c : children) c->duration_s = params_.action_overhead_s + RootDistance(c->position) / robot_.speed_mps;

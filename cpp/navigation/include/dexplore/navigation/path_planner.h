@@ -123,6 +123,16 @@ class PathPlanner {
     int width = -1, height = -1;  // the grid the arrays are laid out for (border included)
     int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // the last search's box, grid cells, inclusive
   };
+  /// A field search's queues, one FIFO per step cost (orthogonal, diagonal, each plain or into
+  /// the inflation band: cells leave the search in nondecreasing cost, so each stays sorted),
+  /// and where the search stands in them.
+  struct FieldQueues {
+    std::vector<double> cost[4];
+    std::vector<int32_t> cell[4];
+    size_t head[4] = {0, 0, 0, 0}, tail[4] = {0, 0, 0, 0};
+    double settled_cost = -1.0;  ///< cost of the last cell settled (-1: none); no cell costing as little changes
+    bool done = false;           ///< every cell within max_cost_m is settled
+  };
 
  private:
   /// The last DistanceField with paths, from which PathInField() recovers each cell's predecessor.

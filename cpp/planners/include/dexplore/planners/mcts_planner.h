@@ -17,6 +17,7 @@
 #include "dexplore/intent/goal_intent.h"
 #include "dexplore/intent/ppi_field.h"
 #include "dexplore/navigation/frontiers.h"
+#include "dexplore/navigation/lazy_distance_field.h"
 #include "dexplore/navigation/path_planner.h"
 #include "dexplore/planners/mcts_tree.h"
 #include "dexplore/planners/planner.h"
@@ -207,11 +208,20 @@ class MctsPlanner final : public Planner {
  private:
   void Sync(const PlannerContext& ctx);
   void RootDistances(const MctsNode* root, const std::vector<uint8_t>& inflated);
-  float RootDistance(const Eigen::Vector2d& p) const;
-  bool RootDisplacement(const Eigen::Vector2d& from, double angle, Eigen::Vector2d* end) const;
+  /// The path length from the root to p's cell through known free space (the root field's
+  /// entry), kUnreachable off the grid or on a cell that is not known free now.
+  float RootDistance(const Eigen::Vector2d& p);
+  /// Whether RootDistance(p) is finite (needs no search).
+  bool RootReachable(const Eigen::Vector2d& p) const;
+  bool RootDisplacement(const Eigen::Vector2d& from, double angle, Eigen::Vector2d* end);
   void RefreshRoot(const PlannerContext& ctx);
   void NewRoot(const Eigen::Vector2d& position, double heading);
   void AddFrontierActions(MctsNode* root);
+  /// AddFrontierActions' targets with the root field: every cluster's target (reachable,
+  /// not at the root, not blacklisted, not claimed), each with its path length, as far as
+  /// the frontier_actions nearest of them need (the rest are left out).
+  void ReachableFrontierTargets(const MctsNode* root, const std::vector<FrontierCluster>& clusters,
+                                std::vector<std::pair<double, Eigen::Vector2d>>* targets);
   void EnsureCandidates(MctsNode* node);
   bool Feasible(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
   bool SampleDisplacement(const Eigen::Vector2d& from, double heading, bool unrestricted, Eigen::Vector2d* to,
@@ -293,8 +303,9 @@ class MctsPlanner final : public Planner {
   std::vector<uint8_t> stood_on_;  // per cell: the robot fell back while standing there
   PathPlanner paths_;
   std::vector<int32_t> frontier_rank_;  // NearestFallbackFrontier's scratch
-  std::vector<float> root_dist_;              // path length from the root through known free space, metres
-  const MctsNode* root_dist_owner_ = nullptr;  // the root root_dist_ was computed for
+  LazyDistanceField root_field_;              // path length from the root through known free space, metres
+  const MctsNode* root_dist_owner_ = nullptr;  // the root root_field_ was started for
+  std::vector<uint16_t> frontier_mark_;        // ReachableFrontierTargets' scratch: candidates per cell
   // The belief's frontier cells and clusters, computed at most once between two Syncs (a
   // fallback decision asks for them three times, and the belief cannot change in between).
   const std::vector<int>& FrontierCells();

@@ -1,0 +1,66 @@
+#pragma once
+/// @file lazy_distance_field.h
+/// A distance field computed only as far as its queries need.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "dexplore/map/occupancy_grid.h"
+#include "dexplore/navigation/path_planner.h"
+
+namespace dexplore {
+
+/// PathPlanner::DistanceField() from one start, searched only as far as it has been asked:
+/// a query for a cell the search has not settled yet resumes it until that cell is settled.
+/// Every distance is bit for bit the full field's (the same search, stopped later or never),
+/// so a planner that asks for a few cells near its start, or for the nearest few of a set of
+/// targets, pays for that neighbourhood instead of the whole known map.
+///
+/// Reachability is known without a search: Reset() floods the start's component through the
+/// enterable cells, 4-connected (the corner rule lets a diagonal step pass only between two
+/// enterable cells, so it reaches nothing two orthogonal steps do not).
+///
+/// The field answers for the grid and inflation band as they were at Reset(), whatever
+/// happens to them later. It owns its arrays (the padded grid's step classes and costs,
+/// about 9 bytes per cell), so a resumed search needs nothing from its caller.
+class LazyDistanceField {
+ public:
+  /// Starts the field that PathPlanner::DistanceField(belief, inflated, start, options)
+  /// computes; options.max_cost_m must be infinite (keep_paths plays no part). Throws
+  /// std::invalid_argument as DistanceField() does, or for a finite max_cost_m.
+  void Reset(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, const Eigen::Vector2d& start,
+             const PathOptions& options);
+
+  /// Whether Reset() has been called.
+  bool ready() const { return ready_; }
+  /// The grid of the last Reset().
+  const GridGeometry& geometry() const { return geometry_; }
+
+  /// Whether `cell` (a grid index) has a finite distance: the start cell, and every cell of
+  /// its component. Needs no search.
+  bool Reachable(int32_t cell) const;
+  /// Whether Distance(cell) needs no further search.
+  bool Settled(int32_t cell) const;
+  /// DistanceField()'s entry for `cell`: metres, kUnreachable if not reachable. Resumes the
+  /// search until the cell is settled.
+  float Distance(int32_t cell);
+  /// Resumes the search, calling settle(cell, cost_m) for each further cell as it is settled,
+  /// in nondecreasing cost_m, as PathPlanner::SettleInOrder() does, until settle returns true
+  /// (returns true; the next call goes on from the next cell) or every reachable cell is
+  /// settled (returns false). Throws std::invalid_argument if `settle` is empty.
+  bool SettleMore(const PathPlanner::SettleFn& settle);
+
+ private:
+  int32_t PaddedIndex(int32_t cell) const;  // throws std::out_of_range outside the grid
+
+  bool ready_ = false;
+  GridGeometry geometry_;
+  PathPlanner::PaddedField field_;
+  std::vector<uint8_t> reachable_;  // per padded cell: in the start's component
+  std::vector<int32_t> flood_;      // Reset()'s stack
+  PathPlanner::FieldQueues queues_;
+  double inflation_penalty_ = 0.0;
+};
+
+}  // namespace dexplore
