@@ -1,5 +1,6 @@
 #include "dexplore/navigation/lazy_distance_field.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -8,65 +9,103 @@
 
 namespace dexplore {
 
+struct LazyDistanceField::Scratch {
+  PathPlanner::PaddedField field;
+  PathPlanner::FieldQueues queues;
+  std::vector<uint8_t> reachable;  // per padded cell: in the start's component
+  std::vector<int32_t> flood;      // Reset()'s seeds
+  uint64_t generation = 0;         // Reset()s on this thread so far
+};
+
+namespace {
+LazyDistanceField::Scratch& ThreadScratch() {
+  static thread_local LazyDistanceField::Scratch scratch;
+  return scratch;
+}
+}  // namespace
+
+bool LazyDistanceField::ready() const {
+  return scratch_ != nullptr && scratch_ == &ThreadScratch() && scratch_->generation == generation_;
+}
+
+LazyDistanceField::Scratch& LazyDistanceField::Owned() const {
+  if (scratch_ == nullptr) throw std::logic_error("LazyDistanceField: Reset() it before asking for distances");
+  if (!ready())
+    throw std::logic_error("LazyDistanceField: the field was Reset() on another thread, or another field on this "
+                           "thread was Reset() since; Reset() it again");
+  return *scratch_;
+}
+
 void LazyDistanceField::Reset(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
                               const Eigen::Vector2d& start, const PathOptions& options) {
   const int32_t s = field_search::CheckedStart(belief, inflated, start, options);
   if (std::isfinite(options.max_cost_m))
     throw std::invalid_argument("LazyDistanceField: max_cost_m must be infinite (a bounded field is "
                                 "PathPlanner::DistanceField's)");
-  ready_ = false;  // until the flood is done
-  PathPlanner::PaddedField& field = field_;
-  const int32_t ps = field_search::BeginSearch(belief, inflated, s, options, field, queues_);
+  Scratch& scratch = ThreadScratch();
+  scratch_ = &scratch;
+  generation_ = ++scratch.generation;  // any other field of this thread stops answering
+  scratch.generation = generation_ + 1;  // and this one until the flood is done (the search below may throw)
+  PathPlanner::PaddedField& field = scratch.field;
+  const int32_t ps = field_search::BeginSearch(belief, inflated, s, options, field, scratch.queues);
   // The start's component, 4-connected through enterable cells (step class nonzero; the border
-  // is blocked, so the flood needs no bounds checks).
+  // is blocked, so the flood needs no bounds checks), a row run at a time: each seed's run is
+  // filled, and the runs beside it in the rows above and below become seeds.
   const int pw = belief.geometry().width + 2;
-  reachable_.assign(field.step_class.size(), 0);
+  scratch.reachable.assign(field.step_class.size(), 0);
   const uint8_t* cls = field.step_class.data();
-  uint8_t* seen = reachable_.data();
+  uint8_t* seen = scratch.reachable.data();
+  std::vector<int32_t>& flood_ = scratch.flood;
+  auto open = [&](int32_t c) { return cls[c] != 0 && seen[c] == 0; };
   flood_.clear();
-  seen[ps] = 1;
-  flood_.push_back(ps);
-  const int32_t off[4] = {1, -1, pw, -pw};
+  seen[ps] = 1;  // the start is left even if it is blocked
+  for (const int32_t d : {1, -1, pw, -pw})
+    if (open(ps + d)) flood_.push_back(ps + d);
   while (!flood_.empty()) {
-    const int32_t u = flood_.back();
+    const int32_t seed = flood_.back();
     flood_.pop_back();
-    for (int32_t d : off) {
-      const int32_t v = u + d;
-      if (cls[v] != 0 && seen[v] == 0) {
-        seen[v] = 1;
-        flood_.push_back(v);
-      }
-    }
+    if (seen[seed] != 0) continue;
+    int32_t lo = seed, hi = seed;
+    while (open(lo - 1)) --lo;
+    while (open(hi + 1)) ++hi;
+    std::fill(seen + lo, seen + hi + 1, uint8_t{1});
+    for (const int32_t row : {-pw, pw})
+      for (int32_t c = lo + row; c <= hi + row; ++c)
+        if (open(c)) {
+          flood_.push_back(c);
+          while (c + 1 <= hi + row && open(c + 1)) ++c;  // one seed per run
+        }
   }
-  ready_ = true;
+  scratch.generation = generation_;
   geometry_ = belief.geometry();
   inflation_penalty_ = options.inflation_penalty;
 }
 
 int32_t LazyDistanceField::PaddedIndex(int32_t cell) const {
-  if (!ready()) throw std::logic_error("LazyDistanceField: Reset() it before asking for distances");
   if (cell < 0 || cell >= geometry_.size())
     throw std::out_of_range("LazyDistanceField: cell " + std::to_string(cell) + " lies outside the grid (0.." +
                             std::to_string(geometry_.size() - 1) + ")");
   return field_search::Padded(cell, geometry_.width);
 }
 
-bool LazyDistanceField::Reachable(int32_t cell) const { return reachable_[PaddedIndex(cell)] != 0; }
+bool LazyDistanceField::Reachable(int32_t cell) const { return Owned().reachable[PaddedIndex(cell)] != 0; }
 
 bool LazyDistanceField::Settled(int32_t cell) const {
+  const Scratch& scratch = Owned();
   const int32_t p = PaddedIndex(cell);
-  return reachable_[p] == 0 || field_.cost[p] <= queues_.settled_cost;
+  return scratch.reachable[p] == 0 || scratch.field.cost[p] <= scratch.queues.settled_cost;
 }
 
 float LazyDistanceField::Distance(int32_t cell) {
+  Scratch& scratch = Owned();
   const int32_t p = PaddedIndex(cell);
-  if (reachable_[p] == 0) return PathPlanner::kUnreachable;
-  const double* g = field_.cost.data();
-  if (!(g[p] <= queues_.settled_cost)) {
+  if (scratch.reachable[p] == 0) return PathPlanner::kUnreachable;
+  const double* g = scratch.field.cost.data();
+  if (!(g[p] <= scratch.queues.settled_cost)) {
     // A cell is final once the search has settled a cell costing at least as much: every later
     // step adds a positive cost to a settled one.
     const field_search::StepCosts steps(geometry_.resolution, inflation_penalty_);
-    field_search::ContinueSearch(field_, queues_, steps, field_search::kInf,
+    field_search::ContinueSearch(scratch.field, scratch.queues, steps, field_search::kInf,
                                  [&](int32_t, double cost) { return g[p] <= cost; });
   }
   return static_cast<float>(g[p]);
@@ -74,10 +113,10 @@ float LazyDistanceField::Distance(int32_t cell) {
 
 bool LazyDistanceField::SettleMore(const PathPlanner::SettleFn& settle) {
   if (!settle) throw std::invalid_argument("LazyDistanceField::SettleMore: settle must not be empty");
-  if (!ready()) throw std::logic_error("LazyDistanceField: Reset() it before settling cells");
+  Scratch& scratch = Owned();
   const field_search::StepCosts steps(geometry_.resolution, inflation_penalty_);
   const int w = geometry_.width;
-  return field_search::ContinueSearch(field_, queues_, steps, field_search::kInf, [&](int32_t padded, double cost) {
+  return field_search::ContinueSearch(scratch.field, scratch.queues, steps, field_search::kInf, [&](int32_t padded, double cost) {
     return settle(field_search::Unpadded(padded, w), cost);
   });
 }

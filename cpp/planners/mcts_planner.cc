@@ -693,6 +693,7 @@ void MctsPlanner::UpdateCurrentPlan(const Eigen::Vector2d& position) {
 void MctsPlanner::Think(const PlannerContext& ctx, int iterations) {
   if (iterations <= 0) return;
   Sync(ctx);
+  root_dist_owner_ = nullptr;  // the root field lives for one call (it shares its thread's arrays)
   if (!root_) NewRoot(ctx.position, ctx.heading_rad);
   for (int i = 0; i < iterations; ++i) Iterate();
   UpdateCurrentPlan(ctx.position);

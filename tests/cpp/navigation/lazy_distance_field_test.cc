@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "dexplore/common/rng.h"
@@ -144,6 +145,39 @@ TEST(LazyDistanceFieldTest, AnswersForTheGridAsItWasAtReset) {
   EXPECT_FALSE(lazy.Reachable(grid.geometry().Index(9, 1)));
   EXPECT_EQ(lazy.Distance(grid.geometry().Index(9, 1)), PathPlanner::kUnreachable);
   EXPECT_TRUE(lazy.Settled(grid.geometry().Index(9, 1)));
+}
+
+TEST(LazyDistanceFieldTest, AFieldStopsAnsweringOnceAnotherOnItsThreadIsReset) {
+  OccupancyGrid grid(fixtures::Geometry(12, 12, 0.5, {0.0, 0.0}));
+  for (int i = 0; i < grid.size(); ++i) grid.Set(i, Cell::kFree);
+  PathOptions options;
+  LazyDistanceField first, second;
+  first.Reset(grid, {}, grid.geometry().CellCenter(0), options);
+  EXPECT_TRUE(first.ready());
+  EXPECT_FLOAT_EQ(first.Distance(1), 0.5f);
+  second.Reset(grid, {}, grid.geometry().CellCenter(5), options);  // the thread's arrays are second's now
+  EXPECT_FALSE(first.ready());
+  EXPECT_THROW(first.Distance(1), std::logic_error);
+  EXPECT_THROW(first.Reachable(1), std::logic_error);
+  EXPECT_THROW(first.SettleMore([](int32_t, double) { return false; }), std::logic_error);
+  EXPECT_FLOAT_EQ(second.Distance(4), 0.5f);
+  first.Reset(grid, {}, grid.geometry().CellCenter(0), options);  // answers again, from its own start
+  EXPECT_FLOAT_EQ(first.Distance(2), 1.0f);
+  // Another thread has arrays of its own: it can neither read this thread's field nor disturb it.
+  bool refused = false;
+  std::thread other([&] {
+    try {
+      first.Distance(2);
+    } catch (const std::logic_error&) {
+      refused = true;
+    }
+    LazyDistanceField theirs;
+    theirs.Reset(grid, {}, grid.geometry().CellCenter(7), options);
+  });
+  other.join();
+  EXPECT_TRUE(refused);
+  EXPECT_TRUE(first.ready());
+  EXPECT_FLOAT_EQ(first.Distance(3), 1.5f);
 }
 
 TEST(LazyDistanceFieldTest, BadInputIsRefusedWithTheProblemNamed) {

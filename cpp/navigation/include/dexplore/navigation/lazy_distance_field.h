@@ -22,8 +22,11 @@ namespace dexplore {
 /// enterable cells, so it reaches nothing two orthogonal steps do not).
 ///
 /// The field answers for the grid and inflation band as they were at Reset(), whatever
-/// happens to them later. It owns its arrays (the padded grid's step classes and costs,
-/// about 9 bytes per cell), so a resumed search needs nothing from its caller.
+/// happens to them later. The fields of one thread share one set of working arrays (the
+/// padded grid's step classes and costs, the queues: about 20 bytes per cell), as the
+/// planners of a large team would otherwise keep a grid's worth each. So a field answers
+/// only on the thread that Reset() it, and only until the next Reset() of any field on that
+/// thread; after that its queries throw std::logic_error (never a stale answer).
 class LazyDistanceField {
  public:
   /// Starts the field that PathPlanner::DistanceField(belief, inflated, start, options)
@@ -32,8 +35,8 @@ class LazyDistanceField {
   void Reset(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, const Eigen::Vector2d& start,
              const PathOptions& options);
 
-  /// Whether Reset() has been called.
-  bool ready() const { return ready_; }
+  /// Whether the field can answer: Reset() on this thread, and no other field Reset() since.
+  bool ready() const;
   /// The grid of the last Reset().
   const GridGeometry& geometry() const { return geometry_; }
 
@@ -51,15 +54,15 @@ class LazyDistanceField {
   /// settled (returns false). Throws std::invalid_argument if `settle` is empty.
   bool SettleMore(const PathPlanner::SettleFn& settle);
 
+  struct Scratch;  // a thread's working arrays (lazy_distance_field.cc)
+
  private:
+  Scratch& Owned() const;                   // the arrays, if this field still owns them; else throws
   int32_t PaddedIndex(int32_t cell) const;  // throws std::out_of_range outside the grid
 
-  bool ready_ = false;
+  Scratch* scratch_ = nullptr;  // the thread's arrays, as of the last Reset()
+  uint64_t generation_ = 0;     // which Reset() of that thread this field is
   GridGeometry geometry_;
-  PathPlanner::PaddedField field_;
-  std::vector<uint8_t> reachable_;  // per padded cell: in the start's component
-  std::vector<int32_t> flood_;      // Reset()'s stack
-  PathPlanner::FieldQueues queues_;
   double inflation_penalty_ = 0.0;
 };
 
