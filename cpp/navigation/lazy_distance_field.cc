@@ -14,6 +14,7 @@ struct LazyDistanceField::Scratch {
   PathPlanner::FieldQueues queues;
   std::vector<uint8_t> reachable;  // per padded cell: in the start's component
   std::vector<int32_t> flood;      // Reset()'s seeds
+  std::vector<uint32_t> wanted;    // SettleNearest()'s count of cells per padded cell (zero between calls)
   uint64_t generation = 0;         // Reset()s on this thread so far
 };
 
@@ -119,6 +120,58 @@ bool LazyDistanceField::SettleMore(const PathPlanner::SettleFn& settle) {
   return field_search::ContinueSearch(scratch.field, scratch.queues, steps, field_search::kInf, [&](int32_t padded, double cost) {
     return settle(field_search::Unpadded(padded, w), cost);
   });
+}
+
+void LazyDistanceField::SettleNearest(const std::vector<int32_t>& cells, size_t k) {
+  Scratch& scratch = Owned();
+  if (k == 0 || cells.empty()) return;
+  for (const int32_t cell : cells) PaddedIndex(cell);  // all in the grid, before anything changes
+  if (scratch.wanted.size() != scratch.reachable.size()) scratch.wanted.assign(scratch.reachable.size(), 0);
+  uint32_t* wanted = scratch.wanted.data();
+  // The reachable cells settled already are counted now, the rest as the search settles them,
+  // in nondecreasing cost. Unreachable ones are settled, and never among the nearest while a
+  // reachable one is left.
+  std::vector<float> known;
+  size_t pending = 0;
+  for (const int32_t cell : cells) {
+    if (!Reachable(cell)) continue;
+    if (Settled(cell)) {
+      known.push_back(Distance(cell));
+    } else {
+      ++wanted[PaddedIndex(cell)];
+      ++pending;
+    }
+  }
+  size_t settled = known.size();
+  const size_t total = settled + pending;
+  bool have_last = settled >= k;
+  float last = 0.0f;  // the k-th nearest distance, once known
+  if (have_last) {
+    std::nth_element(known.begin(), known.begin() + static_cast<std::ptrdiff_t>(k - 1), known.end());
+    last = known[k - 1];
+  }
+  if (settled < total) {
+    // Settled in cost order, so the k-th counted is the k-th nearest. Past it, go on until the
+    // search passes its distance as a float: a cell settled later could round to the same float
+    // and tie. Once every cell is settled nothing is left to find.
+    const field_search::StepCosts steps(geometry_.resolution, inflation_penalty_);
+    field_search::ContinueSearch(scratch.field, scratch.queues, steps, field_search::kInf,
+                                 [&](int32_t padded, double cost) {
+                                   uint32_t& count = wanted[padded];
+                                   if (count != 0) {
+                                     settled += count;
+                                     count = 0;
+                                     if (settled == total) return true;
+                                     if (!have_last && settled >= k) {
+                                       have_last = true;
+                                       last = static_cast<float>(cost);
+                                       return false;
+                                     }
+                                   }
+                                   return have_last && static_cast<float>(cost) > last;
+                                 });
+  }
+  for (const int32_t cell : cells) wanted[PaddedIndex(cell)] = 0;
 }
 
 }  // namespace dexplore

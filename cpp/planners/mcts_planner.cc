@@ -437,48 +437,14 @@ void MctsPlanner::ReachableFrontierTargets(const MctsNode* root, const std::vect
     }
     candidates.push_back({cell, target});
   }
-  // The caller keeps the nearest frontier_actions by path length (ties in cluster order).
-  // The search settles cells in order of cost, so those are the first candidates it settles:
-  // settle until that many are, and on until it passes the last one's distance as a float
-  // (a candidate settled later could round to the same float, and would tie), or until all
-  // of them are.
-  const size_t keep = static_cast<size_t>(params_.frontier_actions);
-  if (frontier_mark_.size() != static_cast<size_t>(g.size())) frontier_mark_.assign(static_cast<size_t>(g.size()), 0);
-  std::vector<float> settled_distances;
-  for (const Candidate& c : candidates) {
-    if (root_field_.Settled(c.cell))
-      settled_distances.push_back(root_field_.Distance(c.cell));
-    else
-      ++frontier_mark_[static_cast<size_t>(c.cell)];
-  }
-  size_t settled = settled_distances.size();
-  bool have_last = settled >= keep;
-  float last = 0.0f;  // the distance of the keep-th nearest candidate
-  if (have_last) {
-    std::nth_element(settled_distances.begin(), settled_distances.begin() + static_cast<std::ptrdiff_t>(keep - 1),
-                     settled_distances.end());
-    last = settled_distances[keep - 1];
-  }
-  if (settled < candidates.size()) {
-    root_field_.SettleMore([&](int32_t cell, double cost) {
-      const float d = static_cast<float>(cost);
-      if (have_last) return d > last;
-      uint16_t& mark = frontier_mark_[static_cast<size_t>(cell)];
-      if (mark == 0) return false;
-      settled += mark;
-      mark = 0;
-      if (settled == candidates.size()) return true;  // all of them: no further search needed
-      if (settled >= keep) {
-        have_last = true;
-        last = d;
-      }
-      return false;
-    });
-  }
-  for (const Candidate& c : candidates) {
-    frontier_mark_[static_cast<size_t>(c.cell)] = 0;
+  // The caller keeps the nearest frontier_actions by path length (ties in cluster order):
+  // the field is searched only as far as those need.
+  std::vector<int32_t> cells;
+  cells.reserve(candidates.size());
+  for (const Candidate& c : candidates) cells.push_back(c.cell);
+  root_field_.SettleNearest(cells, static_cast<size_t>(params_.frontier_actions));
+  for (const Candidate& c : candidates)
     if (root_field_.Settled(c.cell)) targets->emplace_back(root_field_.Distance(c.cell), c.target);
-  }
 }
 
 const std::vector<int>& MctsPlanner::FrontierCells() {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -130,6 +131,88 @@ TEST(LazyDistanceFieldTest, ANearQueryLeavesFarCellsUnsettledAndSettleMoreGoesOn
   EXPECT_GE(settled_once, grid.size() - 2);
   EXPECT_TRUE(lazy.Settled(grid.size() - 1));
   EXPECT_TRUE(SameBits(lazy.Distance(grid.size() - 1), full.back()));
+}
+
+TEST(LazyDistanceFieldTest, SettleNearestSettlesTheKNearestAndEveryTieOfTheKth) {
+  Rng rng(31);
+  int cases_with_ties = 0;
+  for (const Case& c : RandomCases()) {
+    const std::vector<float> full = FullField(c);
+    for (int trial = 0; trial < 6; ++trial) {
+      // Some cells twice, some unreachable, some at the start; sometimes a few queried first.
+      std::vector<int32_t> cells;
+      const int count = 1 + static_cast<int>(rng.UniformInt(12));
+      for (int i = 0; i < count; ++i) cells.push_back(static_cast<int32_t>(rng.UniformInt(static_cast<uint64_t>(c.grid.size()))));
+      if (count > 2) cells.push_back(cells[1]);
+      const size_t k = static_cast<size_t>(rng.UniformInt(6));
+      LazyDistanceField lazy;
+      lazy.Reset(c.grid, c.band, c.start, c.options);
+      if (trial % 2 == 1) lazy.Distance(cells[0]);
+      lazy.SettleNearest(cells, k);
+      std::vector<float> sorted;
+      for (const int32_t cell : cells) sorted.push_back(full[static_cast<size_t>(cell)]);
+      std::sort(sorted.begin(), sorted.end());
+      if (k == 0) continue;
+      const float kth = sorted[std::min(k, sorted.size()) - 1];
+      int ties = 0;
+      for (const int32_t cell : cells) {
+        const float d = full[static_cast<size_t>(cell)];
+        if (d == kth) ++ties;
+        if (d <= kth) {
+          ASSERT_TRUE(lazy.Settled(cell)) << "cell " << cell << " at " << d << " is among the " << k << " nearest";
+          ASSERT_TRUE(SameBits(lazy.Distance(cell), d));
+        }
+      }
+      if (ties > 1 && std::isfinite(kth)) ++cases_with_ties;
+    }
+  }
+  EXPECT_GT(cases_with_ties, 3);  // ties at the k-th were exercised
+}
+
+TEST(LazyDistanceFieldTest, SettleNearestAlsoSettlesACellWhoseCostDiffersOnlyBelowAFloat) {
+  // Paths of plain and inflated, orthogonal and diagonal steps in different orders sum to
+  // doubles a few ulps apart, which can round to one float: two such cells tie as distances.
+  OccupancyGrid grid(fixtures::Geometry(60, 60, 0.5, {0.0, 0.0}));
+  for (int i = 0; i < grid.size(); ++i) grid.Set(i, Cell::kFree);
+  Rng rng(5);
+  const std::vector<uint8_t> band = RandomBand(rng, grid.size(), 0.3);
+  PathOptions options;
+  options.inflation_penalty = 0.7;
+  const Eigen::Vector2d start = grid.geometry().CellCenter(grid.geometry().Index(7, 11));
+  LazyDistanceField lazy;
+  lazy.Reset(grid, band, start, options);
+  std::vector<std::pair<double, int32_t>> order;
+  lazy.SettleMore([&](int32_t cell, double cost) {
+    order.emplace_back(cost, cell);
+    return false;
+  });
+  int32_t first = -1, second = -1;
+  for (size_t i = 1; i < order.size() && first < 0; ++i)
+    if (order[i].first > order[i - 1].first &&
+        static_cast<float>(order[i].first) == static_cast<float>(order[i - 1].first)) {
+      first = order[i - 1].second;
+      second = order[i].second;
+    }
+  ASSERT_GE(first, 0) << "no two costs a float apart: the grid no longer exercises the case";
+  lazy.Reset(grid, band, start, options);
+  lazy.SettleNearest({second, first}, 1);  // the nearest is `first`; `second` ties with it
+  EXPECT_TRUE(lazy.Settled(first));
+  EXPECT_TRUE(lazy.Settled(second));
+  EXPECT_EQ(lazy.Distance(first), lazy.Distance(second));
+}
+
+TEST(LazyDistanceFieldTest, SettleNearestStopsShortOfTheFarCells) {
+  OccupancyGrid grid(fixtures::Geometry(40, 40, 0.5, {0.0, 0.0}));
+  for (int i = 0; i < grid.size(); ++i) grid.Set(i, Cell::kFree);
+  LazyDistanceField lazy;
+  lazy.Reset(grid, {}, grid.geometry().CellCenter(0), PathOptions{});
+  const int32_t near = grid.geometry().Index(3, 0), far = grid.size() - 1;
+  lazy.SettleNearest({far, near}, 1);
+  EXPECT_TRUE(lazy.Settled(near));
+  EXPECT_FALSE(lazy.Settled(far));
+  lazy.SettleNearest({far, near}, 2);  // both: the far one too
+  EXPECT_TRUE(lazy.Settled(far));
+  EXPECT_THROW(lazy.SettleNearest({grid.size()}, 1), std::out_of_range);
 }
 
 TEST(LazyDistanceFieldTest, AnswersForTheGridAsItWasAtReset) {

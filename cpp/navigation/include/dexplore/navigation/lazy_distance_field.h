@@ -53,6 +53,12 @@ class LazyDistanceField {
   /// (returns true; the next call goes on from the next cell) or every reachable cell is
   /// settled (returns false). Throws std::invalid_argument if `settle` is empty.
   bool SettleMore(const PathPlanner::SettleFn& settle);
+  /// Resumes the search until the k nearest of `cells` (grid indices; repeats count as often
+  /// as they appear) are Settled(): the first k by Distance() as a float, and every cell that
+  /// ties with the k-th, or all of them if there are no more than k. Unreachable cells count
+  /// as infinitely far. A caller sorting the settled ones by Distance() (ties in its own
+  /// order) then has the k nearest without the rest of the field.
+  void SettleNearest(const std::vector<int32_t>& cells, size_t k);
 
   struct Scratch;  // a thread's working arrays (lazy_distance_field.cc)
 

@@ -305,7 +305,6 @@ class MctsPlanner final : public Planner {
   std::vector<int32_t> frontier_rank_;  // NearestFallbackFrontier's scratch
   LazyDistanceField root_field_;              // path length from the root through known free space, metres
   const MctsNode* root_dist_owner_ = nullptr;  // the root root_field_ was started for, in this Think/Decide
-  std::vector<uint16_t> frontier_mark_;        // ReachableFrontierTargets' scratch: candidates per cell
   // The belief's frontier cells and clusters, computed at most once between two Syncs (a
   // fallback decision asks for them three times, and the belief cannot change in between).
   const std::vector<int>& FrontierCells();
