@@ -56,15 +56,15 @@ void LazyDistanceField::Reset(const OccupancyGrid& belief, const std::vector<uin
   scratch.reachable.assign(field.step_class.size(), 0);
   const uint8_t* cls = field.step_class.data();
   uint8_t* seen = scratch.reachable.data();
-  std::vector<int32_t>& flood_ = scratch.flood;
+  std::vector<int32_t>& flood = scratch.flood;
   auto open = [&](int32_t c) { return cls[c] != 0 && seen[c] == 0; };
-  flood_.clear();
+  flood.clear();
   seen[ps] = 1;  // the start is left even if it is blocked
   for (const int32_t d : {1, -1, pw, -pw})
-    if (open(ps + d)) flood_.push_back(ps + d);
-  while (!flood_.empty()) {
-    const int32_t seed = flood_.back();
-    flood_.pop_back();
+    if (open(ps + d)) flood.push_back(ps + d);
+  while (!flood.empty()) {
+    const int32_t seed = flood.back();
+    flood.pop_back();
     if (seen[seed] != 0) continue;
     int32_t lo = seed, hi = seed;
     while (open(lo - 1)) --lo;
@@ -73,7 +73,7 @@ void LazyDistanceField::Reset(const OccupancyGrid& belief, const std::vector<uin
     for (const int32_t row : {-pw, pw})
       for (int32_t c = lo + row; c <= hi + row; ++c)
         if (open(c)) {
-          flood_.push_back(c);
+          flood.push_back(c);
           while (c + 1 <= hi + row && open(c + 1)) ++c;  // one seed per run
         }
   }
