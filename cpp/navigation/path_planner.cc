@@ -240,7 +240,7 @@ void PathPlanner::DistanceField(const OccupancyGrid& belief, const std::vector<u
                                 const Eigen::Vector2d& start, const PathOptions& options,
                                 std::vector<float>* dist) {
   if (dist == nullptr) throw std::invalid_argument("PathPlanner::DistanceField: dist must not be null");
-  const int32_t s = Begin(belief, inflated, start, options);
+  const int32_t s = field_search::CheckedStart(belief, inflated, start, options);  // A*'s arrays are not needed
   if (!options.keep_paths) {
     field_start_ = -1;
     FieldWithoutPaths(belief, inflated, s, options, dist);
@@ -259,12 +259,13 @@ void PathPlanner::DistanceField(const OccupancyGrid& belief, const std::vector<u
 bool PathPlanner::SettleInOrder(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated,
                                 const Eigen::Vector2d& start, const PathOptions& options, const SettleFn& settle) {
   if (!settle) throw std::invalid_argument("PathPlanner::SettleInOrder: settle must not be empty");
-  const int32_t s = Begin(belief, inflated, start, options);
-  field_start_ = -1;  // stopped early, and g_ is not a field
-  const int w = belief.geometry().width, pw = w + 2;
+  const int32_t s = field_search::CheckedStart(belief, inflated, start, options);
+  field_start_ = -1;  // stopped early: no field for PathInField
+  const int w = belief.geometry().width;
   FieldScratch& scratch = ThreadFieldScratch();
-  return PaddedFieldSearch(belief, inflated, s, options, scratch.field,
-                           [&](int32_t padded, double cost) { return settle((padded / pw - 1) * w + padded % pw - 1, cost); });
+  return PaddedFieldSearch(belief, inflated, s, options, scratch.field, [&](int32_t padded, double cost) {
+    return settle(field_search::Unpadded(padded, w), cost);
+  });
 }
 
 bool PathPlanner::PathInField(const GridGeometry& geometry, const Eigen::Vector2d& goal,
@@ -277,17 +278,16 @@ bool PathPlanner::PathInField(const GridGeometry& geometry, const Eigen::Vector2
   // Outside the search's box the arrays hold older searches. Inside it, a path within reach
   // and its cells' neighbours are the search's own.
   if (t % w < field_.x0 || t % w > field_.x1 || t / w < field_.y0 || t / w > field_.y1) return false;
-  const auto padded = [&](int32_t i) { return (i / w + 1) * pw + i % w + 1; };
   const double* g = field_.cost.data();
   const uint8_t* cls = field_.step_class.data();
-  int32_t v = padded(t);
+  int32_t v = field_search::Padded(t, w);
   if (!(g[v] < std::numeric_limits<double>::infinity()) || g[v] > field_max_cost_m_) return false;
   const StepCosts steps(geometry.resolution, field_inflation_penalty_);
   const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
-  const int32_t ps = padded(field_start_);
+  const int32_t ps = field_search::Padded(field_start_, w);
   path->clear();
   while (v != ps) {
-    path->push_back(geometry.CellCenter((v / pw - 1) * w + v % pw - 1));
+    path->push_back(geometry.CellCenter(field_search::Unpadded(v, w)));
     // The predecessor a search keeping parents would have recorded: of the neighbours u
     // whose step reaches v at exactly v's cost (the same addition the search made), the
     // one of lowest (cost, index). Each such u was settled before v and relaxed v, and

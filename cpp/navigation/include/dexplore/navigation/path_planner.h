@@ -86,8 +86,9 @@ class PathPlanner {
   static constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
  private:
-  /// Validates the inputs, resizes the buffers for the grid and starts a new
-  /// epoch; returns the start cell index.
+  /// Plan()'s start: validates the inputs, resizes A*'s buffers (g_, parent_, stamp_) for
+  /// the grid and starts a new epoch; returns the start cell index. The fields need only
+  /// the checks (field_search::CheckedStart): their arrays are the padded grid's.
   int32_t Begin(const OccupancyGrid& belief, const std::vector<uint8_t>& inflated, const Eigen::Vector2d& start,
                 const PathOptions& options);
   /// Best-first search from the start cell; stops when `goal` (>= 0) is
