@@ -303,21 +303,22 @@ void MctsPlanner::RootDistances(const MctsNode* root, const std::vector<uint8_t>
   root_dist_owner_ = root;
 }
 
-float MctsPlanner::RootDistance(const Eigen::Vector2d& p) {
+int MctsPlanner::RootCell(const Eigen::Vector2d& p) const {
   const GridGeometry& g = belief_->geometry();
   const Eigen::Vector2i c = g.WorldToCell(p);
-  if (!g.InBounds(c.x(), c.y())) return PathPlanner::kUnreachable;
+  if (!g.InBounds(c.x(), c.y())) return -1;
   const int index = g.Index(c.x(), c.y());
-  if (belief_->at(index) != Cell::kFree) return PathPlanner::kUnreachable;
-  return root_field_.Distance(index);
+  return belief_->at(index) == Cell::kFree ? index : -1;
+}
+
+float MctsPlanner::RootDistance(const Eigen::Vector2d& p) {
+  const int cell = RootCell(p);
+  return cell < 0 ? PathPlanner::kUnreachable : root_field_.Distance(cell);
 }
 
 bool MctsPlanner::RootReachable(const Eigen::Vector2d& p) const {
-  const GridGeometry& g = belief_->geometry();
-  const Eigen::Vector2i c = g.WorldToCell(p);
-  if (!g.InBounds(c.x(), c.y())) return false;
-  const int index = g.Index(c.x(), c.y());
-  return belief_->at(index) == Cell::kFree && root_field_.Reachable(index);
+  const int cell = RootCell(p);
+  return cell >= 0 && root_field_.Reachable(cell);
 }
 
 bool MctsPlanner::RootDisplacement(const Eigen::Vector2d& from, double angle, Eigen::Vector2d* end) {
@@ -414,11 +415,10 @@ void MctsPlanner::ReachableFrontierTargets(const MctsNode* root, const std::vect
   std::vector<Candidate> candidates;
   for (const FrontierCluster& c : clusters) {
     Eigen::Vector2d target = c.centroid;
-    int32_t cell = -1;
-    if (RootReachable(target) && !((target - g.CellCenter(c.nearest_cell_to_centroid)).norm() > 1.5)) {
-      const Eigen::Vector2i xy = g.WorldToCell(target);
-      cell = g.Index(xy.x(), xy.y());
-    } else {
+    int32_t cell = RootCell(target);
+    const bool off_cluster = (target - g.CellCenter(c.nearest_cell_to_centroid)).norm() > 1.5;
+    if (cell < 0 || !root_field_.Reachable(cell) || off_cluster) {
+      cell = -1;
       double best_off = 0.0;
       for (int member : c.cells) {
         if (!root_field_.Reachable(member)) continue;

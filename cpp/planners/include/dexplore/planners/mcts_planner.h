@@ -208,6 +208,8 @@ class MctsPlanner final : public Planner {
  private:
   void Sync(const PlannerContext& ctx);
   void RootDistances(const MctsNode* root, const std::vector<uint8_t>& inflated);
+  /// p's cell if it lies on the grid and is known free now, else -1.
+  int RootCell(const Eigen::Vector2d& p) const;
   /// The path length from the root to p's cell through known free space (the root field's
   /// entry), kUnreachable off the grid or on a cell that is not known free now.
   float RootDistance(const Eigen::Vector2d& p);
