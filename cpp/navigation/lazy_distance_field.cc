@@ -23,6 +23,12 @@ LazyDistanceField::Scratch& ThreadScratch() {
   static thread_local LazyDistanceField::Scratch scratch;
   return scratch;
 }
+
+// Whether reachable padded cell p's cost is final: the search has settled a cell costing at
+// least as much, and every later step adds a positive cost to a settled one.
+bool Final(const LazyDistanceField::Scratch& scratch, int32_t p) {
+  return scratch.field.cost[static_cast<size_t>(p)] <= scratch.queues.settled_cost;
+}
 }  // namespace
 
 bool LazyDistanceField::ready() const {
@@ -94,7 +100,7 @@ bool LazyDistanceField::Reachable(int32_t cell) const { return Owned().reachable
 bool LazyDistanceField::Settled(int32_t cell) const {
   const Scratch& scratch = Owned();
   const int32_t p = PaddedIndex(cell);
-  return scratch.reachable[p] == 0 || scratch.field.cost[p] <= scratch.queues.settled_cost;
+  return scratch.reachable[p] == 0 || Final(scratch, p);
 }
 
 float LazyDistanceField::Distance(int32_t cell) {
@@ -102,9 +108,7 @@ float LazyDistanceField::Distance(int32_t cell) {
   const int32_t p = PaddedIndex(cell);
   if (scratch.reachable[p] == 0) return PathPlanner::kUnreachable;
   const double* g = scratch.field.cost.data();
-  if (!(g[p] <= scratch.queues.settled_cost)) {
-    // A cell is final once the search has settled a cell costing at least as much: every later
-    // step adds a positive cost to a settled one.
+  if (!Final(scratch, p)) {
     const field_search::StepCosts steps(geometry_.resolution, inflation_penalty_);
     field_search::ContinueSearch(scratch.field, scratch.queues, steps, field_search::kInf,
                                  [&](int32_t, double cost) { return g[p] <= cost; });
@@ -117,28 +121,32 @@ bool LazyDistanceField::SettleMore(const PathPlanner::SettleFn& settle) {
   Scratch& scratch = Owned();
   const field_search::StepCosts steps(geometry_.resolution, inflation_penalty_);
   const int w = geometry_.width;
-  return field_search::ContinueSearch(scratch.field, scratch.queues, steps, field_search::kInf, [&](int32_t padded, double cost) {
-    return settle(field_search::Unpadded(padded, w), cost);
-  });
+  return field_search::ContinueSearch(scratch.field, scratch.queues, steps, field_search::kInf,
+                                      [&](int32_t padded, double cost) {
+                                        return settle(field_search::Unpadded(padded, w), cost);
+                                      });
 }
 
 void LazyDistanceField::SettleNearest(const std::vector<int32_t>& cells, size_t k) {
   Scratch& scratch = Owned();
   if (k == 0 || cells.empty()) return;
-  for (const int32_t cell : cells) PaddedIndex(cell);  // all in the grid, before anything changes
+  std::vector<int32_t> padded;  // all in the grid (PaddedIndex throws), before anything changes
+  padded.reserve(cells.size());
+  for (const int32_t cell : cells) padded.push_back(PaddedIndex(cell));
   if (scratch.wanted.size() != scratch.reachable.size()) scratch.wanted.assign(scratch.reachable.size(), 0);
   uint32_t* wanted = scratch.wanted.data();
+  const double* g = scratch.field.cost.data();
   // The reachable cells settled already are counted now, the rest as the search settles them,
   // in nondecreasing cost. Unreachable ones are settled, and never among the nearest while a
   // reachable one is left.
   std::vector<float> known;
   size_t pending = 0;
-  for (const int32_t cell : cells) {
-    if (!Reachable(cell)) continue;
-    if (Settled(cell)) {
-      known.push_back(Distance(cell));
+  for (const int32_t p : padded) {
+    if (scratch.reachable[p] == 0) continue;
+    if (Final(scratch, p)) {
+      known.push_back(static_cast<float>(g[p]));
     } else {
-      ++wanted[PaddedIndex(cell)];
+      ++wanted[p];
       ++pending;
     }
   }
@@ -171,7 +179,7 @@ void LazyDistanceField::SettleNearest(const std::vector<int32_t>& cells, size_t 
                                    return have_last && static_cast<float>(cost) > last;
                                  });
   }
-  for (const int32_t cell : cells) wanted[PaddedIndex(cell)] = 0;
+  for (const int32_t p : padded) wanted[p] = 0;
 }
 
 }  // namespace dexplore
