@@ -19,7 +19,9 @@ struct LazyDistanceField::Scratch {
 };
 
 namespace {
-LazyDistanceField::Scratch& ThreadScratch() {
+// Not inlined: inlined, GCC recomputes a thread_local's address (a call into the dynamic
+// linker, from a shared library) inside the loops instead of keeping it in a register.
+__attribute__((noinline)) LazyDistanceField::Scratch& ThreadScratch() {
   static thread_local LazyDistanceField::Scratch scratch;
   return scratch;
 }
@@ -32,7 +34,9 @@ bool Final(const LazyDistanceField::Scratch& scratch, int32_t p) {
 }  // namespace
 
 bool LazyDistanceField::ready() const {
-  return scratch_ != nullptr && scratch_ == &ThreadScratch() && scratch_->generation == generation_;
+  // Queried for every cell a planner looks at: the thread's id, not its thread_local (whose
+  // address costs a call into the dynamic linker from a shared library).
+  return scratch_ != nullptr && owner_ == std::this_thread::get_id() && scratch_->generation == generation_;
 }
 
 LazyDistanceField::Scratch& LazyDistanceField::Owned() const {
@@ -51,6 +55,7 @@ void LazyDistanceField::Reset(const OccupancyGrid& belief, const std::vector<uin
                                 "PathPlanner::DistanceField's)");
   Scratch& scratch = ThreadScratch();
   scratch_ = &scratch;
+  owner_ = std::this_thread::get_id();
   generation_ = ++scratch.generation;  // any other field of this thread stops answering
   scratch.generation = generation_ + 1;  // and this one until the flood is done (the search below may throw)
   PathPlanner::PaddedField& field = scratch.field;

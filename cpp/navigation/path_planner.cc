@@ -168,7 +168,9 @@ struct FieldScratch {
   field_search::Queues queues;
 };
 
-FieldScratch& ThreadFieldScratch() {
+// Not inlined: inlined, GCC recomputes a thread_local's address (a call into the dynamic
+// linker, from a shared library) inside the search loops instead of keeping it in a register.
+__attribute__((noinline)) FieldScratch& ThreadFieldScratch() {
   static thread_local FieldScratch scratch;
   return scratch;
 }

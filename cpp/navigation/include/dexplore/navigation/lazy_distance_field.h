@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <thread>
 #include <vector>
 
 #include "dexplore/map/occupancy_grid.h"
@@ -67,6 +68,7 @@ class LazyDistanceField {
   int32_t PaddedIndex(int32_t cell) const;  // throws std::out_of_range outside the grid
 
   Scratch* scratch_ = nullptr;  // the thread's arrays, as of the last Reset()
+  std::thread::id owner_;       // the thread of the last Reset() (cheaper to ask than its thread_local)
   uint64_t generation_ = 0;     // which Reset() of that thread this field is
   GridGeometry geometry_;
   double inflation_penalty_ = 0.0;
