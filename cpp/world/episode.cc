@@ -81,6 +81,8 @@ Episode::Episode(OccupancyGrid truth, std::vector<Eigen::Vector2d> starts, const
     const Eigen::Vector2i c = belief_geometry_.WorldToCell(tg.CellCenter(i));
     ++knowledge_weights_[static_cast<size_t>(belief_geometry_.Index(c.x(), c.y()))];
   }
+  if (!knowledge_weights_.empty() && *std::max_element(knowledge_weights_.begin(), knowledge_weights_.end()) <= 255u)
+    knowledge_weight_bytes_.assign(knowledge_weights_.begin(), knowledge_weights_.end());
   // Belief cells the truth does not reach (its extent rounded up to whole
   // planning cells) are walls: nobody may plan or drive into them.
   initial_belief_ = OccupancyGrid(belief_geometry_);
@@ -294,12 +296,25 @@ void Episode::SenseAll() {
 double Episode::KnowledgeOf(int robot) const {
   const int64_t total = coverage_.explorable_count();
   if (total <= 0) return 0.0;
-  // Sampled for every robot every step: a branch-free loop over the raw cells vectorises.
+  // Sampled for every robot every second: a whole-grid sum, masked rather than branched (a
+  // branch on each cell's knownness mispredicts along every frontier and does not vectorise).
   const uint8_t* cells = belief(robot).cells().data();
-  const uint32_t* weights = knowledge_weights_.data();
   const size_t n = knowledge_weights_.size();
   uint64_t known = 0;
-  for (size_t i = 0; i < n; ++i) known += cells[i] != 0 ? weights[i] : 0u;
+  if (!knowledge_weight_bytes_.empty()) {
+    // Byte weights summed in 16-bit lanes: 256 cells of at most 255 each fit.
+    const uint8_t* weights = knowledge_weight_bytes_.data();
+    for (size_t begin = 0; begin < n; begin += 256) {
+      const size_t end = std::min(n, begin + 256);
+      uint16_t block = 0;
+      for (size_t i = begin; i < end; ++i)
+        block = static_cast<uint16_t>(block + (weights[i] & static_cast<uint8_t>(-(cells[i] != 0))));
+      known += block;
+    }
+  } else {
+    const uint32_t* weights = knowledge_weights_.data();
+    for (size_t i = 0; i < n; ++i) known += weights[i] & static_cast<uint32_t>(-(cells[i] != 0));
+  }
   return static_cast<double>(known) / static_cast<double>(total);
 }
 

@@ -144,6 +144,47 @@ OccupancyGrid FineWorld(uint64_t seed) {
   return fine;
 }
 
+// Knowledge, counted the slow way: explorable truth cells whose centre lies in a belief cell
+// the robot knows, over all explorable truth cells.
+double KnowledgeByHand(const Episode& episode, int robot) {
+  const OccupancyGrid& truth = episode.truth();
+  const OccupancyGrid& belief = episode.belief(robot);
+  const std::vector<uint8_t>& explorable = episode.coverage().explorable();
+  int64_t known = 0, total = 0;
+  for (int i = 0; i < truth.size(); ++i) {
+    if (!explorable[static_cast<size_t>(i)]) continue;
+    ++total;
+    const Eigen::Vector2i c = belief.geometry().WorldToCell(truth.geometry().CellCenter(i));
+    if (belief.IsKnown(belief.geometry().Index(c.x(), c.y()))) ++known;
+  }
+  return static_cast<double>(known) / static_cast<double>(total);
+}
+
+TEST(Episode, KnowledgeCountsTheExplorableTruthCellsOfEveryKnownBeliefCell) {
+  // Planning at the truth's resolution (one truth cell a belief cell), at 0.5 m (25) and at
+  // 2 m (400, more than a byte holds): the sampled knowledge is the count by hand, exactly.
+  for (const double planning : {0.1, 0.5, 2.0}) {
+    OccupancyGrid truth = FineWorld(3);
+    Rng rng(3);
+    auto starts = SampleStarts(truth, truth.geometry().CellCenter(200, 200), 5.0, 3, 1.0, rng);
+    EpisodeParams params;
+    params.duration_s = 40.0;
+    params.stop_coverage = 1.0;
+    params.planning_resolution_m = planning;
+    params.sample_period_s = params.dt_s;  // a sample after every step
+    auto episode = MakeEpisode(truth, starts, params, "frontier", MethodParams{}, 3);
+    for (const double until : {2.0, 20.0, 40.0}) {
+      episode->RunUntil(until);
+      for (int i = 0; i < episode->num_robots(); ++i) {
+        const double sampled = episode->knowledge_series()[static_cast<size_t>(i)].back();
+        EXPECT_GT(sampled, 0.0) << "planning " << planning << " m, t " << until << " s, robot " << i;
+        EXPECT_EQ(sampled, KnowledgeByHand(*episode, i))
+            << "planning " << planning << " m, t " << until << " s, robot " << i;
+      }
+    }
+  }
+}
+
 TEST(Episode, PlansAtThePlanningResolutionWhileCoverageStaysOnTheTruth) {
   OccupancyGrid truth = FineWorld(2);
   Rng rng(2);

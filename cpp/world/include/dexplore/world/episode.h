@@ -258,6 +258,8 @@ class Episode {
   std::vector<CacheAligned<TickInput>> inputs_;  // per robot: the next tick's input (sensors and inbox)
   /// Per belief cell: explorable truth cells whose centre lies in it (knowledge weights).
   std::vector<uint32_t> knowledge_weights_;
+  // The same weights in bytes, for KnowledgeOf's sum (empty if a weight exceeds 255).
+  std::vector<uint8_t> knowledge_weight_bytes_;
   /// Per belief cell, the truth it is judged by (map_error): bit 0 = the truth cell at its
   /// centre is occupied, bit 1 = an occupied truth cell lies within one belief cell of it.
   std::vector<uint8_t> truth_at_belief_;
