@@ -296,7 +296,7 @@ void Episode::SenseAll() {
 double Episode::KnowledgeOf(int robot) const {
   const int64_t total = coverage_.explorable_count();
   if (total <= 0) return 0.0;
-  // Sampled for every robot every second: a whole-grid sum, masked rather than branched (a
+  // Sampled for every robot at every sample: a whole-grid sum, masked rather than branched (a
   // branch on each cell's knownness mispredicts along every frontier and does not vectorise).
   const uint8_t* cells = belief(robot).cells().data();
   const size_t n = knowledge_weights_.size();
