@@ -404,6 +404,43 @@ def test_rogue_nodes_cannot_steer_an_authenticated_team(tmp_path):
     assert clean["auth_unauthenticated"] == clean["auth_wrong_key"] == clean["auth_replayed"] == 0
 
 
+def test_the_episode_waits_until_every_rogue_listens(tmp_path, monkeypatch):
+    """A free-running episode can be over in the seconds a loaded machine takes to start a Python process:
+    the launcher returns from starting the rogues only once each one listens, and says which one did not."""
+    import time
+
+    from dexplore.config import EpisodeConfig
+    from dexplore.swarm import launcher
+
+    key = _team_key(tmp_path)
+    (tmp_path / "daemons").mkdir()
+    cfg = launcher.SwarmConfig(episode=EpisodeConfig(env="forest", robots=3, method="dmce+ppi+mh"), out_dir=tmp_path,
+                               lcm_url="memq://", key_file=str(key), rogues=1)
+    real_start = launcher.start_child
+
+    def started_late(prefix):  # the rogue's command behind a shell that first does `prefix`
+        return lambda argv, **kw: real_start(["sh", "-c", prefix + '; exec "$@"', "sh", *argv], **kw)
+
+    monkeypatch.setattr(launcher, "start_child", started_late("sleep 2"))
+    procs = launcher._Processes()
+    try:
+        t0 = time.monotonic()
+        procs.start_rogues(cfg, tmp_path)
+        assert time.monotonic() - t0 >= 2.0 and (tmp_path / "daemons" / "rogue0.ready").exists()
+        assert procs.stop_rogues() == {"unauthenticated": 0, "wrong_key": 0, "replayed": 0, "wrong_side": 0}
+    finally:
+        procs.close()
+    for prefix, message, timeout_s in (("exit 3", r"rogue node 0 exited with 3 before it listened; see .*rogue0\.log", 30),
+                                       ("sleep 30", r"rogue node 0 did not start listening within 0.5 s", 0.5)):
+        monkeypatch.setattr(launcher, "start_child", started_late(prefix))
+        procs = launcher._Processes()
+        try:
+            with pytest.raises(DexploreError, match=message):
+                procs.start_rogues(cfg, tmp_path, timeout_s=timeout_s)
+        finally:
+            procs.close()  # kills the rogue still sleeping
+
+
 def test_an_authenticated_swarm_seals_what_it_sends(tmp_path):
     """The daemons' seals verify with the team key in Python (the same HMAC), and a rogue in a free-running
     swarm is rejected message for message too."""

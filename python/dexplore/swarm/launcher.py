@@ -342,8 +342,9 @@ class _Processes:
         self.loggers: List[subprocess.Popen] = []  # lcm-logger, one per bus
         self._files = []
 
-    def start_rogues(self, cfg: "SwarmConfig", out: Path) -> None:
-        """cfg.rogues rogue nodes (dexplore.swarm.rogue), each with an old, rotated-out key of its own."""
+    def start_rogues(self, cfg: "SwarmConfig", out: Path, timeout_s: float = 30.0) -> None:
+        """cfg.rogues rogue nodes (dexplore.swarm.rogue), each with an old, rotated-out key of its own;
+        returns once every one listens (DexploreError if one exits or takes over timeout_s)."""
         if cfg.rogues == 0:
             return
         from ..auth import KEY_BYTES, TeamKey, load_keys
@@ -359,13 +360,28 @@ class _Processes:
                 f.write(f"key {old_id} {os.urandom(KEY_BYTES).hex()}\n")
             report = out / "daemons" / f"rogue{k}.json"
             report.unlink(missing_ok=True)
+            ready = out / "daemons" / f"rogue{k}.ready"
+            ready.unlink(missing_ok=True)
             # On the radio only: robot I/O stays on each robot's host, where no rogue of the network is.
             argv = [sys.executable, "-m", "dexplore.swarm.rogue", "--lcm-url", cfg.lcm_url,
                     "--robots", str(cfg.episode.robots), "--kinds", kinds, "--old-key", str(old_key),
                     "--current-key-id", str(ring[0].id), "--seed", str(cfg.episode.seed * 100 + k),
-                    "--report", str(report)]
+                    "--report", str(report), "--ready", str(ready)]
             self.rogues.append((start_child(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                             stderr=self.open(out / "daemons" / f"rogue{k}.log")), report))
+        # The episode starts once every rogue listens: a free-running episode can be over in the
+        # seconds a loaded machine takes to start a Python process, and a late rogue attacks nothing.
+        deadline = time.monotonic() + timeout_s
+        for k, (p, _) in enumerate(self.rogues):
+            ready = out / "daemons" / f"rogue{k}.ready"
+            while not ready.exists():
+                if p.poll() is not None:
+                    raise DexploreError(f"rogue node {k} exited with {p.returncode} before it listened; see "
+                                        f"{out / 'daemons' / f'rogue{k}.log'}")
+                if time.monotonic() > deadline:
+                    raise DexploreError(f"rogue node {k} did not start listening within {timeout_s:g} s; see "
+                                        f"{out / 'daemons' / f'rogue{k}.log'}")
+                time.sleep(0.02)
 
     def stop_rogues(self) -> Dict[str, int]:
         """Stop the rogues; what they sent, summed by kind."""

@@ -197,9 +197,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--period", type=float, default=0.01, help="wall seconds between attacks")
     p.add_argument("--report", required=True, help="JSON file written on exit")
+    p.add_argument("--ready", help="file created once the rogue listens (the launcher waits for it)")
     args = p.parse_args(argv)
     lc = lcm.LCM(args.lcm_url)
     rogue = Rogue(lc, args.robots, args.kinds.split(","), load_keys(args.old_key)[0], args.current_key_id, args.seed)
+    if args.ready:
+        Path(args.ready).touch()
     stop = {"now": False}
     signal.signal(signal.SIGTERM, lambda *_: stop.update(now=True))
     signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
