@@ -122,17 +122,27 @@ inline int32_t BeginSearch(const OccupancyGrid& belief, const std::vector<uint8_
   const uint8_t* cells = belief.cells().data();
   const uint8_t* infl = inflated.empty() ? nullptr : inflated.data();
   const uint8_t unknown_class = options.unknown_passable ? 1 : 0;
+  // A cell's class: 1 if enterable (free, or unknown when passable), else 0; doubled in the
+  // inflation band. Byte operations without branches, so that the loops vectorise (every
+  // unbounded search lays out the whole grid).
+  const auto enterable = [unknown_class](uint8_t c) {
+    return static_cast<uint8_t>((c == kFreeValue) | ((c == kUnknownValue) & unknown_class));
+  };
+  const int x0 = field.x0, x1 = field.x1;  // locals: the byte stores below could alias the fields
   for (int y = field.y0; y <= field.y1; ++y) {
     const uint8_t* row = cells + static_cast<size_t>(y) * w;
-    const uint8_t* band = infl != nullptr ? infl + static_cast<size_t>(y) * w : nullptr;
     const size_t padded_row = static_cast<size_t>(y + 1) * pw + 1;
     uint8_t* out = field.step_class.data() + padded_row;
-    for (int x = field.x0; x <= field.x1; ++x) {
-      const uint8_t c = row[x];
-      const uint8_t open = c == kFreeValue ? 1 : (c == kUnknownValue ? unknown_class : 0);
-      out[x] = static_cast<uint8_t>(open << (band != nullptr && band[x] != 0 ? 1 : 0));
+    if (infl != nullptr) {
+      const uint8_t* band = infl + static_cast<size_t>(y) * w;
+      for (int x = x0; x <= x1; ++x) {
+        const uint8_t open = enterable(row[x]);
+        out[x] = static_cast<uint8_t>(open + (open & static_cast<uint8_t>(band[x] != 0)));
+      }
+    } else {
+      for (int x = x0; x <= x1; ++x) out[x] = enterable(row[x]);
     }
-    std::fill_n(field.cost.data() + padded_row + field.x0, field.x1 - field.x0 + 1, kInf);
+    std::fill_n(field.cost.data() + padded_row + x0, x1 - x0 + 1, kInf);
   }
   for (int q = 0; q < 4; ++q) {
     if (queues.cost[q].size() < 1024) {
