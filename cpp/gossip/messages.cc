@@ -337,11 +337,17 @@ void EncodePatch(const OccupancyGrid& grid, int ix0, int iy0, int width, int hei
   msg.encoding = dexplore_msgs::map_patch_t::ENCODING_PACKED2;
   const int cells = width * height;
   msg.num_bytes = (cells + 3) / 4;
-  msg.data.assign(static_cast<size_t>(msg.num_bytes), 0);
-  int i = 0;
-  for (int y = iy0; y < iy0 + height; ++y)
-    for (int x = ix0; x < ix0 + width; ++x, ++i)
-      msg.data[static_cast<size_t>(i / 4)] |= static_cast<uint8_t>(static_cast<uint8_t>(grid.at(x, y)) << (2 * (i % 4)));
+  // The rectangle's cells in a row (zero-padded to whole bytes), then four cells a byte, the
+  // first in the low bits: a copy per row and a loop without shifts by position.
+  std::vector<uint8_t> flat(static_cast<size_t>(msg.num_bytes) * 4, 0);
+  const uint8_t* state = grid.cells().data();
+  for (int y = 0; y < height; ++y)
+    std::memcpy(flat.data() + static_cast<size_t>(y) * width, state + g.Index(ix0, iy0 + y), static_cast<size_t>(width));
+  msg.data.resize(static_cast<size_t>(msg.num_bytes));
+  for (size_t b = 0; b < msg.data.size(); ++b) {
+    const uint8_t* c = flat.data() + 4 * b;
+    msg.data[b] = static_cast<uint8_t>(c[0] | (c[1] << 2) | (c[2] << 4) | (c[3] << 6));
+  }
   out->resize(static_cast<size_t>(msg.getEncodedSize()));
   if (msg.encode(out->data(), 0, static_cast<int>(out->size())) != static_cast<int>(out->size()))
     throw std::runtime_error("EncodePatch: lcm encode failed");

@@ -83,6 +83,44 @@ TEST(Messages, PatchRoundTripKeepsEveryCell) {
   EXPECT_THROW(EncodePatch(grid, 40, 0, 20, 2, 0, 0, 0, &bytes), std::invalid_argument);
 }
 
+// EncodePatch's bytes are the LCM encoding of the message packed by hand: cell i of the
+// rectangle (row by row) in bits 2 (i % 4) of byte i / 4, the unused bits of the last byte zero.
+TEST(Messages, EncodedPatchIsTheMessagePackedByHand) {
+  Rng rng(31);
+  OccupancyGrid grid(Map());
+  for (int i = 0; i < grid.size(); ++i) grid.Set(i, static_cast<Cell>(rng.UniformInt(3)));
+  for (int trial = 0; trial < 300; ++trial) {
+    const int width = 1 + static_cast<int>(rng.UniformInt(static_cast<uint64_t>(Map().width)));
+    const int height = 1 + static_cast<int>(rng.UniformInt(static_cast<uint64_t>(Map().height)));
+    const int ix0 = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(Map().width - width + 1)));
+    const int iy0 = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(Map().height - height + 1)));
+    dexplore_msgs::map_patch_t m;
+    m.utime = 77 + trial;
+    m.robot_id = trial % 9;
+    m.sequence = 1000 + trial;
+    m.resolution = Map().resolution;
+    m.map_origin_x = Map().origin.x();
+    m.map_origin_y = Map().origin.y();
+    m.map_width = Map().width;
+    m.map_height = Map().height;
+    m.ix0 = ix0;
+    m.iy0 = iy0;
+    m.width = width;
+    m.height = height;
+    m.encoding = dexplore_msgs::map_patch_t::ENCODING_PACKED2;
+    m.num_bytes = (width * height + 3) / 4;
+    m.data.assign(static_cast<size_t>(m.num_bytes), 0);
+    int i = 0;
+    for (int y = iy0; y < iy0 + height; ++y)
+      for (int x = ix0; x < ix0 + width; ++x, ++i)
+        m.data[static_cast<size_t>(i / 4)] |= static_cast<uint8_t>(static_cast<uint8_t>(grid.at(x, y)) << (2 * (i % 4)));
+    std::vector<uint8_t> bytes;
+    EncodePatch(grid, ix0, iy0, width, height, m.robot_id, m.sequence, m.utime, &bytes);
+    ASSERT_EQ(bytes, Bytes(m)) << "trial " << trial << ": " << width << " x " << height << " at (" << ix0 << ", "
+                               << iy0 << ")";
+  }
+}
+
 // MergePatch tests eight cells at a time: the same grid, changes and count as
 // Observe() cell by cell, for rectangles of every width (the row ends included)
 // and grids that know little or most of what the patch holds.
