@@ -353,6 +353,7 @@ class _Processes:
         ids = {k.id for k in ring}
         old_id = min(ids) - 1 if min(ids) > 1 else max(ids) + 1000  # never 0: the simulation key's
         kinds = "PLAN,MAP" if _core.method_traits(cfg.episode.method).shares_plans else "MAP"
+        starting: List[Tuple[int, subprocess.Popen, Path, Path]] = []  # (k, process, ready file, log)
         for k in range(cfg.rogues):
             old_key = out / "daemons" / f"rogue{k}.oldkey"
             fd = os.open(old_key, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
@@ -367,20 +368,19 @@ class _Processes:
                     "--robots", str(cfg.episode.robots), "--kinds", kinds, "--old-key", str(old_key),
                     "--current-key-id", str(ring[0].id), "--seed", str(cfg.episode.seed * 100 + k),
                     "--report", str(report), "--ready", str(ready)]
-            self.rogues.append((start_child(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                            stderr=self.open(out / "daemons" / f"rogue{k}.log")), report))
+            log = out / "daemons" / f"rogue{k}.log"
+            p = start_child(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self.open(log))
+            self.rogues.append((p, report))
+            starting.append((k, p, ready, log))
         # The episode starts once every rogue listens: a free-running episode can be over in the
         # seconds a loaded machine takes to start a Python process, and a late rogue attacks nothing.
         deadline = time.monotonic() + timeout_s
-        for k, (p, _) in enumerate(self.rogues):
-            ready = out / "daemons" / f"rogue{k}.ready"
+        for k, p, ready, log in starting:
             while not ready.exists():
                 if p.poll() is not None:
-                    raise DexploreError(f"rogue node {k} exited with {p.returncode} before it listened; see "
-                                        f"{out / 'daemons' / f'rogue{k}.log'}")
+                    raise DexploreError(f"rogue node {k} exited with {p.returncode} before it listened; see {log}")
                 if time.monotonic() > deadline:
-                    raise DexploreError(f"rogue node {k} did not start listening within {timeout_s:g} s; see "
-                                        f"{out / 'daemons' / f'rogue{k}.log'}")
+                    raise DexploreError(f"rogue node {k} did not start listening within {timeout_s:g} s; see {log}")
                 time.sleep(0.02)
 
     def stop_rogues(self) -> Dict[str, int]:
