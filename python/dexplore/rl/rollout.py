@@ -134,6 +134,55 @@ def run_episode_spec(spec: EpisodeSpec, policy_path: str, policy_bytes: bytes, d
                    dropped)
 
 
+def gather_in_order(submit: Callable[[int], concurrent.futures.Future], steps: Callable[[Any], int],
+                    target_steps: int, workers: int) -> Tuple[List[Any], List[concurrent.futures.Future]]:
+    """Episodes 0, 1, ... in index order until their steps reach target_steps, with `workers`
+    running at once: submit(index) starts episode `index`. Returns them and the futures of the
+    episodes started past them (to drop).
+
+    A worker that finishes an episode ahead of an earlier, longer one starts the next at once
+    (it waited for the earlier one before). None is started once the finished episodes before it
+    already reach the target: it could not be in the batch. The batch is the same either way.
+    """
+    futures: Dict[int, concurrent.futures.Future] = {}
+    done: List[Any] = []
+    collected = 0
+    next_index = 0
+
+    def known_steps(future: concurrent.futures.Future) -> int:
+        # A failed episode counts as reaching the target: nothing past it is started, and its
+        # result() raises once it is the next in order.
+        if not future.done():
+            return 0
+        return target_steps if future.exception() is not None else steps(future.result())
+
+    while collected < target_steps:
+        finished_before = collected + sum(known_steps(futures[i]) for i in range(len(done), next_index))
+        while sum(not f.done() for f in futures.values()) < workers and finished_before < target_steps:
+            futures[next_index] = submit(next_index)
+            finished_before += known_steps(futures[next_index])
+            next_index += 1
+        head = futures[len(done)]
+        if not head.done():
+            concurrent.futures.wait([f for f in futures.values() if not f.done()],
+                                    return_when=concurrent.futures.FIRST_COMPLETED)
+            continue
+        episode = futures.pop(len(done)).result()
+        done.append(episode)
+        collected += steps(episode)
+    return done, list(futures.values())
+
+
+def _finished(fn: Callable[..., Any], *args: Any) -> concurrent.futures.Future:
+    """fn(*args) run now, as a finished future (its exception kept for result())."""
+    future: concurrent.futures.Future = concurrent.futures.Future()
+    try:
+        future.set_result(fn(*args))
+    except Exception as err:  # noqa: BLE001 - re-raised by result(), as a pool's future would
+        future.set_exception(err)
+    return future
+
+
 class Rollouts:
     """Runs a batch's episodes on `workers` processes (1: in this one)."""
 
@@ -160,31 +209,22 @@ class Rollouts:
         """Episodes 0, 1, ... of the iteration until their decisions reach target_steps, in order."""
         policy_bytes = Path(policy_path).read_bytes()
         task = (str(policy_path), policy_bytes, duration_s, params)
-        done: List[Dict[str, Any]] = []
-        collected = 0
-        if self._pool is None:
-            while collected < target_steps:
-                done.append(run_episode_spec(episode_spec(iteration_seed, len(done), worlds, robots), *task))
-                collected += steps_of(done[-1])
+        if self._pool is None:  # each episode runs as it is submitted: exactly the batch's
+            done, _ = gather_in_order(lambda index: _finished(
+                run_episode_spec, episode_spec(iteration_seed, index, worlds, robots), *task), steps_of,
+                target_steps, 1)
             return done
-        running: Dict[int, concurrent.futures.Future] = {}
-        next_index = 0
-        while collected < target_steps:
-            while len(running) < self.workers:  # keep every worker busy, ahead of the batch's end
-                spec = episode_spec(iteration_seed, next_index, worlds, robots)
-                running[next_index] = self._pool.submit(run_episode_spec, spec, *task)
-                next_index += 1
-            episode = running.pop(len(done)).result()  # in order: the batch never depends on timing
-            done.append(episode)
-            collected += steps_of(episode)
+        done, running = gather_in_order(lambda index: self._pool.submit(
+            run_episode_spec, episode_spec(iteration_seed, index, worlds, robots), *task), steps_of, target_steps,
+            self.workers)
         # Episodes past the batch's end are dropped: each stops at its next step (or before it starts:
         # the pool queues tasks ahead, so cancel() seldom applies). Every one has ended before the flag
         # is cleared for the next batch, also when the wait is interrupted.
         self._batch_complete.set()
         try:
-            for future in running.values():
+            for future in running:
                 future.cancel()
-            concurrent.futures.wait(list(running.values()))
+            concurrent.futures.wait(running)
         finally:
             self._batch_complete.clear()
         return done
