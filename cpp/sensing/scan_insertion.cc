@@ -17,41 +17,50 @@ namespace {
 // corner's other side instead, so the cell is not marked.
 constexpr double kNearCorner = 1e-4;
 
+// Raises cells under OccupancyGrid::Observe()'s rule, counting in its own fields: the beams'
+// hot loop then keeps its state in registers (a byte store through the grid could alias any
+// field it read from memory, so everything was loaded again after each one).
 struct Marker {
-  OccupancyGrid* belief;
+  uint8_t* cells;
   std::vector<int32_t>* changed;
-  ScanInsertStats* stats;
-  void operator()(int index, Cell value) const {
-    const Cell before = belief->at(index);
-    if (belief->Observe(index, value)) ++stats->newly_known;
-    if (belief->at(index) != before) {
-      ++stats->changed;
-      if (changed != nullptr) changed->push_back(index);
-    }
+  int64_t newly_known = 0;
+  int64_t changes = 0;
+  void operator()(int index, Cell value) {
+    const uint8_t v = static_cast<uint8_t>(value);
+    const uint8_t before = cells[index];
+    if (v <= before) return;
+    cells[index] = v;
+    newly_known += before == 0;
+    ++changes;
+    if (changed != nullptr) changed->push_back(index);
   }
 };
 
-// One beam; distances are in cells along the beam.
-void Beam(const GridGeometry& g, double fx, double fy, double c, double s, bool hit, double stop, double slack,
-          const Marker& mark) {
+// One beam; distances are in cells along the beam. The grid is `width` x `height` cells.
+void Beam(int width, int height, double fx, double fy, double c, double s, bool hit, double stop, double slack,
+          Marker& mark) {
   // A hit beam ends in the cell containing stop + slack at the latest; a beam
   // without a hit marks every cell it enters up to stop.
   GridTraversal walk({fx, fy}, {c, s}, hit ? stop + slack : stop);
+  const auto inside = [width, height](int x, int y) {
+    return static_cast<unsigned>(x) < static_cast<unsigned>(width) &&
+           static_cast<unsigned>(y) < static_cast<unsigned>(height);
+  };
+  const double hit_from = stop - slack, hit_by = stop + slack;
   for (TraversedCell cell; walk.Next(&cell);) {
-    const bool inside = g.InBounds(cell.x, cell.y);
     if (cell.entry == CellEntry::kCornerSide) {
       // Through an exact corner both side cells are free (the sender's beam
       // would have stopped at either), unless the reading ends on the corner:
       // which side it hit is unknown.
       if (hit && std::abs(cell.enter - stop) <= slack) return;
-      if (inside) mark(g.Index(cell.x, cell.y), Cell::kFree);
+      if (inside(cell.x, cell.y)) mark(cell.y * width + cell.x, Cell::kFree);
       continue;
     }
-    if (!inside) return;  // the beam left the grid
-    const int index = g.Index(cell.x, cell.y);
+    if (!inside(cell.x, cell.y)) return;  // the beam left the grid
+    const int index = cell.y * width + cell.x;
     const bool sliver = cell.entry != CellEntry::kStart && cell.exit - cell.enter < kNearCorner;
-    if (hit && (cell.enter >= stop - slack || cell.exit > stop + slack)) {
-      if (!(sliver && cell.enter >= stop - slack)) mark(index, Cell::kOccupied);
+    if (hit && (cell.enter >= hit_from || cell.exit > hit_by)) {
+      if (!(sliver && cell.enter >= hit_from)) mark(index, Cell::kOccupied);
       return;
     }
     if (!sliver) mark(index, Cell::kFree);
@@ -81,7 +90,12 @@ struct BeamDirections {
     }
   }
 };
-thread_local BeamDirections tl_directions;
+// Not inlined: inlined, GCC recomputes a thread_local's address (a call into the dynamic linker,
+// from a shared library) for every beam instead of keeping it in a register.
+__attribute__((noinline)) BeamDirections& ThreadDirections() {
+  static thread_local BeamDirections directions;
+  return directions;
+}
 
 // True iff every cell of the grid within `reach` cells (Chebyshev) of cell (cx, cy) is known.
 // Eight cells at a time: a word has a zero byte (an unknown cell) iff the classic bit trick fires.
@@ -121,31 +135,47 @@ ScanInsertStats InsertScan(const RangeScan& scan, OccupancyGrid* belief, std::ve
     stats.beams_skipped = static_cast<int>(scan.num_ranges);
     return stats;
   }
-  const Marker mark{belief, changed, &stats};
+  const int width = g.width, height = g.height;
   // A beam from inside the grid leaves it within its diagonal, so a longer
   // range changes nothing; bounded, the cell counts below fit an int for any finite range_max.
   const double max_cells = std::min(scan.range_max / g.resolution, std::hypot(g.width, g.height) + 2.0);
-  BeamDirections& dir = tl_directions;
+  BeamDirections& dir = ThreadDirections();
   dir.Update(scan);
   // Observe() only raises a cell (unknown < free < occupied). Where every cell a beam
   // can enter is known already, marking free changes nothing: only the cells hit
   // beams end on can change, so beams without a hit are counted but not walked.
   const int reach = static_cast<int>(std::ceil(max_cells)) + 2;
   const bool known = FootprintKnown(*belief, static_cast<int>(fx), static_cast<int>(fy), reach);
-  for (size_t i = 0; i < scan.num_ranges; ++i) {
-    const double r = scan.ranges[i];
-    if (std::isnan(r) || r < scan.range_min || r < 0.0) {
-      ++stats.beams_skipped;
-      continue;
+  const double resolution = g.resolution;
+  int beams_used = 0, beams_skipped = 0;
+  Marker mark{nullptr, changed};
+  const float* const ranges = scan.ranges;
+  const size_t beams = scan.num_ranges;
+  const double range_min = scan.range_min, range_max = scan.range_max;
+  const double* const cosines = dir.c.data();
+  const double* const sines = dir.s.data();
+  belief->ObserveAll([&](uint8_t* cells) {
+    mark.cells = cells;
+    for (size_t i = 0; i < beams; ++i) {
+      const double r = ranges[i];
+      if (std::isnan(r) || r < range_min || r < 0.0) {
+        ++beams_skipped;
+        continue;
+      }
+      ++beams_used;
+      const bool hit = r < range_max;
+      if (known && !hit) continue;
+      const double stop = hit ? r / resolution : max_cells;
+      // Readings are float: allow a few ulps of the reading plus a tiny fraction of a cell.
+      const double slack = 1e-4 + 4.0 * std::numeric_limits<float>::epsilon() * stop;
+      Beam(width, height, fx, fy, cosines[i], sines[i], hit, stop, slack, mark);
     }
-    ++stats.beams_used;
-    const bool hit = r < scan.range_max;
-    if (known && !hit) continue;
-    const double stop = hit ? r / g.resolution : max_cells;
-    // Readings are float: allow a few ulps of the reading plus a tiny fraction of a cell.
-    const double slack = 1e-4 + 4.0 * std::numeric_limits<float>::epsilon() * stop;
-    Beam(g, fx, fy, dir.c[i], dir.s[i], hit, stop, slack, mark);
-  }
+    return mark.newly_known;
+  });
+  stats.newly_known = mark.newly_known;
+  stats.changed = mark.changes;
+  stats.beams_used = beams_used;
+  stats.beams_skipped = beams_skipped;
   return stats;
 }
 

@@ -79,6 +79,14 @@ class OccupancyGrid {
     return false;
   }
 
+  /// Observe() over many cells in one hot loop: `observe(cells)` gets the cells, may only raise
+  /// them as Observe() does, and returns how many it raised from unknown (the known count adds it).
+  /// Through a pointer of its own, the loop can keep the grid's fields in registers.
+  template <typename ObserveFn>
+  void ObserveAll(ObserveFn&& observe) {
+    known_count_ += observe(cells_.data());
+  }
+
   /// Merges a peer's belief of the same geometry (unknown takes the peer's
   /// value; the peer's occupied overrides free). Returns cells newly known.
   /// @throws std::invalid_argument if the geometries differ.
