@@ -219,12 +219,16 @@ bool ContinueSearch(PathPlanner::PaddedField& field, Queues& queues, const StepC
     const double gu = g[u];
     if (best_cost != gu) continue;  // stale: a cheaper entry for u came later
     if (gu > max_cost) break;       // every cell within max_cost_m is final
+    // Unrolled: the steps' offsets and corner sides become constants (as a loop, GCC kept
+    // them and the open flags on the stack).
     bool open[4];
+#pragma GCC unroll 4
     for (int k = 0; k < 4; ++k) {
       const int32_t v = u + off[k];
       open[k] = cls[v] != 0;
       if (open[k]) relax(v, gu, 0);
     }
+#pragma GCC unroll 4
     for (int k = 4; k < 8; ++k) {
       const int32_t v = u + off[k];
       if (CutsNoCorner(open, k) && cls[v] != 0) relax(v, gu, 1);
