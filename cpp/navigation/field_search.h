@@ -186,7 +186,12 @@ bool ContinueSearch(PathPlanner::PaddedField& field, Queues& queues, const StepC
     tail[q] = queues.tail[q];
     cap[q] = queues.cost[q].size();
   }
+  // Each queue's cheapest entry (kInf: empty), kept as entries come and go instead of read
+  // from all four queues for every cell settled.
+  double front[4];
+  for (int q = 0; q < 4; ++q) front[q] = head[q] < tail[q] ? qcost[q][head[q]] : kInf;
   auto push = [&](int q, double cost, int32_t cell) {
+    if (head[q] == tail[q]) front[q] = cost;
     if (tail[q] == cap[q]) {
       cap[q] *= 2;
       queues.cost[q].resize(cap[q]);
@@ -208,14 +213,13 @@ bool ContinueSearch(PathPlanner::PaddedField& field, Queues& queues, const StepC
   bool stopped = false;
   for (;;) {
     // The cheapest front, without branches (which queue wins is unpredictable).
-    double front[4];
-    for (int q = 0; q < 4; ++q) front[q] = head[q] < tail[q] ? qcost[q][head[q]] : kInf;
     const int a = front[1] < front[0] ? 1 : 0;
     const int b = front[3] < front[2] ? 3 : 2;
     const int best = front[b] < front[a] ? b : a;
     const double best_cost = front[best];
     if (best_cost == kInf) break;
     const int32_t u = qcell[best][head[best]++];
+    front[best] = head[best] < tail[best] ? qcost[best][head[best]] : kInf;
     const double gu = g[u];
     if (best_cost != gu) continue;  // stale: a cheaper entry for u came later
     if (gu > max_cost) break;       // every cell within max_cost_m is final
