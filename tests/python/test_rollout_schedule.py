@@ -2,6 +2,7 @@
 threads and events standing in for worker processes and episodes."""
 import concurrent.futures
 import threading
+import time
 
 import pytest
 
@@ -73,25 +74,26 @@ def test_run_serially_it_runs_exactly_the_batch():
 
 
 def test_no_episode_starts_once_the_finished_ones_before_it_reach_the_target():
-    # Episode 0 is slow; 1..3 finish at once and reach the target on their own, so no episode
-    # past them can be in the batch and none is started, however long 0 takes.
-    release = threading.Event()
+    # Episode 0 runs until 1..3 have finished, and a while longer: 1..3 reach the target on
+    # their own, so no episode past them can be in the batch, and none may start meanwhile.
+    third_ended = threading.Event()
     started = []
 
     def episode(index):
         started.append(index)
         if index == 0:
-            release.wait(WAIT_S)
+            third_ended.wait(WAIT_S)
+            time.sleep(0.3)  # time for a wrong schedule to start episode 4
+        if index == 3:
+            third_ended.set()
         return {"steps": 5}
 
     with concurrent.futures.ThreadPoolExecutor(2) as pool:
-        timer = threading.Timer(0.3, release.set)
-        timer.start()
         done, rest = gather_in_order(lambda i: pool.submit(episode, i), _steps, 15, workers=2)
         concurrent.futures.wait(rest)
-        timer.cancel()
     assert len(done) == 3
-    assert max(started) == 3, started  # 1, 2 and 3 reach 15 steps before 4 would start
+    assert third_ended.is_set()
+    assert sorted(started) == [0, 1, 2, 3], started
 
 
 def test_a_failed_episode_fails_the_batch_and_nothing_past_it_starts():
