@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "big_endian.h"
 #include "dexplore/gossip/messages.h"
 
 namespace dexplore {
@@ -83,13 +84,7 @@ void GossipEndpoint::Publish(double time_s, const std::vector<Eigen::Vector2d>& 
 
 namespace {
 using plan_layout::kAgeAt, plan_layout::kCopyEnd, plan_layout::kHopAt, plan_layout::kSenderAt, plan_layout::kSourceAt;
-int32_t ReadI32(const uint8_t* p) {
-  return static_cast<int32_t>((uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]});
-}
-int64_t ReadI64(const uint8_t* p) {
-  return static_cast<int64_t>((static_cast<uint64_t>(static_cast<uint32_t>(ReadI32(p))) << 32) |
-                              static_cast<uint32_t>(ReadI32(p + 4)));
-}
+using big_endian::ReadI32, big_endian::ReadI64;
 }  // namespace
 
 const PeerPlan* GossipEndpoint::DecodeKnownCopy(int transmitter, const uint8_t* data, size_t size, double time_s) {

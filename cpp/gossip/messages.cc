@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "big_endian.h"
+
 namespace dexplore {
 
 static_assert(kNumRejects == dexplore_msgs::status_t::REJECT_COUNT, "Reject must mirror status_t REJECT_");
@@ -41,19 +43,7 @@ constexpr size_t kPatchHeader = 8 + 8 + 4 + 8 + 3 * 8 + 6 * 4 + 1 + 4;
 // Up to and including the reason's length (strlen + 1); then its bytes and a NUL.
 constexpr size_t kGoalResultHeader = 8 + 8 + 4 + 8 + 8 + 1 + 2 * 8 + 4 + 4;  // ... sequence, instance_id, ...
 
-uint32_t ReadU32(const uint8_t* p) {
-  return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]};
-}
-// LCM's big-endian integers and doubles (the double's bits as a 64-bit integer).
-int32_t ReadI32(const uint8_t* p) { return static_cast<int32_t>(ReadU32(p)); }
-uint64_t ReadU64(const uint8_t* p) { return (uint64_t{ReadU32(p)} << 32) | ReadU32(p + 4); }
-int64_t ReadI64(const uint8_t* p) { return static_cast<int64_t>(ReadU64(p)); }
-double ReadF64(const uint8_t* p) {
-  const uint64_t bits = ReadU64(p);
-  double v;
-  std::memcpy(&v, &bits, sizeof v);
-  return v;
-}
+using big_endian::ReadF64, big_endian::ReadI32, big_endian::ReadI64, big_endian::ReadU32;
 
 template <typename Msg>
 bool FingerprintMatches(const uint8_t* data, size_t size) {

@@ -6,11 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "field_search.h"
+
 namespace dexplore {
 
 namespace {
-constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+using field_search::kDx;
+using field_search::kDy;
 
 uint64_t Load8(const uint8_t* p) {
   uint64_t word;

@@ -15,12 +15,12 @@
 namespace dexplore {
 namespace {
 
-GridGeometry Geometry(int w, int h, double res) { return fixtures::Geometry(w, h, res, {-3.0, 2.0}); }
+GridGeometry OffsetGeometry(int w, int h, double res) { return fixtures::Geometry(w, h, res, {-3.0, 2.0}); }
 
-OccupancyGrid RandomTruth(Rng& rng, double density) { return fixtures::RandomGrid(Geometry(60, 50, 0.5), density, rng); }
+OccupancyGrid RandomTruth(Rng& rng, double density) { return fixtures::RandomGrid(OffsetGeometry(60, 50, 0.5), density, rng); }
 
 TEST(ScanInsertion, SingleBeamFreesUpToTheHitAndMarksTheHitCell) {
-  OccupancyGrid belief(Geometry(20, 5, 1.0));
+  OccupancyGrid belief(OffsetGeometry(20, 5, 1.0));
   const float range = 4.5f;
   RangeScan scan;
   scan.origin = belief.geometry().CellCenter(2, 2);  // x = -0.5
@@ -38,7 +38,7 @@ TEST(ScanInsertion, SingleBeamFreesUpToTheHitAndMarksTheHitCell) {
 }
 
 TEST(ScanInsertion, InvalidAndNoReturnReadings) {
-  OccupancyGrid belief(Geometry(30, 5, 1.0));
+  OccupancyGrid belief(OffsetGeometry(30, 5, 1.0));
   const float inf = std::numeric_limits<float>::infinity();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float ranges[4] = {inf, nan, 0.05f, -1.0f};
@@ -88,7 +88,7 @@ TEST(ScanInsertion, AnyFiniteRangeMaxIsSafeAndBeyondTheGridChangesNothing) {
 }
 
 TEST(ScanInsertion, SensorOutsideTheGridOrNonFiniteObservesNothing) {
-  OccupancyGrid belief(Geometry(10, 10, 1.0));
+  OccupancyGrid belief(OffsetGeometry(10, 10, 1.0));
   const float range = 3.0f;
   RangeScan scan;
   scan.origin = Eigen::Vector2d(-100.0, 0.0);
@@ -266,7 +266,7 @@ TEST(ScanInsertion, DiagonalBeamThroughCorners) {
 }
 
 TEST(ScanInsertion, ObservationsAreConservative) {
-  OccupancyGrid belief(Geometry(20, 5, 1.0));
+  OccupancyGrid belief(OffsetGeometry(20, 5, 1.0));
   const float near = 2.2f, far = 8.0f;
   RangeScan scan;
   scan.origin = belief.geometry().CellCenter(2, 2);
