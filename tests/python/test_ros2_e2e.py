@@ -3,7 +3,7 @@
 Each scenario (tests/python/ros2_scenario.py) runs in its own private network
 namespace with its own ROS_DOMAIN_ID: a fake TurtleBot3 and a fake Nav2
 NavigateToPose server in one process, the bridge's main() in another, the
-daemon in a third. The tests skip without ROS 2 unless DEXPLORE_REQUIRE_ROS2=1
+daemon in a third. The four scenarios run at the same time. The tests skip without ROS 2 unless DEXPLORE_REQUIRE_ROS2=1
 (scripts/test-all.sh sets it), when a missing ROS 2 is a failure.
 """
 import importlib.util
@@ -28,14 +28,44 @@ def _ros2_missing():
     return None
 
 
-def _run(name, domain_id, cfg):
+# The scenarios: (ROS_DOMAIN_ID, settings). Each runs for its duration_s of real time, mostly waiting,
+# so all four start together at the first test that needs one (see _reports) and run side by side.
+SCENARIOS = {
+    # Layout B (Nav2's): TF on /tb3_1/tf, localisation publishing map -> tb3_1/odom there at 10 Hz; the bridge
+    # remapped with --ros-args; the second goal Nav2 gets is aborted.
+    "namespaced": (41, {
+        "namespace": "tb3_1", "tf_topic": "tf", "tf_static_topic": "tf_static", "localisation": True,
+        "abort_goals": [1], "duration_s": 32,
+        "bridge_args": ["--lidar", "lds-01", "--ros-args", "-r", "/tf:=tf", "-r", "/tf_static:=tf_static"]}),
+    # Layout A (one TF tree): TF on the global /tf with prefixed frames, localisation's map -> tb3_0/odom rotated
+    # and at negative coordinates (the map frame is shifted), sim time from /clock; the first goal is aborted.
+    "shared": (42, {
+        "namespace": "tb3_0", "tf_topic": "/tf", "tf_static_topic": "/tf_static", "localisation": True,
+        "map_offset": [10.0, 5.0], "odom_yaw": 0.4, "sim_start_s": 5000.0, "abort_goals": [0], "duration_s": 14,
+        "bridge_args": ["--lidar", "lds-01", "--ros-args", "-p", "use_sim_time:=true"]}),
+    # No localisation: the start pose given with --no-tf --odom-origin (negative x), TF on the global /tf.
+    "no_tf": (43, {
+        "namespace": "tb3_2", "tf_topic": "/tf", "tf_static_topic": "/tf_static", "localisation": False,
+        "map_offset": [10.0, 5.0], "odom_yaw": -0.3, "duration_s": 12,
+        "bridge_args": ["--no-tf", "--odom-origin", "{odom_origin}", "--lidar", "lds-01"]}),
+    # The daemon's planner throws at its first decision (the test hook); later the daemon is killed (SIGKILL)
+    # while Nav2 drives to its goal.
+    "daemon_dies": (44, {
+        "namespace": "tb3_3", "tf_topic": "/tf", "tf_static_topic": "/tf_static", "localisation": False,
+        "duration_s": 20, "kill_daemon_at_s": 12,
+        "daemon_args": ["--set", "test.throw_at_decision=1"],
+        "bridge_args": ["--no-tf", "--odom-origin", "{odom_origin}", "--lidar", "lds-01"]}),
+}
+
+
+def _require_ros2():
     missing = _ros2_missing()
     required = os.environ.get("DEXPLORE_REQUIRE_ROS2") == "1"
     if missing is not None:
         if required:
             pytest.fail(f"DEXPLORE_REQUIRE_ROS2=1 but {missing}")
         pytest.skip(missing)
-    from dexplore.swarm import find_dexplored, private_net_unavailable, run_in_private_net
+    from dexplore.swarm import find_dexplored, private_net_unavailable
 
     why = private_net_unavailable()
     if why is not None:
@@ -43,54 +73,72 @@ def _run(name, domain_id, cfg):
             pytest.fail(f"DEXPLORE_REQUIRE_ROS2=1 but there is no private network namespace: {why}")
         pytest.skip(f"no private network namespace: {why}")
     find_dexplored()  # a clear error if the daemon is not built
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-               RCUTILS_COLORIZED_OUTPUT="0")
-    cfg = {"map_offset": [0.0, 0.0], "odom_yaw": 0.0, "sim_start_s": 1000.0, "abort_goals": [], "freeze_last_s": 4.0,
-           **cfg}
-    proc = run_in_private_net([sys.executable, str(SCENARIO), json.dumps(cfg)], env=env, capture_output=True,
-                              text=True, timeout=cfg["duration_s"] + 90)
-    assert proc.returncode == 0, f"{name}: scenario failed\n{proc.stderr[-4000:]}"
-    return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
 @pytest.fixture(scope="module")
-def namespaced():
-    """Layout B (Nav2's): TF on /tb3_1/tf, localisation publishing map -> tb3_1/odom there at 10 Hz; the bridge
-    remapped with --ros-args; the second goal Nav2 gets is aborted."""
-    return _run("namespaced", 41, {
-        "namespace": "tb3_1", "tf_topic": "tf", "tf_static_topic": "tf_static", "localisation": True,
-        "abort_goals": [1], "duration_s": 32,
-        "bridge_args": ["--lidar", "lds-01", "--ros-args", "-r", "/tf:=tf", "-r", "/tf_static:=tf_static"]})
+def _reports(tmp_path_factory):
+    """Starts every scenario, each in its own private network namespace with its own ROS_DOMAIN_ID, and returns
+    a function that waits for one scenario's report. Output goes to files, not pipes: a scenario never blocks
+    on a full pipe while another is being waited for."""
+    _require_ros2()
+    from dexplore.swarm import start_in_private_net
+
+    out_dir = tmp_path_factory.mktemp("ros2_scenarios")
+    running = {}
+    for name, (domain_id, cfg) in SCENARIOS.items():
+        env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                   RCUTILS_COLORIZED_OUTPUT="0")
+        cfg = {"map_offset": [0.0, 0.0], "odom_yaw": 0.0, "sim_start_s": 1000.0, "abort_goals": [],
+               "freeze_last_s": 4.0, **cfg}
+        stdout = open(out_dir / f"{name}.out", "w+")
+        stderr = open(out_dir / f"{name}.err", "w+")
+        proc = start_in_private_net([sys.executable, str(SCENARIO), json.dumps(cfg)], env=env, stdout=stdout,
+                                    stderr=stderr, text=True)
+        running[name] = (proc, cfg, stdout, stderr)
+    reports = {}
+
+    def report(name):
+        if name not in reports:
+            proc, cfg, stdout, stderr = running[name]
+            try:
+                proc.wait(timeout=cfg["duration_s"] + 90)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+            stdout.seek(0)
+            stderr.seek(0)
+            reports[name] = (proc.returncode, stdout.read(), stderr.read())
+        returncode, out, err = reports[name]
+        assert returncode == 0, f"{name}: scenario failed (exit {returncode})\n{err[-4000:]}"
+        return json.loads(out.strip().splitlines()[-1])
+
+    yield report
+    for proc, _, stdout, stderr in running.values():
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        stdout.close()
+        stderr.close()
 
 
 @pytest.fixture(scope="module")
-def shared():
-    """Layout A (one TF tree): TF on the global /tf with prefixed frames, localisation's map -> tb3_0/odom rotated
-    and at negative coordinates (the map frame is shifted), sim time from /clock; the first goal is aborted."""
-    return _run("shared", 42, {
-        "namespace": "tb3_0", "tf_topic": "/tf", "tf_static_topic": "/tf_static", "localisation": True,
-        "map_offset": [10.0, 5.0], "odom_yaw": 0.4, "sim_start_s": 5000.0, "abort_goals": [0], "duration_s": 14,
-        "bridge_args": ["--lidar", "lds-01", "--ros-args", "-p", "use_sim_time:=true"]})
+def namespaced(_reports):
+    return _reports("namespaced")
 
 
 @pytest.fixture(scope="module")
-def no_tf():
-    """No localisation: the start pose given with --no-tf --odom-origin (negative x), TF on the global /tf."""
-    return _run("no_tf", 43, {
-        "namespace": "tb3_2", "tf_topic": "/tf", "tf_static_topic": "/tf_static", "localisation": False,
-        "map_offset": [10.0, 5.0], "odom_yaw": -0.3, "duration_s": 12,
-        "bridge_args": ["--no-tf", "--odom-origin", "{odom_origin}", "--lidar", "lds-01"]})
+def shared(_reports):
+    return _reports("shared")
 
 
 @pytest.fixture(scope="module")
-def daemon_dies():
-    """The daemon's planner throws at its first decision (the test hook); later the daemon is killed (SIGKILL)
-    while Nav2 drives to its goal."""
-    return _run("daemon_dies", 44, {
-        "namespace": "tb3_3", "tf_topic": "/tf", "tf_static_topic": "/tf_static", "localisation": False,
-        "duration_s": 20, "kill_daemon_at_s": 12,
-        "daemon_args": ["--set", "test.throw_at_decision=1"],
-        "bridge_args": ["--no-tf", "--odom-origin", "{odom_origin}", "--lidar", "lds-01"]})
+def no_tf(_reports):
+    return _reports("no_tf")
+
+
+@pytest.fixture(scope="module")
+def daemon_dies(_reports):
+    return _reports("daemon_dies")
 
 
 def test_a_planner_exception_is_contained_and_a_killed_daemon_stops_the_robot(daemon_dies):

@@ -46,8 +46,17 @@ def private_net_unavailable() -> Optional[str]:
     return None
 
 
-def run_in_private_net(argv: Sequence[str], env: Optional[dict] = None, **kwargs) -> subprocess.CompletedProcess:
-    """subprocess.run(argv) inside a private network namespace."""
+def _inside_env(env: Optional[dict]) -> dict:
     full_env = dict(os.environ if env is None else env)
     full_env[INSIDE_ENV] = "1"
-    return subprocess.run(private_net_command(argv), env=full_env, **kwargs)
+    return full_env
+
+
+def run_in_private_net(argv: Sequence[str], env: Optional[dict] = None, **kwargs) -> subprocess.CompletedProcess:
+    """subprocess.run(argv) inside a private network namespace."""
+    return subprocess.run(private_net_command(argv), env=_inside_env(env), **kwargs)
+
+
+def start_in_private_net(argv: Sequence[str], env: Optional[dict] = None, **kwargs) -> subprocess.Popen:
+    """subprocess.Popen(argv) inside a private network namespace of its own (several run at once, apart)."""
+    return subprocess.Popen(private_net_command(argv), env=_inside_env(env), **kwargs)
