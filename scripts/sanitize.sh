@@ -12,10 +12,23 @@ python="${PYTHON:-.venv/bin/python}"
 site=$("$python" -c 'import site; print(site.getsitepackages()[0])')
 jobs="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
 start=$(date +%s)
+# Clang's ASan and UBSan (Debian's clang and its runtime, installed here if missing): at -O0 it
+# compiles these targets in 78 s on 2 cores where GCC takes 131 s, and the checks are the same
+# sanitizers (clang is where they come from). Installed here, not by setup.sh, so that
+# scripts/test-all.sh's background job takes the time, not its critical path.
+sudo_cmd=""
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
+missing=""
+for p in clang libclang-rt-14-dev; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
+if [ -n "$missing" ]; then
+  echo "sanitize: installing Debian packages:$missing"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends $missing
+fi
 # -O0 -g1: the quickest to compile, stack traces with lines; no daemon executable or bindings.
-# (Measured on 2 cores: -O0 builds in 108 s and tests in 12 s, -O1 in 149 s and 3 s.)
-cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O0 -g1" -DDEXPLORE_SANITIZE=ON \
-  -DDEXPLORE_BUILD_TESTS=ON -DCMAKE_PREFIX_PATH="$site" >/dev/null
+# (Measured with GCC on 2 cores: -O0 builds in 108 s and tests in 12 s, -O1 in 149 s and 3 s.)
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=None -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_CXX_FLAGS="-O0 -g1" -DDEXPLORE_SANITIZE=ON -DDEXPLORE_BUILD_TESTS=ON -DCMAKE_PREFIX_PATH="$site" >/dev/null
 cmake --build build/asan -j "$jobs" --target dexplore_gossip_test dexplore_sensing_test dexplore_daemon_test
 built=$(date +%s)
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1

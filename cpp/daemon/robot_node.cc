@@ -27,7 +27,6 @@
 namespace dexplore {
 
 namespace {
-constexpr double kNever = -1e300;
 constexpr int kMaxBeams = 100000;
 
 int64_t WallMicros(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {

@@ -250,7 +250,7 @@ TEST(RelayPolicy, AdaptiveGossipDrawsAreDeterministicAndUniform) {
   EXPECT_NEAR(static_cast<double>(below) / count, 0.1, 0.015);
   EXPECT_NE(AdaptiveGossipRelay::Draw(3, 7, 11), AdaptiveGossipRelay::Draw(7, 3, 11));
   EXPECT_THROW(AdaptiveGossipRelay(0.0), std::invalid_argument);
-  EXPECT_THROW(AdaptiveGossipRelay(std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_THROW((void)AdaptiveGossipRelay(std::numeric_limits<double>::infinity()), std::invalid_argument);
   EXPECT_EQ(MakeRelayPolicy("adaptive-gossip", 2, 2000.0, 6.0)->name(), "adaptive-gossip");
 }
 
