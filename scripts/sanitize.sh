@@ -33,7 +33,22 @@ cmake --build build/asan -j "$jobs" --target dexplore_gossip_test dexplore_sensi
 built=$(date +%s)
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 tests=build/asan/tests/cpp
-"$tests/dexplore_gossip_test" --gtest_brief=1
-"$tests/dexplore_sensing_test" --gtest_brief=1 --gtest_filter='ScanInsertion.AnyFiniteRangeMax*'
-"$tests/dexplore_daemon_test" --gtest_brief=1 --gtest_filter='RobotNode.HostileInputs*:RobotNode.RandomFlood*:RobotNode.AForgedSensorTime*:RobotNode.InvalidGoalResults*:RobotNode.APlannerException*:RobotNode.RobotIoArrivingThroughTheRadio*:RobotNode.ARestartedRobot*:RobotNode.TheTeamKeepsExchanging*:SensorClock.*'
+# The three test programs run side by side (each to its own log, shown in order): on 2 cores they end
+# when the daemon's battery does. Any failure fails the step.
+run_test() {
+  local name=$1
+  shift
+  "$tests/$name" --gtest_brief=1 "$@" > "build/asan/$name.log" 2>&1
+}
+run_test dexplore_gossip_test & gossip_pid=$!
+run_test dexplore_sensing_test --gtest_filter='ScanInsertion.AnyFiniteRangeMax*' & sensing_pid=$!
+run_test dexplore_daemon_test --gtest_filter='RobotNode.HostileInputs*:RobotNode.RandomFlood*:RobotNode.AForgedSensorTime*:RobotNode.InvalidGoalResults*:RobotNode.APlannerException*:RobotNode.RobotIoArrivingThroughTheRadio*:RobotNode.ARestartedRobot*:RobotNode.TheTeamKeepsExchanging*:SensorClock.*' & daemon_pid=$!
+failed=0
+for job in gossip:$gossip_pid sensing:$sensing_pid daemon:$daemon_pid; do
+  status=0
+  wait "${job#*:}" || status=$?
+  cat "build/asan/dexplore_${job%%:*}_test.log"
+  if [ "$status" -ne 0 ]; then echo "sanitize: dexplore_${job%%:*}_test failed (exit $status)"; failed=1; fi
+done
+if [ "$failed" -ne 0 ]; then exit 1; fi
 echo "sanitize: ASan + UBSan clean; build $((built - start)) s, tests $(($(date +%s) - built)) s"
