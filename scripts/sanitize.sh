@@ -16,15 +16,7 @@ start=$(date +%s)
 # compiles these targets in 78 s on 2 cores where GCC takes 131 s, and the checks are the same
 # sanitizers (clang is where they come from). Installed here, not by setup.sh, so that
 # scripts/test-all.sh's background job takes the time, not its critical path.
-sudo_cmd=""
-if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
-missing=""
-for p in clang libclang-rt-14-dev; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
-if [ -n "$missing" ]; then
-  echo "sanitize: installing Debian packages:$missing"
-  $sudo_cmd apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends $missing
-fi
+scripts/debian-packages.sh sanitize clang libclang-rt-14-dev
 # -O0 -g1: the quickest to compile, stack traces with lines; no daemon executable or bindings.
 # (Measured with GCC on 2 cores: -O0 builds in 108 s and tests in 12 s, -O1 in 149 s and 3 s.)
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=None -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
@@ -40,15 +32,16 @@ run_test() {
   shift
   "$tests/$name" --gtest_brief=1 "$@" > "build/asan/$name.log" 2>&1
 }
-run_test dexplore_gossip_test & gossip_pid=$!
-run_test dexplore_sensing_test --gtest_filter='ScanInsertion.AnyFiniteRangeMax*' & sensing_pid=$!
-run_test dexplore_daemon_test --gtest_filter='RobotNode.HostileInputs*:RobotNode.RandomFlood*:RobotNode.AForgedSensorTime*:RobotNode.InvalidGoalResults*:RobotNode.APlannerException*:RobotNode.RobotIoArrivingThroughTheRadio*:RobotNode.ARestartedRobot*:RobotNode.TheTeamKeepsExchanging*:SensorClock.*' & daemon_pid=$!
+declare -A pids
+run_test dexplore_gossip_test & pids[dexplore_gossip_test]=$!
+run_test dexplore_sensing_test --gtest_filter='ScanInsertion.AnyFiniteRangeMax*' & pids[dexplore_sensing_test]=$!
+run_test dexplore_daemon_test --gtest_filter='RobotNode.HostileInputs*:RobotNode.RandomFlood*:RobotNode.AForgedSensorTime*:RobotNode.InvalidGoalResults*:RobotNode.APlannerException*:RobotNode.RobotIoArrivingThroughTheRadio*:RobotNode.ARestartedRobot*:RobotNode.TheTeamKeepsExchanging*:SensorClock.*' & pids[dexplore_daemon_test]=$!
 failed=0
-for job in gossip:$gossip_pid sensing:$sensing_pid daemon:$daemon_pid; do
+for name in dexplore_gossip_test dexplore_sensing_test dexplore_daemon_test; do
   status=0
-  wait "${job#*:}" || status=$?
-  cat "build/asan/dexplore_${job%%:*}_test.log"
-  if [ "$status" -ne 0 ]; then echo "sanitize: dexplore_${job%%:*}_test failed (exit $status)"; failed=1; fi
+  wait "${pids[$name]}" || status=$?
+  cat "build/asan/$name.log"
+  if [ "$status" -ne 0 ]; then echo "sanitize: $name failed (exit $status)"; failed=1; fi
 done
 if [ "$failed" -ne 0 ]; then exit 1; fi
 echo "sanitize: ASan + UBSan clean; build $((built - start)) s, tests $(($(date +%s) - built)) s"

@@ -13,8 +13,6 @@ cd "$(dirname "$0")/.."
 prepare_only=0
 if [ "${1:-}" = "--prepare" ]; then prepare_only=1; shift; fi
 
-sudo_cmd=""
-if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
 packages="build-essential cmake pkg-config libeigen3-dev liboctomap-dev libgtest-dev libzip-dev libssl-dev libglib2.0-0 iproute2 util-linux"
 python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || packages="$packages python3-venv"  # Debian splits ensurepip out
 case " $* " in
@@ -24,13 +22,8 @@ case " $* " in
 esac
 python3 -c 'import os, sysconfig, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' \
   || packages="$packages python3-dev"
-missing=""
-for p in $packages; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
-if [ -n "$missing" ]; then
-  echo "setup: installing Debian packages:$missing"
-  $sudo_cmd apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends $missing
-fi
+# shellcheck disable=SC2086
+scripts/debian-packages.sh setup $packages
 
 if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
 extras=""
