@@ -30,7 +30,7 @@ struct Marker {
     const uint8_t before = cells[index];
     if (v <= before) return;
     cells[index] = v;
-    newly_known += before == 0;
+    newly_known += before == static_cast<uint8_t>(Cell::kUnknown);
     ++changes;
     if (changed != nullptr) changed->push_back(index);
   }

@@ -3,8 +3,9 @@
 Each scenario (tests/python/ros2_scenario.py) runs in its own private network
 namespace with its own ROS_DOMAIN_ID: a fake TurtleBot3 and a fake Nav2
 NavigateToPose server in one process, the bridge's main() in another, the
-daemon in a third. The four scenarios run at the same time. The tests skip without ROS 2 unless DEXPLORE_REQUIRE_ROS2=1
-(scripts/test-all.sh sets it), when a missing ROS 2 is a failure.
+daemon in a third. The four scenarios run at the same time. The tests skip
+without ROS 2 unless DEXPLORE_REQUIRE_ROS2=1 (scripts/test-all.sh sets it),
+when a missing ROS 2 is a failure.
 """
 import importlib.util
 import json
