@@ -165,52 +165,47 @@ inline int32_t BeginSearch(const OccupancyGrid& belief, const std::vector<uint8_
 // each one's neighbours and then calling on_settle(padded cell, cost), until on_settle returns
 // true (returns true; a later call goes on from the next cell) or every cell within max_cost is
 // settled (returns false, and sets queues.done).
+// Grows queue q's arrays (by doubling) until `room` more entries fit after its tail. Out of line: the search loop then keeps its values in registers.
+__attribute__((noinline)) inline void GrowQueue(Queues& queues, int q, size_t tail, size_t room) {
+  size_t cap = queues.cost[q].size();
+  while (tail + room > cap) cap *= 2;
+  queues.cost[q].resize(cap);
+  queues.cell[q].resize(cap);
+}
+
+// Continues the search begun by BeginSearch(): settles cells in nondecreasing cost, relaxing
+// each one's neighbours and then calling on_settle(padded cell, cost), until on_settle returns
+// true (returns true; a later call goes on from the next cell) or every cell within max_cost is
+// settled (returns false, and sets queues.done).
 template <typename OnSettle>
 bool ContinueSearch(PathPlanner::PaddedField& field, Queues& queues, const StepCosts& steps, double max_cost,
                     OnSettle&& on_settle) {
   if (queues.done) return false;
   const int pw = field.width + 2;
-  const double* const step_cost = steps.cost;
-  const int32_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};  // E W N S NE NW SE SW
   const uint8_t* cls = field.step_class.data();
   double* g = field.cost.data();
-  // The queues in the vectors' storage, grown by doubling: local pointers and counts stay
-  // in registers (push_back reloaded them after every store).
+  // A step's cost by its kind and the class of the cell it enters (0 never read: blocked).
+  const double orth_cost[3] = {0.0, steps.cost[0], steps.cost[2]};
+  const double diag_cost[3] = {0.0, steps.cost[1], steps.cost[3]};
+  // The queues in the vectors' storage: local pointers and counts. Their room is checked
+  // once per kRoomCells cells settled, not per push.
   double* qcost[4];
   int32_t* qcell[4];
-  size_t head[4], tail[4], cap[4];
+  size_t head[4], tail[4];
   for (int q = 0; q < 4; ++q) {
     qcost[q] = queues.cost[q].data();
     qcell[q] = queues.cell[q].data();
     head[q] = queues.head[q];
     tail[q] = queues.tail[q];
-    cap[q] = queues.cost[q].size();
   }
   // Each queue's cheapest entry (kInf: empty), kept as entries come and go instead of read
   // from all four queues for every cell settled.
   double front[4];
   for (int q = 0; q < 4; ++q) front[q] = head[q] < tail[q] ? qcost[q][head[q]] : kInf;
-  auto push = [&](int q, double cost, int32_t cell) {
-    if (head[q] == tail[q]) front[q] = cost;
-    if (tail[q] == cap[q]) {
-      cap[q] *= 2;
-      queues.cost[q].resize(cap[q]);
-      queues.cell[q].resize(cap[q]);
-      qcost[q] = queues.cost[q].data();
-      qcell[q] = queues.cell[q].data();
-    }
-    qcost[q][tail[q]] = cost;
-    qcell[q][tail[q]++] = cell;
-  };
-  auto relax = [&](int32_t v, double gu, int diagonal) {
-    const int q = diagonal + 2 * (cls[v] >> 1);
-    const double ng = gu + step_cost[q];
-    if (!(ng < g[v])) return;
-    g[v] = ng;
-    push(q, ng, v);
-  };
   double settled = queues.settled_cost;
   bool stopped = false;
+  constexpr size_t kRoomCells = 256;  // cells whose pushes fit without a check, at least
+  size_t room = 0;                    // cells that can be settled before the next check
   for (;;) {
     // The cheapest front, without branches (which queue wins is unpredictable).
     const int a = front[1] < front[0] ? 1 : 0;
@@ -223,19 +218,50 @@ bool ContinueSearch(PathPlanner::PaddedField& field, Queues& queues, const StepC
     const double gu = g[u];
     if (best_cost != gu) continue;  // stale: a cheaper entry for u came later
     if (gu > max_cost) break;       // every cell within max_cost_m is final
-    // Unrolled: the steps' offsets and corner sides become constants (as a loop, GCC kept
-    // them and the open flags on the stack).
-    bool open[4];
-#pragma GCC unroll 4
-    for (int k = 0; k < 4; ++k) {
-      const int32_t v = u + off[k];
-      open[k] = cls[v] != 0;
-      if (open[k]) relax(v, gu, 0);
+    if (room == 0) {  // a cell pushes at most four entries into each queue
+      room = std::numeric_limits<size_t>::max();
+      for (int q = 0; q < 4; ++q) {
+        if (tail[q] + kRoomCells * 4 > queues.cost[q].size()) {
+          GrowQueue(queues, q, tail[q], kRoomCells * 4);
+          qcost[q] = queues.cost[q].data();
+          qcell[q] = queues.cell[q].data();
+        }
+        room = std::min(room, (queues.cost[q].size() - tail[q]) / 4);
+      }
     }
-#pragma GCC unroll 4
-    for (int k = 4; k < 8; ++k) {
-      const int32_t v = u + off[k];
-      if (CutsNoCorner(open, k) && cls[v] != 0) relax(v, gu, 1);
+    --room;
+    // Orthogonal steps go to queue 0 (plain) or 2 (into the band), diagonal ones to 1 or 3.
+    // A queue's entries never get cheaper, so its front is the cheaper of front and entry.
+    const auto relax = [&](int32_t v, uint8_t c, const double* cost_by_class, int q_plain) {
+      const double ng = gu + cost_by_class[c];
+      if (!(ng < g[v])) return;
+      g[v] = ng;
+      const int q = q_plain + 2 * (c >> 1);
+      front[q] = std::min(front[q], ng);
+      qcost[q][tail[q]] = ng;
+      qcell[q][tail[q]++] = v;
+    };
+    const uint8_t ce = cls[u + 1], cw = cls[u - 1], cn = cls[u + pw], cs = cls[u - pw];
+    if (ce != 0) relax(u + 1, ce, orth_cost, 0);
+    if (cw != 0) relax(u - 1, cw, orth_cost, 0);
+    if (cn != 0) relax(u + pw, cn, orth_cost, 0);
+    if (cs != 0) relax(u - pw, cs, orth_cost, 0);
+    // The corner rule (CutsNoCorner): a diagonal only between two open orthogonal steps.
+    if (ce != 0 && cn != 0) {
+      const uint8_t c = cls[u + pw + 1];
+      if (c != 0) relax(u + pw + 1, c, diag_cost, 1);
+    }
+    if (cw != 0 && cn != 0) {
+      const uint8_t c = cls[u + pw - 1];
+      if (c != 0) relax(u + pw - 1, c, diag_cost, 1);
+    }
+    if (ce != 0 && cs != 0) {
+      const uint8_t c = cls[u - pw + 1];
+      if (c != 0) relax(u - pw + 1, c, diag_cost, 1);
+    }
+    if (cw != 0 && cs != 0) {
+      const uint8_t c = cls[u - pw - 1];
+      if (c != 0) relax(u - pw - 1, c, diag_cost, 1);
     }
     settled = gu;
     if (on_settle(u, gu)) {
