@@ -161,11 +161,8 @@ inline int32_t BeginSearch(const OccupancyGrid& belief, const std::vector<uint8_
   return ps;
 }
 
-// Continues the search begun by BeginSearch(): settles cells in nondecreasing cost, relaxing
-// each one's neighbours and then calling on_settle(padded cell, cost), until on_settle returns
-// true (returns true; a later call goes on from the next cell) or every cell within max_cost is
-// settled (returns false, and sets queues.done).
-// Grows queue q's arrays (by doubling) until `room` more entries fit after its tail. Out of line: the search loop then keeps its values in registers.
+// Grows queue q's arrays (by doubling) until `room` more entries fit after its tail. Out of
+// line: the search loop then keeps its values in registers.
 __attribute__((noinline)) inline void GrowQueue(Queues& queues, int q, size_t tail, size_t room) {
   size_t cap = queues.cost[q].size();
   while (tail + room > cap) cap *= 2;
