@@ -1,7 +1,12 @@
 # One place for compile flags, applied to every dexplore target.
+# The core's symbols stay inside what links it (hidden) and are not interposable: calls
+# between its functions are direct (no PLT) and may be inlined within a file, which
+# -fPIC alone forbids for any function another library could replace.
 function(dexplore_set_flags target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wconversion -Wno-sign-conversion)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wconversion -Wno-sign-conversion
+                         $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
   target_compile_features(${target} PUBLIC cxx_std_17)
+  set_target_properties(${target} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 endfunction()
 
 # dexplore_add_library(<area> [SOURCES <file>.cc...] [DEPS <target>...]):
