@@ -268,16 +268,32 @@ bool PredictedMap::ReachClear(int cx, int cy, std::vector<int32_t>* cells) const
   const Stamp* const state = state_.data();
   uint32_t* const stamp = reach_stamp_.data();
   const uint32_t reach_epoch = reach_epoch_;
-  for (const RowRun& run : runs_) {
-    const int32_t first = center + run.offset;
-    for (int32_t c = first; c < first + run.length; ++c) {
-      if (state[c] >= kFree) continue;
-      if (kFirstOnly) return true;
-      if (stamp[c] != reach_epoch) {
-        stamp[c] = reach_epoch;
-        cells->push_back(c);
-      }
+  const auto visit = [&](int32_t c) {
+    if (state[c] >= kFree) return false;
+    if (kFirstOnly) return true;
+    if (stamp[c] != reach_epoch) {
+      stamp[c] = reach_epoch;
+      cells->push_back(c);
     }
+    return false;
+  };
+  // Most of a scan's cells are known in the base: four stamps at a time, skipped when all
+  // are (>= kFree, that is ~v is 0, 1 or 2: no bit above the lowest two, and not both).
+  static_assert(sizeof(Stamp) == 2 && kFree == 0xFFFD, "the four-cell test reads 16-bit stamps >= 0xFFFD");
+  constexpr uint64_t kHigh14 = 0xFFFCFFFCFFFCFFFCull, kLowBit = 0x0001000100010001ull;
+  for (const RowRun& run : runs_) {
+    int32_t c = center + run.offset;
+    const int32_t end = c + run.length;
+    for (; c + 4 <= end; c += 4) {
+      uint64_t w;
+      std::memcpy(&w, state + c, sizeof w);
+      const uint64_t v = ~w;
+      if ((v & kHigh14) == 0 && (v & (v >> 1) & kLowBit) == 0) continue;
+      for (int k = 0; k < 4; ++k)
+        if (visit(c + k)) return true;
+    }
+    for (; c < end; ++c)
+      if (visit(c)) return true;
   }
   return false;
 }
