@@ -120,6 +120,44 @@ TEST(PredictedMap, ReachListsEqualSensing) {
   }
 }
 
+// The same where no cell is occupied and most are known: every footprint is clear, so Reach
+// walks its rows and skips the blocks of four cells the base knows (a block with one
+// unknown cell anywhere in it is looked at cell by cell).
+TEST(PredictedMap, ReachListsEqualSensingInMostlyKnownOpenSpace) {
+  const GridGeometry g = Geometry();
+  Rng rng(19);
+  for (const double p_known : {0.7, 0.95, 0.995}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const OccupancyGrid belief = RandomBelief(g, 0.0, p_known, rng);
+      PredictedMap map(g, 90, 8.0);
+      map.Reset(belief);
+      std::vector<Eigen::Vector2d> positions;
+      for (int k = 0; k < 6; ++k) positions.push_back({rng.Uniform(-4.0, 40.0), rng.Uniform(1.0, 33.0)});
+      map.BeginRollout();
+      int sensed = 0;
+      for (const auto& p : positions) sensed += map.Sense(p);
+      const std::vector<int> by_sense = KnownCells(map);
+      map.BeginRollout();
+      map.BeginReach();
+      std::vector<int32_t> cells;
+      for (const auto& p : positions) map.Reach(p, &cells);
+      ASSERT_EQ(static_cast<int>(cells.size()), sensed) << "p_known " << p_known << " trial " << trial;
+      map.MarkKnown(cells);
+      EXPECT_EQ(KnownCells(map), by_sense) << "p_known " << p_known << " trial " << trial;
+      // A peer's scan marks cells known for every rollout, not in the base: Reach reports
+      // the same list with it as without (its marks are the one stamp just below kFree).
+      ASSERT_FALSE(cells.empty());
+      map.AddPeerScan(cells);
+      map.BeginRollout();
+      map.BeginReach();
+      std::vector<int32_t> again;
+      for (const auto& p : positions) map.Reach(p, &again);
+      EXPECT_EQ(again, cells) << "p_known " << p_known << " trial " << trial;
+      map.RemovePeerScan(cells);
+    }
+  }
+}
+
 // What the planner's caches (tree nodes' scans, peers' replays) rely on: a Reach() list as
 // runs (ToRuns) marks and counts what Sense() does, with peer marks and earlier marks in the
 // overlay, and stays exact while the belief only gains known cells and no cell within
