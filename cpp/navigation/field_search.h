@@ -164,7 +164,7 @@ inline int32_t BeginSearch(const OccupancyGrid& belief, const std::vector<uint8_
 // Grows queue q's arrays (by doubling) until `room` more entries fit after its tail. Out of
 // line: the search loop then keeps its values in registers.
 __attribute__((noinline)) inline void GrowQueue(Queues& queues, int q, size_t tail, size_t room) {
-  size_t cap = queues.cost[q].size();
+  size_t cap = std::max<size_t>(queues.cost[q].size(), 1);
   while (tail + room > cap) cap *= 2;
   queues.cost[q].resize(cap);
   queues.cell[q].resize(cap);
