@@ -92,6 +92,30 @@ TEST(PredictedMap, NearTheBorderNothingLeaksOut) {
   EXPECT_GT(map.Sense(g.CellCenter(15, 10)), corner);
 }
 
+// Six sensor positions on Geometry()'s grid (some off it, to the west).
+std::vector<Eigen::Vector2d> RandomPositions(Rng& rng) {
+  std::vector<Eigen::Vector2d> positions;
+  for (int k = 0; k < 6; ++k) positions.push_back({rng.Uniform(-4.0, 40.0), rng.Uniform(1.0, 33.0)});
+  return positions;
+}
+
+// A new rollout sensing at each position: the cells it gained.
+int SenseInNewRollout(PredictedMap& map, const std::vector<Eigen::Vector2d>& positions) {
+  map.BeginRollout();
+  int sensed = 0;
+  for (const auto& p : positions) sensed += map.Sense(p);
+  return sensed;
+}
+
+// A new rollout's Reach lists at each position, in one list.
+std::vector<int32_t> ReachInNewRollout(PredictedMap& map, const std::vector<Eigen::Vector2d>& positions) {
+  map.BeginRollout();
+  map.BeginReach();
+  std::vector<int32_t> cells;
+  for (const auto& p : positions) map.Reach(p, &cells);
+  return cells;
+}
+
 // Property: the cached form of a replay (Reach lists, then MarkKnown) leaves
 // exactly the prediction that Sense at the same positions leaves.
 TEST(PredictedMap, ReachListsEqualSensing) {
@@ -101,16 +125,10 @@ TEST(PredictedMap, ReachListsEqualSensing) {
     OccupancyGrid belief = RandomBelief(g, 0.08, 0.4, rng);
     PredictedMap map(g, 90, 8.0);
     map.Reset(belief);
-    std::vector<Eigen::Vector2d> positions;
-    for (int k = 0; k < 6; ++k) positions.push_back({rng.Uniform(-4.0, 40.0), rng.Uniform(1.0, 33.0)});
-    map.BeginRollout();
-    int sensed = 0;
-    for (const auto& p : positions) sensed += map.Sense(p);
+    const std::vector<Eigen::Vector2d> positions = RandomPositions(rng);
+    const int sensed = SenseInNewRollout(map, positions);
     const std::vector<int> by_sense = KnownCells(map);
-    map.BeginRollout();
-    map.BeginReach();
-    std::vector<int32_t> cells;
-    for (const auto& p : positions) map.Reach(p, &cells);
+    const std::vector<int32_t> cells = ReachInNewRollout(map, positions);
     EXPECT_EQ(static_cast<int>(cells.size()), sensed);
     map.MarkKnown(cells);
     EXPECT_EQ(KnownCells(map), by_sense);
@@ -131,16 +149,10 @@ TEST(PredictedMap, ReachListsEqualSensingInMostlyKnownOpenSpace) {
       const OccupancyGrid belief = RandomBelief(g, 0.0, p_known, rng);
       PredictedMap map(g, 90, 8.0);
       map.Reset(belief);
-      std::vector<Eigen::Vector2d> positions;
-      for (int k = 0; k < 6; ++k) positions.push_back({rng.Uniform(-4.0, 40.0), rng.Uniform(1.0, 33.0)});
-      map.BeginRollout();
-      int sensed = 0;
-      for (const auto& p : positions) sensed += map.Sense(p);
+      const std::vector<Eigen::Vector2d> positions = RandomPositions(rng);
+      const int sensed = SenseInNewRollout(map, positions);
       const std::vector<int> by_sense = KnownCells(map);
-      map.BeginRollout();
-      map.BeginReach();
-      std::vector<int32_t> cells;
-      for (const auto& p : positions) map.Reach(p, &cells);
+      const std::vector<int32_t> cells = ReachInNewRollout(map, positions);
       ASSERT_EQ(static_cast<int>(cells.size()), sensed) << "p_known " << p_known << " trial " << trial;
       map.MarkKnown(cells);
       EXPECT_EQ(KnownCells(map), by_sense) << "p_known " << p_known << " trial " << trial;
@@ -148,11 +160,7 @@ TEST(PredictedMap, ReachListsEqualSensingInMostlyKnownOpenSpace) {
       // the same list with it as without (its marks are the one stamp just below kFree).
       ASSERT_FALSE(cells.empty());
       map.AddPeerScan(cells);
-      map.BeginRollout();
-      map.BeginReach();
-      std::vector<int32_t> again;
-      for (const auto& p : positions) map.Reach(p, &again);
-      EXPECT_EQ(again, cells) << "p_known " << p_known << " trial " << trial;
+      EXPECT_EQ(ReachInNewRollout(map, positions), cells) << "p_known " << p_known << " trial " << trial;
       map.RemovePeerScan(cells);
     }
   }
