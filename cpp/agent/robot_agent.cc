@@ -304,6 +304,22 @@ bool RobotAgent::ReportGoalUnreachable(const Eigen::Vector2d& goal) {
   return true;
 }
 
+int RobotAgent::ExpectedTickWork(int64_t utime, const Eigen::Vector2d& position) const {
+  // The conditions of Tick(): FollowPath()'s arrival, DecideIfNeeded()'s due decision (but
+  // for an exhausted goal, which needs the planner), the think period.
+  const double t = static_cast<double>(utime) * 1e-6, tol = params_.goal_tolerance_m;
+  const bool arrives = has_goal_ && (path_.empty() || (position - goal_.goal).norm() <= tol ||
+                                     (position - path_.back()).norm() <= tol);
+  const double period = planner_->replan_period_s();
+  const bool due = deferred_ || !has_goal_ || arrives || (period > 0.0 && t - last_decision_s_ >= period - 1e-9) ||
+                   t - last_progress_s_ >= params_.stuck_timeout_s;
+  if (due && t >= next_decision_allowed_s_) return 2;
+  const double dt = counters_.ticks == 0 ? 0.0 : t - time_s_;
+  const bool thinks = t + 1e-9 >= next_think_s_ &&
+                      iteration_carry_ + params_.iterations_per_s * std::min(dt, 1.0) + 1e-9 >= 1.0;
+  return thinks ? 1 : 0;
+}
+
 void RobotAgent::FollowPath() {
   const size_t n = path_.size();
   const double tol = params_.goal_tolerance_m;

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -207,6 +208,33 @@ void Episode::ForEachRobot(const std::function<void(int)>& fn, bool calls_agents
     pool_->Run(n, fn);
   } else {
     for (int i = 0; i < n; ++i) fn(i);
+  }
+}
+
+void Episode::OrderTicks() {
+  // The pool gives thread k the k-th of equal blocks of indices, which it runs from the front
+  // while the other threads take from its back once their own are done. A decision costs as
+  // much as dozens of ticks that only follow a path: one begun last keeps the step waiting
+  // while the other threads idle. So within each block the ticks expected to cost most go
+  // first (a robot stays in its block, so mostly on its thread). The order changes no result:
+  // each agent ticks on its own input alone.
+  const int n = num_robots();
+  tick_order_.resize(static_cast<size_t>(n));
+  std::iota(tick_order_.begin(), tick_order_.end(), 0);
+  const int threads = parallel_ok_ ? std::min(EpisodeThreads(), n) : 1;
+  if (threads <= 1) return;
+  tick_work_.assign(static_cast<size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    RobotAgent* agent = stopped_[static_cast<size_t>(i)] ? nullptr : Port(i).local();
+    const TickInput& in = inputs_[static_cast<size_t>(i)].value;
+    if (agent != nullptr) tick_work_[static_cast<size_t>(i)] = agent->ExpectedTickWork(in.utime, in.position);
+  }
+  for (int k = 0; k < threads; ++k) {
+    const auto begin = tick_order_.begin() + static_cast<std::ptrdiff_t>(static_cast<int64_t>(n) * k / threads);
+    const auto end = tick_order_.begin() + static_cast<std::ptrdiff_t>(static_cast<int64_t>(n) * (k + 1) / threads);
+    std::stable_sort(begin, end, [&](int a, int b) {
+      return tick_work_[static_cast<size_t>(a)] > tick_work_[static_cast<size_t>(b)];
+    });
   }
 }
 
@@ -512,7 +540,8 @@ void Episode::Step() {
     if (!stopped_[static_cast<size_t>(i)]) Port(i).Send(inputs_[static_cast<size_t>(i)].value);
     inputs_[static_cast<size_t>(i)].value.inbox.clear();
   };
-  ForEachRobot(send, true);
+  OrderTicks();
+  ForEachRobot([&](int k) { send(tick_order_[static_cast<size_t>(k)]); }, true);
   for (int i = 0; i < n; ++i) {
     if (stopped_[static_cast<size_t>(i)]) continue;
     TickOutput out = Port(i).Collect();

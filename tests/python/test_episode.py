@@ -91,19 +91,20 @@ def test_save_writes_the_result_files_and_plot_episode_the_picture(tmp_path):
 
 def test_fifty_robots_are_deterministic_on_any_thread_count():
     """Large teams: the default start area holds them, and the robots' ticks on one or two threads give the
-    same episode (the agents of a step are independent)."""
+    same episode (the agents of a step are independent, whatever order their ticks run in: with several
+    threads each thread's block runs the ticks expected to cost most first)."""
     from dexplore import _core
     from dexplore.sweep_results import comparable_metrics
 
     cfg = dexplore.EpisodeConfig(env="open", robots=50, method="dmce+ppi+mh", seed=1, duration_s=6.0)
     results = []
     try:
-        for threads in (1, 2, 2):
+        for threads in (1, 2, 2, 3):
             _core.set_episode_threads(threads)
             results.append(comparable_metrics(dexplore.run_episode(cfg).metrics))
     finally:
         _core.set_episode_threads(0)
-    assert results[0] == results[1] == results[2]
+    assert results[0] == results[1] == results[2] == results[3]
     m = results[0]
     assert m["robots"] == 50 and m["decisions"] >= 50 and m["payload_kBps_per_robot"] > 0
     assert m["payload_kBps_per_robot"] == pytest.approx(m["payload_kBps"] / 50)

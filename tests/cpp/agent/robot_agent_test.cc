@@ -261,6 +261,33 @@ TEST(RobotAgent, GoalOutputChangesWithThePath) {
   EXPECT_GT(a->goal().sequence, 1);
 }
 
+// The episode runs the ticks it expects to cost most first; the guess follows Tick()'s own
+// conditions: no goal, arriving, the replan period, the think period.
+TEST(RobotAgent, ExpectedTickWorkGuessesWhatTheNextTickDoes) {
+  auto a = Agent("dmce", 0, 1);
+  std::vector<float> ranges;
+  a->InsertScan(Scan(&ranges, 8.0f));
+  const Eigen::Vector2d start(2.25, 5.25);
+  EXPECT_EQ(a->ExpectedTickWork(0, start), 2) << "no goal yet: it decides";
+  a->Tick(0, start, 0.0);
+  ASSERT_TRUE(a->goal().active);
+  ASSERT_EQ(a->counters().decisions, 1);
+  // The first tick granted no iterations (no time had passed); the second thinks with them.
+  EXPECT_EQ(a->ExpectedTickWork(100000, start), 1) << "on its way, iterations granted: it thinks";
+  a->Tick(100000, start, 0.0);
+  EXPECT_EQ(a->counters().decisions, 1);
+  const int64_t think_us = static_cast<int64_t>(a->planner().think_period_s() * 1e6);
+  ASSERT_GT(think_us, 100000);
+  EXPECT_EQ(a->ExpectedTickWork(200000, start), 0) << "on its way, within the think period";
+  EXPECT_EQ(a->ExpectedTickWork(100000 + think_us, start), 1) << "the think period has passed";
+  const int64_t stuck = static_cast<int64_t>(a->params().stuck_timeout_s * 1e6) + 1;
+  EXPECT_EQ(a->ExpectedTickWork(stuck, start), 2) << "no progress for stuck_timeout_s: it decides";
+  const Eigen::Vector2d end = a->goal().path.back();
+  EXPECT_EQ(a->ExpectedTickWork(200000, end), 2) << "at its path's end: it decides";
+  a->Tick(200000, end, 0.0);
+  EXPECT_EQ(a->counters().decisions, 2) << "and it did";
+}
+
 TEST(RobotAgent, ADeferredDecisionKeepsTheGoalAndAsksAgainNextTick) {
   auto a = Agent("marvel", 0, 1);  // no weights: the planner only works under external control
   auto& planner = dynamic_cast<MarvelPlanner&>(a->mutable_planner());

@@ -152,6 +152,11 @@ class RobotAgent {
   /// later). A non-finite point is ignored. Returns whether the current goal
   /// was dropped.
   bool ReportGoalUnreachable(const Eigen::Vector2d& goal);
+  /// A guess at what the next Tick() at `utime` with the robot at `position` will cost, for
+  /// scheduling a team's ticks and nothing else (it reads, never changes, the agent): 2 if the
+  /// agent will likely decide, 1 if its planner will likely think, 0 for a tick that only
+  /// follows its path. A wrong guess costs time, never a different tick.
+  int ExpectedTickWork(int64_t utime, const Eigen::Vector2d& position) const;
 
   // -- outputs ----------------------------------------------------------------------------
   /// Broadcasts queued since the last TakeOutbox(), in sending order.

@@ -229,6 +229,8 @@ class Episode {
   /// fn(0) .. fn(n - 1) on the episode threads (in order on one); an `fn`
   /// that calls into agents runs on one thread unless parallel_ok_.
   void ForEachRobot(const std::function<void(int)>& fn, bool calls_agents);
+  /// Fills tick_order_: the robots in the order their ticks are handed to the threads.
+  void OrderTicks();
   void SenseAll();
   void Broadcast(int sender, std::vector<RadioMessage>* outbox);  // its on_air, by can_talk_'s row
   void Deliver(int receiver);  // every sender's on_air it hears (and its due delayed copies), into its inbox
@@ -274,6 +276,8 @@ class Episode {
   };
   std::vector<BodyNoise> noise_;
   std::vector<CacheAligned<std::vector<int32_t>>> observed_;  // per robot: the truth cells its last scan observed first
+  std::vector<int> tick_order_;          // robots by expected tick cost within each thread's block (OrderTicks)
+  std::vector<int> tick_work_;           // per robot: RobotAgent::ExpectedTickWork of its next tick
   std::vector<int32_t> scan_cell_;       // truth cell each robot's current scan (inputs_[i].ranges) is from; -1: none
   std::vector<uint8_t> rescanned_;       // per robot: scanned anew this step (its observed_ counts for coverage)
   // The seed's overlap: per belief cell, which robots mapped it themselves (a bit per robot,
