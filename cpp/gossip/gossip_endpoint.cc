@@ -90,11 +90,17 @@ using big_endian::ReadI32, big_endian::ReadI64;
 const PeerPlan* GossipEndpoint::DecodeKnownCopy(int transmitter, const uint8_t* data, size_t size, double time_s) {
   if (size < kCopyEnd) return nullptr;
   const int32_t source = ReadI32(data + kSourceAt);
-  if (source < 0 || static_cast<size_t>(source) >= last_raw_.size()) return nullptr;
-  const std::vector<uint8_t>& raw = last_raw_[static_cast<size_t>(source)];
-  if (raw.size() != size || std::memcmp(raw.data(), data, kSenderAt) != 0 ||
-      std::memcmp(raw.data() + kCopyEnd, data + kCopyEnd, size - kCopyEnd) != 0)
-    return nullptr;
+  if (source < 0 || static_cast<size_t>(source) >= known_.size()) return nullptr;
+  KnownCopy* match = nullptr;
+  for (KnownCopy& copy : known_[static_cast<size_t>(source)].copies) {
+    const std::vector<uint8_t>& raw = copy.raw;
+    if (raw.size() == size && std::memcmp(raw.data(), data, kSenderAt) == 0 &&
+        std::memcmp(raw.data() + kCopyEnd, data + kCopyEnd, size - kCopyEnd) == 0) {
+      match = &copy;
+      break;
+    }
+  }
+  if (match == nullptr) return nullptr;
   // The rest decoded before (and the clock only moved on): only the header fields differ,
   // so check them as DecodePlan does, or leave the verdict to it.
   const int32_t sender = ReadI32(data + kSenderAt), hop = ReadI32(data + kHopAt);
@@ -102,7 +108,7 @@ const PeerPlan* GossipEndpoint::DecodeKnownCopy(int transmitter, const uint8_t* 
   if (sender < 0 || sender >= limits_.num_robots || (transmitter >= 0 && sender != transmitter)) return nullptr;
   if (hop < 0 || hop > limits_.max_hop_count || (hop == 0 && sender != source)) return nullptr;
   if (age_us < 0 || age_us > (int64_t{1} << 52)) return nullptr;
-  PeerPlan& known = last_decoded_[static_cast<size_t>(source)];
+  PeerPlan& known = match->plan;
   known.generation_time_s = GenerationTime(time_s, age_us);
   known.sender_id = sender;
   known.hop_count = hop;
@@ -123,13 +129,13 @@ PlanReject GossipEndpoint::Receive(int transmitter, const uint8_t* data, size_t 
       verdict = DecodePlan(data, size, limits_, time_s, &decoded_, transmitter);
       if (verdict == PlanReject::kNone) {
         const size_t s = static_cast<size_t>(decoded_.source_id);
-        if (last_raw_.size() <= s) {
-          last_raw_.resize(s + 1);
-          last_decoded_.resize(s + 1);
-        }
-        last_raw_[s].assign(data, data + size);
-        std::fill(last_raw_[s].begin() + kSenderAt, last_raw_[s].begin() + kCopyEnd, uint8_t{0});
-        last_decoded_[s] = decoded_;
+        if (known_.size() <= s) known_.resize(s + 1);
+        KnownCopies& known = known_[s];
+        KnownCopy& slot = known.copies[known.next];
+        known.next = (known.next + 1) % kKnownCopies;
+        slot.raw.assign(data, data + size);
+        std::fill(slot.raw.begin() + kSenderAt, slot.raw.begin() + kCopyEnd, uint8_t{0});
+        slot.plan = decoded_;
       }
     }
   }

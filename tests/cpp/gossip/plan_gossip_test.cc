@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dexplore/gossip/gossip_endpoint.h"
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -295,6 +297,55 @@ TEST(PlanGossip, SpoofedAndOutOfMapCopiesAreRejected) {
   EXPECT_EQ(g->Receive(0, 1, bytes.data(), bytes.size(), 1.0), PlanReject::kOutOfMap);
   EXPECT_EQ(g->stats().rejected, 2);
   EXPECT_EQ(g->reject_counts().by_reason[static_cast<size_t>(PlanReject::kOutOfMap)], 1);
+}
+
+// A relayed copy of a plan decoded before is checked by its header only (GossipEndpoint keeps
+// the last few decodings per source): a copy of an older plan, arriving after newer ones of the
+// same source, must still give that older plan with the copy's sender, hop and age.
+TEST(GossipEndpoint, ACopyOfAnOlderPlanDecodesAsThatPlanWithTheCopysHeader) {
+  const auto plan_of = [](int64_t sequence) {
+    PeerPlan p;
+    p.source_id = p.sender_id = 1;
+    p.sequence = sequence;
+    p.source_utime = 1000000 * sequence;
+    p.generation_time_s = static_cast<double>(sequence);
+    p.waypoints = {{1.0 * static_cast<double>(sequence), 2.0}, {3.0, 4.0 + static_cast<double>(sequence)}};
+    return p;
+  };
+  GossipEndpoint seen(0, 4, GossipParams{}, StoreMode::kLatestPerSource, nullptr, nullptr);
+  for (int64_t k = 1; k <= 3; ++k) {
+    const auto bytes = EncodePlan(plan_of(k), static_cast<double>(k));
+    ASSERT_EQ(seen.Receive(1, bytes.data(), bytes.size(), static_cast<double>(k)), PlanReject::kNone);
+  }
+  const double now = 100.0;
+  ASSERT_TRUE(seen.Plans(now).empty()) << "all stale by now";
+  PeerPlan copy = plan_of(1);  // robot 2 relays plan 1, 50 ms old
+  copy.sender_id = 2;
+  copy.hop_count = 1;
+  copy.generation_time_s = now - 0.05;
+  const auto bytes = EncodePlan(copy, now);
+  ASSERT_EQ(seen.Receive(2, bytes.data(), bytes.size(), now), PlanReject::kNone);
+  GossipEndpoint fresh(0, 4, GossipParams{}, StoreMode::kLatestPerSource, nullptr, nullptr);
+  ASSERT_EQ(fresh.Receive(2, bytes.data(), bytes.size(), now), PlanReject::kNone);
+  ASSERT_EQ(seen.Plans(now).size(), 1u);
+  ASSERT_EQ(fresh.Plans(now).size(), 1u);
+  const PeerPlan& a = seen.Plans(now).front();
+  const PeerPlan& b = fresh.Plans(now).front();
+  EXPECT_EQ(a.waypoints, plan_of(1).waypoints);
+  EXPECT_EQ(a.waypoints, b.waypoints);
+  EXPECT_EQ(a.sequence, 1);
+  EXPECT_EQ(a.source_utime, b.source_utime);
+  EXPECT_EQ(a.sender_id, 2);
+  EXPECT_EQ(a.hop_count, 1);
+  EXPECT_EQ(a.generation_time_s, b.generation_time_s);
+  EXPECT_EQ(a.received_time_s, b.received_time_s);
+  // The same copy with a corrupted waypoint is no known copy: decoded, and rejected.
+  auto bad = bytes;
+  bad[bad.size() - 1] ^= 0xFF;
+  bad[bad.size() - 2] = 0xFF;
+  bad[bad.size() - 3] = 0xFF;
+  bad[bad.size() - 4] = 0x7F;  // the last float becomes a NaN
+  EXPECT_EQ(seen.Receive(2, bad.data(), bad.size(), now), PlanReject::kNonFinite);
 }
 
 }  // namespace

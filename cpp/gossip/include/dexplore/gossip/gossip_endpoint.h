@@ -7,6 +7,7 @@
 /// of them to a fixed neighbour graph for relay-policy studies.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -74,11 +75,20 @@ class GossipEndpoint {
   RelayContext ctx_;  // scratch
   PeerPlan decoded_;  // scratch
   PeerPlan relayed_;  // scratch: the copy a relay sends
-  // Per source: the last plan message that decoded, with sender and hop count zeroed, and
-  // its decoding. A relayed copy of it (the same bytes but for those two fields) needs only
-  // its header checked: MH delivers each plan once per relaying neighbour.
-  std::vector<std::vector<uint8_t>> last_raw_;
-  std::vector<PeerPlan> last_decoded_;
+  // Per source: the last kKnownCopies plan messages that decoded, with sender, hop count and
+  // age zeroed, and their decodings. A relayed copy of one (the same bytes but for those
+  // fields) needs only its header checked: MH delivers each plan once per relaying neighbour,
+  // and a source's newer plan arrives among copies of its older ones that relays still hold.
+  static constexpr size_t kKnownCopies = 4;
+  struct KnownCopy {
+    std::vector<uint8_t> raw;
+    PeerPlan plan;
+  };
+  struct KnownCopies {
+    std::array<KnownCopy, kKnownCopies> copies;
+    size_t next = 0;  // the slot the next decoded message replaces (the oldest)
+  };
+  std::vector<KnownCopies> known_;
   // The known plan with this copy's sender, hop and receive time (in place,
   // no copy of its waypoints), or null if the bytes are not a known copy.
   const PeerPlan* DecodeKnownCopy(int transmitter, const uint8_t* data, size_t size, double time_s);
