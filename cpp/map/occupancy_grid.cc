@@ -1,5 +1,6 @@
 #include "dexplore/map/occupancy_grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -59,19 +60,41 @@ void OccupancyGrid::Assign(const std::vector<uint8_t>& cells) {
 
 std::vector<uint8_t> InflateObstacles(const OccupancyGrid& grid, double radius_m) {
   const GridGeometry& g = grid.geometry();
-  std::vector<uint8_t> out(static_cast<size_t>(g.size()), 0);
+  const size_t n = static_cast<size_t>(g.size()), width = static_cast<size_t>(g.width);
+  std::vector<uint8_t> out(n, 0);
   const int r = static_cast<int>(std::floor(radius_m / g.resolution + 1e-9));
-  std::vector<Eigen::Vector2i> disc;
+  // The disc's cells (dx, dy) with (dx^2 + dy^2) res^2 <= radius^2, as one span per row:
+  // dx in [-half[dy + r], half[dy + r]], or none if half < 0 (the condition shrinks with |dx|).
+  std::vector<int> half(static_cast<size_t>(2 * r + 1), -1);
   for (int dy = -r; dy <= r; ++dy)
-    for (int dx = -r; dx <= r; ++dx)
+    for (int dx = 0; dx <= r; ++dx)
       if ((dx * dx + dy * dy) * g.resolution * g.resolution <= radius_m * radius_m + 1e-12)
-        disc.emplace_back(dx, dy);
-  for (int iy = 0; iy < g.height; ++iy) {
-    for (int ix = 0; ix < g.width; ++ix) {
-      if (!grid.IsOccupied(g.Index(ix, iy))) continue;
-      for (const auto& d : disc) {
-        const int x = ix + d.x(), y = iy + d.y();
-        if (g.InBounds(x, y)) out[g.Index(x, y)] = 1;
+        half[static_cast<size_t>(dy + r)] = dx;
+  // So the mask is, for each row offset dy, the occupied cells widened along their rows by
+  // half[dy] and moved by dy rows, all OR-ed: whole-row byte operations, which vectorise
+  // (stamping a disc around each occupied cell cost 25 instructions per cell of the map).
+  std::vector<uint8_t> occupied(n), widened(n);
+  const uint8_t* cells = grid.cells().data();
+  for (size_t i = 0; i < n; ++i) occupied[i] = cells[i] == static_cast<uint8_t>(Cell::kOccupied);
+  for (int w = 0; w <= r; ++w) {
+    if (std::find(half.begin(), half.end(), w) == half.end()) continue;
+    widened = occupied;
+    for (size_t y = 0; y < static_cast<size_t>(g.height); ++y) {
+      const uint8_t* src = occupied.data() + y * width;
+      uint8_t* dst = widened.data() + y * width;
+      for (size_t k = 1; k <= static_cast<size_t>(w) && k < width; ++k) {
+        for (size_t x = 0; x + k < width; ++x) dst[x] |= src[x + k];
+        for (size_t x = k; x < width; ++x) dst[x] |= src[x - k];
+      }
+    }
+    for (int dy = -r; dy <= r; ++dy) {
+      if (half[static_cast<size_t>(dy + r)] != w) continue;
+      // Row y of the mask takes source row y - dy.
+      const int y0 = std::max(0, dy), y1 = std::min(g.height, g.height + dy);
+      for (int y = y0; y < y1; ++y) {
+        const uint8_t* src = widened.data() + static_cast<size_t>(y - dy) * width;
+        uint8_t* dst = out.data() + static_cast<size_t>(y) * width;
+        for (size_t x = 0; x < width; ++x) dst[x] |= src[x];
       }
     }
   }

@@ -166,13 +166,13 @@ std::vector<uint8_t> BruteInflate(const OccupancyGrid& grid, double radius_m) {
 TEST(InflateObstaclesTest, MatchesBruteForce) {
   Rng rng(5);
   const GridGeometry g = Geometry(23, 19, 0.25, {3.0, -1.0});
-  for (double p_occ : {0.01, 0.05, 0.2}) {
+  for (double p_occ : {0.01, 0.05, 0.2, 0.6}) {
     OccupancyGrid grid(g);
     for (int i = 0; i < g.size(); ++i) {
       const double u = rng.Uniform();
       grid.Set(i, u < p_occ ? Cell::kOccupied : (u < 0.6 ? Cell::kFree : Cell::kUnknown));
     }
-    for (double radius : {0.0, 0.1, 0.25, 0.5, 0.75, 0.8, 1.3}) {
+    for (double radius : {0.0, 0.1, 0.25, 0.5, 0.75, 0.8, 1.3, 3.1}) {
       EXPECT_EQ(InflateObstacles(grid, radius), BruteInflate(grid, radius)) << "p " << p_occ << " r " << radius;
     }
   }
