@@ -19,66 +19,41 @@ uint64_t Load8(const uint8_t* p) {
   std::memcpy(&word, p, sizeof word);
   return word;
 }
-
-// Whether any of the eight bytes equals `value` (the classic zero-byte test on word ^ value).
-bool HasByte(uint64_t word, uint8_t value) {
-  const uint64_t x = word ^ (0x0101010101010101ull * value);
-  return ((x - 0x0101010101010101ull) & ~x & 0x8080808080808080ull) != 0;
-}
 }  // namespace
 
 std::vector<int> FindFrontierCells(const OccupancyGrid& belief) {
   std::vector<int> out;
-  const int w = belief.width();
-  const int h = belief.height();
+  const size_t w = static_cast<size_t>(belief.width()), h = static_cast<size_t>(belief.height());
   const uint8_t* cells = belief.cells().data();
   constexpr uint8_t kFreeValue = static_cast<uint8_t>(Cell::kFree);
   constexpr uint8_t kUnknownValue = static_cast<uint8_t>(Cell::kUnknown);
-  // A cell at the border: only its neighbours inside the grid count.
-  auto border_cell = [&](int ix, int iy) {
-    for (int k = 0; k < 8; ++k) {
-      const int nx = ix + kDx[k];
-      const int ny = iy + kDy[k];
-      if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-      if (cells[ny * w + nx] == kUnknownValue) return true;
-    }
-    return false;
-  };
-  for (int iy = 0; iy < h; ++iy) {
-    const uint8_t* row = cells + static_cast<ptrdiff_t>(iy) * w;
-    if (iy == 0 || iy == h - 1 || w < 3) {
-      for (int ix = 0; ix < w; ++ix)
-        if (row[ix] == kFreeValue && border_cell(ix, iy)) out.push_back(iy * w + ix);
-      continue;
-    }
-    const uint8_t* below = row - w;
-    const uint8_t* above = row + w;
-    if (row[0] == kFreeValue && border_cell(0, iy)) out.push_back(iy * w);
-    for (int ix = 1; ix < w - 1;) {
-      // Skip eight cells at once where none can be a frontier cell: none is free (unexplored
-      // space, walls), or no unknown cell touches any of them (explored space).
-      if (ix + 9 <= w) {
-        if (!HasByte(Load8(row + ix), kFreeValue)) {
-          ix += 8;
-          continue;
-        }
-        bool unknown_near = false;
-        for (const uint8_t* r : {below, row, above})
-          unknown_near = unknown_near || HasByte(Load8(r + ix - 1), kUnknownValue) ||
-                         HasByte(Load8(r + ix + 1), kUnknownValue);
-        if (!unknown_near) {
-          ix += 8;
-          continue;
-        }
-      }
-      if (row[ix] == kFreeValue &&
-          (row[ix - 1] == kUnknownValue || row[ix + 1] == kUnknownValue || below[ix - 1] == kUnknownValue ||
-           below[ix] == kUnknownValue || below[ix + 1] == kUnknownValue || above[ix - 1] == kUnknownValue ||
-           above[ix] == kUnknownValue || above[ix + 1] == kUnknownValue))
-        out.push_back(iy * w + ix);
-      ++ix;
-    }
-    if (w - 1 > 0 && row[w - 1] == kFreeValue && border_cell(w - 1, iy)) out.push_back(iy * w + w - 1);
+  // A free cell with an unknown one among its neighbours inside the grid: the unknown cells
+  // widened by one cell along their rows, OR-ed over the row and the rows below and above,
+  // AND-ed with the free cells. Whole-row byte operations, which vectorise.
+  std::vector<uint8_t> widened(w * h), unknown(w), frontier(w);
+  for (size_t y = 0; y < h; ++y) {
+    const uint8_t* row = cells + y * w;
+    uint8_t* wide = widened.data() + y * w;
+    for (size_t x = 0; x < w; ++x) unknown[x] = row[x] == kUnknownValue;
+    wide[0] = static_cast<uint8_t>(unknown[0] | (w > 1 ? unknown[1] : 0));
+    for (size_t x = 1; x + 1 < w; ++x) wide[x] = static_cast<uint8_t>(unknown[x - 1] | unknown[x] | unknown[x + 1]);
+    if (w > 1) wide[w - 1] = static_cast<uint8_t>(unknown[w - 2] | unknown[w - 1]);
+  }
+  for (size_t y = 0; y < h; ++y) {
+    const uint8_t* row = cells + y * w;
+    const uint8_t* here = widened.data() + y * w;
+    const uint8_t* below = y > 0 ? here - w : here;
+    const uint8_t* above = y + 1 < h ? here + w : here;
+    for (size_t x = 0; x < w; ++x)
+      frontier[x] = static_cast<uint8_t>((row[x] == kFreeValue) & (below[x] | here[x] | above[x]));
+    // Frontier cells are few: eight bytes at a time where there are none.
+    size_t x = 0;
+    for (; x + 8 <= w; x += 8)
+      if (Load8(frontier.data() + x) != 0)
+        for (size_t k = x; k < x + 8; ++k)
+          if (frontier[k]) out.push_back(static_cast<int>(y * w + k));
+    for (; x < w; ++x)
+      if (frontier[x]) out.push_back(static_cast<int>(y * w + x));
   }
   return out;
 }
