@@ -122,19 +122,34 @@ std::vector<FrontierCluster> ClusterFrontiers(const OccupancyGrid& belief, const
 
 std::vector<int> OpenFrontierCells(const OccupancyGrid& belief, const std::vector<int>& frontier_cells) {
   const int w = belief.width(), h = belief.height();
+  const uint8_t* cells = belief.cells().data();
+  constexpr uint8_t kUnknownValue = static_cast<uint8_t>(Cell::kUnknown);
+  constexpr uint8_t kOccupiedValue = static_cast<uint8_t>(Cell::kOccupied);
+  // Off the grid counts as occupied.
   const auto state = [&](int x, int y) {
-    return x < 0 || y < 0 || x >= w || y >= h ? Cell::kOccupied : belief.at(x, y);
+    return x < 0 || y < 0 || x >= w || y >= h ? kOccupiedValue : cells[static_cast<ptrdiff_t>(y) * w + x];
   };
   std::vector<int> open;
   open.reserve(frontier_cells.size());
   for (const int c : frontier_cells) {
     const int x = c % w, y = c / w;
-    bool reachable = state(x + 1, y) == Cell::kUnknown || state(x - 1, y) == Cell::kUnknown ||
-                     state(x, y + 1) == Cell::kUnknown || state(x, y - 1) == Cell::kUnknown;
-    for (int dy = -1; dy <= 1 && !reachable; dy += 2)
-      for (int dx = -1; dx <= 1 && !reachable; dx += 2)
-        reachable = state(x + dx, y + dy) == Cell::kUnknown &&
-                    !(state(x + dx, y) == Cell::kOccupied && state(x, y + dy) == Cell::kOccupied);
+    bool reachable;
+    if (x > 0 && y > 0 && x + 1 < w && y + 1 < h) {  // all eight neighbours inside: no bounds checks
+      const uint8_t* p = cells + c;
+      const uint8_t e = p[1], west = p[-1], n = p[w], s = p[-w];
+      reachable = e == kUnknownValue || west == kUnknownValue || n == kUnknownValue || s == kUnknownValue ||
+                  (p[w + 1] == kUnknownValue && !(e == kOccupiedValue && n == kOccupiedValue)) ||
+                  (p[w - 1] == kUnknownValue && !(west == kOccupiedValue && n == kOccupiedValue)) ||
+                  (p[1 - w] == kUnknownValue && !(e == kOccupiedValue && s == kOccupiedValue)) ||
+                  (p[-1 - w] == kUnknownValue && !(west == kOccupiedValue && s == kOccupiedValue));
+    } else {
+      reachable = state(x + 1, y) == kUnknownValue || state(x - 1, y) == kUnknownValue ||
+                  state(x, y + 1) == kUnknownValue || state(x, y - 1) == kUnknownValue;
+      for (int dy = -1; dy <= 1 && !reachable; dy += 2)
+        for (int dx = -1; dx <= 1 && !reachable; dx += 2)
+          reachable = state(x + dx, y + dy) == kUnknownValue &&
+                      !(state(x + dx, y) == kOccupiedValue && state(x, y + dy) == kOccupiedValue);
+    }
     if (reachable) open.push_back(c);
   }
   return open;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dexplore/common/rng.h"
@@ -93,6 +94,47 @@ TEST(FrontiersTest, TheFastScanEqualsTheDefinitionOnRandomGridsOfEverySmallSize)
           grid.Set(i, u < p_free ? Cell::kFree : (u < p_free + (1.0 - p_free) / 2 ? Cell::kUnknown : Cell::kOccupied));
         }
         ASSERT_EQ(FindFrontierCells(grid), FrontierCellsByDefinition(grid)) << w << " x " << h << ", trial " << trial;
+      }
+}
+
+// OpenFrontierCells' contract, written out: an unknown 4-neighbour, or an unknown diagonal
+// neighbour whose two shared orthogonal neighbours are not both occupied (off the grid counts
+// as occupied).
+std::vector<int> OpenFrontierCellsByDefinition(const OccupancyGrid& grid, const std::vector<int>& frontier) {
+  const GridGeometry& g = grid.geometry();
+  const auto at = [&](int x, int y) { return g.InBounds(x, y) ? grid.at(x, y) : Cell::kOccupied; };
+  std::vector<int> out;
+  for (const int c : frontier) {
+    const int x = c % g.width, y = c / g.width;
+    bool open = false;
+    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) open = open || at(x + dx, y + dy) == Cell::kUnknown;
+    for (const int dx : {-1, 1})
+      for (const int dy : {-1, 1})
+        open = open || (at(x + dx, y + dy) == Cell::kUnknown &&
+                        !(at(x + dx, y) == Cell::kOccupied && at(x, y + dy) == Cell::kOccupied));
+    if (open) out.push_back(c);
+  }
+  return out;
+}
+
+TEST(FrontiersTest, OpenFrontierCellsEqualTheDefinitionOnRandomGridsOfEverySmallSize) {
+  Rng rng(11);
+  for (int w = 1; w <= 13; ++w)
+    for (int h = 1; h <= 9; ++h)
+      for (int trial = 0; trial < 6; ++trial) {
+        GridGeometry g;
+        g.width = w;
+        g.height = h;
+        g.resolution = 1.0;
+        OccupancyGrid grid(g);
+        const double p_occupied = trial % 3 == 0 ? 0.6 : (trial % 3 == 1 ? 0.3 : 0.05);
+        for (int i = 0; i < g.width * g.height; ++i) {
+          const double u = rng.Uniform();
+          grid.Set(i, u < p_occupied ? Cell::kOccupied : (u < p_occupied + (1.0 - p_occupied) / 2 ? Cell::kFree : Cell::kUnknown));
+        }
+        const std::vector<int> frontier = FindFrontierCells(grid);
+        ASSERT_EQ(OpenFrontierCells(grid, frontier), OpenFrontierCellsByDefinition(grid, frontier))
+            << w << " x " << h << ", trial " << trial;
       }
 }
 
