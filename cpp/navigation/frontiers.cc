@@ -92,6 +92,15 @@ std::vector<FrontierCluster> ClusterFrontiers(const OccupancyGrid& belief, const
       cluster.cells.push_back(u);
       const int ix = u % w;
       const int iy = u / w;
+      if (ix > 0 && iy > 0 && ix + 1 < w && iy + 1 < h) {  // all eight neighbours inside: no bounds checks
+        for (int k = 0; k < 8; ++k) {
+          const int v = u + kDy[k] * w + kDx[k];
+          if (state[v] != 1) continue;
+          state[v] = 2;
+          stack.push_back(v);
+        }
+        continue;
+      }
       for (int k = 0; k < 8; ++k) {
         const int nx = ix + kDx[k];
         const int ny = iy + kDy[k];
