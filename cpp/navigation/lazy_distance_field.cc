@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +27,14 @@ __attribute__((noinline)) LazyDistanceField::Scratch& ThreadScratch() {
   static thread_local LazyDistanceField::Scratch scratch;
   return scratch;
 }
+
+// Eight padded cells at once, for Reset()'s flood (step classes and seen flags are bytes).
+uint64_t Load8(const uint8_t* p) {
+  uint64_t word;
+  std::memcpy(&word, p, sizeof word);
+  return word;
+}
+bool NoZeroByte(uint64_t x) { return ((x - 0x0101010101010101ull) & ~x & 0x8080808080808080ull) == 0; }
 
 // Whether reachable padded cell p's cost is final: the search has settled a cell costing at
 // least as much, and every later step adds a positive cost to a settled one.
@@ -69,6 +79,11 @@ void LazyDistanceField::Reset(const OccupancyGrid& belief, const std::vector<uin
   uint8_t* seen = scratch.reachable.data();
   std::vector<int32_t>& flood = scratch.flood;
   auto open = [&](int32_t c) { return cls[c] != 0 && seen[c] == 0; };
+  // Eight cells from c, all open / all closed (blocked, or all seen): open areas and walls
+  // are crossed a word at a time (a cell at a time, the flood was 3 % of a 50-robot episode).
+  const int32_t size = static_cast<int32_t>(field.step_class.size());
+  auto all_open8 = [&](int32_t c) { return NoZeroByte(Load8(cls + c)) && Load8(seen + c) == 0; };
+  auto all_closed8 = [&](int32_t c) { return Load8(cls + c) == 0 || Load8(seen + c) == 0x0101010101010101ull; };
   flood.clear();
   seen[ps] = 1;  // the start is left even if it is blocked
   for (const int32_t d : {1, -1, pw, -pw})
@@ -78,15 +93,26 @@ void LazyDistanceField::Reset(const OccupancyGrid& belief, const std::vector<uin
     flood.pop_back();
     if (seen[seed] != 0) continue;
     int32_t lo = seed, hi = seed;
+    while (lo >= 8 && all_open8(lo - 8)) lo -= 8;
     while (open(lo - 1)) --lo;
+    while (hi + 9 <= size && all_open8(hi + 1)) hi += 8;
     while (open(hi + 1)) ++hi;
     std::fill(seen + lo, seen + hi + 1, uint8_t{1});
-    for (const int32_t row : {-pw, pw})
-      for (int32_t c = lo + row; c <= hi + row; ++c)
-        if (open(c)) {
+    for (const int32_t row : {-pw, pw}) {
+      const int32_t end = hi + row + 1;  // one past the run's last cell in this row
+      for (int32_t c = lo + row; c < end;) {
+        if (c + 8 <= end && all_closed8(c)) {
+          c += 8;
+        } else if (open(c)) {  // one seed per run
           flood.push_back(c);
-          while (c + 1 <= hi + row && open(c + 1)) ++c;  // one seed per run
+          ++c;
+          while (c + 8 <= end && all_open8(c)) c += 8;
+          while (c < end && open(c)) ++c;
+        } else {
+          ++c;
         }
+      }
+    }
   }
   scratch.generation = generation_;
   geometry_ = belief.geometry();

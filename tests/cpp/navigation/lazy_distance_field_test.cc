@@ -44,13 +44,18 @@ struct Case {
 };
 
 // Grids with walls of occupied and unknown cells (so components are split), inflation bands or
-// none, unknown passable or not, and starts on free, unknown and occupied cells.
+// none, unknown passable or not, and starts on free, unknown and occupied cells; the last
+// twelve mostly open and wider (the flood crosses eight cells at a time there).
 std::vector<Case> RandomCases() {
   Rng rng(20261224);
   std::vector<Case> cases;
-  for (int i = 0; i < 24; ++i) {
-    const int w = 6 + static_cast<int>(rng.UniformInt(30)), h = 6 + static_cast<int>(rng.UniformInt(30));
-    Case c{RandomGrid(rng, w, h, 0.12 + 0.25 * rng.Uniform(), 0.25 * rng.Uniform()), {}, {}, {}};
+  for (int i = 0; i < 36; ++i) {
+    const bool open = i >= 24;
+    const int w = (open ? 20 : 6) + static_cast<int>(rng.UniformInt(open ? 50 : 30)),
+              h = 6 + static_cast<int>(rng.UniformInt(30));
+    const double p_occ = open ? 0.03 * rng.Uniform() : 0.12 + 0.25 * rng.Uniform();
+    const double p_unknown = open ? 0.03 * rng.Uniform() : 0.25 * rng.Uniform();
+    Case c{RandomGrid(rng, w, h, p_occ, p_unknown), {}, {}, {}};
     if (i % 3 != 0) c.band = RandomBand(rng, c.grid.size(), 0.3);
     c.options.unknown_passable = i % 4 == 1;
     c.options.inflation_penalty = i % 2 == 0 ? 4.0 : 0.0;
