@@ -83,7 +83,8 @@ PredictedMap::PredictedMap(const GridGeometry& geometry, int beams, double range
   for (size_t t = 0; t < tmp.size(); ++t) {
     const size_t f = flat_of[t];
     nodes_[f].skip = static_cast<int32_t>(f + static_cast<size_t>(subtree[t]));
-    nodes_[f].offset = deltas[f].second * padded_width_ + deltas[f].first;
+    static_assert(sizeof(Stamp) == 2, "TrieNode::offset() halves byte_offset");
+    nodes_[f].byte_offset = 2 * (deltas[f].second * padded_width_ + deltas[f].first);
   }
   // Row runs of the distinct cells (a cell several beams cross is listed once).
   std::vector<std::pair<int, int>> cells;  // (dy, dx)
@@ -192,14 +193,19 @@ int PredictedMap::SenseClear(int cx, int cy) {
 // (the padding) it stops too, except after the first side cell of a corner: at a
 // corner on the border the second side may still be inside.
 int PredictedMap::SenseFrom(int cx, int cy) {
-  Stamp* const base = state_.data() + IdOf(cy * geometry_.width + cx);
+  char* base = reinterpret_cast<char*>(state_.data() + IdOf(cy * geometry_.width + cx));
+#if defined(__GNUC__)
+  // One register for the base: else GCC keeps the array and the sensor's offset apart and
+  // adds both to every node's offset (two instructions of the walk's eleven).
+  asm("" : "+r"(base));
+#endif
   const Stamp epoch = epoch_;
   const TrieNode* const nodes = nodes_.data();
   const TrieNode* const end = nodes + nodes_.size();
   const uint8_t* const first_side = first_side_.data();
   int gained = 0;
   for (const TrieNode* node = nodes; node < end;) {
-    Stamp& v = base[node->offset];
+    Stamp& v = *reinterpret_cast<Stamp*>(base + node->byte_offset);
     if (v >= kOccupied) {
       node = v == kOutside && first_side[node - nodes] ? node + 1 : nodes + node->skip;
       continue;
@@ -308,15 +314,16 @@ bool PredictedMap::ReachFrom(int cx, int cy, std::vector<int32_t>* cells) const 
   const TrieNode* const nodes = nodes_.data();
   const TrieNode* const end = nodes + nodes_.size();
   const uint8_t* const first_side = first_side_.data();
+  const char* const base = reinterpret_cast<const char*>(state + center);
   for (const TrieNode* node = nodes; node < end;) {
-    const int32_t c = center + node->offset;
-    const Stamp v = state[c];
+    const Stamp v = *reinterpret_cast<const Stamp*>(base + node->byte_offset);
     if (v >= kOccupied) {
       node = v == kOutside && first_side[node - nodes] ? node + 1 : nodes + node->skip;
       continue;
     }
     if (v < kFree) {
       if (kFirstOnly) return true;
+      const int32_t c = center + node->offset();
       if (stamp[c] != reach_epoch) {
         stamp[c] = reach_epoch;
         cells->push_back(c);

@@ -164,8 +164,10 @@ class PredictedMap {
     return gained;
   }
   struct TrieNode {
-    int32_t offset;  // linear index offset from the sensor cell
-    int32_t skip;    // index of the first node after this node's subtree
+    int32_t byte_offset;  // the cell's offset from the sensor cell in bytes of state_ (saves the walks a scaling)
+    int32_t skip;         // index of the first node after this node's subtree
+    // In cell ids (byte_offset is even; >> is arithmetic on every compiler we build with, and C++20's).
+    int32_t offset() const { return byte_offset >> 1; }
   };
   // The trie's distinct cells as runs along rows: with no obstacle near the sensor no beam
   // is blocked, and a scan visits exactly these cells (SenseClear, ReachClear).
