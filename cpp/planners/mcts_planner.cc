@@ -271,6 +271,16 @@ double MctsPlanner::Duration(const Eigen::Vector2d& from, const Eigen::Vector2d&
 bool MctsPlanner::Feasible(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
   const GridGeometry& g = belief_->geometry();
   if (!g.Contains(to)) return false;
+  // Every cell the segment's walk visits (a corner's side cells too) lies in the box of its
+  // end cells, give or take a cell of rounding. With that box a cell wider on every side on
+  // the grid and no cell occupied in its tiles of the predicted map's base (the belief as of
+  // this Think or Decide's Sync), the walk cannot fail: the answer without it.
+  if (predicted_ && from.allFinite() && g.Contains(from)) {
+    const Eigen::Vector2i a = g.WorldToCell(from), b = g.WorldToCell(to);
+    const int x0 = std::min(a.x(), b.x()) - 1, x1 = std::max(a.x(), b.x()) + 1;
+    const int y0 = std::min(a.y(), b.y()) - 1, y1 = std::max(a.y(), b.y()) + 1;
+    if (x0 >= 0 && y0 >= 0 && x1 < g.width && y1 < g.height && predicted_->BaseClearIn(x0, y0, x1, y1)) return true;
+  }
   const OccupancyGrid& b = *belief_;
   return SegmentClear(g, from, to, [&b](int index) { return b.IsOccupied(index); });
 }

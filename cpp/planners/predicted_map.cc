@@ -181,6 +181,15 @@ bool PredictedMap::FootprintNone(const std::vector<uint16_t>& count, int cx, int
   return true;
 }
 
+bool PredictedMap::BaseClearIn(int x0, int y0, int x1, int y1) const {
+  for (int ty = y0 / kObstacleTile; ty <= y1 / kObstacleTile; ++ty) {
+    const uint16_t* row = obstacle_count_.data() + static_cast<ptrdiff_t>(ty) * obstacle_tiles_x_;
+    for (int tx = x0 / kObstacleTile; tx <= x1 / kObstacleTile; ++tx)
+      if (row[tx] != 0) return false;
+  }
+  return true;
+}
+
 int PredictedMap::SenseClear(int cx, int cy) {
   Stamp* const base = state_.data() + IdOf(cy * geometry_.width + cx);
   const Stamp epoch = epoch_;

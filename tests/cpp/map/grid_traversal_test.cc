@@ -251,6 +251,31 @@ TEST(GridTraversal, SegmentsInMetres) {
   EXPECT_NEAR(up[2].enter, 0.75, 1e-12);
 }
 
+// MctsPlanner::Feasible answers without the walk when the box of a segment's end cells, a cell
+// wider on every side, holds no obstacle: every cell a segment's walk visits (corner sides too)
+// must lie in that box, also for segments through exact corners and along cell edges.
+TEST(GridTraversal, ASegmentsCellsLieWithinACellOfItsEndCellsBox) {
+  const GridGeometry g = Geometry(40, 30, 0.5, {-3.0, 2.0});
+  Rng rng(31);
+  for (int trial = 0; trial < 4000; ++trial) {
+    const auto point = [&](bool on_lattice) {
+      const double x = rng.Uniform(0.0, 40.0), y = rng.Uniform(0.0, 30.0);  // in cells
+      const double cx = on_lattice ? std::round(x) : x, cy = on_lattice && trial % 3 == 0 ? std::round(y) : y;
+      return Eigen::Vector2d(g.origin.x() + cx * g.resolution, g.origin.y() + cy * g.resolution);
+    };
+    const Eigen::Vector2d a = point(trial % 2 == 0), b = point(trial % 4 == 0);
+    const Eigen::Vector2i ca = g.WorldToCell(a), cb = g.WorldToCell(b);
+    const auto cells = Walk(GridTraversal::Segment(g, a, b));
+    ASSERT_FALSE(cells.empty());
+    for (const TraversedCell& c : cells) {
+      ASSERT_GE(c.x, std::min(ca.x(), cb.x()) - 1) << trial;
+      ASSERT_LE(c.x, std::max(ca.x(), cb.x()) + 1) << trial;
+      ASSERT_GE(c.y, std::min(ca.y(), cb.y()) - 1) << trial;
+      ASSERT_LE(c.y, std::max(ca.y(), cb.y()) + 1) << trial;
+    }
+  }
+}
+
 TEST(GridTraversal, RaysLeavingTheGridContinueOutside) {
   // The walk knows no bounds: cells beyond the grid come with their (negative
   // or too large) coordinates, and once out, the ray never comes back in

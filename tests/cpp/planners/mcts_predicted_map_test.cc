@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dexplore/common/rng.h"
@@ -32,6 +34,29 @@ std::vector<int> KnownCells(const PredictedMap& m) {
   for (int i = 0; i < m.geometry().size(); ++i)
     if (m.IsKnown(i)) out.push_back(i);
   return out;
+}
+
+// BaseClearIn answers from per-tile counts: no base cell occupied in the 8 x 8 tiles covering
+// the box, also after Resets that add and remove obstacles.
+TEST(PredictedMap, BaseClearInIsTheOccupancyOfTheTilesCoveringTheBox) {
+  const GridGeometry g = Geometry(45, 37);
+  Rng rng(5);
+  PredictedMap map(g, 90, 8.0);
+  for (int round = 0; round < 4; ++round) {
+    const OccupancyGrid belief = RandomBelief(g, 0.002 + 0.004 * round, 0.7, rng);
+    map.Reset(belief);
+    for (int trial = 0; trial < 500; ++trial) {
+      int x0 = static_cast<int>(rng.UniformInt(45)), x1 = static_cast<int>(rng.UniformInt(45));
+      int y0 = static_cast<int>(rng.UniformInt(37)), y1 = static_cast<int>(rng.UniformInt(37));
+      if (x0 > x1) std::swap(x0, x1);
+      if (y0 > y1) std::swap(y0, y1);
+      bool clear = true;
+      for (int y = (y0 / 8) * 8; y <= std::min((y1 / 8) * 8 + 7, g.height - 1); ++y)
+        for (int x = (x0 / 8) * 8; x <= std::min((x1 / 8) * 8 + 7, g.width - 1); ++x)
+          clear = clear && !belief.IsOccupied(g.Index(x, y));
+      ASSERT_EQ(map.BaseClearIn(x0, y0, x1, y1), clear) << round << " " << x0 << "," << y0 << " " << x1 << "," << y1;
+    }
+  }
 }
 
 TEST(PredictedMap, OptimisticScanReachesUnknownWithinRange) {

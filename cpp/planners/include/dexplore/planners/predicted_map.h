@@ -58,6 +58,10 @@ class PredictedMap {
   /// (marks never block beams), so a replayed plan can be cached as a list.
   /// Cells are this map's cell ids (see IdOf), for MarkKnown and AddPeerScan.
   void Reach(const Eigen::Vector2d& position, std::vector<int32_t>* cells);
+  /// True iff no cell of the base is occupied in the grid's 8 x 8-cell tiles that
+  /// cover the box of cells [x0, x1] x [y0, y1] (inclusive; it must lie on the grid).
+  /// O(tiles), from the counts Reset() keeps.
+  bool BaseClearIn(int x0, int y0, int x1, int y1) const;
   /// True iff Reach() from `position` after a BeginReach() would report a cell:
   /// some cell an optimistic scan reaches is unknown in the base. Stops at the
   /// first such cell; leaves the Reach() collection alone.
