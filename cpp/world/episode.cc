@@ -286,10 +286,22 @@ void Episode::SenseAll() {
         observed.clear();
         lidar_.Observe(truth_, r.position, &observed, &in.ranges);
         // Only cells this robot has not observed yet need the (serial, ordered) marking
-        // below; masks are only read while the scans run.
-        observed.erase(std::remove_if(observed.begin(), observed.end(),
-                                      [&](int32_t c) { return coverage_.Marked(c, i); }),
-                       observed.end());
+        // below; masks are only read while the scans run. Most cells of a scan are marked
+        // already: the masks, word and bit are locals (remove_if's stores into the list made
+        // the compiler reload the tracker's word count for every cell), one word per cell
+        // up to 64 robots.
+        const uint64_t* masks = coverage_.masks().data();
+        const size_t word = static_cast<size_t>(i) >> 6;
+        const uint64_t bit = uint64_t{1} << (i & 63);
+        size_t kept = 0;
+        if (words == 1) {
+          for (const int32_t c : observed)
+            if ((masks[static_cast<size_t>(c)] & bit) == 0) observed[kept++] = c;
+        } else {
+          for (const int32_t c : observed)
+            if ((masks[static_cast<size_t>(c) * words + word] & bit) == 0) observed[kept++] = c;
+        }
+        observed.resize(kept);
         // The belief cells of those truth cells (the seed's overlap; see below).
         std::vector<int32_t>& mapped = newly_mapped_[static_cast<size_t>(i)].value;
         mapped.clear();
