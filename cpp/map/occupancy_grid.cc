@@ -59,6 +59,9 @@ void OccupancyGrid::Assign(const std::vector<uint8_t>& cells) {
 }
 
 std::vector<uint8_t> InflateObstacles(const OccupancyGrid& grid, double radius_m) {
+  if (!(radius_m >= 0.0) || !std::isfinite(radius_m))
+    throw std::invalid_argument("InflateObstacles: radius_m must be finite and >= 0 (metres), got " +
+                                std::to_string(radius_m));
   const GridGeometry& g = grid.geometry();
   const size_t n = static_cast<size_t>(g.size()), width = static_cast<size_t>(g.width);
   std::vector<uint8_t> out(n, 0);

@@ -195,6 +195,9 @@ TEST(InflateObstaclesTest, RadiusIsInclusiveAndUnknownIsNoObstacle) {
   const std::vector<uint8_t> own = InflateObstacles(grid, 0.0);
   EXPECT_EQ(own[g.Index(5, 5)], 1);
   EXPECT_EQ(own[g.Index(6, 5)], 0);
+  EXPECT_THROW(InflateObstacles(grid, -0.5), std::invalid_argument);
+  EXPECT_THROW(InflateObstacles(grid, std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+  EXPECT_THROW(InflateObstacles(grid, std::numeric_limits<double>::infinity()), std::invalid_argument);
 }
 
 }  // namespace
