@@ -2,23 +2,18 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
+#include "byte_words.h"
 #include "field_search.h"
 
 namespace dexplore {
 
 namespace {
+using byte_words::Load8;
 using field_search::kDx;
 using field_search::kDy;
-
-uint64_t Load8(const uint8_t* p) {
-  uint64_t word;
-  std::memcpy(&word, p, sizeof word);
-  return word;
-}
 }  // namespace
 
 std::vector<int> FindFrontierCells(const OccupancyGrid& belief) {

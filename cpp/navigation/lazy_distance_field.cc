@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
+#include "byte_words.h"
 #include "field_search.h"
 
 namespace dexplore {
@@ -27,14 +27,6 @@ __attribute__((noinline)) LazyDistanceField::Scratch& ThreadScratch() {
   static thread_local LazyDistanceField::Scratch scratch;
   return scratch;
 }
-
-// Eight padded cells at once, for Reset()'s flood (step classes and seen flags are bytes).
-uint64_t Load8(const uint8_t* p) {
-  uint64_t word;
-  std::memcpy(&word, p, sizeof word);
-  return word;
-}
-bool NoZeroByte(uint64_t x) { return ((x - 0x0101010101010101ull) & ~x & 0x8080808080808080ull) == 0; }
 
 // Whether reachable padded cell p's cost is final: the search has settled a cell costing at
 // least as much, and every later step adds a positive cost to a settled one.
@@ -78,6 +70,7 @@ void LazyDistanceField::Reset(const OccupancyGrid& belief, const std::vector<uin
   const uint8_t* cls = field.step_class.data();
   uint8_t* seen = scratch.reachable.data();
   std::vector<int32_t>& flood = scratch.flood;
+  using byte_words::Load8, byte_words::NoZeroByte;  // step classes and seen flags are bytes
   auto open = [&](int32_t c) { return cls[c] != 0 && seen[c] == 0; };
   // Eight cells from c, all open / all closed (blocked, or all seen): open areas and walls
   // are crossed a word at a time (a cell at a time, the flood was 3 % of a 50-robot episode).
