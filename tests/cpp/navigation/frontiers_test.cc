@@ -77,22 +77,29 @@ std::vector<int> FrontierCellsByDefinition(const OccupancyGrid& grid) {
   return out;
 }
 
+// A w x h grid of 1 m cells, each (one draw per cell, in index order) `first` with
+// probability p_first, else `second` or `third` with even odds.
+OccupancyGrid RandomGrid(Rng& rng, int w, int h, Cell first, double p_first, Cell second, Cell third) {
+  GridGeometry g;
+  g.width = w;
+  g.height = h;
+  g.resolution = 1.0;
+  OccupancyGrid grid(g);
+  for (int i = 0; i < g.width * g.height; ++i) {
+    const double u = rng.Uniform();
+    grid.Set(i, u < p_first ? first : (u < p_first + (1.0 - p_first) / 2 ? second : third));
+  }
+  return grid;
+}
+
 TEST(FrontiersTest, TheFastScanEqualsTheDefinitionOnRandomGridsOfEverySmallSize) {
   Rng rng(7);
   for (int w = 1; w <= 37; ++w)
     for (int h = 1; h <= 9; ++h)
       for (int trial = 0; trial < 6; ++trial) {
-        GridGeometry g;
-        g.width = w;
-        g.height = h;
-        g.resolution = 1.0;
-        OccupancyGrid grid(g);
-        // Long free runs as well as mixed ones: the scan skips eight cells at a time.
+        // Long free runs as well as mixed ones: the scan looks at eight cells at a time.
         const double p_free = trial % 3 == 0 ? 0.95 : (trial % 3 == 1 ? 0.5 : 0.05);
-        for (int i = 0; i < g.width * g.height; ++i) {
-          const double u = rng.Uniform();
-          grid.Set(i, u < p_free ? Cell::kFree : (u < p_free + (1.0 - p_free) / 2 ? Cell::kUnknown : Cell::kOccupied));
-        }
+        const OccupancyGrid grid = RandomGrid(rng, w, h, Cell::kFree, p_free, Cell::kUnknown, Cell::kOccupied);
         ASSERT_EQ(FindFrontierCells(grid), FrontierCellsByDefinition(grid)) << w << " x " << h << ", trial " << trial;
       }
 }
@@ -122,16 +129,8 @@ TEST(FrontiersTest, OpenFrontierCellsEqualTheDefinitionOnRandomGridsOfEverySmall
   for (int w = 1; w <= 13; ++w)
     for (int h = 1; h <= 9; ++h)
       for (int trial = 0; trial < 6; ++trial) {
-        GridGeometry g;
-        g.width = w;
-        g.height = h;
-        g.resolution = 1.0;
-        OccupancyGrid grid(g);
         const double p_occupied = trial % 3 == 0 ? 0.6 : (trial % 3 == 1 ? 0.3 : 0.05);
-        for (int i = 0; i < g.width * g.height; ++i) {
-          const double u = rng.Uniform();
-          grid.Set(i, u < p_occupied ? Cell::kOccupied : (u < p_occupied + (1.0 - p_occupied) / 2 ? Cell::kFree : Cell::kUnknown));
-        }
+        const OccupancyGrid grid = RandomGrid(rng, w, h, Cell::kOccupied, p_occupied, Cell::kFree, Cell::kUnknown);
         const std::vector<int> frontier = FindFrontierCells(grid);
         ASSERT_EQ(OpenFrontierCells(grid, frontier), OpenFrontierCellsByDefinition(grid, frontier))
             << w << " x " << h << ", trial " << trial;
